@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.22)
+project(volvis VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(VOLVIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VOLVIS_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
+option(VOLVIS_WERROR "Treat warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(VOLVIS_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(VOLVIS_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(VOLVIS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(GTest REQUIRED)
+
+# The library: every .cpp under src/volvis except the tests beside them.
+file(GLOB_RECURSE VOLVIS_SOURCES CONFIGURE_DEPENDS src/volvis/*.cpp)
+file(GLOB_RECURSE VOLVIS_TEST_SOURCES CONFIGURE_DEPENDS src/volvis/*_test.cpp)
+list(REMOVE_ITEM VOLVIS_SOURCES ${VOLVIS_TEST_SOURCES})
+
+add_library(volvis_lib STATIC ${VOLVIS_SOURCES})
+set_target_properties(volvis_lib PROPERTIES OUTPUT_NAME volvis)
+target_include_directories(volvis_lib PUBLIC src)
+target_link_libraries(volvis_lib PUBLIC Threads::Threads ZLIB::ZLIB PNG::PNG
+                                        nlohmann_json::nlohmann_json)
+
+file(GLOB VOLVIS_APP_SOURCES CONFIGURE_DEPENDS apps/volvis/*.cpp)
+add_executable(volvis ${VOLVIS_APP_SOURCES})
+target_link_libraries(volvis PRIVATE volvis_lib CLI11::CLI11)
+
+# Tests: one GoogleTest binary from every *_test.cpp, run under ctest.
+enable_testing()
+set(VOLVIS_DATASETS "${CMAKE_SOURCE_DIR}/../shared/datasets" CACHE PATH
+    "Folder of the shared test datasets")
+add_executable(volvis_tests ${VOLVIS_TEST_SOURCES} tests/test_support.cpp)
+target_include_directories(volvis_tests PRIVATE tests)
+target_link_libraries(volvis_tests PRIVATE volvis_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(volvis_tests PRIVATE
+    VOLVIS_DATASETS="${VOLVIS_DATASETS}"
+    VOLVIS_BINARY="$<TARGET_FILE:volvis>"
+    VOLVIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(volvis_tests volvis)
+include(GoogleTest)
+gtest_discover_tests(volvis_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,10 @@
+// Each subcommand of `volvis` registers itself on the application from its own file.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace volvis::cli {
+
+void add_info_command(CLI::App& app);
+
+}  // namespace volvis::cli

@@ -1,0 +1,83 @@
+#include "volvis/io/voxel_data.h"
+
+#include <algorithm>
+#include <bit>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <istream>
+#include <ostream>
+#include <vector>
+
+#include "volvis/util/error.h"
+
+namespace volvis::io {
+
+namespace {
+
+constexpr ByteOrder kNativeOrder =
+    std::endian::native == std::endian::little ? ByteOrder::Little : ByteOrder::Big;
+
+}  // namespace
+
+std::uint64_t file_size(const std::string& path) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw Error(path, "no such file");
+    if (std::filesystem::is_directory(path, ec)) throw Error(path, "is a folder, not a file");
+    auto size = std::filesystem::file_size(path, ec);
+    if (ec) throw Error(path, str_cat("cannot read: ", ec.message()));
+    return size;
+}
+
+void check_memory_budget(const std::string& path, std::uint64_t bytes,
+                         const ReadOptions& options) {
+    if (bytes > options.max_memory)
+        throw Error(path, str_cat("volume needs ", bytes, " bytes, more than the memory budget of ",
+                                  options.max_memory, " (see --max-memory)"));
+}
+
+Volume allocate_volume(const std::string& path, std::int64_t dx, std::int64_t dy,
+                       std::int64_t dz, VoxelType type, const ReadOptions& options) {
+    std::uint64_t bytes = checked_volume_bytes(path, dx, dy, dz, type);
+    check_memory_budget(path, bytes, options);
+    if (dx > INT32_MAX || dy > INT32_MAX || dz > INT32_MAX)
+        throw Error(path, str_cat("dimension ", std::max({dx, dy, dz}), " is too large"));
+    return Volume({int(dx), int(dy), int(dz)}, type);
+}
+
+void to_native_order(std::span<std::byte> voxels, VoxelType type, ByteOrder order) {
+    std::size_t size = voxel_size(type);
+    if (order == kNativeOrder || size == 1) return;
+    for (std::size_t i = 0; i + size <= voxels.size(); i += size)
+        std::reverse(voxels.begin() + i, voxels.begin() + i + size);
+}
+
+void read_voxels(std::istream& in, const std::string& path, Volume& volume, ByteOrder order) {
+    std::span<std::byte> bytes = volume.bytes();
+    in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
+    auto got = std::uint64_t(in.gcount());
+    if (got != bytes.size())
+        throw Error(path, str_cat("truncated: expected ", bytes.size(), " bytes of voxel data, found ",
+                                  got));
+    to_native_order(bytes, volume.type(), order);
+    volume.update_range();
+}
+
+void write_voxels(std::ostream& out, const Volume& volume, ByteOrder order) {
+    std::span<const std::byte> bytes = volume.bytes();
+    if (order == kNativeOrder || voxel_size(volume.type()) == 1) {
+        out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+        return;
+    }
+    // Swap in chunks so that writing never doubles the memory a volume takes.
+    constexpr std::size_t kChunk = 1 << 20;
+    std::vector<std::byte> chunk;
+    for (std::size_t at = 0; at < bytes.size(); at += kChunk) {
+        std::size_t n = std::min(kChunk, bytes.size() - at);
+        chunk.assign(bytes.begin() + at, bytes.begin() + at + n);
+        to_native_order(chunk, volume.type(), order);  // swapping is its own inverse
+        out.write(reinterpret_cast<const char*>(chunk.data()), std::streamsize(n));
+    }
+}
+
+}  // namespace volvis::io

@@ -1,0 +1,34 @@
+// Building blocks that every reader and writer shares: file sizes, the memory budget, and
+// moving voxel bytes between streams and volumes in either byte order.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+
+#include "volvis/io/volume_io.h"
+
+namespace volvis::io {
+
+// Size of the file in bytes; throws Error naming the file if it cannot be opened.
+std::uint64_t file_size(const std::string& path);
+
+// Throws Error unless `bytes` fits within options.max_memory.
+void check_memory_budget(const std::string& path, std::uint64_t bytes,
+                         const ReadOptions& options);
+
+// Allocates a volume after checking the dimensions (positive, no overflow) and the budget.
+Volume allocate_volume(const std::string& path, std::int64_t dx, std::int64_t dy,
+                       std::int64_t dz, VoxelType type, const ReadOptions& options);
+
+// Reads exactly `volume.byte_size()` bytes into the volume (converting from `order`) and
+// updates its range; throws Error "truncated ..." if the stream ends early.
+void read_voxels(std::istream& in, const std::string& path, Volume& volume, ByteOrder order);
+
+// Swaps the bytes of every voxel if `order` is not the machine's.
+void to_native_order(std::span<std::byte> voxels, VoxelType type, ByteOrder order);
+
+// Writes the voxels in `order`.
+void write_voxels(std::ostream& out, const Volume& volume, ByteOrder order);
+
+}  // namespace volvis::io

@@ -1,0 +1,82 @@
+#include "volvis/volume/volume.h"
+
+#include <cmath>
+#include <limits>
+
+#include "volvis/util/error.h"
+
+namespace volvis {
+
+std::size_t voxel_size(VoxelType type) {
+    return visit_voxel_type(type, [](auto t) { return sizeof(t); });
+}
+
+std::string_view to_string(VoxelType type) {
+    switch (type) {
+        case VoxelType::UInt8: return "uint8";
+        case VoxelType::UInt16: return "uint16";
+        case VoxelType::Int16: return "int16";
+        case VoxelType::Float32: return "float32";
+    }
+    return "float32";
+}
+
+VoxelType parse_voxel_type(std::string_view name) {
+    if (name == "uint8" || name == "uchar" || name == "byte" || name == "u8") return VoxelType::UInt8;
+    if (name == "uint16" || name == "ushort" || name == "u16") return VoxelType::UInt16;
+    if (name == "int16" || name == "short" || name == "i16") return VoxelType::Int16;
+    if (name == "float32" || name == "float" || name == "f32") return VoxelType::Float32;
+    throw Error(str_cat("unknown voxel type '", name, "' (known: uint8, uint16, int16, float32)"));
+}
+
+std::uint64_t checked_volume_bytes(std::string_view subject, std::int64_t dx, std::int64_t dy,
+                                   std::int64_t dz, VoxelType type) {
+    if (dx <= 0 || dy <= 0 || dz <= 0)
+        throw Error(subject, str_cat("dimensions ", dx, "x", dy, "x", dz, " must all be positive"));
+    constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max();
+    std::uint64_t bytes = voxel_size(type);
+    for (std::int64_t d : {dx, dy, dz}) {
+        if (bytes > kMax / std::uint64_t(d))
+            throw Error(subject, str_cat("dimensions ", dx, "x", dy, "x", dz, " overflow"));
+        bytes *= std::uint64_t(d);
+    }
+    return bytes;
+}
+
+Volume::Volume(Vec3i dims, VoxelType type, Vec3f spacing) : dims_(dims), type_(type) {
+    std::uint64_t bytes = checked_volume_bytes("volume", dims.x, dims.y, dims.z, type);
+    if (bytes > std::numeric_limits<std::size_t>::max() / 2)
+        throw Error("volume", "too large to allocate");
+    set_spacing(spacing);
+    bytes_.resize(std::size_t(bytes));
+}
+
+void Volume::set_spacing(Vec3f spacing) {
+    for (int a = 0; a < 3; ++a)
+        if (!std::isfinite(spacing[a]) || spacing[a] <= 0.f)
+            throw Error("volume", str_cat("spacing ", spacing.x, " ", spacing.y, " ",
+                                          spacing.z, " must be finite and positive"));
+    spacing_ = spacing;
+}
+
+float Volume::value(int x, int y, int z) const {
+    std::size_t i = index(x, y, z);
+    return visit_voxel_type(type_, [&](auto t) { return float(data<decltype(t)>()[i]); });
+}
+
+void Volume::update_range() {
+    visit_voxel_type(type_, [&](auto t) {
+        using T = decltype(t);
+        const T* v = data<T>();
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        for (std::size_t i = 0, n = voxel_count(); i < n; ++i) {
+            float f = float(v[i]);
+            if (f < lo) lo = f;  // NaN compares false both ways and is skipped
+            if (f > hi) hi = f;
+        }
+        if (lo > hi) lo = hi = 0.f;  // empty or all NaN
+        range_ = {lo, hi};
+    });
+}
+
+}  // namespace volvis

@@ -1,0 +1,52 @@
+// Helpers shared by the tests: the shared datasets, scratch folders, and running the
+// `volvis` command.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace volvis::testing {
+
+// Path of a file in the shared datasets folder. If the folder is missing the calling test
+// is skipped, except when the environment has CI=true, where it fails: CI must never pass
+// by skipping the tests on real data.
+std::string dataset_path(const std::string& relative);
+bool datasets_available();
+
+// A fresh empty folder, removed when the object goes out of scope.
+class ScratchDir {
+public:
+    ScratchDir();
+    ~ScratchDir();
+    const std::filesystem::path& path() const { return path_; }
+    std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+private:
+    std::filesystem::path path_;
+};
+
+struct CommandResult {
+    int exit_code = 0;
+    std::string out;  // stdout
+    std::string err;  // stderr
+};
+// Runs the volvis binary with the given argument string (passed through the shell).
+CommandResult run_volvis(const std::string& arguments);
+
+// Writes bytes to a file, for hand-made test inputs.
+void write_file(const std::string& path, const std::string& bytes);
+std::string read_file(const std::string& path);
+
+}  // namespace volvis::testing
+
+// Use at the start of a test that needs the shared datasets.
+#define VOLVIS_REQUIRE_DATASETS()                                                    \
+    do {                                                                             \
+        if (!::volvis::testing::datasets_available()) {                             \
+            const char* ci = std::getenv("CI");                                     \
+            if (ci && std::string(ci) == "true")                                    \
+                FAIL() << "shared datasets missing at " VOLVIS_DATASETS;            \
+            else                                                                     \
+                GTEST_SKIP() << "shared datasets missing at " VOLVIS_DATASETS;      \
+        }                                                                            \
+    } while (0)
