@@ -1,0 +1,140 @@
+// Scene: everything that decides the image besides the volume itself. The command line, the
+// viewer and JSON files all build one of these; the renderer only reads it.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "volvis/transfer/transfer_function_1d.h"
+#include "volvis/transfer/transfer_function_2d.h"
+#include "volvis/util/color.h"
+#include "volvis/util/vecmath.h"
+
+namespace volvis {
+
+enum class RenderMode { Slicer, Mip, Composite, Isosurface, TransferFunction2D };
+enum class Interpolation { Nearest, Linear, Cubic };
+enum class Projection { Orthographic, Perspective };
+enum class ShadingModel { None, Phong, Gooch };
+
+// Command-line and JSON names: "slicer", "mip", "composite", "iso", "tf2d"; "nearest",
+// "linear", "cubic"; "orthographic", "perspective"; "none", "phong", "gooch".
+std::string_view to_string(RenderMode mode);
+std::string_view to_string(Interpolation interpolation);
+std::string_view to_string(Projection projection);
+std::string_view to_string(ShadingModel model);
+// Each parse_ throws Error listing the known names.
+RenderMode parse_render_mode(std::string_view name);
+Interpolation parse_interpolation(std::string_view name);
+Projection parse_projection(std::string_view name);
+ShadingModel parse_shading_model(std::string_view name);
+
+// An explicit camera in world coordinates (millimetres or whatever the spacing is in, with
+// the volume spanning [0, dims * spacing]).
+struct LookAt {
+    Vec3f eye, target, up{0.f, 0.f, 1.f};
+    constexpr bool operator==(const LookAt&) const = default;
+};
+
+struct ViewSettings {
+    Projection projection = Projection::Orthographic;
+    // Orbit about the volume centre: azimuth turns about the volume's z axis, elevation lifts
+    // the eye towards +z, roll turns the image about the view direction. All zero looks along
+    // +y with z up.
+    float azimuth = 0.f, elevation = 0.f, roll = 0.f;  // degrees
+    float zoom = 1.f;                                  // > 0; 2 shows the volume twice as big
+    float field_of_view = 30.f;                        // vertical, degrees, perspective only
+    std::optional<LookAt> look_at;                     // replaces the orbit when set
+    bool operator==(const ViewSettings&) const = default;
+};
+
+struct SamplingSettings {
+    Interpolation interpolation = Interpolation::Linear;
+    float cubic_a = -0.75f;  // Keys kernel parameter
+    // Tri-cubic gradients (the derivative of the cubic reconstruction) instead of tri-linearly
+    // interpolated central differences; only with cubic interpolation.
+    bool cubic_gradient = false;
+    // Distance between samples along a ray, in voxels of the smallest spacing. 1 is one
+    // sample per voxel; transfer-function opacities are defined for a step of 1.
+    float step = 1.f;
+    bool jitter = false;              // offset each ray's first sample by a per-pixel hash
+    float early_termination = 0.95f;  // stop a ray once its opacity reaches this
+    bool operator==(const SamplingSettings&) const = default;
+};
+
+struct SlicerSettings {
+    bool use_transfer_function = false;  // false: grey values over the volume's range
+    bool operator==(const SlicerSettings&) const = default;
+};
+
+struct MipSettings {
+    bool use_transfer_function = false;  // false: grey ramp over the volume's range
+    bool operator==(const MipSettings&) const = default;
+};
+
+struct IsoSettings {
+    std::optional<float> value;  // unset: the middle of the volume's range
+    Rgb color{0.9f, 0.85f, 0.75f};
+    float tolerance = 0.01f;  // bisection stops within this many voxels of the surface
+    bool operator==(const IsoSettings&) const = default;
+};
+
+struct PhongParameters {
+    float ka = 0.1f, kd = 0.7f, ks = 0.2f, shininess = 100.f;
+    bool operator==(const PhongParameters&) const = default;
+};
+
+// Gooch et al. 1998: k_cool = (0, 0, b) + alpha * k_d, k_warm = (y, y, 0) + beta * k_d.
+struct GoochParameters {
+    float b = 0.4f, y = 0.4f, alpha = 0.2f, beta = 0.6f;
+    bool operator==(const GoochParameters&) const = default;
+};
+
+// Rheingans & Ebert 2001: opacity *= k_gc + k_gs * |grad|^k_ge, |grad| normalised to [0, 1]
+// by the volume's largest gradient magnitude.
+struct BoundaryEnhancement {
+    bool enabled = false;
+    float k_gc = 0.f, k_gs = 1.f, k_ge = 1.f;
+    bool operator==(const BoundaryEnhancement&) const = default;
+};
+
+// Rheingans & Ebert 2001: opacity *= k_sc + k_ss * (1 - |n . v|)^k_se.
+struct SilhouetteEnhancement {
+    bool enabled = false;
+    float k_sc = 0.f, k_ss = 1.f, k_se = 1.f;
+    bool operator==(const SilhouetteEnhancement&) const = default;
+};
+
+struct ShadingSettings {
+    ShadingModel model = ShadingModel::Phong;
+    PhongParameters phong;
+    GoochParameters gooch;
+    BoundaryEnhancement boundary;
+    SilhouetteEnhancement silhouette;
+    bool operator==(const ShadingSettings&) const = default;
+};
+
+struct ImageSettings {
+    // 0 x 0: square and as many pixels wide as the volume's diagonal is voxels long.
+    int width = 0, height = 0;
+    Rgba background{0.f, 0.f, 0.f, 1.f};
+    bool operator==(const ImageSettings&) const = default;
+};
+
+struct Scene {
+    RenderMode mode = RenderMode::Composite;
+    ViewSettings view;
+    SamplingSettings sampling;
+    SlicerSettings slicer;
+    MipSettings mip;
+    // Unset (empty) transfer functions are filled from presets for the volume at render time:
+    // "tudelft" in 1D, one widget on the upper half of the range in 2D.
+    TransferFunction1D transfer_function;
+    TransferFunction2D transfer_function_2d;
+    IsoSettings iso;
+    ShadingSettings shading;
+    ImageSettings image;
+};
+
+}  // namespace volvis

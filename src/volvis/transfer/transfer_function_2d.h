@@ -1,0 +1,43 @@
+// A 2D transfer function over (data value, gradient magnitude) made of Levoy triangle
+// widgets (Levoy 1988; the VolVis assignment's triangle widget).
+#pragma once
+
+#include <vector>
+
+#include "volvis/util/color.h"
+
+namespace volvis {
+
+// The triangle has its apex at (base, 0) and opens upwards: at gradient magnitude g its
+// half-width in data value is radius * g / max_gradient, where max_gradient is the largest
+// gradient magnitude of the volume. Opacity is `opacity` on the apex line (value == base),
+// falls linearly to 0 at the triangle's sides, and is 0 outside [gradient_min, gradient_max].
+struct TriangleWidget {
+    float base = 0.f;
+    float radius = 1.f;  // > 0, data units, at max_gradient
+    float gradient_min = 0.f;
+    float gradient_max = 1e30f;
+    Rgb color{1.f, 1.f, 1.f};
+    float opacity = 1.f;  // in [0, 1], per reference step
+    constexpr bool operator==(const TriangleWidget&) const = default;
+
+    float opacity_at(float value, float gradient, float max_gradient) const;
+};
+
+class TransferFunction2D {
+public:
+    TransferFunction2D() = default;
+    explicit TransferFunction2D(std::vector<TriangleWidget> widgets);  // validates; throws Error
+
+    const std::vector<TriangleWidget>& widgets() const { return widgets_; }
+    bool empty() const { return widgets_.empty(); }
+
+    // Where widgets overlap, opacities combine as independent layers, a = 1 - prod(1 - a_i),
+    // and the colour is the opacity-weighted mean of the widget colours.
+    Rgba evaluate(float value, float gradient, float max_gradient) const;
+
+private:
+    std::vector<TriangleWidget> widgets_;
+};
+
+}  // namespace volvis
