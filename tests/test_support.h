@@ -15,13 +15,13 @@ bool datasets_available();
 
 // A fresh empty folder, removed when the object goes out of scope.
 class ScratchDir {
-public:
+  public:
     ScratchDir();
     ~ScratchDir();
     const std::filesystem::path& path() const { return path_; }
     std::string file(const std::string& name) const { return (path_ / name).string(); }
 
-private:
+  private:
     std::filesystem::path path_;
 };
 
@@ -40,13 +40,13 @@ std::string read_file(const std::string& path);
 }  // namespace volvis::testing
 
 // Use at the start of a test that needs the shared datasets.
-#define VOLVIS_REQUIRE_DATASETS()                                                    \
-    do {                                                                             \
-        if (!::volvis::testing::datasets_available()) {                             \
-            const char* ci = std::getenv("CI");                                     \
-            if (ci && std::string(ci) == "true")                                    \
-                FAIL() << "shared datasets missing at " VOLVIS_DATASETS;            \
-            else                                                                     \
-                GTEST_SKIP() << "shared datasets missing at " VOLVIS_DATASETS;      \
-        }                                                                            \
+#define VOLVIS_REQUIRE_DATASETS()                                              \
+    do {                                                                       \
+        if (!::volvis::testing::datasets_available()) {                        \
+            const char* ci = std::getenv("CI");                                \
+            if (ci && std::string(ci) == "true")                               \
+                FAIL() << "shared datasets missing at " VOLVIS_DATASETS;       \
+            else                                                               \
+                GTEST_SKIP() << "shared datasets missing at " VOLVIS_DATASETS; \
+        }                                                                      \
     } while (0)

@@ -7,7 +7,8 @@
 namespace volvis::cli {
 
 void add_info_command(CLI::App& app) {
-    auto* cmd = app.add_subcommand("info", "Print the dimensions, spacing, type and range of a volume");
+    auto* cmd = app.add_subcommand(
+        "info", "Print the dimensions, spacing, type and range of a volume");
     auto path = std::make_shared<std::string>();
     cmd->add_option("volume", *path, "Volume file or builtin:NAME[:N]")->required();
     cmd->callback([path] {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <fstream>
 
 #include "volvis/io/voxel_data.h"
@@ -34,6 +35,17 @@ std::string known_formats() {
     return list;
 }
 
+// Folders have no first bytes to sniff, so each folder-reading format looks inside.
+Volume read_folder(const std::string& path, const ReadOptions& options) {
+    std::string readers;
+    for (const VolumeFormat& f : volume_formats()) {
+        if (!f.sniff_folder) continue;
+        if (f.sniff_folder(path)) return f.read(path, options);
+        readers += str_cat(readers.empty() ? "" : ", ", f.name);
+    }
+    throw Error(path, "folder holds no volume VolVis reads (folders read: " + readers + ")");
+}
+
 }  // namespace
 
 ByteOrder parse_byte_order(std::string_view name) {
@@ -48,6 +60,7 @@ std::string_view to_string(ByteOrder order) {
 
 Volume read_volume(const std::string& path, const ReadOptions& options) {
     if (std::optional<Volume> builtin = make_builtin(path)) return std::move(*builtin);
+    if (!options.raw && std::filesystem::is_directory(path)) return read_folder(path, options);
     std::uint64_t size = file_size(path);
     std::vector<std::byte> head(std::min<std::uint64_t>(size, 512));
     {
@@ -62,13 +75,15 @@ Volume read_volume(const std::string& path, const ReadOptions& options) {
     throw Error(path, "unknown volume format (known: " + known_formats() + ")");
 }
 
-void write_volume(const Volume& volume, const std::string& path, const WriteOptions& options) {
+void write_volume(const Volume& volume, const std::string& path,
+                  const WriteOptions& options) {
     for (const VolumeFormat& f : volume_formats())
         if (f.write && has_extension(f, path)) return f.write(volume, path, options);
     std::string writable;
     for (const VolumeFormat& f : volume_formats())
         if (f.write)
-            for (std::string_view ext : f.extensions) writable += str_cat(writable.empty() ? "" : ", ", ext);
+            for (std::string_view ext : f.extensions)
+                writable += str_cat(writable.empty() ? "" : ", ", ext);
     throw Error(path, "cannot write this format (writable: " + writable + ")");
 }
 

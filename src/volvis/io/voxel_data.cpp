@@ -23,7 +23,8 @@ constexpr ByteOrder kNativeOrder =
 std::uint64_t file_size(const std::string& path) {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw Error(path, "no such file");
-    if (std::filesystem::is_directory(path, ec)) throw Error(path, "is a folder, not a file");
+    if (std::filesystem::is_directory(path, ec))
+        throw Error(path, "is a folder, not a file");
     auto size = std::filesystem::file_size(path, ec);
     if (ec) throw Error(path, str_cat("cannot read: ", ec.message()));
     return size;
@@ -32,7 +33,8 @@ std::uint64_t file_size(const std::string& path) {
 void check_memory_budget(const std::string& path, std::uint64_t bytes,
                          const ReadOptions& options) {
     if (bytes > options.max_memory)
-        throw Error(path, str_cat("volume needs ", bytes, " bytes, more than the memory budget of ",
+        throw Error(path, str_cat("volume needs ", bytes,
+                                  " bytes, more than the memory budget of ",
                                   options.max_memory, " (see --max-memory)"));
 }
 
@@ -52,13 +54,14 @@ void to_native_order(std::span<std::byte> voxels, VoxelType type, ByteOrder orde
         std::reverse(voxels.begin() + i, voxels.begin() + i + size);
 }
 
-void read_voxels(std::istream& in, const std::string& path, Volume& volume, ByteOrder order) {
+void read_voxels(std::istream& in, const std::string& path, Volume& volume,
+                 ByteOrder order) {
     std::span<std::byte> bytes = volume.bytes();
     in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
     auto got = std::uint64_t(in.gcount());
     if (got != bytes.size())
-        throw Error(path, str_cat("truncated: expected ", bytes.size(), " bytes of voxel data, found ",
-                                  got));
+        throw Error(path, str_cat("truncated: expected ", bytes.size(),
+                                  " bytes of voxel data, found ", got));
     to_native_order(bytes, volume.type(), order);
     volume.update_range();
 }
@@ -66,7 +69,8 @@ void read_voxels(std::istream& in, const std::string& path, Volume& volume, Byte
 void write_voxels(std::ostream& out, const Volume& volume, ByteOrder order) {
     std::span<const std::byte> bytes = volume.bytes();
     if (order == kNativeOrder || voxel_size(volume.type()) == 1) {
-        out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+        out.write(reinterpret_cast<const char*>(bytes.data()),
+                  std::streamsize(bytes.size()));
         return;
     }
     // Swap in chunks so that writing never doubles the memory a volume takes.

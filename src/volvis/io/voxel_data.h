@@ -17,13 +17,15 @@ std::uint64_t file_size(const std::string& path);
 void check_memory_budget(const std::string& path, std::uint64_t bytes,
                          const ReadOptions& options);
 
-// Allocates a volume after checking the dimensions (positive, no overflow) and the budget.
+// Allocates a volume after checking the dimensions (positive, no overflow) and the
+// budget.
 Volume allocate_volume(const std::string& path, std::int64_t dx, std::int64_t dy,
                        std::int64_t dz, VoxelType type, const ReadOptions& options);
 
 // Reads exactly `volume.byte_size()` bytes into the volume (converting from `order`) and
 // updates its range; throws Error "truncated ..." if the stream ends early.
-void read_voxels(std::istream& in, const std::string& path, Volume& volume, ByteOrder order);
+void read_voxels(std::istream& in, const std::string& path, Volume& volume,
+                 ByteOrder order);
 
 // Swaps the bytes of every voxel if `order` is not the machine's.
 void to_native_order(std::span<std::byte> voxels, VoxelType type, ByteOrder order);

@@ -16,7 +16,8 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
     // not share a temporary; it is dot-prefixed so folder listings ignore it.
     std::filesystem::path target(path_);
     std::filesystem::path temporary =
-        target.parent_path() / str_cat(".", target.filename().string(), ".tmp", ::getpid());
+        target.parent_path() /
+        str_cat(".", target.filename().string(), ".tmp", ::getpid());
     temporary_path_ = temporary.string();
     stream_.open(temporary_path_, std::ios::binary | std::ios::trunc);
     if (!stream_) throw Error(path_, str_cat("cannot write: ", std::strerror(errno)));

@@ -1,5 +1,6 @@
-// Writes an output file so that a reader never sees half of it: the bytes go to a temporary
-// file in the same folder, which is renamed over the target only when everything succeeded.
+// Writes an output file so that a reader never sees half of it: the bytes go to a
+// temporary file in the same folder, which is renamed over the target only when
+// everything succeeded.
 #pragma once
 
 #include <fstream>
@@ -8,7 +9,7 @@
 namespace volvis {
 
 class AtomicFile {
-public:
+  public:
     // Opens a temporary file beside `path`; throws Error if that is impossible.
     explicit AtomicFile(std::string path);
     // Removes the temporary file unless commit() succeeded.
@@ -20,10 +21,11 @@ public:
     const std::string& path() const { return path_; }
     const std::string& temporary_path() const { return temporary_path_; }
 
-    // Flushes, closes and renames the temporary file onto the target; throws Error on failure.
+    // Flushes, closes and renames the temporary file onto the target; throws Error on
+    // failure.
     void commit();
 
-private:
+  private:
     std::string path_;
     std::string temporary_path_;
     std::ofstream stream_;

@@ -10,14 +10,16 @@
 namespace volvis {
 
 class Error : public std::runtime_error {
-public:
+  public:
     explicit Error(const std::string& message) : std::runtime_error(message) {}
-    // "subject: problem", e.g. "head.fld: header promises 4194304 bytes, file holds 1000".
+    // "subject: problem", e.g. "head.fld: header promises 4194304 bytes, file holds
+    // 1000".
     Error(std::string_view subject, std::string_view problem)
         : std::runtime_error(std::string(subject) + ": " + std::string(problem)) {}
 };
 
-// Concatenates any streamable values into a string: str_cat("dim1=", 0, " is not positive").
+// Concatenates any streamable values into a string: str_cat("dim1=", 0, " is not
+// positive").
 template <typename... Args>
 std::string str_cat(const Args&... args) {
     std::ostringstream out;

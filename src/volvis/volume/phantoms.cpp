@@ -63,7 +63,8 @@ float marschner_lobb(Vec3f p) {
     constexpr float kFm = 6.f, kAlpha = 0.25f;
     float r = std::sqrt(p.x * p.x + p.y * p.y);
     float rho_r = std::cos(2.f * kPi * kFm * std::cos(kPi * r / 2.f));
-    return (1.f - std::sin(kPi * p.z / 2.f) + kAlpha * (1.f + rho_r)) / (2.f * (1.f + kAlpha));
+    return (1.f - std::sin(kPi * p.z / 2.f) + kAlpha * (1.f + rho_r)) /
+           (2.f * (1.f + kAlpha));
 }
 
 Volume make_marschner_lobb(int n) { return sample_field(n, marschner_lobb); }
@@ -100,7 +101,8 @@ std::optional<Volume> make_builtin(std::string_view spec) {
     if (name == "marschner-lobb") return make_marschner_lobb(n.value_or(41));
     if (name == "sphere") return make_sphere(n.value_or(64));
     if (name == "shepp-logan") return make_shepp_logan(n.value_or(128));
-    throw Error(spec, "unknown built-in volume (known: marschner-lobb, sphere, shepp-logan)");
+    throw Error(spec,
+                "unknown built-in volume (known: marschner-lobb, sphere, shepp-logan)");
 }
 
 }  // namespace volvis

@@ -1,6 +1,6 @@
 // Built-in volumes with analytic definitions, usable wherever a file name is accepted as
-// "builtin:NAME[:N]". Each function evaluates the continuous field, and each make_ function
-// samples it at voxel centres.
+// "builtin:NAME[:N]". Each function evaluates the continuous field, and each make_
+// function samples it at voxel centres.
 #pragma once
 
 #include <optional>
@@ -10,14 +10,15 @@
 
 namespace volvis {
 
-// The Marschner–Lobb test signal (Marschner & Lobb 1994) with fM = 6 and alpha = 0.25, over
-// p in [-1, 1]^3; values lie in [0, 1].
+// The Marschner–Lobb test signal (Marschner & Lobb 1994) with fM = 6 and alpha = 0.25,
+// over p in [-1, 1]^3; values lie in [0, 1].
 float marschner_lobb(Vec3f p);
 // Samples marschner_lobb on an n^3 grid whose corner voxels sit at -1 and +1 (float32).
 Volume make_marschner_lobb(int n = 41);
 
-// A radial distance field: each voxel holds its Euclidean distance, in voxels, from the grid
-// centre ((n-1)/2 on every axis), so the isosurface at value r is the sphere of radius r.
+// A radial distance field: each voxel holds its Euclidean distance, in voxels, from the
+// grid centre ((n-1)/2 on every axis), so the isosurface at value r is the sphere of
+// radius r.
 Volume make_sphere(int n = 64);
 
 // The 3D Shepp–Logan head phantom (Kak & Slaney, Principles of Computerized Tomographic

@@ -17,8 +17,9 @@ TEST(MarschnerLobb, MatchesFormulaAtSamplePoints) {
     // r = 1: cos(pi/2) = 0, so cos(0) = 1.
     EXPECT_NEAR(marschner_lobb({1, 0, 0}), (1 + 0.5) / 2.5, 1e-6);
     double r = std::sqrt(0.3 * 0.3 + 0.4 * 0.4), pi = 3.14159265358979;
-    double expected =
-        (1 - std::sin(pi * 0.2 / 2) + 0.25 * (1 + std::cos(2 * pi * 6 * std::cos(pi * r / 2)))) / 2.5;
+    double expected = (1 - std::sin(pi * 0.2 / 2) +
+                       0.25 * (1 + std::cos(2 * pi * 6 * std::cos(pi * r / 2)))) /
+                      2.5;
     EXPECT_NEAR(marschner_lobb({0.3f, 0.4f, 0.2f}), expected, 1e-5);
 }
 
@@ -42,12 +43,14 @@ TEST(Sphere, HoldsDistanceFromCentreInVoxels) {
 }
 
 TEST(SheppLogan, DensitiesOfKnownRegions) {
-    // Outside the skull: nothing. Inside the brain, away from the small features: 2 - 0.98.
+    // Outside the skull: nothing. Inside the brain, away from the small features: 2 -
+    // 0.98.
     EXPECT_FLOAT_EQ(shepp_logan({0.95f, 0.95f, 0.95f}), 0.f);
     EXPECT_NEAR(shepp_logan({0.f, -0.3f, 0.3f}), 1.02f, 1e-5);
     // The skull shell: only the outer ellipsoid.
     EXPECT_NEAR(shepp_logan({0.f, 0.9f, 0.f}), 2.f, 1e-5);
-    // Inside ellipsoid 6 (centre (0, 0.1, -0.25), radius 0.046), which lies in ellipsoid 5.
+    // Inside ellipsoid 6 (centre (0, 0.1, -0.25), radius 0.046), which lies in
+    // ellipsoid 5.
     EXPECT_NEAR(shepp_logan({0.f, 0.1f, -0.25f}), 1.02f + 0.02f + 0.02f, 1e-5);
     Volume v = make_shepp_logan(32);
     EXPECT_EQ(v.dims(), Vec3i(32, 32, 32));

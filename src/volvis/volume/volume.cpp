@@ -13,31 +13,39 @@ std::size_t voxel_size(VoxelType type) {
 
 std::string_view to_string(VoxelType type) {
     switch (type) {
-        case VoxelType::UInt8: return "uint8";
-        case VoxelType::UInt16: return "uint16";
-        case VoxelType::Int16: return "int16";
-        case VoxelType::Float32: return "float32";
+        case VoxelType::UInt8:
+            return "uint8";
+        case VoxelType::UInt16:
+            return "uint16";
+        case VoxelType::Int16:
+            return "int16";
+        case VoxelType::Float32:
+            return "float32";
     }
     return "float32";
 }
 
 VoxelType parse_voxel_type(std::string_view name) {
-    if (name == "uint8" || name == "uchar" || name == "byte" || name == "u8") return VoxelType::UInt8;
+    if (name == "uint8" || name == "uchar" || name == "byte" || name == "u8")
+        return VoxelType::UInt8;
     if (name == "uint16" || name == "ushort" || name == "u16") return VoxelType::UInt16;
     if (name == "int16" || name == "short" || name == "i16") return VoxelType::Int16;
     if (name == "float32" || name == "float" || name == "f32") return VoxelType::Float32;
-    throw Error(str_cat("unknown voxel type '", name, "' (known: uint8, uint16, int16, float32)"));
+    throw Error(str_cat("unknown voxel type '", name,
+                        "' (known: uint8, uint16, int16, float32)"));
 }
 
-std::uint64_t checked_volume_bytes(std::string_view subject, std::int64_t dx, std::int64_t dy,
-                                   std::int64_t dz, VoxelType type) {
+std::uint64_t checked_volume_bytes(std::string_view subject, std::int64_t dx,
+                                   std::int64_t dy, std::int64_t dz, VoxelType type) {
     if (dx <= 0 || dy <= 0 || dz <= 0)
-        throw Error(subject, str_cat("dimensions ", dx, "x", dy, "x", dz, " must all be positive"));
+        throw Error(subject, str_cat("dimensions ", dx, "x", dy, "x", dz,
+                                     " must all be positive"));
     constexpr std::uint64_t kMax = std::numeric_limits<std::uint64_t>::max();
     std::uint64_t bytes = voxel_size(type);
     for (std::int64_t d : {dx, dy, dz}) {
         if (bytes > kMax / std::uint64_t(d))
-            throw Error(subject, str_cat("dimensions ", dx, "x", dy, "x", dz, " overflow"));
+            throw Error(subject,
+                        str_cat("dimensions ", dx, "x", dy, "x", dz, " overflow"));
         bytes *= std::uint64_t(d);
     }
     return bytes;

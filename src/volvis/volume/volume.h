@@ -43,10 +43,14 @@ struct VoxelTypeOf<float> {
 template <typename F>
 decltype(auto) visit_voxel_type(VoxelType type, F&& f) {
     switch (type) {
-        case VoxelType::UInt8: return f(std::uint8_t{});
-        case VoxelType::UInt16: return f(std::uint16_t{});
-        case VoxelType::Int16: return f(std::int16_t{});
-        case VoxelType::Float32: break;
+        case VoxelType::UInt8:
+            return f(std::uint8_t{});
+        case VoxelType::UInt16:
+            return f(std::uint16_t{});
+        case VoxelType::Int16:
+            return f(std::int16_t{});
+        case VoxelType::Float32:
+            break;
     }
     return f(float{});
 }
@@ -56,7 +60,7 @@ struct ValueRange {
 };
 
 class Volume {
-public:
+  public:
     Volume() = default;
     // Allocates zeroed voxels. Throws Error if a dimension is not positive or the voxel
     // count overflows.
@@ -64,14 +68,16 @@ public:
 
     Vec3i dims() const { return dims_; }
     Vec3f spacing() const { return spacing_; }
-    void set_spacing(Vec3f spacing);  // throws Error unless every component is finite and > 0
+    void set_spacing(
+        Vec3f spacing);  // throws Error unless every component is finite and > 0
     VoxelType type() const { return type_; }
     std::size_t voxel_count() const { return std::size_t(dims_.x) * dims_.y * dims_.z; }
     std::size_t byte_size() const { return bytes_.size(); }
     bool empty() const { return bytes_.empty(); }
 
     std::size_t index(int x, int y, int z) const {
-        return std::size_t(x) + std::size_t(dims_.x) * (std::size_t(y) + std::size_t(dims_.y) * z);
+        return std::size_t(x) +
+               std::size_t(dims_.x) * (std::size_t(y) + std::size_t(dims_.y) * z);
     }
 
     // Typed access; T must match type() (checked in debug builds).
@@ -89,12 +95,12 @@ public:
     // One voxel as float, for code off the hot path (tests, statistics, writers).
     float value(int x, int y, int z) const;
 
-    // The minimum and maximum voxel value (NaNs ignored). Computed by update_range(), which
-    // whoever fills the voxels must call once they are final.
+    // The minimum and maximum voxel value (NaNs ignored). Computed by update_range(),
+    // which whoever fills the voxels must call once they are final.
     ValueRange range() const { return range_; }
     void update_range();
 
-private:
+  private:
     Vec3i dims_{0, 0, 0};
     Vec3f spacing_{1.f, 1.f, 1.f};
     VoxelType type_ = VoxelType::UInt8;
@@ -104,7 +110,7 @@ private:
 
 // Voxel count times voxel size, or throws Error naming `subject` if any dimension is not
 // positive or the product overflows 64 bits.
-std::uint64_t checked_volume_bytes(std::string_view subject, std::int64_t dx, std::int64_t dy,
-                                   std::int64_t dz, VoxelType type);
+std::uint64_t checked_volume_bytes(std::string_view subject, std::int64_t dx,
+                                   std::int64_t dy, std::int64_t dz, VoxelType type);
 
 }  // namespace volvis

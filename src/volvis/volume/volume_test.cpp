@@ -34,8 +34,10 @@ TEST(Volume, RangeIgnoresNaN) {
 TEST(Volume, RejectsBadDimensionsAndSpacing) {
     EXPECT_THROW(Volume({0, 1, 1}, VoxelType::UInt8), Error);
     EXPECT_THROW(Volume({-4, 1, 1}, VoxelType::UInt8), Error);
-    EXPECT_THROW(checked_volume_bytes("f", 1 << 30, 1 << 30, 1 << 30, VoxelType::Float32), Error);
-    EXPECT_EQ(checked_volume_bytes("f", 256, 256, 113, VoxelType::Int16), 256u * 256u * 113u * 2u);
+    EXPECT_THROW(checked_volume_bytes("f", 1 << 30, 1 << 30, 1 << 30, VoxelType::Float32),
+                 Error);
+    EXPECT_EQ(checked_volume_bytes("f", 256, 256, 113, VoxelType::Int16),
+              256u * 256u * 113u * 2u);
     Volume v({1, 1, 1}, VoxelType::UInt8);
     EXPECT_THROW(v.set_spacing({1.f, 0.f, 1.f}), Error);
     EXPECT_THROW(v.set_spacing({1.f, std::nanf(""), 1.f}), Error);

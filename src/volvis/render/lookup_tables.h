@@ -1,0 +1,80 @@
+// Transfer functions sampled into tables once per frame, with opacity corrected for the
+// sampling step: a' = 1 - (1 - a)^(step / reference step).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "volvis/transfer/transfer_function_1d.h"
+#include "volvis/transfer/transfer_function_2d.h"
+
+namespace volvis {
+
+// Opacity `alpha`, defined for a step of 1, corrected for a step of `step`.
+inline float correct_opacity(float alpha, float step) {
+    if (alpha >= 1.f) return 1.f;
+    return 1.f - std::pow(1.f - alpha, step);
+}
+
+class LookupTable1D {
+  public:
+    static constexpr int kSize = 4096;
+
+    LookupTable1D() = default;
+    LookupTable1D(const TransferFunction1D& tf, float lo, float hi, float step)
+        : lo_(lo),
+          scale_(hi > lo ? float(kSize - 1) / (hi - lo) : 0.f),
+          entries_(tf.lookup_table(lo, hi, kSize)),
+          corrected_(kSize) {
+        for (int i = 0; i < kSize; ++i)
+            corrected_[i] = correct_opacity(entries_[i].a, step);
+    }
+
+    int index(float value) const {
+        return std::clamp(int((value - lo_) * scale_ + 0.5f), 0, kSize - 1);
+    }
+    // The colour with opacity per reference step, for code that modulates opacity before
+    // correcting it.
+    const Rgba& entry(int i) const { return entries_[i]; }
+    float corrected_alpha(int i) const { return corrected_[i]; }
+
+  private:
+    float lo_ = 0.f, scale_ = 0.f;
+    std::vector<Rgba> entries_;
+    std::vector<float> corrected_;
+};
+
+// The 2D transfer function over [lo, hi] x [0, max_gradient], nearest-entry lookup.
+class LookupTable2D {
+  public:
+    static constexpr int kValues = 512, kGradients = 256;
+
+    LookupTable2D() = default;
+    LookupTable2D(const TransferFunction2D& tf, float lo, float hi, float max_gradient)
+        : lo_(lo),
+          value_scale_(hi > lo ? float(kValues - 1) / (hi - lo) : 0.f),
+          gradient_scale_(max_gradient > 0.f ? float(kGradients - 1) / max_gradient
+                                             : 0.f),
+          entries_(std::size_t(kValues) * kGradients) {
+        for (int j = 0; j < kGradients; ++j)
+            for (int i = 0; i < kValues; ++i) {
+                float v = lo + (hi - lo) * float(i) / float(kValues - 1);
+                float g = max_gradient * float(j) / float(kGradients - 1);
+                entries_[std::size_t(j) * kValues + i] = tf.evaluate(v, g, max_gradient);
+            }
+    }
+
+    const Rgba& lookup(float value, float gradient_magnitude) const {
+        int i = std::clamp(int((value - lo_) * value_scale_ + 0.5f), 0, kValues - 1);
+        int j = std::clamp(int(gradient_magnitude * gradient_scale_ + 0.5f), 0,
+                           kGradients - 1);
+        return entries_[std::size_t(j) * kValues + i];
+    }
+
+  private:
+    float lo_ = 0.f, value_scale_ = 0.f, gradient_scale_ = 0.f;
+    std::vector<Rgba> entries_;
+};
+
+}  // namespace volvis

@@ -1,0 +1,43 @@
+// render(): a pure function from a volume and a scene to an image. The same inputs give
+// the same pixels whatever the thread count, because each pixel's work depends only on
+// itself.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <optional>
+
+#include "volvis/render/image.h"
+#include "volvis/render/volume_data.h"
+#include "volvis/scene/scene.h"
+
+namespace volvis {
+
+// An axis-aligned box in voxel index space, for rendering part of a volume (a brick).
+struct IndexBox {
+    Vec3f lo, hi;
+};
+
+struct RenderOptions {
+    int threads = 0;                            // 0: every core
+    const std::atomic<bool>* cancel = nullptr;  // set to abandon the frame early
+    // Render only this part of the volume: the image is then the premultiplied partial
+    // image that sort-last compositing combines with the other parts' images.
+    std::optional<IndexBox> brick;
+};
+
+struct RenderStats {
+    std::uint64_t rays = 0;     // rays that hit the volume
+    std::uint64_t samples = 0;  // volume samples taken, bisection steps included
+    double milliseconds = 0.0;
+    bool cancelled = false;
+};
+
+// The scene with everything left to the volume filled in: the image size, the default
+// transfer functions and the iso value. render() uses this; --dump-scene writes it.
+Scene resolve_scene(const Scene& scene, const VolumeData& data);
+
+Image render(const VolumeData& data, const Scene& scene,
+             const RenderOptions& options = {}, RenderStats* stats = nullptr);
+
+}  // namespace volvis

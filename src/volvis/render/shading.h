@@ -1,0 +1,28 @@
+// Local illumination and illustrative opacity modulation at one sample. Gradients are in
+// world space; `to_eye` is the unit vector from the sample towards the viewer, which is
+// also the direction of the headlight.
+#pragma once
+
+#include "volvis/scene/scene.h"
+#include "volvis/util/color.h"
+#include "volvis/util/vecmath.h"
+
+namespace volvis {
+
+// Phong (ambient + diffuse + white specular) or Gooch tone shading of `base`, with
+// two-sided normals (the normal is flipped to face the viewer) and the result clamped to
+// [0, 1]. Where the gradient vanishes there is no normal and `base` is returned unshaded.
+Rgb shade(const ShadingSettings& shading, Rgb base, Vec3f gradient, Vec3f to_eye);
+
+// The factor the enabled enhancements scale opacity by (1 when none is enabled):
+// boundary k_gc + k_gs * (|grad| / max_gradient)^k_ge, silhouette k_sc + k_ss * (1 -
+// |n.v|)^k_se.
+float enhancement_factor(const ShadingSettings& shading, Vec3f gradient,
+                         float max_gradient, Vec3f to_eye);
+
+// True if shading or enhancement needs the gradient at a sample.
+inline bool needs_gradient(const ShadingSettings& s) {
+    return s.model != ShadingModel::None || s.boundary.enabled || s.silhouette.enabled;
+}
+
+}  // namespace volvis

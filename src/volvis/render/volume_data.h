@@ -1,0 +1,34 @@
+// VolumeData: a volume together with what is derived from it once and reused by every
+// frame (gradients, their largest magnitude), built lazily and thread-safely on first
+// use.
+#pragma once
+
+#include <memory>
+#include <mutex>
+
+#include "volvis/sample/gradient_field.h"
+#include "volvis/volume/volume.h"
+
+namespace volvis {
+
+class VolumeData {
+  public:
+    explicit VolumeData(std::shared_ptr<const Volume> volume)
+        : volume_(std::move(volume)) {}
+    explicit VolumeData(Volume volume)
+        : volume_(std::make_shared<const Volume>(std::move(volume))) {}
+
+    const Volume& volume() const { return *volume_; }
+    std::shared_ptr<const Volume> shared_volume() const { return volume_; }
+    const GradientField& gradients() const {
+        std::call_once(gradients_once_, [this] { gradients_ = GradientField(*volume_); });
+        return gradients_;
+    }
+
+  private:
+    std::shared_ptr<const Volume> volume_;
+    mutable std::once_flag gradients_once_;
+    mutable GradientField gradients_;
+};
+
+}  // namespace volvis

@@ -1,0 +1,189 @@
+// Reconstruction filters: the value of a volume at a continuous position in index space
+// (voxel centres at integer coordinates). Each filter is a small value type built once
+// per frame for one voxel type, so the per-sample code has no branches on settings.
+//
+// Every filter is defined up to the border of the volume by clamping voxel indices, so a
+// position anywhere in [0, dims - 1] has a value and there is no dark rim.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+#include "volvis/util/vecmath.h"
+#include "volvis/volume/volume.h"
+
+namespace volvis {
+
+// Index arithmetic shared by the filters.
+struct Grid {
+    Vec3i dims;
+    std::ptrdiff_t stride_y, stride_z;
+
+    explicit Grid(Vec3i d)
+        : dims(d), stride_y(d.x), stride_z(std::ptrdiff_t(d.x) * d.y) {}
+    std::ptrdiff_t offset(int x, int y, int z) const {
+        return x + stride_y * y + stride_z * z;
+    }
+    int clamp(int i, int axis) const { return std::clamp(i, 0, dims[axis] - 1); }
+};
+
+template <typename T>
+class NearestFilter {
+  public:
+    NearestFilter(const T* data, Vec3i dims) : data_(data), grid_(dims) {}
+
+    float operator()(Vec3f p) const {
+        int x = grid_.clamp(int(std::lround(p.x)), 0);
+        int y = grid_.clamp(int(std::lround(p.y)), 1);
+        int z = grid_.clamp(int(std::lround(p.z)), 2);
+        return float(data_[grid_.offset(x, y, z)]);
+    }
+
+  private:
+    const T* data_;
+    Grid grid_;
+};
+
+template <typename T>
+class LinearFilter {
+  public:
+    LinearFilter(const T* data, Vec3i dims) : data_(data), grid_(dims) {
+        // The lower corner is clamped to dims - 2, so the upper corner always exists and
+        // its offsets are constants (0 along an axis with a single voxel).
+        for (int a = 0; a < 3; ++a) last_cell_[a] = std::max(dims[a] - 2, 0);
+        dx_ = dims.x > 1 ? 1 : 0;
+        dy_ = dims.y > 1 ? grid_.stride_y : 0;
+        dz_ = dims.z > 1 ? grid_.stride_z : 0;
+    }
+
+    float operator()(Vec3f p) const {
+        int x, y, z;
+        float fx = split(p.x, 0, x), fy = split(p.y, 1, y), fz = split(p.z, 2, z);
+        const T* c = data_ + grid_.offset(x, y, z);
+        float c00 = lerp(float(c[0]), float(c[dx_]), fx);
+        float c10 = lerp(float(c[dy_]), float(c[dy_ + dx_]), fx);
+        float c01 = lerp(float(c[dz_]), float(c[dz_ + dx_]), fx);
+        float c11 = lerp(float(c[dz_ + dy_]), float(c[dz_ + dy_ + dx_]), fx);
+        return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
+    }
+
+  private:
+    static float lerp(float a, float b, float t) { return a + t * (b - a); }
+    // Splits coordinate p into a clamped cell index and the fraction within that cell.
+    float split(float p, int axis, int& cell) const {
+        float clamped = std::clamp(p, 0.f, float(grid_.dims[axis] - 1));
+        cell = std::min(int(clamped), last_cell_[axis]);
+        return clamped - float(cell);
+    }
+
+    const T* data_;
+    Grid grid_;
+    Vec3i last_cell_;
+    std::ptrdiff_t dx_, dy_, dz_;
+};
+
+// The Keys (1981) cubic convolution kernel with parameter a, and its derivative.
+struct KeysKernel {
+    float a = -0.75f;
+
+    float operator()(float t) const {
+        t = std::abs(t);
+        if (t < 1.f) return ((a + 2.f) * t - (a + 3.f)) * t * t + 1.f;
+        if (t < 2.f) return ((a * t - 5.f * a) * t + 8.f * a) * t - 4.f * a;
+        return 0.f;
+    }
+    float derivative(float t) const {
+        float s = t < 0.f ? -1.f : 1.f;
+        t = std::abs(t);
+        if (t < 1.f) return s * (3.f * (a + 2.f) * t - 2.f * (a + 3.f)) * t;
+        if (t < 2.f) return s * ((3.f * a * t - 10.f * a) * t + 8.f * a);
+        return 0.f;
+    }
+    // The four weights for taps at cell - 1 .. cell + 2 when the position is cell + f.
+    void weights(float f, float w[4]) const {
+        w[0] = (*this)(f + 1.f);
+        w[1] = (*this)(f);
+        w[2] = (*this)(1.f - f);
+        w[3] = (*this)(2.f - f);
+    }
+    void derivative_weights(float f, float w[4]) const {
+        // d/dp of kernel(p - tap) for taps at -1, 0, 1, 2 relative to the cell.
+        w[0] = derivative(f + 1.f);
+        w[1] = derivative(f);
+        w[2] = derivative(f - 1.f);
+        w[3] = derivative(f - 2.f);
+    }
+};
+
+template <typename T>
+class CubicFilter {
+  public:
+    CubicFilter(const T* data, Vec3i dims, float a = -0.75f)
+        : data_(data), grid_(dims), kernel_{a} {}
+
+    float operator()(Vec3f p) const {
+        Taps t = taps(p);
+        float wx[4], wy[4], wz[4];
+        kernel_.weights(t.f.x, wx);
+        kernel_.weights(t.f.y, wy);
+        kernel_.weights(t.f.z, wz);
+        return convolve(t, wx, wy, wz);
+    }
+
+    // The gradient of the cubic reconstruction itself, in data units per voxel.
+    Vec3f gradient(Vec3f p) const {
+        Taps t = taps(p);
+        float wx[4], wy[4], wz[4], dx[4], dy[4], dz[4];
+        kernel_.weights(t.f.x, wx);
+        kernel_.weights(t.f.y, wy);
+        kernel_.weights(t.f.z, wz);
+        kernel_.derivative_weights(t.f.x, dx);
+        kernel_.derivative_weights(t.f.y, dy);
+        kernel_.derivative_weights(t.f.z, dz);
+        return {convolve(t, dx, wy, wz), convolve(t, wx, dy, wz),
+                convolve(t, wx, wy, dz)};
+    }
+
+  private:
+    struct Taps {
+        std::ptrdiff_t x[4], y[4], z[4];  // clamped offsets along each axis
+        Vec3f f;                          // fraction within the cell
+    };
+
+    Taps taps(Vec3f p) const {
+        Taps t;
+        for (int a = 0; a < 3; ++a) {
+            float clamped = std::clamp(p[a], 0.f, float(grid_.dims[a] - 1));
+            int cell = int(clamped);
+            t.f[a] = clamped - float(cell);
+            std::ptrdiff_t stride =
+                a == 0 ? 1 : (a == 1 ? grid_.stride_y : grid_.stride_z);
+            std::ptrdiff_t* out = a == 0 ? t.x : (a == 1 ? t.y : t.z);
+            for (int k = 0; k < 4; ++k) out[k] = stride * grid_.clamp(cell - 1 + k, a);
+        }
+        return t;
+    }
+
+    float convolve(const Taps& t, const float wx[4], const float wy[4],
+                   const float wz[4]) const {
+        float sum = 0.f;
+        for (int k = 0; k < 4; ++k) {
+            float plane = 0.f;
+            for (int j = 0; j < 4; ++j) {
+                const T* row = data_ + t.z[k] + t.y[j];
+                float line = wx[0] * float(row[t.x[0]]) + wx[1] * float(row[t.x[1]]) +
+                             wx[2] * float(row[t.x[2]]) + wx[3] * float(row[t.x[3]]);
+                plane += wy[j] * line;
+            }
+            sum += wz[k] * plane;
+        }
+        return sum;
+    }
+
+    const T* data_;
+    Grid grid_;
+    KeysKernel kernel_;
+};
+
+}  // namespace volvis

@@ -1,0 +1,40 @@
+// Gradients by central differences, computed once per volume and interpolated
+// tri-linearly at sample points.
+#pragma once
+
+#include <vector>
+
+#include "volvis/util/vecmath.h"
+#include "volvis/volume/volume.h"
+
+namespace volvis {
+
+class GradientField {
+  public:
+    GradientField() = default;
+    // Central differences (v[i+1] - v[i-1]) / 2 inside, one-sided differences at the
+    // border, divided by the spacing so the gradient is in data units per world unit.
+    explicit GradientField(const Volume& volume);
+
+    Vec3i dims() const { return dims_; }
+    const Vec3f* data() const { return gradients_.data(); }
+    Vec3f at(int x, int y, int z) const {
+        return gradients_[std::size_t(x) +
+                          std::size_t(dims_.x) *
+                              (std::size_t(y) + std::size_t(dims_.y) * z)];
+    }
+    // The largest gradient magnitude over all voxels (what boundary enhancement and the
+    // 2D transfer function normalise by); 0 for a constant volume.
+    float max_magnitude() const { return max_magnitude_; }
+
+    // Tri-linear interpolation of the voxel gradients at index-space position p (clamped
+    // to the volume, as the scalar filters are).
+    Vec3f interpolate(Vec3f p) const;
+
+  private:
+    Vec3i dims_{0, 0, 0};
+    std::vector<Vec3f> gradients_;
+    float max_magnitude_ = 0.f;
+};
+
+}  // namespace volvis
