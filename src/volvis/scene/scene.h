@@ -24,7 +24,8 @@ std::string_view to_string(RenderMode mode);
 std::string_view to_string(Interpolation interpolation);
 std::string_view to_string(Projection projection);
 std::string_view to_string(ShadingModel model);
-// Each parse_ throws Error listing the known names.
+// Each parse_ throws Error listing the known names, e.g.
+// "unknown render mode 'foo' (known: slicer, mip, composite, iso, tf2d)".
 RenderMode parse_render_mode(std::string_view name);
 Interpolation parse_interpolation(std::string_view name);
 Projection parse_projection(std::string_view name);
@@ -135,6 +136,7 @@ struct Scene {
     IsoSettings iso;
     ShadingSettings shading;
     ImageSettings image;
+    bool operator==(const Scene&) const = default;
 };
 
 }  // namespace volvis

@@ -27,10 +27,14 @@ public:
     bool empty() const { return points_.empty(); }
 
     // Linear interpolation between the neighbouring points; constant beyond the end points.
+    // Transparent black for an empty function or a NaN value.
     Rgba evaluate(float value) const;
 
     // n evenly spaced samples of evaluate() over [lo, hi], entry i at lo + i (hi - lo)/(n - 1).
+    // n == 1 gives evaluate(lo); throws Error if n < 1.
     std::vector<Rgba> lookup_table(float lo, float hi, int n) const;
+
+    bool operator==(const TransferFunction1D&) const = default;
 
 private:
     std::vector<ControlPoint> points_;
@@ -41,7 +45,13 @@ private:
 //              (1,1,1,0.10) at 210, opaque white at the maximum;
 //   "tue"      the TU/e course test function: transparent at 0 and 40, (1,0.666,0,1) at 75,
 //              (0,0,0,0.5) at 103, transparent at 205;
-//   "ct-bone", "ct-skin", "grey" (a linear ramp from transparent black to opaque white).
+//   "ct-bone", "ct-skin" for CT in raw 12-bit scanner units (CThead: 0..3272, bone above
+//              about 1200, skin and soft tissue about 500-900), scaled onto other ranges;
+//   "grey"     a linear ramp from transparent black at the minimum to opaque white at the
+//              maximum.
+// Each is restricted to the range: points outside it are dropped and the range ends get
+// the value the function has there (see the .cpp for examples). A range with min == max
+// is widened to one data unit; a non-finite or inverted range throws Error.
 // Throws Error for an unknown name, listing the known ones.
 TransferFunction1D transfer_function_preset(std::string_view name, ValueRange range);
 std::vector<std::string_view> transfer_function_preset_names();

@@ -21,20 +21,28 @@ struct TriangleWidget {
     float opacity = 1.f;  // in [0, 1], per reference step
     constexpr bool operator==(const TriangleWidget&) const = default;
 
+    // At zero gradient (or max_gradient <= 0) the width is zero and only value == base is
+    // covered.
     float opacity_at(float value, float gradient, float max_gradient) const;
 };
 
 class TransferFunction2D {
 public:
     TransferFunction2D() = default;
-    explicit TransferFunction2D(std::vector<TriangleWidget> widgets);  // validates; throws Error
+    // Validates each widget: base finite, radius finite and > 0, 0 <= gradient_min <=
+    // gradient_max (finite), colour and opacity in [0, 1]; throws Error. No widgets is
+    // the empty (unset) function.
+    explicit TransferFunction2D(std::vector<TriangleWidget> widgets);
 
     const std::vector<TriangleWidget>& widgets() const { return widgets_; }
     bool empty() const { return widgets_.empty(); }
 
     // Where widgets overlap, opacities combine as independent layers, a = 1 - prod(1 - a_i),
-    // and the colour is the opacity-weighted mean of the widget colours.
+    // and the colour is the opacity-weighted mean of the widget colours. Transparent
+    // black where no widget covers the point.
     Rgba evaluate(float value, float gradient, float max_gradient) const;
+
+    bool operator==(const TransferFunction2D&) const = default;
 
 private:
     std::vector<TriangleWidget> widgets_;
