@@ -31,6 +31,13 @@ float pixel_hash(int x, int y) {
 
 Rgba premultiplied(Rgb c, float a) { return {c.r * a, c.g * a, c.b * a, a}; }
 
+// What one ray yields: its colour, and the world distance along it to the first visible
+// sample (the surface, the maximum, the slice), infinite where nothing is visible.
+struct Pixel {
+    Rgba color;
+    float depth = std::numeric_limits<float>::infinity();
+};
+
 // Everything a frame needs that does not depend on the pixel, set up once.
 struct Frame {
     const Scene& scene;
@@ -53,7 +60,7 @@ class Tracer {
   public:
     Tracer(const Frame& frame, Filter filter) : f_(frame), filter_(filter) {}
 
-    Rgba trace(int px, int py, RenderStats& stats) const {
+    Pixel trace(int px, int py, RenderStats& stats) const {
         Ray ray = f_.camera.ray(float(px), float(py));
         Vec3f origin = ray.origin * f_.inv_spacing,
               direction = ray.direction * f_.inv_spacing;
@@ -121,7 +128,7 @@ class Tracer {
         return premultiplied(c.rgb(), c.a);
     }
 
-    Rgba slice(const Segment& s, RenderStats& stats) const {
+    Pixel slice(const Segment& s, RenderStats& stats) const {
         // The plane through the view target facing the viewer.
         Vec3f forward = f_.camera.forward();
         Ray ray{s.origin / f_.inv_spacing, -s.to_eye};
@@ -129,29 +136,33 @@ class Tracer {
             dot(f_.camera.target() - ray.origin, forward) / dot(ray.direction, forward);
         if (!(t >= s.t_enter && t <= s.t_exit)) return {};
         ++stats.samples;
-        return map_value(filter_(s.at(t)), f_.scene.slicer.use_transfer_function);
+        return {map_value(filter_(s.at(t)), f_.scene.slicer.use_transfer_function), t};
     }
 
-    Rgba mip(const Segment& s, float t0, RenderStats& stats) const {
+    Pixel mip(const Segment& s, float t0, RenderStats& stats) const {
         int n = sample_count(s, t0);
         if (n == 0) return {};
-        float best = -std::numeric_limits<float>::infinity();
+        float best = -std::numeric_limits<float>::infinity(), t_best = t0;
         int k = 0;
-        for (; k < n && best < f_.range.max; ++k)
-            best = std::max(best, filter_(s.at(t0 + k * f_.step)));
+        // Nothing can exceed the volume's maximum: stop once it is reached.
+        for (; k < n && best < f_.range.max; ++k) {
+            float t = t0 + k * f_.step, v = filter_(s.at(t));
+            if (v > best) best = v, t_best = t;
+        }
         stats.samples += k;
-        return map_value(best, f_.scene.mip.use_transfer_function);
+        return {map_value(best, f_.scene.mip.use_transfer_function), t_best};
     }
 
     template <bool kUsesGradient>
-    Rgba composite(const Segment& s, float t0, RenderStats& stats) const {
+    Pixel composite(const Segment& s, float t0, RenderStats& stats) const {
         const ShadingSettings& shading = f_.scene.shading;
         const bool enhanced = shading.boundary.enabled || shading.silhouette.enabled;
         float threshold = f_.scene.sampling.early_termination;
-        Rgba out;
+        Pixel out;
         int n = sample_count(s, t0), k = 0;
-        for (; k < n && out.a < threshold; ++k) {
-            Vec3f p = s.at(t0 + k * f_.step);
+        for (; k < n && out.color.a < threshold; ++k) {
+            float t = t0 + k * f_.step;
+            Vec3f p = s.at(t);
             int i = f_.lut.index(filter_(p));
             float alpha = f_.lut.corrected_alpha(i);
             if (alpha <= 0.f) continue;
@@ -167,32 +178,33 @@ class Tracer {
                         f_.step_ratio);
                 color = shade(shading, color, g, s.to_eye);
             }
-            accumulate(out, color, alpha);
+            accumulate(out, t, color, alpha);
         }
         stats.samples += k;
         return out;
     }
 
-    Rgba composite_2d(const Segment& s, float t0, RenderStats& stats) const {
+    Pixel composite_2d(const Segment& s, float t0, RenderStats& stats) const {
         const ShadingSettings& shading = f_.scene.shading;
         float threshold = f_.scene.sampling.early_termination;
-        Rgba out;
+        Pixel out;
         int n = sample_count(s, t0), k = 0;
-        for (; k < n && out.a < threshold; ++k) {
-            Vec3f p = s.at(t0 + k * f_.step);
+        for (; k < n && out.color.a < threshold; ++k) {
+            float t = t0 + k * f_.step;
+            Vec3f p = s.at(t);
             Vec3f g = gradient(p);
             const Rgba& c = f_.lut2d.lookup(filter_(p), length(g));
             if (c.a <= 0.f) continue;
             float alpha = std::min(
                 c.a * enhancement_factor(shading, g, f_.max_gradient, s.to_eye), 1.f);
-            accumulate(out, shade(shading, c.rgb(), g, s.to_eye),
+            accumulate(out, t, shade(shading, c.rgb(), g, s.to_eye),
                        correct_opacity(alpha, f_.step_ratio));
         }
         stats.samples += k;
         return out;
     }
 
-    Rgba isosurface(const Segment& s, float t0, RenderStats& stats) const {
+    Pixel isosurface(const Segment& s, float t0, RenderStats& stats) const {
         const float iso = *f_.scene.iso.value;
         int n = sample_count(s, t0);
         float t_prev = 0.f, d_prev = 0.f;
@@ -224,21 +236,22 @@ class Tracer {
         return 0.5f * (lo + hi);
     }
 
-    Rgba surface(const Segment& s, float t) const {
+    Pixel surface(const Segment& s, float t) const {
         const ShadingSettings& shading = f_.scene.shading;
         Vec3f g = gradient(s.at(t));
         float alpha = std::clamp(
             enhancement_factor(shading, g, f_.max_gradient, s.to_eye), 0.f, 1.f);
-        return premultiplied(shade(shading, f_.scene.iso.color, g, s.to_eye), alpha);
+        return {premultiplied(shade(shading, f_.scene.iso.color, g, s.to_eye), alpha), t};
     }
 
     // Front-to-back "under": what lies behind is seen through what is already in front.
-    static void accumulate(Rgba& out, Rgb color, float alpha) {
-        float w = (1.f - out.a) * alpha;
-        out.r += w * color.r;
-        out.g += w * color.g;
-        out.b += w * color.b;
-        out.a += w;
+    static void accumulate(Pixel& out, float t, Rgb color, float alpha) {
+        if (out.color.a == 0.f) out.depth = t;
+        float w = (1.f - out.color.a) * alpha;
+        out.color.r += w * color.r;
+        out.color.g += w * color.g;
+        out.color.b += w * color.b;
+        out.color.a += w;
     }
 
     const Frame& f_;
@@ -268,7 +281,11 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
             int x1 = std::min(x0 + kTileSize, image.width());
             int y1 = std::min(y0 + kTileSize, image.height());
             for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) image.at(x, y) = tracer.trace(x, y, stats);
+                for (int x = x0; x < x1; ++x) {
+                    Pixel pixel = tracer.trace(x, y, stats);
+                    image.at(x, y) = pixel.color;
+                    if (image.has_depth()) image.depth(x, y) = pixel.depth;
+                }
         }
     };
     std::vector<std::thread> workers;
@@ -369,7 +386,7 @@ Image render(const VolumeData& data, const Scene& input, const RenderOptions& op
         frame.lut = LookupTable1D(scene.transfer_function, frame.range.min,
                                   frame.range.max, scene.sampling.step);
 
-    Image image(scene.image.width, scene.image.height);
+    Image image(scene.image.width, scene.image.height, options.depth);
     RenderStats stats;
     visit_voxel_type(volume.type(), [&](auto tag) {
         render_with_filter<decltype(tag)>(frame, volume, image, options, stats);

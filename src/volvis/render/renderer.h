@@ -24,6 +24,9 @@ struct RenderOptions {
     // Render only this part of the volume: the image is then the premultiplied partial
     // image that sort-last compositing combines with the other parts' images.
     std::optional<IndexBox> brick;
+    // Also record each pixel's depth: the world distance from the ray's origin to its
+    // first visible sample (see Image::depth).
+    bool depth = false;
 };
 
 struct RenderStats {

@@ -1,0 +1,106 @@
+#include "volvis/render/camera.h"
+
+#include <gtest/gtest.h>
+
+namespace volvis {
+namespace {
+
+void expect_near(Vec3f a, Vec3f b, float eps = 1e-5f) {
+    EXPECT_NEAR(a.x, b.x, eps);
+    EXPECT_NEAR(a.y, b.y, eps);
+    EXPECT_NEAR(a.z, b.z, eps);
+}
+
+TEST(Camera, DefaultOrbitLooksAlongYWithZUp) {
+    Camera camera(ViewSettings{}, {40, 40, 40}, 64, 64);
+    expect_near(camera.forward(), {0, 1, 0});
+    expect_near(camera.right(), {1, 0, 0});
+    expect_near(camera.up(), {0, 0, 1});
+    expect_near(camera.target(), {20, 20, 20});
+}
+
+TEST(Camera, AzimuthAndElevationTurnTheView) {
+    ViewSettings view;
+    view.azimuth = 90.f;
+    expect_near(Camera(view, {10, 10, 10}, 8, 8).forward(), {1, 0, 0});
+    view.azimuth = 0.f;
+    view.elevation = 90.f;  // from straight above, looking down
+    Camera top(view, {10, 10, 10}, 8, 8);
+    expect_near(top.forward(), {0, 0, -1});
+    expect_near(top.up(), {0, 1, 0});
+    view.elevation = 0.f;
+    view.roll = 90.f;
+    Camera rolled(view, {10, 10, 10}, 8, 8);
+    expect_near(rolled.right(), {0, 0, 1});
+    expect_near(rolled.up(), {-1, 0, 0});
+}
+
+TEST(Camera, OrthographicRaysAreParallelAndSpanTheDiagonal) {
+    Vec3f extent{30, 40, 0};  // diagonal 50
+    Camera camera(ViewSettings{}, extent, 100, 100);
+    Ray a = camera.ray(0, 0), b = camera.ray(99, 99), c = camera.ray(49.5f, 49.5f);
+    expect_near(a.direction, camera.forward());
+    expect_near(b.direction, camera.forward());
+    // The centre of the image looks at the target.
+    Vec3f to_target = camera.target() - c.origin;
+    expect_near(normalize(to_target), camera.forward());
+    // Pixel centres 0 and 99 lie 99/100 of the 50-unit-wide view apart.
+    EXPECT_NEAR(dot(b.origin - a.origin, camera.right()), 49.5f, 1e-4f);
+    EXPECT_NEAR(dot(a.origin - b.origin, camera.up()), 49.5f, 1e-4f);
+}
+
+TEST(Camera, ZoomNarrowsTheView) {
+    ViewSettings view;
+    view.zoom = 2.f;
+    Camera camera(view, {30, 40, 0}, 100, 100);
+    EXPECT_NEAR(dot(camera.ray(99, 0).origin - camera.ray(0, 0).origin, camera.right()),
+                49.5f / 2.f, 1e-4f);
+}
+
+TEST(Camera, PerspectiveRaysStartAtTheEye) {
+    ViewSettings view;
+    view.projection = Projection::Perspective;
+    view.field_of_view = 60.f;
+    Camera camera(view, {10, 10, 10}, 64, 48);
+    for (Vec3f pixel : {Vec3f(0, 0, 0), Vec3f(63, 47, 0), Vec3f(20, 30, 0)}) {
+        Ray r = camera.ray(pixel.x, pixel.y);
+        expect_near(r.origin, camera.eye());
+        EXPECT_NEAR(length(r.direction), 1.f, 1e-5f);
+    }
+    // The top and bottom edges of the image are 60 degrees apart.
+    Ray top = camera.ray(31.5f, -0.5f), bottom = camera.ray(31.5f, 47.5f);
+    EXPECT_NEAR(std::acos(dot(top.direction, bottom.direction)) * 180.f / 3.14159265f,
+                60.f, 1e-3f);
+    // The eye sees the whole bounding sphere: it lies outside it.
+    EXPECT_GT(length(camera.eye() - camera.target()), length(Vec3f(10, 10, 10)) / 2.f);
+}
+
+TEST(Camera, LookAtIsHonoured) {
+    ViewSettings view;
+    view.look_at = LookAt{{5, 5, -20}, {5, 5, 5}, {0, 1, 0}};
+    Camera camera(view, {10, 10, 10}, 16, 16);
+    expect_near(camera.forward(), {0, 0, 1});
+    expect_near(camera.up(), {0, 1, 0});
+    expect_near(camera.eye(), {5, 5, -20});
+}
+
+TEST(Camera, DefaultImageSizeFollowsTheDiagonalInSmallestVoxels) {
+    // 1:1:2 voxels: the box is 255 x 255 x 224 in units of the smallest spacing.
+    EXPECT_EQ(default_image_size({256, 256, 113}, {1, 1, 2}),
+              int(std::ceil(std::sqrt(255.f * 255.f * 2.f + 224.f * 224.f))));
+}
+
+TEST(IntersectBox, ClipsRaysToTheBox) {
+    float t0, t1;
+    ASSERT_TRUE(intersect_box({-5, 1, 1}, {1, 0, 0}, {0, 0, 0}, {4, 4, 4}, t0, t1));
+    EXPECT_FLOAT_EQ(t0, 5.f);
+    EXPECT_FLOAT_EQ(t1, 9.f);
+    EXPECT_FALSE(intersect_box({-5, 6, 1}, {1, 0, 0}, {0, 0, 0}, {4, 4, 4}, t0, t1));
+    EXPECT_FALSE(intersect_box({5, 1, 1}, {1, 0, 0}, {0, 0, 0}, {4, 4, 4}, t0, t1));
+    ASSERT_TRUE(intersect_box({2, 2, 2}, {0, 0, -1}, {0, 0, 0}, {4, 4, 4}, t0, t1));
+    EXPECT_FLOAT_EQ(t0, 0.f);  // starting inside
+    EXPECT_FLOAT_EQ(t1, 2.f);
+}
+
+}  // namespace
+}  // namespace volvis

@@ -1,0 +1,232 @@
+#include "volvis/render/renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "volvis/render/camera.h"
+#include "volvis/volume/phantoms.h"
+
+namespace volvis {
+namespace {
+
+Volume field_volume(Vec3i dims, const std::function<float(int, int, int)>& f,
+                    Vec3f spacing = {1, 1, 1}) {
+    Volume v(dims, VoxelType::Float32, spacing);
+    for (int z = 0; z < dims.z; ++z)
+        for (int y = 0; y < dims.y; ++y)
+            for (int x = 0; x < dims.x; ++x)
+                v.data<float>()[v.index(x, y, z)] = f(x, y, z);
+    v.update_range();
+    return v;
+}
+
+// An orthographic view along +y from the plane y = -5, centred on the volume.
+Scene view_along_y(Vec3i dims, int size) {
+    Scene scene;
+    Vec3f c = Vec3f(dims - Vec3i(1, 1, 1)) * 0.5f;
+    scene.view.look_at = LookAt{{c.x, -5.f, c.z}, c, {0, 0, 1}};
+    scene.image.width = scene.image.height = size;
+    scene.shading.model = ShadingModel::None;
+    return scene;
+}
+
+TransferFunction1D constant_opacity(float lo, float hi, float alpha) {
+    return TransferFunction1D({{lo, {1, 1, 1, alpha}}, {hi, {1, 1, 1, alpha}}});
+}
+
+TEST(Render, MipFindsTheKnownMaximumAlongEachRay) {
+    // Along y the field is zero except on the plateau y in [10, 12], where it is 10 + x +
+    // z: every ray's maximum is that value at the ray's (x, z), whatever the sample
+    // offsets.
+    Vec3i dims{21, 30, 17};
+    VolumeData data(field_volume(dims, [](int x, int y, int z) {
+        return y >= 10 && y <= 12 ? 10.f + float(x) + float(z) : 0.f;
+    }));
+    Scene scene = view_along_y(dims, 48);
+    scene.mode = RenderMode::Mip;
+    Image image = render(data, scene);
+    Scene resolved = resolve_scene(scene, data);
+    Camera camera(resolved.view, Vec3f(dims - Vec3i(1, 1, 1)), 48, 48);
+    float max_value = 10.f + 20.f + 16.f;
+    int checked = 0;
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 48; ++x) {
+            Ray r = camera.ray(float(x), float(y));
+            if (r.origin.x < 0 || r.origin.x > 20 || r.origin.z < 0 || r.origin.z > 16)
+                continue;
+            float expected = (10.f + r.origin.x + r.origin.z) / max_value;
+            EXPECT_NEAR(image.at(x, y).r, expected, 1e-4f) << x << "," << y;
+            ++checked;
+        }
+    EXPECT_GT(checked, 400);  // the 20 x 16 voxel footprint at 0.8 voxels per pixel
+}
+
+TEST(Render, CompositingAHomogeneousSlabGivesOneMinusOneMinusAlphaToTheN) {
+    // 41 voxels deep along y, seen from y = -5: samples at t = 5, 6, ..., 45, so n = 41.
+    Vec3i dims{9, 41, 9};
+    VolumeData data(field_volume(dims, [](int, int, int) { return 1.f; }));
+    Scene scene = view_along_y(dims, 16);
+    scene.transfer_function = constant_opacity(0.f, 2.f, 0.05f);
+    scene.sampling.early_termination = 1.f;
+    RenderStats stats;
+    Image image = render(data, scene, {}, &stats);
+    float expected = 1.f - std::pow(1.f - 0.05f, 41.f);
+    EXPECT_NEAR(image.at(8, 8).a, expected, 1e-5f);
+    EXPECT_NEAR(image.at(8, 8).r, expected, 1e-5f);  // white, premultiplied
+    EXPECT_EQ(stats.samples, stats.rays * 41);
+
+    // Half the step: 81 samples of the corrected opacity 1 - (1 - a)^0.5, which is the
+    // same optical depth up to the half step more that the extra sample covers.
+    scene.sampling.step = 0.5f;
+    Image fine = render(data, scene, {}, &stats);
+    float expected_fine = 1.f - std::pow(1.f - 0.05f, 40.5f);
+    EXPECT_NEAR(fine.at(8, 8).a, expected_fine, 1e-5f);
+    EXPECT_NEAR(fine.at(8, 8).a, image.at(8, 8).a, 0.005f);
+    EXPECT_EQ(stats.samples, stats.rays * 81);
+}
+
+TEST(Render, EarlyRayTerminationStopsAtTheThreshold) {
+    Vec3i dims{9, 41, 9};
+    VolumeData data(field_volume(dims, [](int, int, int) { return 1.f; }));
+    Scene scene = view_along_y(dims, 16);
+    scene.transfer_function = constant_opacity(0.f, 2.f, 0.5f);
+    scene.sampling.early_termination = 0.9f;
+    RenderStats stats;
+    Image image = render(data, scene, {}, &stats);
+    // 1 - 0.5^k first reaches 0.9 at k = 4.
+    EXPECT_FLOAT_EQ(image.at(8, 8).a, 0.9375f);
+    EXPECT_EQ(stats.samples, stats.rays * 4);
+}
+
+TEST(Render, IsosurfaceOfASquaredDistanceFieldLiesOnTheSphere) {
+    // |p - c|^2 is quadratic, which the Keys kernel with a = -1/2 reconstructs exactly,
+    // so the only error left is the bisection's.
+    int n = 48;
+    float c = float(n - 1) / 2.f, radius = 15.f;
+    VolumeData data(field_volume({n, n, n}, [c](int x, int y, int z) {
+        float dx = float(x) - c, dy = float(y) - c, dz = float(z) - c;
+        return dx * dx + dy * dy + dz * dz;
+    }));
+    Scene scene;
+    scene.mode = RenderMode::Isosurface;
+    scene.iso.value = radius * radius;
+    scene.sampling.interpolation = Interpolation::Cubic;
+    scene.sampling.cubic_a = -0.5f;
+    scene.view.azimuth = 30.f;
+    scene.view.elevation = 20.f;
+    scene.image.width = scene.image.height = 64;
+    RenderOptions options;
+    options.depth = true;
+    Image image = render(data, scene, options);
+    Scene resolved = resolve_scene(scene, data);
+    Camera camera(resolved.view, Vec3f(float(n - 1), float(n - 1), float(n - 1)), 64, 64);
+    int hits = 0;
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) {
+            if (!std::isfinite(image.depth(x, y))) continue;
+            Ray r = camera.ray(float(x), float(y));
+            Vec3f p = r.origin + r.direction * image.depth(x, y);
+            EXPECT_NEAR(length(p - Vec3f(c, c, c)), radius, 0.01f);
+            EXPECT_EQ(image.at(x, y).a, 1.f);
+            ++hits;
+        }
+    // The sphere covers pi r^2 of the (diagonal-wide) view.
+    float pixel = length(Vec3f(float(n - 1), float(n - 1), float(n - 1))) / 64.f;
+    EXPECT_NEAR(float(hits), 3.14159f * radius * radius / (pixel * pixel), 40.f);
+}
+
+TEST(Render, IsosurfaceOfTheBuiltinSphereWithTrilinearSampling) {
+    // The distance field is not tri-linear, so reconstruction adds an error of at most
+    // about h^2 / (8 r) per axis on top of the bisection tolerance.
+    VolumeData data(make_sphere(64));
+    Scene scene;
+    scene.mode = RenderMode::Isosurface;
+    scene.iso.value = 20.f;
+    scene.image.width = scene.image.height = 48;
+    RenderOptions options;
+    options.depth = true;
+    Image image = render(data, scene, options);
+    Camera camera(resolve_scene(scene, data).view, Vec3f(63, 63, 63), 48, 48);
+    int hits = 0;
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 48; ++x) {
+            if (!std::isfinite(image.depth(x, y))) continue;
+            Ray r = camera.ray(float(x), float(y));
+            Vec3f p = r.origin + r.direction * image.depth(x, y);
+            EXPECT_NEAR(length(p - Vec3f(31.5f, 31.5f, 31.5f)), 20.f,
+                        0.01f + 3.f / (8.f * 20.f));
+            ++hits;
+        }
+    EXPECT_GT(hits, 100);
+}
+
+TEST(Render, SlicerShowsTheCentralPlane) {
+    // Looking along y, the slicer shows the plane y = centre: grey = x / (dims.x - 1).
+    Vec3i dims{11, 9, 11};
+    VolumeData data(field_volume(dims, [](int x, int, int) { return float(x); }));
+    Scene scene = view_along_y(dims, 32);
+    scene.mode = RenderMode::Slicer;
+    Image image = render(data, scene);
+    Camera camera(resolve_scene(scene, data).view, Vec3f(10, 8, 10), 32, 32);
+    for (int x = 0; x < 32; ++x) {
+        Ray r = camera.ray(float(x), 16.f);
+        if (r.origin.x < 0 || r.origin.x > 10) {
+            EXPECT_EQ(image.at(x, 16).a, 0.f);
+            continue;
+        }
+        EXPECT_NEAR(image.at(x, 16).r, r.origin.x / 10.f, 1e-4f);
+        EXPECT_EQ(image.at(x, 16).a, 1.f);
+    }
+}
+
+TEST(Render, AnisotropicSpacingStretchesTheVolume) {
+    // A cube of voxels with 1:1:2 spacing is twice as tall as it is wide on screen.
+    Vec3i dims{21, 21, 21};
+    VolumeData data(field_volume(dims, [](int, int, int) { return 1.f; }, {1, 1, 2}));
+    Scene scene;
+    scene.mode = RenderMode::Slicer;
+    scene.image.width = scene.image.height = 100;
+    Image image = render(data, scene);
+    int wide = 0, tall = 0;
+    for (int i = 0; i < 100; ++i) {
+        wide += image.at(i, 50).a > 0.f;
+        tall += image.at(50, i).a > 0.f;
+    }
+    EXPECT_NEAR(float(tall) / float(wide), 2.f, 0.1f);
+}
+
+TEST(Render, SameImageForOneAndTwoThreads) {
+    VolumeData data(make_marschner_lobb(41));
+    for (RenderMode mode : {RenderMode::Slicer, RenderMode::Mip, RenderMode::Composite,
+                            RenderMode::Isosurface, RenderMode::TransferFunction2D}) {
+        Scene scene;
+        scene.mode = mode;
+        scene.sampling.jitter = true;
+        scene.view.azimuth = 33.f;
+        scene.image.width = 80, scene.image.height = 70;
+        RenderOptions one, two;
+        one.threads = 1;
+        two.threads = 2;
+        Image a = render(data, scene, one), b = render(data, scene, two);
+        ASSERT_EQ(a.pixels().size(), b.pixels().size());
+        for (std::size_t i = 0; i < a.pixels().size(); ++i)
+            ASSERT_EQ(a.pixels()[i], b.pixels()[i])
+                << "mode " << to_string(mode) << " pixel " << i;
+    }
+}
+
+TEST(Render, CancelledFrameStopsEarly) {
+    VolumeData data(make_marschner_lobb(41));
+    std::atomic<bool> cancel{true};
+    RenderOptions options;
+    options.cancel = &cancel;
+    RenderStats stats;
+    render(data, Scene{}, options, &stats);
+    EXPECT_TRUE(stats.cancelled);
+    EXPECT_EQ(stats.rays, 0u);
+}
+
+}  // namespace
+}  // namespace volvis
