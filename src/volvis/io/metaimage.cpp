@@ -1,0 +1,357 @@
+#include "volvis/io/metaimage.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <vector>
+
+#include "volvis/io/gzip.h"
+#include "volvis/io/header_fields.h"
+#include "volvis/io/voxel_data.h"
+#include "volvis/util/atomic_file.h"
+#include "volvis/util/error.h"
+
+namespace volvis::io {
+
+namespace {
+
+// The keys of a header as written, before they are checked against each other.
+struct MetaHeader {
+    std::optional<std::string> object_type;
+    std::optional<std::int64_t> ndims;
+    std::vector<std::int64_t> dim_size;
+    std::vector<double> element_spacing;
+    std::vector<double> element_size;
+    std::optional<VoxelType> type;
+    bool msb = false;
+    bool binary = true;
+    bool compressed = false;
+    std::optional<std::int64_t> compressed_size;
+    std::int64_t header_size = 0;
+    std::int64_t channels = 1;
+    std::string data_file;            // "LOCAL" or a file name
+    std::uint64_t end_of_header = 0;  // where LOCAL data begins
+};
+
+struct ElementTypeName {
+    std::string_view name;
+    VoxelType type;
+};
+constexpr ElementTypeName kElementTypes[] = {{"MET_UCHAR", VoxelType::UInt8},
+                                             {"MET_USHORT", VoxelType::UInt16},
+                                             {"MET_SHORT", VoxelType::Int16},
+                                             {"MET_FLOAT", VoxelType::Float32}};
+
+std::string_view element_type_name(VoxelType type) {
+    for (const ElementTypeName& t : kElementTypes)
+        if (t.type == type) return t.name;
+    return "MET_FLOAT";
+}
+
+[[noreturn]] void throw_key(const std::string& path, std::string_view key,
+                            std::string_view problem) {
+    throw Error(path, str_cat(key, ": ", problem));
+}
+
+std::int64_t int_value(const std::string& path, std::string_view key,
+                       std::string_view value) {
+    std::optional<std::int64_t> n = parse_int(value);
+    if (!n) throw_key(path, key, str_cat(quoted_excerpt(value), " is not an integer"));
+    return *n;
+}
+
+std::vector<std::int64_t> int_values(const std::string& path, std::string_view key,
+                                     std::string_view value) {
+    std::vector<std::int64_t> list;
+    for (std::string_view word : split_words(value))
+        list.push_back(int_value(path, key, word));
+    return list;
+}
+
+std::vector<double> double_values(const std::string& path, std::string_view key,
+                                  std::string_view value) {
+    std::vector<double> list;
+    for (std::string_view word : split_words(value)) {
+        std::optional<double> d = parse_double(word);
+        if (!d) throw_key(path, key, str_cat(quoted_excerpt(word), " is not a number"));
+        list.push_back(*d);
+    }
+    return list;
+}
+
+bool bool_value(const std::string& path, std::string_view key, std::string_view value) {
+    std::string v = lowercase(value);
+    if (v == "true" || v == "t" || v == "1") return true;
+    if (v == "false" || v == "f" || v == "0") return false;
+    throw_key(path, key, str_cat(quoted_excerpt(value), " is not True or False"));
+}
+
+VoxelType element_type(const std::string& path, std::string_view value) {
+    for (const ElementTypeName& t : kElementTypes)
+        if (value == t.name) return t.type;
+    throw_key(path, "ElementType",
+              str_cat(quoted_excerpt(value),
+                      " is not supported (supported: MET_UCHAR, MET_USHORT, MET_SHORT, "
+                      "MET_FLOAT)"));
+}
+
+// Applies one "Key = Value" line; keys are matched without regard to case.
+void parse_key(MetaHeader& h, const std::string& path, std::string_view key,
+               std::string_view value) {
+    std::string k = lowercase(key);
+    if (k == "objecttype")
+        h.object_type = std::string(value);
+    else if (k == "ndims")
+        h.ndims = int_value(path, key, value);
+    else if (k == "dimsize")
+        h.dim_size = int_values(path, key, value);
+    else if (k == "elementspacing")
+        h.element_spacing = double_values(path, key, value);
+    else if (k == "elementsize")
+        h.element_size = double_values(path, key, value);
+    else if (k == "elementtype")
+        h.type = element_type(path, value);
+    else if (k == "elementbyteordermsb" || k == "binarydatabyteordermsb")
+        h.msb = bool_value(path, key, value);
+    else if (k == "binarydata")
+        h.binary = bool_value(path, key, value);
+    else if (k == "compresseddata")
+        h.compressed = bool_value(path, key, value);
+    else if (k == "compresseddatasize")
+        h.compressed_size = int_value(path, key, value);
+    else if (k == "headersize")
+        h.header_size = int_value(path, key, value);
+    else if (k == "elementnumberofchannels")
+        h.channels = int_value(path, key, value);
+    else if (k == "elementdatafile")
+        h.data_file = std::string(value);
+}
+
+MetaHeader parse_header(const std::string& path, std::uint64_t size) {
+    std::string text = read_header_text(path, size);
+    MetaHeader header;
+    std::size_t pos = 0;
+    for (int number = 1; header.data_file.empty(); ++number) {
+        std::optional<std::string_view> line = next_line(text, &pos);
+        if (!line && pos < text.size()) {
+            line =
+                std::string_view(text).substr(pos);  // the last line, without a newline
+            pos = text.size();
+        }
+        if (!line) {
+            if (text.size() < size)
+                throw Error(
+                    path, "no ElementDataFile line within the first 1 MiB of the header");
+            throw Error(path, "no data: the header ends without an ElementDataFile line");
+        }
+        if (trim(*line).empty()) continue;
+        std::size_t equals = line->find('=');
+        if (equals == line->npos)
+            throw Error(path, str_cat("line ", number, ": expected 'Key = Value', found ",
+                                      quoted_excerpt(*line)));
+        parse_key(header, path, trim(line->substr(0, equals)),
+                  trim(line->substr(equals + 1)));
+    }
+    header.end_of_header = pos;
+    return header;
+}
+
+// What a checked header says about the voxels.
+struct MetaLayout {
+    std::int64_t dims[3] = {};
+    VoxelType type = VoxelType::UInt8;
+    ByteOrder order = ByteOrder::Little;
+    Vec3f spacing{1.f, 1.f, 1.f};
+};
+
+Vec3f checked_spacing(const MetaHeader& h, const std::string& path) {
+    bool have_spacing = !h.element_spacing.empty();
+    const std::vector<double>& values = have_spacing ? h.element_spacing : h.element_size;
+    std::string_view key = have_spacing ? "ElementSpacing" : "ElementSize";
+    if (values.empty()) return {1.f, 1.f, 1.f};
+    if (values.size() != 3)
+        throw_key(path, key, str_cat("has ", values.size(), " values for NDims = 3"));
+    Vec3f spacing;
+    for (int a = 0; a < 3; ++a) {
+        spacing[a] = float(values[a]);
+        if (!std::isfinite(spacing[a]) || spacing[a] <= 0.f)
+            throw_key(path, key, str_cat(values[a], " is not a finite positive spacing"));
+    }
+    return spacing;
+}
+
+MetaLayout check_header(const MetaHeader& h, const std::string& path) {
+    if (h.object_type && lowercase(*h.object_type) != "image")
+        throw_key(path, "ObjectType",
+                  str_cat(quoted_excerpt(*h.object_type), " is not Image"));
+    if (!h.ndims) throw Error(path, "header lacks NDims");
+    if (*h.ndims != 3)
+        throw_key(path, "NDims", str_cat(*h.ndims, " is not supported (only 3)"));
+    if (h.dim_size.size() != 3)
+        throw_key(path, "DimSize",
+                  str_cat("has ", h.dim_size.size(), " values for NDims = 3"));
+    if (!h.type) throw Error(path, "header lacks ElementType");
+    if (h.channels != 1)
+        throw_key(path, "ElementNumberOfChannels",
+                  str_cat(h.channels, " is not supported (only 1)"));
+    if (!h.binary) throw_key(path, "BinaryData", "text voxel data is not supported");
+    if (h.header_size < -1) throw_key(path, "HeaderSize", "must be -1 or more");
+    if (h.compressed && h.header_size == -1)
+        throw_key(path, "HeaderSize", "-1 is not supported for compressed data");
+    if (lowercase(h.data_file) == "list" || h.data_file.find('%') != std::string::npos)
+        throw_key(path, "ElementDataFile",
+                  "data split over several files is not supported");
+    MetaLayout layout;
+    for (int a = 0; a < 3; ++a) layout.dims[a] = h.dim_size[a];
+    layout.type = *h.type;
+    layout.order = h.msb ? ByteOrder::Big : ByteOrder::Little;
+    layout.spacing = checked_spacing(h, path);
+    return layout;
+}
+
+// The file holding the voxels and where in it they (or HeaderSize) start.
+struct DataStart {
+    std::string path;
+    std::uint64_t file_size = 0;
+    std::uint64_t offset = 0;
+};
+
+DataStart locate_data(const MetaHeader& h, const std::string& path, std::uint64_t size) {
+    if (lowercase(h.data_file) == "local") return {path, size, h.end_of_header};
+    std::string data_path = path_beside(path, h.data_file);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(data_path, ec))
+        throw Error(path, str_cat("data file '", data_path, "' does not exist"));
+    return {data_path, file_size(data_path), 0};
+}
+
+Volume read_uncompressed(const MetaHeader& h, const MetaLayout& layout,
+                         const std::string& path, const DataStart& start,
+                         const ReadOptions& options) {
+    std::uint64_t bytes = checked_volume_bytes(path, layout.dims[0], layout.dims[1],
+                                               layout.dims[2], layout.type);
+    std::uint64_t available = start.file_size - start.offset;
+    std::uint64_t skip = h.header_size == -1 ? available - std::min(available, bytes)
+                                             : std::uint64_t(h.header_size);
+    std::uint64_t held = available - std::min(available, skip);
+    if (held != bytes)
+        throw Error(start.path,
+                    str_cat(held < bytes ? "truncated: " : "", "header promises ", bytes,
+                            " bytes of voxel data, the file holds ", held));
+    Volume volume = allocate_volume(path, layout.dims[0], layout.dims[1], layout.dims[2],
+                                    layout.type, options);
+    std::ifstream in(start.path, std::ios::binary);
+    in.seekg(std::streamoff(start.offset + skip));
+    read_voxels(in, start.path, volume, layout.order);
+    return volume;
+}
+
+Volume read_compressed(const MetaHeader& h, const MetaLayout& layout,
+                       const std::string& path, const DataStart& start,
+                       const ReadOptions& options) {
+    std::uint64_t bytes = checked_volume_bytes(path, layout.dims[0], layout.dims[1],
+                                               layout.dims[2], layout.type);
+    auto skip = std::uint64_t(h.header_size);
+    std::uint64_t available =
+        start.file_size - std::min(start.file_size, start.offset + skip);
+    std::uint64_t compressed = available;
+    if (h.compressed_size) {
+        if (*h.compressed_size <= 0 || std::uint64_t(*h.compressed_size) > available)
+            throw Error(start.path,
+                        str_cat("truncated: CompressedDataSize is ", *h.compressed_size,
+                                ", the file holds ", available, " bytes of data"));
+        compressed = std::uint64_t(*h.compressed_size);
+    }
+    if (bytes > max_inflated_size(compressed))
+        throw Error(start.path,
+                    str_cat("truncated: ", compressed,
+                            " bytes of compressed data cannot hold the ", bytes,
+                            " bytes of voxel data the header promises"));
+    Volume volume = allocate_volume(path, layout.dims[0], layout.dims[1], layout.dims[2],
+                                    layout.type, options);
+    std::ifstream in(start.path, std::ios::binary);
+    in.seekg(std::streamoff(start.offset + skip));
+    inflate_exact(in, start.path, volume.bytes(), compressed);
+    to_native_order(volume.bytes(), volume.type(), layout.order);
+    volume.update_range();
+    return volume;
+}
+
+std::string header_text(const Volume& volume, const std::string& data_file,
+                        std::optional<std::uint64_t> compressed_size) {
+    Vec3i d = volume.dims();
+    Vec3f s = volume.spacing();
+    std::string text =
+        str_cat("ObjectType = Image\n", "NDims = 3\n", "BinaryData = True\n",
+                "BinaryDataByteOrderMSB = False\n",
+                "CompressedData = ", compressed_size ? "True" : "False", "\n");
+    if (compressed_size) text += str_cat("CompressedDataSize = ", *compressed_size, "\n");
+    return text + str_cat("DimSize = ", d.x, " ", d.y, " ", d.z, "\n",
+                          "ElementSpacing = ", exact_float_text(s.x), " ",
+                          exact_float_text(s.y), " ", exact_float_text(s.z), "\n",
+                          "ElementType = ", element_type_name(volume.type()), "\n",
+                          "ElementDataFile = ", data_file, "\n");
+}
+
+}  // namespace
+
+bool sniff_metaimage(std::span<const std::byte> head, std::uint64_t) {
+    std::string_view text(reinterpret_cast<const char*>(head.data()), head.size());
+    std::string_view first = text.substr(0, text.find('\n'));
+    std::size_t equals = first.find('=');
+    if (equals == first.npos) return false;
+    std::string_view key = trim(first.substr(0, equals));
+    return key == "ObjectType" || key == "NDims";
+}
+
+Volume read_metaimage(const std::string& path, const ReadOptions& options) {
+    std::uint64_t size = file_size(path);
+    MetaHeader header = parse_header(path, size);
+    MetaLayout layout = check_header(header, path);
+    DataStart start = locate_data(header, path, size);
+    Volume volume = header.compressed
+                        ? read_compressed(header, layout, path, start, options)
+                        : read_uncompressed(header, layout, path, start, options);
+    volume.set_spacing(layout.spacing);
+    return volume;
+}
+
+void write_metaimage(const Volume& volume, const std::string& path,
+                     const WriteOptions& options) {
+    // The header states the compressed size, so compressed voxels are made first.
+    std::optional<std::string> compressed;
+    if (options.gzip) {
+        std::ostringstream buffer;
+        write_deflated(buffer, Container::Zlib, [&](std::ostream& s) {
+            write_voxels(s, volume, ByteOrder::Little);
+        });
+        compressed = std::move(buffer).str();
+    }
+    auto write_data = [&](std::ostream& out) {
+        if (compressed)
+            out.write(compressed->data(), std::streamsize(compressed->size()));
+        else
+            write_voxels(out, volume, ByteOrder::Little);
+    };
+    std::optional<std::uint64_t> compressed_size;
+    if (compressed) compressed_size = compressed->size();
+    std::filesystem::path target(path);
+    if (lowercase(target.extension().string()) != ".mhd") {
+        AtomicFile file(path);
+        file.stream() << header_text(volume, "LOCAL", compressed_size);
+        write_data(file.stream());
+        file.commit();
+        return;
+    }
+    std::string data_name = target.stem().string() + (compressed ? ".zraw" : ".raw");
+    AtomicFile data(path_beside(path, data_name));
+    write_data(data.stream());
+    data.commit();
+    AtomicFile header(path);
+    header.stream() << header_text(volume, data_name, compressed_size);
+    header.commit();
+}
+
+}  // namespace volvis::io

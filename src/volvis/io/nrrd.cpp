@@ -1,0 +1,467 @@
+#include "volvis/io/nrrd.h"
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include "volvis/io/gzip.h"
+#include "volvis/io/header_fields.h"
+#include "volvis/io/voxel_data.h"
+#include "volvis/util/atomic_file.h"
+#include "volvis/util/error.h"
+
+namespace volvis::io {
+
+namespace {
+
+enum class Encoding { Raw, Gzip };
+
+// The fields of a header as written, before they are checked against each other.
+struct NrrdHeader {
+    std::optional<std::int64_t> dimension;
+    std::optional<VoxelType> type;
+    std::vector<std::int64_t> sizes;
+    std::optional<ByteOrder> endian;
+    std::optional<Encoding> encoding;
+    std::vector<double> spacings;                          // NaN where unknown
+    std::vector<std::optional<double>> direction_lengths;  // nullopt for "none"
+    std::optional<std::string> data_file;
+    std::int64_t line_skip = 0;
+    std::int64_t byte_skip = 0;
+    std::optional<std::uint64_t>
+        attached_data_offset;  // set when a blank line ends the header
+};
+
+// The standard fields that carry nothing a Volume holds, spaces removed.
+const std::set<std::string, std::less<>> kIgnoredFields = {"content",
+                                                           "number",
+                                                           "blocksize",
+                                                           "space",
+                                                           "spacedimension",
+                                                           "spaceorigin",
+                                                           "spaceunits",
+                                                           "measurementframe",
+                                                           "thicknesses",
+                                                           "axismins",
+                                                           "axismaxs",
+                                                           "centers",
+                                                           "centerings",
+                                                           "labels",
+                                                           "units",
+                                                           "kinds",
+                                                           "min",
+                                                           "max",
+                                                           "oldmin",
+                                                           "oldmax",
+                                                           "sampleunits"};
+
+std::optional<VoxelType> nrrd_voxel_type(std::string_view name) {
+    std::string n = lowercase(name);
+    for (const char* alias : {"uchar", "unsigned char", "uint8", "uint8_t"})
+        if (n == alias) return VoxelType::UInt8;
+    for (const char* alias :
+         {"ushort", "unsigned short", "unsigned short int", "uint16", "uint16_t"})
+        if (n == alias) return VoxelType::UInt16;
+    for (const char* alias :
+         {"short", "short int", "signed short", "signed short int", "int16", "int16_t"})
+        if (n == alias) return VoxelType::Int16;
+    if (n == "float") return VoxelType::Float32;
+    return std::nullopt;
+}
+
+[[noreturn]] void throw_field(const std::string& path, std::string_view field,
+                              std::string_view problem) {
+    throw Error(path, str_cat("field '", field, "': ", problem));
+}
+
+std::int64_t int_field(const std::string& path, std::string_view field,
+                       std::string_view value) {
+    std::optional<std::int64_t> n = parse_int(value);
+    if (!n)
+        throw_field(path, field, str_cat(quoted_excerpt(value), " is not an integer"));
+    return *n;
+}
+
+std::vector<std::int64_t> int_list(const std::string& path, std::string_view field,
+                                   std::string_view value) {
+    std::vector<std::int64_t> list;
+    for (std::string_view word : split_words(value))
+        list.push_back(int_field(path, field, word));
+    return list;
+}
+
+std::vector<double> double_list(const std::string& path, std::string_view field,
+                                std::string_view value) {
+    std::vector<double> list;
+    for (std::string_view word : split_words(value)) {
+        std::optional<double> d = parse_double(word);
+        if (!d)
+            throw_field(path, field, str_cat(quoted_excerpt(word), " is not a number"));
+        list.push_back(*d);
+    }
+    return list;
+}
+
+// "(1,0,0) (0,0.5,0) none ..." as the length of each vector.
+std::vector<std::optional<double>> direction_lengths(const std::string& path,
+                                                     std::string_view value) {
+    constexpr std::string_view kField = "space directions";
+    std::vector<std::optional<double>> lengths;
+    for (std::size_t i = 0; (i = value.find_first_not_of(" \t", i)) != value.npos;) {
+        if (value.substr(i).starts_with("none")) {
+            lengths.push_back(std::nullopt);
+            i += 4;
+            continue;
+        }
+        std::size_t close = value.find(')', i);
+        if (value[i] != '(' || close == value.npos)
+            throw_field(path, kField,
+                        str_cat("expected '(x,y,z)' or 'none' at ",
+                                quoted_excerpt(value.substr(i))));
+        double squares = 0;
+        std::string_view inside = value.substr(i + 1, close - i - 1);
+        for (std::size_t start = 0; start <= inside.size();) {
+            std::size_t comma = std::min(inside.find(',', start), inside.size());
+            std::optional<double> d =
+                parse_double(trim(inside.substr(start, comma - start)));
+            if (!d || !std::isfinite(*d))
+                throw_field(
+                    path, kField,
+                    str_cat(quoted_excerpt(inside), " is not a vector of numbers"));
+            squares += *d * *d;
+            start = comma + 1;
+        }
+        lengths.push_back(std::sqrt(squares));
+        i = close + 1;
+    }
+    return lengths;
+}
+
+Encoding parse_encoding(const std::string& path, std::string_view value) {
+    std::string name = lowercase(value);
+    if (name == "raw") return Encoding::Raw;
+    if (name == "gzip" || name == "gz") return Encoding::Gzip;
+    throw_field(
+        path, "encoding",
+        str_cat(quoted_excerpt(value), " is not supported (supported: raw, gzip)"));
+}
+
+// Applies one "field: value" line to the header; false if the field is unknown.
+bool parse_field(NrrdHeader& h, const std::string& path, const std::string& field,
+                 std::string_view value) {
+    if (field == "dimension") {
+        h.dimension = int_field(path, field, value);
+    } else if (field == "type") {
+        h.type = nrrd_voxel_type(value);
+        if (!h.type)
+            throw_field(
+                path, field,
+                str_cat(quoted_excerpt(value),
+                        " is not supported (supported: uchar, ushort, short, float)"));
+    } else if (field == "sizes") {
+        h.sizes = int_list(path, field, value);
+    } else if (field == "endian") {
+        std::string order = lowercase(value);
+        if (order != "little" && order != "big")
+            throw_field(path, field,
+                        str_cat(quoted_excerpt(value), " is not little or big"));
+        h.endian = parse_byte_order(order);
+    } else if (field == "encoding") {
+        h.encoding = parse_encoding(path, value);
+    } else if (field == "spacings") {
+        h.spacings = double_list(path, field, value);
+    } else if (field == "spacedirections") {
+        h.direction_lengths = direction_lengths(path, value);
+    } else if (field == "datafile") {
+        if (value.starts_with("LIST") || value.find('%') != value.npos)
+            throw_field(path, "data file",
+                        "data split over several files is not supported");
+        h.data_file = std::string(value);
+    } else if (field == "lineskip") {
+        h.line_skip = int_field(path, "line skip", value);
+        if (h.line_skip < 0) throw_field(path, "line skip", "must not be negative");
+    } else if (field == "byteskip") {
+        h.byte_skip = int_field(path, "byte skip", value);
+        if (h.byte_skip < -1) throw_field(path, "byte skip", "must be -1 or more");
+    } else {
+        return kIgnoredFields.contains(field);
+    }
+    return true;
+}
+
+// Field names are matched without case or spaces: "data file", "datafile", "DataFile".
+std::string normalized_field(std::string_view name) {
+    std::string field;
+    for (char c : lowercase(name))
+        if (c != ' ') field += c;
+    return field;
+}
+
+void parse_line(NrrdHeader& h, std::set<std::string>& seen, const std::string& path,
+                std::string_view line, int number) {
+    if (line.starts_with('#') || trim(line).empty()) return;
+    std::size_t colon = line.find(':');
+    if (colon != line.npos && line.substr(colon).starts_with(":=")) return;  // key/value
+    if (colon == line.npos || !line.substr(colon).starts_with(": "))
+        throw Error(path, str_cat("line ", number, ": expected 'field: value', found ",
+                                  quoted_excerpt(line)));
+    std::string_view name = line.substr(0, colon);
+    std::string field = normalized_field(name);
+    if (!kIgnoredFields.contains(field) && !seen.insert(field).second)
+        throw Error(path, str_cat("field ", quoted_excerpt(name), " appears twice"));
+    if (!parse_field(h, path, field, trim(line.substr(colon + 2))))
+        throw Error(path,
+                    str_cat("line ", number, ": unknown field ", quoted_excerpt(name)));
+}
+
+bool is_magic(std::string_view line) {
+    return line.size() == 8 && line.starts_with("NRRD000") && line[7] >= '1' &&
+           line[7] <= '5';
+}
+
+NrrdHeader parse_header(const std::string& path, std::uint64_t size) {
+    std::string text = read_header_text(path, size);
+    std::size_t pos = 0;
+    std::optional<std::string_view> first = next_line(text, &pos);
+    if (!first) pos = text.size();  // a file of one line, without a newline
+    if (!is_magic(first.value_or(text)))
+        throw Error(path, "not a NRRD file: the first line is not NRRD0001 .. NRRD0005");
+    NrrdHeader header;
+    std::set<std::string> seen;
+    for (int number = 2;; ++number) {
+        std::optional<std::string_view> line = next_line(text, &pos);
+        if (!line) {
+            if (text.size() < size)
+                throw Error(path, "no blank line ends the header within its first 1 MiB");
+            parse_line(header, seen, path, std::string_view(text).substr(pos), number);
+            break;  // the header ends with the file: a detached header
+        }
+        if (trim(*line).empty()) {
+            header.attached_data_offset = pos;
+            break;
+        }
+        parse_line(header, seen, path, *line, number);
+    }
+    return header;
+}
+
+// What a checked header says about the voxels.
+struct NrrdLayout {
+    std::array<std::int64_t, 3> dims{};
+    VoxelType type = VoxelType::UInt8;
+    ByteOrder order = ByteOrder::Little;
+    Encoding encoding = Encoding::Raw;
+    Vec3f spacing{1.f, 1.f, 1.f};
+};
+
+template <typename T>
+T required(const std::optional<T>& value, const std::string& path,
+           std::string_view field) {
+    if (!value) throw Error(path, str_cat("header lacks the '", field, "' field"));
+    return *value;
+}
+
+// The spacing of the spatial axis `axis` of the header (which may have a leading extra
+// axis).
+float axis_spacing(const NrrdHeader& h, const std::string& path, std::size_t axis) {
+    double spacing = 1.0;
+    if (!h.direction_lengths.empty()) {
+        if (!h.direction_lengths[axis])
+            throw_field(path, "space directions", "a spatial axis has direction 'none'");
+        spacing = *h.direction_lengths[axis];
+    } else if (!h.spacings.empty() && !std::isnan(h.spacings[axis])) {
+        spacing = h.spacings[axis];
+    }
+    auto f = float(spacing);
+    if (!std::isfinite(f) || f <= 0.f)
+        throw Error(path, str_cat("spacing ", spacing, " of axis ", axis,
+                                  " must be finite and positive"));
+    return f;
+}
+
+void check_axis_count(const std::string& path, std::string_view field, std::size_t count,
+                      std::int64_t dimension) {
+    if (count != std::size_t(dimension))
+        throw_field(path, field,
+                    str_cat("has ", count, " entries for dimension ", dimension));
+}
+
+NrrdLayout check_header(const NrrdHeader& h, const std::string& path) {
+    NrrdLayout layout;
+    std::int64_t dimension = required(h.dimension, path, "dimension");
+    layout.type = required(h.type, path, "type");
+    layout.encoding = required(h.encoding, path, "encoding");
+    if (dimension != 3 && dimension != 4)
+        throw Error(path,
+                    str_cat("dimension ", dimension, " is not supported (only 3, or 4 ",
+                            "with a first axis of size 1)"));
+    if (h.sizes.empty()) throw Error(path, "header lacks the 'sizes' field");
+    check_axis_count(path, "sizes", h.sizes.size(), dimension);
+    if (dimension == 4 && h.sizes[0] != 1)
+        throw Error(
+            path, str_cat("dimension 4 needs a first axis of size 1, not ", h.sizes[0]));
+    if (!h.spacings.empty())
+        check_axis_count(path, "spacings", h.spacings.size(), dimension);
+    if (!h.direction_lengths.empty())
+        check_axis_count(path, "space directions", h.direction_lengths.size(), dimension);
+    std::size_t first = std::size_t(dimension) - 3;
+    for (int a = 0; a < 3; ++a) {
+        layout.dims[a] = h.sizes[first + a];
+        layout.spacing[a] = axis_spacing(h, path, first + a);
+    }
+    if (voxel_size(layout.type) > 1) layout.order = required(h.endian, path, "endian");
+    if (layout.encoding == Encoding::Gzip && h.byte_skip != 0)
+        throw_field(path, "byte skip", "is not supported with gzip encoding");
+    if (!h.data_file && !h.attached_data_offset)
+        throw Error(
+            path, "no data: the header names no data file and no blank line follows it");
+    return layout;
+}
+
+// Where the voxel data is, after "line skip" lines but before "byte skip" bytes.
+struct DataStart {
+    std::string path;
+    std::uint64_t file_size = 0;
+    std::uint64_t offset = 0;
+};
+
+DataStart locate_data(const NrrdHeader& h, const std::string& path, std::uint64_t size,
+                      std::ifstream& in) {
+    DataStart start{path, size, h.attached_data_offset.value_or(0)};
+    if (h.data_file) {
+        start.path = path_beside(path, *h.data_file);
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(start.path, ec))
+            throw Error(path, str_cat("data file '", start.path, "' does not exist"));
+        start.file_size = file_size(start.path);
+        start.offset = 0;
+    }
+    in.open(start.path, std::ios::binary);
+    if (!in) throw Error(start.path, "cannot open");
+    in.seekg(std::streamoff(start.offset));
+    for (std::int64_t i = 0; i < h.line_skip; ++i)
+        if (!in.ignore(std::numeric_limits<std::streamsize>::max(), '\n') || in.eof())
+            throw Error(start.path, str_cat("line skip ", h.line_skip,
+                                            " passes the end of the file"));
+    start.offset = std::uint64_t(in.tellg());
+    return start;
+}
+
+Volume read_raw_data(const NrrdHeader& h, const NrrdLayout& layout,
+                     const std::string& path, const DataStart& start, std::ifstream& in,
+                     const ReadOptions& options) {
+    std::uint64_t bytes = checked_volume_bytes(path, layout.dims[0], layout.dims[1],
+                                               layout.dims[2], layout.type);
+    std::uint64_t available = start.file_size - start.offset;
+    std::uint64_t skip = h.byte_skip == -1 ? available - std::min(available, bytes)
+                                           : std::uint64_t(h.byte_skip);
+    std::uint64_t held = available - std::min(available, skip);
+    if (held != bytes)
+        throw Error(start.path,
+                    str_cat(held < bytes ? "truncated: " : "", "header promises ", bytes,
+                            " bytes of voxel data, the file holds ", held));
+    Volume volume = allocate_volume(path, layout.dims[0], layout.dims[1], layout.dims[2],
+                                    layout.type, options);
+    in.seekg(std::streamoff(start.offset + skip));
+    read_voxels(in, start.path, volume, layout.order);
+    return volume;
+}
+
+Volume read_gzip_data(const NrrdLayout& layout, const std::string& path,
+                      const DataStart& start, std::ifstream& in,
+                      const ReadOptions& options) {
+    std::uint64_t bytes = checked_volume_bytes(path, layout.dims[0], layout.dims[1],
+                                               layout.dims[2], layout.type);
+    std::uint64_t compressed = start.file_size - start.offset;
+    if (bytes > max_inflated_size(compressed))
+        throw Error(start.path,
+                    str_cat("truncated: ", compressed,
+                            " bytes of compressed data cannot hold the ", bytes,
+                            " bytes of voxel data the header promises"));
+    Volume volume = allocate_volume(path, layout.dims[0], layout.dims[1], layout.dims[2],
+                                    layout.type, options);
+    inflate_exact(in, start.path, volume.bytes());
+    to_native_order(volume.bytes(), volume.type(), layout.order);
+    volume.update_range();
+    return volume;
+}
+
+std::string_view nrrd_type_name(VoxelType type) {
+    switch (type) {
+        case VoxelType::UInt8:
+            return "unsigned char";
+        case VoxelType::UInt16:
+            return "unsigned short";
+        case VoxelType::Int16:
+            return "short";
+        case VoxelType::Float32:
+            break;
+    }
+    return "float";
+}
+
+std::string header_text(const Volume& volume, bool gzip, const std::string* data_file) {
+    Vec3i d = volume.dims();
+    Vec3f s = volume.spacing();
+    std::string text = str_cat(
+        "NRRD0004\n", "# Written by VolVis\n", "type: ", nrrd_type_name(volume.type()),
+        "\n", "dimension: 3\n", "sizes: ", d.x, " ", d.y, " ", d.z, "\n",
+        "spacings: ", exact_float_text(s.x), " ", exact_float_text(s.y), " ",
+        exact_float_text(s.z), "\n", "kinds: domain domain domain\n", "endian: little\n",
+        "encoding: ", gzip ? "gzip" : "raw", "\n");
+    if (data_file) return text + "data file: " + *data_file + "\n";
+    return text + "\n";  // the blank line before attached data
+}
+
+void write_data(std::ostream& out, const Volume& volume, bool gzip) {
+    if (!gzip) return write_voxels(out, volume, ByteOrder::Little);
+    write_deflated(out, Container::Gzip,
+                   [&](std::ostream& s) { write_voxels(s, volume, ByteOrder::Little); });
+}
+
+}  // namespace
+
+bool sniff_nrrd(std::span<const std::byte> head, std::uint64_t) {
+    if (head.size() < 8) return false;
+    std::string_view start(reinterpret_cast<const char*>(head.data()), 8);
+    return is_magic(start);
+}
+
+Volume read_nrrd(const std::string& path, const ReadOptions& options) {
+    std::uint64_t size = file_size(path);
+    NrrdHeader header = parse_header(path, size);
+    NrrdLayout layout = check_header(header, path);
+    std::ifstream in;
+    DataStart start = locate_data(header, path, size, in);
+    Volume volume = layout.encoding == Encoding::Raw
+                        ? read_raw_data(header, layout, path, start, in, options)
+                        : read_gzip_data(layout, path, start, in, options);
+    volume.set_spacing(layout.spacing);
+    return volume;
+}
+
+void write_nrrd(const Volume& volume, const std::string& path,
+                const WriteOptions& options) {
+    std::filesystem::path target(path);
+    if (lowercase(target.extension().string()) != ".nhdr") {
+        AtomicFile file(path);
+        file.stream() << header_text(volume, options.gzip, nullptr);
+        write_data(file.stream(), volume, options.gzip);
+        file.commit();
+        return;
+    }
+    std::string data_name = target.stem().string() + (options.gzip ? ".raw.gz" : ".raw");
+    AtomicFile data(path_beside(path, data_name));
+    write_data(data.stream(), volume, options.gzip);
+    data.commit();
+    AtomicFile header(path);
+    header.stream() << header_text(volume, options.gzip, &data_name);
+    header.commit();
+}
+
+}  // namespace volvis::io
