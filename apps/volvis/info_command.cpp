@@ -1,25 +1,95 @@
+#include <cmath>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "commands.h"
+#include "volume_options.h"
 #include "volvis/io/volume_io.h"
+#include "volvis/volume/statistics.h"
 
 namespace volvis::cli {
 
+namespace {
+
+constexpr int kHistogramBins = 16;
+constexpr int kBarWidth = 40;
+
+struct InfoArguments {
+    std::string path;
+    bool json = false;
+    VolumeOptions volume;
+};
+
+// Bars are log-scaled: CT and simulation volumes are mostly background, and linear bars
+// would show one full bar and fifteen empty ones.
+int bar_length(std::uint64_t count, std::uint64_t max_count) {
+    if (count == 0) return 0;
+    double scale = std::log1p(double(count)) / std::log1p(double(max_count));
+    return std::max(1, int(std::lround(scale * kBarWidth)));
+}
+
+void print_text(const std::string& path, const Volume& volume, double mean,
+                const Histogram1D& histogram) {
+    Vec3i d = volume.dims();
+    Vec3f s = volume.spacing();
+    std::printf("file:    %s\n", path.c_str());
+    std::printf("dims:    %d x %d x %d\n", d.x, d.y, d.z);
+    std::printf("spacing: %g x %g x %g\n", s.x, s.y, s.z);
+    std::printf("type:    %s\n", std::string(to_string(volume.type())).c_str());
+    std::printf("range:   %g .. %g\n", volume.range().min, volume.range().max);
+    std::printf("mean:    %g\n", mean);
+    std::printf("histogram (%d bins, bars log-scaled):\n", histogram.bin_count());
+    for (int i = 0; i < histogram.bin_count(); ++i) {
+        std::uint64_t count = histogram.count(i);
+        std::printf(
+            "  %12g .. %-12g %12llu %s\n", histogram.lower(i), histogram.lower(i + 1),
+            static_cast<unsigned long long>(count),
+            std::string(std::size_t(bar_length(count, histogram.max_count())), '#')
+                .c_str());
+    }
+}
+
+void print_json(const std::string& path, const Volume& volume, double mean,
+                const Histogram1D& histogram) {
+    Vec3i d = volume.dims();
+    Vec3f s = volume.spacing();
+    nlohmann::ordered_json bins = nlohmann::ordered_json::array();
+    for (int i = 0; i < histogram.bin_count(); ++i)
+        bins.push_back({{"lower", histogram.lower(i)},
+                        {"upper", histogram.lower(i + 1)},
+                        {"count", histogram.count(i)}});
+    nlohmann::ordered_json info = {
+        {"file", path},
+        {"dims", {d.x, d.y, d.z}},
+        {"spacing", {s.x, s.y, s.z}},
+        {"type", to_string(volume.type())},
+        {"range", {{"min", volume.range().min}, {"max", volume.range().max}}},
+        {"mean", mean},
+        {"histogram", bins},
+    };
+    std::printf("%s\n", info.dump(2).c_str());
+}
+
+}  // namespace
+
 void add_info_command(CLI::App& app) {
-    auto* cmd = app.add_subcommand(
-        "info", "Print the dimensions, spacing, type and range of a volume");
-    auto path = std::make_shared<std::string>();
-    cmd->add_option("volume", *path, "Volume file or builtin:NAME[:N]")->required();
-    cmd->callback([path] {
-        Volume volume = io::read_volume(*path);
-        Vec3i d = volume.dims();
-        Vec3f s = volume.spacing();
-        std::printf("file:    %s\n", path->c_str());
-        std::printf("dims:    %d x %d x %d\n", d.x, d.y, d.z);
-        std::printf("spacing: %g x %g x %g\n", s.x, s.y, s.z);
-        std::printf("type:    %s\n", std::string(to_string(volume.type())).c_str());
-        std::printf("range:   %g .. %g\n", volume.range().min, volume.range().max);
+    auto* cmd = app.add_subcommand("info",
+                                   "Print the dimensions, spacing, type, value range, "
+                                   "mean and histogram of a volume");
+    auto args = std::make_shared<InfoArguments>();
+    cmd->add_option("volume", args->path, "Volume file, slice stack or builtin:NAME[:N]")
+        ->required();
+    cmd->add_flag("--json", args->json, "Print the same as JSON");
+    args->volume.add_to(*cmd);
+    cmd->callback([args] {
+        Volume volume = io::read_volume(args->path, args->volume.read_options());
+        double mean = mean_value(volume);
+        Histogram1D histogram = Histogram1D::of(volume, kHistogramBins);
+        if (args->json)
+            print_json(args->path, volume, mean, histogram);
+        else
+            print_text(args->path, volume, mean, histogram);
     });
 }
 

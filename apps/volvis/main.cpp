@@ -8,6 +8,7 @@ int main(int argc, char** argv) {
     CLI::App app{"VolVis: direct volume rendering on the CPU"};
     app.require_subcommand(1);
     volvis::cli::add_info_command(app);
+    volvis::cli::add_convert_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

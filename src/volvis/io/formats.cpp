@@ -1,6 +1,10 @@
 // The table of volume formats. Each format lives in its own file and adds its entry here.
 #include "volvis/io/volume_io.h"
 
+#include "volvis/io/fld.h"
+#include "volvis/io/raw.h"
+#include "volvis/io/tuwien_dat.h"
+#include "volvis/io/voreen_dat.h"
 #include "volvis/io/metaimage.h"
 #include "volvis/io/nrrd.h"
 
@@ -8,8 +12,16 @@ namespace volvis::io {
 
 std::span<const VolumeFormat> volume_formats() {
     static const std::vector<VolumeFormat> formats = {
+        {"AVS field", {".fld"}, sniff_fld, read_fld, write_fld},
         {"NRRD", {".nrrd", ".nhdr"}, sniff_nrrd, read_nrrd, write_nrrd},
         {"MetaImage", {".mha", ".mhd"}, sniff_metaimage, read_metaimage, write_metaimage},
+        // Keep these last, in this order. TU Wien .dat has no magic, only its exact size, so
+        // every format with real magic is tried first; it also comes before the Voreen header
+        // so that a .dat nobody recognised goes to its reader, whose messages fit both kinds.
+        // Raw data has no magic at all and is read only with a layout given.
+        {"TU Wien dat", {".dat"}, sniff_tuwien_dat, read_tuwien_dat, nullptr},
+        {"Voreen header", {".dat"}, sniff_voreen_dat, read_voreen_dat, write_voreen_dat},
+        {"raw", {".raw"}, nullptr, read_raw, write_raw},
     };
     return formats;
 }

@@ -22,8 +22,7 @@ namespace {
 
 using nlohmann::json;
 
-// ---- Paths and errors
-// -------------------------------------------------------------------
+// ---- Paths and errors -----------------------------------------------------------------
 
 std::string member_path(std::string_view path, std::string_view key) {
     return path.empty() ? std::string(key) : str_cat(path, ".", key);
@@ -38,8 +37,7 @@ std::string element_path(std::string_view path, std::size_t index) {
     throw Error(path, problem);
 }
 
-// ---- Value ranges
-// -----------------------------------------------------------------------
+// ---- Value ranges ---------------------------------------------------------------------
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -78,8 +76,7 @@ constexpr Bounds kEnhancementFactor{0, 10};
 constexpr Bounds kEnhancementExponent{0, 100};
 constexpr int kMaxImageSize = 16384;
 
-// ---- Reading leaf values
-// ----------------------------------------------------------------
+// ---- Reading leaf values --------------------------------------------------------------
 
 float read_float(const json& j, const std::string& path, const Bounds& bounds) {
     if (!j.is_number()) fail(path, "expected a number");
@@ -171,9 +168,7 @@ void read_value(const json& j, const std::string& path, TransferFunction2D& tf) 
     tf = transfer_function_2d_from_json(j, path);
 }
 
-// ---- Objects
-// ----------------------------------------------------------------------------
-
+// ---- Objects --------------------------------------------------------------------------
 // Reads the keys of one JSON object into fields, each through read_value with the key's
 // path; finish() then rejects the keys no field asked for.
 class ObjectReader {
@@ -209,9 +204,7 @@ class ObjectReader {
     std::vector<std::string_view> known_;
 };
 
-// ---- Writing leaf values
-// ----------------------------------------------------------------
-
+// ---- Writing leaf values --------------------------------------------------------------
 // The shortest decimal that reads back as the same float, so that 0.95f is written as
 // 0.95 rather than 0.949999988079071.
 double to_json_value(float v) {
@@ -252,9 +245,8 @@ class ObjectWriter {
     json json_ = json::object();
 };
 
-// ---- Field lists
-// ------------------------------------------------------------------------ One list per
-// struct serves both reading and writing, so the two cannot drift apart.
+// ---- Field lists ----------------------------------------------------------------------
+// One list per struct serves both reading and writing, so the two cannot drift apart.
 
 template <typename V>
 void visit_fields(LookAt& s, V& v) {
@@ -384,9 +376,7 @@ concept HasFields = requires(S& s, ObjectReader& r) {
     visit_fields(s, r);
 };
 
-// ---- Rules across fields
-// ----------------------------------------------------------------
-
+// ---- Rules across fields --------------------------------------------------------------
 // Most structs have none.
 template <typename S>
 void check_fields(const S&, const ObjectReader&) {}
@@ -425,8 +415,7 @@ void check_look_at(const LookAt& look_at, const std::string& path) {
              "must be non-zero and not parallel to target - eye");
 }
 
-// ---- Reading composite values
-// -----------------------------------------------------------
+// ---- Reading composite values ---------------------------------------------------------
 
 template <HasFields S>
 void read_value(const json& j, const std::string& path, S& s) {
@@ -492,8 +481,7 @@ void check_distinct_values(const std::vector<ControlPoint>& points,
     }
 }
 
-// ---- Writing composite values
-// -----------------------------------------------------------
+// ---- Writing composite values ---------------------------------------------------------
 
 template <HasFields S>
 json to_json_value(const S& s) {
@@ -518,8 +506,7 @@ json to_json_value(const std::vector<T>& elements) {
 json to_json_value(const TransferFunction1D& tf) { return to_json_value(tf.points()); }
 json to_json_value(const TransferFunction2D& tf) { return to_json_value(tf.widgets()); }
 
-// ---- Field access, once every overload is declared
-// ---------------------------------------
+// ---- Field access, once every overload is declared ------------------------------------
 
 template <typename T, typename... Extra>
 void ObjectReader::operator()(std::string_view key, T& field, const Extra&... extra) {
@@ -533,9 +520,7 @@ void ObjectWriter::operator()(std::string_view key, const T& field, const Extra&
     json_[std::string(key)] = to_json_value(field);
 }
 
-// ---- Files
-// ------------------------------------------------------------------------------
-
+// ---- Files ----------------------------------------------------------------------------
 // nlohmann's messages start "[json.exception.parse_error.101] "; keep what follows, on
 // one line.
 std::string parse_problem(const json::parse_error& e) {
@@ -582,8 +567,7 @@ void write_json_file(const json& j, const std::string& path) {
 
 }  // namespace
 
-// ---- Public API
-// -------------------------------------------------------------------------
+// ---- Public API -----------------------------------------------------------------------
 
 nlohmann::json scene_to_json(const Scene& scene) { return to_json_value(scene); }
 

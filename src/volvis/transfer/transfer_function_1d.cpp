@@ -73,8 +73,7 @@ std::vector<Rgba> TransferFunction1D::lookup_table(float lo, float hi, int n) co
     return table;
 }
 
-// ---- Presets
-// ----------------------------------------------------------------------------
+// ---- Presets --------------------------------------------------------------------------
 //
 // A preset lists points in data units. Points the preset anchors to the range ends come
 // first, so that where a fixed point coincides with an end the end wins. The function is
@@ -112,8 +111,9 @@ bool is_ct_like(ValueRange range) {
 
 std::vector<ControlPoint> ct_points(ValueRange range, std::vector<ControlPoint> points) {
     if (is_ct_like(range)) return points;
-    float scale = (range.max - range.min) / kCtReferenceMax;
-    for (ControlPoint& p : points) p.value = range.min + p.value * scale;
+    // std::lerp is exact at the ends, so the reference maximum lands on the range's.
+    for (ControlPoint& p : points)
+        p.value = std::lerp(range.min, range.max, p.value / kCtReferenceMax);
     return points;
 }
 
