@@ -1,5 +1,6 @@
 #include "volvis/io/nrrd.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -33,32 +34,22 @@ struct NrrdHeader {
     std::optional<std::string> data_file;
     std::int64_t line_skip = 0;
     std::int64_t byte_skip = 0;
-    std::optional<std::uint64_t>
-        attached_data_offset;  // set when a blank line ends the header
+    // Set when a blank line ends the header: where attached data begins.
+    std::optional<std::uint64_t> attached_data_offset;
 };
 
 // The standard fields that carry nothing a Volume holds, spaces removed.
-const std::set<std::string, std::less<>> kIgnoredFields = {"content",
-                                                           "number",
-                                                           "blocksize",
-                                                           "space",
-                                                           "spacedimension",
-                                                           "spaceorigin",
-                                                           "spaceunits",
-                                                           "measurementframe",
-                                                           "thicknesses",
-                                                           "axismins",
-                                                           "axismaxs",
-                                                           "centers",
-                                                           "centerings",
-                                                           "labels",
-                                                           "units",
-                                                           "kinds",
-                                                           "min",
-                                                           "max",
-                                                           "oldmin",
-                                                           "oldmax",
-                                                           "sampleunits"};
+// clang-format off
+constexpr std::string_view kIgnoredFields[] = {
+    "content", "number", "blocksize", "space", "spacedimension", "spaceorigin",
+    "spaceunits", "measurementframe", "thicknesses", "axismins", "axismaxs", "centers",
+    "centerings", "labels", "units", "kinds", "min", "max", "oldmin", "oldmax",
+    "sampleunits"};
+// clang-format on
+
+bool is_ignored_field(std::string_view field) {
+    return std::ranges::find(kIgnoredFields, field) != std::end(kIgnoredFields);
+}
 
 std::optional<VoxelType> nrrd_voxel_type(std::string_view name) {
     std::string n = lowercase(name);
@@ -189,7 +180,7 @@ bool parse_field(NrrdHeader& h, const std::string& path, const std::string& fiel
         h.byte_skip = int_field(path, "byte skip", value);
         if (h.byte_skip < -1) throw_field(path, "byte skip", "must be -1 or more");
     } else {
-        return kIgnoredFields.contains(field);
+        return is_ignored_field(field);
     }
     return true;
 }
@@ -212,7 +203,7 @@ void parse_line(NrrdHeader& h, std::set<std::string>& seen, const std::string& p
                                   quoted_excerpt(line)));
     std::string_view name = line.substr(0, colon);
     std::string field = normalized_field(name);
-    if (!kIgnoredFields.contains(field) && !seen.insert(field).second)
+    if (!is_ignored_field(field) && !seen.insert(field).second)
         throw Error(path, str_cat("field ", quoted_excerpt(name), " appears twice"));
     if (!parse_field(h, path, field, trim(line.substr(colon + 2))))
         throw Error(path,
