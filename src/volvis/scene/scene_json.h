@@ -40,11 +40,12 @@
 // Colours are arrays of numbers in [0, 1]; every number must be finite. A transfer
 // function is an array of points (at least 2, distinct values; [] is the unset function
 // that the renderer fills from a preset) or an object {"points": [...]}; each point needs
-// "value" and "color". A 2D widget needs "base"; its other keys default as in
-// TriangleWidget, with radius > 0 and 0 <= gradient_min <= gradient_max. Unknown keys,
-// wrong types and values out of range throw Error naming the JSON path, e.g.
-// "shading.phong.ks: must be within [0, 1]" or "transfer_function[2].color: expected 4
-// numbers". Files may contain // and /* */ comments.
+// "value" and "color". A 2D function is an array of widgets (or {"widgets": [...]}); a
+// widget needs "base", its other keys default as in TriangleWidget, with radius > 0 and
+// 0 <= gradient_min <= gradient_max. Unknown keys, wrong types and values out of range
+// throw Error naming the JSON path, e.g. "shading.phong.ks: must be within [0, 1]" or
+// "transfer_function[2].color: expected 4 numbers". Files may contain // and /* */
+// comments.
 #pragma once
 
 #include <nlohmann/json.hpp>

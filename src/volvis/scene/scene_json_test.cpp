@@ -265,6 +265,19 @@ TEST(TransferFunctionJson, AcceptsAnObjectWithPointsAndPrefixesThePath) {
     EXPECT_EQ(transfer_function_to_json(tf), j.parse(str_cat("[", kTwoPoints, "]")));
 }
 
+TEST(TransferFunctionJson, TwoDimensionalAcceptsAnObjectWithWidgets) {
+    json j = json::parse(R"({"widgets": [{"base": 4, "opacity": 0.5}]})");
+    TriangleWidget expected;
+    expected.base = 4.f;
+    expected.opacity = 0.5f;
+    EXPECT_EQ(transfer_function_2d_from_json(j, "w").widgets(),
+              std::vector<TriangleWidget>{expected});
+    j["widgets"][0]["radius"] = -2;
+    EXPECT_EQ(error_of([&] { transfer_function_2d_from_json(j, "w"); }),
+              "w.widgets[0].radius: must be positive");
+    EXPECT_TRUE(transfer_function_from_json(json::object(), "").empty());
+}
+
 TEST(SceneFile, ReadsPartialFilesWithComments) {
     testing::ScratchDir dir;
     std::string path = dir.file("scene.json");
