@@ -31,6 +31,24 @@ find_package(PNG REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(GTest REQUIRED)
+find_package(TIFF REQUIRED)
+# Debian's GDCM config lists every program of the separate gdcm-tools package as missing, at
+# STATUS level; keep that out of the configure output.
+set(VOLVIS_SAVED_LOG_LEVEL "${CMAKE_MESSAGE_LOG_LEVEL}")
+set(CMAKE_MESSAGE_LOG_LEVEL NOTICE)
+find_package(GDCM 3.0 REQUIRED CONFIG)
+set(CMAKE_MESSAGE_LOG_LEVEL "${VOLVIS_SAVED_LOG_LEVEL}")
+# Debian's NIFTI config names library paths that do not exist, so find the NIfTI-2 library
+# (which reads NIfTI-1 as well) directly.
+find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)
+find_library(NIFTI2_LIBRARY nifti2 REQUIRED)
+find_library(ZNZ_LIBRARY znz REQUIRED)
+add_library(VolVis::nifti2 UNKNOWN IMPORTED)
+set_target_properties(VolVis::nifti2 PROPERTIES
+    IMPORTED_LOCATION "${NIFTI2_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${NIFTI_INCLUDE_DIR}"
+    INTERFACE_COMPILE_DEFINITIONS HAVE_ZLIB
+    INTERFACE_LINK_LIBRARIES "${ZNZ_LIBRARY};ZLIB::ZLIB")
 
 # The library: every .cpp under src/volvis except the tests beside them.
 file(GLOB_RECURSE VOLVIS_SOURCES CONFIGURE_DEPENDS src/volvis/*.cpp)
@@ -42,6 +60,8 @@ set_target_properties(volvis_lib PROPERTIES OUTPUT_NAME volvis)
 target_include_directories(volvis_lib PUBLIC src)
 target_link_libraries(volvis_lib PUBLIC Threads::Threads ZLIB::ZLIB PNG::PNG
                                         nlohmann_json::nlohmann_json)
+# The DICOM, NIfTI and TIFF readers; public because the tests write their inputs with them.
+target_link_libraries(volvis_lib PUBLIC gdcmMSFF VolVis::nifti2 TIFF::TIFF)
 
 file(GLOB VOLVIS_APP_SOURCES CONFIGURE_DEPENDS apps/volvis/*.cpp)
 add_executable(volvis ${VOLVIS_APP_SOURCES})

@@ -7,6 +7,7 @@
 #include "volvis/io/voreen_dat.h"
 #include "volvis/io/metaimage.h"
 #include "volvis/io/nrrd.h"
+#include "volvis/io/dicom.h"
 
 namespace volvis::io {
 
@@ -15,6 +16,9 @@ std::span<const VolumeFormat> volume_formats() {
         {"AVS field", {".fld"}, sniff_fld, read_fld, write_fld},
         {"NRRD", {".nrrd", ".nhdr"}, sniff_nrrd, read_nrrd, write_nrrd},
         {"MetaImage", {".mha", ".mhd"}, sniff_metaimage, read_metaimage, write_metaimage},
+        // DICOM and TIFF also read folders: a series, numbered single-page slices.
+        {"DICOM series", {".dcm", ".dicom"}, sniff_dicom, read_dicom, nullptr,
+         sniff_dicom_folder},
         // Keep these last, in this order. TU Wien .dat has no magic, only its exact size, so
         // every format with real magic is tried first; it also comes before the Voreen header
         // so that a .dat nobody recognised goes to its reader, whose messages fit both kinds.

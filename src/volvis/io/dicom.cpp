@@ -1,0 +1,462 @@
+#include "volvis/io/dicom.h"
+
+#include <gdcmAttribute.h>
+#include <gdcmImageReader.h>
+#include <gdcmScanner.h>
+#include <gdcmTrace.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "volvis/io/rescale.h"
+#include "volvis/io/voxel_data.h"
+#include "volvis/util/error.h"
+
+namespace volvis::io {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const gdcm::Tag kSeriesUid(0x0020, 0x000e);
+const gdcm::Tag kSeriesDescription(0x0008, 0x103e);
+const gdcm::Tag kImagePosition(0x0020, 0x0032);     // Image Position (Patient)
+const gdcm::Tag kImageOrientation(0x0020, 0x0037);  // Image Orientation (Patient)
+const gdcm::Tag kRows(0x0028, 0x0010);              // only images have it
+
+using Vec3d = std::array<double, 3>;
+
+double dot(const Vec3d& a, const Vec3d& b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+Vec3d cross(const Vec3d& a, const Vec3d& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0]};
+}
+
+std::string file_name(const std::string& path) {
+    return fs::path(path).filename().string();
+}
+
+// A DICOM string value without the padding spaces.
+std::string trimmed(const char* value) {
+    std::string s = value ? value : "";
+    auto first = s.find_first_not_of(' ');
+    if (first == std::string::npos) return "";
+    return s.substr(first, s.find_last_not_of(' ') - first + 1);
+}
+
+// The numbers of a multi-valued decimal string such as "-125.0\-125.0\37.5".
+std::vector<double> numbers(const char* value) {
+    std::vector<double> result;
+    if (!value) return result;
+    for (const char* at = value; *at;) {
+        char* end = nullptr;
+        double v = std::strtod(at, &end);
+        if (end == at) return {};
+        result.push_back(v);
+        at = end + std::strspn(end, " ");
+        if (*at == '\\') ++at;
+    }
+    return result;
+}
+
+bool has_dicom_preamble(const fs::path& file) {
+    char magic[4] = {};
+    std::ifstream in(file, std::ios::binary);
+    in.seekg(128);
+    in.read(magic, sizeof magic);
+    return in && std::memcmp(magic, "DICM", sizeof magic) == 0;
+}
+
+// The regular files directly in the folder, sorted by name so that messages are stable.
+std::vector<std::string> regular_files(const std::string& folder) {
+    std::error_code ec;
+    std::vector<std::string> files;
+    for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec))
+        if (entry.is_regular_file()) files.push_back(entry.path().string());
+    if (ec) throw Error(folder, str_cat("cannot list the folder: ", ec.message()));
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+struct Series {
+    std::string uid, description;
+    std::vector<std::string> files;
+};
+
+// Groups the image files by Series Instance UID, in the order each series is first seen.
+// Files that are not DICOM, or DICOM but not images (DICOMDIR, reports), are left out.
+std::vector<Series> group_series(const gdcm::Scanner& scanner,
+                                 const std::vector<std::string>& files) {
+    std::vector<Series> all;
+    for (const std::string& file : files) {
+        const char* uid = scanner.GetValue(file.c_str(), kSeriesUid);
+        if (!uid || !scanner.GetValue(file.c_str(), kRows)) continue;
+        std::string key = trimmed(uid);
+        auto it = std::find_if(all.begin(), all.end(),
+                               [&](const Series& s) { return s.uid == key; });
+        if (it == all.end()) {
+            all.push_back(
+                {key, trimmed(scanner.GetValue(file.c_str(), kSeriesDescription)), {}});
+            it = all.end() - 1;
+        }
+        it->files.push_back(file);
+    }
+    return all;
+}
+
+// "UID "description" (N slices); ..." for messages.
+std::string describe(const std::vector<Series>& all) {
+    std::string list;
+    for (const Series& s : all)
+        list += str_cat(list.empty() ? "" : "; ", s.uid, " \"", s.description, "\" (",
+                        s.files.size(), s.files.size() == 1 ? " file)" : " files)");
+    return list;
+}
+
+const Series& choose_series(const std::string& path, const std::vector<Series>& all,
+                            const std::string& wanted) {
+    if (all.empty())
+        throw Error(path, "no DICOM images in this folder (subfolders are not searched)");
+    if (!wanted.empty()) {
+        for (const Series& s : all)
+            if (s.uid == wanted) return s;
+        throw Error(path,
+                    str_cat("no DICOM series ", wanted, " here; found: ", describe(all)));
+    }
+    if (all.size() == 1) return all.front();
+    throw Error(path,
+                str_cat("folder holds ", all.size(),
+                        " DICOM series; choose one with --series UID: ", describe(all)));
+}
+
+struct SliceOrder {
+    std::vector<std::string> files;  // along the slice normal
+    double spacing = 0.0;            // between slices; 0 for a single file
+};
+
+// Relative differences in slice gaps below this are rounding in the decimal positions.
+constexpr double kSpacingTolerance = 0.02;
+
+// Orders the files by Image Position (Patient) along the normal of the Image Orientation
+// (Patient), the only order DICOM defines: file names and Instance Numbers may be
+// anything.
+SliceOrder order_slices(const std::string& path, const gdcm::Scanner& scanner,
+                        const Series& series) {
+    if (series.files.size() == 1) return {series.files, 0.0};
+    std::vector<double> orientation;
+    Vec3d normal{};
+    std::vector<std::pair<double, std::string>> along;
+    for (const std::string& file : series.files) {
+        std::vector<double> o =
+            numbers(scanner.GetValue(file.c_str(), kImageOrientation));
+        std::vector<double> p = numbers(scanner.GetValue(file.c_str(), kImagePosition));
+        if (o.size() != 6 || p.size() != 3)
+            throw Error(file,
+                        "no Image Position/Orientation (Patient) to order the slices by");
+        if (orientation.empty()) {
+            orientation = o;
+            normal = cross({o[0], o[1], o[2]}, {o[3], o[4], o[5]});
+        }
+        for (int i = 0; i < 6; ++i)
+            if (std::abs(o[i] - orientation[i]) > 1e-4)
+                throw Error(file,
+                            "slice orientation differs from the rest of the series");
+        along.emplace_back(dot({p[0], p[1], p[2]}, normal), file);
+    }
+    std::sort(along.begin(), along.end());
+    auto name = [&](std::size_t i) { return file_name(along[i].second); };
+    for (std::size_t i = 1; i < along.size(); ++i)
+        if (along[i].first - along[i - 1].first < 1e-4)
+            throw Error(path, str_cat("slices ", name(i - 1), " and ", name(i),
+                                      " lie at the same position ", along[i].first,
+                                      " mm (more than one volume in the series?)"));
+    double spacing =
+        (along.back().first - along.front().first) / double(along.size() - 1);
+    for (std::size_t i = 1; i < along.size(); ++i) {
+        double gap = along[i].first - along[i - 1].first;
+        if (std::abs(gap - spacing) > kSpacingTolerance * spacing)
+            throw Error(
+                path, str_cat("uneven slice spacing: ", gap, " mm between ", name(i - 1),
+                              " and ", name(i), ", ", spacing, " mm on average"));
+    }
+    SliceOrder order{{}, spacing};
+    for (auto& [position, file] : along) order.files.push_back(std::move(file));
+    return order;
+}
+
+// Calls f(T{}) with T the C++ type of the stored pixel values (8, 16 or 32 bits).
+template <typename F>
+void visit_stored_type(const gdcm::PixelFormat& format, F&& f) {
+    bool is_signed = format.GetPixelRepresentation() == 1;
+    switch (format.GetBitsAllocated()) {
+        case 8:
+            return is_signed ? f(std::int8_t{}) : f(std::uint8_t{});
+        case 16:
+            return is_signed ? f(std::int16_t{}) : f(std::uint16_t{});
+        default:
+            return is_signed ? f(std::int32_t{}) : f(std::uint32_t{});
+    }
+}
+
+// Keeps the Bits Stored low bits of each value, sign-extended for signed data: the bits
+// above them may hold overlays or noise.
+template <typename T>
+void keep_stored_bits(std::span<T> values, int bits) {
+    using U = std::make_unsigned_t<T>;
+    if (bits >= int(8 * sizeof(T))) return;
+    const U mask = U((U(1) << bits) - 1), sign = U(U(1) << (bits - 1));
+    for (T& v : values) {
+        U u = U(U(v) & mask);
+        if (std::is_signed_v<T> && (u & sign)) u = U(u | U(~mask));
+        v = T(u);
+    }
+}
+
+struct DecodedSlice {
+    unsigned columns = 0, rows = 0, frames = 0;
+    gdcm::PixelFormat format;
+    std::vector<char> stored;  // the decoded pixel data
+    double min = 0.0, max = 0.0;
+    Rescale rescale;
+    Vec3d spacing{1.0, 1.0, 1.0};
+};
+
+bool has_value(const gdcm::DataSet& ds, const gdcm::Tag& tag) {
+    return ds.FindDataElement(tag) && !ds.GetDataElement(tag).IsEmpty();
+}
+
+// GDCM ignores the Rescale attributes of some SOP classes (MR among them), so the file's
+// own values win; GDCM's cover multi-frame files, which keep them in functional groups.
+Rescale rescale_of(const std::string& file, const gdcm::DataSet& ds,
+                   const gdcm::Image& image) {
+    Rescale rescale{image.GetSlope(), image.GetIntercept()};
+    gdcm::Attribute<0x0028, 0x1053> slope;
+    gdcm::Attribute<0x0028, 0x1052> intercept;
+    if (has_value(ds, slope.GetTag())) {
+        slope.SetFromDataSet(ds);
+        rescale.slope = slope.GetValue();
+    }
+    if (has_value(ds, intercept.GetTag())) {
+        intercept.SetFromDataSet(ds);
+        rescale.intercept = intercept.GetValue();
+    }
+    if (rescale.slope == 0.0 || !std::isfinite(rescale.slope) ||
+        !std::isfinite(rescale.intercept))
+        throw Error(file, str_cat("invalid Rescale Slope ", rescale.slope,
+                                  " / Intercept ", rescale.intercept));
+    return rescale;
+}
+
+void check_pixel_format(const std::string& file, const gdcm::Image& image) {
+    const gdcm::PixelFormat& f = image.GetPixelFormat();
+    gdcm::PhotometricInterpretation pi = image.GetPhotometricInterpretation();
+    if (pi != gdcm::PhotometricInterpretation::MONOCHROME2 || f.GetSamplesPerPixel() != 1)
+        throw Error(file, str_cat("unsupported photometric interpretation ",
+                                  gdcm::PhotometricInterpretation::GetPIString(pi),
+                                  " (only MONOCHROME2 greyscale is read)"));
+    unsigned bits = f.GetBitsAllocated();
+    bool is_float = f.GetScalarType() == gdcm::PixelFormat::FLOAT16 ||
+                    f.GetScalarType() == gdcm::PixelFormat::FLOAT32 ||
+                    f.GetScalarType() == gdcm::PixelFormat::FLOAT64;
+    if ((bits != 8 && bits != 16 && bits != 32) || is_float)
+        throw Error(
+            file, str_cat("unsupported pixel data: ", f.GetScalarTypeAsString(), " with ",
+                          bits, " bits allocated (8, 16 and 32-bit integers are read)"));
+    if (f.GetBitsStored() == 0 || f.GetBitsStored() > bits ||
+        f.GetHighBit() + 1 != f.GetBitsStored())
+        throw Error(file, str_cat("unsupported bit layout: Bits Stored ",
+                                  f.GetBitsStored(), ", High Bit ", f.GetHighBit()));
+}
+
+// GDCM reads uncompressed Pixel Data cut short by the end of the file and says so only in
+// a warning, so the warnings of a read are kept to look for that one. (GDCM's warning
+// settings are global: DICOM files are not read from several threads at once.)
+class WarningLog {
+  public:
+    WarningLog() : previous_(gdcm::Trace::GetWarningStream()) {
+        gdcm::Trace::SetWarningStream(log_);
+        gdcm::Trace::WarningOn();
+    }
+    ~WarningLog() {
+        gdcm::Trace::WarningOff();
+        gdcm::Trace::SetWarningStream(previous_);
+    }
+    WarningLog(const WarningLog&) = delete;
+    WarningLog& operator=(const WarningLog&) = delete;
+
+    bool mentions(const std::string& text) const {
+        return log_.str().find(text) != std::string::npos;
+    }
+
+  private:
+    std::ostream& previous_;
+    std::ostringstream log_;
+};
+
+DecodedSlice decode_slice(const std::string& file) {
+    gdcm::ImageReader reader;
+    reader.SetFileName(file.c_str());
+    {
+        WarningLog warnings;
+        if (!reader.Read())
+            throw Error(file, "cannot read the DICOM image (damaged or truncated?)");
+        if (warnings.mentions("Incomplete Pixel Data"))
+            throw Error(file, "truncated: the pixel data ends early");
+    }
+    const gdcm::Image& image = reader.GetImage();
+    check_pixel_format(file, image);
+    DecodedSlice slice;
+    slice.columns = image.GetDimension(0);
+    slice.rows = image.GetDimension(1);
+    slice.frames = image.GetNumberOfDimensions() == 3 ? image.GetDimension(2) : 1;
+    slice.format = image.GetPixelFormat();
+    std::uint64_t bytes = std::uint64_t(slice.columns) * slice.rows * slice.frames *
+                          (slice.format.GetBitsAllocated() / 8);
+    if (bytes == 0 || image.GetBufferLength() != bytes)
+        throw Error(file, str_cat("pixel data holds ", image.GetBufferLength(),
+                                  " bytes, ", slice.columns, " x ", slice.rows, " x ",
+                                  slice.frames, " pixels need ", bytes));
+    slice.stored.resize(bytes);
+    if (!image.GetBuffer(slice.stored.data()))
+        throw Error(
+            file,
+            str_cat("cannot decode the pixel data (transfer syntax ",
+                    gdcm::TransferSyntax::GetTSString(image.GetTransferSyntax()), ")"));
+    visit_stored_type(slice.format, [&](auto zero) {
+        using T = decltype(zero);
+        std::span<T> values(reinterpret_cast<T*>(slice.stored.data()), bytes / sizeof(T));
+        keep_stored_bits(values, slice.format.GetBitsStored());
+        auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+        slice.min = double(*lo);
+        slice.max = double(*hi);
+    });
+    slice.rescale = rescale_of(file, reader.GetFile().GetDataSet(), image);
+    for (int i = 0; i < 3; ++i) {
+        double s = image.GetSpacing(i);
+        slice.spacing[i] = std::isfinite(s) && s > 0 ? s : 1.0;  // missing: unit spacing
+    }
+    return slice;
+}
+
+void check_same_layout(const std::string& file, const DecodedSlice& slice,
+                       const DecodedSlice& first) {
+    if (slice.columns != first.columns || slice.rows != first.rows || slice.frames != 1 ||
+        slice.format != first.format)
+        throw Error(
+            file, str_cat("slice is ", slice.columns, " x ", slice.rows, " x ",
+                          slice.frames, " ", slice.format.GetScalarTypeAsString(),
+                          ", the series' first ", first.columns, " x ", first.rows, " x ",
+                          first.frames, " ", first.format.GetScalarTypeAsString()));
+}
+
+// The stored type itself when nothing is rescaled and VolVis has it; otherwise int16 or
+// float32, whichever holds every rescaled value.
+VoxelType choose_voxel_type(const std::vector<DecodedSlice>& slices) {
+    const gdcm::PixelFormat& f = slices.front().format;
+    bool identity = true, integral = true;
+    double min = HUGE_VAL, max = -HUGE_VAL;
+    for (const DecodedSlice& s : slices) {
+        identity = identity && s.rescale.identity();
+        integral = integral && s.rescale.integral();
+        double a = s.rescale(s.min), b = s.rescale(s.max);
+        min = std::min({min, a, b});
+        max = std::max({max, a, b});
+    }
+    bool is_signed = f.GetPixelRepresentation() == 1;
+    if (identity && f.GetBitsAllocated() == 8 && !is_signed) return VoxelType::UInt8;
+    if (identity && f.GetBitsAllocated() == 16)
+        return is_signed ? VoxelType::Int16 : VoxelType::UInt16;
+    return rescaled_type(min, max, integral);
+}
+
+Volume decode_series(const std::string& path, const SliceOrder& order,
+                     const ReadOptions& options) {
+    // Every slice stays decoded until the voxel type is known, which takes all of them.
+    std::vector<DecodedSlice> slices;
+    for (const std::string& file : order.files) {
+        slices.push_back(decode_slice(file));
+        if (slices.size() == 1)
+            check_memory_budget(path, slices.front().stored.size() * order.files.size(),
+                                options);
+        else
+            check_same_layout(file, slices.back(), slices.front());
+    }
+    const DecodedSlice& first = slices.front();
+    std::size_t per_slice = std::size_t(first.columns) * first.rows * first.frames;
+    Volume volume =
+        allocate_volume(path, first.columns, first.rows,
+                        std::int64_t(first.frames) * std::int64_t(slices.size()),
+                        choose_voxel_type(slices), options);
+    for (std::size_t i = 0; i < slices.size(); ++i) {
+        DecodedSlice& s = slices[i];
+        visit_stored_type(s.format, [&](auto zero) {
+            using T = decltype(zero);
+            std::span<const T> values(reinterpret_cast<const T*>(s.stored.data()),
+                                      per_slice);
+            copy_rescaled(values, s.rescale, volume, i * per_slice);
+        });
+        std::vector<char>().swap(s.stored);  // free as we go
+    }
+    double z = order.spacing > 0 ? order.spacing : first.spacing[2];
+    volume.set_spacing({float(first.spacing[0]), float(first.spacing[1]), float(z)});
+    volume.update_range();
+    return volume;
+}
+
+}  // namespace
+
+bool sniff_dicom(std::span<const std::byte> head, std::uint64_t) {
+    return head.size() >= 132 && std::memcmp(head.data() + 128, "DICM", 4) == 0;
+}
+
+bool sniff_dicom_folder(const std::string& folder) {
+    std::error_code ec;
+    for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec))
+        if (entry.is_regular_file() && has_dicom_preamble(entry.path())) return true;
+    return false;
+}
+
+Volume read_dicom(const std::string& path, const ReadOptions& options) {
+    // GDCM prints what it tolerates and what it fails at; what VolVis cannot read becomes
+    // its own one-line error instead.
+    gdcm::Trace::WarningOff();
+    gdcm::Trace::ErrorOff();
+    std::error_code ec;
+    bool is_folder = fs::is_directory(path, ec);
+    if (!is_folder) file_size(path);  // throws for a missing file
+    fs::path folder = is_folder ? fs::path(path) : fs::path(path).parent_path();
+    if (folder.empty()) folder = ".";
+    std::vector<std::string> files = regular_files(folder.string());
+
+    gdcm::Scanner scanner;
+    for (const gdcm::Tag& tag :
+         {kSeriesUid, kSeriesDescription, kImagePosition, kImageOrientation, kRows})
+        scanner.AddTag(tag);
+    scanner.Scan(files);  // files GDCM cannot parse simply have no values
+
+    std::string wanted = options.series;
+    if (wanted.empty() && !is_folder) {
+        std::string self = (folder / fs::path(path).filename()).string();
+        if (!scanner.GetValue(self.c_str(), kRows))
+            throw Error(path, "not a DICOM image");
+        wanted = trimmed(scanner.GetValue(self.c_str(), kSeriesUid));
+    }
+    std::vector<Series> all = group_series(scanner, files);
+    const Series& series = choose_series(path, all, wanted);
+    return decode_series(path, order_slices(path, scanner, series), options);
+}
+
+}  // namespace volvis::io

@@ -1,0 +1,311 @@
+#include "volvis/io/dicom.h"
+
+#include <gdcmImageChangeTransferSyntax.h>
+#include <gdcmImageWriter.h>
+#include <gdcmReader.h>
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "test_support.h"
+#include "volvis/io/volume_io.h"
+#include "volvis/util/error.h"
+
+namespace volvis::io {
+namespace {
+
+using testing::ScratchDir;
+
+constexpr int kColumns = 3, kRows = 2;
+
+void set_string(gdcm::DataSet& ds, gdcm::Tag tag, gdcm::VR vr, std::string value) {
+    if (value.size() % 2) value += vr == gdcm::VR::UI ? '\0' : ' ';
+    gdcm::DataElement element(tag);
+    element.SetVR(vr);
+    element.SetByteValue(value.data(), std::uint32_t(value.size()));
+    ds.Replace(element);
+}
+
+// One CT slice of a coronal series: rows run along -z, so the slice normal is +y and the
+// slices are ordered by the y of their position.
+struct SliceSpec {
+    std::string series = "1.2.826.0.1.3680043.9.7777.1";
+    std::string description = "Head";
+    double y = 0.0;
+    gdcm::PixelFormat format = gdcm::PixelFormat::INT16;
+    double slope = 1.0, intercept = 0.0;
+    int columns = kColumns, rows = kRows;
+    gdcm::TransferSyntax syntax = gdcm::TransferSyntax::ExplicitVRLittleEndian;
+};
+
+template <typename T>
+void write_slice(const std::string& path, const SliceSpec& spec,
+                 const std::vector<T>& pixels) {
+    gdcm::ImageWriter writer;
+    gdcm::Image& image = writer.GetImage();
+    image.SetNumberOfDimensions(2);
+    image.SetDimension(0, unsigned(spec.columns));
+    image.SetDimension(1, unsigned(spec.rows));
+    image.SetPixelFormat(spec.format);
+    image.SetPhotometricInterpretation(gdcm::PhotometricInterpretation::MONOCHROME2);
+    image.SetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
+    const double origin[3] = {-20.0, spec.y, 30.0}, cosines[6] = {1, 0, 0, 0, 0, -1};
+    image.SetOrigin(origin);
+    image.SetDirectionCosines(cosines);
+    image.SetSpacing(0, 0.7);  // between columns
+    image.SetSpacing(1, 0.5);  // between rows
+    image.SetSlope(spec.slope);
+    image.SetIntercept(spec.intercept);
+    gdcm::DataElement data(gdcm::Tag(0x7fe0, 0x0010));
+    data.SetByteValue(reinterpret_cast<const char*>(pixels.data()),
+                      std::uint32_t(pixels.size() * sizeof(T)));
+    image.SetDataElement(data);
+
+    gdcm::DataSet& ds = writer.GetFile().GetDataSet();
+    set_string(ds, gdcm::Tag(0x0008, 0x0016), gdcm::VR::UI, "1.2.840.10008.5.1.4.1.1.2");
+    set_string(ds, gdcm::Tag(0x0020, 0x000e), gdcm::VR::UI, spec.series);
+    set_string(ds, gdcm::Tag(0x0008, 0x103e), gdcm::VR::LO, spec.description);
+    if (spec.syntax != gdcm::TransferSyntax::ExplicitVRLittleEndian) {
+        gdcm::ImageChangeTransferSyntax change;
+        change.SetTransferSyntax(spec.syntax);
+        change.SetInput(image);
+        ASSERT_TRUE(change.Change()) << spec.syntax;
+        writer.SetImage(change.GetOutput());
+    }
+    writer.SetFileName(path.c_str());
+    ASSERT_TRUE(writer.Write()) << path;
+}
+
+// The stored value of pixel (x, y) of slice k.
+std::int16_t stored_value(int k, int x, int y) {
+    return std::int16_t(100 * k + 10 * y + x);
+}
+
+std::vector<std::int16_t> slice_pixels(int k, int columns = kColumns, int rows = kRows) {
+    std::vector<std::int16_t> pixels;
+    for (int y = 0; y < rows; ++y)
+        for (int x = 0; x < columns; ++x) pixels.push_back(stored_value(k, x, y));
+    return pixels;
+}
+
+// Slice k at y = 10 + 2.5 k, written to file names in an order unrelated to k.
+void write_series(const ScratchDir& dir, SliceSpec spec, int slices = 4) {
+    const char* names[] = {"c.dcm", "a.dcm", "d.dcm", "b.dcm", "e.dcm"};
+    for (int k = 0; k < slices; ++k) {
+        spec.y = 10.0 + 2.5 * k;
+        write_slice(dir.file(names[k]), spec, slice_pixels(k, spec.columns, spec.rows));
+    }
+}
+
+void expect_error(const std::string& path, const ReadOptions& options,
+                  const std::string& part) {
+    try {
+        read_dicom(path, options);
+        ADD_FAILURE() << "no error for " << path;
+    } catch (const Error& e) {
+        std::string message = e.what();
+        EXPECT_NE(message.find(part), std::string::npos) << message;
+        EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    }
+}
+
+TEST(Dicom, SortsByPositionAlongTheNormalAndRescales) {
+    ScratchDir dir;
+    SliceSpec spec;
+    spec.slope = 2.0;
+    spec.intercept = -1024.0;
+    write_series(dir, spec);
+    Volume v = read_volume(dir.path().string());
+    ASSERT_EQ(v.dims(), (Vec3i{kColumns, kRows, 4}));
+    EXPECT_EQ(v.type(), VoxelType::Int16);
+    EXPECT_FLOAT_EQ(v.spacing().x, 0.7f);
+    EXPECT_FLOAT_EQ(v.spacing().y, 0.5f);
+    EXPECT_FLOAT_EQ(v.spacing().z, 2.5f);
+    for (int k = 0; k < 4; ++k)
+        for (int y = 0; y < kRows; ++y)
+            for (int x = 0; x < kColumns; ++x)
+                EXPECT_EQ(v.value(x, y, k), 2.0f * stored_value(k, x, y) - 1024.0f);
+}
+
+TEST(Dicom, PixelSpacingIsRowSpacingThenColumnSpacing) {
+    // The spacing test above relies on the file saying "row\column" as the standard does.
+    ScratchDir dir;
+    write_slice(dir.file("one.dcm"), SliceSpec{}, slice_pixels(0));
+    gdcm::Reader reader;
+    reader.SetFileName(dir.file("one.dcm").c_str());
+    ASSERT_TRUE(reader.Read());
+    const gdcm::ByteValue* value = reader.GetFile()
+                                       .GetDataSet()
+                                       .GetDataElement(gdcm::Tag(0x0028, 0x0030))
+                                       .GetByteValue();
+    ASSERT_NE(value, nullptr);
+    std::string text(value->GetPointer(), value->GetLength());
+    std::size_t separator = text.find('\\');
+    ASSERT_NE(separator, std::string::npos) << text;
+    EXPECT_DOUBLE_EQ(std::stod(text.substr(0, separator)), 0.5) << text;
+    EXPECT_DOUBLE_EQ(std::stod(text.substr(separator + 1)), 0.7) << text;
+}
+
+TEST(Dicom, OneFileOpensItsSeries) {
+    ScratchDir dir;
+    write_series(dir, SliceSpec{});
+    Volume v = read_volume(dir.file("a.dcm"));  // found by the DICM preamble
+    ASSERT_EQ(v.dims().z, 4);
+    EXPECT_EQ(v.value(2, 1, 3), stored_value(3, 2, 1));
+}
+
+TEST(Dicom, KeepsTheStoredTypeWithoutRescale) {
+    struct Case {
+        gdcm::PixelFormat format;
+        VoxelType expected;
+    };
+    for (Case c : {Case{gdcm::PixelFormat::UINT8, VoxelType::UInt8},
+                   Case{gdcm::PixelFormat::INT8, VoxelType::Int16},
+                   Case{gdcm::PixelFormat::UINT16, VoxelType::UInt16},
+                   Case{gdcm::PixelFormat::INT16, VoxelType::Int16}}) {
+        ScratchDir dir;
+        SliceSpec spec;
+        spec.format = c.format;
+        int bytes = c.format.GetBitsAllocated() / 8;
+        // Values with the top bit set show whether signedness is kept.
+        std::vector<std::uint8_t> pixels(std::size_t(kColumns * kRows * bytes), 0x05);
+        pixels[std::size_t(bytes - 1)] = 0xf0;  // pixel 0's high byte (little endian)
+        write_slice(dir.file("only.dcm"), spec, pixels);
+        Volume v = read_volume(dir.file("only.dcm"));
+        EXPECT_EQ(v.type(), c.expected) << c.format;
+        bool is_signed = c.format.GetPixelRepresentation() == 1;
+        float first = bytes == 1
+                          ? (is_signed ? -16.f : 240.f)
+                          : (is_signed ? float(std::int16_t(0xf005)) : float(0xf005));
+        EXPECT_EQ(v.value(0, 0, 0), first) << c.format;
+        EXPECT_EQ(v.value(1, 0, 0), bytes == 1 ? 5.f : float(0x0505)) << c.format;
+    }
+}
+
+TEST(Dicom, FractionalOrWideRescaleGivesFloat) {
+    ScratchDir fractional, wide;
+    SliceSpec spec;
+    spec.slope = 0.25;
+    write_series(fractional, spec, 2);
+    Volume v = read_volume(fractional.path().string());
+    EXPECT_EQ(v.type(), VoxelType::Float32);
+    EXPECT_FLOAT_EQ(v.value(1, 1, 1), 0.25f * stored_value(1, 1, 1));
+
+    spec = SliceSpec{};
+    spec.format = gdcm::PixelFormat::UINT16;
+    spec.intercept = -1024.0;
+    std::vector<std::uint16_t> pixels(kColumns * kRows, 60000);
+    write_slice(wide.file("x.dcm"), spec, pixels);
+    v = read_volume(wide.file("x.dcm"));
+    EXPECT_EQ(v.type(), VoxelType::Float32);
+    EXPECT_EQ(v.value(0, 0, 0), 60000.f - 1024.f);
+}
+
+TEST(Dicom, DecodesCompressedTransferSyntaxes) {
+    for (gdcm::TransferSyntax::TSType syntax :
+         {gdcm::TransferSyntax::RLELossless,
+          gdcm::TransferSyntax::JPEGLosslessProcess14_1,
+          gdcm::TransferSyntax::JPEGLSLossless, gdcm::TransferSyntax::JPEG2000Lossless}) {
+        ScratchDir dir;
+        SliceSpec spec;  // the JPEG-LS and JPEG 2000 encoders need more than a few pixels
+        spec.columns = spec.rows = 32;
+        spec.syntax = syntax;
+        spec.format = gdcm::PixelFormat::UINT16;
+        spec.intercept = -1000.0;
+        write_series(dir, spec, 3);
+        if (HasFatalFailure()) return;
+        Volume v = read_volume(dir.path().string());
+        ASSERT_EQ(v.dims().z, 3) << gdcm::TransferSyntax::GetTSString(syntax);
+        for (int k = 0; k < 3; ++k)
+            EXPECT_EQ(v.value(31, 30, k), stored_value(k, 31, 30) - 1000.f)
+                << gdcm::TransferSyntax::GetTSString(syntax);
+    }
+}
+
+TEST(Dicom, MixedSeriesNeedAChoice) {
+    ScratchDir dir;
+    write_series(dir, SliceSpec{}, 3);  // c, a, d
+    SliceSpec scout;
+    scout.series = "1.2.826.0.1.3680043.9.7777.2";
+    scout.description = "Scout";
+    for (int k = 0; k < 2; ++k) {
+        scout.y = 5.0 * k;
+        write_slice(dir.file(str_cat("s", k, ".dcm")), scout, slice_pixels(7 + k));
+    }
+    expect_error(dir.path().string(), {},
+                 "2 DICOM series; choose one with --series UID: "
+                 "1.2.826.0.1.3680043.9.7777.1 \"Head\" (3 files); "
+                 "1.2.826.0.1.3680043.9.7777.2 \"Scout\" (2 files)");
+    ReadOptions options;
+    options.series = scout.series;
+    Volume v = read_volume(dir.path().string(), options);
+    ASSERT_EQ(v.dims().z, 2);
+    EXPECT_FLOAT_EQ(v.spacing().z, 5.f);
+    EXPECT_EQ(v.value(0, 0, 1), stored_value(8, 0, 0));
+    EXPECT_EQ(read_volume(dir.file("s1.dcm")).dims().z, 2);  // a file picks its series
+    options.series = "1.2.3";
+    expect_error(dir.path().string(), options, "no DICOM series 1.2.3 here; found: ");
+}
+
+TEST(Dicom, RefusesBadInput) {
+    {
+        ScratchDir dir;
+        expect_error(dir.path().string(), {}, "no DICOM images in this folder");
+        testing::write_file(dir.file("notes.txt"), "not DICOM");
+        expect_error(dir.path().string(), {}, "no DICOM images in this folder");
+    }
+    {
+        ScratchDir dir;  // a slice cut short
+        write_series(dir, SliceSpec{}, 3);
+        std::filesystem::resize_file(dir.file("a.dcm"),
+                                     std::filesystem::file_size(dir.file("a.dcm")) - 4);
+        expect_error(dir.path().string(), {},
+                     "a.dcm: truncated: the pixel data ends early");
+    }
+    {
+        ScratchDir dir;  // a slice of another size
+        write_series(dir, SliceSpec{}, 2);
+        SliceSpec wider;
+        wider.columns = 4;
+        wider.y = 15.0;
+        write_slice(dir.file("z.dcm"), wider, std::vector<std::int16_t>(8, 1));
+        expect_error(dir.path().string(), {}, "z.dcm: slice is 4 x 2 x 1 INT16");
+    }
+    {
+        ScratchDir dir;  // two slices at one position
+        write_series(dir, SliceSpec{}, 2);
+        SliceSpec twin;
+        twin.y = 12.5;
+        write_slice(dir.file("twin.dcm"), twin, slice_pixels(1));
+        expect_error(dir.path().string(), {}, "lie at the same position 12.5 mm");
+    }
+    {
+        ScratchDir dir;  // a gap where a slice is missing
+        SliceSpec spec;
+        for (double y : {0.0, 1.0, 3.0}) {
+            spec.y = y;
+            write_slice(dir.file(str_cat(y, ".dcm")), spec, slice_pixels(0));
+        }
+        expect_error(
+            dir.path().string(), {},
+            "uneven slice spacing: 1 mm between 0.dcm and 1.dcm, 1.5 mm on average");
+    }
+}
+
+TEST(Dicom, FolderDispatchNamesTheFolderReaders) {
+    ScratchDir dir;
+    try {
+        read_volume(dir.path().string());
+        ADD_FAILURE() << "no error for an empty folder";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("folder holds no volume"), std::string::npos)
+            << e.what();
+        EXPECT_NE(std::string(e.what()).find("DICOM series"), std::string::npos)
+            << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace volvis::io
