@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     volvis::cli::add_info_command(app);
     volvis::cli::add_convert_command(app);
+    volvis::cli::add_render_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -17,9 +17,7 @@ constexpr std::uint64_t kMaxHeaderBytes = 1 << 20;
 std::string read_header_text(const std::string& path, std::uint64_t file_size);
 
 // Splits off the next line of `text` starting at `*pos` (without "\n" or "\r\n") and
-// moves
-// `*pos` past its end; nullopt when `*pos` is at the end or the line has no "\n" in the
-// text.
+// moves `*pos` past its end; nullopt when `*pos` is at the end or the line has no "\n".
 std::optional<std::string_view> next_line(std::string_view text, std::size_t* pos);
 
 std::string_view trim(std::string_view s);

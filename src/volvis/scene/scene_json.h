@@ -5,35 +5,41 @@
 // the `defaults` passed in, so a file may set only what it changes:
 //
 //   {
-//     "mode": "composite",                         slicer | mip | composite | iso | tf2d
-//     "view": {"projection": "orthographic",        orthographic | perspective
-//              "azimuth": 0, "elevation": 0, "roll": 0,      degrees, elevation in [-90,
-//              90] "zoom": 1,                           (0, 1000] "field_of_view": 30,
-//              (0, 180), perspective only "look_at": null},                    or {"eye":
-//              [x,y,z], "target": [x,y,z],
-//                                                       "up": [x,y,z]}, up defaults to +z
-//     "sampling": {"interpolation": "linear",       nearest | linear | cubic
-//                  "cubic_a": -0.75,                [-1, 0]
-//                  "cubic_gradient": false,
-//                  "step": 1,                       (0, 100]
-//                  "jitter": false,
-//                  "early_termination": 0.95},      (0, 1]
+//     "mode": "composite",                    slicer | mip | composite | iso | tf2d
+//     "view": {
+//       "projection": "orthographic",         orthographic | perspective
+//       "azimuth": 0, "roll": 0,              degrees
+//       "elevation": 0,                       degrees, [-90, 90]
+//       "zoom": 1,                            (0, 1000]
+//       "field_of_view": 30,                  (0, 180), perspective only
+//       "look_at": null                       or {"eye": [x,y,z], "target": [x,y,z],
+//     },                                          "up": [x,y,z]}, up defaults to +z
+//     "sampling": {
+//       "interpolation": "linear",            nearest | linear | cubic
+//       "cubic_a": -0.75,                     [-1, 0]
+//       "cubic_gradient": false,
+//       "step": 1,                            (0, 100]
+//       "jitter": false,
+//       "early_termination": 0.95             (0, 1]
+//     },
 //     "slicer": {"use_transfer_function": false},
 //     "mip": {"use_transfer_function": false},
 //     "transfer_function": [{"value": 95, "color": [r, g, b, a]}, ...],
 //     "transfer_function_2d": [{"base": 150, "radius": 20, "gradient_min": 0,
 //                               "gradient_max": 1e30, "color": [r, g, b], "opacity": 1}],
-//     "iso": {"value": null,                        null: middle of the range
-//             "color": [r, g, b], "tolerance": 0.01},          tolerance in (0, 1]
-//     "shading": {"model": "phong",                 none | phong | gooch
-//                 "phong": {"ka": 0.1, "kd": 0.7, "ks": 0.2,   each in [0, 1]
-//                           "shininess": 100},      [0, 10000]
-//                 "gooch": {"b": 0.4, "y": 0.4, "alpha": 0.2, "beta": 0.6},  each in [0,
-//                 1] "boundary": {"enabled": false, "k_gc": 0, "k_gs": 1, "k_ge": 1},
-//                 "silhouette": {"enabled": false, "k_sc": 0, "k_ss": 1, "k_se": 1}},
-//                                                   factors k_?c, k_?s in [0, 10],
-//                                                   exponents k_?e in [0, 100]
-//     "image": {"width": 0, "height": 0,            both 0 (automatic) or both 1..16384
+//     "iso": {"value": null,                  null: the middle of the range
+//             "color": [r, g, b],
+//             "tolerance": 0.01},             (0, 1]
+//     "shading": {
+//       "model": "phong",                     none | phong | gooch
+//       "phong": {"ka": 0.1, "kd": 0.7, "ks": 0.2,     each in [0, 1]
+//                 "shininess": 100},                   [0, 10000]
+//       "gooch": {"b": 0.4, "y": 0.4, "alpha": 0.2, "beta": 0.6},   each in [0, 1]
+//       "boundary": {"enabled": false, "k_gc": 0, "k_gs": 1, "k_ge": 1},
+//       "silhouette": {"enabled": false, "k_sc": 0, "k_ss": 1, "k_se": 1}
+//     },                                      factors k_?c, k_?s in [0, 10],
+//                                             exponents k_?e in [0, 100]
+//     "image": {"width": 0, "height": 0,      both 0 (automatic) or both 1..16384
 //               "background": [r, g, b, a]}
 //   }
 //

@@ -1,0 +1,95 @@
+// `volvis render` end to end: the PNG it writes, scenes round-tripping through
+// --dump-scene, and one-line errors with no output file on bad input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "test_support.h"
+#include "volvis/io/png.h"
+
+namespace volvis {
+namespace {
+
+using testing::run_volvis;
+using testing::ScratchDir;
+
+int line_count(const std::string& text) {
+    return int(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST(RenderCommand, WritesAPngOfTheRequestedSize) {
+    ScratchDir dir;
+    std::string out = dir.file("ml.png");
+    auto r = run_volvis(
+        "render builtin:marschner-lobb --mode iso --iso 0.5 --size 64x48 -o '" + out +
+        "' --stats");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    io::Rgba8Image image = io::read_png(out);
+    EXPECT_EQ(image.width, 64);
+    EXPECT_EQ(image.height, 48);
+    EXPECT_NE(r.out.find("samples"), std::string::npos);
+    EXPECT_NE(r.out.find(" ms"), std::string::npos);
+}
+
+TEST(RenderCommand, DumpedSceneRendersTheSameImage) {
+    ScratchDir dir;
+    std::string a = dir.file("a.png"), b = dir.file("b.png"),
+                scene = dir.file("scene.json");
+    auto first = run_volvis(
+        "render builtin:marschner-lobb --mode composite --interp cubic --azimuth 40 "
+        "--elevation 20 --size 40 --shading gooch --boundary --tf grey --dump-scene '" +
+        scene + "' -o '" + a + "'");
+    ASSERT_EQ(first.exit_code, 0) << first.err;
+    auto second = run_volvis("render builtin:marschner-lobb --scene '" + scene +
+                             "' -o '" + b + "'");
+    ASSERT_EQ(second.exit_code, 0) << second.err;
+    EXPECT_EQ(io::read_png(a).pixels, io::read_png(b).pixels);
+}
+
+struct BadRender {
+    const char* arguments;
+    const char* message;  // part of the one line printed
+};
+
+class RenderCommandErrors : public ::testing::TestWithParam<BadRender> {};
+
+TEST_P(RenderCommandErrors, OneLineNonZeroExitAndNoOutput) {
+    ScratchDir dir;
+    std::string out = dir.file("out.png");
+    testing::write_file(dir.file("bad.json"), "{\"sampling\": {\"step\": 0}}");
+    testing::write_file(dir.file("syntax.json"), "{\"mode\": ");
+    testing::write_file(dir.file("unknown.json"),
+                        "{\"shading\": {\"phong\": {\"kx\": 1}}}");
+    std::string args = GetParam().arguments;
+    for (std::string::size_type at; (at = args.find("DIR")) != std::string::npos;)
+        args.replace(at, 3, dir.path().string());
+    auto r = run_volvis(args + " -o '" + out + "'");
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(line_count(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(GetParam().message), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    // Nothing else was left in the folder either (no temporary file).
+    int files = 0;
+    for (auto& entry : std::filesystem::directory_iterator(dir.path()))
+        files += entry.is_regular_file();
+    EXPECT_EQ(files, 3);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadInput, RenderCommandErrors,
+    ::testing::Values(
+        BadRender{"render builtin:sphere --step 0", "sampling.step: must be positive"},
+        BadRender{"render builtin:sphere --step nan", "step"},
+        BadRender{"render builtin:sphere --size 100000", "image.width"},
+        BadRender{"render builtin:sphere --mode volume", "unknown render mode 'volume'"},
+        BadRender{"render builtin:sphere --interp bicubic", "bicubic"},
+        BadRender{"render builtin:sphere --tf nosuch.json", "nosuch.json"},
+        BadRender{"render builtin:sphere --iso-color 1,2", "--iso-color"},
+        BadRender{"render builtin:sphere --scene DIR/bad.json", "sampling.step"},
+        BadRender{"render builtin:sphere --scene DIR/syntax.json", "syntax.json"},
+        BadRender{"render builtin:sphere --scene DIR/unknown.json", "shading.phong.kx"},
+        BadRender{"render builtin:teapot", "unknown built-in volume"},
+        BadRender{"render DIR/missing.nrrd", "missing.nrrd"}));
+
+}  // namespace
+}  // namespace volvis
