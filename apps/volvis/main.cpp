@@ -2,9 +2,12 @@
 #include <exception>
 
 #include "commands.h"
+#include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
 
 int main(int argc, char** argv) {
+    // Ctrl-C during a save leaves neither a partial output nor a temporary file.
+    volvis::remove_temporaries_on_signal();
     CLI::App app{"VolVis: direct volume rendering on the CPU"};
     app.require_subcommand(1);
     volvis::cli::add_info_command(app);

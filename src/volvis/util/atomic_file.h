@@ -30,6 +30,13 @@ class AtomicFile {
     std::string temporary_path_;
     std::ofstream stream_;
     bool committed_ = false;
+    int registry_slot_ = -1;  // see remove_temporaries_on_signal()
 };
+
+// Installs handlers for SIGINT and SIGTERM that remove the temporary file of every
+// AtomicFile not yet committed, so that an interrupted program leaves neither a partial
+// output nor a temporary behind, and then end the process by the same signal. For
+// programs to call once at start; the library never installs handlers itself.
+void remove_temporaries_on_signal();
 
 }  // namespace volvis
