@@ -12,6 +12,7 @@ endif()
 option(VOLVIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VOLVIS_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
 option(VOLVIS_WERROR "Treat warnings as errors" OFF)
+option(VOLVIS_FUZZ "Build the libFuzzer targets of fuzz/ (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(VOLVIS_WERROR)
@@ -23,6 +24,10 @@ endif()
 if(VOLVIS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(VOLVIS_FUZZ)
+  # Coverage instrumentation for libFuzzer; only the fuzz targets link its main().
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Threads REQUIRED)
@@ -62,6 +67,9 @@ target_link_libraries(volvis_lib PUBLIC Threads::Threads ZLIB::ZLIB PNG::PNG
                                         nlohmann_json::nlohmann_json)
 # The DICOM, NIfTI and TIFF readers; public because the tests write their inputs with them.
 target_link_libraries(volvis_lib PUBLIC gdcmMSFF VolVis::nifti2 TIFF::TIFF)
+if(VOLVIS_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 file(GLOB VOLVIS_APP_SOURCES CONFIGURE_DEPENDS apps/volvis/*.cpp)
 add_executable(volvis ${VOLVIS_APP_SOURCES})
