@@ -11,6 +11,15 @@
 
 namespace volvis {
 
+// The entry nearest to table position `position`, clamped to the table. NaN (a sample of
+// NaN voxels) takes entry 0, like values below the range, which every preset makes
+// transparent; the comparisons keep the conversion to int defined for NaN and infinities.
+inline int nearest_entry(float position, int size) {
+    float f = position + 0.5f;
+    if (!(f > 0.f)) return 0;
+    return f >= float(size - 1) ? size - 1 : int(f);
+}
+
 // Opacity `alpha`, defined for a step of 1, corrected for a step of `step`.
 inline float correct_opacity(float alpha, float step) {
     if (alpha >= 1.f) return 1.f;
@@ -32,7 +41,7 @@ class LookupTable1D {
     }
 
     int index(float value) const {
-        return std::clamp(int((value - lo_) * scale_ + 0.5f), 0, kSize - 1);
+        return nearest_entry((value - lo_) * scale_, kSize);
     }
     // The colour with opacity per reference step, for code that modulates opacity before
     // correcting it.
@@ -66,9 +75,8 @@ class LookupTable2D {
     }
 
     const Rgba& lookup(float value, float gradient_magnitude) const {
-        int i = std::clamp(int((value - lo_) * value_scale_ + 0.5f), 0, kValues - 1);
-        int j = std::clamp(int(gradient_magnitude * gradient_scale_ + 0.5f), 0,
-                           kGradients - 1);
+        int i = nearest_entry((value - lo_) * value_scale_, kValues);
+        int j = nearest_entry(gradient_magnitude * gradient_scale_, kGradients);
         return entries_[std::size_t(j) * kValues + i];
     }
 

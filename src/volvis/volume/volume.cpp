@@ -79,7 +79,10 @@ void Volume::update_range() {
         float lo = std::numeric_limits<float>::infinity(), hi = -lo;
         for (std::size_t i = 0, n = voxel_count(); i < n; ++i) {
             float f = float(v[i]);
-            if (f < lo) lo = f;  // NaN compares false both ways and is skipped
+            // NaN and infinities are skipped: an infinite range would make the presets,
+            // histograms and lookup tables laid over it meaningless.
+            if (!std::isfinite(f)) continue;
+            if (f < lo) lo = f;
             if (f > hi) hi = f;
         }
         if (lo > hi) lo = hi = 0.f;  // empty or all NaN

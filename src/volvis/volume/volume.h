@@ -95,8 +95,8 @@ class Volume {
     // One voxel as float, for code off the hot path (tests, statistics, writers).
     float value(int x, int y, int z) const;
 
-    // The minimum and maximum voxel value (NaNs ignored). Computed by update_range(),
-    // which whoever fills the voxels must call once they are final.
+    // The minimum and maximum finite voxel value (NaN and infinities ignored). Computed by
+    // update_range(), which whoever fills the voxels must call once they are final.
     ValueRange range() const { return range_; }
     void update_range();
 
