@@ -89,3 +89,11 @@ target_compile_definitions(volvis_tests PRIVATE
 add_dependencies(volvis_tests volvis)
 include(GoogleTest)
 gtest_discover_tests(volvis_tests DISCOVERY_TIMEOUT 60)
+
+# Benchmarks (never run by ctest): Google Benchmark kernels, built when the library is
+# installed.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(volvis_benchmarks bench/kernels_benchmark.cpp)
+  target_link_libraries(volvis_benchmarks PRIVATE volvis_lib benchmark::benchmark)
+endif()

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
     volvis::cli::add_info_command(app);
     volvis::cli::add_convert_command(app);
     volvis::cli::add_render_command(app);
+    volvis::cli::add_bench_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

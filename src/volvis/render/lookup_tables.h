@@ -8,6 +8,7 @@
 
 #include "volvis/transfer/transfer_function_1d.h"
 #include "volvis/transfer/transfer_function_2d.h"
+#include "volvis/volume/volume.h"
 
 namespace volvis {
 
@@ -18,6 +19,22 @@ inline int nearest_entry(float position, int size) {
     float f = position + 0.5f;
     if (!(f > 0.f)) return 0;
     return f >= float(size - 1) ? size - 1 : int(f);
+}
+
+// The first and last entries of a table of `size` entries, entry i at value lo + i / scale
+// (nearest entry), that the values in `r` map to. Safe for infinite ranges, which is what
+// a brick holding a NaN has.
+struct EntrySpan {
+    int first, last;
+};
+inline EntrySpan entry_span(float lo, float scale, int size, ValueRange r) {
+    auto entry = [&](float v) {
+        float f = (v - lo) * scale + 0.5f;
+        if (!(f > 0.f)) return 0;
+        return f >= float(size - 1) ? size - 1 : int(f);
+    };
+    if (scale == 0.f) return {0, 0};
+    return {entry(r.min), entry(r.max)};
 }
 
 // Opacity `alpha`, defined for a step of 1, corrected for a step of `step`.
@@ -43,6 +60,7 @@ class LookupTable1D {
     int index(float value) const {
         return nearest_entry((value - lo_) * scale_, kSize);
     }
+    EntrySpan entries(ValueRange r) const { return entry_span(lo_, scale_, kSize, r); }
     // The colour with opacity per reference step, for code that modulates opacity before
     // correcting it.
     const Rgba& entry(int i) const { return entries_[i]; }
@@ -77,7 +95,15 @@ class LookupTable2D {
     const Rgba& lookup(float value, float gradient_magnitude) const {
         int i = nearest_entry((value - lo_) * value_scale_, kValues);
         int j = nearest_entry(gradient_magnitude * gradient_scale_, kGradients);
+        return entry(i, j);
+    }
+    // Entry i of the value axis and j of the gradient axis.
+    const Rgba& entry(int i, int j) const {
         return entries_[std::size_t(j) * kValues + i];
+    }
+    // The value entries that the values in r map to.
+    EntrySpan value_entries(ValueRange r) const {
+        return entry_span(lo_, value_scale_, kValues, r);
     }
 
   private:

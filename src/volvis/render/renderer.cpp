@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -15,7 +17,10 @@ namespace volvis {
 
 namespace {
 
-constexpr int kTileSize = 32;
+// 64x64 pixel tiles: neighbouring rays share the cache lines of their bricks (2-2.7x
+// over whole rows on 512^3 volumes).
+constexpr int kTileSize = 64;
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 // A well-mixed hash of the pixel, mapped to [0, 1): the jitter of a ray depends on
 // nothing but its pixel, so images do not change with the thread count.
@@ -52,6 +57,12 @@ struct Frame {
     float max_gradient = 0.f;
     LookupTable1D lut{};
     LookupTable2D lut2d{};
+    // Empty-space skipping: the volume's bricks, how far the filter can reconstruct beyond
+    // a brick's range, and (composite and 2D modes) which bricks the transfer function
+    // leaves visible.
+    const MinMaxGrid* grid = nullptr;
+    float overshoot = 0.f;
+    std::vector<std::uint8_t> visible{};
 };
 
 // The per-mode ray integrators for one reconstruction filter.
@@ -105,6 +116,55 @@ class Tracer {
         return t0 > s.t_exit ? 0 : int((s.t_exit - t0) / f_.step) + 1;
     }
 
+    ValueRange brick_range(int brick) const {
+        return widened(f_.grid->range(brick), f_.overshoot);
+    }
+
+    // Walks the bricks the segment crosses front to back (Amanatides & Woo) and calls
+    // visit(brick, k_begin, k_end) for the samples k_begin <= k < k_end of the n at
+    // t0 + k step that lie in each, until visit returns false. Rounding may put a sample
+    // close to a face into either brick; the bricks' apron covers both.
+    template <typename Visit>
+    void march(const Segment& s, float t0, int n, Visit&& visit) const {
+        if (n == 0) return;
+        const Vec3i bricks = f_.grid->bricks();
+        constexpr float kBrick = float(MinMaxGrid::kBrick);
+        const int stride[3] = {1, bricks.x, bricks.x * bricks.y};
+        Vec3f p = s.at(t0);
+        int b[3], step[3], brick = 0;
+        float t_next[3], t_delta[3];
+        for (int a = 0; a < 3; ++a) {
+            b[a] = std::clamp(int(std::floor(p[a] / kBrick)), 0, bricks[a] - 1);
+            float d = s.direction[a];
+            step[a] = d > 0.f ? 1 : (d < 0.f ? -1 : 0);
+            float face = float(b[a] + (step[a] > 0)) * kBrick;
+            t_next[a] = (face - s.origin[a]) / d;
+            t_delta[a] = kBrick / std::abs(d);
+            // Beyond the outermost faces lies nothing to step into: positions there are
+            // clamped into the outermost bricks.
+            int beyond = b[a] + step[a];
+            if (step[a] == 0 || beyond < 0 || beyond >= bricks[a]) t_next[a] = kInfinity;
+            brick += b[a] * stride[a];
+        }
+        const float inv_step = 1.f / f_.step;
+        for (int k = 0;;) {
+            int a = t_next[0] < t_next[1] ? (t_next[0] < t_next[2] ? 0 : 2)
+                                          : (t_next[1] < t_next[2] ? 1 : 2);
+            float before = (t_next[a] - t0) * inv_step;  // samples before the next face
+            int k_end = before >= float(n) ? n : std::max(k, int(std::ceil(before)));
+            if (k_end > k) {
+                if (!visit(brick, k, k_end)) return;
+                k = k_end;
+            }
+            if (k >= n) return;
+            b[a] += step[a];
+            brick += step[a] * stride[a];
+            int beyond = b[a] + step[a];
+            t_next[a] =
+                beyond < 0 || beyond >= bricks[a] ? kInfinity : t_next[a] + t_delta[a];
+        }
+    }
+
     Vec3f gradient(Vec3f p) const {
         if constexpr (requires { filter_.gradient(p); }) {
             if (f_.scene.sampling.cubic_gradient)
@@ -142,14 +202,21 @@ class Tracer {
     Pixel mip(const Segment& s, float t0, RenderStats& stats) const {
         int n = sample_count(s, t0);
         if (n == 0) return {};
-        float best = -std::numeric_limits<float>::infinity(), t_best = t0;
-        int k = 0;
-        // Nothing can exceed the volume's maximum: stop once it is reached.
-        for (; k < n && best < f_.range.max; ++k) {
-            float t = t0 + k * f_.step, v = filter_(s.at(t));
-            if (v > best) best = v, t_best = t;
-        }
-        stats.samples += k;
+        float best = -kInfinity, t_best = t0;
+        std::uint64_t taken = 0;
+        march(s, t0, n, [&](int brick, int k0, int k1) {
+            // A brick that cannot beat the running maximum changes nothing.
+            if (brick_range(brick).max <= best) return true;
+            for (int k = k0; k < k1; ++k) {
+                // Nothing can exceed the volume's maximum: stop once it is reached.
+                if (best >= f_.range.max) return false;
+                ++taken;
+                float t = t0 + k * f_.step, v = filter_(s.at(t));
+                if (v > best) best = v, t_best = t;
+            }
+            return true;
+        });
+        stats.samples += taken;
         return {map_value(best, f_.scene.mip.use_transfer_function), t_best};
     }
 
@@ -159,28 +226,34 @@ class Tracer {
         const bool enhanced = shading.boundary.enabled || shading.silhouette.enabled;
         float threshold = f_.scene.sampling.early_termination;
         Pixel out;
-        int n = sample_count(s, t0), k = 0;
-        for (; k < n && out.color.a < threshold; ++k) {
-            float t = t0 + k * f_.step;
-            Vec3f p = s.at(t);
-            int i = f_.lut.index(filter_(p));
-            float alpha = f_.lut.corrected_alpha(i);
-            if (alpha <= 0.f) continue;
-            Rgb color = f_.lut.entry(i).rgb();
-            if constexpr (kUsesGradient) {
-                Vec3f g = gradient(p);
-                if (enhanced)
-                    alpha = correct_opacity(
-                        std::min(
-                            f_.lut.entry(i).a *
-                                enhancement_factor(shading, g, f_.max_gradient, s.to_eye),
-                            1.f),
-                        f_.step_ratio);
-                color = shade(shading, color, g, s.to_eye);
+        std::uint64_t taken = 0;
+        march(s, t0, sample_count(s, t0), [&](int brick, int k0, int k1) {
+            if (!f_.visible[std::size_t(brick)]) return true;
+            for (int k = k0; k < k1; ++k) {
+                if (out.color.a >= threshold) return false;
+                ++taken;
+                float t = t0 + k * f_.step;
+                Vec3f p = s.at(t);
+                int i = f_.lut.index(filter_(p));
+                float alpha = f_.lut.corrected_alpha(i);
+                if (alpha <= 0.f) continue;
+                Rgb color = f_.lut.entry(i).rgb();
+                if constexpr (kUsesGradient) {
+                    Vec3f g = gradient(p);
+                    if (enhanced)
+                        alpha = correct_opacity(
+                            std::min(f_.lut.entry(i).a *
+                                         enhancement_factor(shading, g, f_.max_gradient,
+                                                            s.to_eye),
+                                     1.f),
+                            f_.step_ratio);
+                    color = shade(shading, color, g, s.to_eye);
+                }
+                accumulate(out, t, color, alpha);
             }
-            accumulate(out, t, color, alpha);
-        }
-        stats.samples += k;
+            return true;
+        });
+        stats.samples += taken;
         return out;
     }
 
@@ -188,36 +261,61 @@ class Tracer {
         const ShadingSettings& shading = f_.scene.shading;
         float threshold = f_.scene.sampling.early_termination;
         Pixel out;
-        int n = sample_count(s, t0), k = 0;
-        for (; k < n && out.color.a < threshold; ++k) {
-            float t = t0 + k * f_.step;
-            Vec3f p = s.at(t);
-            Vec3f g = gradient(p);
-            const Rgba& c = f_.lut2d.lookup(filter_(p), length(g));
-            if (c.a <= 0.f) continue;
-            float alpha = std::min(
-                c.a * enhancement_factor(shading, g, f_.max_gradient, s.to_eye), 1.f);
-            accumulate(out, t, shade(shading, c.rgb(), g, s.to_eye),
-                       correct_opacity(alpha, f_.step_ratio));
-        }
-        stats.samples += k;
+        std::uint64_t taken = 0;
+        march(s, t0, sample_count(s, t0), [&](int brick, int k0, int k1) {
+            if (!f_.visible[std::size_t(brick)]) return true;
+            for (int k = k0; k < k1; ++k) {
+                if (out.color.a >= threshold) return false;
+                ++taken;
+                float t = t0 + k * f_.step;
+                Vec3f p = s.at(t);
+                Vec3f g = gradient(p);
+                const Rgba& c = f_.lut2d.lookup(filter_(p), length(g));
+                if (c.a <= 0.f) continue;
+                float alpha = std::min(
+                    c.a * enhancement_factor(shading, g, f_.max_gradient, s.to_eye), 1.f);
+                accumulate(out, t, shade(shading, c.rgb(), g, s.to_eye),
+                           correct_opacity(alpha, f_.step_ratio));
+            }
+            return true;
+        });
+        stats.samples += taken;
         return out;
     }
 
     Pixel isosurface(const Segment& s, float t0, RenderStats& stats) const {
         const float iso = *f_.scene.iso.value;
-        int n = sample_count(s, t0);
         float t_prev = 0.f, d_prev = 0.f;
-        for (int k = 0; k < n; ++k) {
-            float t = t0 + k * f_.step;
-            float d = filter_(s.at(t)) - iso;
-            ++stats.samples;
-            if (d == 0.f) return surface(s, t);
-            if (k > 0 && (d < 0.f) != (d_prev < 0.f))
-                return surface(s, bisect(s, t_prev, d_prev, t, stats));
-            t_prev = t, d_prev = d;
-        }
-        return {};
+        bool started = false;  // whether t_prev, d_prev hold a sample
+        std::optional<float> hit;
+        march(s, t0, sample_count(s, t0), [&](int brick, int k0, int k1) {
+            // A brick wholly on one side of the iso value, the side the ray is already
+            // on, holds no crossing: only the sign of its last sample matters.
+            ValueRange r = brick_range(brick);
+            bool above = r.min > iso, below = r.max < iso;
+            if ((above || below) && (!started || (d_prev < 0.f) == below)) {
+                started = true;
+                t_prev = t0 + (k1 - 1) * f_.step, d_prev = below ? -1.f : 1.f;
+                return true;
+            }
+            for (int k = k0; k < k1; ++k) {
+                float t = t0 + k * f_.step;
+                float d = filter_(s.at(t)) - iso;
+                ++stats.samples;
+                if (d == 0.f) {
+                    hit = t;
+                    return false;
+                }
+                if (started && (d < 0.f) != (d_prev < 0.f)) {
+                    hit = bisect(s, t_prev, d_prev, t, stats);
+                    return false;
+                }
+                started = true;
+                t_prev = t, d_prev = d;
+            }
+            return true;
+        });
+        return hit ? surface(s, *hit) : Pixel{};
     }
 
     // Narrows [lo, hi], across which the field crosses the iso value, to the tolerance.
@@ -318,6 +416,33 @@ void render_with_filter(const Frame& frame, const Volume& volume, Image& image,
     }
 }
 
+// Which bricks hold a value that the frame's transfer function gives some opacity.
+void classify_bricks(Frame& frame) {
+    std::vector<int> visible_before;
+    auto count = [&visible_before](int entries, auto visible) {
+        visible_before.assign(std::size_t(entries) + 1, 0);
+        for (int i = 0; i < entries; ++i)
+            visible_before[std::size_t(i) + 1] =
+                visible_before[std::size_t(i)] + visible(i);
+    };
+    if (frame.scene.mode == RenderMode::Composite) {
+        count(LookupTable1D::kSize,
+              [&](int i) { return frame.lut.corrected_alpha(i) > 0.f; });
+        frame.visible = frame.grid->classify(
+            frame.overshoot, [&](ValueRange r) { return frame.lut.entries(r); },
+            visible_before);
+    } else if (frame.scene.mode == RenderMode::TransferFunction2D) {
+        count(LookupTable2D::kValues, [&](int i) {
+            for (int j = 0; j < LookupTable2D::kGradients; ++j)
+                if (frame.lut2d.entry(i, j).a > 0.f) return true;
+            return false;
+        });
+        frame.visible = frame.grid->classify(
+            frame.overshoot, [&](ValueRange r) { return frame.lut2d.value_entries(r); },
+            visible_before);
+    }
+}
+
 bool mode_uses_gradients(const Scene& scene) {
     switch (scene.mode) {
         case RenderMode::Composite:
@@ -385,6 +510,11 @@ Image render(const VolumeData& data, const Scene& input, const RenderOptions& op
     else
         frame.lut = LookupTable1D(scene.transfer_function, frame.range.min,
                                   frame.range.max, scene.sampling.step);
+    const MinMaxGrid unbounded = MinMaxGrid::unbounded();
+    frame.grid = options.empty_space_skipping ? &data.min_max_grid() : &unbounded;
+    if (scene.sampling.interpolation == Interpolation::Cubic)
+        frame.overshoot = cubic_overshoot(scene.sampling.cubic_a);
+    classify_bricks(frame);
 
     Image image(scene.image.width, scene.image.height, options.depth);
     RenderStats stats;

@@ -27,6 +27,9 @@ struct RenderOptions {
     // Also record each pixel's depth: the world distance from the ray's origin to its
     // first visible sample (see Image::depth).
     bool depth = false;
+    // Step over bricks that cannot contribute (see MinMaxGrid). The image is the same
+    // either way; off is for tests and benchmarks that show that and what it gains.
+    bool empty_space_skipping = true;
 };
 
 struct RenderStats {

@@ -1,11 +1,12 @@
 // VolumeData: a volume together with what is derived from it once and reused by every
-// frame (gradients, their largest magnitude), built lazily and thread-safely on first
+// frame (gradients, their largest magnitude, the min/max grid), built lazily and thread-safely on first
 // use.
 #pragma once
 
 #include <memory>
 #include <mutex>
 
+#include "volvis/render/min_max_grid.h"
 #include "volvis/sample/gradient_field.h"
 #include "volvis/volume/volume.h"
 
@@ -24,11 +25,17 @@ class VolumeData {
         std::call_once(gradients_once_, [this] { gradients_ = GradientField(*volume_); });
         return gradients_;
     }
+    const MinMaxGrid& min_max_grid() const {
+        std::call_once(min_max_once_, [this] { min_max_ = MinMaxGrid(*volume_); });
+        return min_max_;
+    }
 
   private:
     std::shared_ptr<const Volume> volume_;
     mutable std::once_flag gradients_once_;
     mutable GradientField gradients_;
+    mutable std::once_flag min_max_once_;
+    mutable MinMaxGrid min_max_;
 };
 
 }  // namespace volvis

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "volvis/util/error.h"
+#include "volvis/volume/ct_phantom.h"
 
 namespace volvis {
 
@@ -101,8 +102,10 @@ std::optional<Volume> make_builtin(std::string_view spec) {
     if (name == "marschner-lobb") return make_marschner_lobb(n.value_or(41));
     if (name == "sphere") return make_sphere(n.value_or(64));
     if (name == "shepp-logan") return make_shepp_logan(n.value_or(128));
+    if (name == "ct-like") return make_ct_like(n.value_or(256));
     throw Error(spec,
-                "unknown built-in volume (known: marschner-lobb, sphere, shepp-logan)");
+                "unknown built-in volume (known: marschner-lobb, sphere, shepp-logan, "
+                "ct-like)");
 }
 
 }  // namespace volvis

@@ -26,7 +26,8 @@ Volume make_sphere(int n = 64);
 float shepp_logan(Vec3f p);
 Volume make_shepp_logan(int n = 128);
 
-// Returns the volume named by "builtin:NAME[:N]", std::nullopt if `spec` does not start
+// Returns the volume named by "builtin:NAME[:N]" (NAME: marschner-lobb, sphere,
+// shepp-logan, or ct-like from ct_phantom.h), std::nullopt if `spec` does not start
 // with "builtin:", and throws Error for an unknown name or a bad N.
 std::optional<Volume> make_builtin(std::string_view spec);
 

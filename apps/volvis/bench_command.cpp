@@ -1,0 +1,290 @@
+// `volvis bench`: renders a fixed suite of scenes and reports the median time per frame,
+// rays/s and samples/s, optionally as JSON. Each case renders one untimed frame first (it
+// derives the gradients and the min/max grid, which a viewer pays once per volume), then
+// several timed frames while the camera turns about the volume.
+//
+// With --volume and --scene it renders that one scene instead, with the scene's own view in
+// every frame: this is what bench/vtk_compare drives.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "commands.h"
+#include "volvis/io/png.h"
+#include "volvis/io/volume_io.h"
+#include "volvis/render/renderer.h"
+#include "volvis/scene/scene_json.h"
+#include "volvis/util/error.h"
+
+namespace volvis::cli {
+
+namespace {
+
+struct BenchArguments {
+    std::string filter, json, datasets = "../shared/datasets", volume, scene_file, save;
+    bool quick = false, list = false;
+    int frames = 0, threads = 0;
+};
+
+// A volume of the suite: how to load it, and the settings that suit its values.
+struct BenchVolume {
+    std::string name;
+    std::function<Volume(const BenchArguments&)> load;
+    // Composite transfer function and iso value; empty / unset: the renderer's defaults.
+    std::vector<ControlPoint> transfer_function;
+    std::optional<float> iso;
+};
+
+// Soft tissue faint, bone bright and nearly opaque, air clear: the usual CT look. `skin`
+// and `bone` are where each starts, in data units.
+std::vector<ControlPoint> ct_transfer_function(float skin, float bone, float top) {
+    return {{0.f, {0.f, 0.f, 0.f, 0.f}},
+            {skin, {0.9f, 0.6f, 0.5f, 0.f}},
+            {skin * 1.3f, {0.9f, 0.6f, 0.5f, 0.02f}},
+            {bone, {0.95f, 0.85f, 0.75f, 0.05f}},
+            {bone * 1.2f, {1.f, 0.95f, 0.85f, 0.6f}},
+            {top, {1.f, 1.f, 1.f, 0.9f}}};
+}
+
+Volume read_builtin(const std::string& spec) { return io::read_volume(spec); }
+
+// The CT head: 113 big-endian int16 slices of 256^2, voxels 1:1:2.
+Volume read_ct_head(const BenchArguments& a) {
+    io::ReadOptions options;
+    options.slice_stack = true;
+    options.raw = io::RawLayout{
+        {256, 256, 0}, VoxelType::Int16, io::ByteOrder::Big, 0, {1.f, 1.f, 2.f}};
+    return io::read_volume(a.datasets + "/CThead/CThead", options);
+}
+
+std::vector<BenchVolume> bench_volumes() {
+    auto builtin = [](std::string spec) {
+        return [spec](const BenchArguments&) { return read_builtin(spec); };
+    };
+    return {
+        {"marschner-lobb-41", builtin("builtin:marschner-lobb:41"), {}, {}},
+        {"shepp-logan-128", builtin("builtin:shepp-logan:128"), {}, {}},
+        {"ct-like-128", builtin("builtin:ct-like:128"),
+         ct_transfer_function(50.f, 150.f, 255.f), 150.f},
+        {"ct-like-256", builtin("builtin:ct-like:256"),
+         ct_transfer_function(50.f, 150.f, 255.f), 150.f},
+        {"ct-like-384", builtin("builtin:ct-like:384"),
+         ct_transfer_function(800.f, 2400.f, 4095.f), 2400.f},
+        {"ct-like-512", builtin("builtin:ct-like:512"),
+         ct_transfer_function(800.f, 2400.f, 4095.f), 2400.f},
+        {"cthead", read_ct_head, ct_transfer_function(500.f, 1150.f, 3272.f), 1150.f},
+    };
+}
+
+struct BenchCase {
+    std::string volume, mode;  // mode: a render mode, or composite-phong
+    Interpolation interpolation = Interpolation::Linear;
+    int size = 512;
+    std::string name() const {
+        return str_cat(volume, "/", mode, "/", to_string(interpolation), "/", size);
+    }
+};
+
+// Every mode on every volume at 512^2; the filters on the CT-like volumes; the image
+// sizes and the volume sizes on the 256^3 CT-like volume.
+std::vector<BenchCase> bench_suite(bool quick) {
+    const std::vector<std::string> modes = {"slicer",          "mip", "composite",
+                                            "composite-phong", "iso", "tf2d"};
+    std::vector<BenchCase> suite;
+    auto add = [&suite](BenchCase c) {
+        for (const BenchCase& s : suite)
+            if (s.name() == c.name()) return;
+        suite.push_back(std::move(c));
+    };
+    for (std::string volume : {"marschner-lobb-41", "shepp-logan-128", "ct-like-256",
+                               "ct-like-512", "cthead"}) {
+        if (quick && volume == "ct-like-512") continue;
+        for (const std::string& mode : modes) add({volume, mode});
+    }
+    for (std::string volume : {"ct-like-256", "cthead"})
+        for (std::string mode : {"mip", "composite", "composite-phong", "iso"})
+            for (Interpolation i : {Interpolation::Nearest, Interpolation::Cubic})
+                add({volume, mode, i});
+    for (int size : {256, 1024})
+        if (!(quick && size == 1024))
+            for (std::string mode : {"composite", "composite-phong"})
+                add({"ct-like-256", mode, Interpolation::Linear, size});
+    for (std::string volume : {"ct-like-128", "ct-like-384", "ct-like-512"})
+        if (!quick || volume == "ct-like-128") add({volume, "composite"});
+    // Cases sharing a volume run together, so each volume is loaded once.
+    std::stable_sort(
+        suite.begin(), suite.end(),
+        [](const BenchCase& a, const BenchCase& b) { return a.volume < b.volume; });
+    return suite;
+}
+
+Scene case_scene(const BenchCase& c, const BenchVolume& v) {
+    Scene scene;
+    scene.mode = parse_render_mode(c.mode == "composite-phong" ? "composite" : c.mode);
+    scene.sampling.interpolation = c.interpolation;
+    scene.shading.model =
+        c.mode == "composite" ? ShadingModel::None : ShadingModel::Phong;
+    scene.image.width = scene.image.height = c.size;
+    scene.view.elevation = 20.f;
+    if (!v.transfer_function.empty())
+        scene.transfer_function = TransferFunction1D(v.transfer_function);
+    scene.iso.value = v.iso;
+    return scene;
+}
+
+struct Timing {
+    std::vector<double> milliseconds;
+    std::uint64_t rays = 0, samples = 0;  // summed over the timed frames
+    double median() const {
+        std::vector<double> sorted = milliseconds;
+        std::sort(sorted.begin(), sorted.end());
+        std::size_t n = sorted.size();
+        return n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+    }
+};
+
+// One untimed frame, then `frames` timed ones; `turn` says whether the camera orbits.
+Timing time_scene(const VolumeData& data, Scene scene, int frames, bool turn,
+                  const RenderOptions& options, Image* last) {
+    Timing timing;
+    render(data, scene, options);
+    const float azimuth = scene.view.azimuth;
+    for (int i = 0; i < frames; ++i) {
+        if (turn) scene.view.azimuth = azimuth + 360.f * float(i) / float(frames) + 15.f;
+        RenderStats stats;
+        auto start = std::chrono::steady_clock::now();
+        Image image = render(data, scene, options, &stats);
+        timing.milliseconds.push_back(std::chrono::duration<double, std::milli>(
+                                          std::chrono::steady_clock::now() - start)
+                                          .count());
+        timing.rays += stats.rays;
+        timing.samples += stats.samples;
+        if (last && i == frames - 1) *last = std::move(image);
+    }
+    return timing;
+}
+
+nlohmann::json report(const std::string& name, const Timing& t, int frames) {
+    double ms = t.median(), per_second = 1000.0 / ms;
+    double rays = double(t.rays) / frames, samples = double(t.samples) / frames;
+    std::printf("%-44s %9.2f ms  %8.2f Mrays/s  %9.1f Msamples/s\n", name.c_str(), ms,
+                rays * per_second * 1e-6, samples * per_second * 1e-6);
+    std::fflush(stdout);
+    return {{"name", name},
+            {"median_ms", ms},
+            {"frames_ms", t.milliseconds},
+            {"rays_per_frame", rays},
+            {"samples_per_frame", samples},
+            {"rays_per_second", rays * per_second},
+            {"samples_per_second", samples * per_second}};
+}
+
+void run_bench(const BenchArguments& a) {
+    const int frames = a.frames > 0 ? a.frames : (a.quick ? 3 : 7);
+    RenderOptions options;
+    options.threads = a.threads;
+    const std::vector<BenchVolume> volumes = bench_volumes();
+    auto find_volume = [&volumes](const std::string& name) -> const BenchVolume* {
+        for (const BenchVolume& v : volumes)
+            if (v.name == name) return &v;
+        return nullptr;
+    };
+    nlohmann::json results = nlohmann::json::array();
+
+    if (!a.scene_file.empty()) {
+        // One given scene on one volume (a suite name, a builtin or a file), fixed view.
+        const BenchVolume* known = find_volume(a.volume);
+        VolumeData data(known ? known->load(a) : io::read_volume(a.volume));
+        Scene scene = resolve_scene(read_scene_file(a.scene_file), data);
+        Image image;
+        Timing t = time_scene(data, scene, frames, false, options, &image);
+        results.push_back(report(a.volume + "/" + a.scene_file, t, frames));
+        if (!a.save.empty())
+            io::write_png(a.save, {image.width(), image.height(),
+                                   image.to_rgba8(scene.image.background)});
+    } else {
+        std::optional<std::regex> filter;
+        if (!a.filter.empty()) filter.emplace(a.filter);
+        std::unique_ptr<VolumeData> data;
+        std::string loaded, failed;
+        for (const BenchCase& c : bench_suite(a.quick)) {
+            std::string name = c.name();
+            if (filter && !std::regex_search(name, *filter)) continue;
+            if (a.list) {
+                std::printf("%s\n", name.c_str());
+                continue;
+            }
+            if (c.volume == failed) continue;
+            const BenchVolume& v = *find_volume(c.volume);
+            if (c.volume != loaded) {
+                data.reset();
+                try {
+                    data = std::make_unique<VolumeData>(v.load(a));
+                } catch (const std::exception& e) {
+                    std::printf("%-44s skipped: %s\n", (c.volume + "/*").c_str(),
+                                e.what());
+                    failed = c.volume;
+                    continue;
+                }
+                loaded = c.volume;
+            }
+            Timing t =
+                time_scene(*data, case_scene(c, v), frames, true, options, nullptr);
+            results.push_back(report(name, t, frames));
+        }
+    }
+    if (!a.json.empty()) {
+        nlohmann::json out = {
+            {"threads", a.threads > 0
+                            ? a.threads
+                            : int(std::max(1u, std::thread::hardware_concurrency()))},
+            {"frames", frames},
+            {"compiler", __VERSION__},
+            {"results", results}};
+        std::ofstream file(a.json);
+        file << out.dump(2) << "\n";
+        if (!file) throw Error(a.json, "cannot write");
+    }
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+    auto* cmd = app.add_subcommand("bench", "Time a fixed suite of scenes");
+    auto a = std::make_shared<BenchArguments>();
+    cmd->add_option("--filter", a->filter,
+                    "Only the cases whose name (volume/mode/filter/size) matches this "
+                    "regular expression");
+    cmd->add_flag("--quick", a->quick, "Fewer frames, no 1024^2 and no 512^3 cases");
+    cmd->add_flag("--list", a->list, "List the cases instead of running them");
+    cmd->add_option("--frames", a->frames, "Timed frames per case (default 7, quick 3)")
+        ->check(CLI::Range(1, 1000));
+    cmd->add_option("--threads", a->threads, "Render threads (0: every core)")
+        ->check(CLI::Range(0, 1024));
+    cmd->add_option("--json", a->json, "Write the results as JSON to this file");
+    cmd->add_option("--datasets", a->datasets,
+                    "Folder of the shared datasets (holds CThead/)");
+    cmd->add_option("--volume", a->volume,
+                    "With --scene: a suite volume name (ct-like-256, cthead, ...), a "
+                    "builtin:NAME[:N] or a volume file");
+    cmd->add_option("--scene", a->scene_file,
+                    "Time this scene file on --volume, with its own view in every frame");
+    cmd->add_option("--save", a->save, "With --scene: write the last frame as PNG");
+    cmd->callback([a] {
+        if (a->scene_file.empty() != a->volume.empty())
+            throw Error("bench", "--scene and --volume go together");
+        run_bench(*a);
+    });
+}
+
+}  // namespace volvis::cli

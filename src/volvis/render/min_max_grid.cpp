@@ -1,0 +1,92 @@
+#include "volvis/render/min_max_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "volvis/sample/filters.h"
+
+namespace volvis {
+
+namespace {
+
+template <typename T>
+void brick_ranges(const Volume& volume, Vec3i bricks, int bz_begin, int bz_end,
+                  std::vector<ValueRange>& out) {
+    const T* v = volume.data<T>();
+    const Vec3i d = volume.dims();
+    constexpr int B = MinMaxGrid::kBrick, A = MinMaxGrid::kApron;
+    auto span = [](int b, int n, int& lo, int& hi) {
+        lo = std::max(b * B - A, 0);
+        hi = std::min((b + 1) * B + A, n - 1);
+    };
+    for (int bz = bz_begin; bz < bz_end; ++bz)
+        for (int by = 0; by < bricks.y; ++by)
+            for (int bx = 0; bx < bricks.x; ++bx) {
+                int x0, x1, y0, y1, z0, z1;
+                span(bx, d.x, x0, x1), span(by, d.y, y0, y1), span(bz, d.z, z0, z1);
+                T lo = v[volume.index(x0, y0, z0)], hi = lo;
+                bool nan = false;
+                for (int z = z0; z <= z1; ++z)
+                    for (int y = y0; y <= y1; ++y) {
+                        const T* row = v + volume.index(0, y, z);
+                        for (int x = x0; x <= x1; ++x) {
+                            lo = std::min(lo, row[x]);
+                            hi = std::max(hi, row[x]);
+                            if constexpr (std::is_floating_point_v<T>)
+                                nan |= row[x] != row[x];
+                        }
+                    }
+                constexpr float kInf = std::numeric_limits<float>::infinity();
+                out[std::size_t(bx + bricks.x * (by + bricks.y * bz))] =
+                    nan ? ValueRange{-kInf, kInf} : ValueRange{float(lo), float(hi)};
+            }
+}
+
+}  // namespace
+
+MinMaxGrid::MinMaxGrid(const Volume& volume) {
+    for (int a = 0; a < 3; ++a)
+        bricks_[a] = (std::max(volume.dims()[a] - 1, 1) + kBrick - 1) >> kBrickShift;
+    ranges_.resize(std::size_t(brick_count()));
+    unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+    std::vector<std::thread> workers;
+    for (unsigned t = 0; t < threads; ++t) {
+        int z0 = int(std::int64_t(bricks_.z) * t / threads);
+        int z1 = int(std::int64_t(bricks_.z) * (t + 1) / threads);
+        workers.emplace_back([&, z0, z1] {
+            visit_voxel_type(volume.type(), [&](auto tag) {
+                brick_ranges<decltype(tag)>(volume, bricks_, z0, z1, ranges_);
+            });
+        });
+    }
+    for (std::thread& w : workers) w.join();
+}
+
+MinMaxGrid MinMaxGrid::unbounded() {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    MinMaxGrid grid;
+    grid.bricks_ = {1, 1, 1};
+    grid.ranges_ = {{-kInf, kInf}};
+    return grid;
+}
+
+float cubic_overshoot(float a) {
+    // The weights sum to 1 on each axis, so with S the largest sum of their magnitudes the
+    // positive 3D weights sum to at most (S^3 + 1) / 2, which bounds the overshoot by
+    // (S^3 - 1) / 2 of the range. S is found by sampling the fraction finely; the kernel is
+    // smooth, so a small margin covers the points between.
+    const KeysKernel kernel{a};
+    float s = 1.f;
+    for (int i = 0; i <= 1024; ++i) {
+        float w[4];
+        kernel.weights(float(i) / 1024.f, w);
+        s = std::max(s,
+                     std::abs(w[0]) + std::abs(w[1]) + std::abs(w[2]) + std::abs(w[3]));
+    }
+    s *= 1.001f;
+    return 0.5f * (s * s * s - 1.f);
+}
+
+}  // namespace volvis

@@ -1,0 +1,74 @@
+// MinMaxGrid: the range of voxel values each brick of kBrick^3 cells can reconstruct to,
+// derived once per volume, so that a frame can tell which bricks its transfer function, iso
+// value or running maximum makes empty and step over them (empty-space skipping).
+//
+// Brick b covers the cells [b kBrick, (b + 1) kBrick) on each axis. Its range is taken over
+// the voxels those cells' filter taps read plus a margin (kApron voxels on every side), so
+// it bounds nearest and tri-linear reconstruction anywhere in the brick, also for sample
+// positions that rounding puts a hair outside it. Tri-cubic reconstruction can overshoot
+// its taps; cubic_overshoot() says by how much.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "volvis/render/lookup_tables.h"
+#include "volvis/util/vecmath.h"
+#include "volvis/volume/volume.h"
+
+namespace volvis {
+
+// How far the Keys cubic with parameter a can reconstruct beyond its taps, as a fraction
+// of their range: a value lies within [min - e (max - min), max + e (max - min)].
+float cubic_overshoot(float a);
+
+// A brick's range widened for reconstruction overshoot (as a fraction of its width) and
+// for float rounding in the filters.
+inline ValueRange widened(ValueRange r, float overshoot) {
+    if (!std::isfinite(r.max - r.min)) return r;
+    float margin = overshoot * (r.max - r.min) +
+                   1e-5f * std::max(std::abs(r.min), std::abs(r.max)) + 1e-30f;
+    return {r.min - margin, r.max + margin};
+}
+
+class MinMaxGrid {
+  public:
+    static constexpr int kBrickShift = 3, kBrick = 1 << kBrickShift;
+    static constexpr int kApron = 2;
+
+    MinMaxGrid() = default;
+    explicit MinMaxGrid(const Volume& volume);
+    // One brick with the range [-inf, inf], whatever the volume: nothing is ever skipped.
+    static MinMaxGrid unbounded();
+
+    Vec3i bricks() const { return bricks_; }
+    int brick_count() const { return bricks_.x * bricks_.y * bricks_.z; }
+    int index(int bx, int by, int bz) const {
+        return bx + bricks_.x * (by + bricks_.y * bz);
+    }
+    // The range of brick `index`; [-inf, inf] if the brick holds a NaN.
+    ValueRange range(int index) const { return ranges_[std::size_t(index)]; }
+
+    // Per brick, whether any table entry that its range (widened by `overshoot`) maps to
+    // is visible: `entries(range)` gives the EntrySpan of a range, and `visible_before[i]`
+    // counts the visible entries before entry i (one element more than the table).
+    template <typename Entries>
+    std::vector<std::uint8_t> classify(float overshoot, Entries entries,
+                                       const std::vector<int>& visible_before) const {
+        std::vector<std::uint8_t> visible(ranges_.size());
+        for (std::size_t i = 0; i < ranges_.size(); ++i) {
+            EntrySpan e = entries(widened(ranges_[i], overshoot));
+            visible[i] =
+                visible_before[std::size_t(e.last) + 1] > visible_before[e.first];
+        }
+        return visible;
+    }
+
+  private:
+    Vec3i bricks_{0, 0, 0};
+    std::vector<ValueRange> ranges_;
+};
+
+}  // namespace volvis

@@ -1,0 +1,123 @@
+#include "volvis/render/min_max_grid.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <random>
+
+#include "volvis/render/renderer.h"
+#include "volvis/sample/filters.h"
+#include "volvis/volume/ct_phantom.h"
+
+namespace volvis {
+namespace {
+
+TEST(MinMaxGrid, BricksCoverTheCellsWithAnApron) {
+    Volume v({20, 17, 9}, VoxelType::UInt8);
+    v.data<std::uint8_t>()[v.index(9, 3, 4)] = 200;
+    v.update_range();
+    MinMaxGrid grid(v);
+    // 19, 16 and 8 cells: 3, 2 and 1 bricks of 8.
+    EXPECT_EQ(grid.bricks(), Vec3i(3, 2, 1));
+    // Voxel x = 9 lies in brick 1 (cells 8..15) and in brick 0's apron (voxels up to 10),
+    // not in brick 2's (voxels from 14).
+    EXPECT_EQ(grid.range(grid.index(0, 0, 0)).max, 200.f);
+    EXPECT_EQ(grid.range(grid.index(1, 0, 0)).max, 200.f);
+    EXPECT_EQ(grid.range(grid.index(2, 0, 0)).max, 0.f);
+    EXPECT_EQ(grid.range(grid.index(1, 1, 0)).max, 0.f);
+    EXPECT_EQ(grid.range(grid.index(1, 0, 0)).min, 0.f);
+}
+
+TEST(MinMaxGrid, ABrickWithANanIsUnbounded) {
+    Volume v({9, 9, 9}, VoxelType::Float32);
+    v.data<float>()[v.index(4, 4, 4)] = std::nanf("");
+    MinMaxGrid grid(v);
+    EXPECT_EQ(grid.range(0).min, -std::numeric_limits<float>::infinity());
+    EXPECT_EQ(grid.range(0).max, std::numeric_limits<float>::infinity());
+}
+
+TEST(MinMaxGrid, CubicOvershootBoundsTheReconstruction) {
+    // Random voxels in [0, 1]: no cubic value may leave the widened range of its taps.
+    Volume v({12, 12, 12}, VoxelType::Float32);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> unit(0.f, 1.f);
+    for (std::size_t i = 0; i < v.voxel_count(); ++i) v.data<float>()[i] = unit(rng);
+    for (float a : {-1.f, -0.75f, -0.5f, 0.f}) {
+        ValueRange bound = widened({0.f, 1.f}, cubic_overshoot(a));
+        CubicFilter<float> filter(v.data<float>(), v.dims(), a);
+        for (int i = 0; i < 20000; ++i) {
+            float value = filter(
+                {1.f + 9.f * unit(rng), 1.f + 9.f * unit(rng), 1.f + 9.f * unit(rng)});
+            ASSERT_GE(value, bound.min) << a;
+            ASSERT_LE(value, bound.max) << a;
+        }
+    }
+    EXPECT_LT(cubic_overshoot(0.f), 0.01f);  // no negative lobes: (almost) no margin
+}
+
+// Empty-space skipping must not change a single pixel, in any mode, with any filter.
+class SkippingEqualsMarching
+    : public ::testing::TestWithParam<std::tuple<const char*, Interpolation>> {};
+
+TEST_P(SkippingEqualsMarching, PixelForPixel) {
+    static const VolumeData data(make_ct_like(64));
+    auto [mode, interpolation] = GetParam();
+    Scene scene;
+    scene.mode = parse_render_mode(std::string(mode) == "phong" ? "composite" : mode);
+    scene.shading.model =
+        std::string(mode) == "composite" ? ShadingModel::None : ShadingModel::Phong;
+    scene.sampling.interpolation = interpolation;
+    scene.image.width = scene.image.height = 48;
+    scene.view.azimuth = 37.f, scene.view.elevation = 21.f;
+    scene.transfer_function = TransferFunction1D({{0.f, {0, 0, 0, 0}},
+                                                  {50.f, {0.9f, 0.6f, 0.5f, 0.f}},
+                                                  {65.f, {0.9f, 0.6f, 0.5f, 0.02f}},
+                                                  {150.f, {0.95f, 0.85f, 0.75f, 0.05f}},
+                                                  {180.f, {1, 0.95f, 0.85f, 0.6f}},
+                                                  {255.f, {1, 1, 1, 0.9f}}});
+    scene.iso.value = 150.f;
+    for (bool jitter : {false, true}) {
+        scene.sampling.jitter = jitter;
+        for (std::optional<IndexBox> brick :
+             {std::optional<IndexBox>{},
+              std::optional<IndexBox>{{{5, 9, 2}, {40, 63, 50}}}}) {
+            RenderOptions on, off;
+            on.depth = off.depth = true;
+            on.brick = off.brick = brick;
+            off.empty_space_skipping = false;
+            RenderStats skipped, marched;
+            Image a = render(data, scene, on, &skipped),
+                  b = render(data, scene, off, &marched);
+            ASSERT_EQ(a.pixels(), b.pixels()) << mode << " jitter " << jitter;
+            for (int y = 0; y < a.height(); ++y)
+                for (int x = 0; x < a.width(); ++x)
+                    ASSERT_EQ(a.depth(x, y), b.depth(x, y)) << x << "," << y;
+            EXPECT_LE(skipped.samples, marched.samples);
+        }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Modes, SkippingEqualsMarching,
+    ::testing::Combine(::testing::Values("mip", "composite", "phong", "iso", "tf2d"),
+                       ::testing::Values(Interpolation::Nearest, Interpolation::Linear,
+                                         Interpolation::Cubic)));
+
+TEST(Render, EmptySpaceSkippingSkipsTheAir) {
+    // The CT-like head fills a small part of its box: most samples lie in clear air.
+    static const VolumeData data(make_ct_like(64));
+    Scene scene;
+    scene.mode = RenderMode::Composite;
+    scene.image.width = scene.image.height = 32;
+    scene.transfer_function = TransferFunction1D(
+        {{0.f, {0, 0, 0, 0}}, {50.f, {1, 1, 1, 0.f}}, {255.f, {1, 1, 1, 0.5f}}});
+    RenderOptions off;
+    off.empty_space_skipping = false;
+    RenderStats skipped, marched;
+    render(data, scene, {}, &skipped);
+    render(data, scene, off, &marched);
+    EXPECT_LT(skipped.samples, marched.samples * 3 / 4);
+}
+
+}  // namespace
+}  // namespace volvis

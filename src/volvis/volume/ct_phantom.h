@@ -1,0 +1,20 @@
+// A synthetic CT-like head for benchmarks: air around a body of soft tissue, a skull of
+// bone-like density, brain with darker ventricles and a few dense inclusions, with a
+// little deterministic noise everywhere (real CT air is not exactly zero either). It is
+// a stand-in for a scan of a given size, not a model of anatomy.
+#pragma once
+
+#include "volvis/volume/volume.h"
+
+namespace volvis {
+
+// The CT-like field over p in [-1, 1]^3, in [0, 1] (air about 0, soft tissue about 0.35,
+// bone 0.8 to 1), without the noise.
+float ct_like(Vec3f p);
+
+// Samples ct_like on an n^3 grid and adds noise from a hash of the voxel index, so the
+// volume is the same on every machine. Up to n = 256 the voxels are uint8 (0..255);
+// larger volumes are uint16 with 12 bits used (0..4095), as CT scanners write them.
+Volume make_ct_like(int n = 256);
+
+}  // namespace volvis
