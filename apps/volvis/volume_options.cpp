@@ -126,6 +126,9 @@ void VolumeOptions::add_to(CLI::App& command) {
     };
     command.add_option("--max-memory", max_memory_,
                        "Refuse volumes larger than this, e.g. 8G, 512M (default 8G)");
+    command.add_option("--series", series_,
+                       "DICOM: the Series Instance UID to read from a folder of several "
+                       "series");
 }
 
 io::RawLayout VolumeOptions::raw_layout() const {
@@ -142,6 +145,7 @@ io::RawLayout VolumeOptions::raw_layout() const {
 io::ReadOptions VolumeOptions::read_options() const {
     io::ReadOptions options;
     options.max_memory = parse_byte_size("--max-memory", max_memory_);
+    options.series = series_;
     if (raw_dims_option_->count() == 0) {
         for (const CLI::Option* option : layout_options_)
             if (option->count() > 0)

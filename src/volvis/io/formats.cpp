@@ -8,6 +8,8 @@
 #include "volvis/io/metaimage.h"
 #include "volvis/io/nrrd.h"
 #include "volvis/io/dicom.h"
+#include "volvis/io/nifti.h"
+#include "volvis/io/tiff.h"
 
 namespace volvis::io {
 
@@ -19,6 +21,9 @@ std::span<const VolumeFormat> volume_formats() {
         // DICOM and TIFF also read folders: a series, numbered single-page slices.
         {"DICOM series", {".dcm", ".dicom"}, sniff_dicom, read_dicom, nullptr,
          sniff_dicom_folder},
+        {"NIfTI", {".nii", ".nii.gz", ".hdr", ".img", ".hdr.gz", ".img.gz"}, sniff_nifti,
+         read_nifti, nullptr},
+        {"TIFF stack", {".tif", ".tiff"}, sniff_tiff, read_tiff, nullptr, sniff_tiff_folder},
         // Keep these last, in this order. TU Wien .dat has no magic, only its exact size, so
         // every format with real magic is tried first; it also comes before the Voreen header
         // so that a .dat nobody recognised goes to its reader, whose messages fit both kinds.

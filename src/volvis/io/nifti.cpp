@@ -1,0 +1,198 @@
+#include "volvis/io/nifti.h"
+
+#include <nifti2_io.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <type_traits>
+
+#include "volvis/io/rescale.h"
+#include "volvis/io/voxel_data.h"
+#include "volvis/util/error.h"
+
+namespace volvis::io {
+
+namespace {
+
+struct ImageFree {
+    void operator()(nifti_image* image) const { nifti_image_free(image); }
+};
+using NiftiImage = std::unique_ptr<nifti_image, ImageFree>;
+
+struct BufferFree {
+    void operator()(void* data) const { std::free(data); }
+};
+using NiftiBuffer = std::unique_ptr<void, BufferFree>;
+
+std::int32_t int32_at(std::span<const std::byte> head, std::size_t at, bool swap) {
+    std::int32_t v;
+    std::memcpy(&v, head.data() + at, sizeof v);
+    return swap ? std::int32_t(__builtin_bswap32(std::uint32_t(v))) : v;
+}
+
+bool header_size_is(std::span<const std::byte> head, std::int32_t size) {
+    return head.size() >= 4 &&
+           (int32_at(head, 0, false) == size || int32_at(head, 0, true) == size);
+}
+
+bool magic_at(std::span<const std::byte> head, std::size_t at, const char* a,
+              const char* b) {
+    return head.size() >= at + 4 && (std::memcmp(head.data() + at, a, 4) == 0 ||
+                                     std::memcmp(head.data() + at, b, 4) == 0);
+}
+
+// The voxel type that a datatype is kept in without rescaling; nullopt for the types that
+// are converted to float32.
+std::optional<VoxelType> kept_type(int datatype) {
+    switch (datatype) {
+        case DT_UINT8:
+            return VoxelType::UInt8;
+        case DT_INT16:
+            return VoxelType::Int16;
+        case DT_UINT16:
+            return VoxelType::UInt16;
+        case DT_FLOAT32:
+            return VoxelType::Float32;
+        default:
+            return std::nullopt;
+    }
+}
+
+// Calls f(T{}) with T the C++ type of a real-valued datatype; returns false for the
+// others.
+template <typename F>
+bool visit_datatype(int datatype, F&& f) {
+    switch (datatype) {
+        case DT_UINT8:
+            f(std::uint8_t{});
+            return true;
+        case DT_INT8:
+            f(std::int8_t{});
+            return true;
+        case DT_INT16:
+            f(std::int16_t{});
+            return true;
+        case DT_UINT16:
+            f(std::uint16_t{});
+            return true;
+        case DT_INT32:
+            f(std::int32_t{});
+            return true;
+        case DT_UINT32:
+            f(std::uint32_t{});
+            return true;
+        case DT_INT64:
+            f(std::int64_t{});
+            return true;
+        case DT_UINT64:
+            f(std::uint64_t{});
+            return true;
+        case DT_FLOAT32:
+            f(float{});
+            return true;
+        case DT_FLOAT64:
+            f(double{});
+            return true;
+        default:
+            return false;
+    }
+}
+
+void check_datatype(const std::string& path, int datatype) {
+    if (!visit_datatype(datatype, [](auto) {}))
+        throw Error(path, str_cat("unsupported voxel type ",
+                                  nifti_datatype_string(datatype), " (NIfTI datatype ",
+                                  datatype, "); only real scalars are read"));
+}
+
+// scl_slope 0 means "no scaling", as does the identity.
+Rescale scaling_of(const nifti_image& image) {
+    if (image.scl_slope == 0.0 || !std::isfinite(image.scl_slope) ||
+        !std::isfinite(image.scl_inter))
+        return {};
+    return {image.scl_slope, image.scl_inter};
+}
+
+float millimetres(double spacing, int units) {
+    if (!std::isfinite(spacing) || spacing == 0.0) return 1.f;  // unset in many files
+    double mm = std::abs(spacing);
+    if (units == NIFTI_UNITS_METER) mm *= 1000.0;
+    if (units == NIFTI_UNITS_MICRON) mm /= 1000.0;
+    return float(mm);
+}
+
+// Reads the first 3D volume into a buffer the library allocates (it frees the buffer it
+// is given when a read fails, so it cannot be the volume's); throws Error unless all
+// `bytes` arrive.
+NiftiBuffer read_first_volume(const std::string& path, nifti_image& image,
+                              std::uint64_t bytes) {
+    const std::int64_t first_volume[8] = {0, -1, -1, -1, 0, 0, 0, 0};
+    void* data = nullptr;
+    std::int64_t got = nifti_read_collapsed_image(&image, first_volume, &data);
+    NiftiBuffer owned(data);
+    if (got < 0 || std::uint64_t(got) != bytes)
+        throw Error(path, str_cat("truncated or unreadable voxel data (", bytes,
+                                  " bytes expected)"));
+    return owned;
+}
+
+void note_extra_volumes(const std::string& path, const nifti_image& image,
+                        std::int64_t volumes) {
+    if (volumes > 1)
+        std::fprintf(stderr, "note: %s holds %lld volumes (%lld-D); reading the first\n",
+                     path.c_str(), static_cast<long long>(volumes),
+                     static_cast<long long>(image.ndim));
+}
+
+}  // namespace
+
+bool sniff_nifti(std::span<const std::byte> head, std::uint64_t) {
+    return (header_size_is(head, 348) && magic_at(head, 344, "n+1", "ni1")) ||
+           (header_size_is(head, 540) && magic_at(head, 4, "n+2", "ni2"));
+}
+
+Volume read_nifti(const std::string& path, const ReadOptions& options) {
+    file_size(path);           // a clear message for a missing file
+    nifti_set_debug_level(0);  // the library would print its own errors
+    NiftiImage image(nifti_image_read(path.c_str(), 0));
+    if (!image)
+        throw Error(path,
+                    "not a valid NIfTI or Analyze header (or its image file is missing)");
+    check_datatype(path, image->datatype);
+    std::int64_t nx = image->nx, ny = std::max<std::int64_t>(image->ny, 1),
+                 nz = std::max<std::int64_t>(image->nz, 1);
+    std::uint64_t voxels = checked_volume_bytes(path, nx, ny, nz, VoxelType::UInt8);
+    note_extra_volumes(path, *image, image->nvox / std::int64_t(voxels));
+    std::uint64_t bytes = voxels * std::uint64_t(image->nbyper);
+
+    Rescale scaling = scaling_of(*image);
+    std::optional<VoxelType> kept = kept_type(image->datatype);
+    check_memory_budget(path, bytes, options);
+    NiftiBuffer stored = read_first_volume(path, *image, bytes);
+    Volume volume;
+    visit_datatype(image->datatype, [&](auto zero) {
+        using T = decltype(zero);
+        std::span<const T> values(static_cast<const T*>(stored.get()), voxels);
+        VoxelType type = kept ? *kept : VoxelType::Float32;
+        if (!scaling.identity()) {
+            auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+            double a = scaling(double(*lo)), b = scaling(double(*hi));
+            type = rescaled_type(std::min(a, b), std::max(a, b),
+                                 std::is_integral_v<T> && scaling.integral());
+        }
+        volume = allocate_volume(path, nx, ny, nz, type, options);
+        copy_rescaled(values, scaling, volume, 0);
+    });
+    volume.set_spacing({millimetres(image->dx, image->xyz_units),
+                        millimetres(image->dy, image->xyz_units),
+                        millimetres(image->dz, image->xyz_units)});
+    volume.update_range();
+    return volume;
+}
+
+}  // namespace volvis::io
