@@ -64,7 +64,7 @@ Volume read_volume(const std::string& path, const ReadOptions& options) {
     if (std::optional<Volume> builtin = make_builtin(path)) return std::move(*builtin);
     if (options.slice_stack) return read_slice_stack(path, options);
     if (options.raw) return read_raw(path, options);
-    if (!options.raw && std::filesystem::is_directory(path)) return read_folder(path, options);
+    if (std::filesystem::is_directory(path)) return read_folder(path, options);
     std::uint64_t size = file_size(path);
     std::vector<std::byte> head(std::min<std::uint64_t>(size, 512));
     {
