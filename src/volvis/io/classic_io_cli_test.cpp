@@ -198,17 +198,26 @@ TEST(VolumeOptions, LayoutOptionsNeedRawDims) {
 }
 
 TEST(VolumeOptions, MalformedValuesNameTheOption) {
-    for (const char* args :
-         {"--max-memory 8X", "--max-memory 0", "--raw-dims 4x0x4 --raw-type uint8",
-          "--raw-dims 4x4 --raw-type uint8", "--raw-dims 4x4x4",
-          "--raw-dims 4x4x4 --raw-type "
-          "int64",
-          "--raw-dims 4x4x4 --raw-type uint8 --byte-order middle",
-          "--raw-dims 4x4x4 --raw-type uint8 --spacing 1,0,1"}) {
-        SCOPED_TRACE(args);
-        CommandResult r = run_volvis(std::string("info ") + args + " somefile");
-        std::string option = std::string(args).substr(0, std::string(args).find(' '));
-        EXPECT_TRUE(failed_with_one_line(r, "--"));
+    struct Case {
+        const char* args;
+        const char* message;  // the start of the one line after "volvis: "
+    };
+    for (const Case& c : std::initializer_list<Case>{
+             {"--max-memory 8X", "--max-memory: '8X' is not a positive size"},
+             {"--max-memory 0", "--max-memory: '0' is not a positive size"},
+             {"--raw-dims 4x0x4 --raw-type uint8", "--raw-dims: '4x0x4' has '0'"},
+             {"--raw-dims 4x4 --raw-type uint8", "--raw-dims: '4x4' is malformed"},
+             {"--raw-dims 4x4x4", "--raw-dims: needs --raw-type"},
+             {"--raw-dims 4x4x4 --raw-type int64",
+              "--raw-type: unknown voxel type 'int64'"},
+             {"--raw-dims 4x4x4 --raw-type uint8 --byte-order middle",
+              "--byte-order: unknown byte order 'middle'"},
+             {"--raw-dims 4x4x4 --raw-type uint8 --spacing 1,0,1",
+              "--spacing: '1,0,1' must be three positive numbers"}}) {
+        SCOPED_TRACE(c.args);
+        CommandResult r = run_volvis(std::string("info ") + c.args + " somefile");
+        EXPECT_TRUE(failed_with_one_line(r, ""));
+        EXPECT_TRUE(r.err.starts_with(std::string("volvis: ") + c.message)) << r.err;
     }
 }
 
