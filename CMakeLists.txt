@@ -75,6 +75,19 @@ file(GLOB VOLVIS_APP_SOURCES CONFIGURE_DEPENDS apps/volvis/*.cpp)
 add_executable(volvis ${VOLVIS_APP_SOURCES})
 target_link_libraries(volvis PRIVATE volvis_lib CLI11::CLI11)
 
+# The interactive viewer (`volvis view`): GLFW, OpenGL 3.3 core and Dear ImGui (Debian's
+# static libimgui holds the GLFW and OpenGL 3 backends). Only the executable links them;
+# the library stays free of GL.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_package(glfw3 REQUIRED)
+find_package(OpenGL REQUIRED)
+file(GLOB VOLVIS_VIEWER_SOURCES CONFIGURE_DEPENDS apps/volvis/viewer/*.cpp)
+file(GLOB VOLVIS_VIEWER_TEST_SOURCES CONFIGURE_DEPENDS apps/volvis/viewer/*_test.cpp)
+list(REMOVE_ITEM VOLVIS_VIEWER_SOURCES ${VOLVIS_VIEWER_TEST_SOURCES})
+target_sources(volvis PRIVATE ${VOLVIS_VIEWER_SOURCES})
+target_link_libraries(volvis PRIVATE PkgConfig::IMGUI glfw OpenGL::GL ${CMAKE_DL_LIBS})
+
 # Tests: one GoogleTest binary from every *_test.cpp, run under ctest.
 enable_testing()
 set(VOLVIS_DATASETS "${CMAKE_SOURCE_DIR}/../shared/datasets" CACHE PATH
@@ -89,6 +102,25 @@ target_compile_definitions(volvis_tests PRIVATE
 add_dependencies(volvis_tests volvis)
 include(GoogleTest)
 gtest_discover_tests(volvis_tests DISCOVERY_TIMEOUT 60)
+
+# The viewer's window tests open windows, so they run as one test under a virtual X server
+# (xvfb-run -a picks a free display number), needing no display of their own.
+add_executable(volvis_viewer_tests ${VOLVIS_VIEWER_TEST_SOURCES} tests/test_support.cpp)
+target_include_directories(volvis_viewer_tests PRIVATE tests)
+target_link_libraries(volvis_viewer_tests PRIVATE volvis_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(volvis_viewer_tests PRIVATE
+    VOLVIS_DATASETS="${VOLVIS_DATASETS}"
+    VOLVIS_BINARY="$<TARGET_FILE:volvis>")
+add_dependencies(volvis_viewer_tests volvis)
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  add_test(NAME viewer_window COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24"
+                                      $<TARGET_FILE:volvis_viewer_tests>)
+else()
+  message(WARNING "xvfb-run not found: the viewer's window tests need a display")
+  add_test(NAME viewer_window COMMAND volvis_viewer_tests)
+endif()
+set_tests_properties(viewer_window PROPERTIES TIMEOUT 600)
 
 # Benchmarks (never run by ctest): Google Benchmark kernels, built when the library is
 # installed.

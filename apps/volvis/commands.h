@@ -8,6 +8,7 @@ namespace volvis::cli {
 void add_info_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_render_command(CLI::App& app);
+void add_view_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 
 }  // namespace volvis::cli

@@ -38,6 +38,11 @@ TEST_P(DatasetRender, CtHeadIsNotBlank) {
     scene.iso.value = 800.f;
     scene.transfer_function =
         transfer_function_preset("ct-bone", ct_head().volume().range());
+    TriangleWidget bone;  // the default widget sits above most of this head's bone
+    bone.base = 1300.f;
+    bone.radius = 500.f;
+    bone.opacity = 0.8f;
+    scene.transfer_function_2d = TransferFunction2D({bone});
     RenderStats stats;
     Image image = render(ct_head(), scene, {}, &stats);
     EXPECT_GT(stats.rays, 2000u);

@@ -1,0 +1,226 @@
+// The 1D and 2D transfer-function editors: plots drawn with ImGui, whose mouse input goes
+// to ControlPointEditor and TriangleWidgetEditor.
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "viewer_app.h"
+
+namespace volvis::viewer {
+
+namespace {
+
+constexpr float kHandleRadius = 5.f;  // pixels
+
+ImU32 color_u32(Rgb c, float alpha = 1.f) {
+    return ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, alpha));
+}
+
+// Maps data values and a second quantity (opacity, gradient) to plot pixels and back.
+struct PlotFrame {
+    ImVec2 lo, hi;  // the plot's rectangle
+    ValueRange x, y;
+    float to_x(float value) const {
+        return lo.x + (value - x.min) / (x.max - x.min) * (hi.x - lo.x);
+    }
+    float to_y(float v) const {
+        return hi.y - (v - y.min) / (y.max - y.min) * (hi.y - lo.y);
+    }
+    float from_x(float px) const {
+        return x.min + (px - lo.x) / (hi.x - lo.x) * (x.max - x.min);
+    }
+    float from_y(float py) const {
+        return y.min + (hi.y - py) / (hi.y - lo.y) * (y.max - y.min);
+    }
+    // The data size of `pixels` pixels along each axis.
+    float dx(float pixels) const { return pixels * (x.max - x.min) / (hi.x - lo.x); }
+    float dy(float pixels) const { return pixels * (y.max - y.min) / (hi.y - lo.y); }
+};
+
+// An invisible button of `height` over the panel's width that takes both mouse buttons.
+PlotFrame plot_area(const char* id, float height, ValueRange x, ValueRange y) {
+    ImVec2 size(ImGui::GetContentRegionAvail().x, height);
+    ImGui::InvisibleButton(
+        id, size, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+    PlotFrame frame{ImGui::GetItemRectMin(), ImGui::GetItemRectMax(), x, y};
+    if (frame.x.max <= frame.x.min) frame.x.max = frame.x.min + 1.f;
+    if (frame.y.max <= frame.y.min) frame.y.max = frame.y.min + 1.f;
+    ImGui::GetWindowDrawList()->AddRectFilled(frame.lo, frame.hi,
+                                              IM_COL32(25, 25, 30, 255));
+    return frame;
+}
+
+}  // namespace
+
+void ViewerApp::draw_transfer_function_panel() {
+    if (!volume_) return;
+    TransferFunction1D& tf = scene_.transfer_function;
+    ValueRange range = value_range();
+    range.min = std::min(range.min, tf.points().front().value);
+    range.max = std::max(range.max, tf.points().back().value);
+
+    ImGui::Checkbox("log histogram", &log_histogram_);
+    PlotFrame plot = plot_area("tf_plot", 200.f, range, {0.f, 1.f});
+    record_region("tf");
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+
+    // The histogram of the volume, under the curve.
+    const Histogram1D& histogram = volume_->histogram;
+    double top = double(std::max<std::uint64_t>(histogram.max_count(), 1));
+    for (int bin = 0; bin < histogram.bin_count(); ++bin) {
+        double c = double(histogram.count(bin));
+        float h = float(log_histogram_ ? std::log1p(c) / std::log1p(top) : c / top);
+        draw->AddRectFilled(ImVec2(plot.to_x(histogram.lower(bin)), plot.to_y(h)),
+                            ImVec2(plot.to_x(histogram.lower(bin + 1)), plot.hi.y),
+                            IM_COL32(90, 90, 100, 255));
+    }
+    // The opacity curve and its control points.
+    const std::vector<ControlPoint>& points = tf.points();
+    std::vector<ImVec2> curve;
+    for (const ControlPoint& p : points)
+        curve.emplace_back(plot.to_x(p.value), plot.to_y(p.color.a));
+    draw->AddPolyline(curve.data(), int(curve.size()), IM_COL32(240, 240, 240, 255), 0,
+                      2.f);
+    for (int i = 0; i < int(points.size()); ++i) {
+        bool selected = tf_editor_.selected() == i;
+        draw->AddCircleFilled(curve[i], kHandleRadius, color_u32(points[i].color.rgb()));
+        draw->AddCircle(
+            curve[i], kHandleRadius + 1.f,
+            selected ? IM_COL32(255, 200, 0, 255) : IM_COL32(255, 255, 255, 255), 0,
+            selected ? 2.5f : 1.f);
+    }
+
+    // Mouse: left grabs or adds, drag moves, right deletes.
+    ImVec2 mouse = ImGui::GetIO().MousePos;
+    TfPosition at{plot.from_x(mouse.x), plot.from_y(mouse.y)};
+    TfTolerance tolerance{plot.dx(kHandleRadius + 2.f), plot.dy(kHandleRadius + 2.f)};
+    if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) tf_editor_.press(tf, at, tolerance);
+    if (ImGui::IsItemClicked(ImGuiMouseButton_Right))
+        tf_editor_.remove(tf, at, tolerance);
+    if (tf_editor_.dragging()) {
+        if (ImGui::IsMouseDown(ImGuiMouseButton_Left))
+            tf_editor_.drag(tf, at);
+        else
+            tf_editor_.release();
+    }
+
+    // The colour strip: the function's colour over the same value axis.
+    ImVec2 strip_lo(plot.lo.x, plot.hi.y + 4.f);
+    ImGui::Dummy(ImVec2(plot.hi.x - plot.lo.x, 20.f));
+    int steps = int(plot.hi.x - plot.lo.x);
+    for (int i = 0; i < steps; ++i) {
+        Rgba c = tf.evaluate(plot.from_x(plot.lo.x + float(i) + 0.5f));
+        draw->AddRectFilled(ImVec2(strip_lo.x + float(i), strip_lo.y),
+                            ImVec2(strip_lo.x + float(i + 1), strip_lo.y + 14.f),
+                            color_u32(c.rgb()));
+    }
+    ImGui::TextDisabled("left click: add or grab, drag: move, right click: delete");
+
+    if (std::optional<int> selected = tf_editor_.selected();
+        selected && *selected < int(points.size())) {
+        const ControlPoint& p = points[*selected];
+        ImGui::Text("point %d: value %g, opacity %.3f", *selected, p.value, p.color.a);
+        Rgb color = p.color.rgb();
+        if (ImGui::ColorEdit3("colour", &color.r)) tf_editor_.set_color(tf, color);
+    }
+
+    std::vector<std::string_view> presets = transfer_function_preset_names();
+    std::vector<const char*> names;
+    std::vector<std::string> storage(presets.begin(), presets.end());
+    for (const std::string& name : storage) names.push_back(name.c_str());
+    ImGui::Combo("##preset", &preset_, names.data(), int(names.size()));
+    ImGui::SameLine();
+    if (ImGui::Button("Apply preset")) {
+        tf = transfer_function_preset(presets[std::size_t(preset_)], value_range());
+        tf_editor_.select(std::nullopt);
+    }
+}
+
+void ViewerApp::draw_transfer_function_2d_panel() {
+    if (!volume_) return;
+    TransferFunction2D& tf = scene_.transfer_function_2d;
+    const JointHistogram& joint = volume_->joint_histogram;
+    float max_gradient = std::max(joint.max_gradient(), 1e-6f);
+    if (scene_.mode != RenderMode::TransferFunction2D)
+        ImGui::TextColored(ImVec4(1.f, 0.8f, 0.3f, 1.f),
+                           "Shown in the 2D TF mode (Raycaster panel)");
+    PlotFrame plot = plot_area("tf2d_plot", 240.f, value_range(), {0.f, max_gradient});
+    record_region("tf2d");
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    draw->AddImage(joint_histogram_texture_.imgui_id(), plot.lo, plot.hi);
+
+    const std::vector<TriangleWidget>& widgets = tf.widgets();
+    for (int i = 0; i < int(widgets.size()); ++i) {
+        const TriangleWidget& w = widgets[i];
+        ImVec2 apex(plot.to_x(w.base), plot.to_y(0.f));
+        ImVec2 left(plot.to_x(w.base - w.radius), plot.to_y(max_gradient));
+        ImVec2 right(plot.to_x(w.base + w.radius), plot.to_y(max_gradient));
+        bool selected = tf2d_editor_->selected() == i;
+        draw->PushClipRect(plot.lo, plot.hi, true);
+        draw->AddTriangleFilled(apex, right, left,
+                                color_u32(w.color, 0.25f + 0.5f * w.opacity));
+        ImU32 outline =
+            selected ? IM_COL32(255, 200, 0, 255) : IM_COL32(255, 255, 255, 200);
+        draw->AddTriangle(apex, right, left, outline, selected ? 2.5f : 1.f);
+        // The gradient range the widget covers.
+        for (float g : {w.gradient_min, std::min(w.gradient_max, max_gradient)}) {
+            float half = w.radius * g / max_gradient;
+            draw->AddLine(ImVec2(plot.to_x(w.base - half), plot.to_y(g)),
+                          ImVec2(plot.to_x(w.base + half), plot.to_y(g)), outline, 1.f);
+        }
+        draw->PopClipRect();
+        draw->AddCircleFilled(apex, kHandleRadius, outline);
+        draw->AddCircleFilled(right, kHandleRadius, outline);
+    }
+
+    ImVec2 mouse = ImGui::GetIO().MousePos;
+    Tf2dPosition at{plot.from_x(mouse.x), plot.from_y(mouse.y)};
+    Tf2dTolerance tolerance{plot.dx(kHandleRadius + 2.f), plot.dy(kHandleRadius + 2.f)};
+    if (ImGui::IsItemClicked(ImGuiMouseButton_Left) &&
+        !tf2d_editor_->press(tf, at, tolerance) &&
+        ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left))
+        tf2d_editor_->add(tf, at.value);
+    if (tf2d_editor_->grabbed()) {
+        if (ImGui::IsMouseDown(ImGuiMouseButton_Left))
+            tf2d_editor_->drag(tf, at);
+        else
+            tf2d_editor_->release();
+    }
+    ImGui::TextDisabled(
+        "drag the apex to move, the top corner to widen; double click empty space to "
+        "add");
+
+    if (ImGui::Button("Add widget")) {
+        ValueRange range = value_range();
+        tf2d_editor_->add(tf, 0.5f * (range.min + range.max));
+    }
+    std::optional<int> selected = tf2d_editor_->selected();
+    if (!selected || *selected >= int(widgets.size())) return;
+    ImGui::SameLine();
+    if (ImGui::Button("Remove widget")) {
+        tf2d_editor_->remove_selected(tf);
+        return;
+    }
+    // The selected widget's numbers; edits that break no rule of TriangleWidget apply.
+    TriangleWidget w = widgets[*selected];
+    ValueRange range = value_range();
+    bool changed = ImGui::SliderFloat("base", &w.base, range.min, range.max);
+    changed |=
+        ImGui::SliderFloat("radius", &w.radius, plot.dx(1.f), range.max - range.min);
+    float gmax = std::min(w.gradient_max, max_gradient);
+    if (ImGui::DragFloatRange2("gradient range", &w.gradient_min, &gmax,
+                               max_gradient / 200.f, 0.f, max_gradient)) {
+        w.gradient_max = gmax >= max_gradient ? widgets[*selected].gradient_max : gmax;
+        changed = true;
+    }
+    changed |= ImGui::ColorEdit3("widget colour", &w.color.r);
+    changed |= ImGui::SliderFloat("opacity", &w.opacity, 0.f, 1.f);
+    if (changed && w.radius > 0.f && w.gradient_min <= w.gradient_max) {
+        std::vector<TriangleWidget> updated = widgets;
+        updated[*selected] = w;
+        tf = TransferFunction2D(std::move(updated));
+    }
+}
+
+}  // namespace volvis::viewer

@@ -1,0 +1,357 @@
+#include "viewer_app.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <thread>
+
+#include "volvis/io/png.h"
+#include "volvis/render/renderer.h"
+#include "volvis/scene/scene_json.h"
+#include "volvis/util/error.h"
+
+namespace volvis::viewer {
+
+namespace {
+
+constexpr float kSidebarWidth = 430.f;
+constexpr double kFramePeriod = 1.0 / 60.0;  // the pace of scripted runs
+constexpr double kScriptTimeout = 300.0;     // seconds a scripted run may take at most
+
+}  // namespace
+
+void run_viewer(const ViewerOptions& options) { ViewerApp(options).run(); }
+
+ViewerApp::ViewerApp(const ViewerOptions& options)
+    : options_(options),
+      window_(options.window_width, options.window_height, "VolVis"),
+      worker_(0, [] { GuiWindow::wake(); }),
+      panel_request_(options.panel),
+      browser_folder_(std::filesystem::current_path().string()),
+      open_options_(options.read_options),
+      open_headerless_(options.read_options.raw.has_value()) {
+    if (!options.replay.empty()) player_ = InputPlayer(read_input_script(options.replay));
+    start_loading(options.volume, options.read_options);
+}
+
+double ViewerApp::now() const {
+    return std::chrono::duration<double>(Clock::now() - start_).count();
+}
+
+void ViewerApp::start_loading(const std::string& name, const io::ReadOptions& options) {
+    loading_name_ = name;
+    loading_ = std::async(std::launch::async, load_volume, name, options);
+}
+
+ValueRange ViewerApp::value_range() const {
+    return volume_ ? volume_->data->volume().range() : ValueRange{0.f, 1.f};
+}
+
+Vec3f ViewerApp::trackball_extent() const {
+    const Volume& volume = volume_->data->volume();
+    return Vec3f(volume.dims() - Vec3i(1, 1, 1)) * volume.spacing();
+}
+
+void ViewerApp::install_scene(const Scene& scene) {
+    scene_ = resolve_scene(scene, *volume_->data);
+    const Volume& volume = volume_->data->volume();
+    trackball_.emplace(scene_.view, trackball_extent());
+    tf_editor_ = ControlPointEditor();
+    tf2d_editor_.emplace(volume.range(), volume_->joint_histogram.max_gradient());
+    // A new volume or scene always renders afresh, even if the scene compares equal.
+    scheduler_.changed(now(), false);
+    scheduled_scene_ = scene_;
+}
+
+void ViewerApp::load_scene_file(const std::string& path) {
+    try {
+        install_scene(read_scene_file(path));
+        message_ = str_cat("Loaded scene ", path);
+    } catch (const Error& e) {
+        message_ = e.what();
+    }
+}
+
+void ViewerApp::receive_volume() {
+    if (!loading_.valid() ||
+        loading_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
+        return;
+    try {
+        volume_ = loading_.get();
+    } catch (const Error& e) {
+        message_ = e.what();
+        if (options_.scripted()) throw;
+        return;
+    }
+    // What depends on the volume (image size, transfer functions, iso value, view) is
+    // reset; the rest of the scene stays as the user set it.
+    Scene scene = scene_;
+    scene.image.width = scene.image.height = 0;
+    scene.transfer_function = {};
+    scene.transfer_function_2d = {};
+    scene.iso.value.reset();
+    scene.view = ViewSettings{};
+    scene.view.projection = scene_.view.projection;
+    if (first_volume_ && !options_.scene_file.empty())
+        scene = read_scene_file(options_.scene_file);
+    first_volume_ = false;
+    install_scene(scene);
+    message_ = str_cat("Opened ", volume_->name);
+
+    const JointHistogram& joint = volume_->joint_histogram;
+    std::vector<std::uint8_t> pixels;
+    pixels.reserve(std::size_t(joint.value_bins()) * joint.gradient_bins() * 4);
+    for (int g = joint.gradient_bins() - 1; g >= 0; --g)  // highest gradients on top
+        for (int v = 0; v < joint.value_bins(); ++v) {
+            auto level = std::uint8_t(std::lround(255.f * joint.log_density(v, g)));
+            pixels.insert(pixels.end(), {level, level, level, 255});
+        }
+    joint_histogram_texture_.upload(joint.value_bins(), joint.gradient_bins(), pixels,
+                                    true);
+}
+
+void ViewerApp::receive_render() {
+    std::optional<RenderResult> result = worker_.take_result();
+    if (!result) return;
+    if (!result->error.empty()) {
+        message_ = result->error;
+        return;
+    }
+    scheduler_.rendered(result->generation, result->level, result->stats.milliseconds);
+    const Image& image = result->image;
+    image_texture_.upload(image.width(), image.height(),
+                          image.to_rgba8(scene_.image.background), true);
+    shown_ms_ = result->stats.milliseconds;
+    shown_level_ = result->level;
+    shown_width_ = image.width();
+    shown_height_ = image.height();
+    double t = now();
+    shown_times_.push_back(t);
+    while (!shown_times_.empty() && shown_times_.front() < t - 1.0)
+        shown_times_.pop_front();
+    if (result->level == scheduler_.finest()) full_image_ = std::move(result->image);
+    if (options_.log_frames)
+        std::printf("shown %.1f ms: level %d, %dx%d, rendered in %.1f ms%s\n", t * 1e3,
+                    shown_level_, shown_width_, shown_height_, shown_ms_,
+                    scheduler_.refined() ? ", full quality" : "");
+}
+
+void ViewerApp::play_input() {
+    // The script starts once the volume is shown, so that the regions it names exist.
+    if (!volume_ || shown_level_ < 0) return;
+    std::optional<InputEvent> event = player_.next_frame();
+    if (!event) return;
+    if (options_.log_frames)
+        std::printf("input %.1f ms: event %d %s\n", now() * 1e3, int(event->kind),
+                    event->name.c_str());
+    switch (event->kind) {
+        case InputEvent::Kind::Move: {
+            auto region = regions_.find(event->name);
+            if (region == regions_.end())
+                throw Error(options_.replay,
+                            str_cat("no region '", event->name, "' is on screen"));
+            const ScreenRect& r = region->second;
+            mouse_x_ = r.x0 + event->x * r.width();
+            mouse_y_ = r.y0 + event->y * r.height();
+            break;
+        }
+        case InputEvent::Kind::Press:
+        case InputEvent::Kind::Release:
+            mouse_down_[event->button] = event->kind == InputEvent::Kind::Press;
+            break;
+        case InputEvent::Kind::Wheel:
+            wheel_ += event->amount;
+            break;
+        case InputEvent::Kind::Panel:
+            panel_request_ = event->name;
+            break;
+        case InputEvent::Kind::Wait:
+            break;
+    }
+}
+
+void ViewerApp::apply_synthetic_input() {
+    // Replaces what the GLFW backend read from the (absent) real mouse.
+    ImGuiIO& io = ImGui::GetIO();
+    io.MousePos = ImVec2(mouse_x_, mouse_y_);
+    for (int b = 0; b < 3; ++b) io.MouseDown[b] = mouse_down_[b];
+    io.MouseWheel += wheel_;
+    wheel_ = 0.f;
+}
+
+void ViewerApp::record_region(const std::string& name) {
+    ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+    regions_[name] = {lo.x, lo.y, hi.x, hi.y};
+}
+
+void ViewerApp::draw_sidebar() {
+    ImGuiIO& io = ImGui::GetIO();
+    ImGui::SetNextWindowPos(ImVec2(0.f, 0.f));
+    ImGui::SetNextWindowSize(ImVec2(kSidebarWidth, io.DisplaySize.y));
+    ImGui::Begin("VolVis", nullptr,
+                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                     ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoTitleBar);
+    draw_status_and_files();
+    if (ImGui::BeginTabBar("panels")) {
+        auto tab = [&](const char* label, const char* name, void (ViewerApp::*draw)()) {
+            ImGuiTabItemFlags flags =
+                panel_request_ == name ? ImGuiTabItemFlags_SetSelected : 0;
+            if (ImGui::BeginTabItem(label, nullptr, flags)) {
+                (this->*draw)();
+                ImGui::EndTabItem();
+            }
+        };
+        tab("Load", "load", &ViewerApp::draw_load_panel);
+        tab("Raycaster", "raycaster", &ViewerApp::draw_raycaster_panel);
+        tab("Transfer function", "tf", &ViewerApp::draw_transfer_function_panel);
+        tab("2D TF", "tf2d", &ViewerApp::draw_transfer_function_2d_panel);
+        panel_request_.clear();
+        ImGui::EndTabBar();
+    }
+    ImGui::End();
+}
+
+void ViewerApp::handle_view_input() {
+    ImGuiIO& io = ImGui::GetIO();
+    view_rect_ = {kSidebarWidth, 0.f, io.DisplaySize.x, io.DisplaySize.y};
+    regions_["view"] = view_rect_;
+    regions_["window"] = {0.f, 0.f, io.DisplaySize.x, io.DisplaySize.y};
+    if (!trackball_) return;
+    // The shorter side of the image shown spans [-1, 1], as the camera's view does.
+    float half = 0.5f * std::min(image_rect_.width(), image_rect_.height());
+    if (half <= 0.f) return;
+    float cx = 0.5f * (image_rect_.x0 + image_rect_.x1);
+    float cy = 0.5f * (image_rect_.y0 + image_rect_.y1);
+    auto point = [&](float x, float y) {
+        return ViewPoint{(x - cx) / half, (cy - y) / half};
+    };
+
+    bool over_view =
+        !io.WantCaptureMouse && view_rect_.contains(io.MousePos.x, io.MousePos.y);
+    if (over_view && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) drag_ = Drag::Rotate;
+    if (over_view && ImGui::IsMouseClicked(ImGuiMouseButton_Right)) drag_ = Drag::Pan;
+    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) ||
+        ImGui::IsMouseClicked(ImGuiMouseButton_Right))
+        drag_x_ = io.MousePos.x, drag_y_ = io.MousePos.y;
+    if ((drag_ == Drag::Rotate && !io.MouseDown[0]) ||
+        (drag_ == Drag::Pan && !io.MouseDown[1]))
+        drag_ = Drag::None;
+    if (drag_ != Drag::None && (io.MousePos.x != drag_x_ || io.MousePos.y != drag_y_)) {
+        ViewPoint from = point(drag_x_, drag_y_),
+                  to = point(io.MousePos.x, io.MousePos.y);
+        if (drag_ == Drag::Rotate)
+            trackball_->rotate(from, to);
+        else
+            trackball_->pan(from, to);
+        drag_x_ = io.MousePos.x, drag_y_ = io.MousePos.y;
+    }
+    if (over_view && io.MouseWheel != 0.f) trackball_->zoom(io.MouseWheel);
+    scene_.view = trackball_->view();
+}
+
+void ViewerApp::schedule_render() {
+    if (!volume_) return;
+    double t = now();
+    if (scene_ != scheduled_scene_) {
+        // Input in progress keeps the quality coarse: a view drag, a widget held, a wheel.
+        bool interactive = drag_ != Drag::None || ImGui::IsAnyItemActive() ||
+                           ImGui::GetIO().MouseWheel != 0.f;
+        scheduler_.changed(t, interactive);
+        scheduled_scene_ = scene_;
+    }
+    std::optional<int> level = scheduler_.next(t);
+    if (!level ||
+        (scheduler_.generation() == submitted_generation_ && *level == submitted_level_))
+        return;
+    submitted_generation_ = scheduler_.generation();
+    submitted_level_ = *level;
+    worker_.submit({volume_->data, scene_at_quality(scene_, scheduler_.level(*level)),
+                    submitted_generation_, *level});
+}
+
+void ViewerApp::draw_view() {
+    image_rect_ = {};
+    if (image_texture_.empty()) return;
+    // Fit the scene's image size (not the coarse frame's) into the view, centred, so
+    // that coarse and fine frames cover the same area.
+    float scale = std::min(view_rect_.width() / float(scene_.image.width),
+                           view_rect_.height() / float(scene_.image.height));
+    float w = scale * float(scene_.image.width), h = scale * float(scene_.image.height);
+    float x0 = view_rect_.x0 + 0.5f * (view_rect_.width() - w);
+    float y0 = view_rect_.y0 + 0.5f * (view_rect_.height() - h);
+    image_rect_ = {x0, y0, x0 + w, y0 + h};
+    ImGui::GetBackgroundDrawList()->AddImage(image_texture_.imgui_id(), ImVec2(x0, y0),
+                                             ImVec2(x0 + w, y0 + h));
+}
+
+bool ViewerApp::script_done() const {
+    return frame_ >= options_.frames && player_.finished() && volume_ &&
+           !loading_.valid() && scheduler_.refined() && !worker_.busy();
+}
+
+void ViewerApp::save_screenshot(const std::string& path) {
+    try {
+        io::write_png(path, window_.read_pixels());
+        message_ = str_cat("Saved ", path);
+    } catch (const Error& e) {
+        message_ = e.what();
+        if (options_.scripted()) throw;
+    }
+}
+
+void ViewerApp::finish_script() {
+    if (!options_.save_scene.empty()) write_scene_file(scene_, options_.save_scene);
+    if (!options_.save_render.empty())
+        io::write_png(options_.save_render,
+                      {full_image_.width(), full_image_.height(),
+                       full_image_.to_rgba8(scene_.image.background)});
+}
+
+void ViewerApp::run() {
+    bool finishing = false;
+    while (!window_.should_close()) {
+        double frame_start = now();
+        bool idle = !loading_.valid() && !worker_.busy() &&
+                    !scheduler_.next(frame_start) && !scheduler_.interacting(frame_start);
+        window_.process_events(options_.scripted() ? 0.0 : (idle ? 0.5 : kFramePeriod));
+        for (const std::string& file : window_.take_dropped_files())
+            start_loading(file, {});  // a dropped file names its own format
+        receive_volume();
+        receive_render();
+        if (options_.scripted()) play_input();
+
+        window_.begin_frame();
+        if (options_.scripted()) apply_synthetic_input();
+        ImGui::NewFrame();
+        draw_sidebar();
+        handle_view_input();
+        schedule_render();
+        draw_view();
+        ImGui::EndFrame();
+        // A finished script draws one last frame, with the final image and status.
+        window_.render_frame();
+        if (screenshot_requested_) {
+            save_screenshot(screenshot_path_);
+            screenshot_requested_ = false;
+        }
+        if (finishing) {
+            if (!options_.screenshot.empty()) save_screenshot(options_.screenshot);
+            finish_script();
+            return;
+        }
+        window_.present();
+        ++frame_;
+
+        if (options_.scripted()) {
+            finishing = script_done();
+            if (frame_start > kScriptTimeout)
+                throw Error("view", "the scripted run did not finish in time");
+            double rest = kFramePeriod - (now() - frame_start);
+            if (rest > 0.0)
+                std::this_thread::sleep_for(std::chrono::duration<double>(rest));
+        }
+    }
+}
+
+}  // namespace volvis::viewer

@@ -1,0 +1,124 @@
+// ViewerApp: the interactive viewer. It owns the Scene the panels edit and shows the Image
+// the renderer makes of it; everything about sampling, shading and compositing stays in
+// render(). The rules of interaction live in src/volvis/viewer/ (trackball, editors,
+// scheduler), which this class only wires to the mouse and the window.
+#pragma once
+
+#include <chrono>
+#include <deque>
+#include <future>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "gl_texture.h"
+#include "gui_window.h"
+#include "viewer_options.h"
+#include "volvis/render/image.h"
+#include "volvis/scene/scene.h"
+#include "volvis/viewer/control_point_editor.h"
+#include "volvis/viewer/input_script.h"
+#include "volvis/viewer/loaded_volume.h"
+#include "volvis/viewer/refinement_scheduler.h"
+#include "volvis/viewer/render_worker.h"
+#include "volvis/viewer/trackball.h"
+#include "volvis/viewer/triangle_widget_editor.h"
+
+namespace volvis::viewer {
+
+// A rectangle of the window in pixels, as ImGui measures it.
+struct ScreenRect {
+    float x0 = 0.f, y0 = 0.f, x1 = 0.f, y1 = 0.f;
+    float width() const { return x1 - x0; }
+    float height() const { return y1 - y0; }
+    bool contains(float x, float y) const {
+        return x >= x0 && x < x1 && y >= y0 && y < y1;
+    }
+};
+
+class ViewerApp {
+  public:
+    explicit ViewerApp(const ViewerOptions& options);
+    void run();
+
+  private:
+    using Clock = std::chrono::steady_clock;
+    enum class Drag { None, Rotate, Pan };
+
+    // The frame loop, in order.
+    double now() const;
+    void start_loading(const std::string& name, const io::ReadOptions& options);
+    void receive_volume();
+    void receive_render();
+    void play_input();
+    void apply_synthetic_input();
+    void draw_sidebar();
+    void handle_view_input();
+    void schedule_render();
+    void draw_view();
+    bool script_done() const;
+    void finish_script();
+
+    // Panels (viewer_panels.cpp, transfer_function_panels.cpp).
+    void draw_status_and_files();
+    void draw_load_panel();
+    void draw_file_browser();
+    void draw_raycaster_panel();
+    void draw_transfer_function_panel();
+    void draw_transfer_function_2d_panel();
+
+    void install_scene(const Scene& scene);
+    void load_scene_file(const std::string& path);
+    void save_screenshot(const std::string& path);
+    void record_region(const std::string& name);
+    ValueRange value_range() const;
+    Vec3f trackball_extent() const;  // the volume box in world units
+
+    ViewerOptions options_;
+    GuiWindow window_;
+    GlTexture image_texture_, joint_histogram_texture_;
+    Clock::time_point start_ = Clock::now();
+
+    // The volume and the scene being edited (always resolved against the volume).
+    std::optional<LoadedVolume> volume_;
+    std::future<LoadedVolume> loading_;
+    std::string loading_name_;
+    Scene scene_, scheduled_scene_;
+    bool first_volume_ = true;
+    std::optional<Trackball> trackball_;
+    ControlPointEditor tf_editor_;
+    std::optional<TriangleWidgetEditor> tf2d_editor_;
+    Drag drag_ = Drag::None;
+    float drag_x_ = 0.f, drag_y_ = 0.f;
+
+    // Rendering.
+    RefinementScheduler scheduler_;
+    RenderWorker worker_;
+    std::uint64_t submitted_generation_ = 0;
+    int submitted_level_ = -1;
+    Image full_image_;  // the latest full-quality frame, for --save-render
+    double shown_ms_ = 0.0;
+    int shown_level_ = -1, shown_width_ = 0, shown_height_ = 0;
+    std::deque<double> shown_times_;  // when recent frames were shown, for the frame rate
+
+    // Panels' own state.
+    std::string panel_request_;
+    bool log_histogram_ = true;
+    int preset_ = 0;
+    std::string browser_folder_, open_path_, scene_path_ = "scene.json",
+                                             screenshot_path_ = "screenshot.png";
+    io::ReadOptions open_options_;
+    bool open_headerless_ = false;
+    std::string message_;
+    bool screenshot_requested_ = false;
+
+    // Scripted runs: the input script, the mouse it moves, the regions it names.
+    InputPlayer player_;
+    float mouse_x_ = -1.f, mouse_y_ = -1.f, wheel_ = 0.f;
+    bool mouse_down_[3] = {false, false, false};
+    std::map<std::string, ScreenRect> regions_;
+    ScreenRect view_rect_, image_rect_;
+    int frame_ = 0;
+};
+
+}  // namespace volvis::viewer

@@ -1,0 +1,138 @@
+// End-to-end tests of `volvis view`: they open real windows, so ctest runs this binary
+// under xvfb-run (see CMakeLists.txt).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "test_support.h"
+#include "volvis/io/png.h"
+
+namespace volvis {
+namespace {
+
+using testing::CommandResult;
+using testing::run_volvis;
+using testing::ScratchDir;
+
+constexpr int kSidebarWidth = 430;  // as the viewer lays out its window
+
+int luminance(const io::Rgba8Image& image, int x, int y) {
+    const std::uint8_t* p = &image.pixels[(std::size_t(y) * image.width + x) * 4];
+    return (p[0] + p[1] + p[2]) / 3;
+}
+
+// The share of pixels in columns [x0, x1) brighter than `threshold`.
+double bright_share(const io::Rgba8Image& image, int x0, int x1, int threshold) {
+    std::size_t bright = 0, total = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = x0; x < x1; ++x, ++total)
+            bright += luminance(image, x, y) > threshold;
+    return double(bright) / double(total);
+}
+
+// The screenshot shows the sidebar (text and widgets: many pixels brighter than its dark
+// background, but far from all) and the volume (bright pixels in the view).
+void expect_panels_and_volume(const std::string& screenshot) {
+    io::Rgba8Image image = io::read_png(screenshot);
+    ASSERT_EQ(image.width, 1280);
+    ASSERT_EQ(image.height, 800);
+    double panel = bright_share(image, 0, kSidebarWidth, 100);
+    EXPECT_GT(panel, 0.02) << "no panel text or widgets";
+    EXPECT_LT(panel, 0.5);
+    EXPECT_GT(bright_share(image, kSidebarWidth, image.width, 60), 0.01)
+        << "no volume in the view";
+}
+
+void expect_success(const CommandResult& r) {
+    ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+}
+
+TEST(ViewerWindow, ShowsABuiltinVolumeAndThePanels) {
+    ScratchDir dir;
+    for (const char* panel : {"raycaster", "tf"}) {
+        std::string shot = dir.file(std::string(panel) + ".png");
+        expect_success(run_volvis("view builtin:marschner-lobb --frames 3 --panel " +
+                                  std::string(panel) + " --screenshot " + shot));
+        expect_panels_and_volume(shot);
+    }
+}
+
+TEST(ViewerWindow, ShowsTheCtHeadSliceStack) {
+    VOLVIS_REQUIRE_DATASETS();
+    ScratchDir dir;
+    std::string shot = dir.file("head.png"), scene = dir.file("scene.json");
+    testing::write_file(scene, R"({"transfer_function": [
+        {"value": -1117, "color": [0, 0, 0, 0]}, {"value": 1200, "color": [1, 1, 1, 0]},
+        {"value": 2248, "color": [1, 1, 1, 1]}], "image": {"width": 200, "height": 200}})");
+    expect_success(run_volvis("view " + testing::dataset_path("CThead/CThead") +
+                              " --slice-stack --raw-dims 256x256 --raw-type int16"
+                              " --byte-order big --spacing 1,1,2 --panel load --frames 3"
+                              " --scene " +
+                              scene + " --screenshot " + shot));
+    expect_panels_and_volume(shot);
+}
+
+TEST(ViewerWindow, ASavedSceneRendersIdenticallyFromTheCommandLine) {
+    ScratchDir dir;
+    std::string scene = dir.file("scene.json"), viewed = dir.file("viewed.png"),
+                rendered = dir.file("rendered.png");
+    expect_success(run_volvis("view builtin:sphere:32 --frames 2 --save-scene " + scene +
+                              " --save-render " + viewed));
+    expect_success(
+        run_volvis("render builtin:sphere:32 --scene " + scene + " -o " + rendered));
+    io::Rgba8Image a = io::read_png(viewed), b = io::read_png(rendered);
+    EXPECT_EQ(a.width, b.width);
+    EXPECT_EQ(a.height, b.height);
+    EXPECT_TRUE(a.pixels == b.pixels);
+}
+
+nlohmann::json saved_scene(const std::string& replay_script) {
+    ScratchDir dir;
+    std::string script = dir.file("input.txt"), scene = dir.file("scene.json");
+    testing::write_file(script, replay_script);
+    CommandResult r = run_volvis("view builtin:sphere:32 --replay " + script +
+                                 " --save-scene " + scene);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(testing::read_file(scene));
+}
+
+TEST(ViewerWindow, ReplayedDragRotatesAndClickAddsAControlPoint) {
+    nlohmann::json before = saved_scene("wait 1\n");
+    nlohmann::json after = saved_scene(
+        "move view 0.5 0.5\npress left\nmove view 0.6 0.5\nmove view 0.7 0.5\n"
+        "release left\n"
+        "panel tf\nwait 3\n"
+        "move tf 0.25 0.2\npress left\nrelease left\nwait 2\n");
+    // A horizontal drag turns the camera about the up axis (z): the eye leaves the
+    // y axis through the centre, height unchanged.
+    std::vector<float> eye0 = before["view"]["look_at"]["eye"];
+    std::vector<float> eye1 = after["view"]["look_at"]["eye"];
+    EXPECT_GT(std::abs(eye1[0] - eye0[0]), 1.f);
+    EXPECT_NEAR(eye1[2], eye0[2], 1e-3f);
+    // One point more, a quarter into the range, at opacity 0.8 (a fifth from the top).
+    const nlohmann::json& points0 = before["transfer_function"];
+    const nlohmann::json& points1 = after["transfer_function"];
+    ASSERT_EQ(points1.size(), points0.size() + 1);
+    float lo = points0.front()["value"], hi = points0.back()["value"];
+    bool found = false;
+    for (const nlohmann::json& p : points1) {
+        float value = p["value"], opacity = p["color"][3];
+        if (std::abs(value - (lo + 0.25f * (hi - lo))) < 0.02f * (hi - lo) &&
+            std::abs(opacity - 0.8f) < 0.03f)
+            found = true;
+    }
+    EXPECT_TRUE(found) << points1.dump();
+}
+
+TEST(ViewerWindow, AReplayNamingAnAbsentRegionFails) {
+    ScratchDir dir;
+    std::string script = dir.file("input.txt");
+    testing::write_file(script, "move nowhere 0.5 0.5\n");
+    CommandResult r = run_volvis("view builtin:sphere:16 --replay " + script);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("no region 'nowhere' is on screen"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace volvis

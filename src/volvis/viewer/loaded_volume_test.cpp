@@ -1,0 +1,26 @@
+#include "volvis/viewer/loaded_volume.h"
+
+#include <gtest/gtest.h>
+
+#include "volvis/util/error.h"
+
+namespace volvis::viewer {
+namespace {
+
+TEST(LoadedVolume, ReadsABuiltinAndDerivesItsHistograms) {
+    LoadedVolume loaded = load_volume("builtin:sphere:16", {});
+    EXPECT_EQ(loaded.name, "builtin:sphere:16");
+    EXPECT_EQ(loaded.data->volume().dims(), (Vec3i{16, 16, 16}));
+    EXPECT_EQ(loaded.histogram.bin_count(), kHistogramBins);
+    EXPECT_EQ(loaded.histogram.total(), loaded.data->volume().voxel_count());
+    EXPECT_EQ(loaded.joint_histogram.gradient_bins(), kJointGradientBins);
+    EXPECT_FLOAT_EQ(loaded.joint_histogram.max_gradient(),
+                    loaded.data->gradients().max_magnitude());
+}
+
+TEST(LoadedVolume, ErrorsAreReadVolumesErrors) {
+    EXPECT_THROW(load_volume("/no/such/volume.nrrd", {}), Error);
+}
+
+}  // namespace
+}  // namespace volvis::viewer

@@ -1,0 +1,70 @@
+// RefinementScheduler: decides at which quality the viewer renders next. While the user
+// drags or edits, it picks the finest level expected to keep the frame budget (30 frames a
+// second by default); once input has stopped for a moment it refines level by level up to
+// full quality. Time is passed in (seconds on any steady clock), so it is testable.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "volvis/scene/scene.h"
+
+namespace volvis::viewer {
+
+// A reduced-quality rendering: the image scaled by `resolution` (fewer rays) and the
+// sample step multiplied by `step` (fewer samples per ray).
+struct QualityLevel {
+    float resolution = 1.f;  // (0, 1]
+    float step = 1.f;        // >= 1
+    // Relative cost: proportional to rays times samples per ray.
+    float cost() const { return resolution * resolution / step; }
+};
+
+// `scene` (resolved: a non-zero image size) at `level`: at least one pixel each way, the
+// step kept within what scene files allow.
+Scene scene_at_quality(const Scene& scene, QualityLevel level);
+
+class RefinementScheduler {
+  public:
+    struct Settings {
+        // Coarsest first; the last is full quality.
+        std::vector<QualityLevel> levels{
+            {0.125f, 4.f}, {0.25f, 2.f}, {0.5f, 1.5f}, {1.f, 1.f}};
+        double frame_budget_ms = 1000.0 / 30.0;
+        // Input counts as ongoing until it has been still this long.
+        double settle_seconds = 0.15;
+    };
+
+    RefinementScheduler() : RefinementScheduler(Settings{}) {}
+    explicit RefinementScheduler(Settings settings);
+
+    // The scene changed at time `now`; `interactive` if the change came from input in
+    // progress (a drag, a slider held), which keeps the quality coarse until it settles.
+    void changed(double now, bool interactive);
+    // The level to render the current scene at next, or none while nothing better is due.
+    std::optional<int> next(double now) const;
+    // A frame of scene version `generation` at `level` took `milliseconds`. Frames of
+    // older versions still teach the scheduler how long a level takes.
+    void rendered(std::uint64_t generation, int level, double milliseconds);
+
+    std::uint64_t generation() const { return generation_; }
+    bool refined() const { return completed_ == finest(); }
+    bool interacting(double now) const;
+    const QualityLevel& level(int index) const { return settings_.levels[index]; }
+    int finest() const { return int(settings_.levels.size()) - 1; }
+    // The finest level whose expected time fits the frame budget (the coarsest if none
+    // does, or before anything has been measured).
+    int interactive_level() const;
+
+  private:
+    Settings settings_;
+    std::uint64_t generation_ = 0;
+    int completed_ = -1;  // finest level rendered for the current generation
+    double last_input_ = -1e300;
+    // The latest measurement: level and time, to scale to other levels by cost.
+    std::optional<int> measured_level_;
+    double measured_ms_ = 0.0;
+};
+
+}  // namespace volvis::viewer

@@ -1,0 +1,68 @@
+// RenderWorker: runs render() on its own thread so that the user interface never waits for
+// a frame. A new job cancels the one in flight (RenderOptions::cancel); only the newest
+// finished, uncancelled frame is handed back.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "volvis/render/image.h"
+#include "volvis/render/renderer.h"
+#include "volvis/render/volume_data.h"
+#include "volvis/scene/scene.h"
+
+namespace volvis::viewer {
+
+struct RenderJob {
+    std::shared_ptr<const VolumeData> data;
+    Scene scene;
+    std::uint64_t generation = 0;  // the caller's version of the scene
+    int level = 0;                 // the caller's quality level
+};
+
+struct RenderResult {
+    Image image;
+    RenderStats stats;
+    std::uint64_t generation = 0;
+    int level = 0;
+    std::string error;  // set, with an empty image, if render() threw
+};
+
+class RenderWorker {
+  public:
+    // `threads` as in RenderOptions; `on_finished` is called on the worker thread after
+    // each frame that completes (e.g. to wake the user interface's event loop).
+    explicit RenderWorker(int threads = 0, std::function<void()> on_finished = {});
+    ~RenderWorker();  // cancels the frame in flight and joins
+    RenderWorker(const RenderWorker&) = delete;
+    RenderWorker& operator=(const RenderWorker&) = delete;
+
+    // Replaces the job waiting, if any, and cancels the one in flight.
+    void submit(RenderJob job);
+    // The newest frame finished since the last call, if any.
+    std::optional<RenderResult> take_result();
+    // True while a job waits or runs.
+    bool busy() const;
+
+  private:
+    void run();
+
+    int threads_;
+    std::function<void()> on_finished_;
+    mutable std::mutex mutex_;
+    std::condition_variable wake_;
+    std::optional<RenderJob> pending_;
+    std::optional<RenderResult> result_;
+    bool running_ = false, stopping_ = false;
+    std::atomic<bool> cancel_{false};
+    std::thread thread_;  // last: starts after everything it uses exists
+};
+
+}  // namespace volvis::viewer

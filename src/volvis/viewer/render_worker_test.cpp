@@ -1,0 +1,60 @@
+#include "volvis/viewer/render_worker.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "volvis/volume/phantoms.h"
+
+namespace volvis::viewer {
+namespace {
+
+std::optional<RenderResult> wait_for_result(RenderWorker& worker) {
+    for (int i = 0; i < 2000; ++i) {
+        if (std::optional<RenderResult> result = worker.take_result()) return result;
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return std::nullopt;
+}
+
+Scene small_scene(int size) {
+    Scene scene;
+    scene.image.width = scene.image.height = size;
+    return scene;
+}
+
+TEST(RenderWorker, RendersTheJobAsRenderDoes) {
+    auto data = std::make_shared<const VolumeData>(make_sphere(16));
+    RenderWorker worker(1);
+    worker.submit({data, small_scene(24), 7, 2});
+    std::optional<RenderResult> result = wait_for_result(worker);
+    ASSERT_TRUE(result);
+    EXPECT_EQ(result->generation, 7u);
+    EXPECT_EQ(result->level, 2);
+    Image expected = render(*data, small_scene(24));
+    EXPECT_EQ(result->image.pixels(), expected.pixels());
+    EXPECT_FALSE(worker.busy());
+}
+
+TEST(RenderWorker, ANewJobCancelsTheOneInFlight) {
+    auto data = std::make_shared<const VolumeData>(make_sphere(96));
+    Scene slow = small_scene(1500);
+    slow.sampling.step = 0.05f;
+    slow.sampling.interpolation = Interpolation::Cubic;
+    std::atomic<int> finished{0};
+    RenderWorker worker(1, [&] { ++finished; });
+    worker.submit({data, slow, 1, 0});
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    auto start = std::chrono::steady_clock::now();
+    worker.submit({data, small_scene(8), 2, 0});
+    std::optional<RenderResult> result = wait_for_result(worker);
+    ASSERT_TRUE(result);
+    EXPECT_EQ(result->generation, 2u);  // the slow frame was dropped, not shown
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+    EXPECT_EQ(finished, 1);
+}
+
+}  // namespace
+}  // namespace volvis::viewer

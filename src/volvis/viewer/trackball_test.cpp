@@ -1,0 +1,111 @@
+#include "volvis/viewer/trackball.h"
+
+#include <gtest/gtest.h>
+
+#include "volvis/render/camera.h"
+
+namespace volvis::viewer {
+namespace {
+
+void expect_near(Vec3f a, Vec3f b, float eps = 1e-4f) {
+    EXPECT_NEAR(a.x, b.x, eps);
+    EXPECT_NEAR(a.y, b.y, eps);
+    EXPECT_NEAR(a.z, b.z, eps);
+}
+
+const Vec3f kExtent{40.f, 40.f, 40.f};
+
+TEST(Trackball, UntouchedViewMatchesTheOrbitCamera) {
+    ViewSettings orbit;
+    orbit.azimuth = 30.f;
+    orbit.elevation = 20.f;
+    orbit.roll = 10.f;
+    Camera expected(orbit, kExtent, 8, 8);
+    Camera actual(Trackball(orbit, kExtent).view(), kExtent, 8, 8);
+    expect_near(actual.eye(), expected.eye());
+    expect_near(actual.forward(), expected.forward());
+    expect_near(actual.up(), expected.up());
+    expect_near(actual.right(), expected.right());
+}
+
+TEST(Trackball, HorizontalDragTurnsAboutTheUpAxis) {
+    Trackball ball(ViewSettings{}, kExtent);
+    ball.rotate({0.f, 0.f}, {0.5f, 0.f});
+    Camera camera(ball.view(), kExtent, 8, 8);
+    expect_near(camera.up(), {0, 0, 1});
+    expect_near(camera.target(), {20, 20, 20});
+    // Dragging the front of the volume to the right turns it as if the camera, looking
+    // along +y at first, had walked round to the volume's left (-x): it looks along +x.
+    EXPECT_GT(camera.forward().x, 0.1f);
+    EXPECT_NEAR(length(camera.eye() - camera.target()),
+                length(Camera(ViewSettings{}, kExtent, 8, 8).eye() - camera.target()),
+                1e-3f);
+}
+
+TEST(Trackball, VerticalDragTurnsAboutTheRightAxis) {
+    Trackball ball(ViewSettings{}, kExtent);
+    ball.rotate({0.f, 0.f}, {0.f, 0.5f});
+    Camera camera(ball.view(), kExtent, 8, 8);
+    expect_near(camera.right(), {1, 0, 0});
+    // Dragging up tips the top away: the camera now looks up at the volume from below.
+    EXPECT_GT(camera.forward().z, 0.1f);
+}
+
+TEST(Trackball, DragThereAndBackRestoresTheView) {
+    Trackball ball(ViewSettings{}, kExtent);
+    ViewSettings before = ball.view();
+    ball.rotate({0.1f, 0.2f}, {0.6f, -0.3f});
+    ball.rotate({0.6f, -0.3f}, {0.1f, 0.2f});
+    ViewSettings after = ball.view();
+    expect_near(after.look_at->eye, before.look_at->eye, 1e-3f);
+    expect_near(after.look_at->up, before.look_at->up);
+}
+
+TEST(Trackball, PanMovesTheTargetWithTheMouse) {
+    Trackball ball(ViewSettings{}, kExtent);
+    // Orthographic, zoom 1: half the view's shorter side is half the diagonal.
+    float half = 0.5f * length(kExtent);
+    ball.pan({0.f, 0.f}, {0.5f, 0.f});
+    // The volume follows the mouse to the right, so the target moves left (-x).
+    expect_near(ball.view().look_at->target, {20.f - 0.5f * half, 20.f, 20.f});
+    ball.pan({0.f, 0.f}, {0.f, -0.25f});
+    expect_near(ball.view().look_at->target,
+                {20.f - 0.5f * half, 20.f, 20.f + 0.25f * half});
+}
+
+TEST(Trackball, WheelZoomsAndStaysWithinBounds) {
+    Trackball ball(ViewSettings{}, kExtent);
+    ball.zoom(1.f);
+    EXPECT_NEAR(ball.view().zoom, 1.1f, 1e-6f);
+    ball.zoom(-2.f);
+    EXPECT_NEAR(ball.view().zoom, 1.f / 1.1f, 1e-6f);
+    ball.zoom(1000.f);
+    EXPECT_EQ(ball.view().zoom, 1000.f);
+}
+
+TEST(Trackball, ResetRestoresTheDefaultViewAndKeepsTheProjection) {
+    Trackball ball(ViewSettings{}, kExtent);
+    ball.set_projection(Projection::Perspective);
+    ball.rotate({0.f, 0.f}, {0.4f, 0.3f});
+    ball.pan({0.f, 0.f}, {0.3f, 0.3f});
+    ball.zoom(3.f);
+    ball.reset();
+    ViewSettings view = ball.view();
+    EXPECT_EQ(view.projection, Projection::Perspective);
+    EXPECT_EQ(view.zoom, 1.f);
+    ViewSettings orbit;
+    orbit.projection = Projection::Perspective;
+    expect_near(view.look_at->eye, Camera(orbit, kExtent, 8, 8).eye(), 1e-3f);
+    expect_near(view.look_at->target, {20, 20, 20});
+}
+
+TEST(Trackball, PerspectiveEyeStandsWhereTheOrbitCameraWould) {
+    ViewSettings orbit;
+    orbit.projection = Projection::Perspective;
+    orbit.field_of_view = 45.f;
+    expect_near(Trackball(orbit, kExtent).view().look_at->eye,
+                Camera(orbit, kExtent, 8, 8).eye(), 1e-3f);
+}
+
+}  // namespace
+}  // namespace volvis::viewer
