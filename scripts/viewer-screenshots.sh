@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Takes the screenshots of `volvis view` in docs/viewer/ (each panel, each render mode) on
+# the CT head, under a virtual X server. Each scene comes from `volvis render --dump-scene`
+# with the same flags as the gallery, so the viewer opens exactly what the command line
+# renders.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+volvis=${VOLVIS:-build/volvis}
+datasets=${VOLVIS_DATASETS:-../shared/datasets}
+out=docs/viewer
+cthead="$datasets/CThead --slice-stack --raw-dims 256x256 --raw-type int16 --byte-order big --spacing 1,1,2"
+headview="--azimuth 330 --elevation -15 --roll 180"  # CThead slice 1 is the top of the head
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+mkdir -p "$out"
+
+# shot NAME PANEL RENDER-FLAGS...: the viewer on the scene those flags make.
+shot() {
+  local name=$1 panel=$2
+  shift 2
+  # shellcheck disable=SC2086  # the volume spec is meant to split into arguments
+  "$volvis" render $cthead $headview --size 480 "$@" --dump-scene "$scratch/$name.json" \
+    -o "$scratch/$name.png"
+  # shellcheck disable=SC2086
+  xvfb-run -a -s "-screen 0 1600x1000x24" "$volvis" view $cthead --scene "$scratch/$name.json" \
+    --panel "$panel" --frames 3 --screenshot "$out/$name.png"
+  echo "$out/$name.png"
+}
+
+shot load load --tf ct-bone
+shot raycaster-composite raycaster --tf ct-bone
+shot tf-skin tf --tf ct-skin --boundary --silhouette
+shot tf2d tf2d --scene docs/gallery/scenes/cthead-tf2d.json
+shot mode-slicer raycaster --mode slicer
+shot mode-mip raycaster --mode mip
+shot mode-iso raycaster --mode iso --iso 1100
+shot mode-gooch raycaster --tf ct-bone --shading gooch
