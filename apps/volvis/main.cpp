@@ -12,8 +12,8 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     volvis::cli::add_info_command(app);
     volvis::cli::add_convert_command(app);
-    volvis::cli::add_view_command(app);
     volvis::cli::add_render_command(app);
+    volvis::cli::add_view_command(app);
     volvis::cli::add_bench_command(app);
     try {
         app.parse(argc, argv);
