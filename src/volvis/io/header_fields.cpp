@@ -96,4 +96,34 @@ std::string path_beside(const std::string& header_path, std::string_view name) {
     return (std::filesystem::path(header_path).parent_path() / file).string();
 }
 
+std::int64_t int_value(const std::string& path, std::string_view what,
+                       std::string_view value) {
+    std::optional<std::int64_t> n = parse_int(value);
+    if (!n)
+        throw Error(path,
+                    str_cat(what, ": ", quoted_excerpt(value), " is not an integer"));
+    return *n;
+}
+
+std::vector<std::int64_t> int_values(const std::string& path, std::string_view what,
+                                     std::string_view value) {
+    std::vector<std::int64_t> list;
+    for (std::string_view word : split_words(value))
+        list.push_back(int_value(path, what, word));
+    return list;
+}
+
+std::vector<double> double_values(const std::string& path, std::string_view what,
+                                  std::string_view value) {
+    std::vector<double> list;
+    for (std::string_view word : split_words(value)) {
+        std::optional<double> d = parse_double(word);
+        if (!d)
+            throw Error(path,
+                        str_cat(what, ": ", quoted_excerpt(word), " is not a number"));
+        list.push_back(*d);
+    }
+    return list;
+}
+
 }  // namespace volvis::io

@@ -34,6 +34,15 @@ std::string exact_float_text(float value);
 // `s` quoted and cut to a few dozen printable characters, for error messages.
 std::string quoted_excerpt(std::string_view s);
 
+// Numbers of a header field, or Error "PATH: WHAT: 'TEXT' is not an integer" (or "a
+// number"); `what` names the field as the format's messages do.
+std::int64_t int_value(const std::string& path, std::string_view what,
+                       std::string_view value);
+std::vector<std::int64_t> int_values(const std::string& path, std::string_view what,
+                                     std::string_view value);
+std::vector<double> double_values(const std::string& path, std::string_view what,
+                                  std::string_view value);
+
 // `name` as written in a header: absolute, or relative to the header's folder.
 std::string path_beside(const std::string& header_path, std::string_view name);
 

@@ -55,32 +55,6 @@ std::string_view element_type_name(VoxelType type) {
     throw Error(path, str_cat(key, ": ", problem));
 }
 
-std::int64_t int_value(const std::string& path, std::string_view key,
-                       std::string_view value) {
-    std::optional<std::int64_t> n = parse_int(value);
-    if (!n) throw_key(path, key, str_cat(quoted_excerpt(value), " is not an integer"));
-    return *n;
-}
-
-std::vector<std::int64_t> int_values(const std::string& path, std::string_view key,
-                                     std::string_view value) {
-    std::vector<std::int64_t> list;
-    for (std::string_view word : split_words(value))
-        list.push_back(int_value(path, key, word));
-    return list;
-}
-
-std::vector<double> double_values(const std::string& path, std::string_view key,
-                                  std::string_view value) {
-    std::vector<double> list;
-    for (std::string_view word : split_words(value)) {
-        std::optional<double> d = parse_double(word);
-        if (!d) throw_key(path, key, str_cat(quoted_excerpt(word), " is not a number"));
-        list.push_back(*d);
-    }
-    return list;
-}
-
 bool bool_value(const std::string& path, std::string_view key, std::string_view value) {
     std::string v = lowercase(value);
     if (v == "true" || v == "t" || v == "1") return true;

@@ -70,32 +70,21 @@ std::optional<VoxelType> nrrd_voxel_type(std::string_view name) {
     throw Error(path, str_cat("field '", field, "': ", problem));
 }
 
+std::string field_label(std::string_view field) { return str_cat("field '", field, "'"); }
+
 std::int64_t int_field(const std::string& path, std::string_view field,
                        std::string_view value) {
-    std::optional<std::int64_t> n = parse_int(value);
-    if (!n)
-        throw_field(path, field, str_cat(quoted_excerpt(value), " is not an integer"));
-    return *n;
+    return int_value(path, field_label(field), value);
 }
 
 std::vector<std::int64_t> int_list(const std::string& path, std::string_view field,
                                    std::string_view value) {
-    std::vector<std::int64_t> list;
-    for (std::string_view word : split_words(value))
-        list.push_back(int_field(path, field, word));
-    return list;
+    return int_values(path, field_label(field), value);
 }
 
 std::vector<double> double_list(const std::string& path, std::string_view field,
                                 std::string_view value) {
-    std::vector<double> list;
-    for (std::string_view word : split_words(value)) {
-        std::optional<double> d = parse_double(word);
-        if (!d)
-            throw_field(path, field, str_cat(quoted_excerpt(word), " is not a number"));
-        list.push_back(*d);
-    }
-    return list;
+    return double_values(path, field_label(field), value);
 }
 
 // "(1,0,0) (0,0.5,0) none ..." as the length of each vector.
