@@ -32,7 +32,7 @@ Projection parse_projection(std::string_view name);
 ShadingModel parse_shading_model(std::string_view name);
 
 // An explicit camera in world coordinates (millimetres or whatever the spacing is in, with
-// the volume spanning [0, dims * spacing]).
+// the voxel centres spanning [0, (dims - 1) * spacing]).
 struct LookAt {
     Vec3f eye, target, up{0.f, 0.f, 1.f};
     constexpr bool operator==(const LookAt&) const = default;
