@@ -337,14 +337,8 @@ Volume read_raw_data(const NrrdHeader& h, const NrrdLayout& layout,
                      const ReadOptions& options) {
     std::uint64_t bytes = checked_volume_bytes(path, layout.dims[0], layout.dims[1],
                                                layout.dims[2], layout.type);
-    std::uint64_t available = start.file_size - start.offset;
-    std::uint64_t skip = h.byte_skip == -1 ? available - std::min(available, bytes)
-                                           : std::uint64_t(h.byte_skip);
-    std::uint64_t held = available - std::min(available, skip);
-    if (held != bytes)
-        throw Error(start.path,
-                    str_cat(held < bytes ? "truncated: " : "", "header promises ", bytes,
-                            " bytes of voxel data, the file holds ", held));
+    std::uint64_t skip =
+        locate_voxel_data(start.path, start.file_size - start.offset, h.byte_skip, bytes);
     Volume volume = allocate_volume(path, layout.dims[0], layout.dims[1], layout.dims[2],
                                     layout.type, options);
     in.seekg(std::streamoff(start.offset + skip));

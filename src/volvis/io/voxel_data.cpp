@@ -54,6 +54,18 @@ void to_native_order(std::span<std::byte> voxels, VoxelType type, ByteOrder orde
         std::reverse(voxels.begin() + i, voxels.begin() + i + size);
 }
 
+std::uint64_t locate_voxel_data(const std::string& data_path, std::uint64_t available,
+                                std::int64_t skip, std::uint64_t bytes) {
+    std::uint64_t offset =
+        skip == -1 ? available - std::min(available, bytes) : std::uint64_t(skip);
+    std::uint64_t held = available - std::min(available, offset);
+    if (held != bytes)
+        throw Error(data_path,
+                    str_cat(held < bytes ? "truncated: " : "", "header promises ", bytes,
+                            " bytes of voxel data, the file holds ", held));
+    return offset;
+}
+
 void read_voxels(std::istream& in, const std::string& path, Volume& volume,
                  ByteOrder order) {
     std::span<std::byte> bytes = volume.bytes();

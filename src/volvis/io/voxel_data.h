@@ -22,6 +22,12 @@ void check_memory_budget(const std::string& path, std::uint64_t bytes,
 Volume allocate_volume(const std::string& path, std::int64_t dx, std::int64_t dy,
                        std::int64_t dz, VoxelType type, const ReadOptions& options);
 
+// Where `bytes` of voxel data start within the `available` bytes that follow a header:
+// after `skip` bytes, or with a skip of -1 right at the end (NRRD's byte skip, MetaImage's
+// HeaderSize). Throws Error naming `data_path` unless exactly `bytes` remain there.
+std::uint64_t locate_voxel_data(const std::string& data_path, std::uint64_t available,
+                                std::int64_t skip, std::uint64_t bytes);
+
 // Reads exactly `volume.byte_size()` bytes into the volume (converting from `order`) and
 // updates its range; throws Error "truncated ..." if the stream ends early.
 void read_voxels(std::istream& in, const std::string& path, Volume& volume,
