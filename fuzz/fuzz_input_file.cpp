@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -22,20 +21,20 @@ std::string make_scratch_folder() {
     return folder.string();
 }
 
-void remove_scratch_folder() {
-    std::error_code ignored;
-    std::filesystem::remove_all(scratch_folder(), ignored);
-}
+// The folder, removed at exit when the static holding it is destroyed.
+struct ScratchFolder {
+    std::string path = make_scratch_folder();
+    ~ScratchFolder() {
+        std::error_code ignored;
+        std::filesystem::remove_all(path, ignored);
+    }
+};
 
 }  // namespace
 
 const std::string& scratch_folder() {
-    static const std::string folder = [] {
-        std::string made = make_scratch_folder();
-        std::atexit(remove_scratch_folder);
-        return made;
-    }();
-    return folder;
+    static const ScratchFolder folder;
+    return folder.path;
 }
 
 std::string write_input(const std::string& name, const std::uint8_t* data,

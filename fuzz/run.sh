@@ -26,7 +26,7 @@ fuzz_one() {
   mkdir -p "$build/corpus/$target"
   # -timeout: one input taking over 10 s is a hang; -rss_limit_mb: the readers refuse
   # volumes over 64 MiB, so 1 GiB of memory in use means a reader ignores its limit.
-  "$build/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=1024 \
+  "$build/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=1024 \
     -print_final_stats=1 -artifact_prefix="$build/findings/$target-" \
     "$build/corpus/$target" "fuzz/corpus/$target" >"$log" 2>&1 || status=FOUND
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
