@@ -523,7 +523,7 @@ void ObjectWriter::operator()(std::string_view key, const T& field, const Extra&
 // ---- Files ----------------------------------------------------------------------------
 // nlohmann's messages start "[json.exception.parse_error.101] "; keep what follows, on
 // one line.
-std::string parse_problem(const json::parse_error& e) {
+std::string parse_problem(const json::exception& e) {
     std::string message = e.what();
     std::size_t end = message.find("] ");
     if (message.starts_with("[json.exception") && end != std::string::npos)
@@ -543,7 +543,7 @@ json read_json_file(const std::string& path) {
     try {
         return json::parse(text, nullptr, /*allow_exceptions=*/true,
                            /*ignore_comments=*/true);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // a syntax error, or a number out of range
         throw Error(path, parse_problem(e));
     }
 }

@@ -304,6 +304,13 @@ TEST(SceneFile, ErrorsAreOneLineWithTheFileName) {
     EXPECT_EQ(syntax.find('\n'), std::string::npos) << syntax;
     EXPECT_EQ(syntax.find("json.exception"), std::string::npos) << syntax;
 
+    // A number too large for a double is nlohmann's out_of_range, not a parse_error.
+    testing::write_file(path, "{\"view\": {\"zoom\": 1e999}}");
+    EXPECT_EQ(error_of([&] { read_scene_file(path); }),
+              path + ": number overflow parsing '1e999'");
+    EXPECT_EQ(error_of([&] { read_transfer_function_file(path); }),
+              path + ": number overflow parsing '1e999'");
+
     std::string missing = dir.file("missing.json");
     EXPECT_EQ(error_of([&] { read_scene_file(missing); }),
               missing + ": cannot open: No such file or directory");
