@@ -1,6 +1,5 @@
 #include "volvis/io/dicom.h"
 
-#include <gdcmAttribute.h>
 #include <gdcmImageReader.h>
 #include <gdcmScanner.h>
 #include <gdcmTrace.h>
@@ -12,12 +11,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
-#include <sstream>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
+#include "volvis/io/dicom_structure.h"
 #include "volvis/io/rescale.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
@@ -80,15 +80,30 @@ bool has_dicom_preamble(const fs::path& file) {
     return in && std::memcmp(magic, "DICM", sizeof magic) == 0;
 }
 
-// The regular files directly in the folder, sorted by name so that messages are stable.
-std::vector<std::string> regular_files(const std::string& folder) {
+// The files directly in the folder that have the DICOM preamble, by name (so that
+// messages are stable), each with its structure checked: only the sound ones may go to
+// GDCM.
+std::map<std::string, DicomStructure> dicom_files(const std::string& folder) {
     std::error_code ec;
-    std::vector<std::string> files;
+    std::map<std::string, DicomStructure> files;
     for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec))
-        if (entry.is_regular_file()) files.push_back(entry.path().string());
+        if (entry.is_regular_file() && has_dicom_preamble(entry.path()))
+            files[entry.path().string()] = check_dicom_structure(entry.path().string());
     if (ec) throw Error(folder, str_cat("cannot list the folder: ", ec.message()));
-    std::sort(files.begin(), files.end());
     return files;
+}
+
+// A damaged file is an error if it may belong to the series being read (its Series
+// Instance UID is that one, or lies beyond the damage), or to any series when none was
+// found: better than a series that silently lacks one of its slices. Damaged files of
+// other series are left out.
+void check_no_damaged_slice(const std::map<std::string, DicomStructure>& files,
+                            const std::optional<std::string>& series_uid) {
+    for (const auto& [file, structure] : files) {
+        const std::string& uid = structure.attributes.series_instance_uid;
+        if (!structure.sound() && (!series_uid || uid.empty() || uid == *series_uid))
+            throw Error(structure.problem);
+    }
 }
 
 struct Series {
@@ -234,25 +249,23 @@ struct DecodedSlice {
     Vec3d spacing{1.0, 1.0, 1.0};
 };
 
-bool has_value(const gdcm::DataSet& ds, const gdcm::Tag& tag) {
-    return ds.FindDataElement(tag) && !ds.GetDataElement(tag).IsEmpty();
+// The file's own Rescale Slope or Intercept, if it has one, else GDCM's value. GDCM
+// ignores these attributes for some SOP classes (MR among them); its values cover
+// multi-frame files, which keep them in functional groups.
+double rescale_value(const std::string& file, const std::string& text, double gdcm_value,
+                     const char* name) {
+    if (text.empty()) return gdcm_value;
+    std::vector<double> values = numbers(text.c_str());
+    if (values.size() != 1) throw Error(file, str_cat("invalid ", name, " '", text, "'"));
+    return values[0];
 }
 
-// GDCM ignores the Rescale attributes of some SOP classes (MR among them), so the file's
-// own values win; GDCM's cover multi-frame files, which keep them in functional groups.
-Rescale rescale_of(const std::string& file, const gdcm::DataSet& ds,
+Rescale rescale_of(const std::string& file, const ImageAttributes& attributes,
                    const gdcm::Image& image) {
-    Rescale rescale{image.GetSlope(), image.GetIntercept()};
-    gdcm::Attribute<0x0028, 0x1053> slope;
-    gdcm::Attribute<0x0028, 0x1052> intercept;
-    if (has_value(ds, slope.GetTag())) {
-        slope.SetFromDataSet(ds);
-        rescale.slope = slope.GetValue();
-    }
-    if (has_value(ds, intercept.GetTag())) {
-        intercept.SetFromDataSet(ds);
-        rescale.intercept = intercept.GetValue();
-    }
+    Rescale rescale{
+        rescale_value(file, attributes.rescale_slope, image.GetSlope(), "Rescale Slope"),
+        rescale_value(file, attributes.rescale_intercept, image.GetIntercept(),
+                      "Rescale Intercept")};
     if (rescale.slope == 0.0 || !std::isfinite(rescale.slope) ||
         !std::isfinite(rescale.intercept))
         throw Error(file, str_cat("invalid Rescale Slope ", rescale.slope,
@@ -260,64 +273,91 @@ Rescale rescale_of(const std::string& file, const gdcm::DataSet& ds,
     return rescale;
 }
 
-void check_pixel_format(const std::string& file, const gdcm::Image& image) {
-    const gdcm::PixelFormat& f = image.GetPixelFormat();
-    gdcm::PhotometricInterpretation pi = image.GetPhotometricInterpretation();
-    if (pi != gdcm::PhotometricInterpretation::MONOCHROME2 || f.GetSamplesPerPixel() != 1)
-        throw Error(file, str_cat("unsupported photometric interpretation ",
-                                  gdcm::PhotometricInterpretation::GetPIString(pi),
-                                  " (only MONOCHROME2 greyscale is read)"));
-    unsigned bits = f.GetBitsAllocated();
-    bool is_float = f.GetScalarType() == gdcm::PixelFormat::FLOAT16 ||
-                    f.GetScalarType() == gdcm::PixelFormat::FLOAT32 ||
-                    f.GetScalarType() == gdcm::PixelFormat::FLOAT64;
-    if ((bits != 8 && bits != 16 && bits != 32) || is_float)
-        throw Error(
-            file, str_cat("unsupported pixel data: ", f.GetScalarTypeAsString(), " with ",
-                          bits, " bits allocated (8, 16 and 32-bit integers are read)"));
-    if (f.GetBitsStored() == 0 || f.GetBitsStored() > bits ||
-        f.GetHighBit() + 1 != f.GetBitsStored())
-        throw Error(file, str_cat("unsupported bit layout: Bits Stored ",
-                                  f.GetBitsStored(), ", High Bit ", f.GetHighBit()));
-}
-
-// GDCM reads uncompressed Pixel Data cut short by the end of the file and says so only in
-// a warning, so the warnings of a read are kept to look for that one. (GDCM's warning
-// settings are global: DICOM files are not read from several threads at once.)
-class WarningLog {
-  public:
-    WarningLog() : previous_(gdcm::Trace::GetWarningStream()) {
-        gdcm::Trace::SetWarningStream(log_);
-        gdcm::Trace::WarningOn();
-    }
-    ~WarningLog() {
-        gdcm::Trace::WarningOff();
-        gdcm::Trace::SetWarningStream(previous_);
-    }
-    WarningLog(const WarningLog&) = delete;
-    WarningLog& operator=(const WarningLog&) = delete;
-
-    bool mentions(const std::string& text) const {
-        return log_.str().find(text) != std::string::npos;
-    }
-
-  private:
-    std::ostream& previous_;
-    std::ostringstream log_;
+// What the pixel data of a slice is, as its file's attributes or GDCM's image say.
+struct PixelLayout {
+    std::string photometric_interpretation;
+    unsigned samples_per_pixel = 0, bits_allocated = 0, bits_stored = 0, high_bit = 0;
+    std::string scalar_type;  // GDCM's name for the type of one sample
+    bool is_float = false;
 };
 
-DecodedSlice decode_slice(const std::string& file) {
+// Refuses what VolVis does not read. The file's own attributes pass this before GDCM
+// interprets the image, since GDCM stops on assertions for some invalid values; the
+// image GDCM decodes passes it again, since decoding the values relies on it.
+void check_pixel_layout(const std::string& file, const PixelLayout& p) {
+    if (p.photometric_interpretation != "MONOCHROME2")
+        throw Error(file, str_cat("unsupported photometric interpretation ",
+                                  p.photometric_interpretation,
+                                  " (only MONOCHROME2 greyscale is read)"));
+    if (p.samples_per_pixel != 1)
+        throw Error(file, str_cat("unsupported: ", p.samples_per_pixel,
+                                  " samples per pixel (only greyscale, 1, is read)"));
+    unsigned bits = p.bits_allocated;
+    if ((bits != 8 && bits != 16 && bits != 32) || p.is_float)
+        throw Error(file,
+                    str_cat("unsupported pixel data: ", p.scalar_type, " with ", bits,
+                            " bits allocated (8, 16 and 32-bit integers are read)"));
+    if (p.bits_stored == 0 || p.bits_stored > bits || p.high_bit + 1 != p.bits_stored)
+        throw Error(file, str_cat("unsupported bit layout: Bits Stored ", p.bits_stored,
+                                  ", High Bit ", p.high_bit));
+}
+
+PixelLayout layout_of(const gdcm::Image& image) {
+    const gdcm::PixelFormat& f = image.GetPixelFormat();
+    gdcm::PixelFormat::ScalarType type = f.GetScalarType();
+    return {trimmed(gdcm::PhotometricInterpretation::GetPIString(
+                image.GetPhotometricInterpretation())),
+            f.GetSamplesPerPixel(),
+            f.GetBitsAllocated(),
+            f.GetBitsStored(),
+            f.GetHighBit(),
+            f.GetScalarTypeAsString(),
+            type == gdcm::PixelFormat::FLOAT16 || type == gdcm::PixelFormat::FLOAT32 ||
+                type == gdcm::PixelFormat::FLOAT64};
+}
+
+// Checks the attributes GDCM interprets the image by, as the file holds them.
+void check_image_attributes(const std::string& file, const ImageAttributes& a) {
+    auto need = [&](const std::optional<std::uint16_t>& value, const char* name) {
+        if (!value) throw Error(file, str_cat("no ", name));
+        return unsigned(*value);
+    };
+    if (!a.has_pixel_data) throw Error(file, "no Pixel Data (7fe0,0010)");
+    if (a.photometric_interpretation.empty())
+        throw Error(file, "no Photometric Interpretation (0028,0004)");
+    if (need(a.rows, "Rows (0028,0010)") == 0 ||
+        need(a.columns, "Columns (0028,0011)") == 0)
+        throw Error(file, str_cat("image of ", *a.columns, " x ", *a.rows, " pixels"));
+    std::vector<double> frames = numbers(a.number_of_frames.c_str());
+    if (!a.number_of_frames.empty() && (frames.size() != 1 || frames[0] < 1 ||
+                                        frames[0] > 1e9 || frames[0] != int(frames[0])))
+        throw Error(file, str_cat("invalid Number of Frames '", a.number_of_frames, "'"));
+    if (need(a.pixel_representation, "Pixel Representation (0028,0103)") > 1)
+        throw Error(file,
+                    str_cat("invalid Pixel Representation ", *a.pixel_representation));
+    unsigned bits = need(a.bits_allocated, "Bits Allocated (0028,0100)");
+    std::uint64_t bytes = std::uint64_t(*a.columns) * *a.rows *
+                          (frames.empty() ? 1 : std::uint64_t(frames[0])) * (bits / 8);
+    if (a.native_pixel_data_length && *a.native_pixel_data_length < bytes)
+        throw Error(file, str_cat("Pixel Data holds ", *a.native_pixel_data_length,
+                                  " bytes, ", *a.columns, " x ", *a.rows, " x ",
+                                  frames.empty() ? 1 : frames[0], " pixels of ", bits,
+                                  " bits need ", bytes));
+    check_pixel_layout(
+        file, {a.photometric_interpretation,
+               need(a.samples_per_pixel, "Samples per Pixel (0028,0002)"), bits,
+               need(a.bits_stored, "Bits Stored (0028,0101)"),
+               need(a.high_bit, "High Bit (0028,0102)"),
+               *a.pixel_representation ? "signed integer" : "unsigned integer", false});
+}
+
+DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attributes) {
+    check_image_attributes(file, attributes);
     gdcm::ImageReader reader;
     reader.SetFileName(file.c_str());
-    {
-        WarningLog warnings;
-        if (!reader.Read())
-            throw Error(file, "cannot read the DICOM image (damaged or truncated?)");
-        if (warnings.mentions("Incomplete Pixel Data"))
-            throw Error(file, "truncated: the pixel data ends early");
-    }
+    if (!reader.Read()) throw Error(file, "cannot read the DICOM image");
     const gdcm::Image& image = reader.GetImage();
-    check_pixel_format(file, image);
+    check_pixel_layout(file, layout_of(image));
     DecodedSlice slice;
     slice.columns = image.GetDimension(0);
     slice.rows = image.GetDimension(1);
@@ -343,7 +383,7 @@ DecodedSlice decode_slice(const std::string& file) {
         slice.min = double(*lo);
         slice.max = double(*hi);
     });
-    slice.rescale = rescale_of(file, reader.GetFile().GetDataSet(), image);
+    slice.rescale = rescale_of(file, attributes, image);
     for (int i = 0; i < 3; ++i) {
         double s = image.GetSpacing(i);
         slice.spacing[i] = std::isfinite(s) && s > 0 ? s : 1.0;  // missing: unit spacing
@@ -383,11 +423,12 @@ VoxelType choose_voxel_type(const std::vector<DecodedSlice>& slices) {
 }
 
 Volume decode_series(const std::string& path, const SliceOrder& order,
+                     const std::map<std::string, DicomStructure>& files,
                      const ReadOptions& options) {
     // Every slice stays decoded until the voxel type is known, which takes all of them.
     std::vector<DecodedSlice> slices;
     for (const std::string& file : order.files) {
-        slices.push_back(decode_slice(file));
+        slices.push_back(decode_slice(file, files.at(file).attributes));
         if (slices.size() == 1)
             check_memory_budget(path, slices.front().stored.size() * order.files.size(),
                                 options);
@@ -436,10 +477,16 @@ Volume read_dicom(const std::string& path, const ReadOptions& options) {
     gdcm::Trace::ErrorOff();
     std::error_code ec;
     bool is_folder = fs::is_directory(path, ec);
-    if (!is_folder) file_size(path);  // throws for a missing file
+    if (!is_folder) {  // the file asked for: its own problem first
+        DicomStructure self = check_dicom_structure(path);
+        if (!self.sound()) throw Error(self.problem);
+    }
     fs::path folder = is_folder ? fs::path(path) : fs::path(path).parent_path();
     if (folder.empty()) folder = ".";
-    std::vector<std::string> files = regular_files(folder.string());
+    std::map<std::string, DicomStructure> dicom = dicom_files(folder.string());
+    std::vector<std::string> files;  // those GDCM may read
+    for (const auto& [file, structure] : dicom)
+        if (structure.sound()) files.push_back(file);
 
     gdcm::Scanner scanner;
     for (const gdcm::Tag& tag :
@@ -455,8 +502,10 @@ Volume read_dicom(const std::string& path, const ReadOptions& options) {
         wanted = trimmed(scanner.GetValue(self.c_str(), kSeriesUid));
     }
     std::vector<Series> all = group_series(scanner, files);
+    if (all.empty()) check_no_damaged_slice(dicom, std::nullopt);
     const Series& series = choose_series(path, all, wanted);
-    return decode_series(path, order_slices(path, scanner, series), options);
+    check_no_damaged_slice(dicom, series.uid);
+    return decode_series(path, order_slices(path, scanner, series), dicom, options);
 }
 
 }  // namespace volvis::io

@@ -279,7 +279,7 @@ TEST(Dicom, RefusesBadInput) {
         std::filesystem::resize_file(dir.file("a.dcm"),
                                      std::filesystem::file_size(dir.file("a.dcm")) - 4);
         expect_error(dir.path().string(), {},
-                     "a.dcm: truncated: the pixel data ends early");
+                     "a.dcm: truncated: element (7fe0,0010) at byte ");
     }
     {
         ScratchDir dir;  // a slice of another size
@@ -308,6 +308,31 @@ TEST(Dicom, RefusesBadInput) {
         expect_error(
             dir.path().string(), {},
             "uneven slice spacing: 1 mm between 0.dcm and 1.dcm, 1.5 mm on average");
+    }
+}
+
+// A slice cut short anywhere is refused with an Error. GDCM stops the program on an
+// assertion for many such cuts, so this also checks that none of them reaches it.
+TEST(Dicom, RefusesASliceCutAnywhere) {
+    for (gdcm::TransferSyntax::TSType syntax :
+         {gdcm::TransferSyntax::ExplicitVRLittleEndian,
+          gdcm::TransferSyntax::ImplicitVRLittleEndian,
+          gdcm::TransferSyntax::RLELossless}) {
+        SCOPED_TRACE(gdcm::TransferSyntax::GetTSString(syntax));
+        ScratchDir dir;
+        SliceSpec spec;
+        spec.syntax = syntax;
+        write_slice(dir.file("whole.dcm"), spec, slice_pixels(0));
+        if (HasFatalFailure()) return;
+        std::string bytes = testing::read_file(dir.file("whole.dcm"));
+        EXPECT_EQ(read_volume(dir.file("whole.dcm")).value(2, 1, 0),
+                  stored_value(0, 2, 1));
+        ScratchDir cut_dir;
+        std::string cut = cut_dir.file("cut.dcm");
+        for (std::size_t size = 0; size < bytes.size(); ++size) {
+            testing::write_file(cut, bytes.substr(0, size));
+            EXPECT_THROW(read_volume(cut), Error) << "cut to " << size << " bytes";
+        }
     }
 }
 

@@ -1,0 +1,43 @@
+// The element structure of a DICOM file, checked before GDCM reads it. GDCM 3.0 is built
+// with its assertions on, and for many damaged files (an element cut off by the end of
+// the file, an item outside a sequence, an undefined length where none may be, an odd
+// length) it stops the program on one of them instead of failing. So every file VolVis
+// hands to GDCM passes this check first.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace volvis::io {
+
+// The attributes at the top level of the data set that describe the pixel data (the
+// Image Pixel module, PS3.3 C.7.6.3, and the rescale) and the series, as the file holds
+// them, for VolVis to check before GDCM interprets the image.
+struct ImageAttributes {
+    std::optional<std::uint16_t> samples_per_pixel, rows, columns, bits_allocated,
+        bits_stored, high_bit, pixel_representation;
+    // Text values without their padding, empty when absent.
+    std::string photometric_interpretation, number_of_frames, rescale_slope,
+        rescale_intercept, series_instance_uid;
+    bool has_pixel_data = false;
+    // The length of uncompressed Pixel Data; none for compressed (encapsulated) data.
+    std::optional<std::uint32_t> native_pixel_data_length;
+};
+
+struct DicomStructure {
+    ImageAttributes attributes;  // those met before the problem, if there is one
+    std::string problem;         // an Error message naming the file; empty if none
+    bool sound() const { return problem.empty(); }
+};
+
+// Walks the file and reports the first problem unless it is a DICOM Part 10 file
+// (preamble, "DICM", file meta information) whose every element, nested ones included,
+// has a known value representation that the DICOM dictionary allows and a length that
+// fits where it is: values of defined, even length that end inside their item, sequence
+// or the file; undefined lengths only on sequences and on pixel data that the transfer
+// syntax compresses, closed by their delimiters. The attributes it returns must also
+// have the length DICOM gives them.
+DicomStructure check_dicom_structure(const std::string& file);
+
+}  // namespace volvis::io
