@@ -54,7 +54,7 @@ PlotFrame plot_area(const char* id, float height, ValueRange x, ValueRange y) {
 }  // namespace
 
 void ViewerApp::draw_transfer_function_panel() {
-    if (!volume_) return;
+    if (!loader_.open()) return;
     TransferFunction1D& tf = scene_.transfer_function;
     ValueRange range = value_range();
     range.min = std::min(range.min, tf.points().front().value);
@@ -66,7 +66,7 @@ void ViewerApp::draw_transfer_function_panel() {
     ImDrawList* draw = ImGui::GetWindowDrawList();
 
     // The histogram of the volume, under the curve.
-    const Histogram1D& histogram = volume_->histogram;
+    const Histogram1D& histogram = loader_.open()->histogram;
     double top = double(std::max<std::uint64_t>(histogram.max_count(), 1));
     for (int bin = 0; bin < histogram.bin_count(); ++bin) {
         double c = double(histogram.count(bin));
@@ -138,9 +138,9 @@ void ViewerApp::draw_transfer_function_panel() {
 }
 
 void ViewerApp::draw_transfer_function_2d_panel() {
-    if (!volume_) return;
+    if (!loader_.open()) return;
     TransferFunction2D& tf = scene_.transfer_function_2d;
-    const JointHistogram& joint = volume_->joint_histogram;
+    const JointHistogram& joint = loader_.open()->joint_histogram;
     float max_gradient = std::max(joint.max_gradient(), 1e-6f);
     if (scene_.mode != RenderMode::TransferFunction2D)
         ImGui::TextColored(ImVec4(1.f, 0.8f, 0.3f, 1.f),

@@ -25,6 +25,9 @@ void run_viewer(const ViewerOptions& options) { ViewerApp(options).run(); }
 
 ViewerApp::ViewerApp(const ViewerOptions& options)
     : options_(options),
+      start_scene_(options.scene_file.empty()
+                       ? std::nullopt
+                       : std::optional<Scene>(read_scene_file(options.scene_file))),
       window_(options.window_width, options.window_height, "VolVis"),
       worker_(0, [] { GuiWindow::wake(); }),
       panel_request_(options.panel),
@@ -32,39 +35,39 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
       open_options_(options.read_options),
       open_headerless_(options.read_options.raw.has_value()) {
     if (!options.replay.empty()) player_ = InputPlayer(read_input_script(options.replay));
-    start_loading(options.volume, options.read_options);
+    if (!options.scene_file.empty()) scene_path_ = options.scene_file;
+    loader_.start(options.volume, options.read_options);
 }
 
 double ViewerApp::now() const {
     return std::chrono::duration<double>(Clock::now() - start_).count();
 }
 
-void ViewerApp::start_loading(const std::string& name, const io::ReadOptions& options) {
-    loading_name_ = name;
-    loading_ = std::async(std::launch::async, load_volume, name, options);
-}
-
 ValueRange ViewerApp::value_range() const {
-    return volume_ ? volume_->data->volume().range() : ValueRange{0.f, 1.f};
+    return loader_.open() ? loader_.open()->data->volume().range() : ValueRange{0.f, 1.f};
 }
 
 Vec3f ViewerApp::trackball_extent() const {
-    const Volume& volume = volume_->data->volume();
+    const Volume& volume = loader_.open()->data->volume();
     return Vec3f(volume.dims() - Vec3i(1, 1, 1)) * volume.spacing();
 }
 
 void ViewerApp::install_scene(const Scene& scene) {
-    scene_ = resolve_scene(scene, *volume_->data);
-    const Volume& volume = volume_->data->volume();
+    scene_ = resolve_scene(scene, *loader_.open()->data);
+    const Volume& volume = loader_.open()->data->volume();
     trackball_.emplace(scene_.view, trackball_extent());
     tf_editor_ = ControlPointEditor();
-    tf2d_editor_.emplace(volume.range(), volume_->joint_histogram.max_gradient());
+    tf2d_editor_.emplace(volume.range(), loader_.open()->joint_histogram.max_gradient());
     // A new volume or scene always renders afresh, even if the scene compares equal.
     scheduler_.changed(now(), false);
     scheduled_scene_ = scene_;
 }
 
 void ViewerApp::load_scene_file(const std::string& path) {
+    if (!loader_.open()) {  // a scene is resolved against the volume
+        message_ = str_cat("Open a volume before loading the scene ", path);
+        return;
+    }
     try {
         install_scene(read_scene_file(path));
         message_ = str_cat("Loaded scene ", path);
@@ -73,15 +76,20 @@ void ViewerApp::load_scene_file(const std::string& path) {
     }
 }
 
+void ViewerApp::open_dropped_file(const std::string& path) {
+    if (path.ends_with(".json"))
+        load_scene_file(path);
+    else if (!loader_.start(path, {}))  // a dropped file names its own format
+        message_ = str_cat("Still opening ", loader_.loading_name());
+}
+
 void ViewerApp::receive_volume() {
-    if (!loading_.valid() ||
-        loading_.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
-        return;
-    try {
-        volume_ = loading_.get();
-    } catch (const Error& e) {
-        message_ = e.what();
-        if (options_.scripted()) throw;
+    VolumeLoader::Outcome outcome = loader_.poll();
+    if (outcome == VolumeLoader::Outcome::None) return;
+    if (outcome == VolumeLoader::Outcome::Failed) {
+        message_ = loader_.error();
+        // The volume open stays; a script with none cannot go on.
+        if (options_.scripted() && !loader_.open()) throw Error(loader_.error());
         return;
     }
     // What depends on the volume (image size, transfer functions, iso value, view) is
@@ -93,13 +101,12 @@ void ViewerApp::receive_volume() {
     scene.iso.value.reset();
     scene.view = ViewSettings{};
     scene.view.projection = scene_.view.projection;
-    if (first_volume_ && !options_.scene_file.empty())
-        scene = read_scene_file(options_.scene_file);
+    if (first_volume_ && start_scene_) scene = *start_scene_;
     first_volume_ = false;
     install_scene(scene);
-    message_ = str_cat("Opened ", volume_->name);
+    message_ = str_cat("Opened ", loader_.open()->name);
 
-    const JointHistogram& joint = volume_->joint_histogram;
+    const JointHistogram& joint = loader_.open()->joint_histogram;
     std::vector<std::uint8_t> pixels;
     pixels.reserve(std::size_t(joint.value_bins()) * joint.gradient_bins() * 4);
     for (int g = joint.gradient_bins() - 1; g >= 0; --g)  // highest gradients on top
@@ -139,7 +146,7 @@ void ViewerApp::receive_render() {
 
 void ViewerApp::play_input() {
     // The script starts once the volume is shown, so that the regions it names exist.
-    if (!volume_ || shown_level_ < 0) return;
+    if (!loader_.open() || shown_level_ < 0) return;
     std::optional<InputEvent> event = player_.next_frame();
     if (!event) return;
     if (options_.log_frames)
@@ -165,6 +172,9 @@ void ViewerApp::play_input() {
             break;
         case InputEvent::Kind::Panel:
             panel_request_ = event->name;
+            break;
+        case InputEvent::Kind::Drop:
+            open_dropped_file(event->name);
             break;
         case InputEvent::Kind::Wait:
             break;
@@ -251,7 +261,7 @@ void ViewerApp::handle_view_input() {
 }
 
 void ViewerApp::schedule_render() {
-    if (!volume_) return;
+    if (!loader_.open()) return;
     double t = now();
     if (scene_ != scheduled_scene_) {
         // Input in progress keeps the quality coarse: a view drag, a widget held, a wheel.
@@ -266,7 +276,8 @@ void ViewerApp::schedule_render() {
         return;
     submitted_generation_ = scheduler_.generation();
     submitted_level_ = *level;
-    worker_.submit({volume_->data, scene_at_quality(scene_, scheduler_.level(*level)),
+    worker_.submit({loader_.open()->data,
+                    scene_at_quality(scene_, scheduler_.level(*level)),
                     submitted_generation_, *level});
 }
 
@@ -286,8 +297,21 @@ void ViewerApp::draw_view() {
 }
 
 bool ViewerApp::script_done() const {
-    return frame_ >= options_.frames && player_.finished() && volume_ &&
-           !loading_.valid() && scheduler_.refined() && !worker_.busy();
+    return frame_ >= options_.frames && player_.finished() && loader_.open() &&
+           !loader_.loading() && scheduler_.refined() && !worker_.busy();
+}
+
+void ViewerApp::save_scene_file() {
+    if (!overwrite_guard_.allow(scene_path_)) {
+        message_ = overwrite_guard_.warning();
+        return;
+    }
+    try {
+        write_scene_file(scene_, scene_path_);
+        message_ = str_cat("Saved ", scene_path_);
+    } catch (const Error& e) {
+        message_ = e.what();
+    }
 }
 
 void ViewerApp::save_screenshot(const std::string& path) {
@@ -312,11 +336,11 @@ void ViewerApp::run() {
     bool finishing = false;
     while (!window_.should_close()) {
         double frame_start = now();
-        bool idle = !loading_.valid() && !worker_.busy() &&
+        bool idle = !loader_.loading() && !worker_.busy() &&
                     !scheduler_.next(frame_start) && !scheduler_.interacting(frame_start);
         window_.process_events(options_.scripted() ? 0.0 : (idle ? 0.5 : kFramePeriod));
         for (const std::string& file : window_.take_dropped_files())
-            start_loading(file, {});  // a dropped file names its own format
+            open_dropped_file(file);
         receive_volume();
         receive_render();
         if (options_.scripted()) play_input();
@@ -332,7 +356,10 @@ void ViewerApp::run() {
         // A finished script draws one last frame, with the final image and status.
         window_.render_frame();
         if (screenshot_requested_) {
-            save_screenshot(screenshot_path_);
+            if (overwrite_guard_.allow(screenshot_path_))
+                save_screenshot(screenshot_path_);
+            else
+                message_ = overwrite_guard_.warning();
             screenshot_requested_ = false;
         }
         if (finishing) {
@@ -342,6 +369,9 @@ void ViewerApp::run() {
         }
         window_.present();
         ++frame_;
+        if (options_.log_frames && message_ != logged_message_)
+            std::printf("message: %s\n", message_.c_str());
+        logged_message_ = message_;
 
         if (options_.scripted()) {
             finishing = script_done();

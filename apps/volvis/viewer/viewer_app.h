@@ -6,7 +6,6 @@
 
 #include <chrono>
 #include <deque>
-#include <future>
 #include <map>
 #include <optional>
 #include <string>
@@ -18,11 +17,12 @@
 #include "volvis/scene/scene.h"
 #include "volvis/viewer/control_point_editor.h"
 #include "volvis/viewer/input_script.h"
-#include "volvis/viewer/loaded_volume.h"
+#include "volvis/viewer/overwrite_guard.h"
 #include "volvis/viewer/refinement_scheduler.h"
 #include "volvis/viewer/render_worker.h"
 #include "volvis/viewer/trackball.h"
 #include "volvis/viewer/triangle_widget_editor.h"
+#include "volvis/viewer/volume_loader.h"
 
 namespace volvis::viewer {
 
@@ -47,7 +47,6 @@ class ViewerApp {
 
     // The frame loop, in order.
     double now() const;
-    void start_loading(const std::string& name, const io::ReadOptions& options);
     void receive_volume();
     void receive_render();
     void play_input();
@@ -69,20 +68,21 @@ class ViewerApp {
 
     void install_scene(const Scene& scene);
     void load_scene_file(const std::string& path);
+    void open_dropped_file(const std::string& path);
+    void save_scene_file();
     void save_screenshot(const std::string& path);
     void record_region(const std::string& name);
     ValueRange value_range() const;
     Vec3f trackball_extent() const;  // the volume box in world units
 
     ViewerOptions options_;
+    std::optional<Scene> start_scene_;  // --scene, read before the window opens
     GuiWindow window_;
     GlTexture image_texture_, joint_histogram_texture_;
     Clock::time_point start_ = Clock::now();
 
     // The volume and the scene being edited (always resolved against the volume).
-    std::optional<LoadedVolume> volume_;
-    std::future<LoadedVolume> loading_;
-    std::string loading_name_;
+    VolumeLoader loader_;
     Scene scene_, scheduled_scene_;
     bool first_volume_ = true;
     std::optional<Trackball> trackball_;
@@ -109,7 +109,8 @@ class ViewerApp {
                                              screenshot_path_ = "screenshot.png";
     io::ReadOptions open_options_;
     bool open_headerless_ = false;
-    std::string message_;
+    std::string message_, logged_message_;
+    OverwriteGuard overwrite_guard_;  // for the Save buttons
     bool screenshot_requested_ = false;
 
     // Scripted runs: the input script, the mouse it moves, the regions it names.

@@ -6,7 +6,6 @@
 #include <filesystem>
 
 #include "viewer_app.h"
-#include "volvis/scene/scene_json.h"
 #include "volvis/util/error.h"
 #include "volvis/viewer/directory_listing.h"
 
@@ -49,20 +48,13 @@ void ViewerApp::draw_status_and_files() {
                 : (shown_level_ == scheduler_.finest() ? "stale" : "coarse, refining"),
             fps);
     else
-        ImGui::TextUnformatted(loading_.valid() ? "Loading..." : "No image yet");
+        ImGui::TextUnformatted(loader_.loading() ? "Loading..." : "No image yet");
     ImGui::SetNextItemWidth(230.f);
     ImGui::InputText("##scene", &scene_path_);
     ImGui::SameLine();
-    if (ImGui::Button("Save scene")) {
-        try {
-            write_scene_file(scene_, scene_path_);
-            message_ = str_cat("Saved ", scene_path_);
-        } catch (const Error& e) {
-            message_ = e.what();
-        }
-    }
+    if (ImGui::Button("Save scene")) save_scene_file();
     ImGui::SameLine();
-    if (ImGui::Button("Load scene") && volume_) load_scene_file(scene_path_);
+    if (ImGui::Button("Load scene")) load_scene_file(scene_path_);
     ImGui::SetNextItemWidth(230.f);
     ImGui::InputText("##screenshot", &screenshot_path_);
     ImGui::SameLine();
@@ -72,15 +64,15 @@ void ViewerApp::draw_status_and_files() {
 }
 
 void ViewerApp::draw_load_panel() {
-    if (volume_) {
-        const Volume& v = volume_->data->volume();
-        ImGui::Text("Name     %s", volume_->name.c_str());
+    if (loader_.open()) {
+        const Volume& v = loader_.open()->data->volume();
+        ImGui::Text("Name     %s", loader_.open()->name.c_str());
         ImGui::Text("Dims     %d x %d x %d", v.dims().x, v.dims().y, v.dims().z);
         ImGui::Text("Spacing  %g : %g : %g", v.spacing().x, v.spacing().y, v.spacing().z);
         ImGui::Text("Type     %s", std::string(to_string(v.type())).c_str());
         ImGui::Text("Range    %g .. %g", v.range().min, v.range().max);
     }
-    if (loading_.valid()) ImGui::Text("Loading %s ...", loading_name_.c_str());
+    if (loader_.loading()) ImGui::Text("Loading %s ...", loader_.loading_name().c_str());
     ImGui::Separator();
     ImGui::TextUnformatted("Open a file (or drop one on the window)");
     draw_file_browser();
@@ -100,15 +92,15 @@ void ViewerApp::draw_load_panel() {
         ImGui::InputFloat3("spacing", &raw.spacing.x);
         ImGui::Checkbox("numbered slice stack", &open_options_.slice_stack);
     }
-    if (open && !open_path_.empty() && !loading_.valid()) {
+    if (open && !open_path_.empty()) {
         io::ReadOptions options = open_options_;
         if (!open_headerless_) options.raw.reset(), options.slice_stack = false;
-        start_loading(open_path_, options);
+        loader_.start(open_path_, options);
     }
     ImGui::Separator();
     ImGui::TextUnformatted("Built-in volumes");
     for (const char* name : kBuiltins)
-        if (ImGui::Selectable(name) && !loading_.valid()) start_loading(name, {});
+        if (ImGui::Selectable(name)) loader_.start(name, {});
 }
 
 void ViewerApp::draw_file_browser() {
@@ -138,7 +130,7 @@ void ViewerApp::draw_file_browser() {
 }
 
 void ViewerApp::draw_raycaster_panel() {
-    if (!volume_) return;
+    if (!loader_.open()) return;
     Scene& s = scene_;
     ValueRange range = value_range();
     enum_combo("mode", s.mode, kModeNames);

@@ -125,6 +125,35 @@ TEST(ViewerWindow, ReplayedDragRotatesAndClickAddsAControlPoint) {
     EXPECT_TRUE(found) << points1.dump();
 }
 
+TEST(ViewerWindow, AFailedOpenKeepsTheVolumeAndTheSceneAndShowsTheError) {
+    ScratchDir dir;
+    std::string bad_volume = dir.file("cut.nrrd"), bad_scene = dir.file("bad.json"),
+                script = dir.file("input.txt");
+    testing::write_file(bad_volume,
+                        "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 4 4 4\nencoding: "
+                        "raw\n\n0123");
+    testing::write_file(bad_scene, R"({"view": {"zoom": 0}})");
+    testing::write_file(script, "wait 2\ndrop " + bad_volume + "\nwait 5\ndrop " +
+                                    bad_scene + "\nwait 2\n");
+    std::string scene_before = dir.file("before.json"),
+                render_before = dir.file("before.png"),
+                scene_after = dir.file("after.json"),
+                render_after = dir.file("after.png");
+    expect_success(run_volvis("view builtin:sphere:32 --frames 2 --save-scene " +
+                              scene_before + " --save-render " + render_before));
+    CommandResult r =
+        run_volvis("view builtin:sphere:32 --log-frames --replay " + script +
+                   " --save-scene " + scene_after + " --save-render " + render_after);
+    expect_success(r);
+    EXPECT_NE(r.out.find("message: " + bad_volume + ": truncated: "), std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("message: " + bad_scene + ": view.zoom: must be positive"),
+              std::string::npos)
+        << r.out;
+    EXPECT_EQ(testing::read_file(scene_after), testing::read_file(scene_before));
+    EXPECT_TRUE(io::read_png(render_after).pixels == io::read_png(render_before).pixels);
+}
+
 TEST(ViewerWindow, AReplayNamingAnAbsentRegionFails) {
     ScratchDir dir;
     std::string script = dir.file("input.txt");

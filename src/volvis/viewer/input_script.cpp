@@ -48,9 +48,13 @@ InputEvent parse_line(std::istringstream& words) {
         words >> event.amount;
         expect(event.amount >= 0.f && event.amount == std::floor(event.amount),
                "a whole number of FRAMES");
+    } else if (command == "drop") {
+        event.kind = InputEvent::Kind::Drop;
+        words >> event.name;
+        expect(true, "FILE");
     } else {
         throw Error(str_cat("unknown event '", command,
-                            "' (known: move, press, release, wheel, panel, wait)"));
+                            "' (known: move, press, release, wheel, panel, wait, drop)"));
     }
     std::string extra;
     if (words >> extra) throw Error(str_cat(command, ": unexpected '", extra, "'"));

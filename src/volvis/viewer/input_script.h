@@ -9,6 +9,8 @@
 //   wheel CLICKS        scroll by CLICKS (may be negative or fractional)
 //   panel NAME          show the panel NAME (as `volvis view --panel` names them)
 //   wait FRAMES         let FRAMES frames pass without input
+//   drop FILE           drop FILE (a path without spaces) on the window: a volume opens,
+//                       a .json file loads as a scene
 //
 // The viewer plays one event per frame, so that every press and move is seen by a frame
 // of its own, as with a real mouse.
@@ -22,9 +24,9 @@
 namespace volvis::viewer {
 
 struct InputEvent {
-    enum class Kind { Move, Press, Release, Wheel, Panel, Wait };
+    enum class Kind { Move, Press, Release, Wheel, Panel, Wait, Drop };
     Kind kind = Kind::Wait;
-    std::string name;  // the region of a move, the panel of a panel event
+    std::string name;  // the region of a move, the panel of a panel event, a dropped file
     float x = 0.f, y = 0.f;
     int button = 0;      // 0 left, 1 right, 2 middle
     float amount = 0.f;  // wheel clicks, frames to wait

@@ -18,15 +18,17 @@ TEST(InputScript, ParsesEveryEvent) {
         "release right\n"
         "wheel -1.5\n"
         "panel tf\n"
-        "wait 3\n",
+        "wait 3\n"
+        "drop /data/head.nrrd\n",
         "s.txt");
-    ASSERT_EQ(events.size(), 6u);
+    ASSERT_EQ(events.size(), 7u);
     EXPECT_EQ(events[0], (InputEvent{Kind::Move, "view", 0.5f, 0.25f, 0, 0.f}));
     EXPECT_EQ(events[1], (InputEvent{Kind::Press, "", 0.f, 0.f, 0, 0.f}));
     EXPECT_EQ(events[2], (InputEvent{Kind::Release, "", 0.f, 0.f, 1, 0.f}));
     EXPECT_EQ(events[3].amount, -1.5f);
     EXPECT_EQ(events[4].name, "tf");
     EXPECT_EQ(events[5], (InputEvent{Kind::Wait, "", 0.f, 0.f, 0, 3.f}));
+    EXPECT_EQ(events[6], (InputEvent{Kind::Drop, "/data/head.nrrd", 0.f, 0.f, 0, 0.f}));
 }
 
 TEST(InputScript, ErrorsNameTheLine) {
@@ -40,12 +42,13 @@ TEST(InputScript, ErrorsNameTheLine) {
     };
     EXPECT_EQ(message("wait 1\njump 3\n"),
               "s.txt:2: unknown event 'jump' (known: move, press, release, wheel, panel, "
-              "wait)");
+              "wait, drop)");
     EXPECT_EQ(message("move view 1\n"), "s.txt:1: move: expected REGION X Y");
     EXPECT_EQ(message("press thumb\n"),
               "s.txt:1: unknown button 'thumb' (known: left, right, middle)");
     EXPECT_EQ(message("wait 1.5\n"), "s.txt:1: wait: expected a whole number of FRAMES");
     EXPECT_EQ(message("wheel 1 2\n"), "s.txt:1: wheel: unexpected '2'");
+    EXPECT_EQ(message("drop\n"), "s.txt:1: drop: expected FILE");
 }
 
 TEST(InputScript, PlayerGivesOneEventAFrameAndWaits) {

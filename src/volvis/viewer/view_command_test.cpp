@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <string>
 
 #include "test_support.h"
 
@@ -15,6 +16,18 @@ TEST(ViewCommand, WithoutADisplayExitsWithOneLineSuggestingRender) {
     EXPECT_EQ(r.err,
               "volvis: view: cannot open a window (no display); use `volvis render` to "
               "render to a PNG without a display\n");
+}
+
+TEST(ViewCommand, ABadSceneFileFailsBeforeTheWindowOpens) {
+    ::unsetenv("DISPLAY");
+    ::unsetenv("WAYLAND_DISPLAY");
+    testing::ScratchDir dir;
+    std::string scene = dir.file("scene.json");
+    testing::write_file(scene, R"({"sampling": {"step": 0}})");
+    testing::CommandResult r =
+        testing::run_volvis("view builtin:sphere:8 --scene '" + scene + "'");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err, "volvis: " + scene + ": sampling.step: must be positive\n");
 }
 
 }  // namespace
