@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <memory>
@@ -24,6 +23,7 @@
 #include "volvis/io/volume_io.h"
 #include "volvis/render/renderer.h"
 #include "volvis/scene/scene_json.h"
+#include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
 
 namespace volvis::cli {
@@ -251,9 +251,9 @@ void run_bench(const BenchArguments& a) {
             {"frames", frames},
             {"compiler", __VERSION__},
             {"results", results}};
-        std::ofstream file(a.json);
-        file << out.dump(2) << "\n";
-        if (!file) throw Error(a.json, "cannot write");
+        AtomicFile file(a.json);
+        file.stream() << out.dump(2) << "\n";
+        file.commit();
     }
 }
 
