@@ -25,6 +25,7 @@
 #include "volvis/scene/scene_json.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
+#include "volvis/volume/finite_voxels.h"
 
 namespace volvis::cli {
 
@@ -204,7 +205,9 @@ void run_bench(const BenchArguments& a) {
     if (!a.scene_file.empty()) {
         // One given scene on one volume (a suite name, a builtin or a file), fixed view.
         const BenchVolume* known = find_volume(a.volume);
-        VolumeData data(known ? known->load(a) : io::read_volume(a.volume));
+        Volume volume = known ? known->load(a) : io::read_volume(a.volume);
+        make_voxels_finite(volume);
+        VolumeData data(std::move(volume));
         Scene scene = resolve_scene(read_scene_file(a.scene_file), data);
         Image image;
         Timing t = time_scene(data, scene, frames, false, options, &image);

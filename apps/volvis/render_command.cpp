@@ -11,6 +11,7 @@
 #include "volvis/render/renderer.h"
 #include "volvis/scene/scene_json.h"
 #include "volvis/util/error.h"
+#include "volvis/volume/finite_voxels.h"
 
 namespace volvis::cli {
 
@@ -94,7 +95,9 @@ TransferFunction1D resolve_transfer_function(const std::string& name,
 void run_render(const RenderArguments& a) {
     Scene scene = a.scene_file.empty() ? Scene{} : read_scene_file(a.scene_file);
     scene = scene_from_json(scene_overrides(a), scene);
-    VolumeData data(io::read_volume(a.volume, a.volume_options.read_options()));
+    Volume volume = io::read_volume(a.volume, a.volume_options.read_options());
+    make_voxels_finite(volume);
+    VolumeData data(std::move(volume));
     if (a.transfer_function)
         scene.transfer_function =
             resolve_transfer_function(*a.transfer_function, data.volume());

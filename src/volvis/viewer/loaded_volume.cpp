@@ -1,9 +1,13 @@
 #include "volvis/viewer/loaded_volume.h"
 
+#include "volvis/volume/finite_voxels.h"
+
 namespace volvis::viewer {
 
 LoadedVolume load_volume(const std::string& name, const io::ReadOptions& options) {
-    auto data = std::make_shared<const VolumeData>(io::read_volume(name, options));
+    Volume read = io::read_volume(name, options);
+    make_voxels_finite(read);
+    auto data = std::make_shared<const VolumeData>(std::move(read));
     const Volume& volume = data->volume();
     // The gradients are computed here, off the interface thread, rather than by the first
     // frame; the renderer reuses them.

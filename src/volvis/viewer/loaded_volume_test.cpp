@@ -18,6 +18,15 @@ TEST(LoadedVolume, ReadsABuiltinAndDerivesItsHistograms) {
                     loaded.data->gradients().max_magnitude());
 }
 
+TEST(LoadedVolume, NonFiniteVoxelsAreMadeFiniteForRendering) {
+    // Voxels NaN, 1, +inf, 2, -inf, 3, NaN, 4.
+    LoadedVolume loaded =
+        load_volume(VOLVIS_SOURCE_DIR "/fuzz/regressions/nan-inf-voxels.nrrd", {});
+    const float* voxels = loaded.data->volume().data<float>();
+    const float expected[] = {1.f, 1.f, 4.f, 2.f, 1.f, 3.f, 1.f, 4.f};
+    for (int i = 0; i < 8; ++i) EXPECT_EQ(voxels[i], expected[i]) << i;
+}
+
 TEST(LoadedVolume, ErrorsAreReadVolumesErrors) {
     EXPECT_THROW(load_volume("/no/such/volume.nrrd", {}), Error);
 }
