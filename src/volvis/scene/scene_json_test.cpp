@@ -141,6 +141,22 @@ TEST(SceneJson, NonFiniteNumbersAreRejected) {
               "view.azimuth: must be a finite number");
 }
 
+TEST(SceneJson, AHundredThousandSquaredImageAndZeroOrNonFiniteStepsAreRefused) {
+    EXPECT_EQ(error_of_scene(R"({"image": {"width": 100000, "height": 100000}})"),
+              "image.width: must be from 1 to 16384");
+    EXPECT_EQ(error_of_scene(R"({"sampling": {"step": 0}})"),
+              "sampling.step: must be positive");
+    EXPECT_EQ(error_of_scene(R"({"sampling": {"step": -1}})"),
+              "sampling.step: must be positive");
+    json j;
+    for (double step : {double(NAN), double(INFINITY), -double(INFINITY)}) {
+        j["sampling"]["step"] = step;
+        EXPECT_EQ(error_of([&] { scene_from_json(j); }),
+                  "sampling.step: must be a finite number")
+            << step;
+    }
+}
+
 TEST(SceneJson, ImageSizeIsAutomaticOrWithinLimits) {
     EXPECT_EQ(error_of_scene(R"({"image": {"width": 20000, "height": 10}})"),
               "image.width: must be from 1 to 16384");
