@@ -1,7 +1,7 @@
 #include "volvis/io/dicom.h"
 
-#include <gdcmImageReader.h>
-#include <gdcmScanner.h>
+#include <gdcmImage.h>
+#include <gdcmReader.h>
 #include <gdcmTrace.h>
 
 #include <algorithm>
@@ -28,12 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const gdcm::Tag kSeriesUid(0x0020, 0x000e);
-const gdcm::Tag kSeriesDescription(0x0008, 0x103e);
-const gdcm::Tag kImagePosition(0x0020, 0x0032);     // Image Position (Patient)
-const gdcm::Tag kImageOrientation(0x0020, 0x0037);  // Image Orientation (Patient)
-const gdcm::Tag kRows(0x0028, 0x0010);              // only images have it
-
 using Vec3d = std::array<double, 3>;
 
 double dot(const Vec3d& a, const Vec3d& b) {
@@ -49,19 +43,10 @@ std::string file_name(const std::string& path) {
     return fs::path(path).filename().string();
 }
 
-// A DICOM string value without the padding spaces.
-std::string trimmed(const char* value) {
-    std::string s = value ? value : "";
-    auto first = s.find_first_not_of(' ');
-    if (first == std::string::npos) return "";
-    return s.substr(first, s.find_last_not_of(' ') - first + 1);
-}
-
-// The numbers of a multi-valued decimal string such as "-125.0\-125.0\37.5".
-std::vector<double> numbers(const char* value) {
+// The numbers of a multi-valued decimal string such as "-125.0\\-125.0\\37.5".
+std::vector<double> numbers(const std::string& text) {
     std::vector<double> result;
-    if (!value) return result;
-    for (const char* at = value; *at;) {
+    for (const char* at = text.c_str(); *at;) {
         char* end = nullptr;
         double v = std::strtod(at, &end);
         if (end == at) return {};
@@ -81,8 +66,7 @@ bool has_dicom_preamble(const fs::path& file) {
 }
 
 // The files directly in the folder that have the DICOM preamble, by name (so that
-// messages are stable), each with its structure checked: only the sound ones may go to
-// GDCM.
+// messages are stable), each with its structure checked: only sound ones go to GDCM.
 std::map<std::string, DicomStructure> dicom_files(const std::string& folder) {
     std::error_code ec;
     std::map<std::string, DicomStructure> files;
@@ -111,20 +95,18 @@ struct Series {
     std::vector<std::string> files;
 };
 
-// Groups the image files by Series Instance UID, in the order each series is first seen.
-// Files that are not DICOM, or DICOM but not images (DICOMDIR, reports), are left out.
-std::vector<Series> group_series(const gdcm::Scanner& scanner,
-                                 const std::vector<std::string>& files) {
+// Groups the sound image files by Series Instance UID, in the order each series is first
+// seen. DICOM files that are not images (DICOMDIR, reports) are left out.
+std::vector<Series> group_series(const std::map<std::string, DicomStructure>& files) {
     std::vector<Series> all;
-    for (const std::string& file : files) {
-        const char* uid = scanner.GetValue(file.c_str(), kSeriesUid);
-        if (!uid || !scanner.GetValue(file.c_str(), kRows)) continue;
-        std::string key = trimmed(uid);
-        auto it = std::find_if(all.begin(), all.end(),
-                               [&](const Series& s) { return s.uid == key; });
+    for (const auto& [file, structure] : files) {
+        const ImageAttributes& a = structure.attributes;
+        if (!structure.sound() || a.series_instance_uid.empty() || !a.rows) continue;
+        auto it = std::find_if(all.begin(), all.end(), [&](const Series& s) {
+            return s.uid == a.series_instance_uid;
+        });
         if (it == all.end()) {
-            all.push_back(
-                {key, trimmed(scanner.GetValue(file.c_str(), kSeriesDescription)), {}});
+            all.push_back({a.series_instance_uid, a.series_description, {}});
             it = all.end() - 1;
         }
         it->files.push_back(file);
@@ -168,16 +150,17 @@ constexpr double kSpacingTolerance = 0.02;
 // Orders the files by Image Position (Patient) along the normal of the Image Orientation
 // (Patient), the only order DICOM defines: file names and Instance Numbers may be
 // anything.
-SliceOrder order_slices(const std::string& path, const gdcm::Scanner& scanner,
+SliceOrder order_slices(const std::string& path,
+                        const std::map<std::string, DicomStructure>& files,
                         const Series& series) {
     if (series.files.size() == 1) return {series.files, 0.0};
     std::vector<double> orientation;
     Vec3d normal{};
     std::vector<std::pair<double, std::string>> along;
     for (const std::string& file : series.files) {
-        std::vector<double> o =
-            numbers(scanner.GetValue(file.c_str(), kImageOrientation));
-        std::vector<double> p = numbers(scanner.GetValue(file.c_str(), kImagePosition));
+        const ImageAttributes& a = files.at(file).attributes;
+        std::vector<double> o = numbers(a.image_orientation);
+        std::vector<double> p = numbers(a.image_position);
         if (o.size() != 6 || p.size() != 3)
             throw Error(file,
                         "no Image Position/Orientation (Patient) to order the slices by");
@@ -249,145 +232,149 @@ struct DecodedSlice {
     Vec3d spacing{1.0, 1.0, 1.0};
 };
 
-// The file's own Rescale Slope or Intercept, if it has one, else GDCM's value. GDCM
-// ignores these attributes for some SOP classes (MR among them); its values cover
-// multi-frame files, which keep them in functional groups.
-double rescale_value(const std::string& file, const std::string& text, double gdcm_value,
-                     const char* name) {
-    if (text.empty()) return gdcm_value;
-    std::vector<double> values = numbers(text.c_str());
-    if (values.size() != 1) throw Error(file, str_cat("invalid ", name, " '", text, "'"));
+// A decimal string attribute of one value, or `missing` when the file has none.
+double decimal(const std::string& file, const std::string& text, double missing,
+               const char* name) {
+    if (text.empty()) return missing;
+    std::vector<double> values = numbers(text);
+    if (values.size() != 1 || !std::isfinite(values[0]))
+        throw Error(file, str_cat("invalid ", name, " '", text, "'"));
     return values[0];
 }
 
-Rescale rescale_of(const std::string& file, const ImageAttributes& attributes,
-                   const gdcm::Image& image) {
-    Rescale rescale{
-        rescale_value(file, attributes.rescale_slope, image.GetSlope(), "Rescale Slope"),
-        rescale_value(file, attributes.rescale_intercept, image.GetIntercept(),
-                      "Rescale Intercept")};
-    if (rescale.slope == 0.0 || !std::isfinite(rescale.slope) ||
-        !std::isfinite(rescale.intercept))
-        throw Error(file, str_cat("invalid Rescale Slope ", rescale.slope,
-                                  " / Intercept ", rescale.intercept));
+Rescale rescale_of(const std::string& file, const ImageAttributes& a) {
+    Rescale rescale{decimal(file, a.rescale_slope, 1.0, "Rescale Slope"),
+                    decimal(file, a.rescale_intercept, 0.0, "Rescale Intercept")};
+    if (rescale.slope == 0.0) throw Error(file, "invalid Rescale Slope 0");
     return rescale;
 }
 
-// What the pixel data of a slice is, as its file's attributes or GDCM's image say.
-struct PixelLayout {
-    std::string photometric_interpretation;
-    unsigned samples_per_pixel = 0, bits_allocated = 0, bits_stored = 0, high_bit = 0;
-    std::string scalar_type;  // GDCM's name for the type of one sample
-    bool is_float = false;
+// Pixel Spacing holds the distance between rows, then between columns; x runs along a
+// row, so it takes the second. Between the frames of a multi-frame file: Spacing Between
+// Slices, else Slice Thickness. A spacing that is missing or not positive is 1.
+Vec3d spacing_of(const ImageAttributes& a) {
+    // Value i of `text` if it holds `count` numbers and that one is positive; else 0.
+    auto positive = [](const std::string& text, std::size_t count, std::size_t i) {
+        std::vector<double> v = numbers(text);
+        return v.size() == count && std::isfinite(v[i]) && v[i] > 0 ? v[i] : 0.0;
+    };
+    double x = positive(a.pixel_spacing, 2, 1), y = positive(a.pixel_spacing, 2, 0);
+    double z = positive(a.spacing_between_slices, 1, 0);
+    if (z == 0.0) z = positive(a.slice_thickness, 1, 0);
+    return {x > 0 ? x : 1.0, y > 0 ? y : 1.0, z > 0 ? z : 1.0};
+}
+
+// How a slice's pixels are laid out, from its file's attributes. VolVis makes GDCM's
+// image from these rather than let GDCM's ImageReader interpret the file, which reads
+// many more attributes and stops on assertions for invalid ones; so everything refused
+// here never reaches GDCM.
+struct SliceLayout {
+    unsigned columns = 0, rows = 0, frames = 1;
+    gdcm::PixelFormat format;
+
+    std::uint64_t bytes() const {
+        return std::uint64_t(columns) * rows * frames * (format.GetBitsAllocated() / 8);
+    }
 };
 
-// Refuses what VolVis does not read. The file's own attributes pass this before GDCM
-// interprets the image, since GDCM stops on assertions for some invalid values; the
-// image GDCM decodes passes it again, since decoding the values relies on it.
-void check_pixel_layout(const std::string& file, const PixelLayout& p) {
-    if (p.photometric_interpretation != "MONOCHROME2")
-        throw Error(file, str_cat("unsupported photometric interpretation ",
-                                  p.photometric_interpretation,
-                                  " (only MONOCHROME2 greyscale is read)"));
-    if (p.samples_per_pixel != 1)
-        throw Error(file, str_cat("unsupported: ", p.samples_per_pixel,
-                                  " samples per pixel (only greyscale, 1, is read)"));
-    unsigned bits = p.bits_allocated;
-    if ((bits != 8 && bits != 16 && bits != 32) || p.is_float)
-        throw Error(file,
-                    str_cat("unsupported pixel data: ", p.scalar_type, " with ", bits,
-                            " bits allocated (8, 16 and 32-bit integers are read)"));
-    if (p.bits_stored == 0 || p.bits_stored > bits || p.high_bit + 1 != p.bits_stored)
-        throw Error(file, str_cat("unsupported bit layout: Bits Stored ", p.bits_stored,
-                                  ", High Bit ", p.high_bit));
-}
-
-PixelLayout layout_of(const gdcm::Image& image) {
-    const gdcm::PixelFormat& f = image.GetPixelFormat();
-    gdcm::PixelFormat::ScalarType type = f.GetScalarType();
-    return {trimmed(gdcm::PhotometricInterpretation::GetPIString(
-                image.GetPhotometricInterpretation())),
-            f.GetSamplesPerPixel(),
-            f.GetBitsAllocated(),
-            f.GetBitsStored(),
-            f.GetHighBit(),
-            f.GetScalarTypeAsString(),
-            type == gdcm::PixelFormat::FLOAT16 || type == gdcm::PixelFormat::FLOAT32 ||
-                type == gdcm::PixelFormat::FLOAT64};
-}
-
-// Checks the attributes GDCM interprets the image by, as the file holds them.
-void check_image_attributes(const std::string& file, const ImageAttributes& a) {
+SliceLayout layout_of(const std::string& file, const ImageAttributes& a) {
     auto need = [&](const std::optional<std::uint16_t>& value, const char* name) {
         if (!value) throw Error(file, str_cat("no ", name));
-        return unsigned(*value);
+        return *value;
     };
-    if (!a.has_pixel_data) throw Error(file, "no Pixel Data (7fe0,0010)");
-    if (a.photometric_interpretation.empty())
-        throw Error(file, "no Photometric Interpretation (0028,0004)");
-    if (need(a.rows, "Rows (0028,0010)") == 0 ||
-        need(a.columns, "Columns (0028,0011)") == 0)
-        throw Error(file, str_cat("image of ", *a.columns, " x ", *a.rows, " pixels"));
-    std::vector<double> frames = numbers(a.number_of_frames.c_str());
-    if (!a.number_of_frames.empty() && (frames.size() != 1 || frames[0] < 1 ||
-                                        frames[0] > 1e9 || frames[0] != int(frames[0])))
-        throw Error(file, str_cat("invalid Number of Frames '", a.number_of_frames, "'"));
-    if (need(a.pixel_representation, "Pixel Representation (0028,0103)") > 1)
+    if (a.per_frame_rescale)
         throw Error(file,
-                    str_cat("invalid Pixel Representation ", *a.pixel_representation));
-    unsigned bits = need(a.bits_allocated, "Bits Allocated (0028,0100)");
-    std::uint64_t bytes = std::uint64_t(*a.columns) * *a.rows *
-                          (frames.empty() ? 1 : std::uint64_t(frames[0])) * (bits / 8);
-    if (a.native_pixel_data_length && *a.native_pixel_data_length < bytes)
-        throw Error(file, str_cat("Pixel Data holds ", *a.native_pixel_data_length,
-                                  " bytes, ", *a.columns, " x ", *a.rows, " x ",
-                                  frames.empty() ? 1 : frames[0], " pixels of ", bits,
-                                  " bits need ", bytes));
-    check_pixel_layout(
-        file, {a.photometric_interpretation,
-               need(a.samples_per_pixel, "Samples per Pixel (0028,0002)"), bits,
-               need(a.bits_stored, "Bits Stored (0028,0101)"),
-               need(a.high_bit, "High Bit (0028,0102)"),
-               *a.pixel_representation ? "signed integer" : "unsigned integer", false});
+                    "frames rescaled each on its own (Per-frame Functional Groups) "
+                    "are not read");
+    if (!a.has_pixel_data) throw Error(file, "no Pixel Data (7fe0,0010)");
+    if (a.photometric_interpretation != "MONOCHROME2")
+        throw Error(file, str_cat("unsupported photometric interpretation '",
+                                  a.photometric_interpretation,
+                                  "' (only MONOCHROME2 greyscale is read)"));
+    std::uint16_t samples = need(a.samples_per_pixel, "Samples per Pixel (0028,0002)");
+    if (samples != 1)
+        throw Error(file, str_cat("unsupported: ", samples,
+                                  " samples per pixel (only greyscale, 1, is read)"));
+    SliceLayout layout;
+    layout.rows = need(a.rows, "Rows (0028,0010)");
+    layout.columns = need(a.columns, "Columns (0028,0011)");
+    if (layout.rows == 0 || layout.columns == 0)
+        throw Error(file,
+                    str_cat("image of ", layout.columns, " x ", layout.rows, " pixels"));
+    if (!a.number_of_frames.empty()) {
+        std::vector<double> frames = numbers(a.number_of_frames);
+        if (frames.size() != 1 || !(frames[0] >= 1 && frames[0] <= 1e9) ||
+            frames[0] != std::floor(frames[0]))
+            throw Error(file,
+                        str_cat("invalid Number of Frames '", a.number_of_frames, "'"));
+        layout.frames = unsigned(frames[0]);
+    }
+    std::uint16_t representation =
+        need(a.pixel_representation, "Pixel Representation (0028,0103)");
+    if (representation > 1)
+        throw Error(file, str_cat("invalid Pixel Representation ", representation));
+    std::uint16_t bits = need(a.bits_allocated, "Bits Allocated (0028,0100)");
+    if (bits != 8 && bits != 16 && bits != 32)
+        throw Error(file,
+                    str_cat("unsupported pixel data: ", bits,
+                            " bits allocated (8, 16 and 32-bit integers are read)"));
+    std::uint16_t stored = need(a.bits_stored, "Bits Stored (0028,0101)");
+    std::uint16_t high_bit = need(a.high_bit, "High Bit (0028,0102)");
+    if (stored == 0 || stored > bits || high_bit + 1 != stored)
+        throw Error(file, str_cat("unsupported bit layout: Bits Stored ", stored,
+                                  ", High Bit ", high_bit));
+    layout.format = gdcm::PixelFormat(1, bits, stored, high_bit, representation);
+    if (a.native_pixel_data_length && *a.native_pixel_data_length < layout.bytes())
+        throw Error(file,
+                    str_cat("Pixel Data holds ", *a.native_pixel_data_length, " bytes, ",
+                            layout.columns, " x ", layout.rows, " x ", layout.frames,
+                            " pixels of ", bits, " bits need ", layout.bytes()));
+    return layout;
 }
 
 DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attributes) {
-    check_image_attributes(file, attributes);
-    gdcm::ImageReader reader;
+    SliceLayout layout = layout_of(file, attributes);
+    gdcm::Reader reader;
     reader.SetFileName(file.c_str());
-    if (!reader.Read()) throw Error(file, "cannot read the DICOM image");
-    const gdcm::Image& image = reader.GetImage();
-    check_pixel_layout(file, layout_of(image));
+    if (!reader.Read()) throw Error(file, "cannot read the DICOM file");
+    gdcm::Image image;
+    image.SetNumberOfDimensions(layout.frames > 1 ? 3 : 2);
+    image.SetDimension(0, layout.columns);
+    image.SetDimension(1, layout.rows);
+    if (layout.frames > 1) image.SetDimension(2, layout.frames);
+    image.SetPixelFormat(layout.format);
+    image.SetPhotometricInterpretation(gdcm::PhotometricInterpretation::MONOCHROME2);
+    image.SetTransferSyntax(reader.GetFile().GetHeader().GetDataSetTransferSyntax());
+    image.SetDataElement(
+        reader.GetFile().GetDataSet().GetDataElement(gdcm::Tag(0x7fe0, 0x0010)));
+
     DecodedSlice slice;
-    slice.columns = image.GetDimension(0);
-    slice.rows = image.GetDimension(1);
-    slice.frames = image.GetNumberOfDimensions() == 3 ? image.GetDimension(2) : 1;
-    slice.format = image.GetPixelFormat();
-    std::uint64_t bytes = std::uint64_t(slice.columns) * slice.rows * slice.frames *
-                          (slice.format.GetBitsAllocated() / 8);
-    if (bytes == 0 || image.GetBufferLength() != bytes)
-        throw Error(file, str_cat("pixel data holds ", image.GetBufferLength(),
-                                  " bytes, ", slice.columns, " x ", slice.rows, " x ",
-                                  slice.frames, " pixels need ", bytes));
-    slice.stored.resize(bytes);
+    slice.columns = layout.columns;
+    slice.rows = layout.rows;
+    slice.frames = layout.frames;
+    slice.format = layout.format;
+    slice.stored.resize(layout.bytes());
     if (!image.GetBuffer(slice.stored.data()))
         throw Error(
             file,
             str_cat("cannot decode the pixel data (transfer syntax ",
                     gdcm::TransferSyntax::GetTSString(image.GetTransferSyntax()), ")"));
+    // A decoder that finds other pixels in the data than the attributes say changes
+    // the image's pixel format.
+    if (image.GetPixelFormat() != layout.format)
+        throw Error(file,
+                    "the compressed pixel data does not match the image attributes");
     visit_stored_type(slice.format, [&](auto zero) {
         using T = decltype(zero);
-        std::span<T> values(reinterpret_cast<T*>(slice.stored.data()), bytes / sizeof(T));
+        std::span<T> values(reinterpret_cast<T*>(slice.stored.data()),
+                            slice.stored.size() / sizeof(T));
         keep_stored_bits(values, slice.format.GetBitsStored());
         auto [lo, hi] = std::minmax_element(values.begin(), values.end());
         slice.min = double(*lo);
         slice.max = double(*hi);
     });
-    slice.rescale = rescale_of(file, attributes, image);
-    for (int i = 0; i < 3; ++i) {
-        double s = image.GetSpacing(i);
-        slice.spacing[i] = std::isfinite(s) && s > 0 ? s : 1.0;  // missing: unit spacing
-    }
+    slice.rescale = rescale_of(file, attributes);
+    slice.spacing = spacing_of(attributes);
     return slice;
 }
 
@@ -484,28 +471,18 @@ Volume read_dicom(const std::string& path, const ReadOptions& options) {
     fs::path folder = is_folder ? fs::path(path) : fs::path(path).parent_path();
     if (folder.empty()) folder = ".";
     std::map<std::string, DicomStructure> dicom = dicom_files(folder.string());
-    std::vector<std::string> files;  // those GDCM may read
-    for (const auto& [file, structure] : dicom)
-        if (structure.sound()) files.push_back(file);
-
-    gdcm::Scanner scanner;
-    for (const gdcm::Tag& tag :
-         {kSeriesUid, kSeriesDescription, kImagePosition, kImageOrientation, kRows})
-        scanner.AddTag(tag);
-    scanner.Scan(files);  // files GDCM cannot parse simply have no values
-
     std::string wanted = options.series;
     if (wanted.empty() && !is_folder) {
-        std::string self = (folder / fs::path(path).filename()).string();
-        if (!scanner.GetValue(self.c_str(), kRows))
+        auto self = dicom.find((folder / fs::path(path).filename()).string());
+        if (self == dicom.end() || !self->second.attributes.rows)
             throw Error(path, "not a DICOM image");
-        wanted = trimmed(scanner.GetValue(self.c_str(), kSeriesUid));
+        wanted = self->second.attributes.series_instance_uid;
     }
-    std::vector<Series> all = group_series(scanner, files);
+    std::vector<Series> all = group_series(dicom);
     if (all.empty()) check_no_damaged_slice(dicom, std::nullopt);
     const Series& series = choose_series(path, all, wanted);
     check_no_damaged_slice(dicom, series.uid);
-    return decode_series(path, order_slices(path, scanner, series), dicom, options);
+    return decode_series(path, order_slices(path, dicom, series), dicom, options);
 }
 
 }  // namespace volvis::io

@@ -13,6 +13,7 @@
 #include <optional>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
@@ -29,7 +30,7 @@ constexpr std::uint32_t kPixelData = 0x7fe00010;
 constexpr std::uint32_t kTransferSyntaxUid = 0x00020010;
 constexpr std::uint64_t kMetaInformationStart = 132;  // after the preamble and "DICM"
 // Real files nest sequences a few levels deep; GDCM reads each level recursively.
-constexpr int kMaxSequenceDepth = 16;
+constexpr std::size_t kMaxSequenceDepth = 16;
 
 // The value representations of PS3.5 table 6.2-1. `long_length`: in explicit VR a 4-byte
 // length follows 2 reserved bytes (a 2-byte length follows the others). `value_size`: the
@@ -120,7 +121,7 @@ class StructureCheck {
         auto [data_set_at, encoding] = walk_meta_information(file);
         if (data_set_at == size_)
             throw Error(file_, "no data set after the file meta information");
-        walk_data_set(data_set_at, file, /*until_delimiter=*/false, encoding, 0);
+        walk_data_set(data_set_at, file, /*until_delimiter=*/false, encoding);
     }
 
     const ImageAttributes& attributes() const { return attributes_; }
@@ -231,22 +232,21 @@ class StructureCheck {
     // The elements of a data set from `at` to the end of `extent` or, in an item of
     // undefined length, to its Item Delimitation Item. Returns the position after them.
     std::uint64_t walk_data_set(std::uint64_t at, const Extent& extent,
-                                bool until_delimiter, Encoding encoding, int depth) {
+                                bool until_delimiter, Encoding encoding) {
         while (until_delimiter || at < extent.end) {
             Element e = read_element(at, extent, encoding);
             if (until_delimiter && e.tag == kItemDelimitation) return delimiter_end(e);
             if (e.tag >> 16 == 0xfffe)
                 fail(e, "is an item or delimiter outside a sequence");
-            at = walk_value(e, extent, encoding, depth);
-            if (depth == 0) record_attribute(e, encoding);
+            at = walk_value(e, extent, encoding);
+            record_attribute(e, encoding);
         }
         return at;
     }
 
     // The value of `e`, sequences and encapsulated pixel data included. Returns the
     // position after it.
-    std::uint64_t walk_value(const Element& e, const Extent& extent, Encoding encoding,
-                             int depth) {
+    std::uint64_t walk_value(const Element& e, const Extent& extent, Encoding encoding) {
         std::string_view vr = e.vr_name();
         bool pixel_data = e.tag == kPixelData;
         // GDCM picks its decoder by the transfer syntax alone.
@@ -260,14 +260,12 @@ class StructureCheck {
             if (!pixel_data && (vr.empty() || vr == "SQ" || vr == "UN"))
                 return walk_items(
                     e, extent,
-                    vr == "UN" ? Encoding{false, encoding.big_endian} : encoding,
-                    depth + 1);
+                    vr == "UN" ? Encoding{false, encoding.big_endian} : encoding);
             fail(e,
                  "has an undefined length, which only sequences and pixel data may have");
         }
         check_defined_value(e, extent);
-        if (vr == "SQ")
-            walk_items(e, {e.value_end(), "its sequence"}, encoding, depth + 1);
+        if (vr == "SQ") walk_items(e, {e.value_end(), "its sequence"}, encoding);
         return e.value_end();
     }
 
@@ -275,28 +273,32 @@ class StructureCheck {
     // defined length (the extent is then the sequence), up to its Sequence Delimitation
     // Item otherwise. Returns the position after them.
     std::uint64_t walk_items(const Element& sequence, const Extent& extent,
-                             Encoding encoding, int depth) {
-        if (depth > kMaxSequenceDepth)
+                             Encoding encoding) {
+        if (sequences_.size() >= kMaxSequenceDepth)
             fail(sequence,
                  str_cat("nests sequences more than ", kMaxSequenceDepth, " deep"));
         bool until_delimiter = sequence.undefined_length();
         std::uint64_t at = sequence.value_at;
+        sequences_.push_back(sequence.tag);
         while (until_delimiter || at < extent.end) {
             Element item = read_element(at, extent, encoding);
-            if (until_delimiter && item.tag == kSequenceDelimitation)
-                return delimiter_end(item);
+            if (until_delimiter && item.tag == kSequenceDelimitation) {
+                at = delimiter_end(item);
+                break;
+            }
             if (item.tag != kItem)
                 fail(item, str_cat("stands where sequence ", tag_name(sequence.tag),
                                    " needs an item"));
             if (item.undefined_length()) {
-                at = walk_data_set(item.value_at, extent, true, encoding, depth);
+                at = walk_data_set(item.value_at, extent, true, encoding);
             } else {
                 check_defined_value(item, extent);
                 walk_data_set(item.value_at, {item.value_end(), "its item"}, false,
-                              encoding, depth);
+                              encoding);
                 at = item.value_end();
             }
         }
+        sequences_.pop_back();
         return at;
     }
 
@@ -317,9 +319,35 @@ class StructureCheck {
         }
     }
 
-    // Keeps the value of `e` if it is one of the ImageAttributes.
+    // Where in the data set an element lies, for the attributes that VolVis reads both at
+    // the top level and inside functional groups.
+    enum class Where { Top, SharedPixelMeasures, SharedPixelValues, PerFramePixelValues };
+
+    std::optional<Where> where_now() const {
+        constexpr std::uint32_t kShared = 0x52009229, kPerFrame = 0x52009230;
+        constexpr std::uint32_t kPixelMeasures = 0x00289110, kPixelValues = 0x00289145;
+        if (sequences_.empty()) return Where::Top;
+        if (sequences_.size() != 2) return std::nullopt;
+        if (sequences_[0] == kShared && sequences_[1] == kPixelMeasures)
+            return Where::SharedPixelMeasures;
+        if (sequences_[0] == kShared && sequences_[1] == kPixelValues)
+            return Where::SharedPixelValues;
+        if (sequences_[0] == kPerFrame && sequences_[1] == kPixelValues)
+            return Where::PerFramePixelValues;
+        return std::nullopt;
+    }
+
+    // Keeps the value of `e` if it is one of the ImageAttributes. Multi-frame files of the
+    // enhanced SOP classes keep their spacing and rescale in functional groups, where the
+    // shared ones hold what applies to every frame.
     void record_attribute(const Element& e, Encoding encoding) {
         using A = ImageAttributes;
+        std::optional<Where> where = where_now();
+        if (!where) return;
+        if (*where == Where::PerFramePixelValues) {
+            if (e.tag == 0x00281053) attributes_.per_frame_rescale = true;
+            return;
+        }
         static constexpr std::pair<std::uint32_t, std::optional<std::uint16_t> A::*>
             kNumbers[] = {{0x00280002, &A::samples_per_pixel},
                           {0x00280010, &A::rows},
@@ -329,25 +357,39 @@ class StructureCheck {
                           {0x00280102, &A::high_bit},
                           {0x00280103, &A::pixel_representation}};
         struct Text {
+            Where where;
             std::uint32_t tag;
             std::string_view vr;
-            std::uint32_t max_bytes;  // the most its VR allows
+            std::uint32_t max_bytes;  // the most its VR and multiplicity allow
             std::string A::*field;
         };
         static constexpr Text kTexts[] = {
-            {0x00280004, "CS", 16, &A::photometric_interpretation},
-            {0x00280008, "IS", 12, &A::number_of_frames},
-            {0x00281052, "DS", 16, &A::rescale_intercept},
-            {0x00281053, "DS", 16, &A::rescale_slope},
-            {0x0020000e, "UI", 64, &A::series_instance_uid}};
-        if (e.tag == kPixelData) {
+            {Where::Top, 0x00280004, "CS", 16, &A::photometric_interpretation},
+            {Where::Top, 0x00280008, "IS", 12, &A::number_of_frames},
+            {Where::Top, 0x00281052, "DS", 16, &A::rescale_intercept},
+            {Where::Top, 0x00281053, "DS", 16, &A::rescale_slope},
+            {Where::Top, 0x0020000e, "UI", 64, &A::series_instance_uid},
+            {Where::Top, 0x0008103e, "LO", 64, &A::series_description},
+            {Where::Top, 0x00280030, "DS", 64, &A::pixel_spacing},
+            {Where::Top, 0x00180050, "DS", 16, &A::slice_thickness},
+            {Where::Top, 0x00180088, "DS", 16, &A::spacing_between_slices},
+            {Where::Top, 0x00200032, "DS", 64, &A::image_position},
+            {Where::Top, 0x00200037, "DS", 128, &A::image_orientation},
+            {Where::SharedPixelMeasures, 0x00280030, "DS", 64, &A::pixel_spacing},
+            {Where::SharedPixelMeasures, 0x00180050, "DS", 16, &A::slice_thickness},
+            {Where::SharedPixelMeasures, 0x00180088, "DS", 16,
+             &A::spacing_between_slices},
+            {Where::SharedPixelValues, 0x00281052, "DS", 16, &A::rescale_intercept},
+            {Where::SharedPixelValues, 0x00281053, "DS", 16, &A::rescale_slope}};
+        if (*where == Where::Top && e.tag == kPixelData) {
             attributes_.has_pixel_data = true;
             if (!e.undefined_length()) attributes_.native_pixel_data_length = e.length;
         }
-        for (auto [tag, field] : kNumbers)
-            if (e.tag == tag) attributes_.*field = read_us(e, encoding);
+        if (*where == Where::Top)
+            for (auto [tag, field] : kNumbers)
+                if (e.tag == tag) attributes_.*field = read_us(e, encoding);
         for (const Text& text : kTexts)
-            if (e.tag == text.tag)
+            if (text.where == *where && e.tag == text.tag)
                 attributes_.*text.field = read_text(e, text.vr, text.max_bytes);
     }
 
@@ -389,7 +431,8 @@ class StructureCheck {
     std::string file_;
     std::uint64_t size_;
     std::ifstream in_;
-    std::string syntax_;  // the Transfer Syntax UID
+    std::string syntax_;                    // the Transfer Syntax UID
+    std::vector<std::uint32_t> sequences_;  // those the walk is in, outermost first
     ImageAttributes attributes_;
 };
 

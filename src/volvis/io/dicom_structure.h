@@ -11,16 +11,21 @@
 
 namespace volvis::io {
 
-// The attributes at the top level of the data set that describe the pixel data (the
-// Image Pixel module, PS3.3 C.7.6.3, and the rescale) and the series, as the file holds
-// them, for VolVis to check before GDCM interprets the image.
+// The attributes that VolVis reads a slice by, as the file holds them: its series and
+// position, and what describes its pixel data (the Image Pixel module, PS3.3 C.7.6.3,
+// the rescale and the spacing).
 struct ImageAttributes {
     std::optional<std::uint16_t> samples_per_pixel, rows, columns, bits_allocated,
         bits_stored, high_bit, pixel_representation;
     // Text values without their padding, empty when absent.
     std::string photometric_interpretation, number_of_frames, rescale_slope,
-        rescale_intercept, series_instance_uid;
+        rescale_intercept, pixel_spacing, slice_thickness, spacing_between_slices,
+        image_position, image_orientation, series_instance_uid, series_description;
     bool has_pixel_data = false;
+    // Multi-frame files of the enhanced SOP classes keep the spacing and rescale in
+    // functional groups: those of the Shared Functional Groups are read as the attributes
+    // above; this says the Per-frame Functional Groups rescale each frame on its own.
+    bool per_frame_rescale = false;
     // The length of uncompressed Pixel Data; none for compressed (encapsulated) data.
     std::optional<std::uint32_t> native_pixel_data_length;
 };

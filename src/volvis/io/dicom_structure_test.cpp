@@ -158,6 +158,37 @@ TEST(DicomStructure, ReadsEveryNativeEncoding) {
     }
 }
 
+TEST(DicomStructure, ReadsTheSpacingAndRescaleOfTheSharedFunctionalGroups) {
+    Encoder e;
+    auto item_of = [&](std::uint32_t sequence, const std::string& content) {
+        return e.header(sequence, "SQ", kUndefined) + e.item(kItem, kUndefined) +
+               content + e.item(kItemEnd, 0) + e.item(kSequenceEnd, 0);
+    };
+    std::string measures = item_of(0x00289110, e.element(0x00280030, "DS", "0.25\\0.500") +
+                                                   e.element(0x00180050, "DS", "3 "));
+    std::string values = item_of(0x00289145, e.element(0x00281052, "DS", "-1024 ") +
+                                                 e.element(0x00281053, "DS", "2 "));
+    std::string file = meta_information(kExplicitLittle) +
+                       e.element(0x00280030, "DS", "9 ") + image_attributes(e) +
+                       item_of(0x52009229, measures + values) +
+                       e.element(kPixelData, "OW", std::string(8, '\1'));
+    ImageAttributes a = check(file);
+    EXPECT_EQ(a.pixel_spacing, "0.25\\0.500");  // the shared group's, not the top level's
+    EXPECT_EQ(a.slice_thickness, "3");
+    EXPECT_EQ(a.rescale_intercept, "-1024");
+    EXPECT_EQ(a.rescale_slope, "2");
+    EXPECT_FALSE(a.per_frame_rescale);
+    // Elsewhere the same attributes are not the image's: in a per-frame group the rescale
+    // is each frame's own.
+    a = check(meta_information(kExplicitLittle) + image_attributes(e) +
+              item_of(0x52009230, values) + item_of(0x00081140, measures) +
+              e.element(kPixelData, "OW", std::string(8, '\1')));
+    EXPECT_EQ(a.pixel_spacing, "");
+    EXPECT_EQ(a.rescale_intercept, "");
+    EXPECT_EQ(a.rescale_slope, "2.5");  // image_attributes' own
+    EXPECT_TRUE(a.per_frame_rescale);
+}
+
 TEST(DicomStructure, AcceptsEncapsulatedPixelData) {
     Encoder e;
     ImageAttributes a = check(meta_information(kRle) + image_attributes(e) +

@@ -311,6 +311,45 @@ TEST(Dicom, RefusesBadInput) {
     }
 }
 
+// GDCM writes a 3D image as an Enhanced CT file, whose spacing and rescale are in its
+// Shared Functional Groups.
+TEST(Dicom, ReadsAMultiFrameFileWithFunctionalGroups) {
+    ScratchDir dir;
+    constexpr int kFrames = 3;
+    std::vector<std::int16_t> pixels;
+    for (int k = 0; k < kFrames; ++k) {
+        std::vector<std::int16_t> frame = slice_pixels(k);
+        pixels.insert(pixels.end(), frame.begin(), frame.end());
+    }
+    gdcm::ImageWriter writer;
+    gdcm::Image& image = writer.GetImage();
+    image.SetNumberOfDimensions(3);
+    image.SetDimension(0, kColumns);
+    image.SetDimension(1, kRows);
+    image.SetDimension(2, kFrames);
+    image.SetPixelFormat(gdcm::PixelFormat::INT16);
+    image.SetPhotometricInterpretation(gdcm::PhotometricInterpretation::MONOCHROME2);
+    image.SetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
+    const double spacing[3] = {0.7, 0.5, 2.5};
+    image.SetSpacing(spacing);
+    image.SetIntercept(-1024.0);
+    image.SetSlope(2.0);
+    gdcm::DataElement data(gdcm::Tag(0x7fe0, 0x0010));
+    data.SetByteValue(reinterpret_cast<const char*>(pixels.data()),
+                      std::uint32_t(pixels.size() * sizeof(std::int16_t)));
+    image.SetDataElement(data);
+    set_string(writer.GetFile().GetDataSet(), gdcm::Tag(0x0008, 0x0016), gdcm::VR::UI,
+               "1.2.840.10008.5.1.4.1.1.2.1");  // Enhanced CT Image Storage
+    writer.SetFileName(dir.file("frames.dcm").c_str());
+    ASSERT_TRUE(writer.Write());
+    Volume v = read_volume(dir.file("frames.dcm"));
+    ASSERT_EQ(v.dims(), (Vec3i{kColumns, kRows, kFrames}));
+    EXPECT_FLOAT_EQ(v.spacing().x, 0.7f);
+    EXPECT_FLOAT_EQ(v.spacing().y, 0.5f);
+    EXPECT_FLOAT_EQ(v.spacing().z, 2.5f);
+    EXPECT_EQ(v.value(2, 1, 2), 2.f * stored_value(2, 2, 1) - 1024.f);
+}
+
 // A slice cut short anywhere is refused with an Error. GDCM stops the program on an
 // assertion for many such cuts, so this also checks that none of them reaches it.
 TEST(Dicom, RefusesASliceCutAnywhere) {
