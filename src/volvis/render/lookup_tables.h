@@ -8,6 +8,7 @@
 
 #include "volvis/transfer/transfer_function_1d.h"
 #include "volvis/transfer/transfer_function_2d.h"
+#include "volvis/util/simd.h"
 #include "volvis/volume/volume.h"
 
 namespace volvis {
@@ -60,11 +61,26 @@ class LookupTable1D {
     int index(float value) const {
         return nearest_entry((value - lo_) * scale_, kSize);
     }
+    // index() on each lane: clamping before the conversion keeps it defined for NaN and
+    // the infinities, which take the first and last entry as in nearest_entry().
+    simd::Int index(simd::Float value) const {
+        simd::Float f = (value - lo_) * scale_ + 0.5f;
+        f = simd::min(simd::max(f, simd::splat(0.f)), simd::splat(float(kSize - 1)));
+        return simd::to_int(f);
+    }
     EntrySpan entries(ValueRange r) const { return entry_span(lo_, scale_, kSize, r); }
     // The colour with opacity per reference step, for code that modulates opacity before
     // correcting it.
     const Rgba& entry(int i) const { return entries_[i]; }
     float corrected_alpha(int i) const { return corrected_[i]; }
+    simd::Float corrected_alpha(simd::Int i) const {
+        return simd::load_lanes(corrected_.data(), i);
+    }
+    // One colour channel (0 red, 1 green, 2 blue) of the entries i.
+    simd::Float channel(simd::Int i, int c) const {
+        static_assert(sizeof(Rgba) == 4 * sizeof(float));
+        return simd::load_lanes(&entries_.data()->r + c, i * 4);
+    }
 
   private:
     float lo_ = 0.f, scale_ = 0.f;

@@ -12,6 +12,7 @@
 #include "volvis/render/lookup_tables.h"
 #include "volvis/render/shading.h"
 #include "volvis/sample/filters.h"
+#include "volvis/util/simd.h"
 
 namespace volvis {
 
@@ -63,6 +64,7 @@ struct Frame {
     const MinMaxGrid* grid = nullptr;
     float overshoot = 0.f;
     std::vector<std::uint8_t> visible{};
+    bool packet_offsets_fit = false;  // whether packets may trace this volume
 };
 
 // The per-mode ray integrators for one reconstruction filter.
@@ -97,7 +99,184 @@ class Tracer {
         return {};
     }
 
+    // Traces the pixels [x0, x1) x [y0, y1), at most 4 x 4 of them, into `image`: as one
+    // packet of rays in lock-step where the mode has a packet integrator for this filter,
+    // else ray by ray.
+    void trace_block(int x0, int y0, int x1, int y1, Image& image,
+                     RenderStats& stats) const {
+        static_assert(simd::kLanes == kBlock * kBlock);
+        Pixel pixels[simd::kLanes];
+        const bool packets = uses_packets();
+        if constexpr (kPacketFilter) {
+            if (packets) {
+                Packet p = packet(x0, y0, x1, y1, stats);
+                if (f_.scene.mode == RenderMode::Mip)
+                    mip(p, pixels, stats);
+                else
+                    composite(p, pixels, stats);
+            }
+        }
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) {
+                int lane = (y - y0) * kBlock + (x - x0);
+                if (!packets) pixels[lane] = trace(x, y, stats);
+                image.at(x, y) = pixels[lane].color;
+                if (image.has_depth()) image.depth(x, y) = pixels[lane].depth;
+            }
+    }
+
+    static constexpr int kBlock = 4;  // a packet's pixels along x and y
+
   private:
+    // Packets of rays exist for MIP and unshaded compositing with a filter that samples
+    // sixteen positions at once.
+    static constexpr bool kPacketFilter = requires(const Filter& filter, simd::Float v) {
+        filter(v, v, v);
+    };
+    bool uses_packets() const {
+        return kPacketFilter && f_.packet_offsets_fit &&
+               (f_.scene.mode == RenderMode::Mip ||
+                (f_.scene.mode == RenderMode::Composite &&
+                 !needs_gradient(f_.scene.shading)));
+    }
+
+    // Sixteen rays, lane i through pixel (x0 + i % 4, y0 + i / 4). Sample k of lane i lies
+    // at t0[i] + k step, as on the ray's own Segment, for k < n[i]; lanes outside the image
+    // or missing the volume have n = 0.
+    struct Packet {
+        simd::Float ox, oy, oz;  // origin, index space
+        simd::Float dx, dy, dz;  // direction, index space per world unit
+        simd::Float t0;
+        simd::Int n;
+        int n_max = 0;
+
+        void position(simd::Float t, simd::Float& x, simd::Float& y,
+                      simd::Float& z) const {
+            x = ox + dx * t, y = oy + dy * t, z = oz + dz * t;
+        }
+    };
+
+    Packet packet(int x0, int y0, int x1, int y1, RenderStats& stats) const {
+        Packet p{};
+        for (int lane = 0; lane < simd::kLanes; ++lane) {
+            int px = x0 + lane % kBlock, py = y0 + lane / kBlock;
+            if (px >= x1 || py >= y1) continue;
+            Ray ray = f_.camera.ray(float(px), float(py));
+            Vec3f origin = ray.origin * f_.inv_spacing,
+                  direction = ray.direction * f_.inv_spacing;
+            float t_enter, t_exit;
+            if (!intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit))
+                continue;
+            ++stats.rays;
+            Segment s{origin, direction, -ray.direction, t_enter, t_exit};
+            float t0 = first_sample(s, px, py);
+            int n = sample_count(s, t0);
+            p.ox[lane] = origin.x, p.oy[lane] = origin.y, p.oz[lane] = origin.z;
+            p.dx[lane] = direction.x, p.dy[lane] = direction.y, p.dz[lane] = direction.z;
+            p.t0[lane] = t0, p.n[lane] = n;
+            p.n_max = std::max(p.n_max, n);
+        }
+        return p;
+    }
+
+    // MIP of a packet: every sample of every lane (the rays of a packet cross the same
+    // bright bricks, so sorting them by brightness as the single-ray MIP does pays less
+    // than sixteen lanes of sampling), until each lane reaches the volume's maximum.
+    void mip(const Packet& p, Pixel out[], RenderStats& stats) const {
+        using namespace simd;
+        Float best = splat(-kInfinity), t_best = p.t0;
+        Int taken = splat(0);
+        const Float top = splat(f_.range.max);
+        for (int k = 0; k < p.n_max; ++k) {
+            Mask open = (splat(k) < p.n) & (best < top);
+            if (none(open)) break;
+            Float t = p.t0 + float(k) * f_.step, x, y, z;
+            p.position(t, x, y, z);
+            Float v = filter_(x, y, z);
+            Mask better = open & (v > best);
+            best = select(better, v, best);
+            t_best = select(better, t, t_best);
+            taken -= open;  // a set lane is -1
+        }
+        for (int lane = 0; lane < kLanes; ++lane) {
+            stats.samples += std::uint64_t(taken[lane]);
+            if (p.n[lane] > 0)
+                out[lane] = {map_value(best[lane], f_.scene.mip.use_transfer_function),
+                             t_best[lane]};
+        }
+    }
+
+    // Unshaded front-to-back compositing of a packet. Where no lane that is still open
+    // lies in a brick the transfer function leaves visible, the packet steps to the first
+    // sample at which some lane enters another brick.
+    void composite(const Packet& p, Pixel out[], RenderStats& stats) const {
+        using namespace simd;
+        Float r = splat(0.f), g = r, b = r, a = r, depth = splat(kInfinity);
+        Int taken = splat(0);
+        const Float threshold = splat(f_.scene.sampling.early_termination);
+        const Vec3i bricks = f_.grid->bricks();
+        // Per axis, samples per voxel along the ray (infinite along an axis it does not
+        // advance on), to count the samples before a brick face.
+        auto inverse = [&](Float d) {
+            Float step = d * f_.step;
+            return select(step == 0.f, splat(kInfinity), 1.f / step);
+        };
+        const Float samples_x = inverse(p.dx), samples_y = inverse(p.dy),
+                    samples_z = inverse(p.dz);
+        for (int k = 0; k < p.n_max;) {
+            Mask open = (splat(k) < p.n) & (a < threshold);
+            if (none(open)) break;
+            Float t = p.t0 + float(k) * f_.step, x, y, z;
+            p.position(t, x, y, z);
+            Int bx, by, bz;
+            Float face_x = brick_face(x, p.dx, bricks.x, bx),
+                  face_y = brick_face(y, p.dy, bricks.y, by),
+                  face_z = brick_face(z, p.dz, bricks.z, bz);
+            Int brick = bx + bricks.x * (by + bricks.y * bz);
+            if (none(open & (load_lanes(f_.visible.data(), brick) > 0.f))) {
+                // Samples of each open lane before its next face; NaN (a lane on a face
+                // it does not cross) counts as none.
+                Float before =
+                    min(min((face_x - x) * samples_x, (face_y - y) * samples_y),
+                        (face_z - z) * samples_z);
+                before = select(open & (before > 0.f), before, splat(kInfinity));
+                float skip = kInfinity;
+                for (int lane = 0; lane < kLanes; ++lane)
+                    skip = std::min(skip, before[lane]);
+                k = skip >= float(p.n_max - k) ? p.n_max
+                                               : k + std::max(1, int(std::ceil(skip)));
+                continue;
+            }
+            Float v = filter_(x, y, z);
+            Int i = f_.lut.index(v);
+            Float alpha = f_.lut.corrected_alpha(i);
+            Mask take = open & (alpha > 0.f);
+            Float w = select(take, (1.f - a) * alpha, splat(0.f));
+            depth = select(take & (a == 0.f), t, depth);
+            r += w * f_.lut.channel(i, 0);
+            g += w * f_.lut.channel(i, 1);
+            b += w * f_.lut.channel(i, 2);
+            a += w;
+            taken -= open;
+            ++k;
+        }
+        for (int lane = 0; lane < kLanes; ++lane) {
+            stats.samples += std::uint64_t(taken[lane]);
+            out[lane] = {{r[lane], g[lane], b[lane], a[lane]}, depth[lane]};
+        }
+    }
+
+    // The brick along one axis that coordinate c lies in (clamped to the grid, as in
+    // march()), and the coordinate of the face a ray of direction d leaves it by.
+    static simd::Float brick_face(simd::Float c, simd::Float d, int bricks,
+                                  simd::Int& brick) {
+        using namespace simd;
+        constexpr float kBrick = float(MinMaxGrid::kBrick);
+        brick =
+            to_int(min(max(c * (1.f / kBrick), splat(0.f)), splat(float(bricks - 1))));
+        return to_float(brick + select(d > 0.f, splat(1), splat(0))) * kBrick;
+    }
+
     // A ray clipped to the box, in index space, parametrised by world distance t.
     struct Segment {
         Vec3f origin, direction;
@@ -199,25 +378,62 @@ class Tracer {
         return {map_value(filter_(s.at(t)), f_.scene.slicer.use_transfer_function), t};
     }
 
+    // MIP visits the bricks a ray crosses brightest first: front to back, a ray samples
+    // every brick in front of its brightest one, while brightest first, one sample as
+    // bright as the next brick's bound settles the pixel. A few rounds of selection find
+    // the bright bricks; the rest are swept in order against the running maximum, which
+    // keeps the cost linear where many bricks are alike. The result is that of a front
+    // to back sweep: the maximum, at the first sample that reaches it.
     Pixel mip(const Segment& s, float t0, RenderStats& stats) const {
         int n = sample_count(s, t0);
         if (n == 0) return {};
-        float best = -kInfinity, t_best = t0;
-        std::uint64_t taken = 0;
+        struct Span {
+            float max;
+            int k0, k1;
+        };
+        thread_local std::vector<Span> spans;
+        spans.clear();
         march(s, t0, n, [&](int brick, int k0, int k1) {
-            // A brick that cannot beat the running maximum changes nothing.
-            if (brick_range(brick).max <= best) return true;
-            for (int k = k0; k < k1; ++k) {
-                // Nothing can exceed the volume's maximum: stop once it is reached.
-                if (best >= f_.range.max) return false;
-                ++taken;
-                float t = t0 + k * f_.step, v = filter_(s.at(t));
-                if (v > best) best = v, t_best = t;
-            }
+            spans.push_back({brick_range(brick).max, k0, k1});
             return true;
         });
-        stats.samples += taken;
-        return {map_value(best, f_.scene.mip.use_transfer_function), t_best};
+        float best = -kInfinity;
+        int k_best = 0;
+        std::uint64_t taken = 0;
+        // Whether the samples of `span` can raise the maximum or reach it earlier;
+        // nothing exceeds the volume's maximum.
+        auto can_change = [&](const Span& span) {
+            if (span.max > best) return best < f_.range.max || span.k0 < k_best;
+            return span.max == best && span.k0 < k_best;
+        };
+        auto take = [&](const Span& span) {
+            for (int k = span.k0; k < span.k1; ++k) {
+                float v = filter_(s.at(t0 + float(k) * f_.step));
+                if (v > best || (v == best && k < k_best)) best = v, k_best = k;
+            }
+            taken += std::uint64_t(span.k1 - span.k0);
+        };
+        auto finish = [&]() -> Pixel {
+            stats.samples += taken;
+            return {map_value(best, f_.scene.mip.use_transfer_function),
+                    t0 + float(k_best) * f_.step};
+        };
+        constexpr int kSelections = 4;
+        std::size_t remaining = spans.size();
+        for (int round = 0; round < kSelections && remaining > 0; ++round) {
+            std::size_t brightest = 0;
+            for (std::size_t i = 1; i < remaining; ++i)
+                if (spans[i].max > spans[brightest].max) brightest = i;
+            Span span = spans[brightest];
+            // Keep the unvisited spans in front, in their order along the ray.
+            spans.erase(spans.begin() + std::ptrdiff_t(brightest));
+            --remaining;
+            if (span.max < best) return finish();  // and so is every other span
+            if (can_change(span)) take(span);
+        }
+        for (std::size_t i = 0; i < remaining; ++i)
+            if (can_change(spans[i])) take(spans[i]);
+        return finish();
     }
 
     template <bool kUsesGradient>
@@ -378,12 +594,11 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
             int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
             int x1 = std::min(x0 + kTileSize, image.width());
             int y1 = std::min(y0 + kTileSize, image.height());
-            for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) {
-                    Pixel pixel = tracer.trace(x, y, stats);
-                    image.at(x, y) = pixel.color;
-                    if (image.has_depth()) image.depth(x, y) = pixel.depth;
-                }
+            constexpr int kBlock = Tracer<Filter>::kBlock;
+            for (int y = y0; y < y1; y += kBlock)
+                for (int x = x0; x < x1; x += kBlock)
+                    tracer.trace_block(x, y, std::min(x + kBlock, x1),
+                                       std::min(y + kBlock, y1), image, stats);
         }
     };
     std::vector<std::thread> workers;
@@ -515,6 +730,7 @@ Image render(const VolumeData& data, const Scene& input, const RenderOptions& op
     if (scene.sampling.interpolation == Interpolation::Cubic)
         frame.overshoot = cubic_overshoot(scene.sampling.cubic_a);
     classify_bricks(frame);
+    frame.packet_offsets_fit = packet_offsets_fit(volume.dims());
 
     Image image(scene.image.width, scene.image.height, options.depth);
     RenderStats stats;

@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 
+#include "volvis/util/simd.h"
 #include "volvis/util/vecmath.h"
 #include "volvis/volume/volume.h"
 
@@ -27,6 +29,12 @@ struct Grid {
     }
     int clamp(int i, int axis) const { return std::clamp(i, 0, dims[axis] - 1); }
 };
+
+// Whether every voxel offset of a volume of `dims` fits the 32-bit lanes of the packet
+// filters.
+inline bool packet_offsets_fit(Vec3i dims) {
+    return std::int64_t(dims.x) * dims.y * dims.z <= std::int64_t(INT32_MAX);
+}
 
 template <typename T>
 class NearestFilter {
@@ -68,13 +76,39 @@ class LinearFilter {
         return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
     }
 
+    // Sixteen samples at once, lane i at (x[i], y[i], z[i]), each the value the scalar
+    // call gives. Offsets are 32-bit: see packet_offsets_fit().
+    simd::Float operator()(simd::Float x, simd::Float y, simd::Float z) const {
+        simd::Int cx, cy, cz;
+        simd::Float fx = split(x, 0, cx), fy = split(y, 1, cy), fz = split(z, 2, cz);
+        simd::Int c =
+            cx + cy * std::int32_t(grid_.stride_y) + cz * std::int32_t(grid_.stride_z);
+        auto corner = [&](std::ptrdiff_t d) { return simd::load_lanes(data_ + d, c); };
+        simd::Float c00 = lerp(corner(0), corner(dx_), fx);
+        simd::Float c10 = lerp(corner(dy_), corner(dy_ + dx_), fx);
+        simd::Float c01 = lerp(corner(dz_), corner(dz_ + dx_), fx);
+        simd::Float c11 = lerp(corner(dz_ + dy_), corner(dz_ + dy_ + dx_), fx);
+        return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
+    }
+
   private:
+    template <typename V>
+    static V lerp(V a, V b, V t) {
+        return a + t * (b - a);
+    }
     static float lerp(float a, float b, float t) { return a + t * (b - a); }
     // Splits coordinate p into a clamped cell index and the fraction within that cell.
     float split(float p, int axis, int& cell) const {
         float clamped = std::clamp(p, 0.f, float(grid_.dims[axis] - 1));
         cell = std::min(int(clamped), last_cell_[axis]);
         return clamped - float(cell);
+    }
+    simd::Float split(simd::Float p, int axis, simd::Int& cell) const {
+        simd::Float clamped = simd::min(simd::max(p, simd::splat(0.f)),
+                                        simd::splat(float(grid_.dims[axis] - 1)));
+        cell =
+            simd::min(simd::to_int(clamped), simd::splat(std::int32_t(last_cell_[axis])));
+        return clamped - simd::to_float(cell);
     }
 
     const T* data_;
@@ -100,12 +134,20 @@ struct KeysKernel {
         if (t < 2.f) return s * ((3.f * a * t - 10.f * a) * t + 8.f * a);
         return 0.f;
     }
-    // The four weights for taps at cell - 1 .. cell + 2 when the position is cell + f.
+    // The four weights for taps at cell - 1 .. cell + 2 when the position is cell + f,
+    // f in [0, 1]. The taps lie at distances f + 1, f, 1 - f and 2 - f, on the kernel's
+    // outer, inner, inner and outer piece, so no distance needs a branch.
     void weights(float f, float w[4]) const {
-        w[0] = (*this)(f + 1.f);
-        w[1] = (*this)(f);
-        w[2] = (*this)(1.f - f);
-        w[3] = (*this)(2.f - f);
+        auto inner = [this](float t) {
+            return ((a + 2.f) * t - (a + 3.f)) * t * t + 1.f;
+        };
+        auto outer = [this](float t) {
+            return ((a * t - 5.f * a) * t + 8.f * a) * t - 4.f * a;
+        };
+        w[0] = outer(f + 1.f);
+        w[1] = inner(f);
+        w[2] = inner(1.f - f);
+        w[3] = outer(2.f - f);
     }
     void derivative_weights(float f, float w[4]) const {
         // d/dp of kernel(p - tap) for taps at -1, 0, 1, 2 relative to the cell.
@@ -123,24 +165,28 @@ class CubicFilter {
         : data_(data), grid_(dims), kernel_{a} {}
 
     float operator()(Vec3f p) const {
-        Taps t = taps(p);
+        Vec3i cell;
+        Vec3f f = locate(p, cell);
         float wx[4], wy[4], wz[4];
-        kernel_.weights(t.f.x, wx);
-        kernel_.weights(t.f.y, wy);
-        kernel_.weights(t.f.z, wz);
-        return convolve(t, wx, wy, wz);
+        kernel_.weights(f.x, wx);
+        kernel_.weights(f.y, wy);
+        kernel_.weights(f.z, wz);
+        if (interior(cell)) return convolve_interior(corner(cell), wx, wy, wz);
+        return convolve(clamped_taps(cell), wx, wy, wz);
     }
 
     // The gradient of the cubic reconstruction itself, in data units per voxel.
     Vec3f gradient(Vec3f p) const {
-        Taps t = taps(p);
+        Vec3i cell;
+        Vec3f f = locate(p, cell);
+        Taps t = clamped_taps(cell);
         float wx[4], wy[4], wz[4], dx[4], dy[4], dz[4];
-        kernel_.weights(t.f.x, wx);
-        kernel_.weights(t.f.y, wy);
-        kernel_.weights(t.f.z, wz);
-        kernel_.derivative_weights(t.f.x, dx);
-        kernel_.derivative_weights(t.f.y, dy);
-        kernel_.derivative_weights(t.f.z, dz);
+        kernel_.weights(f.x, wx);
+        kernel_.weights(f.y, wy);
+        kernel_.weights(f.z, wz);
+        kernel_.derivative_weights(f.x, dx);
+        kernel_.derivative_weights(f.y, dy);
+        kernel_.derivative_weights(f.z, dz);
         return {convolve(t, dx, wy, wz), convolve(t, wx, dy, wz),
                 convolve(t, wx, wy, dz)};
     }
@@ -148,19 +194,36 @@ class CubicFilter {
   private:
     struct Taps {
         std::ptrdiff_t x[4], y[4], z[4];  // clamped offsets along each axis
-        Vec3f f;                          // fraction within the cell
     };
 
-    Taps taps(Vec3f p) const {
-        Taps t;
+    // The cell holding p, clamped to the volume, and the fraction of p within it.
+    Vec3f locate(Vec3f p, Vec3i& cell) const {
+        Vec3f f;
         for (int a = 0; a < 3; ++a) {
             float clamped = std::clamp(p[a], 0.f, float(grid_.dims[a] - 1));
-            int cell = int(clamped);
-            t.f[a] = clamped - float(cell);
+            cell[a] = int(clamped);
+            f[a] = clamped - float(cell[a]);
+        }
+        return f;
+    }
+
+    // Whether all 4^3 taps around `cell` lie inside the volume, so none needs clamping.
+    bool interior(Vec3i cell) const {
+        auto inside = [](int c, int size) { return c >= 1 && c + 2 < size; };
+        return inside(cell.x, grid_.dims.x) && inside(cell.y, grid_.dims.y) &&
+               inside(cell.z, grid_.dims.z);
+    }
+    const T* corner(Vec3i cell) const {
+        return data_ + grid_.offset(cell.x - 1, cell.y - 1, cell.z - 1);
+    }
+
+    Taps clamped_taps(Vec3i cell) const {
+        Taps t;
+        for (int a = 0; a < 3; ++a) {
             std::ptrdiff_t stride =
                 a == 0 ? 1 : (a == 1 ? grid_.stride_y : grid_.stride_z);
             std::ptrdiff_t* out = a == 0 ? t.x : (a == 1 ? t.y : t.z);
-            for (int k = 0; k < 4; ++k) out[k] = stride * grid_.clamp(cell - 1 + k, a);
+            for (int k = 0; k < 4; ++k) out[k] = stride * grid_.clamp(cell[a] - 1 + k, a);
         }
         return t;
     }
@@ -179,6 +242,22 @@ class CubicFilter {
             sum += wz[k] * plane;
         }
         return sum;
+    }
+
+    // Away from the border the 16 rows of four voxels are contiguous: each row is
+    // weighted by its y and z weight and added column by column (four independent sums
+    // the compiler keeps in one vector), and the columns are weighted last.
+    float convolve_interior(const T* corner, const float wx[4], const float wy[4],
+                            const float wz[4]) const {
+        float column[4] = {0.f, 0.f, 0.f, 0.f};
+        for (int k = 0; k < 4; ++k)
+            for (int j = 0; j < 4; ++j) {
+                const T* row = corner + k * grid_.stride_z + j * grid_.stride_y;
+                float w = wy[j] * wz[k];
+                for (int i = 0; i < 4; ++i) column[i] += w * float(row[i]);
+            }
+        return wx[0] * column[0] + wx[1] * column[1] + wx[2] * column[2] +
+               wx[3] * column[3];
     }
 
     const T* data_;

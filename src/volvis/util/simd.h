@@ -1,0 +1,71 @@
+// Sixteen-lane vectors for tracing packets of rays in lock-step, in the compilers' generic
+// vector extensions (GCC and Clang): one AVX-512 register where the CPU has it, two or
+// four narrower ones where it does not, with the same code and results.
+//
+// Lanes are loaded one by one from scalar addresses (load_lanes) rather than with a
+// hardware gather: on the CPUs VolVis is tuned for a 16-lane gather retires about one
+// element per cycle, slower than inserting scalar loads.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+namespace volvis::simd {
+
+constexpr int kLanes = 16;
+
+typedef float Float __attribute__((vector_size(kLanes * sizeof(float))));
+typedef std::int32_t Int __attribute__((vector_size(kLanes * sizeof(std::int32_t))));
+// A comparison's result: all bits set in the lanes where it holds.
+using Mask = Int;
+
+inline Float splat(float v) { return Float{} + v; }
+inline Int splat(std::int32_t v) { return Int{} + v; }
+// 0, 1, ..., kLanes - 1.
+inline Int lane_index() {
+    return Int{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+}
+
+inline Float min(Float a, Float b) { return a < b ? a : b; }
+inline Float max(Float a, Float b) { return a > b ? a : b; }
+inline Int min(Int a, Int b) { return a < b ? a : b; }
+inline Float select(Mask m, Float a, Float b) { return m ? a : b; }
+inline Int select(Mask m, Int a, Int b) { return m ? a : b; }
+
+// Conversions, truncating toward zero like the scalar casts.
+inline Int to_int(Float v) { return __builtin_convertvector(v, Int); }
+inline Float to_float(Int v) { return __builtin_convertvector(v, Float); }
+
+inline bool any(Mask m) {
+    Int folded = m;
+    for (int i = 0; i < kLanes; ++i)
+        if (folded[i]) return true;
+    return false;
+}
+inline bool none(Mask m) { return !any(m); }
+
+// Lane i holds float(base[offset[i]]).
+// The lanes go through memory: the offsets are stored once and the values gathered
+// into an array read back as one vector, which compiles to plain scalar loads where
+// inserting lane by lane would not.
+template <typename T>
+inline Float load_lanes(const T* base, Int offset) {
+    alignas(sizeof(Int)) std::int32_t at[kLanes];
+    std::memcpy(at, &offset, sizeof at);
+    if constexpr (std::is_integral_v<T> && sizeof(T) < sizeof(std::int32_t)) {
+        alignas(sizeof(Int)) std::int32_t values[kLanes];
+        for (int i = 0; i < kLanes; ++i) values[i] = base[at[i]];
+        Int v;
+        std::memcpy(&v, values, sizeof v);
+        return to_float(v);
+    } else {
+        alignas(sizeof(Float)) float values[kLanes];
+        for (int i = 0; i < kLanes; ++i) values[i] = float(base[at[i]]);
+        Float v;
+        std::memcpy(&v, values, sizeof v);
+        return v;
+    }
+}
+
+}  // namespace volvis::simd
