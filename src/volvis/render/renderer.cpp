@@ -64,6 +64,9 @@ struct Frame {
     const MinMaxGrid* grid = nullptr;
     float overshoot = 0.f;
     std::vector<std::uint8_t> visible{};
+    std::vector<float> brick_max{};  // MIP: the brightest value each brick can hold
+    // Isosurfaces: per brick -1 (wholly below the iso value), 1 (wholly above) or 0.
+    std::vector<std::int8_t> iso_side{};
     bool packet_offsets_fit = false;  // whether packets may trace this volume
 };
 
@@ -112,8 +115,12 @@ class Tracer {
                 Packet p = packet(x0, y0, x1, y1, stats);
                 if (f_.scene.mode == RenderMode::Mip)
                     mip(p, pixels, stats);
+                else if (f_.scene.mode == RenderMode::Isosurface)
+                    isosurface(p, pixels, stats);
+                else if (needs_gradient(f_.scene.shading))
+                    composite<true>(p, pixels, stats);
                 else
-                    composite(p, pixels, stats);
+                    composite<false>(p, pixels, stats);
             }
         }
         for (int y = y0; y < y1; ++y)
@@ -128,16 +135,29 @@ class Tracer {
     static constexpr int kBlock = 4;  // a packet's pixels along x and y
 
   private:
-    // Packets of rays exist for MIP and unshaded compositing with a filter that samples
-    // sixteen positions at once.
+    // A ray clipped to the box, in index space, parametrised by world distance t.
+    struct Segment {
+        Vec3f origin, direction;
+        Vec3f to_eye;  // world space, unit length
+        float t_enter, t_exit;
+        Vec3f at(float t) const { return origin + direction * t; }
+    };
+
+    // Packets of rays exist for MIP, compositing and isosurfaces with a filter that
+    // samples sixteen positions at once. Per-lane work that is rare or branchy (shading,
+    // bisection) calls the single-ray code lane by lane.
     static constexpr bool kPacketFilter = requires(const Filter& filter, simd::Float v) {
         filter(v, v, v);
     };
     bool uses_packets() const {
-        return kPacketFilter && f_.packet_offsets_fit &&
-               (f_.scene.mode == RenderMode::Mip ||
-                (f_.scene.mode == RenderMode::Composite &&
-                 !needs_gradient(f_.scene.shading)));
+        switch (f_.scene.mode) {
+            case RenderMode::Mip:
+            case RenderMode::Composite:
+            case RenderMode::Isosurface:
+                return kPacketFilter && f_.packet_offsets_fit;
+            default:
+                return false;
+        }
     }
 
     // Sixteen rays, lane i through pixel (x0 + i % 4, y0 + i / 4). Sample k of lane i lies
@@ -149,6 +169,9 @@ class Tracer {
         simd::Float t0;
         simd::Int n;
         int n_max = 0;
+        // Samples per voxel along each axis (0 along an axis the lane does not advance on).
+        simd::Float samples_x, samples_y, samples_z;
+        Segment segment[simd::kLanes];
 
         void position(simd::Float t, simd::Float& x, simd::Float& y,
                       simd::Float& z) const {
@@ -168,7 +191,8 @@ class Tracer {
             if (!intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit))
                 continue;
             ++stats.rays;
-            Segment s{origin, direction, -ray.direction, t_enter, t_exit};
+            const Segment& s =
+                p.segment[lane] = {origin, direction, -ray.direction, t_enter, t_exit};
             float t0 = first_sample(s, px, py);
             int n = sample_count(s, t0);
             p.ox[lane] = origin.x, p.oy[lane] = origin.y, p.oz[lane] = origin.z;
@@ -176,27 +200,80 @@ class Tracer {
             p.t0[lane] = t0, p.n[lane] = n;
             p.n_max = std::max(p.n_max, n);
         }
+        auto per_voxel = [&](simd::Float d) {
+            simd::Float step = d * f_.step;
+            return simd::select(step == 0.f, simd::splat(0.f), 1.f / step);
+        };
+        p.samples_x = per_voxel(p.dx), p.samples_y = per_voxel(p.dy);
+        p.samples_z = per_voxel(p.dz);
         return p;
     }
 
-    // MIP of a packet: every sample of every lane (the rays of a packet cross the same
-    // bright bricks, so sorting them by brightness as the single-ray MIP does pays less
-    // than sixteen lanes of sampling), until each lane reaches the volume's maximum.
+    // Where the lanes at (x, y, z) are in the brick grid (clamped to it, as in march()).
+    struct BrickPosition {
+        simd::Int x, y, z;
+    };
+    BrickPosition brick_position(simd::Float x, simd::Float y, simd::Float z) const {
+        const Vec3i bricks = f_.grid->bricks();
+        auto along = [](simd::Float c, int count) {
+            constexpr float kInverse = 1.f / float(MinMaxGrid::kBrick);
+            return simd::to_int(simd::min(simd::max(c * kInverse, simd::splat(0.f)),
+                                          simd::splat(float(count - 1))));
+        };
+        return {along(x, bricks.x), along(y, bricks.y), along(z, bricks.z)};
+    }
+    simd::Int brick_index(const BrickPosition& b) const {
+        const Vec3i bricks = f_.grid->bricks();
+        return b.x + bricks.x * (b.y + bricks.y * b.z);
+    }
+
+    // The sample after k at which the first of the `open` lanes, sample k of which lies
+    // at (x, y, z) in brick b, enters another brick: the step over the samples that the
+    // bricks under the open lanes make irrelevant.
+    int next_brick_sample(const Packet& p, int k, simd::Mask open, simd::Float x,
+                          simd::Float y, simd::Float z, const BrickPosition& b) const {
+        using namespace simd;
+        constexpr float kBrick = float(MinMaxGrid::kBrick);
+        // Infinite along an axis the lane does not advance on.
+        auto before_face = [](Float c, Float d, Int brick, Float samples_per_voxel) {
+            Float face = to_float(brick + select(d > 0.f, splat(1), splat(0))) * kBrick;
+            return select(d == 0.f, splat(kInfinity), (face - c) * samples_per_voxel);
+        };
+        // Negative counts (rounding put the sample beyond the face) are none.
+        Float before = min(min(before_face(x, p.dx, b.x, p.samples_x),
+                               before_face(y, p.dy, b.y, p.samples_y)),
+                           before_face(z, p.dz, b.z, p.samples_z));
+        before = select(open & (before > 0.f), before, splat(kInfinity));
+        float skip = min_lane(before);
+        if (skip >= float(p.n_max - k)) return p.n_max;
+        return k + std::max(1, int(std::ceil(skip)));
+    }
+
+    // MIP of a packet, front to back, until each lane reaches the volume's maximum. The
+    // packet steps over the bricks whose maximum none of its open lanes can exceed.
     void mip(const Packet& p, Pixel out[], RenderStats& stats) const {
         using namespace simd;
         Float best = splat(-kInfinity), t_best = p.t0;
         Int taken = splat(0);
         const Float top = splat(f_.range.max);
-        for (int k = 0; k < p.n_max; ++k) {
+        for (int k = 0; k < p.n_max;) {
             Mask open = (splat(k) < p.n) & (best < top);
             if (none(open)) break;
             Float t = p.t0 + float(k) * f_.step, x, y, z;
             p.position(t, x, y, z);
+            BrickPosition b = brick_position(x, y, z);
+            Mask brighter =
+                open & (load_lanes(f_.brick_max.data(), brick_index(b)) > best);
+            if (none(brighter)) {
+                k = next_brick_sample(p, k, open, x, y, z, b);
+                continue;
+            }
             Float v = filter_(x, y, z);
             Mask better = open & (v > best);
             best = select(better, v, best);
             t_best = select(better, t, t_best);
-            taken -= open;  // a set lane is -1
+            taken -= brighter;  // a set lane is -1
+            ++k;
         }
         for (int lane = 0; lane < kLanes; ++lane) {
             stats.samples += std::uint64_t(taken[lane]);
@@ -206,58 +283,46 @@ class Tracer {
         }
     }
 
-    // Unshaded front-to-back compositing of a packet. Where no lane that is still open
-    // lies in a brick the transfer function leaves visible, the packet steps to the first
-    // sample at which some lane enters another brick.
+    // Front-to-back compositing of a packet. Where no open lane lies in a brick that the
+    // transfer function leaves visible, the packet steps to the next brick.
+    template <bool kUsesGradient>
     void composite(const Packet& p, Pixel out[], RenderStats& stats) const {
         using namespace simd;
         Float r = splat(0.f), g = r, b = r, a = r, depth = splat(kInfinity);
         Int taken = splat(0);
         const Float threshold = splat(f_.scene.sampling.early_termination);
-        const Vec3i bricks = f_.grid->bricks();
-        // Per axis, samples per voxel along the ray (infinite along an axis it does not
-        // advance on), to count the samples before a brick face.
-        auto inverse = [&](Float d) {
-            Float step = d * f_.step;
-            return select(step == 0.f, splat(kInfinity), 1.f / step);
-        };
-        const Float samples_x = inverse(p.dx), samples_y = inverse(p.dy),
-                    samples_z = inverse(p.dz);
         for (int k = 0; k < p.n_max;) {
             Mask open = (splat(k) < p.n) & (a < threshold);
             if (none(open)) break;
             Float t = p.t0 + float(k) * f_.step, x, y, z;
             p.position(t, x, y, z);
-            Int bx, by, bz;
-            Float face_x = brick_face(x, p.dx, bricks.x, bx),
-                  face_y = brick_face(y, p.dy, bricks.y, by),
-                  face_z = brick_face(z, p.dz, bricks.z, bz);
-            Int brick = bx + bricks.x * (by + bricks.y * bz);
-            if (none(open & (load_lanes(f_.visible.data(), brick) > 0.f))) {
-                // Samples of each open lane before its next face; NaN (a lane on a face
-                // it does not cross) counts as none.
-                Float before =
-                    min(min((face_x - x) * samples_x, (face_y - y) * samples_y),
-                        (face_z - z) * samples_z);
-                before = select(open & (before > 0.f), before, splat(kInfinity));
-                float skip = kInfinity;
-                for (int lane = 0; lane < kLanes; ++lane)
-                    skip = std::min(skip, before[lane]);
-                k = skip >= float(p.n_max - k) ? p.n_max
-                                               : k + std::max(1, int(std::ceil(skip)));
+            BrickPosition bricks = brick_position(x, y, z);
+            Mask visible =
+                open & (load_lanes(f_.visible.data(), brick_index(bricks)) > 0.f);
+            if (none(visible)) {
+                k = next_brick_sample(p, k, open, x, y, z, bricks);
                 continue;
             }
-            Float v = filter_(x, y, z);
-            Int i = f_.lut.index(v);
+            Int i = f_.lut.index(filter_(x, y, z));
             Float alpha = f_.lut.corrected_alpha(i);
             Mask take = open & (alpha > 0.f);
+            Float cr = f_.lut.channel(i, 0), cg = f_.lut.channel(i, 1),
+                  cb = f_.lut.channel(i, 2);
+            if constexpr (kUsesGradient) {
+                for (int lane = 0; lane < kLanes; ++lane) {
+                    if (!take[lane]) continue;
+                    Rgb color;
+                    float lane_alpha = alpha[lane];
+                    shade_sample({x[lane], y[lane], z[lane]}, i[lane],
+                                 p.segment[lane].to_eye, color, lane_alpha);
+                    cr[lane] = color.r, cg[lane] = color.g, cb[lane] = color.b;
+                    alpha[lane] = lane_alpha;
+                }
+            }
             Float w = select(take, (1.f - a) * alpha, splat(0.f));
             depth = select(take & (a == 0.f), t, depth);
-            r += w * f_.lut.channel(i, 0);
-            g += w * f_.lut.channel(i, 1);
-            b += w * f_.lut.channel(i, 2);
-            a += w;
-            taken -= open;
+            r += w * cr, g += w * cg, b += w * cb, a += w;
+            taken -= visible;
             ++k;
         }
         for (int lane = 0; lane < kLanes; ++lane) {
@@ -266,24 +331,57 @@ class Tracer {
         }
     }
 
-    // The brick along one axis that coordinate c lies in (clamped to the grid, as in
-    // march()), and the coordinate of the face a ray of direction d leaves it by.
-    static simd::Float brick_face(simd::Float c, simd::Float d, int bricks,
-                                  simd::Int& brick) {
+    // The first crossing of the iso value in each lane of a packet, refined by the
+    // single-ray bisection. A lane steps over a brick wholly on the side of the iso value
+    // that it is already on, as in the single-ray isosurface().
+    void isosurface(const Packet& p, Pixel out[], RenderStats& stats) const {
         using namespace simd;
-        constexpr float kBrick = float(MinMaxGrid::kBrick);
-        brick =
-            to_int(min(max(c * (1.f / kBrick), splat(0.f)), splat(float(bricks - 1))));
-        return to_float(brick + select(d > 0.f, splat(1), splat(0))) * kBrick;
+        const float iso = *f_.scene.iso.value;
+        Float t_prev = splat(0.f), d_prev = splat(0.f);
+        Mask started = splat(0), found = splat(0);
+        // A found lane's crossing lies in [lo, hi] (lo == hi where a sample hit it).
+        Float lo = splat(0.f), d_lo = splat(0.f), hi = splat(0.f);
+        Int taken = splat(0);
+        for (int k = 0; k < p.n_max;) {
+            Mask open = (splat(k) < p.n) & ~found;
+            if (none(open)) break;
+            Float t = p.t0 + float(k) * f_.step, x, y, z;
+            p.position(t, x, y, z);
+            BrickPosition bricks = brick_position(x, y, z);
+            Float side = load_lanes(f_.iso_side.data(), brick_index(bricks));
+            Mask same_side =
+                (side != 0.f) & (~started | ((d_prev < 0.f) == (side < 0.f)));
+            if (none(open & ~same_side)) {
+                int next = next_brick_sample(p, k, open, x, y, z, bricks);
+                t_prev = select(open, p.t0 + float(next - 1) * f_.step, t_prev);
+                d_prev = select(open, side, d_prev);
+                started |= open;
+                k = next;
+                continue;
+            }
+            Float d = filter_(x, y, z) - iso;
+            taken -= open & ~same_side;
+            Mask exact = open & (d == 0.f);
+            Mask crossed = open & started & ((d < 0.f) != (d_prev < 0.f)) & ~exact;
+            lo = select(exact, t, select(crossed, t_prev, lo));
+            d_lo = select(crossed, d_prev, d_lo);
+            hi = select(exact | crossed, t, hi);
+            found |= exact | crossed;
+            started |= open;
+            t_prev = select(open, t, t_prev);
+            d_prev = select(open, d, d_prev);
+            ++k;
+        }
+        for (int lane = 0; lane < kLanes; ++lane) {
+            stats.samples += std::uint64_t(taken[lane]);
+            if (!found[lane]) continue;
+            const Segment& s = p.segment[lane];
+            float hit = lo[lane] == hi[lane]
+                            ? hi[lane]
+                            : bisect(s, lo[lane], d_lo[lane], hi[lane], stats);
+            out[lane] = surface(s, hit);
+        }
     }
-
-    // A ray clipped to the box, in index space, parametrised by world distance t.
-    struct Segment {
-        Vec3f origin, direction;
-        Vec3f to_eye;  // world space, unit length
-        float t_enter, t_exit;
-        Vec3f at(float t) const { return origin + direction * t; }
-    };
 
     // The first sample lies on the global grid t = k * step (so neighbouring rays sample
     // common planes), shifted by the pixel's jitter if enabled.
@@ -293,10 +391,6 @@ class Tracer {
     }
     int sample_count(const Segment& s, float t0) const {
         return t0 > s.t_exit ? 0 : int((s.t_exit - t0) / f_.step) + 1;
-    }
-
-    ValueRange brick_range(int brick) const {
-        return widened(f_.grid->range(brick), f_.overshoot);
     }
 
     // Walks the bricks the segment crosses front to back (Amanatides & Woo) and calls
@@ -394,7 +488,7 @@ class Tracer {
         thread_local std::vector<Span> spans;
         spans.clear();
         march(s, t0, n, [&](int brick, int k0, int k1) {
-            spans.push_back({brick_range(brick).max, k0, k1});
+            spans.push_back({f_.brick_max[std::size_t(brick)], k0, k1});
             return true;
         });
         float best = -kInfinity;
@@ -436,10 +530,24 @@ class Tracer {
         return finish();
     }
 
+    // The colour and opacity of a composited sample at p whose value has table entry i:
+    // the entry's colour shaded with the gradient at p, and where an enhancement is on,
+    // its opacity modulated and corrected for the step (`alpha` holds the corrected
+    // opacity of the entry on entry).
+    void shade_sample(Vec3f p, int i, Vec3f to_eye, Rgb& color, float& alpha) const {
+        const ShadingSettings& shading = f_.scene.shading;
+        Vec3f g = gradient(p);
+        if (shading.boundary.enabled || shading.silhouette.enabled)
+            alpha = correct_opacity(
+                std::min(f_.lut.entry(i).a *
+                             enhancement_factor(shading, g, f_.max_gradient, to_eye),
+                         1.f),
+                f_.step_ratio);
+        color = shade(shading, f_.lut.entry(i).rgb(), g, to_eye);
+    }
+
     template <bool kUsesGradient>
     Pixel composite(const Segment& s, float t0, RenderStats& stats) const {
-        const ShadingSettings& shading = f_.scene.shading;
-        const bool enhanced = shading.boundary.enabled || shading.silhouette.enabled;
         float threshold = f_.scene.sampling.early_termination;
         Pixel out;
         std::uint64_t taken = 0;
@@ -454,17 +562,7 @@ class Tracer {
                 float alpha = f_.lut.corrected_alpha(i);
                 if (alpha <= 0.f) continue;
                 Rgb color = f_.lut.entry(i).rgb();
-                if constexpr (kUsesGradient) {
-                    Vec3f g = gradient(p);
-                    if (enhanced)
-                        alpha = correct_opacity(
-                            std::min(f_.lut.entry(i).a *
-                                         enhancement_factor(shading, g, f_.max_gradient,
-                                                            s.to_eye),
-                                     1.f),
-                            f_.step_ratio);
-                    color = shade(shading, color, g, s.to_eye);
-                }
+                if constexpr (kUsesGradient) shade_sample(p, i, s.to_eye, color, alpha);
                 accumulate(out, t, color, alpha);
             }
             return true;
@@ -507,11 +605,10 @@ class Tracer {
         march(s, t0, sample_count(s, t0), [&](int brick, int k0, int k1) {
             // A brick wholly on one side of the iso value, the side the ray is already
             // on, holds no crossing: only the sign of its last sample matters.
-            ValueRange r = brick_range(brick);
-            bool above = r.min > iso, below = r.max < iso;
-            if ((above || below) && (!started || (d_prev < 0.f) == below)) {
+            int side = f_.iso_side[std::size_t(brick)];
+            if (side != 0 && (!started || (d_prev < 0.f) == (side < 0))) {
                 started = true;
-                t_prev = t0 + (k1 - 1) * f_.step, d_prev = below ? -1.f : 1.f;
+                t_prev = t0 + (k1 - 1) * f_.step, d_prev = float(side);
                 return true;
             }
             for (int k = k0; k < k1; ++k) {
@@ -631,8 +728,28 @@ void render_with_filter(const Frame& frame, const Volume& volume, Image& image,
     }
 }
 
-// Which bricks hold a value that the frame's transfer function gives some opacity.
+// Per brick what the frame's mode needs to know to step over it: whether the transfer
+// function gives any value it holds some opacity (composite, 2D), its maximum (MIP), or
+// on which side of the iso value it lies (isosurface).
 void classify_bricks(Frame& frame) {
+    auto range = [&frame](int brick) {
+        return widened(frame.grid->range(brick), frame.overshoot);
+    };
+    const int bricks = frame.grid->brick_count();
+    if (frame.scene.mode == RenderMode::Mip) {
+        frame.brick_max.resize(std::size_t(bricks));
+        for (int b = 0; b < bricks; ++b) frame.brick_max[std::size_t(b)] = range(b).max;
+        return;
+    }
+    if (frame.scene.mode == RenderMode::Isosurface) {
+        const float iso = *frame.scene.iso.value;
+        frame.iso_side.resize(std::size_t(bricks));
+        for (int b = 0; b < bricks; ++b) {
+            ValueRange r = range(b);
+            frame.iso_side[std::size_t(b)] = r.max < iso ? -1 : (r.min > iso ? 1 : 0);
+        }
+        return;
+    }
     std::vector<int> visible_before;
     auto count = [&visible_before](int entries, auto visible) {
         visible_before.assign(std::size_t(entries) + 1, 0);

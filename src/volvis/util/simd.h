@@ -11,6 +11,10 @@
 #include <cstring>
 #include <type_traits>
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 namespace volvis::simd {
 
 constexpr int kLanes = 16;
@@ -37,11 +41,34 @@ inline Int select(Mask m, Int a, Int b) { return m ? a : b; }
 inline Int to_int(Float v) { return __builtin_convertvector(v, Int); }
 inline Float to_float(Int v) { return __builtin_convertvector(v, Float); }
 
+// Reductions across lanes, in the hot loop of every packet.
 inline bool any(Mask m) {
-    Int folded = m;
+#if defined(__AVX512F__)
+    __m512i v = __m512i(m);
+    return _mm512_test_epi32_mask(v, v) != 0;
+#else
     for (int i = 0; i < kLanes; ++i)
-        if (folded[i]) return true;
+        if (m[i]) return true;
     return false;
+#endif
+}
+// Lane i of the result holds lane i ^ D of v.
+template <int D>
+inline Float swap_lanes(Float v) {
+#if defined(__clang__)
+    return __builtin_shufflevector(v, v, 0 ^ D, 1 ^ D, 2 ^ D, 3 ^ D, 4 ^ D, 5 ^ D, 6 ^ D,
+                                   7 ^ D, 8 ^ D, 9 ^ D, 10 ^ D, 11 ^ D, 12 ^ D, 13 ^ D,
+                                   14 ^ D, 15 ^ D);
+#else
+    return __builtin_shuffle(v, lane_index() ^ D);
+#endif
+}
+inline float min_lane(Float v) {
+    v = min(v, swap_lanes<8>(v));
+    v = min(v, swap_lanes<4>(v));
+    v = min(v, swap_lanes<2>(v));
+    v = min(v, swap_lanes<1>(v));
+    return v[0];
 }
 inline bool none(Mask m) { return !any(m); }
 
