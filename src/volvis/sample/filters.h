@@ -137,11 +137,10 @@ struct KeysKernel {
     // The four weights for taps at cell - 1 .. cell + 2 when the position is cell + f,
     // f in [0, 1]. The taps lie at distances f + 1, f, 1 - f and 2 - f, on the kernel's
     // outer, inner, inner and outer piece, so no distance needs a branch.
-    void weights(float f, float w[4]) const {
-        auto inner = [this](float t) {
-            return ((a + 2.f) * t - (a + 3.f)) * t * t + 1.f;
-        };
-        auto outer = [this](float t) {
+    template <typename F>  // float, or simd::Float for sixteen fractions at once
+    void weights(F f, F w[4]) const {
+        auto inner = [this](F t) { return ((a + 2.f) * t - (a + 3.f)) * t * t + 1.f; };
+        auto outer = [this](F t) {
             return ((a * t - 5.f * a) * t + 8.f * a) * t - 4.f * a;
         };
         w[0] = outer(f + 1.f);
@@ -175,6 +174,27 @@ class CubicFilter {
         return convolve(clamped_taps(cell), wx, wy, wz);
     }
 
+    // Sixteen samples at once, each the value the scalar call gives: the cells and
+    // weights are found for all lanes together, the 64 taps are read lane by lane.
+    simd::Float operator()(simd::Float x, simd::Float y, simd::Float z) const {
+        simd::Int cx, cy, cz;
+        simd::Float fx = locate(x, 0, cx), fy = locate(y, 1, cy), fz = locate(z, 2, cz);
+        simd::Float wx[4], wy[4], wz[4];
+        kernel_.weights(fx, wx);
+        kernel_.weights(fy, wy);
+        kernel_.weights(fz, wz);
+        simd::Float v;
+        for (int i = 0; i < simd::kLanes; ++i) {
+            Vec3i cell{cx[i], cy[i], cz[i]};
+            float lx[4] = {wx[0][i], wx[1][i], wx[2][i], wx[3][i]};
+            float ly[4] = {wy[0][i], wy[1][i], wy[2][i], wy[3][i]};
+            float lz[4] = {wz[0][i], wz[1][i], wz[2][i], wz[3][i]};
+            v[i] = interior(cell) ? convolve_interior(corner(cell), lx, ly, lz)
+                                  : convolve(clamped_taps(cell), lx, ly, lz);
+        }
+        return v;
+    }
+
     // The gradient of the cubic reconstruction itself, in data units per voxel.
     Vec3f gradient(Vec3f p) const {
         Vec3i cell;
@@ -205,6 +225,13 @@ class CubicFilter {
             f[a] = clamped - float(cell[a]);
         }
         return f;
+    }
+
+    simd::Float locate(simd::Float p, int axis, simd::Int& cell) const {
+        simd::Float clamped = simd::min(simd::max(p, simd::splat(0.f)),
+                                        simd::splat(float(grid_.dims[axis] - 1)));
+        cell = simd::to_int(clamped);
+        return clamped - simd::to_float(cell);
     }
 
     // Whether all 4^3 taps around `cell` lie inside the volume, so none needs clamping.
@@ -244,20 +271,18 @@ class CubicFilter {
         return sum;
     }
 
-    // Away from the border the 16 rows of four voxels are contiguous: each row is
-    // weighted by its y and z weight and added column by column (four independent sums
-    // the compiler keeps in one vector), and the columns are weighted last.
+    // Away from the border the 16 rows of four voxels are contiguous: each row, loaded
+    // as one vector, is weighted by its y and z weight and added to the column sums, and
+    // the columns are weighted last.
     float convolve_interior(const T* corner, const float wx[4], const float wy[4],
                             const float wz[4]) const {
-        float column[4] = {0.f, 0.f, 0.f, 0.f};
+        simd::Float4 columns = {0.f, 0.f, 0.f, 0.f};
         for (int k = 0; k < 4; ++k)
-            for (int j = 0; j < 4; ++j) {
-                const T* row = corner + k * grid_.stride_z + j * grid_.stride_y;
-                float w = wy[j] * wz[k];
-                for (int i = 0; i < 4; ++i) column[i] += w * float(row[i]);
-            }
-        return wx[0] * column[0] + wx[1] * column[1] + wx[2] * column[2] +
-               wx[3] * column[3];
+            for (int j = 0; j < 4; ++j)
+                columns += (wy[j] * wz[k]) *
+                           simd::load4(corner + k * grid_.stride_z + j * grid_.stride_y);
+        return wx[0] * columns[0] + wx[1] * columns[1] + wx[2] * columns[2] +
+               wx[3] * columns[3];
     }
 
     const T* data_;

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <type_traits>
 
-#if defined(__AVX512F__)
+#if defined(__SSE4_1__)
 #include <immintrin.h>
 #endif
 
@@ -93,6 +93,31 @@ inline Float load_lanes(const T* base, Int offset) {
         std::memcpy(&v, values, sizeof v);
         return v;
     }
+}
+
+// Four consecutive voxels as floats: one row of a tri-cubic footprint.
+typedef float Float4 __attribute__((vector_size(4 * sizeof(float))));
+template <typename T>
+inline Float4 load4(const T* p) {
+#if defined(__SSE4_1__)
+    // GCC turns the generic conversion of narrow integers into byte extractions; these
+    // are one widening load each.
+    if constexpr (std::is_same_v<T, std::uint8_t> || std::is_same_v<T, std::uint16_t> ||
+                  std::is_same_v<T, std::int16_t>) {
+        __m128i raw;
+        if constexpr (sizeof(T) == 1) {
+            std::int32_t bytes;
+            std::memcpy(&bytes, p, sizeof bytes);
+            raw = _mm_cvtepu8_epi32(_mm_cvtsi32_si128(bytes));
+        } else {
+            __m128i words = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
+            raw = std::is_signed_v<T> ? _mm_cvtepi16_epi32(words)
+                                      : _mm_cvtepu16_epi32(words);
+        }
+        return Float4(_mm_cvtepi32_ps(raw));
+    }
+#endif
+    return Float4{float(p[0]), float(p[1]), float(p[2]), float(p[3])};
 }
 
 }  // namespace volvis::simd
