@@ -83,11 +83,18 @@ class LinearFilter {
         simd::Float fx = split(x, 0, cx), fy = split(y, 1, cy), fz = split(z, 2, cz);
         simd::Int c =
             cx + cy * std::int32_t(grid_.stride_y) + cz * std::int32_t(grid_.stride_z);
-        auto corner = [&](std::ptrdiff_t d) { return simd::load_lanes(data_ + d, c); };
-        simd::Float c00 = lerp(corner(0), corner(dx_), fx);
-        simd::Float c10 = lerp(corner(dy_), corner(dy_ + dx_), fx);
-        simd::Float c01 = lerp(corner(dz_), corner(dz_ + dx_), fx);
-        simd::Float c11 = lerp(corner(dz_ + dy_), corner(dz_ + dy_ + dx_), fx);
+        // Each edge along x: its two voxels are neighbours in memory unless the volume is
+        // one voxel wide.
+        auto edge = [&](std::ptrdiff_t d) {
+            simd::Float a, b;
+            if (dx_ == 1)
+                simd::load_lane_pairs(data_ + d, c, a, b);
+            else
+                a = b = simd::load_lanes(data_ + d, c);
+            return lerp(a, b, fx);
+        };
+        simd::Float c00 = edge(0), c10 = edge(dy_), c01 = edge(dz_),
+                    c11 = edge(dz_ + dy_);
         return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
     }
 

@@ -95,6 +95,34 @@ inline Float load_lanes(const T* base, Int offset) {
     }
 }
 
+// Lane i of `first` and `second` holds float(base[offset[i]]) and float(base[offset[i] +
+// 1]): for 8- and 16-bit voxels both come from one load per lane, split in the vector.
+template <typename T>
+inline void load_lane_pairs(const T* base, Int offset, Float& first, Float& second) {
+    if constexpr (std::is_integral_v<T> && sizeof(T) <= 2) {
+        using Pair = std::conditional_t<sizeof(T) == 1, std::uint16_t, std::uint32_t>;
+        alignas(sizeof(Int)) std::int32_t at[kLanes], pairs[kLanes];
+        std::memcpy(at, &offset, sizeof at);
+        for (int i = 0; i < kLanes; ++i) {
+            Pair pair;
+            std::memcpy(&pair, base + at[i], sizeof pair);
+            pairs[i] = std::int32_t(pair);
+        }
+        Int v;
+        std::memcpy(&v, pairs, sizeof v);
+        constexpr int kBits = 8 * sizeof(T);
+        constexpr std::int32_t kLow = (1 << kBits) - 1;
+        Int lo = v & kLow, hi = (v >> kBits) & kLow;  // little-endian: base[i] is low
+        if constexpr (std::is_signed_v<T>) {
+            constexpr int kShift = 32 - kBits;  // sign-extend each half
+            lo = (lo << kShift) >> kShift, hi = (hi << kShift) >> kShift;
+        }
+        first = to_float(lo), second = to_float(hi);
+    } else {
+        first = load_lanes(base, offset), second = load_lanes(base + 1, offset);
+    }
+}
+
 // Four consecutive voxels as floats: one row of a tri-cubic footprint.
 typedef float Float4 __attribute__((vector_size(4 * sizeof(float))));
 template <typename T>
