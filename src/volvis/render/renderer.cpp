@@ -44,6 +44,14 @@ struct Pixel {
     float depth = std::numeric_limits<float>::infinity();
 };
 
+// Cubic cells `size` voxels wide, dims of them along the axes, cell (0, 0, 0) at the
+// origin of index space.
+struct CellGrid {
+    Vec3i dims{1, 1, 1};
+    float size = 1.f;
+};
+constexpr int kMacro = 4;  // bricks per macro cell along each axis
+
 // Everything a frame needs that does not depend on the pixel, set up once.
 struct Frame {
     const Scene& scene;
@@ -67,6 +75,13 @@ struct Frame {
     std::vector<float> brick_max{};  // MIP: the brightest value each brick can hold
     // Isosurfaces: per brick -1 (wholly below the iso value), 1 (wholly above) or 0.
     std::vector<std::int8_t> iso_side{};
+    // The bricks as a cell grid, and the coarser grid of macro cells of kMacro^3 bricks
+    // that packets check before stepping over a brick: per macro cell the largest
+    // `visible` and `brick_max` of its bricks, and their common `iso_side` (0 if none).
+    CellGrid brick_grid{}, macro_grid{};
+    std::vector<std::uint8_t> macro_visible{};
+    std::vector<float> macro_max{};
+    std::vector<std::int8_t> macro_side{};
     bool packet_offsets_fit = false;  // whether packets may trace this volume
 };
 
@@ -209,44 +224,56 @@ class Tracer {
         return p;
     }
 
-    // Where the lanes at (x, y, z) are in the brick grid (clamped to it, as in march()).
-    struct BrickPosition {
+    // Where the lanes at (x, y, z) are in a cell grid (clamped to it, as in march()).
+    struct CellPosition {
         simd::Int x, y, z;
     };
-    BrickPosition brick_position(simd::Float x, simd::Float y, simd::Float z) const {
-        const Vec3i bricks = f_.grid->bricks();
-        auto along = [](simd::Float c, int count) {
-            constexpr float kInverse = 1.f / float(MinMaxGrid::kBrick);
-            return simd::to_int(simd::min(simd::max(c * kInverse, simd::splat(0.f)),
-                                          simd::splat(float(count - 1))));
+    static CellPosition cell_position(const CellGrid& grid, simd::Float x, simd::Float y,
+                                      simd::Float z) {
+        auto along = [&grid](simd::Float c, int count) {
+            return simd::to_int(
+                simd::min(simd::max(c * (1.f / grid.size), simd::splat(0.f)),
+                          simd::splat(float(count - 1))));
         };
-        return {along(x, bricks.x), along(y, bricks.y), along(z, bricks.z)};
+        return {along(x, grid.dims.x), along(y, grid.dims.y), along(z, grid.dims.z)};
     }
-    simd::Int brick_index(const BrickPosition& b) const {
-        const Vec3i bricks = f_.grid->bricks();
-        return b.x + bricks.x * (b.y + bricks.y * b.z);
+    static simd::Int cell_index(const CellGrid& grid, const CellPosition& c) {
+        return c.x + grid.dims.x * (c.y + grid.dims.y * c.z);
     }
 
     // The sample after k at which the first of the `open` lanes, sample k of which lies
-    // at (x, y, z) in brick b, enters another brick: the step over the samples that the
-    // bricks under the open lanes make irrelevant.
-    int next_brick_sample(const Packet& p, int k, simd::Mask open, simd::Float x,
-                          simd::Float y, simd::Float z, const BrickPosition& b) const {
+    // at (x, y, z) in cell c, enters another cell.
+    int next_cell_sample(const Packet& p, const CellGrid& grid, int k, simd::Mask open,
+                         simd::Float x, simd::Float y, simd::Float z,
+                         const CellPosition& c) const {
         using namespace simd;
-        constexpr float kBrick = float(MinMaxGrid::kBrick);
         // Infinite along an axis the lane does not advance on.
-        auto before_face = [](Float c, Float d, Int brick, Float samples_per_voxel) {
-            Float face = to_float(brick + select(d > 0.f, splat(1), splat(0))) * kBrick;
-            return select(d == 0.f, splat(kInfinity), (face - c) * samples_per_voxel);
+        auto before_face = [&grid](Float at, Float d, Int cell, Float samples_per_voxel) {
+            Float face = to_float(cell + select(d > 0.f, splat(1), splat(0))) * grid.size;
+            return select(d == 0.f, splat(kInfinity), (face - at) * samples_per_voxel);
         };
         // Negative counts (rounding put the sample beyond the face) are none.
-        Float before = min(min(before_face(x, p.dx, b.x, p.samples_x),
-                               before_face(y, p.dy, b.y, p.samples_y)),
-                           before_face(z, p.dz, b.z, p.samples_z));
+        Float before = min(min(before_face(x, p.dx, c.x, p.samples_x),
+                               before_face(y, p.dy, c.y, p.samples_y)),
+                           before_face(z, p.dz, c.z, p.samples_z));
         before = select(open & (before > 0.f), before, splat(kInfinity));
         float skip = min_lane(before);
         if (skip >= float(p.n_max - k)) return p.n_max;
         return k + std::max(1, int(std::ceil(skip)));
+    }
+
+    // Where the packet goes on from sample k, at (x, y, z), when the brick under every
+    // open lane is irrelevant to it: past the macro cell if each open lane's macro cell
+    // (its key in `macro`) is irrelevant too, else past the brick.
+    template <typename Key, typename Irrelevant>
+    int step_over(const Packet& p, int k, simd::Mask open, simd::Float x, simd::Float y,
+                  simd::Float z, const CellPosition& brick, const std::vector<Key>& macro,
+                  Irrelevant irrelevant) const {
+        CellPosition m = cell_position(f_.macro_grid, x, y, z);
+        simd::Float key = simd::load_lanes(macro.data(), cell_index(f_.macro_grid, m));
+        if (simd::none(open & ~irrelevant(key)))
+            return next_cell_sample(p, f_.macro_grid, k, open, x, y, z, m);
+        return next_cell_sample(p, f_.brick_grid, k, open, x, y, z, brick);
     }
 
     // MIP of a packet, front to back, until each lane reaches the volume's maximum. The
@@ -261,11 +288,12 @@ class Tracer {
             if (none(open)) break;
             Float t = p.t0 + float(k) * f_.step, x, y, z;
             p.position(t, x, y, z);
-            BrickPosition b = brick_position(x, y, z);
-            Mask brighter =
-                open & (load_lanes(f_.brick_max.data(), brick_index(b)) > best);
+            CellPosition brick = cell_position(f_.brick_grid, x, y, z);
+            auto dim = [&best](Float max) { return max <= best; };
+            Mask brighter = open & ~dim(load_lanes(f_.brick_max.data(),
+                                                   cell_index(f_.brick_grid, brick)));
             if (none(brighter)) {
-                k = next_brick_sample(p, k, open, x, y, z, b);
+                k = step_over(p, k, open, x, y, z, brick, f_.macro_max, dim);
                 continue;
             }
             Float v = filter_(x, y, z);
@@ -296,11 +324,12 @@ class Tracer {
             if (none(open)) break;
             Float t = p.t0 + float(k) * f_.step, x, y, z;
             p.position(t, x, y, z);
-            BrickPosition bricks = brick_position(x, y, z);
-            Mask visible =
-                open & (load_lanes(f_.visible.data(), brick_index(bricks)) > 0.f);
+            CellPosition brick = cell_position(f_.brick_grid, x, y, z);
+            auto clear = [](Float visible) { return visible == 0.f; };
+            Mask visible = open & ~clear(load_lanes(f_.visible.data(),
+                                                    cell_index(f_.brick_grid, brick)));
             if (none(visible)) {
-                k = next_brick_sample(p, k, open, x, y, z, bricks);
+                k = step_over(p, k, open, x, y, z, brick, f_.macro_visible, clear);
                 continue;
             }
             Int i = f_.lut.index(filter_(x, y, z));
@@ -347,12 +376,15 @@ class Tracer {
             if (none(open)) break;
             Float t = p.t0 + float(k) * f_.step, x, y, z;
             p.position(t, x, y, z);
-            BrickPosition bricks = brick_position(x, y, z);
-            Float side = load_lanes(f_.iso_side.data(), brick_index(bricks));
-            Mask same_side =
-                (side != 0.f) & (~started | ((d_prev < 0.f) == (side < 0.f)));
+            CellPosition brick = cell_position(f_.brick_grid, x, y, z);
+            auto on_this_side = [&](Float side) {
+                return (side != 0.f) & (~started | ((d_prev < 0.f) == (side < 0.f)));
+            };
+            Float side = load_lanes(f_.iso_side.data(), cell_index(f_.brick_grid, brick));
+            Mask same_side = on_this_side(side);
             if (none(open & ~same_side)) {
-                int next = next_brick_sample(p, k, open, x, y, z, bricks);
+                int next =
+                    step_over(p, k, open, x, y, z, brick, f_.macro_side, on_this_side);
                 t_prev = select(open, p.t0 + float(next - 1) * f_.step, t_prev);
                 d_prev = select(open, side, d_prev);
                 started |= open;
@@ -775,6 +807,47 @@ void classify_bricks(Frame& frame) {
     }
 }
 
+// Per macro cell, its bricks' keys combined by reduce(a, b).
+template <typename Key, typename Reduce>
+std::vector<Key> macro_keys(const Frame& frame, const std::vector<Key>& keys,
+                            Reduce reduce) {
+    const Vec3i bricks = frame.brick_grid.dims, macros = frame.macro_grid.dims;
+    std::vector<Key> combined(std::size_t(macros.x) * macros.y * macros.z);
+    std::vector<bool> seen(combined.size());
+    for (int bz = 0; bz < bricks.z; ++bz)
+        for (int by = 0; by < bricks.y; ++by)
+            for (int bx = 0; bx < bricks.x; ++bx) {
+                Key key = keys[std::size_t(frame.grid->index(bx, by, bz))];
+                std::size_t m = std::size_t(bx / kMacro) +
+                                std::size_t(macros.x) *
+                                    (std::size_t(by / kMacro) +
+                                     std::size_t(macros.y) * std::size_t(bz / kMacro));
+                combined[m] = seen[m] ? reduce(combined[m], key) : key;
+                seen[m] = true;
+            }
+    return combined;
+}
+
+// The brick and macro cell grids, and the macro cells' keys for the frame's mode.
+void build_cell_grids(Frame& frame) {
+    const Vec3i bricks = frame.grid->bricks();
+    constexpr int kBrick = MinMaxGrid::kBrick;
+    frame.brick_grid = {bricks, float(kBrick)};
+    frame.macro_grid = {
+        {(bricks.x + kMacro - 1) / kMacro, (bricks.y + kMacro - 1) / kMacro,
+         (bricks.z + kMacro - 1) / kMacro},
+        float(kBrick * kMacro)};
+    auto larger = [](auto a, auto b) { return std::max(a, b); };
+    if (!frame.visible.empty())
+        frame.macro_visible = macro_keys(frame, frame.visible, larger);
+    if (!frame.brick_max.empty())
+        frame.macro_max = macro_keys(frame, frame.brick_max, larger);
+    if (!frame.iso_side.empty())
+        frame.macro_side = macro_keys(
+            frame, frame.iso_side,
+            [](std::int8_t a, std::int8_t b) { return a == b ? a : std::int8_t(0); });
+}
+
 bool mode_uses_gradients(const Scene& scene) {
     switch (scene.mode) {
         case RenderMode::Composite:
@@ -847,6 +920,7 @@ Image render(const VolumeData& data, const Scene& input, const RenderOptions& op
     if (scene.sampling.interpolation == Interpolation::Cubic)
         frame.overshoot = cubic_overshoot(scene.sampling.cubic_a);
     classify_bricks(frame);
+    build_cell_grids(frame);
     frame.packet_offsets_fit = packet_offsets_fit(volume.dims());
 
     Image image(scene.image.width, scene.image.height, options.depth);
