@@ -175,6 +175,17 @@ class Tracer {
         }
     }
 
+    // Whether packets shade all their lanes at once: with the gradient field's gradients
+    // and no enhancement, which modulates opacity (else shade_sample() per lane).
+    bool shades_packets() const {
+        const ShadingSettings& shading = f_.scene.shading;
+        bool cubic_gradient = false;
+        if constexpr (requires { filter_.gradient(Vec3f{}); })
+            cubic_gradient = f_.scene.sampling.cubic_gradient;
+        return !cubic_gradient && !shading.boundary.enabled &&
+               !shading.silhouette.enabled;
+    }
+
     // Sixteen rays, lane i through pixel (x0 + i % 4, y0 + i / 4). Sample k of lane i lies
     // at t0[i] + k step, as on the ray's own Segment, for k < n[i]; lanes outside the image
     // or missing the volume have n = 0.
@@ -187,6 +198,7 @@ class Tracer {
         // Samples per voxel along each axis (0 along an axis the lane does not advance on).
         simd::Float samples_x, samples_y, samples_z;
         Segment segment[simd::kLanes];
+        simd::Vec3 to_eye;
 
         void position(simd::Float t, simd::Float& x, simd::Float& y,
                       simd::Float& z) const {
@@ -213,6 +225,8 @@ class Tracer {
             p.ox[lane] = origin.x, p.oy[lane] = origin.y, p.oz[lane] = origin.z;
             p.dx[lane] = direction.x, p.dy[lane] = direction.y, p.dz[lane] = direction.z;
             p.t0[lane] = t0, p.n[lane] = n;
+            p.to_eye.x[lane] = s.to_eye.x, p.to_eye.y[lane] = s.to_eye.y;
+            p.to_eye.z[lane] = s.to_eye.z;
             p.n_max = std::max(p.n_max, n);
         }
         auto per_voxel = [&](simd::Float d) {
@@ -338,14 +352,21 @@ class Tracer {
             Float cr = f_.lut.channel(i, 0), cg = f_.lut.channel(i, 1),
                   cb = f_.lut.channel(i, 2);
             if constexpr (kUsesGradient) {
-                for (int lane = 0; lane < kLanes; ++lane) {
-                    if (!take[lane]) continue;
-                    Rgb color;
-                    float lane_alpha = alpha[lane];
-                    shade_sample({x[lane], y[lane], z[lane]}, i[lane],
-                                 p.segment[lane].to_eye, color, lane_alpha);
-                    cr[lane] = color.r, cg[lane] = color.g, cb[lane] = color.b;
-                    alpha[lane] = lane_alpha;
+                if (shades_packets()) {
+                    simd::Vec3 color{cr, cg, cb};
+                    shade(f_.scene.shading, color, f_.gradients->interpolate(x, y, z),
+                          p.to_eye);
+                    cr = color.x, cg = color.y, cb = color.z;
+                } else {
+                    for (int lane = 0; lane < kLanes; ++lane) {
+                        if (!take[lane]) continue;
+                        Rgb color;
+                        float lane_alpha = alpha[lane];
+                        shade_sample({x[lane], y[lane], z[lane]}, i[lane],
+                                     p.segment[lane].to_eye, color, lane_alpha);
+                        cr[lane] = color.r, cg[lane] = color.g, cb[lane] = color.b;
+                        alpha[lane] = lane_alpha;
+                    }
                 }
             }
             Float w = select(take, (1.f - a) * alpha, splat(0.f));

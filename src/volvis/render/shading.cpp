@@ -7,29 +7,49 @@ namespace volvis {
 
 namespace {
 
-Rgb clamp01(Rgb c) {
-    return {std::clamp(c.r, 0.f, 1.f), std::clamp(c.g, 0.f, 1.f),
-            std::clamp(c.b, 0.f, 1.f)};
+// The shading models, written once for one sample (F = float) and for sixteen lanes
+// (F = simd::Float) with the lane-wise functions of simd.h.
+template <typename F>
+struct Color {
+    F r, g, b;
+};
+
+template <typename F>
+F clamp01(F v) {
+    return simd::min(simd::max(v, F{} + 0.f), F{} + 1.f);
 }
 
-Rgb phong(const PhongParameters& p, Rgb base, float n_dot_l) {
+template <typename F>
+Color<F> phong(const PhongParameters& p, const Color<F>& base, F n_dot_l) {
     // With the light at the eye, the reflected light direction R makes an angle with the
     // view direction whose cosine is 2 (n.l)^2 - 1.
-    float r_dot_v = std::max(2.f * n_dot_l * n_dot_l - 1.f, 0.f);
-    float diffuse = p.ka + p.kd * n_dot_l;
-    float specular = p.ks * std::pow(r_dot_v, p.shininess);
-    return clamp01({base.r * diffuse + specular, base.g * diffuse + specular,
-                    base.b * diffuse + specular});
+    F r_dot_v = simd::max(2.f * n_dot_l * n_dot_l - 1.f, F{} + 0.f);
+    F diffuse = p.ka + p.kd * n_dot_l;
+    F specular = p.ks * simd::pow(r_dot_v, p.shininess);
+    return {clamp01(base.r * diffuse + specular), clamp01(base.g * diffuse + specular),
+            clamp01(base.b * diffuse + specular)};
 }
 
-Rgb gooch(const GoochParameters& p, Rgb base, float n_dot_l) {
+template <typename F>
+Color<F> gooch(const GoochParameters& p, const Color<F>& base, F n_dot_l) {
     // k_cool = (0, 0, b) + alpha k_d, k_warm = (y, y, 0) + beta k_d, blended by (1 +
     // n.l)/2.
-    float t = 0.5f * (1.f + n_dot_l);
-    Rgb cool{p.alpha * base.r, p.alpha * base.g, p.b + p.alpha * base.b};
-    Rgb warm{p.y + p.beta * base.r, p.y + p.beta * base.g, p.beta * base.b};
-    return clamp01({t * warm.r + (1.f - t) * cool.r, t * warm.g + (1.f - t) * cool.g,
-                    t * warm.b + (1.f - t) * cool.b});
+    F t = 0.5f * (1.f + n_dot_l);
+    Color<F> cool{p.alpha * base.r, p.alpha * base.g, p.b + p.alpha * base.b};
+    Color<F> warm{p.y + p.beta * base.r, p.y + p.beta * base.g, p.beta * base.b};
+    return {clamp01(t * warm.r + (1.f - t) * cool.r),
+            clamp01(t * warm.g + (1.f - t) * cool.g),
+            clamp01(t * warm.b + (1.f - t) * cool.b)};
+}
+
+// Two-sided: whichever way the gradient points, the surface faces the viewer. The
+// caller keeps `base` where the gradient vanishes.
+template <typename F>
+Color<F> shade_lit(const ShadingSettings& shading, const Color<F>& base, F g_dot_eye,
+                   F magnitude) {
+    F n_dot_l = simd::abs(g_dot_eye) / magnitude;
+    if (shading.model == ShadingModel::Phong) return phong(shading.phong, base, n_dot_l);
+    return gooch(shading.gooch, base, n_dot_l);
 }
 
 }  // namespace
@@ -37,10 +57,21 @@ Rgb gooch(const GoochParameters& p, Rgb base, float n_dot_l) {
 Rgb shade(const ShadingSettings& shading, Rgb base, Vec3f gradient, Vec3f to_eye) {
     float magnitude = length(gradient);
     if (shading.model == ShadingModel::None || magnitude == 0.f) return base;
-    // Two-sided: whichever way the gradient points, the surface faces the viewer.
-    float n_dot_l = std::abs(dot(gradient, to_eye)) / magnitude;
-    if (shading.model == ShadingModel::Phong) return phong(shading.phong, base, n_dot_l);
-    return gooch(shading.gooch, base, n_dot_l);
+    Color<float> c = shade_lit(shading, Color<float>{base.r, base.g, base.b},
+                               dot(gradient, to_eye), magnitude);
+    return {c.r, c.g, c.b};
+}
+
+void shade(const ShadingSettings& shading, simd::Vec3& color, const simd::Vec3& gradient,
+           const simd::Vec3& to_eye) {
+    if (shading.model == ShadingModel::None) return;
+    simd::Float magnitude = simd::sqrt(simd::dot(gradient, gradient));
+    Color<simd::Float> c =
+        shade_lit(shading, Color<simd::Float>{color.x, color.y, color.z},
+                  simd::dot(gradient, to_eye), magnitude);
+    simd::Mask lit = magnitude != 0.f;
+    color = {simd::select(lit, c.r, color.x), simd::select(lit, c.g, color.y),
+             simd::select(lit, c.b, color.z)};
 }
 
 float enhancement_factor(const ShadingSettings& shading, Vec3f gradient,

@@ -5,6 +5,7 @@
 
 #include "volvis/scene/scene.h"
 #include "volvis/util/color.h"
+#include "volvis/util/simd.h"
 #include "volvis/util/vecmath.h"
 
 namespace volvis {
@@ -13,6 +14,9 @@ namespace volvis {
 // two-sided normals (the normal is flipped to face the viewer) and the result clamped to
 // [0, 1]. Where the gradient vanishes there is no normal and `base` is returned unshaded.
 Rgb shade(const ShadingSettings& shading, Rgb base, Vec3f gradient, Vec3f to_eye);
+// The same for sixteen samples, colour (red, green, blue in x, y, z) shaded in place.
+void shade(const ShadingSettings& shading, simd::Vec3& color, const simd::Vec3& gradient,
+           const simd::Vec3& to_eye);
 
 // The factor the enabled enhancements scale opacity by (1 when none is enabled):
 // boundary k_gc + k_gs * (|grad| / max_gradient)^k_ge, silhouette k_sc + k_ss * (1 -

@@ -30,10 +30,10 @@ struct Grid {
     int clamp(int i, int axis) const { return std::clamp(i, 0, dims[axis] - 1); }
 };
 
-// Whether every voxel offset of a volume of `dims` fits the 32-bit lanes of the packet
-// filters.
+// Whether every offset into a volume of `dims`, or into its gradient field of three
+// floats per voxel, fits the 32-bit lanes of the packet filters.
 inline bool packet_offsets_fit(Vec3i dims) {
-    return std::int64_t(dims.x) * dims.y * dims.z <= std::int64_t(INT32_MAX);
+    return 3 * std::int64_t(dims.x) * dims.y * dims.z <= std::int64_t(INT32_MAX);
 }
 
 template <typename T>

@@ -75,4 +75,38 @@ Vec3f GradientField::interpolate(Vec3f p) const {
     return lerp(lerp(c00, c10, f[1]), lerp(c01, c11, f[1]), f[2]);
 }
 
+simd::Vec3 GradientField::interpolate(simd::Float x, simd::Float y, simd::Float z) const {
+    using namespace simd;
+    const std::int32_t stride[3] = {1, dims_.x, dims_.x * dims_.y};
+    Int cell[3];
+    Float f[3];
+    std::int32_t step[3];
+    const Float p[3] = {x, y, z};
+    for (int a = 0; a < 3; ++a) {
+        Float clamped = min(max(p[a], splat(0.f)), splat(float(dims_[a] - 1)));
+        cell[a] = min(to_int(clamped), splat(std::max(dims_[a] - 2, 0)));
+        f[a] = clamped - to_float(cell[a]);
+        step[a] = dims_[a] > 1 ? stride[a] : 0;
+    }
+    // Offsets in floats: three per voxel.
+    const Int corner = (cell[0] + cell[1] * stride[1] + cell[2] * stride[2]) * 3;
+    const float* components = &gradients_.data()->x;
+    auto lerp = [](Float a, Float b, Float t) { return a + t * (b - a); };
+    simd::Vec3 g;
+    Float* out[3] = {&g.x, &g.y, &g.z};
+    for (int c = 0; c < 3; ++c) {
+        auto at = [&](std::int32_t d) {
+            return load_lanes(components + c, corner + d * 3);
+        };
+        Float c00 = lerp(at(0), at(step[0]), f[0]);
+        Float c10 = lerp(at(step[1]), at(step[1] + step[0]), f[0]);
+        Float c01 = lerp(at(step[2]), at(step[2] + step[0]), f[0]);
+        Float c11 = lerp(at(step[2] + step[1]), at(step[2] + step[1] + step[0]), f[0]);
+        *out[c] = lerp(lerp(c00, c10, f[1]), lerp(c01, c11, f[1]), f[2]);
+    }
+    return g;
+}
+
+static_assert(sizeof(Vec3f) == 3 * sizeof(float), "gradients are read as float triples");
+
 }  // namespace volvis

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "volvis/util/simd.h"
 #include "volvis/util/vecmath.h"
 #include "volvis/volume/volume.h"
 
@@ -30,6 +31,8 @@ class GradientField {
     // Tri-linear interpolation of the voxel gradients at index-space position p (clamped
     // to the volume, as the scalar filters are).
     Vec3f interpolate(Vec3f p) const;
+    // The same at sixteen positions: lane i of the result at (x[i], y[i], z[i]).
+    simd::Vec3 interpolate(simd::Float x, simd::Float y, simd::Float z) const;
 
   private:
     Vec3i dims_{0, 0, 0};

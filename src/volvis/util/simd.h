@@ -7,11 +7,12 @@
 // element per cycle, slower than inserting scalar loads.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
 
-#if defined(__SSE4_1__)
+#if defined(__SSE4_1__) || defined(__AVX__)
 #include <immintrin.h>
 #endif
 
@@ -36,6 +37,51 @@ inline Float max(Float a, Float b) { return a > b ? a : b; }
 inline Int min(Int a, Int b) { return a < b ? a : b; }
 inline Float select(Mask m, Float a, Float b) { return m ? a : b; }
 inline Int select(Mask m, Int a, Int b) { return m ? a : b; }
+
+// Scalar twins of the lane-wise functions, for code written once for float and Float.
+inline float min(float a, float b) { return a < b ? a : b; }
+inline float max(float a, float b) { return a > b ? a : b; }
+inline float select(bool m, float a, float b) { return m ? a : b; }
+inline float abs(float v) { return std::abs(v); }
+inline float sqrt(float v) { return std::sqrt(v); }
+inline float pow(float base, float exponent) { return std::pow(base, exponent); }
+
+// Sixteen 3D vectors, one per lane.
+struct Vec3 {
+    Float x, y, z;
+};
+inline Float dot(const Vec3& a, const Vec3& b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+inline Float abs(Float v) { return select(v < 0.f, -v, v); }
+inline Float sqrt(Float v) {
+#if defined(__AVX__)
+    // In halves: GCC 12's AVX-512 square root intrinsic warns of its own undefined operand.
+    __m256 half[2];
+    std::memcpy(half, &v, sizeof v);
+    half[0] = _mm256_sqrt_ps(half[0]), half[1] = _mm256_sqrt_ps(half[1]);
+    std::memcpy(&v, half, sizeof v);
+#else
+    for (int i = 0; i < kLanes; ++i) v[i] = std::sqrt(v[i]);
+#endif
+    return v;
+}
+// base^exponent for base >= 0: by repeated squaring where the exponent is a whole number
+// (as Phong exponents are), which differs from std::pow by rounding only, else lane by
+// lane.
+inline Float pow(Float base, float exponent) {
+    if (exponent >= 0.f && exponent <= 4096.f && exponent == std::floor(exponent)) {
+        Float result = Float{} + 1.f;
+        for (unsigned e = unsigned(exponent); e != 0; e >>= 1) {
+            if (e & 1u) result *= base;
+            base *= base;
+        }
+        return result;
+    }
+    for (int i = 0; i < kLanes; ++i) base[i] = std::pow(base[i], exponent);
+    return base;
+}
 
 // Conversions, truncating toward zero like the scalar casts.
 inline Int to_int(Float v) { return __builtin_convertvector(v, Int); }
