@@ -1,6 +1,7 @@
-// Google Benchmark kernels of the renderer: sampling per filter and voxel type, gradients,
-// transfer-function lookup, whole rays per mode, and the peak of pure coherent tri-linear
-// sampling that the renderer's samples/s are compared against (docs/performance.md).
+// Google Benchmark kernels of the renderer: sampling per filter and voxel type (one
+// position at a time and in packets of sixteen), gradients, transfer-function lookup,
+// whole rays per mode, and the peak of pure coherent tri-linear sampling that the
+// renderer's samples/s are compared against (docs/performance.md).
 //
 // Sampling runs along parallel rays through the 256^3 CT-like volume in an oblique
 // direction, one sample per voxel, so successive samples touch neighbouring cells as a
@@ -15,6 +16,7 @@
 #include "volvis/render/renderer.h"
 #include "volvis/sample/filters.h"
 #include "volvis/sample/gradient_field.h"
+#include "volvis/util/simd.h"
 #include "volvis/volume/ct_phantom.h"
 
 namespace volvis {
@@ -76,6 +78,35 @@ BENCHMARK(BM_Sample<LinearFilter, float>);
 BENCHMARK(BM_Sample<CubicFilter, std::uint8_t>);
 BENCHMARK(BM_Sample<CubicFilter, std::uint16_t>);
 BENCHMARK(BM_Sample<CubicFilter, float>);
+
+// The packet filters the renderer uses: sixteen coherent rays (4 x 4 neighbours) in
+// lock-step, as a packet of pixels marches.
+template <template <typename> class Filter, typename T>
+void BM_SamplePacket(benchmark::State& state) {
+    const Volume& v = volume_of_type<T>();
+    Filter<T> filter(v.data<T>(), v.dims());
+    const int samples_per_ray = 256;
+    int packet = 0;
+    simd::Float sum = simd::splat(0.f);
+    for (auto _ : state) {
+        simd::Int lane = simd::lane_index();
+        simd::Float x = simd::to_float(lane % 4 + 8 + 4 * (packet % 16)),
+                    y = simd::to_float(lane / 4 + 8 + 4 * ((packet / 16) % 16)),
+                    z = simd::splat(4.f);
+        ++packet;
+        for (int k = 0; k < samples_per_ray; ++k) {
+            sum += filter(x, y, z);
+            x += kDirection.x * 0.9f, y += kDirection.y * 0.9f, z += kDirection.z * 0.9f;
+        }
+        benchmark::DoNotOptimize(sum);
+    }
+    state.SetItemsProcessed(state.iterations() * samples_per_ray * simd::kLanes);
+}
+BENCHMARK(BM_SamplePacket<LinearFilter, std::uint8_t>);
+BENCHMARK(BM_SamplePacket<LinearFilter, std::uint16_t>);
+BENCHMARK(BM_SamplePacket<LinearFilter, float>);
+BENCHMARK(BM_SamplePacket<CubicFilter, std::uint8_t>);
+BENCHMARK(BM_SamplePacket<CubicFilter, std::uint16_t>);
 
 void BM_GradientFieldInterpolate(benchmark::State& state) {
     const GradientField& g = ct_data().gradients();
