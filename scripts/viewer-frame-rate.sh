@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Measures the viewer while the user turns the volume: opens the CT head under xvfb-run
+# on the scene that the given `volvis render` flags make (default: compositing with the
+# ct-bone transfer function), replays a left drag across the view, and prints the images
+# shown per second during the drag, the time from the release to full quality and the
+# median render time of the drag's images, from the viewer's --log-frames lines.
+# Usage: scripts/viewer-frame-rate.sh [RENDER FLAGS...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+volvis=${VOLVIS_BUILD:-build}/volvis
+datasets=${VOLVIS_DATASETS:-../shared/datasets}
+[ $# -gt 0 ] || set -- --tf ct-bone
+cthead=("$datasets/CThead" --slice-stack --raw-dims 256x256 --raw-type int16 --byte-order big
+  --spacing 1,1,2)
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+# 240 moves, one a frame: the drag lasts as long as 240 frames of the window take.
+{
+  echo "move view 0.3 0.5"
+  echo "press left"
+  for i in $(seq 1 240); do
+    awk -v i="$i" 'BEGIN { printf "move view %.4f %.4f\n", 0.3 + 0.4 * i / 240, 0.5 + 0.1 * sin(i / 20) }'
+  done
+  echo "release left"
+  echo "wait 600"
+} >"$work/drag.txt"
+
+"$volvis" render "${cthead[@]}" --roll 180 --size 480 "$@" --dump-scene "$work/scene.json" \
+  -o "$work/scene.png"
+xvfb-run -a -s "-screen 0 1600x1000x24" "$volvis" view "${cthead[@]}" \
+  --scene "$work/scene.json" --window-size 1400x900 --replay "$work/drag.txt" --frames 1 \
+  --log-frames >"$work/log.txt"
+
+# "input T ms: event KIND NAME" (KIND 1 press, 2 release) and
+# "shown T ms: level L, WxH, rendered in R ms[, full quality]".
+awk -v renders="$work/renders.txt" '
+  /^input / {
+    if (!pressed && $5 == 1) { pressed = 1; press = $2 }
+    else if (pressed && !released && $5 == 2) { released = 1; release = $2 }
+  }
+  /^shown / {
+    if (pressed && !released) { n++; print $9 > renders }
+    if (released && !full && /full quality/) { full = 1; done = $2 }
+  }
+  END {
+    if (!released || n == 0) { print "no drag seen in the log" > "/dev/stderr"; exit 1 }
+    printf "drag: %d images in %.0f ms = %.1f images/s\n", n, release - press,
+           1000 * n / (release - press)
+    if (full) printf "full quality %.0f ms after the release\n", done - release
+    else print "full quality not reached"
+  }' "$work/log.txt"
+sort -n "$work/renders.txt" | awk '{ v[NR] = $1 } END {
+  printf "median render of a drag image: %.1f ms\n", v[int((NR + 1) / 2)] }'
