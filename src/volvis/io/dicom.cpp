@@ -1,12 +1,18 @@
 #include "volvis/io/dicom.h"
 
+#include <fcntl.h>
 #include <gdcmImage.h>
 #include <gdcmReader.h>
 #include <gdcmTrace.h>
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -332,11 +338,27 @@ SliceLayout layout_of(const std::string& file, const ImageAttributes& a) {
     return layout;
 }
 
-DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attributes) {
-    SliceLayout layout = layout_of(file, attributes);
+// Uncompressed pixel data, read where the walk found it, in the machine's byte order.
+void read_native_pixels(const std::string& file, const ImageAttributes& a,
+                        const SliceLayout& layout, std::vector<char>& out) {
+    std::ifstream in(file, std::ios::binary);
+    in.seekg(std::streamoff(a.pixel_data_offset));
+    in.read(out.data(), std::streamsize(out.size()));
+    if (in.gcount() != std::streamsize(out.size()))
+        throw Error(file, "cannot read the pixel data");
+    std::size_t size = layout.format.GetBitsAllocated() / 8;
+    if (a.big_endian && size > 1)
+        for (std::size_t i = 0; i < out.size(); i += size)
+            std::reverse(out.begin() + i, out.begin() + i + size);
+}
+
+// GDCM's decoding of the compressed pixel data into `out`; false if it fails or finds
+// other pixels in the data than the attributes say (it then changes the image's pixel
+// format).
+bool decode_with_gdcm(const std::string& file, const SliceLayout& layout, char* out) {
     gdcm::Reader reader;
     reader.SetFileName(file.c_str());
-    if (!reader.Read()) throw Error(file, "cannot read the DICOM file");
+    if (!reader.Read()) return false;
     gdcm::Image image;
     image.SetNumberOfDimensions(layout.frames > 1 ? 3 : 2);
     image.SetDimension(0, layout.columns);
@@ -347,23 +369,60 @@ DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attrib
     image.SetTransferSyntax(reader.GetFile().GetHeader().GetDataSetTransferSyntax());
     image.SetDataElement(
         reader.GetFile().GetDataSet().GetDataElement(gdcm::Tag(0x7fe0, 0x0010)));
+    return image.GetBuffer(out) && image.GetPixelFormat() == layout.format;
+}
 
+// Whether `child` ends with exit status 0.
+bool exited_cleanly(pid_t child) {
+    int status = 0;
+    while (::waitpid(child, &status, 0) < 0)
+        if (errno != EINTR) return false;
+    return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+// Compressed pixel data is decoded by GDCM in a child process. GDCM's decoders stop the
+// program on an assertion for some corrupt streams (any libjpeg warning while it reads a
+// JPEG header, for one), which cannot be told from the bytes beforehand; in a child that
+// fails the slice only. The pixels come back through shared memory.
+void decode_compressed_pixels(const std::string& file, const SliceLayout& layout,
+                              std::vector<char>& out) {
+    void* shared = ::mmap(nullptr, out.size(), PROT_READ | PROT_WRITE,
+                          MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (shared == MAP_FAILED) throw Error(file, "no memory to decode the pixel data");
+    pid_t child = ::fork();
+    if (child == 0) {
+        // A dying decoder's last words are not VolVis's messages, nor its signals the
+        // program's handlers' to catch.
+        int null = ::open("/dev/null", O_WRONLY);
+        if (null >= 0) ::dup2(null, STDERR_FILENO);
+        for (int signal : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGINT, SIGTERM})
+            std::signal(signal, SIG_DFL);
+        bool decoded = false;
+        try {
+            decoded = decode_with_gdcm(file, layout, static_cast<char*>(shared));
+        } catch (...) {
+        }
+        ::_exit(decoded ? 0 : 1);
+    }
+    bool decoded = child > 0 && exited_cleanly(child);
+    if (decoded) std::memcpy(out.data(), shared, out.size());
+    ::munmap(shared, out.size());
+    if (child < 0) throw Error(file, "cannot start decoding the pixel data");
+    if (!decoded) throw Error(file, "cannot decode the compressed pixel data");
+}
+
+DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attributes) {
+    SliceLayout layout = layout_of(file, attributes);
     DecodedSlice slice;
     slice.columns = layout.columns;
     slice.rows = layout.rows;
     slice.frames = layout.frames;
     slice.format = layout.format;
     slice.stored.resize(layout.bytes());
-    if (!image.GetBuffer(slice.stored.data()))
-        throw Error(
-            file,
-            str_cat("cannot decode the pixel data (transfer syntax ",
-                    gdcm::TransferSyntax::GetTSString(image.GetTransferSyntax()), ")"));
-    // A decoder that finds other pixels in the data than the attributes say changes
-    // the image's pixel format.
-    if (image.GetPixelFormat() != layout.format)
-        throw Error(file,
-                    "the compressed pixel data does not match the image attributes");
+    if (attributes.native_pixel_data_length)
+        read_native_pixels(file, attributes, layout, slice.stored);
+    else
+        decode_compressed_pixels(file, layout, slice.stored);
     visit_stored_type(slice.format, [&](auto zero) {
         using T = decltype(zero);
         std::span<T> values(reinterpret_cast<T*>(slice.stored.data()),

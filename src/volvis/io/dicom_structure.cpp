@@ -384,6 +384,8 @@ class StructureCheck {
         if (*where == Where::Top && e.tag == kPixelData) {
             attributes_.has_pixel_data = true;
             if (!e.undefined_length()) attributes_.native_pixel_data_length = e.length;
+            attributes_.pixel_data_offset = e.value_at;
+            attributes_.big_endian = encoding.big_endian;
         }
         if (*where == Where::Top)
             for (auto [tag, field] : kNumbers)

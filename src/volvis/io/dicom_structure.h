@@ -26,8 +26,11 @@ struct ImageAttributes {
     // functional groups: those of the Shared Functional Groups are read as the attributes
     // above; this says the Per-frame Functional Groups rescale each frame on its own.
     bool per_frame_rescale = false;
-    // The length of uncompressed Pixel Data; none for compressed (encapsulated) data.
+    // Where the value of Pixel Data starts, and its length when it is uncompressed (none
+    // for compressed, encapsulated data); whether the data set is big endian.
+    std::uint64_t pixel_data_offset = 0;
     std::optional<std::uint32_t> native_pixel_data_length;
+    bool big_endian = false;
 };
 
 struct DicomStructure {

@@ -350,6 +350,16 @@ TEST(Dicom, ReadsAMultiFrameFileWithFunctionalGroups) {
     EXPECT_EQ(v.value(2, 1, 2), 2.f * stored_value(2, 2, 1) - 1024.f);
 }
 
+// GDCM's JPEG decoder stops the program on an assertion for this stream (libjpeg warns
+// while reading its header); decoded in a child process, it only fails the read.
+TEST(Dicom, ACorruptCompressedSliceIsAnErrorNotTheEndOfTheProgram) {
+    ScratchDir dir;
+    std::string slice = dir.file("slice.dcm");
+    std::filesystem::copy_file(
+        VOLVIS_SOURCE_DIR "/fuzz/regressions/dicom-jpeg-stream-with-a-warning.dcm", slice);
+    expect_error(slice, {}, slice + ": cannot decode the compressed pixel data");
+}
+
 // A slice cut short anywhere is refused with an Error. GDCM stops the program on an
 // assertion for many such cuts, so this also checks that none of them reaches it.
 TEST(Dicom, RefusesASliceCutAnywhere) {
