@@ -22,8 +22,11 @@ RenderWorker::~RenderWorker() {
 void RenderWorker::submit(RenderJob job) {
     {
         std::lock_guard lock(mutex_);
+        // A frame in flight at the new job's level or a coarser one finishes: while the
+        // user drags, cancelling each coarse frame for the next would leave none to show.
+        // A finer one (a refinement the change makes stale) is dropped.
+        if (running_ && running_level_ > job.level) cancel_ = true;
         pending_ = std::move(job);
-        if (running_) cancel_ = true;
     }
     wake_.notify_one();
 }
@@ -48,6 +51,7 @@ void RenderWorker::run() {
         RenderJob job = std::move(*pending_);
         pending_.reset();
         running_ = true;
+        running_level_ = job.level;
         cancel_ = false;
         lock.unlock();
 

@@ -1,6 +1,7 @@
 // RenderWorker: runs render() on its own thread so that the user interface never waits for
-// a frame. A new job cancels the one in flight (RenderOptions::cancel); only the newest
-// finished, uncancelled frame is handed back.
+// a frame. A new job waits for the frame in flight if that is as coarse as the new one or
+// coarser, and cancels it (RenderOptions::cancel) if it is finer; a newer job replaces
+// the one waiting. Only the newest finished, uncancelled frame is handed back.
 #pragma once
 
 #include <atomic>
@@ -24,7 +25,7 @@ struct RenderJob {
     std::shared_ptr<const VolumeData> data;
     Scene scene;
     std::uint64_t generation = 0;  // the caller's version of the scene
-    int level = 0;                 // the caller's quality level
+    int level = 0;                 // the caller's quality level, higher is finer
 };
 
 struct RenderResult {
@@ -44,7 +45,7 @@ class RenderWorker {
     RenderWorker(const RenderWorker&) = delete;
     RenderWorker& operator=(const RenderWorker&) = delete;
 
-    // Replaces the job waiting, if any, and cancels the one in flight.
+    // Replaces the job waiting, if any, and cancels the one in flight if it is finer.
     void submit(RenderJob job);
     // The newest frame finished since the last call, if any.
     std::optional<RenderResult> take_result();
@@ -61,6 +62,7 @@ class RenderWorker {
     std::optional<RenderJob> pending_;
     std::optional<RenderResult> result_;
     bool running_ = false, stopping_ = false;
+    int running_level_ = 0;  // the level of the job in flight
     std::atomic<bool> cancel_{false};
     std::thread thread_;  // last: starts after everything it uses exists
 };

@@ -38,14 +38,14 @@ TEST(RenderWorker, RendersTheJobAsRenderDoes) {
     EXPECT_FALSE(worker.busy());
 }
 
-TEST(RenderWorker, ANewJobCancelsTheOneInFlight) {
+TEST(RenderWorker, ACoarserJobCancelsTheFinerOneInFlight) {
     auto data = std::make_shared<const VolumeData>(make_sphere(96));
     Scene slow = small_scene(1500);
     slow.sampling.step = 0.05f;
     slow.sampling.interpolation = Interpolation::Cubic;
     std::atomic<int> finished{0};
     RenderWorker worker(1, [&] { ++finished; });
-    worker.submit({data, slow, 1, 0});
+    worker.submit({data, slow, 1, 3});
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     auto start = std::chrono::steady_clock::now();
     worker.submit({data, small_scene(8), 2, 0});
@@ -54,6 +54,27 @@ TEST(RenderWorker, ANewJobCancelsTheOneInFlight) {
     EXPECT_EQ(result->generation, 2u);  // the slow frame was dropped, not shown
     EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
     EXPECT_EQ(finished, 1);
+}
+
+TEST(RenderWorker, AJobOfTheSameLevelWaitsForTheOneInFlight) {
+    // While the user drags, every frame brings a new coarse job: each frame in flight
+    // finishes, the newest job waiting renders next, and the ones between are skipped.
+    auto data = std::make_shared<const VolumeData>(make_sphere(64));
+    Scene slow = small_scene(800);  // a few hundred milliseconds
+    slow.sampling.step = 0.1f;
+    slow.sampling.interpolation = Interpolation::Cubic;
+    std::atomic<int> finished{0};
+    RenderWorker worker(1, [&] { ++finished; });
+    worker.submit({data, slow, 1, 0});
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    worker.submit({data, small_scene(8), 2, 0});
+    worker.submit({data, small_scene(8), 3, 0});
+    for (int i = 0; i < 2000 && worker.busy(); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::optional<RenderResult> result = worker.take_result();
+    ASSERT_TRUE(result);
+    EXPECT_EQ(result->generation, 3u);
+    EXPECT_EQ(finished, 2);  // generation 1 finished, 2 was replaced before it started
 }
 
 }  // namespace
