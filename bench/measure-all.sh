@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Every measurement of docs/performance.md in one run, into OUT (default bench-out/):
+# VTK against volvis, an older volvis against this one (if BASELINE, a volvis executable,
+# is given) alternating case by case, 1 against 2 threads, the cost against image and
+# volume size, and the kernel benchmarks. Each file holds the raw output; the tables in
+# docs/performance.md are medians over its rounds.
+# Usage: bench/measure-all.sh [BASELINE [OUT]]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+volvis=${VOLVIS_BUILD:-build}/volvis
+benchmarks=${VOLVIS_BUILD:-build}/volvis_benchmarks
+baseline=${1:-}
+out=${2:-bench-out}
+rounds=${ROUNDS:-3}
+datasets=${VOLVIS_DATASETS:-../shared/datasets}
+mkdir -p "$out"
+{ date; uptime; } >"$out/machine.txt"
+
+for volume in ct-like-256 cthead; do
+  bench/vtk_compare --volvis "$volvis" --volume "$volume" --rounds "$rounds" --frames 3 \
+    --datasets "$datasets" --out "$out/vtk-$volume" >"$out/vtk-$volume.txt"
+done
+
+suite='(ct-like-256|cthead)/(composite|composite-phong|mip|iso)/(linear|cubic)/512'
+bench() { "$1" bench --frames 3 --datasets "$datasets" "${@:2}" | grep -v '^#'; }
+for _ in $(seq "$rounds"); do
+  if [ -n "$baseline" ]; then
+    echo "== baseline"
+    bench "$baseline" --filter "$suite"
+  fi
+  echo "== volvis"
+  bench "$volvis" --filter "$suite"
+done >"$out/suite.txt"
+
+for _ in $(seq "$rounds"); do
+  for threads in 1 2; do
+    echo "== threads $threads"
+    bench "$volvis" --threads "$threads" --filter 'ct-like-256/(composite|composite-phong|mip|iso)/linear/512'
+  done
+done >"$out/threads.txt"
+
+for _ in $(seq "$rounds"); do
+  bench "$volvis" --filter 'ct-like-256/(composite|composite-phong)/linear/(256|512|1024)|ct-like-(128|256|384|512)/(composite|mip)/linear/512'
+done >"$out/scaling.txt"
+
+"$benchmarks" --benchmark_min_time=0.2 >"$out/kernels.txt" 2>&1
+{ date; uptime; } >>"$out/machine.txt"
+echo "results in $out/"
