@@ -50,7 +50,6 @@ struct CellGrid {
     Vec3i dims{1, 1, 1};
     float size = 1.f;
 };
-constexpr int kMacro = 4;  // bricks per macro cell along each axis
 
 // Everything a frame needs that does not depend on the pixel, set up once.
 struct Frame {
@@ -75,13 +74,13 @@ struct Frame {
     std::vector<float> brick_max{};  // MIP: the brightest value each brick can hold
     // Isosurfaces: per brick -1 (wholly below the iso value), 1 (wholly above) or 0.
     std::vector<std::int8_t> iso_side{};
-    // The bricks as a cell grid, and the coarser grid of macro cells of kMacro^3 bricks
-    // that packets check before stepping over a brick: per macro cell the largest
-    // `visible` and `brick_max` of its bricks, and their common `iso_side` (0 if none).
-    CellGrid brick_grid{}, macro_grid{};
-    std::vector<std::uint8_t> macro_visible{};
-    std::vector<float> macro_max{};
-    std::vector<std::int8_t> macro_side{};
+    // The bricks as a cell grid, and per brick how far (in bricks, Chebyshev distance,
+    // capped) the nearest brick is that a packet may not step over: a visible one for
+    // compositing, one not wholly below or not wholly above the iso value for lanes
+    // below or above it. A lane at distance D crosses no such brick before it leaves
+    // the cube of bricks within D - 1 of its own.
+    CellGrid brick_grid{};
+    std::vector<std::uint8_t> clear_distance{}, below_distance{}, above_distance{};
     bool packet_offsets_fit = false;  // whether packets may trace this volume
 };
 
@@ -256,38 +255,27 @@ class Tracer {
     }
 
     // The sample after k at which the first of the `open` lanes, sample k of which lies
-    // at (x, y, z) in cell c, enters another cell.
-    int next_cell_sample(const Packet& p, const CellGrid& grid, int k, simd::Mask open,
-                         simd::Float x, simd::Float y, simd::Float z,
-                         const CellPosition& c) const {
+    // at (x, y, z) in brick b, leaves the cube of bricks within `radius` of b (a whole
+    // number per lane).
+    int next_brick_sample(const Packet& p, int k, simd::Mask open, simd::Float x,
+                          simd::Float y, simd::Float z, const CellPosition& b,
+                          simd::Float radius) const {
         using namespace simd;
+        const float size = f_.brick_grid.size;
         // Infinite along an axis the lane does not advance on.
-        auto before_face = [&grid](Float at, Float d, Int cell, Float samples_per_voxel) {
-            Float face = to_float(cell + select(d > 0.f, splat(1), splat(0))) * grid.size;
+        auto before_face = [&](Float at, Float d, Int brick, Float samples_per_voxel) {
+            Float face =
+                (to_float(brick) + select(d > 0.f, radius + 1.f, -radius)) * size;
             return select(d == 0.f, splat(kInfinity), (face - at) * samples_per_voxel);
         };
         // Negative counts (rounding put the sample beyond the face) are none.
-        Float before = min(min(before_face(x, p.dx, c.x, p.samples_x),
-                               before_face(y, p.dy, c.y, p.samples_y)),
-                           before_face(z, p.dz, c.z, p.samples_z));
+        Float before = min(min(before_face(x, p.dx, b.x, p.samples_x),
+                               before_face(y, p.dy, b.y, p.samples_y)),
+                           before_face(z, p.dz, b.z, p.samples_z));
         before = select(open & (before > 0.f), before, splat(kInfinity));
         float skip = min_lane(before);
         if (skip >= float(p.n_max - k)) return p.n_max;
         return k + std::max(1, int(std::ceil(skip)));
-    }
-
-    // Where the packet goes on from sample k, at (x, y, z), when the brick under every
-    // open lane is irrelevant to it: past the macro cell if each open lane's macro cell
-    // (its key in `macro`) is irrelevant too, else past the brick.
-    template <typename Key, typename Irrelevant>
-    int step_over(const Packet& p, int k, simd::Mask open, simd::Float x, simd::Float y,
-                  simd::Float z, const CellPosition& brick, const std::vector<Key>& macro,
-                  Irrelevant irrelevant) const {
-        CellPosition m = cell_position(f_.macro_grid, x, y, z);
-        simd::Float key = simd::load_lanes(macro.data(), cell_index(f_.macro_grid, m));
-        if (simd::none(open & ~irrelevant(key)))
-            return next_cell_sample(p, f_.macro_grid, k, open, x, y, z, m);
-        return next_cell_sample(p, f_.brick_grid, k, open, x, y, z, brick);
     }
 
     // MIP of a packet, front to back, until each lane reaches the volume's maximum. The
@@ -303,11 +291,10 @@ class Tracer {
             Float t = p.t0 + float(k) * f_.step, x, y, z;
             p.position(t, x, y, z);
             CellPosition brick = cell_position(f_.brick_grid, x, y, z);
-            auto dim = [&best](Float max) { return max <= best; };
-            Mask brighter = open & ~dim(load_lanes(f_.brick_max.data(),
-                                                   cell_index(f_.brick_grid, brick)));
+            Mask brighter = open & (load_lanes(f_.brick_max.data(),
+                                               cell_index(f_.brick_grid, brick)) > best);
             if (none(brighter)) {
-                k = step_over(p, k, open, x, y, z, brick, f_.macro_max, dim);
+                k = next_brick_sample(p, k, open, x, y, z, brick, splat(0.f));
                 continue;
             }
             Float v = filter_(x, y, z);
@@ -339,11 +326,11 @@ class Tracer {
             Float t = p.t0 + float(k) * f_.step, x, y, z;
             p.position(t, x, y, z);
             CellPosition brick = cell_position(f_.brick_grid, x, y, z);
-            auto clear = [](Float visible) { return visible == 0.f; };
-            Mask visible = open & ~clear(load_lanes(f_.visible.data(),
-                                                    cell_index(f_.brick_grid, brick)));
+            Float distance =
+                load_lanes(f_.clear_distance.data(), cell_index(f_.brick_grid, brick));
+            Mask visible = open & (distance == 0.f);
             if (none(visible)) {
-                k = step_over(p, k, open, x, y, z, brick, f_.macro_visible, clear);
+                k = next_brick_sample(p, k, open, x, y, z, brick, distance - 1.f);
                 continue;
             }
             Int i = f_.lut.index(filter_(x, y, z));
@@ -398,14 +385,16 @@ class Tracer {
             Float t = p.t0 + float(k) * f_.step, x, y, z;
             p.position(t, x, y, z);
             CellPosition brick = cell_position(f_.brick_grid, x, y, z);
-            auto on_this_side = [&](Float side) {
-                return (side != 0.f) & (~started | ((d_prev < 0.f) == (side < 0.f)));
-            };
-            Float side = load_lanes(f_.iso_side.data(), cell_index(f_.brick_grid, brick));
-            Mask same_side = on_this_side(side);
+            Int index = cell_index(f_.brick_grid, brick);
+            Float side = load_lanes(f_.iso_side.data(), index);
+            Mask same_side =
+                (side != 0.f) & (~started | ((d_prev < 0.f) == (side < 0.f)));
             if (none(open & ~same_side)) {
-                int next =
-                    step_over(p, k, open, x, y, z, brick, f_.macro_side, on_this_side);
+                // Every open lane is in a brick on its side, which is the brick's side.
+                Float distance =
+                    select(side < 0.f, load_lanes(f_.below_distance.data(), index),
+                           load_lanes(f_.above_distance.data(), index));
+                int next = next_brick_sample(p, k, open, x, y, z, brick, distance - 1.f);
                 t_prev = select(open, p.t0 + float(next - 1) * f_.step, t_prev);
                 d_prev = select(open, side, d_prev);
                 started |= open;
@@ -828,45 +817,52 @@ void classify_bricks(Frame& frame) {
     }
 }
 
-// Per macro cell, its bricks' keys combined by reduce(a, b).
-template <typename Key, typename Reduce>
-std::vector<Key> macro_keys(const Frame& frame, const std::vector<Key>& keys,
-                            Reduce reduce) {
-    const Vec3i bricks = frame.brick_grid.dims, macros = frame.macro_grid.dims;
-    std::vector<Key> combined(std::size_t(macros.x) * macros.y * macros.z);
-    std::vector<bool> seen(combined.size());
-    for (int bz = 0; bz < bricks.z; ++bz)
-        for (int by = 0; by < bricks.y; ++by)
-            for (int bx = 0; bx < bricks.x; ++bx) {
-                Key key = keys[std::size_t(frame.grid->index(bx, by, bz))];
-                std::size_t m = std::size_t(bx / kMacro) +
-                                std::size_t(macros.x) *
-                                    (std::size_t(by / kMacro) +
-                                     std::size_t(macros.y) * std::size_t(bz / kMacro));
-                combined[m] = seen[m] ? reduce(combined[m], key) : key;
-                seen[m] = true;
+// Per brick of `bricks`, the Chebyshev distance in bricks to the nearest brick where
+// `stop` holds, capped at kFarthest: in three passes, one per axis, each taking the
+// smallest max(|i - j|, distance so far at j) along its lines.
+std::vector<std::uint8_t> brick_distances(Vec3i bricks, const std::vector<bool>& stop) {
+    constexpr int kFarthest = 16;
+    std::vector<std::uint8_t> distance(stop.size());
+    for (std::size_t b = 0; b < stop.size(); ++b) distance[b] = stop[b] ? 0 : kFarthest;
+    const std::ptrdiff_t stride[3] = {1, bricks.x, std::ptrdiff_t(bricks.x) * bricks.y};
+    std::vector<std::uint8_t> line;
+    for (int axis = 0; axis < 3; ++axis) {
+        const int n = bricks[axis], u = (axis + 1) % 3, v = (axis + 2) % 3;
+        line.resize(std::size_t(n));
+        for (int j = 0; j < bricks[v]; ++j)
+            for (int i = 0; i < bricks[u]; ++i) {
+                std::uint8_t* first = distance.data() + i * stride[u] + j * stride[v];
+                for (int c = 0; c < n; ++c)
+                    line[std::size_t(c)] = first[c * stride[axis]];
+                for (int c = 0; c < n; ++c) {
+                    int nearest = line[std::size_t(c)];
+                    for (int o = std::max(0, c - nearest + 1);
+                         o < std::min(n, c + nearest); ++o)
+                        nearest = std::min(nearest, std::max(std::abs(o - c),
+                                                             int(line[std::size_t(o)])));
+                    first[c * stride[axis]] = std::uint8_t(nearest);
+                }
             }
-    return combined;
+    }
+    return distance;
 }
 
-// The brick and macro cell grids, and the macro cells' keys for the frame's mode.
-void build_cell_grids(Frame& frame) {
+// The brick grid and the distance fields of the frame's mode.
+void build_brick_distances(Frame& frame) {
     const Vec3i bricks = frame.grid->bricks();
-    constexpr int kBrick = MinMaxGrid::kBrick;
-    frame.brick_grid = {bricks, float(kBrick)};
-    frame.macro_grid = {
-        {(bricks.x + kMacro - 1) / kMacro, (bricks.y + kMacro - 1) / kMacro,
-         (bricks.z + kMacro - 1) / kMacro},
-        float(kBrick * kMacro)};
-    auto larger = [](auto a, auto b) { return std::max(a, b); };
-    if (!frame.visible.empty())
-        frame.macro_visible = macro_keys(frame, frame.visible, larger);
-    if (!frame.brick_max.empty())
-        frame.macro_max = macro_keys(frame, frame.brick_max, larger);
-    if (!frame.iso_side.empty())
-        frame.macro_side = macro_keys(
-            frame, frame.iso_side,
-            [](std::int8_t a, std::int8_t b) { return a == b ? a : std::int8_t(0); });
+    frame.brick_grid = {bricks, float(MinMaxGrid::kBrick)};
+    const std::size_t count = std::size_t(frame.grid->brick_count());
+    std::vector<bool> stop(count);
+    if (!frame.visible.empty()) {
+        for (std::size_t b = 0; b < count; ++b) stop[b] = frame.visible[b] != 0;
+        frame.clear_distance = brick_distances(bricks, stop);
+    }
+    if (!frame.iso_side.empty()) {
+        for (std::size_t b = 0; b < count; ++b) stop[b] = frame.iso_side[b] != -1;
+        frame.below_distance = brick_distances(bricks, stop);
+        for (std::size_t b = 0; b < count; ++b) stop[b] = frame.iso_side[b] != 1;
+        frame.above_distance = brick_distances(bricks, stop);
+    }
 }
 
 bool mode_uses_gradients(const Scene& scene) {
@@ -941,7 +937,7 @@ Image render(const VolumeData& data, const Scene& input, const RenderOptions& op
     if (scene.sampling.interpolation == Interpolation::Cubic)
         frame.overshoot = cubic_overshoot(scene.sampling.cubic_a);
     classify_bricks(frame);
-    build_cell_grids(frame);
+    build_brick_distances(frame);
     frame.packet_offsets_fit = packet_offsets_fit(volume.dims());
 
     Image image(scene.image.width, scene.image.height, options.depth);
