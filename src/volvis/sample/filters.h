@@ -48,6 +48,19 @@ class NearestFilter {
         return float(data_[grid_.offset(x, y, z)]);
     }
 
+    // Sixteen samples at once, each the value the scalar call gives: on the clamped
+    // position, rounding half up is what lround does for it.
+    simd::Float operator()(simd::Float x, simd::Float y, simd::Float z) const {
+        auto voxel = [&](simd::Float p, int axis) {
+            simd::Float clamped = simd::min(simd::max(p, simd::splat(0.f)),
+                                            simd::splat(float(grid_.dims[axis] - 1)));
+            return simd::to_int(clamped + 0.5f);
+        };
+        simd::Int offset = voxel(x, 0) + voxel(y, 1) * std::int32_t(grid_.stride_y) +
+                           voxel(z, 2) * std::int32_t(grid_.stride_z);
+        return simd::load_lanes(data_, offset);
+    }
+
   private:
     const T* data_;
     Grid grid_;
