@@ -254,13 +254,28 @@ class Tracer {
         return c.x + grid.dims.x * (c.y + grid.dims.y * c.z);
     }
 
+    // Sample k of every lane of a packet: its distance along the ray, position and brick.
+    struct PacketSample {
+        simd::Float t, x, y, z;
+        CellPosition brick;
+        simd::Int brick_index;
+    };
+    PacketSample sample_at(const Packet& p, int k) const {
+        PacketSample s;
+        s.t = p.t0 + float(k) * f_.step;
+        p.position(s.t, s.x, s.y, s.z);
+        s.brick = cell_position(f_.brick_grid, s.x, s.y, s.z);
+        s.brick_index = cell_index(f_.brick_grid, s.brick);
+        return s;
+    }
+
     // The sample after k at which the first of the `open` lanes, sample k of which lies
-    // at (x, y, z) in brick b, leaves the cube of bricks within `radius` of b (a whole
-    // number per lane).
-    int next_brick_sample(const Packet& p, int k, simd::Mask open, simd::Float x,
-                          simd::Float y, simd::Float z, const CellPosition& b,
+    // in brick b, leaves the cube of bricks within `radius` of b (a whole number per
+    // lane).
+    int next_brick_sample(const Packet& p, int k, simd::Mask open, const PacketSample& s,
                           simd::Float radius) const {
         using namespace simd;
+        const CellPosition& b = s.brick;
         const float size = f_.brick_grid.size;
         // Infinite along an axis the lane does not advance on.
         auto before_face = [&](Float at, Float d, Int brick, Float samples_per_voxel) {
@@ -269,9 +284,9 @@ class Tracer {
             return select(d == 0.f, splat(kInfinity), (face - at) * samples_per_voxel);
         };
         // Negative counts (rounding put the sample beyond the face) are none.
-        Float before = min(min(before_face(x, p.dx, b.x, p.samples_x),
-                               before_face(y, p.dy, b.y, p.samples_y)),
-                           before_face(z, p.dz, b.z, p.samples_z));
+        Float before = min(min(before_face(s.x, p.dx, b.x, p.samples_x),
+                               before_face(s.y, p.dy, b.y, p.samples_y)),
+                           before_face(s.z, p.dz, b.z, p.samples_z));
         before = select(open & (before > 0.f), before, splat(kInfinity));
         float skip = min_lane(before);
         if (skip >= float(p.n_max - k)) return p.n_max;
@@ -288,19 +303,17 @@ class Tracer {
         for (int k = 0; k < p.n_max;) {
             Mask open = (splat(k) < p.n) & (best < top);
             if (none(open)) break;
-            Float t = p.t0 + float(k) * f_.step, x, y, z;
-            p.position(t, x, y, z);
-            CellPosition brick = cell_position(f_.brick_grid, x, y, z);
-            Mask brighter = open & (load_lanes(f_.brick_max.data(),
-                                               cell_index(f_.brick_grid, brick)) > best);
+            PacketSample s = sample_at(p, k);
+            Mask brighter =
+                open & (load_lanes(f_.brick_max.data(), s.brick_index) > best);
             if (none(brighter)) {
-                k = next_brick_sample(p, k, open, x, y, z, brick, splat(0.f));
+                k = next_brick_sample(p, k, open, s, splat(0.f));
                 continue;
             }
-            Float v = filter_(x, y, z);
+            Float v = filter_(s.x, s.y, s.z);
             Mask better = open & (v > best);
             best = select(better, v, best);
-            t_best = select(better, t, t_best);
+            t_best = select(better, s.t, t_best);
             taken -= brighter;  // a set lane is -1
             ++k;
         }
@@ -313,7 +326,8 @@ class Tracer {
     }
 
     // Front-to-back compositing of a packet. Where no open lane lies in a brick that the
-    // transfer function leaves visible, the packet steps to the next brick.
+    // transfer function leaves visible, the packet steps out of the clear cube of bricks
+    // around them.
     template <bool kUsesGradient>
     void composite(const Packet& p, Pixel out[], RenderStats& stats) const {
         using namespace simd;
@@ -323,17 +337,14 @@ class Tracer {
         for (int k = 0; k < p.n_max;) {
             Mask open = (splat(k) < p.n) & (a < threshold);
             if (none(open)) break;
-            Float t = p.t0 + float(k) * f_.step, x, y, z;
-            p.position(t, x, y, z);
-            CellPosition brick = cell_position(f_.brick_grid, x, y, z);
-            Float distance =
-                load_lanes(f_.clear_distance.data(), cell_index(f_.brick_grid, brick));
+            PacketSample s = sample_at(p, k);
+            Float distance = load_lanes(f_.clear_distance.data(), s.brick_index);
             Mask visible = open & (distance == 0.f);
             if (none(visible)) {
-                k = next_brick_sample(p, k, open, x, y, z, brick, distance - 1.f);
+                k = next_brick_sample(p, k, open, s, distance - 1.f);
                 continue;
             }
-            Int i = f_.lut.index(filter_(x, y, z));
+            Int i = f_.lut.index(filter_(s.x, s.y, s.z));
             Float alpha = f_.lut.corrected_alpha(i);
             Mask take = open & (alpha > 0.f);
             Float cr = f_.lut.channel(i, 0), cg = f_.lut.channel(i, 1),
@@ -341,15 +352,15 @@ class Tracer {
             if constexpr (kUsesGradient) {
                 if (shades_packets()) {
                     simd::Vec3 color{cr, cg, cb};
-                    shade(f_.scene.shading, color, f_.gradients->interpolate(x, y, z),
-                          p.to_eye);
+                    shade(f_.scene.shading, color,
+                          f_.gradients->interpolate(s.x, s.y, s.z), p.to_eye);
                     cr = color.x, cg = color.y, cb = color.z;
                 } else {
                     for (int lane = 0; lane < kLanes; ++lane) {
                         if (!take[lane]) continue;
                         Rgb color;
                         float lane_alpha = alpha[lane];
-                        shade_sample({x[lane], y[lane], z[lane]}, i[lane],
+                        shade_sample({s.x[lane], s.y[lane], s.z[lane]}, i[lane],
                                      p.segment[lane].to_eye, color, lane_alpha);
                         cr[lane] = color.r, cg[lane] = color.g, cb[lane] = color.b;
                         alpha[lane] = lane_alpha;
@@ -357,7 +368,7 @@ class Tracer {
                 }
             }
             Float w = select(take, (1.f - a) * alpha, splat(0.f));
-            depth = select(take & (a == 0.f), t, depth);
+            depth = select(take & (a == 0.f), s.t, depth);
             r += w * cr, g += w * cg, b += w * cb, a += w;
             taken -= visible;
             ++k;
@@ -382,35 +393,32 @@ class Tracer {
         for (int k = 0; k < p.n_max;) {
             Mask open = (splat(k) < p.n) & ~found;
             if (none(open)) break;
-            Float t = p.t0 + float(k) * f_.step, x, y, z;
-            p.position(t, x, y, z);
-            CellPosition brick = cell_position(f_.brick_grid, x, y, z);
-            Int index = cell_index(f_.brick_grid, brick);
-            Float side = load_lanes(f_.iso_side.data(), index);
+            PacketSample s = sample_at(p, k);
+            Float side = load_lanes(f_.iso_side.data(), s.brick_index);
             Mask same_side =
                 (side != 0.f) & (~started | ((d_prev < 0.f) == (side < 0.f)));
             if (none(open & ~same_side)) {
                 // Every open lane is in a brick on its side, which is the brick's side.
-                Float distance =
-                    select(side < 0.f, load_lanes(f_.below_distance.data(), index),
-                           load_lanes(f_.above_distance.data(), index));
-                int next = next_brick_sample(p, k, open, x, y, z, brick, distance - 1.f);
+                Float distance = select(
+                    side < 0.f, load_lanes(f_.below_distance.data(), s.brick_index),
+                    load_lanes(f_.above_distance.data(), s.brick_index));
+                int next = next_brick_sample(p, k, open, s, distance - 1.f);
                 t_prev = select(open, p.t0 + float(next - 1) * f_.step, t_prev);
                 d_prev = select(open, side, d_prev);
                 started |= open;
                 k = next;
                 continue;
             }
-            Float d = filter_(x, y, z) - iso;
+            Float d = filter_(s.x, s.y, s.z) - iso;
             taken -= open & ~same_side;
             Mask exact = open & (d == 0.f);
             Mask crossed = open & started & ((d < 0.f) != (d_prev < 0.f)) & ~exact;
-            lo = select(exact, t, select(crossed, t_prev, lo));
+            lo = select(exact, s.t, select(crossed, t_prev, lo));
             d_lo = select(crossed, d_prev, d_lo);
-            hi = select(exact | crossed, t, hi);
+            hi = select(exact | crossed, s.t, hi);
             found |= exact | crossed;
             started |= open;
-            t_prev = select(open, t, t_prev);
+            t_prev = select(open, s.t, t_prev);
             d_prev = select(open, d, d_prev);
             ++k;
         }
