@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libgdcm-dev libnifti2-dev libtiff-dev
   libimgui-dev libglfw3-dev libgl-dev xvfb xauth libgl1-mesa-dri
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()
