@@ -15,6 +15,11 @@ option(VOLVIS_WERROR "Treat warnings as errors" OFF)
 option(VOLVIS_FUZZ "Build the libFuzzer targets of fuzz/ (needs clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # The 16-lane vectors of src/volvis/util/simd.h are passed by value inside VolVis only;
+  # without -march=native GCC notes that their ABI differs from an AVX-512 build's.
+  add_compile_options(-Wno-psabi)
+endif()
 if(VOLVIS_WERROR)
   add_compile_options(-Werror)
 endif()
