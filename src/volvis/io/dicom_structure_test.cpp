@@ -164,8 +164,9 @@ TEST(DicomStructure, ReadsTheSpacingAndRescaleOfTheSharedFunctionalGroups) {
         return e.header(sequence, "SQ", kUndefined) + e.item(kItem, kUndefined) +
                content + e.item(kItemEnd, 0) + e.item(kSequenceEnd, 0);
     };
-    std::string measures = item_of(0x00289110, e.element(0x00280030, "DS", "0.25\\0.500") +
-                                                   e.element(0x00180050, "DS", "3 "));
+    std::string measures =
+        item_of(0x00289110, e.element(0x00280030, "DS", "0.25\\0.500") +
+                                e.element(0x00180050, "DS", "3 "));
     std::string values = item_of(0x00289145, e.element(0x00281052, "DS", "-1024 ") +
                                                  e.element(0x00281053, "DS", "2 "));
     std::string file = meta_information(kExplicitLittle) +
