@@ -49,7 +49,7 @@ std::string file_name(const std::string& path) {
     return fs::path(path).filename().string();
 }
 
-// The numbers of a multi-valued decimal string such as "-125.0\\-125.0\\37.5".
+// The numbers of a multi-valued decimal string such as "-125.0\-125.0\37.5".
 std::vector<double> numbers(const std::string& text) {
     std::vector<double> result;
     for (const char* at = text.c_str(); *at;) {
