@@ -355,8 +355,9 @@ TEST(Dicom, ReadsAMultiFrameFileWithFunctionalGroups) {
 TEST(Dicom, ACorruptCompressedSliceIsAnErrorNotTheEndOfTheProgram) {
     ScratchDir dir;
     std::string slice = dir.file("slice.dcm");
-    std::filesystem::copy_file(
-        VOLVIS_SOURCE_DIR "/fuzz/regressions/dicom-jpeg-stream-with-a-warning.dcm", slice);
+    std::filesystem::copy_file(VOLVIS_SOURCE_DIR
+                               "/fuzz/regressions/dicom-jpeg-stream-with-a-warning.dcm",
+                               slice);
     expect_error(slice, {}, slice + ": cannot decode the compressed pixel data");
 }
 
