@@ -732,11 +732,14 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
                       : int(std::max(1u, std::thread::hardware_concurrency()));
     threads = std::min(threads, tile_count);
     std::vector<RenderStats> per_thread(threads);
-    auto work = [&](RenderStats& stats) {
+    auto work = [&](RenderStats& result) {
+        // Counted on the worker's own stack: the per-thread results share a cache line,
+        // and counting into them directly costs the two cores a third of their speed.
+        RenderStats stats;
         for (int tile; (tile = next_tile++) < tile_count;) {
             if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
                 stats.cancelled = true;
-                return;
+                break;
             }
             int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
             int x1 = std::min(x0 + kTileSize, image.width());
@@ -747,6 +750,7 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
                     tracer.trace_block(x, y, std::min(x + kBlock, x1),
                                        std::min(y + kBlock, y1), image, stats);
         }
+        result = stats;
     };
     std::vector<std::thread> workers;
     for (int t = 1; t < threads; ++t) workers.emplace_back(work, std::ref(per_thread[t]));
