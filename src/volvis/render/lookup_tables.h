@@ -53,14 +53,11 @@ class LookupTable1D {
         : lo_(lo),
           scale_(hi > lo ? float(kSize - 1) / (hi - lo) : 0.f),
           entries_(tf.lookup_table(lo, hi, kSize)),
-          corrected_(kSize) {
-        for (int i = 0; i < kSize; ++i)
-            corrected_[i] = correct_opacity(entries_[i].a, step);
+          corrected_(entries_) {
+        for (Rgba& c : corrected_) c.a = correct_opacity(c.a, step);
     }
 
-    int index(float value) const {
-        return nearest_entry((value - lo_) * scale_, kSize);
-    }
+    int index(float value) const { return nearest_entry((value - lo_) * scale_, kSize); }
     // index() on each lane: clamping before the conversion keeps it defined for NaN and
     // the infinities, which take the first and last entry as in nearest_entry().
     simd::Int index(simd::Float value) const {
@@ -72,20 +69,18 @@ class LookupTable1D {
     // The colour with opacity per reference step, for code that modulates opacity before
     // correcting it.
     const Rgba& entry(int i) const { return entries_[i]; }
-    float corrected_alpha(int i) const { return corrected_[i]; }
-    simd::Float corrected_alpha(simd::Int i) const {
-        return simd::load_lanes(corrected_.data(), i);
-    }
-    // One colour channel (0 red, 1 green, 2 blue) of the entries i.
-    simd::Float channel(simd::Int i, int c) const {
+    float corrected_alpha(int i) const { return corrected_[i].a; }
+    // The entries i with corrected opacity: red, green, blue and opacity in channel[0]
+    // to channel[3].
+    void corrected_entries(simd::Int i, simd::Float channel[4]) const {
         static_assert(sizeof(Rgba) == 4 * sizeof(float));
-        return simd::load_lanes(&entries_.data()->r + c, i * 4);
+        simd::load_lane_quads(&corrected_.data()->r, i * 4, channel);
     }
 
   private:
     float lo_ = 0.f, scale_ = 0.f;
     std::vector<Rgba> entries_;
-    std::vector<float> corrected_;
+    std::vector<Rgba> corrected_;  // the entries with opacity corrected for the step
 };
 
 // The 2D transfer function over [lo, hi] x [0, max_gradient], nearest-entry lookup.

@@ -345,10 +345,10 @@ class Tracer {
                 continue;
             }
             Int i = f_.lut.index(filter_(s.x, s.y, s.z));
-            Float alpha = f_.lut.corrected_alpha(i);
+            Float entry[4];
+            f_.lut.corrected_entries(i, entry);
+            Float cr = entry[0], cg = entry[1], cb = entry[2], alpha = entry[3];
             Mask take = open & (alpha > 0.f);
-            Float cr = f_.lut.channel(i, 0), cg = f_.lut.channel(i, 1),
-                  cb = f_.lut.channel(i, 2);
             if constexpr (kUsesGradient) {
                 if (shades_packets()) {
                     simd::Vec3 color{cr, cg, cb};

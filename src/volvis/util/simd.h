@@ -169,8 +169,74 @@ inline void load_lane_pairs(const T* base, Int offset, Float& first, Float& seco
     }
 }
 
-// Four consecutive voxels as floats: one row of a tri-cubic footprint.
+// Four floats: one row of a tri-cubic footprint, one gradient, one table entry.
 typedef float Float4 __attribute__((vector_size(4 * sizeof(float))));
+
+// The lanes of a and b, numbered 0 to 2 kLanes - 1, picked by the indices I.
+template <int... I>
+inline Float shuffle(Float a, Float b) {
+    static_assert(sizeof...(I) == kLanes);
+#if defined(__clang__)
+    return __builtin_shufflevector(a, b, I...);
+#else
+    return __builtin_shuffle(a, b, Int{I...});
+#endif
+}
+
+// Sixteen rows of four floats, rows[i] the four values of lane i, as four vectors: lane i
+// of column[c] holds rows[i][c]. `quads` holds the rows in lane order, four per vector.
+inline void transpose_rows(const Float quads[4], Float column[4]) {
+    // First the two columns of a half of the lanes (x0..x7 y0..y7, and z, w), then the
+    // halves joined.
+    auto pick_even = [](Float a, Float b) {
+        return shuffle<0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29>(a, b);
+    };
+    auto pick_odd = [](Float a, Float b) {
+        return shuffle<2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31>(a, b);
+    };
+    Float xy_lo = pick_even(quads[0], quads[1]), zw_lo = pick_odd(quads[0], quads[1]);
+    Float xy_hi = pick_even(quads[2], quads[3]), zw_hi = pick_odd(quads[2], quads[3]);
+    auto low_halves = [](Float a, Float b) {
+        return shuffle<0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23>(a, b);
+    };
+    auto high_halves = [](Float a, Float b) {
+        return shuffle<8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31>(a,
+                                                                                     b);
+    };
+    column[0] = low_halves(xy_lo, xy_hi), column[1] = high_halves(xy_lo, xy_hi);
+    column[2] = low_halves(zw_lo, zw_hi), column[3] = high_halves(zw_lo, zw_hi);
+}
+inline void transpose_rows(const Float4 rows[kLanes], Float column[4]) {
+    Float quads[4];
+    std::memcpy(quads, rows, sizeof quads);
+    transpose_rows(quads, column);
+}
+
+// Lane i of column[c] holds base[offset[i] + c]: four neighbouring floats (a table
+// entry's four channels) per lane with one load each.
+inline void load_lane_quads(const float* base, Int offset, Float column[4]) {
+    alignas(sizeof(Int)) std::int32_t at[kLanes];
+    std::memcpy(at, &offset, sizeof at);
+    Float quads[4];
+#if defined(__AVX512F__)
+    // Inserted into the vectors in registers: rows stored to memory and read back as
+    // whole vectors would wait for the stores to retire.
+    for (int q = 0; q < 4; ++q) {
+        __m512 v = _mm512_castps128_ps512(_mm_loadu_ps(base + at[4 * q]));
+        v = _mm512_insertf32x4(v, _mm_loadu_ps(base + at[4 * q + 1]), 1);
+        v = _mm512_insertf32x4(v, _mm_loadu_ps(base + at[4 * q + 2]), 2);
+        v = _mm512_insertf32x4(v, _mm_loadu_ps(base + at[4 * q + 3]), 3);
+        quads[q] = Float(v);
+    }
+#else
+    for (int i = 0; i < kLanes; ++i)
+        std::memcpy(reinterpret_cast<float*>(quads) + 4 * i, base + at[i],
+                    4 * sizeof(float));
+#endif
+    transpose_rows(quads, column);
+}
+
+// Four consecutive voxels as floats.
 template <typename T>
 inline Float4 load4(const T* p) {
 #if defined(__SSE4_1__)
