@@ -351,10 +351,12 @@ class Tracer {
             Mask take = open & (alpha > 0.f);
             if constexpr (kUsesGradient) {
                 if (shades_packets()) {
-                    simd::Vec3 color{cr, cg, cb};
-                    shade(f_.scene.shading, color,
-                          f_.gradients->interpolate(s.x, s.y, s.z), p.to_eye);
-                    cr = color.x, cg = color.y, cb = color.z;
+                    if (any(take)) {
+                        simd::Vec3 color{cr, cg, cb};
+                        shade(f_.scene.shading, color,
+                              f_.gradients->interpolate(s.x, s.y, s.z, take), p.to_eye);
+                        cr = color.x, cg = color.y, cb = color.z;
+                    }
                 } else {
                     for (int lane = 0; lane < kLanes; ++lane) {
                         if (!take[lane]) continue;

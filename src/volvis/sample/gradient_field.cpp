@@ -1,7 +1,9 @@
 #include "volvis/sample/gradient_field.h"
 
 #include <algorithm>
+#include <cstring>
 #include <thread>
+#include <type_traits>
 
 namespace volvis {
 
@@ -34,7 +36,9 @@ void compute_gradients(const Volume& volume, std::vector<Vec3f>& out, int z_begi
 }  // namespace
 
 GradientField::GradientField(const Volume& volume)
-    : dims_(volume.dims()), gradients_(volume.voxel_count()) {
+    : dims_(volume.dims()), gradients_(volume.voxel_count() + 1) {
+    const std::ptrdiff_t stride[3] = {1, dims_.x, std::ptrdiff_t(dims_.x) * dims_.y};
+    for (int a = 0; a < 3; ++a) step_[a] = dims_[a] > 1 ? stride[a] : 0;
     // Slabs of z planes on all cores: this runs once per volume but on large volumes it
     // is the longest part of loading.
     unsigned threads = std::max(1u, std::thread::hardware_concurrency());
@@ -54,57 +58,56 @@ GradientField::GradientField(const Volume& volume)
     max_magnitude_ = std::sqrt(max_squared);
 }
 
-Vec3f GradientField::interpolate(Vec3f p) const {
-    int cell[3];
-    float f[3];
-    std::ptrdiff_t step[3];
-    const std::ptrdiff_t stride[3] = {1, dims_.x, std::ptrdiff_t(dims_.x) * dims_.y};
-    for (int a = 0; a < 3; ++a) {
-        float clamped = std::clamp(p[a], 0.f, float(dims_[a] - 1));
-        cell[a] = std::min(int(clamped), std::max(dims_[a] - 2, 0));
-        f[a] = clamped - float(cell[a]);
-        step[a] = dims_[a] > 1 ? stride[a] : 0;
+template <typename F, typename I>
+F GradientField::split(F p, int axis, I& cell) const {
+    F clamped = simd::min(simd::max(p, F{} + 0.f), F{} + float(dims_[axis] - 1));
+    const int last = std::max(dims_[axis] - 2, 0);
+    if constexpr (std::is_same_v<F, float>) {
+        cell = std::min(int(clamped), last);
+        return clamped - float(cell);
+    } else {
+        cell = simd::min(simd::to_int(clamped), simd::splat(last));
+        return clamped - simd::to_float(cell);
     }
-    const Vec3f* c =
-        gradients_.data() + cell[0] + stride[1] * cell[1] + stride[2] * cell[2];
-    auto lerp = [](Vec3f a, Vec3f b, float t) { return a + (b - a) * t; };
-    Vec3f c00 = lerp(c[0], c[step[0]], f[0]);
-    Vec3f c10 = lerp(c[step[1]], c[step[1] + step[0]], f[0]);
-    Vec3f c01 = lerp(c[step[2]], c[step[2] + step[0]], f[0]);
-    Vec3f c11 = lerp(c[step[2] + step[1]], c[step[2] + step[1] + step[0]], f[0]);
-    return lerp(lerp(c00, c10, f[1]), lerp(c01, c11, f[1]), f[2]);
 }
 
-simd::Vec3 GradientField::interpolate(simd::Float x, simd::Float y, simd::Float z) const {
+simd::Float4 GradientField::interpolate_cell(std::ptrdiff_t corner, float fx, float fy,
+                                             float fz) const {
+    const float* c = &gradients_[std::size_t(corner)].x;
+    auto at = [c](std::ptrdiff_t voxel) {
+        simd::Float4 g;
+        std::memcpy(&g, c + 3 * voxel, sizeof g);
+        return g;
+    };
+    auto lerp = [](simd::Float4 a, simd::Float4 b, float t) { return a + t * (b - a); };
+    const std::ptrdiff_t dx = step_[0], dy = step_[1], dz = step_[2];
+    simd::Float4 c00 = lerp(at(0), at(dx), fx), c10 = lerp(at(dy), at(dy + dx), fx);
+    simd::Float4 c01 = lerp(at(dz), at(dz + dx), fx),
+                 c11 = lerp(at(dz + dy), at(dz + dy + dx), fx);
+    return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
+}
+
+Vec3f GradientField::interpolate(Vec3f p) const {
+    int cx, cy, cz;
+    float fx = split(p.x, 0, cx), fy = split(p.y, 1, cy), fz = split(p.z, 2, cz);
+    simd::Float4 g = interpolate_cell(
+        cx + std::ptrdiff_t(dims_.x) * (cy + std::ptrdiff_t(dims_.y) * cz), fx, fy, fz);
+    return {g[0], g[1], g[2]};
+}
+
+simd::Vec3 GradientField::interpolate(simd::Float x, simd::Float y, simd::Float z,
+                                      simd::Mask active) const {
     using namespace simd;
-    const std::int32_t stride[3] = {1, dims_.x, dims_.x * dims_.y};
-    Int cell[3];
-    Float f[3];
-    std::int32_t step[3];
-    const Float p[3] = {x, y, z};
-    for (int a = 0; a < 3; ++a) {
-        Float clamped = min(max(p[a], splat(0.f)), splat(float(dims_[a] - 1)));
-        cell[a] = min(to_int(clamped), splat(std::max(dims_[a] - 2, 0)));
-        f[a] = clamped - to_float(cell[a]);
-        step[a] = dims_[a] > 1 ? stride[a] : 0;
-    }
-    // Offsets in floats: three per voxel.
-    const Int corner = (cell[0] + cell[1] * stride[1] + cell[2] * stride[2]) * 3;
-    const float* components = &gradients_.data()->x;
-    auto lerp = [](Float a, Float b, Float t) { return a + t * (b - a); };
-    simd::Vec3 g;
-    Float* out[3] = {&g.x, &g.y, &g.z};
-    for (int c = 0; c < 3; ++c) {
-        auto at = [&](std::int32_t d) {
-            return load_lanes(components + c, corner + d * 3);
-        };
-        Float c00 = lerp(at(0), at(step[0]), f[0]);
-        Float c10 = lerp(at(step[1]), at(step[1] + step[0]), f[0]);
-        Float c01 = lerp(at(step[2]), at(step[2] + step[0]), f[0]);
-        Float c11 = lerp(at(step[2] + step[1]), at(step[2] + step[1] + step[0]), f[0]);
-        *out[c] = lerp(lerp(c00, c10, f[1]), lerp(c01, c11, f[1]), f[2]);
-    }
-    return g;
+    Int cx, cy, cz;
+    Float fx = split(x, 0, cx), fy = split(y, 1, cy), fz = split(z, 2, cz);
+    const Int corner = cx + cy * dims_.x + cz * (dims_.x * dims_.y);
+    // Lane by lane, only where active: the per-lane work is a few vector instructions.
+    alignas(sizeof(Float)) Float4 rows[kLanes];
+    for (int i = 0; i < kLanes; ++i)
+        rows[i] = active[i] ? interpolate_cell(corner[i], fx[i], fy[i], fz[i]) : Float4{};
+    Float column[4];
+    transpose_rows(rows, column);
+    return {column[0], column[1], column[2]};
 }
 
 static_assert(sizeof(Vec3f) == 3 * sizeof(float), "gradients are read as float triples");

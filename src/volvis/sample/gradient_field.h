@@ -18,7 +18,6 @@ class GradientField {
     explicit GradientField(const Volume& volume);
 
     Vec3i dims() const { return dims_; }
-    const Vec3f* data() const { return gradients_.data(); }
     Vec3f at(int x, int y, int z) const {
         return gradients_[std::size_t(x) +
                           std::size_t(dims_.x) *
@@ -31,11 +30,26 @@ class GradientField {
     // Tri-linear interpolation of the voxel gradients at index-space position p (clamped
     // to the volume, as the scalar filters are).
     Vec3f interpolate(Vec3f p) const;
-    // The same at sixteen positions: lane i of the result at (x[i], y[i], z[i]).
-    simd::Vec3 interpolate(simd::Float x, simd::Float y, simd::Float z) const;
+    // The same at sixteen positions: lane i of the result at (x[i], y[i], z[i]) where
+    // `active` is set, 0 elsewhere.
+    simd::Vec3 interpolate(simd::Float x, simd::Float y, simd::Float z,
+                           simd::Mask active) const;
 
   private:
+    // The cell of p (clamped to the volume, its upper corner always inside) and the
+    // fractions of p within it, along one axis.
+    template <typename F, typename I>
+    F split(F p, int axis, I& cell) const;
+    // The interpolation within the cell whose lower corner is voxel `corner`, as four
+    // floats (x, y, z, and one to ignore): each voxel's gradient is one 16-byte load.
+    simd::Float4 interpolate_cell(std::ptrdiff_t corner, float fx, float fy,
+                                  float fz) const;
+
     Vec3i dims_{0, 0, 0};
+    std::ptrdiff_t
+        step_[3]{};  // from a voxel to its neighbour along each axis (0 if none)
+    // One gradient per voxel, and a zero one after the last so that the 16-byte load of
+    // the last voxel stays inside.
     std::vector<Vec3f> gradients_;
     float max_magnitude_ = 0.f;
 };

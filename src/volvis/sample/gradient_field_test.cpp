@@ -49,5 +49,58 @@ TEST(GradientField, CentralDifferencesInsideOneSidedAtTheBorder) {
     EXPECT_FLOAT_EQ(field.interpolate({2.5f, 0.f, 0.f}).x, 5.f);
 }
 
+// v = x^2 y + y z^2 - 3 x z: its central differences vary from voxel to voxel, so the
+// interpolation between them is not trivially exact.
+Volume curved_volume(Vec3i dims) {
+    Volume v(dims, VoxelType::Float32);
+    for (int z = 0; z < dims.z; ++z)
+        for (int y = 0; y < dims.y; ++y)
+            for (int x = 0; x < dims.x; ++x)
+                v.data<float>()[v.index(x, y, z)] =
+                    float(x * x * y + y * z * z - 3 * x * z);
+    v.update_range();
+    return v;
+}
+
+TEST(GradientField, InterpolatesTriLinearlyBetweenTheVoxelGradients) {
+    GradientField field(curved_volume({5, 6, 4}));
+    Vec3f p{1.25f, 3.5f, 2.75f};
+    auto lerp = [](Vec3f a, Vec3f b, float t) { return a + (b - a) * t; };
+    Vec3f c00 = lerp(field.at(1, 3, 2), field.at(2, 3, 2), 0.25f);
+    Vec3f c10 = lerp(field.at(1, 4, 2), field.at(2, 4, 2), 0.25f);
+    Vec3f c01 = lerp(field.at(1, 3, 3), field.at(2, 3, 3), 0.25f);
+    Vec3f c11 = lerp(field.at(1, 4, 3), field.at(2, 4, 3), 0.25f);
+    Vec3f expected = lerp(lerp(c00, c10, 0.5f), lerp(c01, c11, 0.5f), 0.75f);
+    Vec3f g = field.interpolate(p);
+    EXPECT_NEAR(g.x, expected.x, 1e-4f);
+    EXPECT_NEAR(g.y, expected.y, 1e-4f);
+    EXPECT_NEAR(g.z, expected.z, 1e-4f);
+    // At the last voxel, clamped.
+    Vec3f last = field.interpolate({9.f, 9.f, 9.f});
+    EXPECT_EQ(last.x, field.at(4, 5, 3).x);
+    EXPECT_EQ(last.y, field.at(4, 5, 3).y);
+    EXPECT_EQ(last.z, field.at(4, 5, 3).z);
+}
+
+TEST(GradientField, PacketsGiveTheSingleSampleGradientInActiveLanesAndZeroElsewhere) {
+    GradientField field(curved_volume({5, 6, 4}));
+    simd::Float x, y, z;
+    simd::Mask active;
+    for (int i = 0; i < simd::kLanes; ++i) {
+        // Inside, on and beyond the border; every third lane inactive.
+        x[i] = -0.5f + 0.37f * float(i), y[i] = 5.5f - 0.41f * float(i);
+        z[i] = 0.23f * float(i * i % 17);
+        active[i] = i % 3 == 2 ? 0 : -1;
+    }
+    simd::Vec3 g = field.interpolate(x, y, z, active);
+    for (int i = 0; i < simd::kLanes; ++i) {
+        Vec3f expected =
+            active[i] ? field.interpolate(Vec3f{x[i], y[i], z[i]}) : Vec3f{0.f, 0.f, 0.f};
+        EXPECT_EQ(g.x[i], expected.x) << "lane " << i;
+        EXPECT_EQ(g.y[i], expected.y) << "lane " << i;
+        EXPECT_EQ(g.z[i], expected.z) << "lane " << i;
+    }
+}
+
 }  // namespace
 }  // namespace volvis
