@@ -327,13 +327,29 @@ class Tracer {
 
     // Front-to-back compositing of a packet. Where no open lane lies in a brick that the
     // transfer function leaves visible, the packet steps out of the clear cube of bricks
-    // around them.
+    // around them. Elsewhere it takes two samples at a time: their reconstructions do not
+    // depend on each other, so the latencies of their loads overlap; the second is
+    // composited behind the first.
     template <bool kUsesGradient>
     void composite(const Packet& p, Pixel out[], RenderStats& stats) const {
         using namespace simd;
         Float r = splat(0.f), g = r, b = r, a = r, depth = splat(kInfinity);
         Int taken = splat(0);
         const Float threshold = splat(f_.scene.sampling.early_termination);
+        // The transfer function's entry for each lane of sample s.
+        auto classify = [&](const PacketSample& s, Float entry[4]) {
+            f_.lut.corrected_entries(f_.lut.index(filter_(s.x, s.y, s.z)), entry);
+        };
+        // Composites sample s with table entries `entry` in the lanes `open`.
+        auto accumulate = [&](const PacketSample& s, const Float entry[4], Mask open) {
+            Float cr = entry[0], cg = entry[1], cb = entry[2], alpha = entry[3];
+            Mask take = open & (alpha > 0.f);
+            if (none(take)) return;
+            if constexpr (kUsesGradient) shade_packet(s, take, cr, cg, cb, alpha, p);
+            Float w = select(take, (1.f - a) * alpha, splat(0.f));
+            depth = select(take & (a == 0.f), s.t, depth);
+            r += w * cr, g += w * cg, b += w * cb, a += w;
+        };
         for (int k = 0; k < p.n_max;) {
             Mask open = (splat(k) < p.n) & (a < threshold);
             if (none(open)) break;
@@ -344,40 +360,50 @@ class Tracer {
                 k = next_brick_sample(p, k, open, s, distance - 1.f);
                 continue;
             }
-            Int i = f_.lut.index(filter_(s.x, s.y, s.z));
+            taken -= visible;  // a set lane is -1
             Float entry[4];
-            f_.lut.corrected_entries(i, entry);
-            Float cr = entry[0], cg = entry[1], cb = entry[2], alpha = entry[3];
-            Mask take = open & (alpha > 0.f);
-            if constexpr (kUsesGradient) {
-                if (shades_packets()) {
-                    if (any(take)) {
-                        simd::Vec3 color{cr, cg, cb};
-                        shade(f_.scene.shading, color,
-                              f_.gradients->interpolate(s.x, s.y, s.z, take), p.to_eye);
-                        cr = color.x, cg = color.y, cb = color.z;
-                    }
-                } else {
-                    for (int lane = 0; lane < kLanes; ++lane) {
-                        if (!take[lane]) continue;
-                        Rgb color;
-                        float lane_alpha = alpha[lane];
-                        shade_sample({s.x[lane], s.y[lane], s.z[lane]}, i[lane],
-                                     p.segment[lane].to_eye, color, lane_alpha);
-                        cr[lane] = color.r, cg[lane] = color.g, cb[lane] = color.b;
-                        alpha[lane] = lane_alpha;
-                    }
-                }
+            classify(s, entry);
+            if (k + 1 == p.n_max) {
+                accumulate(s, entry, open);
+                break;
             }
-            Float w = select(take, (1.f - a) * alpha, splat(0.f));
-            depth = select(take & (a == 0.f), s.t, depth);
-            r += w * cr, g += w * cg, b += w * cb, a += w;
-            taken -= visible;
-            ++k;
+            PacketSample next = sample_at(p, k + 1);
+            Float next_entry[4];
+            classify(next, next_entry);
+            accumulate(s, entry, open);
+            Mask next_open = (splat(k + 1) < p.n) & (a < threshold);
+            taken -= next_open &
+                     (load_lanes(f_.clear_distance.data(), next.brick_index) == 0.f);
+            accumulate(next, next_entry, next_open);
+            k += 2;
         }
         for (int lane = 0; lane < kLanes; ++lane) {
             stats.samples += std::uint64_t(taken[lane]);
             out[lane] = {{r[lane], g[lane], b[lane], a[lane]}, depth[lane]};
+        }
+    }
+
+    // Shades the colours (cr, cg, cb) of sample s in the lanes `take`, and where an
+    // enhancement is on, modulates their opacity.
+    void shade_packet(const PacketSample& s, simd::Mask take, simd::Float& cr,
+                      simd::Float& cg, simd::Float& cb, simd::Float& alpha,
+                      const Packet& p) const {
+        if (shades_packets()) {
+            simd::Vec3 color{cr, cg, cb};
+            shade(f_.scene.shading, color, f_.gradients->interpolate(s.x, s.y, s.z, take),
+                  p.to_eye);
+            cr = color.x, cg = color.y, cb = color.z;
+            return;
+        }
+        simd::Int i = f_.lut.index(filter_(s.x, s.y, s.z));
+        for (int lane = 0; lane < simd::kLanes; ++lane) {
+            if (!take[lane]) continue;
+            Rgb color;
+            float lane_alpha = alpha[lane];
+            shade_sample({s.x[lane], s.y[lane], s.z[lane]}, i[lane],
+                         p.segment[lane].to_eye, color, lane_alpha);
+            cr[lane] = color.r, cg[lane] = color.g, cb[lane] = color.b;
+            alpha[lane] = lane_alpha;
         }
     }
 
