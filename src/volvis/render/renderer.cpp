@@ -300,6 +300,12 @@ class Tracer {
         Float best = splat(-kInfinity), t_best = p.t0;
         Int taken = splat(0);
         const Float top = splat(f_.range.max);
+        // The maximum so far, and the first sample that reached it.
+        auto update = [&](const PacketSample& s, Float v, Mask open) {
+            Mask better = open & (v > best);
+            best = select(better, v, best);
+            t_best = select(better, s.t, t_best);
+        };
         for (int k = 0; k < p.n_max;) {
             Mask open = (splat(k) < p.n) & (best < top);
             if (none(open)) break;
@@ -310,12 +316,22 @@ class Tracer {
                 k = next_brick_sample(p, k, open, s, splat(0.f));
                 continue;
             }
+            // Two samples at a time, as in composite(). The second may lie in a brick that
+            // cannot raise the maximum; it does not change it.
             Float v = filter_(s.x, s.y, s.z);
-            Mask better = open & (v > best);
-            best = select(better, v, best);
-            t_best = select(better, s.t, t_best);
             taken -= brighter;  // a set lane is -1
-            ++k;
+            if (k + 1 < p.n_max) {
+                PacketSample next = sample_at(p, k + 1);
+                Float v_next = filter_(next.x, next.y, next.z);
+                update(s, v, open);
+                Mask next_open = (splat(k + 1) < p.n) & brighter;
+                taken -= next_open;
+                update(next, v_next, next_open);
+                k += 2;
+            } else {
+                update(s, v, open);
+                ++k;
+            }
         }
         for (int lane = 0; lane < kLanes; ++lane) {
             stats.samples += std::uint64_t(taken[lane]);
