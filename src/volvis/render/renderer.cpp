@@ -466,15 +466,53 @@ class Tracer {
             d_prev = select(open, d, d_prev);
             ++k;
         }
-        for (int lane = 0; lane < kLanes; ++lane) {
-            stats.samples += std::uint64_t(taken[lane]);
-            if (!found[lane]) continue;
-            const Segment& s = p.segment[lane];
-            float hit = lo[lane] == hi[lane]
-                            ? hi[lane]
-                            : bisect(s, lo[lane], d_lo[lane], hi[lane], stats);
-            out[lane] = surface(s, hit);
+        if (any(found)) {
+            Float hit = bisect(p, found, lo, d_lo, hi, taken);
+            surface(p, found, hit, out);
         }
+        for (int lane = 0; lane < kLanes; ++lane)
+            stats.samples += std::uint64_t(taken[lane]);
+    }
+
+    // bisect() for the `found` lanes of a packet at once, each lane taking the steps it
+    // takes alone; the bisection samples are counted in `taken`. Where lo == hi (a
+    // sample hit the iso value) that is the result.
+    simd::Float bisect(const Packet& p, simd::Mask found, simd::Float lo,
+                       simd::Float d_lo, simd::Float hi, simd::Int& taken) const {
+        using namespace simd;
+        const float iso = *f_.scene.iso.value;
+        for (;;) {
+            Mask active = found & (hi - lo > f_.tolerance);
+            if (none(active)) break;
+            Float mid = 0.5f * (lo + hi), x, y, z;
+            p.position(mid, x, y, z);
+            Float d = filter_(x, y, z) - iso;
+            taken -= active;
+            Mask below = active & ((d < 0.f) == (d_lo < 0.f));
+            lo = select(below, mid, lo), d_lo = select(below, d, d_lo);
+            hi = select(active & ~below, mid, hi);
+        }
+        return 0.5f * (lo + hi);
+    }
+
+    // surface() for the `found` lanes of a packet, hit at `t`: shaded as a packet where
+    // shades_packets() holds, else lane by lane.
+    void surface(const Packet& p, simd::Mask found, simd::Float t, Pixel out[]) const {
+        using namespace simd;
+        const ShadingSettings& shading = f_.scene.shading;
+        if (!needs_gradient(shading) || !shades_packets()) {
+            for (int lane = 0; lane < kLanes; ++lane)
+                if (found[lane]) out[lane] = surface(p.segment[lane], t[lane]);
+            return;
+        }
+        Float x, y, z;
+        p.position(t, x, y, z);
+        const Rgb base = f_.scene.iso.color;
+        simd::Vec3 color{splat(base.r), splat(base.g), splat(base.b)};
+        shade(shading, color, f_.gradients->interpolate(x, y, z, found), p.to_eye);
+        for (int lane = 0; lane < kLanes; ++lane)
+            if (found[lane])
+                out[lane] = {{color.x[lane], color.y[lane], color.z[lane], 1.f}, t[lane]};
     }
 
     // The first sample lies on the global grid t = k * step (so neighbouring rays sample
@@ -743,6 +781,7 @@ class Tracer {
 
     Pixel surface(const Segment& s, float t) const {
         const ShadingSettings& shading = f_.scene.shading;
+        if (!needs_gradient(shading)) return {premultiplied(f_.scene.iso.color, 1.f), t};
         Vec3f g = gradient(s.at(t));
         float alpha = std::clamp(
             enhancement_factor(shading, g, f_.max_gradient, s.to_eye), 0.f, 1.f);

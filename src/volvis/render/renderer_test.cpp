@@ -162,6 +162,29 @@ TEST(Render, IsosurfaceOfTheBuiltinSphereWithTrilinearSampling) {
     EXPECT_GT(hits, 100);
 }
 
+TEST(Render, UnshadedIsosurfaceIsTheFlatIsoColour) {
+    VolumeData data(make_sphere(32));
+    Scene scene;
+    scene.mode = RenderMode::Isosurface;
+    scene.iso.value = 10.f;
+    scene.iso.color = {0.2f, 0.4f, 0.8f};
+    scene.shading.model = ShadingModel::None;
+    scene.image.width = scene.image.height = 24;
+    Image image = render(data, scene);
+    int hits = 0;
+    for (int y = 0; y < 24; ++y)
+        for (int x = 0; x < 24; ++x) {
+            Rgba c = image.at(x, y);
+            if (c.a == 0.f) continue;
+            EXPECT_EQ(c.r, 0.2f);
+            EXPECT_EQ(c.g, 0.4f);
+            EXPECT_EQ(c.b, 0.8f);
+            EXPECT_EQ(c.a, 1.f);
+            ++hits;
+        }
+    EXPECT_GT(hits, 50);
+}
+
 TEST(Render, SlicerShowsTheCentralPlane) {
     // Looking along y, the slicer shows the plane y = centre: grey = x / (dims.x - 1).
     Vec3i dims{11, 9, 11};
