@@ -194,23 +194,48 @@ class CubicFilter {
         return convolve(clamped_taps(cell), wx, wy, wz);
     }
 
-    // Sixteen samples at once, each the value the scalar call gives: the cells and
-    // weights are found for all lanes together, the 64 taps are read lane by lane.
+    // Sixteen samples at once, each the value the scalar call gives (to the rounding of
+    // the multiply-adds, which the compiler may fuse differently). Where the footprint
+    // lies inside the volume, each of its 16 rows of four voxels is read for all lanes
+    // at once (one load per lane) and the rows are weighted as convolve_interior() does;
+    // lanes at the border take the scalar path.
     simd::Float operator()(simd::Float x, simd::Float y, simd::Float z) const {
-        simd::Int cx, cy, cz;
-        simd::Float fx = locate(x, 0, cx), fy = locate(y, 1, cy), fz = locate(z, 2, cz);
-        simd::Float wx[4], wy[4], wz[4];
+        using namespace simd;
+        Int cx, cy, cz;
+        Float fx = locate(x, 0, cx), fy = locate(y, 1, cy), fz = locate(z, 2, cz);
+        Float wx[4], wy[4], wz[4];
         kernel_.weights(fx, wx);
         kernel_.weights(fy, wy);
         kernel_.weights(fz, wz);
-        simd::Float v;
-        for (int i = 0; i < simd::kLanes; ++i) {
-            Vec3i cell{cx[i], cy[i], cz[i]};
+        auto inside = [](Int c, int size) { return (c >= 1) & (c + 2 < size); };
+        Mask interior = inside(cx, grid_.dims.x) & inside(cy, grid_.dims.y) &
+                        inside(cz, grid_.dims.z);
+        Float v = splat(0.f);
+        if (any(interior)) {
+            // Border lanes read the footprint at the origin instead, which exists: a lane
+            // is interior only if the volume is at least 4 voxels wide along each axis.
+            const std::int32_t sy = std::int32_t(grid_.stride_y),
+                               sz = std::int32_t(grid_.stride_z);
+            Int corner =
+                select(interior, (cx - 1) + (cy - 1) * sy + (cz - 1) * sz, splat(0));
+            Float columns[4] = {v, v, v, v};
+            for (int k = 0; k < 4; ++k)
+                for (int j = 0; j < 4; ++j) {
+                    Float row[4];
+                    load_lane_quads(data_, corner + (k * sz + j * sy), row);
+                    Float w = wy[j] * wz[k];
+                    for (int c = 0; c < 4; ++c) columns[c] += w * row[c];
+                }
+            v = wx[0] * columns[0] + wx[1] * columns[1] + wx[2] * columns[2] +
+                wx[3] * columns[3];
+        }
+        if (none(~interior)) return v;
+        for (int i = 0; i < kLanes; ++i) {
+            if (interior[i]) continue;
             float lx[4] = {wx[0][i], wx[1][i], wx[2][i], wx[3][i]};
             float ly[4] = {wy[0][i], wy[1][i], wy[2][i], wy[3][i]};
             float lz[4] = {wz[0][i], wz[1][i], wz[2][i], wz[3][i]};
-            v[i] = interior(cell) ? convolve_interior(corner(cell), lx, ly, lz)
-                                  : convolve(clamped_taps(cell), lx, ly, lz);
+            v[i] = convolve(clamped_taps({cx[i], cy[i], cz[i]}), lx, ly, lz);
         }
         return v;
     }

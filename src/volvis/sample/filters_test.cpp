@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <limits>
 #include <random>
+#include <type_traits>
 
 namespace volvis {
 namespace {
@@ -157,6 +159,59 @@ TEST(Filters, WorkOnIntegerVoxelTypes) {
     EXPECT_FLOAT_EQ(signed_linear({0.25f, 0.f, 0.f}), -200.f);
     CubicFilter<std::int16_t> cubic(s.data<std::int16_t>(), s.dims());
     EXPECT_FLOAT_EQ(cubic({1.f, 0.f, 0.f}), 100.f);
+}
+
+// Packets of sixteen positions must give, lane by lane, the value of the scalar call:
+// inside, at the border, beyond it, and on voxels, for every voxel type over its whole
+// range (signed values, 16-bit values above 32767). Nearest and tri-linear exactly; the
+// 64 products of tri-cubic to float rounding, since the compiler may fuse its multiplies
+// and adds differently in the two (the scalar result itself changes with inlining).
+template <typename T>
+class PacketFilters : public testing::Test {};
+using VoxelTypes = testing::Types<std::uint8_t, std::uint16_t, std::int16_t, float>;
+TYPED_TEST_SUITE(PacketFilters, VoxelTypes);
+
+template <typename Filter>
+void expect_packets_match_single_samples(const char* name, const Filter& filter,
+                                         Vec3i dims, float tolerance = 0.f) {
+    std::vector<Vec3f> points = random_points(
+        {-1.5f, -1.5f, -1.5f}, Vec3f(dims) + Vec3f(0.5f, 0.5f, 0.5f), 16 * 40);
+    for (int i = 0; i < 16 * 4; ++i)  // on voxels and at the last one
+        points[std::size_t(i)] =
+            i < 16 * 3 ? Vec3f(float(i % dims.x), float(i % dims.y), float(i % dims.z))
+                       : Vec3f(dims - Vec3i(1, 1, 1));
+    for (std::size_t first = 0; first < points.size(); first += simd::kLanes) {
+        simd::Float x, y, z;
+        for (int i = 0; i < simd::kLanes; ++i) {
+            const Vec3f& p = points[first + std::size_t(i)];
+            x[i] = p.x, y[i] = p.y, z[i] = p.z;
+        }
+        simd::Float v = filter(x, y, z);
+        for (int i = 0; i < simd::kLanes; ++i)
+            EXPECT_NEAR(v[i], filter(Vec3f{x[i], y[i], z[i]}), tolerance)
+                << name << " at " << x[i] << ", " << y[i] << ", " << z[i];
+    }
+}
+
+TYPED_TEST(PacketFilters, GiveTheSingleSampleValues) {
+    using T = TypeParam;
+    const Vec3i dims{9, 8, 7};
+    Volume v(dims, VoxelTypeOf<T>::value);
+    std::mt19937 rng(99);
+    const double lo =
+        std::is_same_v<T, float> ? -1e4 : double(std::numeric_limits<T>::lowest());
+    const double hi =
+        std::is_same_v<T, float> ? 1e4 : double(std::numeric_limits<T>::max());
+    for (std::size_t i = 0; i < v.voxel_count(); ++i)
+        v.data<T>()[i] = T(std::uniform_real_distribution<double>(lo, hi)(rng));
+    const T* data = v.data<T>();
+    expect_packets_match_single_samples("nearest", NearestFilter<T>(data, dims), dims);
+    expect_packets_match_single_samples("linear", LinearFilter<T>(data, dims), dims);
+    const float rounding = 1e-5f * float(hi);
+    expect_packets_match_single_samples("cubic", CubicFilter<T>(data, dims), dims,
+                                        rounding);
+    expect_packets_match_single_samples(
+        "cubic, a = -1/2", CubicFilter<T>(data, dims, -0.5f), dims, rounding);
 }
 
 }  // namespace

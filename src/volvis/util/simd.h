@@ -173,8 +173,8 @@ inline void load_lane_pairs(const T* base, Int offset, Float& first, Float& seco
 typedef float Float4 __attribute__((vector_size(4 * sizeof(float))));
 
 // The lanes of a and b, numbered 0 to 2 kLanes - 1, picked by the indices I.
-template <int... I>
-inline Float shuffle(Float a, Float b) {
+template <int... I, typename V>
+inline V shuffle(V a, V b) {
     static_assert(sizeof...(I) == kLanes);
 #if defined(__clang__)
     return __builtin_shufflevector(a, b, I...);
@@ -234,6 +234,48 @@ inline void load_lane_quads(const float* base, Int offset, Float column[4]) {
                     4 * sizeof(float));
 #endif
     transpose_rows(quads, column);
+}
+
+// Lane i of column[c] holds float(base[offset[i] + c]) for c < 4: four neighbouring
+// voxels per lane, with one load per lane where they fit 8 bytes (8- and 16-bit voxels).
+template <typename T>
+inline void load_lane_quads(const T* base, Int offset, Float column[4]) {
+    alignas(sizeof(Int)) std::int32_t at[kLanes];
+    std::memcpy(at, &offset, sizeof at);
+    if constexpr (std::is_integral_v<T> && sizeof(T) == 1) {
+        alignas(sizeof(Int)) std::uint32_t words[kLanes];
+        for (int i = 0; i < kLanes; ++i) std::memcpy(&words[i], base + at[i], 4);
+        Int v;
+        std::memcpy(&v, words, sizeof v);
+        constexpr std::int32_t kMask = 0xff;
+        for (int c = 0; c < 4; ++c) {
+            Int voxel = (v >> (8 * c)) & kMask;
+            if constexpr (std::is_signed_v<T>) voxel = (voxel << 24) >> 24;
+            column[c] = to_float(voxel);
+        }
+    } else if constexpr (std::is_integral_v<T> && sizeof(T) == 2) {
+        alignas(sizeof(Int)) std::uint64_t words[kLanes];
+        for (int i = 0; i < kLanes; ++i) std::memcpy(&words[i], base + at[i], 8);
+        Int half[2];
+        std::memcpy(half, words, sizeof half);
+        // Little-endian: the low 32 bits of a lane hold voxels 0 and 1.
+        Int low = shuffle<0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30>(
+            half[0], half[1]);
+        Int high = shuffle<1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31>(
+            half[0], half[1]);
+        auto first = [](Int v) {
+            return std::is_signed_v<T> ? (v << 16) >> 16 : v & 0xffff;
+        };
+        auto second = [](Int v) {
+            return std::is_signed_v<T> ? v >> 16 : (v >> 16) & 0xffff;
+        };
+        column[0] = to_float(first(low)), column[1] = to_float(second(low));
+        column[2] = to_float(first(high)), column[3] = to_float(second(high));
+    } else if constexpr (std::is_same_v<T, float>) {
+        load_lane_quads(static_cast<const float*>(base), offset, column);
+    } else {
+        for (int c = 0; c < 4; ++c) column[c] = load_lanes(base + c, offset);
+    }
 }
 
 // Four consecutive voxels as floats.
