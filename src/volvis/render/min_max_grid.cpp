@@ -46,6 +46,59 @@ void brick_ranges(const Volume& volume, Vec3i bricks, int bz_begin, int bz_end,
 
 }  // namespace
 
+std::vector<std::uint8_t> brick_distances(Vec3i dims, const std::vector<bool>& stop) {
+    constexpr int K = kFarthestBrick;
+    std::vector<std::uint8_t> distance(stop.size()), previous;
+    for (std::size_t c = 0; c < stop.size(); ++c) distance[c] = stop[c] ? 0 : K;
+    // The Chebyshev distance is separable: per axis, each cell takes the smallest
+    // max(|o|, distance so far at offset o along the axis). Only |o| < K can lower a
+    // distance of at most K; each offset is one pass over contiguous runs of cells, which
+    // the compiler vectorises.
+    const std::ptrdiff_t stride[3] = {1, dims.x, std::ptrdiff_t(dims.x) * dims.y};
+    auto relax = [](std::uint8_t* out, const std::uint8_t* in, std::ptrdiff_t count,
+                    std::uint8_t offset) {
+        for (std::ptrdiff_t i = 0; i < count; ++i)
+            out[i] = std::min(out[i], std::max(offset, in[i]));
+    };
+    // Along x the rows are short: they are laid end to end with K - 1 cells of 255 on
+    // either side, which never lower a distance, so that each offset is one pass.
+    {
+        const std::ptrdiff_t pad = K - 1, width = dims.x + 2 * pad;
+        const std::ptrdiff_t rows = std::ptrdiff_t(dims.y) * dims.z;
+        std::vector<std::uint8_t> padded(std::size_t(rows * width), 255);
+        for (std::ptrdiff_t row = 0; row < rows; ++row)
+            std::copy_n(distance.data() + row * dims.x, dims.x,
+                        padded.data() + row * width + pad);
+        std::vector<std::uint8_t> relaxed = padded;
+        for (int o = -(K - 1); o <= K - 1; ++o)
+            if (o != 0)
+                relax(relaxed.data() + pad, padded.data() + pad + o,
+                      rows * width - 2 * pad, std::uint8_t(std::abs(o)));
+        for (std::ptrdiff_t row = 0; row < rows; ++row)
+            std::copy_n(relaxed.data() + row * width + pad, dims.x,
+                        distance.data() + row * dims.x);
+    }
+    // Along y and z whole rows or planes are contiguous.
+    for (int axis = 1; axis < 3; ++axis) {
+        previous = distance;
+        const int n = dims[axis];
+        for (int o = -(K - 1); o <= K - 1; ++o) {
+            if (o == 0 || std::abs(o) >= n) continue;
+            // The cells c along the axis whose neighbour c + o exists.
+            const int first = std::max(0, -o), last = std::min(n, n - o);
+            const std::ptrdiff_t run = stride[axis];
+            const std::ptrdiff_t outer = axis == 1 ? dims.z : 1;
+            for (std::ptrdiff_t u = 0; u < outer; ++u) {
+                std::ptrdiff_t base = u * stride[axis] * n;
+                relax(distance.data() + base + first * run,
+                      previous.data() + base + (first + o) * run, (last - first) * run,
+                      std::uint8_t(std::abs(o)));
+            }
+        }
+    }
+    return distance;
+}
+
 MinMaxGrid::MinMaxGrid(const Volume& volume) {
     for (int a = 0; a < 3; ++a)
         bricks_[a] = (std::max(volume.dims()[a] - 1, 1) + kBrick - 1) >> kBrickShift;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <random>
 
@@ -26,6 +27,34 @@ TEST(MinMaxGrid, BricksCoverTheCellsWithAnApron) {
     EXPECT_EQ(grid.range(grid.index(2, 0, 0)).max, 0.f);
     EXPECT_EQ(grid.range(grid.index(1, 1, 0)).max, 0.f);
     EXPECT_EQ(grid.range(grid.index(1, 0, 0)).min, 0.f);
+}
+
+TEST(BrickDistances, AreTheCappedChebyshevDistancesToTheNearestStop) {
+    for (Vec3i dims : {Vec3i{13, 7, 21}, Vec3i{40, 3, 5}, Vec3i{1, 1, 30}}) {
+        std::mt19937 rng(7);
+        std::vector<bool> stop(std::size_t(dims.x) * dims.y * dims.z);
+        for (std::size_t i = 0; i < stop.size(); ++i) stop[i] = rng() % 97 == 0;
+        std::vector<std::uint8_t> d = brick_distances(dims, stop);
+        auto index = [&](int x, int y, int z) {
+            return std::size_t(x + dims.x * (y + dims.y * z));
+        };
+        for (int z = 0; z < dims.z; ++z)
+            for (int y = 0; y < dims.y; ++y)
+                for (int x = 0; x < dims.x; ++x) {
+                    int nearest = kFarthestBrick;
+                    for (int w = 0; w < dims.z; ++w)
+                        for (int v = 0; v < dims.y; ++v)
+                            for (int u = 0; u < dims.x; ++u)
+                                if (stop[index(u, v, w)])
+                                    nearest = std::min(
+                                        nearest,
+                                        std::max({std::abs(u - x), std::abs(v - y),
+                                                  std::abs(w - z)}));
+                    EXPECT_EQ(d[index(x, y, z)], nearest) << x << ", " << y << ", " << z;
+                }
+    }
+    std::vector<std::uint8_t> none = brick_distances({4, 4, 4}, std::vector<bool>(64));
+    EXPECT_EQ(none, std::vector<std::uint8_t>(64, kFarthestBrick));
 }
 
 TEST(MinMaxGrid, ABrickWithANanIsUnbounded) {

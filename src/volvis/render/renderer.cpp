@@ -912,36 +912,6 @@ void classify_bricks(Frame& frame) {
     }
 }
 
-// Per brick of `bricks`, the Chebyshev distance in bricks to the nearest brick where
-// `stop` holds, capped at kFarthest: in three passes, one per axis, each taking the
-// smallest max(|i - j|, distance so far at j) along its lines.
-std::vector<std::uint8_t> brick_distances(Vec3i bricks, const std::vector<bool>& stop) {
-    constexpr int kFarthest = 16;
-    std::vector<std::uint8_t> distance(stop.size());
-    for (std::size_t b = 0; b < stop.size(); ++b) distance[b] = stop[b] ? 0 : kFarthest;
-    const std::ptrdiff_t stride[3] = {1, bricks.x, std::ptrdiff_t(bricks.x) * bricks.y};
-    std::vector<std::uint8_t> line;
-    for (int axis = 0; axis < 3; ++axis) {
-        const int n = bricks[axis], u = (axis + 1) % 3, v = (axis + 2) % 3;
-        line.resize(std::size_t(n));
-        for (int j = 0; j < bricks[v]; ++j)
-            for (int i = 0; i < bricks[u]; ++i) {
-                std::uint8_t* first = distance.data() + i * stride[u] + j * stride[v];
-                for (int c = 0; c < n; ++c)
-                    line[std::size_t(c)] = first[c * stride[axis]];
-                for (int c = 0; c < n; ++c) {
-                    int nearest = line[std::size_t(c)];
-                    for (int o = std::max(0, c - nearest + 1);
-                         o < std::min(n, c + nearest); ++o)
-                        nearest = std::min(nearest, std::max(std::abs(o - c),
-                                                             int(line[std::size_t(o)])));
-                    first[c * stride[axis]] = std::uint8_t(nearest);
-                }
-            }
-    }
-    return distance;
-}
-
 // The brick grid and the distance fields of the frame's mode.
 void build_brick_distances(Frame& frame) {
     const Vec3i bricks = frame.grid->bricks();
