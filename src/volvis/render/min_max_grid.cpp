@@ -46,7 +46,8 @@ void brick_ranges(const Volume& volume, Vec3i bricks, int bz_begin, int bz_end,
 
 }  // namespace
 
-std::vector<std::uint8_t> brick_distances(Vec3i dims, const std::vector<bool>& stop) {
+std::vector<std::uint8_t> brick_distances(Vec3i dims,
+                                          const std::vector<std::uint8_t>& stop) {
     constexpr int K = kFarthestBrick;
     std::vector<std::uint8_t> distance(stop.size()), previous;
     for (std::size_t c = 0; c < stop.size(); ++c) distance[c] = stop[c] ? 0 : K;

@@ -34,10 +34,11 @@ inline ValueRange widened(ValueRange r, float overshoot) {
 }
 
 // Per cell of a grid of `dims` cells (x fastest), the Chebyshev distance in cells to the
-// nearest cell where `stop` holds, capped at kFarthestBrick: a packet of rays at distance
+// nearest cell where `stop` is not 0, capped at kFarthestBrick: a packet of rays at distance
 // D crosses no stop cell before it leaves the cube of cells within D - 1 of its own.
 constexpr int kFarthestBrick = 16;
-std::vector<std::uint8_t> brick_distances(Vec3i dims, const std::vector<bool>& stop);
+std::vector<std::uint8_t> brick_distances(Vec3i dims,
+                                          const std::vector<std::uint8_t>& stop);
 
 class MinMaxGrid {
   public:

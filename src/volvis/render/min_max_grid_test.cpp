@@ -32,7 +32,7 @@ TEST(MinMaxGrid, BricksCoverTheCellsWithAnApron) {
 TEST(BrickDistances, AreTheCappedChebyshevDistancesToTheNearestStop) {
     for (Vec3i dims : {Vec3i{13, 7, 21}, Vec3i{40, 3, 5}, Vec3i{1, 1, 30}}) {
         std::mt19937 rng(7);
-        std::vector<bool> stop(std::size_t(dims.x) * dims.y * dims.z);
+        std::vector<std::uint8_t> stop(std::size_t(dims.x) * dims.y * dims.z);
         for (std::size_t i = 0; i < stop.size(); ++i) stop[i] = rng() % 97 == 0;
         std::vector<std::uint8_t> d = brick_distances(dims, stop);
         auto index = [&](int x, int y, int z) {
@@ -53,7 +53,8 @@ TEST(BrickDistances, AreTheCappedChebyshevDistancesToTheNearestStop) {
                     EXPECT_EQ(d[index(x, y, z)], nearest) << x << ", " << y << ", " << z;
                 }
     }
-    std::vector<std::uint8_t> none = brick_distances({4, 4, 4}, std::vector<bool>(64));
+    std::vector<std::uint8_t> none =
+        brick_distances({4, 4, 4}, std::vector<std::uint8_t>(64));
     EXPECT_EQ(none, std::vector<std::uint8_t>(64, kFarthestBrick));
 }
 

@@ -917,12 +917,10 @@ void build_brick_distances(Frame& frame) {
     const Vec3i bricks = frame.grid->bricks();
     frame.brick_grid = {bricks, float(MinMaxGrid::kBrick)};
     const std::size_t count = std::size_t(frame.grid->brick_count());
-    std::vector<bool> stop(count);
-    if (!frame.visible.empty()) {
-        for (std::size_t b = 0; b < count; ++b) stop[b] = frame.visible[b] != 0;
-        frame.clear_distance = brick_distances(bricks, stop);
-    }
+    if (!frame.visible.empty())
+        frame.clear_distance = brick_distances(bricks, frame.visible);
     if (!frame.iso_side.empty()) {
+        std::vector<std::uint8_t> stop(count);
         for (std::size_t b = 0; b < count; ++b) stop[b] = frame.iso_side[b] != -1;
         frame.below_distance = brick_distances(bricks, stop);
         for (std::size_t b = 0; b < count; ++b) stop[b] = frame.iso_side[b] != 1;
