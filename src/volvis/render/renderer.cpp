@@ -353,7 +353,7 @@ class Tracer {
         Int taken = splat(0);
         const Float threshold = splat(f_.scene.sampling.early_termination);
         // The transfer function's entry for each lane of sample s.
-        auto classify = [&](const PacketSample& s, Float entry[4]) {
+        auto entries_at = [&](const PacketSample& s, Float entry[4]) {
             f_.lut.corrected_entries(f_.lut.index(filter_(s.x, s.y, s.z)), entry);
         };
         // Composites sample s with table entries `entry` in the lanes `open`.
@@ -378,14 +378,14 @@ class Tracer {
             }
             taken -= visible;  // a set lane is -1
             Float entry[4];
-            classify(s, entry);
+            entries_at(s, entry);
             if (k + 1 == p.n_max) {
                 accumulate(s, entry, open);
                 break;
             }
             PacketSample next = sample_at(p, k + 1);
             Float next_entry[4];
-            classify(next, next_entry);
+            entries_at(next, next_entry);
             accumulate(s, entry, open);
             Mask next_open = (splat(k + 1) < p.n) & (a < threshold);
             taken -= next_open &
@@ -423,8 +423,8 @@ class Tracer {
         }
     }
 
-    // The first crossing of the iso value in each lane of a packet, refined by the
-    // single-ray bisection. A lane steps over a brick wholly on the side of the iso value
+    // The first crossing of the iso value in each lane of a packet, refined by bisection
+    // of all found lanes at once. A lane steps over a brick wholly on the side of the iso value
     // that it is already on, as in the single-ray isosurface().
     void isosurface(const Packet& p, Pixel out[], RenderStats& stats) const {
         using namespace simd;
@@ -817,7 +817,7 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
     std::vector<RenderStats> per_thread(threads);
     auto work = [&](RenderStats& result) {
         // Counted on the worker's own stack: the per-thread results share a cache line,
-        // and counting into them directly costs the two cores a third of their speed.
+        // and counting into them directly cost two threads 15-20% of their speed.
         RenderStats stats;
         for (int tile; (tile = next_tile++) < tile_count;) {
             if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
