@@ -316,8 +316,8 @@ class Tracer {
                 k = next_brick_sample(p, k, open, s, splat(0.f));
                 continue;
             }
-            // Two samples at a time, as in composite(). The second may lie in a brick that
-            // cannot raise the maximum; it does not change it.
+            // Two samples at a time, as in composite(). The second may lie in a brick
+            // that cannot raise the maximum; it does not change it.
             Float v = filter_(s.x, s.y, s.z);
             taken -= brighter;  // a set lane is -1
             if (k + 1 < p.n_max) {
@@ -424,8 +424,8 @@ class Tracer {
     }
 
     // The first crossing of the iso value in each lane of a packet, refined by bisection
-    // of all found lanes at once. A lane steps over a brick wholly on the side of the iso value
-    // that it is already on, as in the single-ray isosurface().
+    // of all found lanes at once. A lane steps over a brick wholly on the side of the iso
+    // value that it is already on, as in the single-ray isosurface().
     void isosurface(const Packet& p, Pixel out[], RenderStats& stats) const {
         using namespace simd;
         const float iso = *f_.scene.iso.value;
