@@ -85,6 +85,45 @@ TEST(MinMaxGrid, CubicOvershootBoundsTheReconstruction) {
     EXPECT_LT(cubic_overshoot(0.f), 0.01f);  // no negative lobes: (almost) no margin
 }
 
+// A volume keeps the brick classification of its last frame for the next; frames that
+// classify differently (another transfer function, iso value, filter or mode) must get
+// the image a fresh volume gives them. Two blocks, of 100 and of 200, in bricks of their
+// own: a classification made for the one would hide the other.
+TEST(BrickClassification, AKeptOneIsOnlyReusedForTheSameClassification) {
+    Volume volume({48, 48, 48}, VoxelType::UInt8);
+    for (int z = 0; z < 48; ++z)
+        for (int y = 0; y < 48; ++y)
+            for (int x = 0; x < 48; ++x) {
+                auto inside = [&](int lo, int hi) {
+                    return x >= lo && x < hi && y >= lo && y < hi && z >= lo && z < hi;
+                };
+                volume.data<std::uint8_t>()[volume.index(x, y, z)] =
+                    inside(4, 14) ? 100 : (inside(30, 42) ? 200 : 0);
+            }
+    volume.update_range();
+    auto showing = [](float value) {
+        return TransferFunction1D({{value - 30.f, {1, 1, 1, 0}},
+                                   {value, {1, 0.5f, 0.2f, 0.5f}},
+                                   {value + 30.f, {1, 1, 1, 0}}});
+    };
+    VolumeData kept(volume);
+    std::vector<Scene> scenes(6);
+    for (Scene& scene : scenes) scene.image.width = scene.image.height = 40;
+    scenes[0].transfer_function = showing(200.f);
+    scenes[1].transfer_function = showing(100.f);
+    scenes[2] = scenes[1];
+    scenes[2].view.azimuth = 70.f;  // the same classification, another view
+    scenes[3] = scenes[2];
+    scenes[3].sampling.interpolation = Interpolation::Cubic;
+    scenes[4].mode = scenes[5].mode = RenderMode::Isosurface;
+    scenes[4].iso.value = 150.f, scenes[5].iso.value = 50.f;
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+        VolumeData fresh(volume);
+        Image a = render(kept, scenes[i]), b = render(fresh, scenes[i]);
+        ASSERT_EQ(a.pixels(), b.pixels()) << "scene " << i;
+    }
+}
+
 // Empty-space skipping must not change a single pixel, in any mode, with any filter.
 class SkippingEqualsMarching
     : public ::testing::TestWithParam<std::tuple<const char*, Interpolation>> {};

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <thread>
 #include <vector>
@@ -51,6 +52,39 @@ struct CellGrid {
     float size = 1.f;
 };
 
+}  // namespace
+
+// What a frame's mode knows of the bricks to step over empty space. It depends on the
+// mode, the filter's overshoot and what the scene classifies by (the visible table
+// entries, the iso value), not on the camera: VolumeData keeps the last one, which the
+// next frame takes over if it would classify alike (a turning camera).
+struct BrickClassification {
+    // What it was made for.
+    RenderMode mode = RenderMode::Composite;
+    float overshoot = 0.f;
+    std::vector<int> visible_before;  // composite, 2D: visible table entries before each
+    float iso = 0.f;
+
+    std::vector<std::uint8_t> visible;  // composite, 2D: the transfer function shows it
+    std::vector<float> brick_max;       // MIP: the brightest value each brick can hold
+    // Isosurfaces: per brick -1 (wholly below the iso value), 1 (wholly above) or 0.
+    std::vector<std::int8_t> iso_side;
+    // The bricks as a cell grid, and per brick how far (in bricks, Chebyshev distance,
+    // capped) the nearest brick is that a packet may not step over: a visible one for
+    // compositing, one not wholly below or not wholly above the iso value for lanes
+    // below or above it. A lane at distance D crosses no such brick before it leaves
+    // the cube of bricks within D - 1 of its own.
+    CellGrid brick_grid;
+    std::vector<std::uint8_t> clear_distance, below_distance, above_distance;
+
+    bool made_for(const BrickClassification& key) const {
+        return mode == key.mode && overshoot == key.overshoot && iso == key.iso &&
+               visible_before == key.visible_before;
+    }
+};
+
+namespace {
+
 // Everything a frame needs that does not depend on the pixel, set up once.
 struct Frame {
     const Scene& scene;
@@ -66,21 +100,10 @@ struct Frame {
     LookupTable1D lut{};
     LookupTable2D lut2d{};
     // Empty-space skipping: the volume's bricks, how far the filter can reconstruct beyond
-    // a brick's range, and (composite and 2D modes) which bricks the transfer function
-    // leaves visible.
+    // a brick's range, and what the mode knows of each brick.
     const MinMaxGrid* grid = nullptr;
     float overshoot = 0.f;
-    std::vector<std::uint8_t> visible{};
-    std::vector<float> brick_max{};  // MIP: the brightest value each brick can hold
-    // Isosurfaces: per brick -1 (wholly below the iso value), 1 (wholly above) or 0.
-    std::vector<std::int8_t> iso_side{};
-    // The bricks as a cell grid, and per brick how far (in bricks, Chebyshev distance,
-    // capped) the nearest brick is that a packet may not step over: a visible one for
-    // compositing, one not wholly below or not wholly above the iso value for lanes
-    // below or above it. A lane at distance D crosses no such brick before it leaves
-    // the cube of bricks within D - 1 of its own.
-    CellGrid brick_grid{};
-    std::vector<std::uint8_t> clear_distance{}, below_distance{}, above_distance{};
+    std::shared_ptr<const BrickClassification> bricks{};
     bool packet_offsets_fit = false;  // whether packets may trace this volume
 };
 
@@ -264,8 +287,8 @@ class Tracer {
         PacketSample s;
         s.t = p.t0 + float(k) * f_.step;
         p.position(s.t, s.x, s.y, s.z);
-        s.brick = cell_position(f_.brick_grid, s.x, s.y, s.z);
-        s.brick_index = cell_index(f_.brick_grid, s.brick);
+        s.brick = cell_position(f_.bricks->brick_grid, s.x, s.y, s.z);
+        s.brick_index = cell_index(f_.bricks->brick_grid, s.brick);
         return s;
     }
 
@@ -276,7 +299,7 @@ class Tracer {
                           simd::Float radius) const {
         using namespace simd;
         const CellPosition& b = s.brick;
-        const float size = f_.brick_grid.size;
+        const float size = f_.bricks->brick_grid.size;
         // Infinite along an axis the lane does not advance on.
         auto before_face = [&](Float at, Float d, Int brick, Float samples_per_voxel) {
             Float face =
@@ -311,7 +334,7 @@ class Tracer {
             if (none(open)) break;
             PacketSample s = sample_at(p, k);
             Mask brighter =
-                open & (load_lanes(f_.brick_max.data(), s.brick_index) > best);
+                open & (load_lanes(f_.bricks->brick_max.data(), s.brick_index) > best);
             if (none(brighter)) {
                 k = next_brick_sample(p, k, open, s, splat(0.f));
                 continue;
@@ -370,7 +393,7 @@ class Tracer {
             Mask open = (splat(k) < p.n) & (a < threshold);
             if (none(open)) break;
             PacketSample s = sample_at(p, k);
-            Float distance = load_lanes(f_.clear_distance.data(), s.brick_index);
+            Float distance = load_lanes(f_.bricks->clear_distance.data(), s.brick_index);
             Mask visible = open & (distance == 0.f);
             if (none(visible)) {
                 k = next_brick_sample(p, k, open, s, distance - 1.f);
@@ -388,8 +411,8 @@ class Tracer {
             entries_at(next, next_entry);
             accumulate(s, entry, open);
             Mask next_open = (splat(k + 1) < p.n) & (a < threshold);
-            taken -= next_open &
-                     (load_lanes(f_.clear_distance.data(), next.brick_index) == 0.f);
+            taken -= next_open & (load_lanes(f_.bricks->clear_distance.data(),
+                                             next.brick_index) == 0.f);
             accumulate(next, next_entry, next_open);
             k += 2;
         }
@@ -438,14 +461,15 @@ class Tracer {
             Mask open = (splat(k) < p.n) & ~found;
             if (none(open)) break;
             PacketSample s = sample_at(p, k);
-            Float side = load_lanes(f_.iso_side.data(), s.brick_index);
+            Float side = load_lanes(f_.bricks->iso_side.data(), s.brick_index);
             Mask same_side =
                 (side != 0.f) & (~started | ((d_prev < 0.f) == (side < 0.f)));
             if (none(open & ~same_side)) {
                 // Every open lane is in a brick on its side, which is the brick's side.
-                Float distance = select(
-                    side < 0.f, load_lanes(f_.below_distance.data(), s.brick_index),
-                    load_lanes(f_.above_distance.data(), s.brick_index));
+                Float distance =
+                    select(side < 0.f,
+                           load_lanes(f_.bricks->below_distance.data(), s.brick_index),
+                           load_lanes(f_.bricks->above_distance.data(), s.brick_index));
                 int next = next_brick_sample(p, k, open, s, distance - 1.f);
                 t_prev = select(open, p.t0 + float(next - 1) * f_.step, t_prev);
                 d_prev = select(open, side, d_prev);
@@ -620,7 +644,7 @@ class Tracer {
         thread_local std::vector<Span> spans;
         spans.clear();
         march(s, t0, n, [&](int brick, int k0, int k1) {
-            spans.push_back({f_.brick_max[std::size_t(brick)], k0, k1});
+            spans.push_back({f_.bricks->brick_max[std::size_t(brick)], k0, k1});
             return true;
         });
         float best = -kInfinity;
@@ -684,7 +708,7 @@ class Tracer {
         Pixel out;
         std::uint64_t taken = 0;
         march(s, t0, sample_count(s, t0), [&](int brick, int k0, int k1) {
-            if (!f_.visible[std::size_t(brick)]) return true;
+            if (!f_.bricks->visible[std::size_t(brick)]) return true;
             for (int k = k0; k < k1; ++k) {
                 if (out.color.a >= threshold) return false;
                 ++taken;
@@ -709,7 +733,7 @@ class Tracer {
         Pixel out;
         std::uint64_t taken = 0;
         march(s, t0, sample_count(s, t0), [&](int brick, int k0, int k1) {
-            if (!f_.visible[std::size_t(brick)]) return true;
+            if (!f_.bricks->visible[std::size_t(brick)]) return true;
             for (int k = k0; k < k1; ++k) {
                 if (out.color.a >= threshold) return false;
                 ++taken;
@@ -737,7 +761,7 @@ class Tracer {
         march(s, t0, sample_count(s, t0), [&](int brick, int k0, int k1) {
             // A brick wholly on one side of the iso value, the side the ray is already
             // on, holds no crossing: only the sign of its last sample matters.
-            int side = f_.iso_side[std::size_t(brick)];
+            int side = f_.bricks->iso_side[std::size_t(brick)];
             if (side != 0 && (!started || (d_prev < 0.f) == (side < 0))) {
                 started = true;
                 t_prev = t0 + (k1 - 1) * f_.step, d_prev = float(side);
@@ -865,67 +889,92 @@ void render_with_filter(const Frame& frame, const Volume& volume, Image& image,
     }
 }
 
-// Per brick what the frame's mode needs to know to step over it: whether the transfer
-// function gives any value it holds some opacity (composite, 2D), its maximum (MIP), or
-// on which side of the iso value it lies (isosurface).
-void classify_bricks(Frame& frame) {
-    auto range = [&frame](int brick) {
-        return widened(frame.grid->range(brick), frame.overshoot);
-    };
-    const int bricks = frame.grid->brick_count();
-    if (frame.scene.mode == RenderMode::Mip) {
-        frame.brick_max.resize(std::size_t(bricks));
-        for (int b = 0; b < bricks; ++b) frame.brick_max[std::size_t(b)] = range(b).max;
-        return;
-    }
-    if (frame.scene.mode == RenderMode::Isosurface) {
-        const float iso = *frame.scene.iso.value;
-        frame.iso_side.resize(std::size_t(bricks));
-        for (int b = 0; b < bricks; ++b) {
-            ValueRange r = range(b);
-            frame.iso_side[std::size_t(b)] = r.max < iso ? -1 : (r.min > iso ? 1 : 0);
-        }
-        return;
-    }
-    std::vector<int> visible_before;
-    auto count = [&visible_before](int entries, auto visible) {
-        visible_before.assign(std::size_t(entries) + 1, 0);
+// What the frame classifies the bricks by: its mode, the filter's overshoot, and the
+// visible table entries (composite, 2D) or the iso value.
+BrickClassification classification_key(const Frame& frame) {
+    BrickClassification key;
+    key.mode = frame.scene.mode;
+    key.overshoot = frame.overshoot;
+    auto count = [&key](int entries, auto visible) {
+        key.visible_before.assign(std::size_t(entries) + 1, 0);
         for (int i = 0; i < entries; ++i)
-            visible_before[std::size_t(i) + 1] =
-                visible_before[std::size_t(i)] + visible(i);
+            key.visible_before[std::size_t(i) + 1] =
+                key.visible_before[std::size_t(i)] + visible(i);
     };
-    if (frame.scene.mode == RenderMode::Composite) {
+    if (key.mode == RenderMode::Isosurface) key.iso = *frame.scene.iso.value;
+    if (key.mode == RenderMode::Composite)
         count(LookupTable1D::kSize,
               [&](int i) { return frame.lut.corrected_alpha(i) > 0.f; });
-        frame.visible = frame.grid->classify(
-            frame.overshoot, [&](ValueRange r) { return frame.lut.entries(r); },
-            visible_before);
-    } else if (frame.scene.mode == RenderMode::TransferFunction2D) {
+    if (key.mode == RenderMode::TransferFunction2D)
         count(LookupTable2D::kValues, [&](int i) {
             for (int j = 0; j < LookupTable2D::kGradients; ++j)
                 if (frame.lut2d.entry(i, j).a > 0.f) return true;
             return false;
         });
-        frame.visible = frame.grid->classify(
-            frame.overshoot, [&](ValueRange r) { return frame.lut2d.value_entries(r); },
-            visible_before);
+    return key;
+}
+
+// Per brick what the frame's mode needs to know to step over it: whether the transfer
+// function gives any value it holds some opacity (composite, 2D), its maximum (MIP), or
+// on which side of the iso value it lies (isosurface); and the distance fields of the
+// mode. `c` holds the key on entry.
+void classify_bricks(const Frame& frame, BrickClassification& c) {
+    auto range = [&frame](int brick) {
+        return widened(frame.grid->range(brick), frame.overshoot);
+    };
+    const Vec3i dims = frame.grid->bricks();
+    const int bricks = frame.grid->brick_count();
+    c.brick_grid = {dims, float(MinMaxGrid::kBrick)};
+    switch (c.mode) {
+        case RenderMode::Mip:
+            c.brick_max.resize(std::size_t(bricks));
+            for (int b = 0; b < bricks; ++b) c.brick_max[std::size_t(b)] = range(b).max;
+            break;
+        case RenderMode::Isosurface: {
+            c.iso_side.resize(std::size_t(bricks));
+            for (int b = 0; b < bricks; ++b) {
+                ValueRange r = range(b);
+                c.iso_side[std::size_t(b)] = r.max < c.iso ? -1 : (r.min > c.iso ? 1 : 0);
+            }
+            std::vector<std::uint8_t> stop(c.iso_side.size());
+            for (int b = 0; b < bricks; ++b) stop[std::size_t(b)] = c.iso_side[b] != -1;
+            c.below_distance = brick_distances(dims, stop);
+            for (int b = 0; b < bricks; ++b) stop[std::size_t(b)] = c.iso_side[b] != 1;
+            c.above_distance = brick_distances(dims, stop);
+            break;
+        }
+        case RenderMode::Composite:
+            c.visible = frame.grid->classify(
+                frame.overshoot, [&](ValueRange r) { return frame.lut.entries(r); },
+                c.visible_before);
+            c.clear_distance = brick_distances(dims, c.visible);
+            break;
+        case RenderMode::TransferFunction2D:
+            c.visible = frame.grid->classify(
+                frame.overshoot,
+                [&](ValueRange r) { return frame.lut2d.value_entries(r); },
+                c.visible_before);
+            c.clear_distance = brick_distances(dims, c.visible);
+            break;
+        case RenderMode::Slicer:
+            break;
     }
 }
 
-// The brick grid and the distance fields of the frame's mode.
-void build_brick_distances(Frame& frame) {
-    const Vec3i bricks = frame.grid->bricks();
-    frame.brick_grid = {bricks, float(MinMaxGrid::kBrick)};
-    const std::size_t count = std::size_t(frame.grid->brick_count());
-    if (!frame.visible.empty())
-        frame.clear_distance = brick_distances(bricks, frame.visible);
-    if (!frame.iso_side.empty()) {
-        std::vector<std::uint8_t> stop(count);
-        for (std::size_t b = 0; b < count; ++b) stop[b] = frame.iso_side[b] != -1;
-        frame.below_distance = brick_distances(bricks, stop);
-        for (std::size_t b = 0; b < count; ++b) stop[b] = frame.iso_side[b] != 1;
-        frame.above_distance = brick_distances(bricks, stop);
+// The classification of the frame's bricks: the one `data` keeps if it was made for the
+// same key, else a new one, which `data` then keeps.
+std::shared_ptr<const BrickClassification> classification(const Frame& frame,
+                                                          const VolumeData& data) {
+    BrickClassification key = classification_key(frame);
+    const bool cacheable = frame.grid == &data.min_max_grid();
+    if (cacheable) {
+        std::shared_ptr<const BrickClassification> kept = data.kept_classification();
+        if (kept && kept->made_for(key)) return kept;
     }
+    auto made = std::make_shared<BrickClassification>(std::move(key));
+    classify_bricks(frame, *made);
+    if (cacheable) data.keep_classification(made);
+    return made;
 }
 
 bool mode_uses_gradients(const Scene& scene) {
@@ -999,8 +1048,7 @@ Image render(const VolumeData& data, const Scene& input, const RenderOptions& op
     frame.grid = options.empty_space_skipping ? &data.min_max_grid() : &unbounded;
     if (scene.sampling.interpolation == Interpolation::Cubic)
         frame.overshoot = cubic_overshoot(scene.sampling.cubic_a);
-    classify_bricks(frame);
-    build_brick_distances(frame);
+    frame.bricks = classification(frame, data);
     frame.packet_offsets_fit = packet_offsets_fit(volume.dims());
 
     Image image(scene.image.width, scene.image.height, options.depth);

@@ -12,6 +12,8 @@
 
 namespace volvis {
 
+struct BrickClassification;  // the renderer's per-mode view of the bricks (renderer.cpp)
+
 class VolumeData {
   public:
     explicit VolumeData(std::shared_ptr<const Volume> volume)
@@ -30,12 +32,25 @@ class VolumeData {
         return min_max_;
     }
 
+    // The renderer keeps the classification of its last frame here: the next frame takes
+    // it over if it would classify the bricks alike.
+    std::shared_ptr<const BrickClassification> kept_classification() const {
+        std::lock_guard<std::mutex> lock(classification_mutex_);
+        return classification_;
+    }
+    void keep_classification(std::shared_ptr<const BrickClassification> c) const {
+        std::lock_guard<std::mutex> lock(classification_mutex_);
+        classification_ = std::move(c);
+    }
+
   private:
     std::shared_ptr<const Volume> volume_;
     mutable std::once_flag gradients_once_;
     mutable GradientField gradients_;
     mutable std::once_flag min_max_once_;
     mutable MinMaxGrid min_max_;
+    mutable std::mutex classification_mutex_;
+    mutable std::shared_ptr<const BrickClassification> classification_;
 };
 
 }  // namespace volvis
