@@ -316,6 +316,8 @@ class Tracer {
         return k + std::max(1, int(std::ceil(skip)));
     }
 
+    static constexpr int kMipRun = 2;  // samples per brick test in mip()
+
     // MIP of a packet, front to back, until each lane reaches the volume's maximum. The
     // packet steps over the bricks whose maximum none of its open lanes can exceed.
     void mip(const Packet& p, Pixel out[], RenderStats& stats) const {
@@ -339,22 +341,22 @@ class Tracer {
                 k = next_brick_sample(p, k, open, s, splat(0.f));
                 continue;
             }
-            // Two samples at a time, as in composite(). The second may lie in a brick
-            // that cannot raise the maximum; it does not change it.
-            Float v = filter_(s.x, s.y, s.z);
-            taken -= brighter;  // a set lane is -1
-            if (k + 1 < p.n_max) {
-                PacketSample next = sample_at(p, k + 1);
-                Float v_next = filter_(next.x, next.y, next.z);
-                update(s, v, open);
-                Mask next_open = (splat(k + 1) < p.n) & brighter;
-                taken -= next_open;
-                update(next, v_next, next_open);
-                k += 2;
-            } else {
-                update(s, v, open);
-                ++k;
+            // A few samples per brick test, reconstructed before any is compared so that
+            // their loads overlap. The later ones may lie in the next brick: they are
+            // samples of the ray like any other.
+            const int run = std::min(kMipRun, p.n_max - k);
+            Float v[kMipRun];
+            PacketSample at[kMipRun];
+            for (int u = 0; u < run; ++u) {
+                at[u] = u == 0 ? s : sample_at(p, k + u);
+                v[u] = filter_(at[u].x, at[u].y, at[u].z);
             }
+            for (int u = 0; u < run; ++u) {
+                Mask lanes = open & (splat(k + u) < p.n);
+                update(at[u], v[u], lanes);
+                taken -= lanes & brighter;  // a set lane is -1
+            }
+            k += run;
         }
         for (int lane = 0; lane < kLanes; ++lane) {
             stats.samples += std::uint64_t(taken[lane]);
