@@ -43,6 +43,12 @@ bool RenderWorker::busy() const {
     return running_ || pending_.has_value();
 }
 
+std::optional<std::uint64_t> RenderWorker::in_flight() const {
+    std::lock_guard lock(mutex_);
+    if (!running_) return std::nullopt;
+    return running_generation_;
+}
+
 void RenderWorker::run() {
     std::unique_lock lock(mutex_);
     while (true) {
@@ -52,6 +58,7 @@ void RenderWorker::run() {
         pending_.reset();
         running_ = true;
         running_level_ = job.level;
+        running_generation_ = job.generation;
         cancel_ = false;
         lock.unlock();
 

@@ -51,6 +51,8 @@ class RenderWorker {
     std::optional<RenderResult> take_result();
     // True while a job waits or runs.
     bool busy() const;
+    // The generation of the job in flight, if one is.
+    std::optional<std::uint64_t> in_flight() const;
 
   private:
     void run();
@@ -62,7 +64,8 @@ class RenderWorker {
     std::optional<RenderJob> pending_;
     std::optional<RenderResult> result_;
     bool running_ = false, stopping_ = false;
-    int running_level_ = 0;  // the level of the job in flight
+    int running_level_ = 0;                 // the level of the job in flight
+    std::uint64_t running_generation_ = 0;  // and its generation
     std::atomic<bool> cancel_{false};
     std::thread thread_;  // last: starts after everything it uses exists
 };

@@ -11,6 +11,13 @@
 namespace volvis::viewer {
 namespace {
 
+// Waits until the worker renders the job of `generation`.
+void wait_until_in_flight(const RenderWorker& worker, std::uint64_t generation) {
+    for (int i = 0; i < 5000 && worker.in_flight() != generation; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ASSERT_EQ(worker.in_flight(), generation);
+}
+
 std::optional<RenderResult> wait_for_result(RenderWorker& worker) {
     for (int i = 0; i < 2000; ++i) {
         if (std::optional<RenderResult> result = worker.take_result()) return result;
@@ -46,7 +53,7 @@ TEST(RenderWorker, ACoarserJobCancelsTheFinerOneInFlight) {
     std::atomic<int> finished{0};
     RenderWorker worker(1, [&] { ++finished; });
     worker.submit({data, slow, 1, 3});
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    wait_until_in_flight(worker, 1);
     auto start = std::chrono::steady_clock::now();
     worker.submit({data, small_scene(8), 2, 0});
     std::optional<RenderResult> result = wait_for_result(worker);
@@ -66,7 +73,7 @@ TEST(RenderWorker, AJobOfTheSameLevelWaitsForTheOneInFlight) {
     std::atomic<int> finished{0};
     RenderWorker worker(1, [&] { ++finished; });
     worker.submit({data, slow, 1, 0});
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    wait_until_in_flight(worker, 1);
     worker.submit({data, small_scene(8), 2, 0});
     worker.submit({data, small_scene(8), 3, 0});
     for (int i = 0; i < 2000 && worker.busy(); ++i)
