@@ -10,7 +10,11 @@ seconds=${1:-30}
 shift || true
 build=${VOLVIS_FUZZ_BUILD:-build-fuzz}
 
+# Line tables only: clang 14 crashes (in SelectionDAG::salvageDebugInfo) emitting full debug
+# information for the packet tri-cubic filter, and the sanitizers' stack traces need only
+# the lines.
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
   -DCMAKE_CXX_COMPILER=clang++-14 -DVOLVIS_SANITIZE=ON -DVOLVIS_FUZZ=ON >/dev/null
 cmake --build "$build" -j "$(nproc)" --target volvis_fuzzers
 
