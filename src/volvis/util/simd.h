@@ -141,6 +141,18 @@ inline Float load_lanes(const T* base, Int offset) {
     }
 }
 
+// Voxel `index` of the 32-bit words v, each holding 32 / (8 sizeof(T)) voxels of type T
+// little-endian (voxel 0 in the low bits), zero- or sign-extended as T is.
+template <typename T>
+inline Float voxel_in_words(Int v, int index) {
+    constexpr int kBits = 8 * sizeof(T);
+    static_assert(std::is_integral_v<T> && kBits < 32);
+    if constexpr (std::is_signed_v<T>)
+        return to_float((v << (32 - kBits * (index + 1))) >> (32 - kBits));
+    else
+        return to_float((v >> (kBits * index)) & ((1 << kBits) - 1));
+}
+
 // Lane i of `first` and `second` holds float(base[offset[i]]) and float(base[offset[i] +
 // 1]): for 8- and 16-bit voxels both come from one load per lane, split in the vector.
 template <typename T>
@@ -156,14 +168,7 @@ inline void load_lane_pairs(const T* base, Int offset, Float& first, Float& seco
         }
         Int v;
         std::memcpy(&v, pairs, sizeof v);
-        constexpr int kBits = 8 * sizeof(T);
-        constexpr std::int32_t kLow = (1 << kBits) - 1;
-        Int lo = v & kLow, hi = (v >> kBits) & kLow;  // little-endian: base[i] is low
-        if constexpr (std::is_signed_v<T>) {
-            constexpr int kShift = 32 - kBits;  // sign-extend each half
-            lo = (lo << kShift) >> kShift, hi = (hi << kShift) >> kShift;
-        }
-        first = to_float(lo), second = to_float(hi);
+        first = voxel_in_words<T>(v, 0), second = voxel_in_words<T>(v, 1);
     } else {
         first = load_lanes(base, offset), second = load_lanes(base + 1, offset);
     }
@@ -240,41 +245,31 @@ inline void load_lane_quads(const float* base, Int offset, Float column[4]) {
 // voxels per lane, with one load per lane where they fit 8 bytes (8- and 16-bit voxels).
 template <typename T>
 inline void load_lane_quads(const T* base, Int offset, Float column[4]) {
-    alignas(sizeof(Int)) std::int32_t at[kLanes];
-    std::memcpy(at, &offset, sizeof at);
-    if constexpr (std::is_integral_v<T> && sizeof(T) == 1) {
-        alignas(sizeof(Int)) std::uint32_t words[kLanes];
-        for (int i = 0; i < kLanes; ++i) std::memcpy(&words[i], base + at[i], 4);
-        Int v;
-        std::memcpy(&v, words, sizeof v);
-        constexpr std::int32_t kMask = 0xff;
-        for (int c = 0; c < 4; ++c) {
-            Int voxel = (v >> (8 * c)) & kMask;
-            if constexpr (std::is_signed_v<T>) voxel = (voxel << 24) >> 24;
-            column[c] = to_float(voxel);
-        }
-    } else if constexpr (std::is_integral_v<T> && sizeof(T) == 2) {
-        alignas(sizeof(Int)) std::uint64_t words[kLanes];
-        for (int i = 0; i < kLanes; ++i) std::memcpy(&words[i], base + at[i], 8);
-        Int half[2];
-        std::memcpy(half, words, sizeof half);
-        // Little-endian: the low 32 bits of a lane hold voxels 0 and 1.
-        Int low = shuffle<0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30>(
-            half[0], half[1]);
-        Int high = shuffle<1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31>(
-            half[0], half[1]);
-        auto first = [](Int v) {
-            return std::is_signed_v<T> ? (v << 16) >> 16 : v & 0xffff;
-        };
-        auto second = [](Int v) {
-            return std::is_signed_v<T> ? v >> 16 : (v >> 16) & 0xffff;
-        };
-        column[0] = to_float(first(low)), column[1] = to_float(second(low));
-        column[2] = to_float(first(high)), column[3] = to_float(second(high));
-    } else if constexpr (std::is_same_v<T, float>) {
+    if constexpr (std::is_same_v<T, float>) {
         load_lane_quads(static_cast<const float*>(base), offset, column);
     } else {
-        for (int c = 0; c < 4; ++c) column[c] = load_lanes(base + c, offset);
+        static_assert(sizeof(T) <= 2);
+        alignas(sizeof(Int)) std::int32_t at[kLanes];
+        std::memcpy(at, &offset, sizeof at);
+        // Four voxels per lane: one 32-bit word of 8-bit voxels, two of 16-bit ones.
+        constexpr int kWords = sizeof(T);
+        alignas(sizeof(Int)) std::uint32_t words[kLanes * kWords];
+        for (int i = 0; i < kLanes; ++i)
+            std::memcpy(&words[kWords * i], base + at[i], 4 * sizeof(T));
+        Int v[kWords];
+        std::memcpy(v, words, sizeof v);
+        if constexpr (kWords == 1) {
+            for (int c = 0; c < 4; ++c) column[c] = voxel_in_words<T>(v[0], c);
+        } else {
+            // The lanes' first and second words, each holding two voxels.
+            Int low = shuffle<0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30>(
+                v[0], v[1]);
+            Int high = shuffle<1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31>(
+                v[0], v[1]);
+            column[0] = voxel_in_words<T>(low, 0), column[1] = voxel_in_words<T>(low, 1);
+            column[2] = voxel_in_words<T>(high, 0),
+            column[3] = voxel_in_words<T>(high, 1);
+        }
     }
 }
 
