@@ -15,7 +15,6 @@
 #include <optional>
 #include <regex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "commands.h"
@@ -25,6 +24,7 @@
 #include "volvis/scene/scene_json.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
+#include "volvis/util/thread_pool.h"
 #include "volvis/volume/finite_voxels.h"
 
 namespace volvis::cli {
@@ -248,9 +248,7 @@ void run_bench(const BenchArguments& a) {
     }
     if (!a.json.empty()) {
         nlohmann::json out = {
-            {"threads", a.threads > 0
-                            ? a.threads
-                            : int(std::max(1u, std::thread::hardware_concurrency()))},
+            {"threads", a.threads > 0 ? a.threads : default_thread_count()},
             {"frames", frames},
             {"compiler", __VERSION__},
             {"results", results}};

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <thread>
 
 #include "volvis/sample/filters.h"
+#include "volvis/util/thread_pool.h"
 
 namespace volvis {
 
@@ -104,18 +104,11 @@ MinMaxGrid::MinMaxGrid(const Volume& volume) {
     for (int a = 0; a < 3; ++a)
         bricks_[a] = (std::max(volume.dims()[a] - 1, 1) + kBrick - 1) >> kBrickShift;
     ranges_.resize(std::size_t(brick_count()));
-    unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-    std::vector<std::thread> workers;
-    for (unsigned t = 0; t < threads; ++t) {
-        int z0 = int(std::int64_t(bricks_.z) * t / threads);
-        int z1 = int(std::int64_t(bricks_.z) * (t + 1) / threads);
-        workers.emplace_back([&, z0, z1] {
-            visit_voxel_type(volume.type(), [&](auto tag) {
-                brick_ranges<decltype(tag)>(volume, bricks_, z0, z1, ranges_);
-            });
+    parallel_ranges(bricks_.z, [&](int z0, int z1) {
+        visit_voxel_type(volume.type(), [&](auto tag) {
+            brick_ranges<decltype(tag)>(volume, bricks_, z0, z1, ranges_);
         });
-    }
-    for (std::thread& w : workers) w.join();
+    });
 }
 
 MinMaxGrid MinMaxGrid::unbounded() {

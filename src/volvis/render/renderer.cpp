@@ -6,7 +6,6 @@
 #include <limits>
 #include <memory>
 #include <optional>
-#include <thread>
 #include <vector>
 
 #include "volvis/render/camera.h"
@@ -14,6 +13,7 @@
 #include "volvis/render/shading.h"
 #include "volvis/sample/filters.h"
 #include "volvis/util/simd.h"
+#include "volvis/util/thread_pool.h"
 
 namespace volvis {
 
@@ -836,12 +836,10 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
     int tiles_y = (image.height() + kTileSize - 1) / kTileSize;
     int tile_count = tiles_x * tiles_y;
     std::atomic<int> next_tile{0};
-    int threads = options.threads > 0
-                      ? options.threads
-                      : int(std::max(1u, std::thread::hardware_concurrency()));
+    int threads = options.threads > 0 ? options.threads : default_thread_count();
     threads = std::min(threads, tile_count);
     std::vector<RenderStats> per_thread(threads);
-    auto work = [&](RenderStats& result) {
+    ThreadPool::shared().run(threads, [&](int thread) {
         // Counted on the worker's own stack: the per-thread results share a cache line,
         // and counting into them directly cost two threads 15-20% of their speed.
         RenderStats stats;
@@ -859,12 +857,8 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
                     tracer.trace_block(x, y, std::min(x + kBlock, x1),
                                        std::min(y + kBlock, y1), image, stats);
         }
-        result = stats;
-    };
-    std::vector<std::thread> workers;
-    for (int t = 1; t < threads; ++t) workers.emplace_back(work, std::ref(per_thread[t]));
-    work(per_thread[0]);
-    for (std::thread& w : workers) w.join();
+        per_thread[std::size_t(thread)] = stats;
+    });
     for (const RenderStats& s : per_thread) {
         total.rays += s.rays;
         total.samples += s.samples;

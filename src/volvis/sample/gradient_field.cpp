@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cstring>
-#include <thread>
 #include <type_traits>
+
+#include "volvis/util/thread_pool.h"
 
 namespace volvis {
 
@@ -41,18 +42,11 @@ GradientField::GradientField(const Volume& volume)
     for (int a = 0; a < 3; ++a) step_[a] = dims_[a] > 1 ? stride[a] : 0;
     // Slabs of z planes on all cores: this runs once per volume but on large volumes it
     // is the longest part of loading.
-    unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-    std::vector<std::thread> workers;
-    for (unsigned t = 0; t < threads; ++t) {
-        int z0 = int(std::int64_t(dims_.z) * t / threads);
-        int z1 = int(std::int64_t(dims_.z) * (t + 1) / threads);
-        workers.emplace_back([&, z0, z1] {
-            visit_voxel_type(volume.type(), [&](auto tag) {
-                compute_gradients<decltype(tag)>(volume, gradients_, z0, z1);
-            });
+    parallel_ranges(dims_.z, [&](int z0, int z1) {
+        visit_voxel_type(volume.type(), [&](auto tag) {
+            compute_gradients<decltype(tag)>(volume, gradients_, z0, z1);
         });
-    }
-    for (std::thread& w : workers) w.join();
+    });
     float max_squared = 0.f;
     for (const Vec3f& g : gradients_) max_squared = std::max(max_squared, dot(g, g));
     max_magnitude_ = std::sqrt(max_squared);

@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <thread>
 #include <vector>
+
+#include "volvis/util/thread_pool.h"
 
 namespace volvis {
 
@@ -86,19 +87,12 @@ Volume make_ct_like(int n) {
                 }
     };
     // Slabs of z planes on all cores: a 512^3 volume takes seconds on one.
-    unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-    std::vector<std::thread> workers;
-    for (unsigned t = 0; t < threads; ++t) {
-        int z0 = int(std::int64_t(n) * t / threads),
-            z1 = int(std::int64_t(n) * (t + 1) / threads);
-        workers.emplace_back([&, z0, z1] {
-            if (wide)
-                fill(volume.data<std::uint16_t>(), z0, z1);
-            else
-                fill(volume.data<std::uint8_t>(), z0, z1);
-        });
-    }
-    for (std::thread& w : workers) w.join();
+    parallel_ranges(n, [&](int z0, int z1) {
+        if (wide)
+            fill(volume.data<std::uint16_t>(), z0, z1);
+        else
+            fill(volume.data<std::uint8_t>(), z0, z1);
+    });
     volume.update_range();
     return volume;
 }
