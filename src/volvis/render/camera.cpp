@@ -1,7 +1,6 @@
 #include "volvis/render/camera.h"
 
 #include <cmath>
-#include <limits>
 #include <numbers>
 
 namespace volvis {
@@ -53,40 +52,9 @@ Camera::Camera(const ViewSettings& view, Vec3f extent, int width, int height)
     }
 }
 
-Ray Camera::ray(float x, float y) const {
-    // Pixel centres map to (-1, 1) across the image plane; y grows downwards in the
-    // image.
-    float sx = (2.f * (x + 0.5f) / float(width_) - 1.f) * half_width_;
-    float sy = (1.f - 2.f * (y + 0.5f) / float(height_)) * half_height_;
-    if (projection_ == Projection::Orthographic) {
-        // All rays start on the plane through the eye, so samples at equal distances
-        // along the rays lie on common planes (no banding between neighbours).
-        return {eye_ + right_ * sx + up_ * sy, forward_};
-    }
-    return {eye_, normalize(forward_ + right_ * sx + up_ * sy)};
-}
-
 int default_image_size(Vec3i dims, Vec3f spacing) {
     Vec3f extent = Vec3f(dims - Vec3i(1, 1, 1)) * spacing;
     return std::max(1, int(std::ceil(length(extent) / min_component(spacing))));
-}
-
-bool intersect_box(Vec3f origin, Vec3f direction, Vec3f lo, Vec3f hi, float& t_enter,
-                   float& t_exit) {
-    t_enter = 0.f;
-    t_exit = std::numeric_limits<float>::infinity();
-    for (int a = 0; a < 3; ++a) {
-        if (direction[a] == 0.f) {
-            if (origin[a] < lo[a] || origin[a] > hi[a]) return false;
-            continue;
-        }
-        float inv = 1.f / direction[a];
-        float t0 = (lo[a] - origin[a]) * inv, t1 = (hi[a] - origin[a]) * inv;
-        if (t0 > t1) std::swap(t0, t1);
-        t_enter = std::max(t_enter, t0);
-        t_exit = std::min(t_exit, t1);
-    }
-    return t_enter <= t_exit;
 }
 
 }  // namespace volvis

@@ -2,7 +2,10 @@
 // (the volume's voxel centres span [0, (dims - 1) * spacing]).
 #pragma once
 
+#include <limits>
+
 #include "volvis/scene/scene.h"
+#include "volvis/util/simd.h"
 #include "volvis/util/vecmath.h"
 
 namespace volvis {
@@ -19,7 +22,14 @@ class Camera {
 
     // The ray through image position (x, y) in pixels: integer values are pixel centres,
     // row 0 is the top.
-    Ray ray(float x, float y) const;
+    Ray ray(float x, float y) const {
+        Ray r;
+        ray(x, y, r.origin, r.direction);
+        return r;
+    }
+    // ray() for F = float, or for sixteen pixels at once (F = simd::Float).
+    template <typename F>
+    void ray(F x, F y, Vec3<F>& origin, Vec3<F>& direction) const;
 
     Vec3f forward() const { return forward_; }
     Vec3f right() const { return right_; }
@@ -42,8 +52,50 @@ class Camera {
 // voxels of the smallest spacing.
 int default_image_size(Vec3i dims, Vec3f spacing);
 
-// Where the ray enters and leaves the box [lo, hi]; false if it misses it.
-bool intersect_box(Vec3f origin, Vec3f direction, Vec3f lo, Vec3f hi, float& t_enter,
-                   float& t_exit);
+template <typename F>
+void Camera::ray(F x, F y, Vec3<F>& origin, Vec3<F>& direction) const {
+    // Pixel centres map to (-1, 1) across the image plane; y grows downwards in the
+    // image.
+    F sx = (2.f * (x + 0.5f) / float(width_) - 1.f) * half_width_;
+    F sy = (1.f - 2.f * (y + 0.5f) / float(height_)) * half_height_;
+    // base + sx right + sy up, along axis a.
+    auto offset = [&](Vec3f base, int a) {
+        return base[a] + right_[a] * sx + up_[a] * sy;
+    };
+    if (projection_ == Projection::Orthographic) {
+        // All rays start on the plane through the eye, so samples at equal distances
+        // along the rays lie on common planes (no banding between neighbours).
+        origin = {offset(eye_, 0), offset(eye_, 1), offset(eye_, 2)};
+        direction = {F{} + forward_.x, F{} + forward_.y, F{} + forward_.z};
+        return;
+    }
+    // Never zero: the offset on the plane is at right angles to `forward`.
+    Vec3<F> d{offset(forward_, 0), offset(forward_, 1), offset(forward_, 2)};
+    F length = simd::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+    origin = {F{} + eye_.x, F{} + eye_.y, F{} + eye_.z};
+    direction = {d.x / length, d.y / length, d.z / length};
+}
+
+// Where the ray enters and leaves the box [lo, hi], and whether it meets it at all: for
+// F = float, or for sixteen rays at once (F = simd::Float, a mask of the lanes that do).
+template <typename F>
+auto intersect_box(const Vec3<F>& origin, const Vec3<F>& direction, Vec3f lo, Vec3f hi,
+                   F& t_enter, F& t_exit) {
+    t_enter = F{} + 0.f;
+    t_exit = F{} + std::numeric_limits<float>::infinity();
+    using Mask = decltype(t_enter <= t_exit);  // bool, or simd::Mask
+    Mask meets = t_enter <= t_exit;            // in every lane
+    for (int a = 0; a < 3; ++a) {
+        F o = origin[a], d = direction[a];
+        // A ray parallel to a slab lies within it everywhere or nowhere.
+        auto parallel = d == 0.f;
+        meets = simd::select(parallel & ((o < lo[a]) | (o > hi[a])), Mask{}, meets);
+        F inv = 1.f / simd::select(parallel, F{} + 1.f, d);
+        F t0 = (lo[a] - o) * inv, t1 = (hi[a] - o) * inv;
+        t_enter = simd::select(parallel, t_enter, simd::max(t_enter, simd::min(t0, t1)));
+        t_exit = simd::select(parallel, t_exit, simd::min(t_exit, simd::max(t0, t1)));
+    }
+    return Mask(meets & (t_enter <= t_exit));
+}
 
 }  // namespace volvis

@@ -102,5 +102,52 @@ TEST(IntersectBox, ClipsRaysToTheBox) {
     EXPECT_FLOAT_EQ(t1, 2.f);
 }
 
+// Sixteen rays at once are the sixteen single rays, lane by lane, in both projections
+// and for rays along the axes (which intersect_box() treats apart), to the rounding of
+// the multiply-adds, which the compiler may fuse differently.
+TEST(Camera, PacketRaysAndTheirBoxIntervalsAreTheSingleOnes) {
+    for (Projection projection : {Projection::Orthographic, Projection::Perspective})
+        for (float azimuth : {0.f, 33.f, 90.f}) {
+            ViewSettings view;
+            view.projection = projection;
+            view.azimuth = azimuth;
+            view.elevation = azimuth == 33.f ? 21.f : 0.f;
+            const Vec3f extent{63, 47, 31};
+            Camera camera(view, extent, 37, 29);
+            simd::Float x, y;
+            for (int i = 0; i < simd::kLanes; ++i)
+                x[i] = float(i % 4) * 11.f - 0.5f, y[i] = float(i / 4) * 9.f + 0.25f;
+            Vec3<simd::Float> origin, direction;
+            camera.ray(x, y, origin, direction);
+            simd::Float t_enter, t_exit;
+            simd::Mask meets =
+                intersect_box(origin, direction, {0, 0, 0}, extent, t_enter, t_exit);
+            int met = 0;
+            for (int i = 0; i < simd::kLanes; ++i) {
+                Ray r = camera.ray(x[i], y[i]);
+                expect_near(r.origin, {origin.x[i], origin.y[i], origin.z[i]}, 1e-4f);
+                expect_near(r.direction, {direction.x[i], direction.y[i], direction.z[i]},
+                            1e-6f);
+                float t0, t1;
+                bool single =
+                    intersect_box(r.origin, r.direction, {0, 0, 0}, extent, t0, t1);
+                ASSERT_EQ(single, meets[i] != 0) << i;
+                if (!single) continue;
+                ++met;
+                EXPECT_NEAR(t0, t_enter[i], 1e-4f);
+                EXPECT_NEAR(t1, t_exit[i], 1e-4f);
+            }
+            EXPECT_GT(met, 0);
+        }
+}
+
+TEST(IntersectBox, ARayAlongAFaceMeetsTheBoxAndOneBesideItDoesNot) {
+    float t0, t1;
+    ASSERT_TRUE(intersect_box({0, -1, 4}, {0, 1, 0}, {0, 0, 0}, {4, 4, 4}, t0, t1));
+    EXPECT_FLOAT_EQ(t0, 1.f);
+    EXPECT_FLOAT_EQ(t1, 5.f);
+    EXPECT_FALSE(intersect_box({-0.01f, -1, 2}, {0, 1, 0}, {0, 0, 0}, {4, 4, 4}, t0, t1));
+}
+
 }  // namespace
 }  // namespace volvis

@@ -210,50 +210,65 @@ class Tracer {
 
     // Sixteen rays, lane i through pixel (x0 + i % 4, y0 + i / 4). Sample k of lane i lies
     // at t0[i] + k step, as on the ray's own Segment, for k < n[i]; lanes outside the image
-    // or missing the volume have n = 0.
+    // or missing the volume have n = 0 (and a ray that stays at the origin).
     struct Packet {
         simd::Float ox, oy, oz;  // origin, index space
         simd::Float dx, dy, dz;  // direction, index space per world unit
-        simd::Float t0;
+        simd::Float t0, t_enter, t_exit;
         simd::Int n;
         int n_max = 0;
         // Samples per voxel along each axis (0 along an axis the lane does not advance on).
         simd::Float samples_x, samples_y, samples_z;
-        Segment segment[simd::kLanes];
         simd::Vec3 to_eye;
 
         void position(simd::Float t, simd::Float& x, simd::Float& y,
                       simd::Float& z) const {
             x = ox + dx * t, y = oy + dy * t, z = oz + dz * t;
         }
+        // The Segment of lane i, for the code that goes lane by lane.
+        Segment segment(int i) const {
+            return {{ox[i], oy[i], oz[i]},
+                    {dx[i], dy[i], dz[i]},
+                    {to_eye.x[i], to_eye.y[i], to_eye.z[i]},
+                    t_enter[i],
+                    t_exit[i]};
+        }
     };
 
     Packet packet(int x0, int y0, int x1, int y1, RenderStats& stats) const {
-        Packet p{};
-        for (int lane = 0; lane < simd::kLanes; ++lane) {
-            int px = x0 + lane % kBlock, py = y0 + lane / kBlock;
-            if (px >= x1 || py >= y1) continue;
-            Ray ray = f_.camera.ray(float(px), float(py));
-            Vec3f origin = ray.origin * f_.inv_spacing,
-                  direction = ray.direction * f_.inv_spacing;
-            float t_enter, t_exit;
-            if (!intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit))
-                continue;
-            ++stats.rays;
-            const Segment& s =
-                p.segment[lane] = {origin, direction, -ray.direction, t_enter, t_exit};
-            float t0 = first_sample(s, px, py);
-            int n = sample_count(s, t0);
-            p.ox[lane] = origin.x, p.oy[lane] = origin.y, p.oz[lane] = origin.z;
-            p.dx[lane] = direction.x, p.dy[lane] = direction.y, p.dz[lane] = direction.z;
-            p.t0[lane] = t0, p.n[lane] = n;
-            p.to_eye.x[lane] = s.to_eye.x, p.to_eye.y[lane] = s.to_eye.y;
-            p.to_eye.z[lane] = s.to_eye.z;
-            p.n_max = std::max(p.n_max, n);
+        using namespace simd;
+        const Int px = x0 + (lane_index() & (kBlock - 1)),
+                  py = y0 + lane_index() / kBlock;
+        volvis::Vec3<Float> origin, direction;
+        f_.camera.ray(to_float(px), to_float(py), origin, direction);
+        Float to_eye_x = -direction.x, to_eye_y = -direction.y, to_eye_z = -direction.z;
+        const Vec3f& inv = f_.inv_spacing;
+        origin = {origin.x * inv.x, origin.y * inv.y, origin.z * inv.z};
+        direction = {direction.x * inv.x, direction.y * inv.y, direction.z * inv.z};
+        Float t_enter, t_exit;
+        Mask hit =
+            intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit) &
+            (px < x1) & (py < y1);
+        Packet p;
+        // Lanes that miss hold a ray at the origin, which samples nothing.
+        auto kept = [hit](Float v) { return select(hit, v, splat(0.f)); };
+        p.ox = kept(origin.x), p.oy = kept(origin.y), p.oz = kept(origin.z);
+        p.dx = kept(direction.x), p.dy = kept(direction.y), p.dz = kept(direction.z);
+        p.to_eye = {kept(to_eye_x), kept(to_eye_y), kept(to_eye_z)};
+        p.t_enter = kept(t_enter), p.t_exit = kept(t_exit);
+        Float jitter = splat(0.f);
+        if (f_.scene.sampling.jitter)
+            for (int lane = 0; lane < kLanes; ++lane)
+                jitter[lane] = pixel_hash(px[lane], py[lane]);
+        p.t0 = first_sample(p.t_enter, jitter);
+        p.n = select(hit, sample_count(p.t0, p.t_exit), splat(0));
+        for (int lane = 0; lane < kLanes; ++lane) {
+            p.n_max = std::max(p.n_max, p.n[lane]);
+            stats.rays += hit[lane] != 0;
         }
-        auto per_voxel = [&](simd::Float d) {
-            simd::Float step = d * f_.step;
-            return simd::select(step == 0.f, simd::splat(0.f), 1.f / step);
+        auto per_voxel = [&](Float d) {
+            Float step = d * f_.step;
+            return select(step == 0.f, splat(0.f), 1.f / step);
         };
         p.samples_x = per_voxel(p.dx), p.samples_y = per_voxel(p.dy);
         p.samples_z = per_voxel(p.dz);
@@ -442,7 +457,7 @@ class Tracer {
             Rgb color;
             float lane_alpha = alpha[lane];
             shade_sample({s.x[lane], s.y[lane], s.z[lane]}, i[lane],
-                         p.segment[lane].to_eye, color, lane_alpha);
+                         p.segment(lane).to_eye, color, lane_alpha);
             cr[lane] = color.r, cg[lane] = color.g, cb[lane] = color.b;
             alpha[lane] = lane_alpha;
         }
@@ -528,7 +543,7 @@ class Tracer {
         const ShadingSettings& shading = f_.scene.shading;
         if (!needs_gradient(shading) || !shades_packets()) {
             for (int lane = 0; lane < kLanes; ++lane)
-                if (found[lane]) out[lane] = surface(p.segment[lane], t[lane]);
+                if (found[lane]) out[lane] = surface(p.segment(lane), t[lane]);
             return;
         }
         Float x, y, z;
@@ -542,13 +557,22 @@ class Tracer {
     }
 
     // The first sample lies on the global grid t = k * step (so neighbouring rays sample
-    // common planes), shifted by the pixel's jitter if enabled.
+    // common planes), shifted by the pixel's jitter in [0, 1) if enabled. F is float, or
+    // simd::Float for a packet's rays.
     float first_sample(const Segment& s, int px, int py) const {
-        float offset = f_.scene.sampling.jitter ? pixel_hash(px, py) : 0.f;
-        return (std::ceil(s.t_enter / f_.step - offset) + offset) * f_.step;
+        return first_sample(s.t_enter,
+                            f_.scene.sampling.jitter ? pixel_hash(px, py) : 0.f);
+    }
+    template <typename F>
+    F first_sample(F t_enter, F jitter) const {
+        return (simd::ceil(t_enter / f_.step - jitter) + jitter) * f_.step;
     }
     int sample_count(const Segment& s, float t0) const {
         return t0 > s.t_exit ? 0 : int((s.t_exit - t0) / f_.step) + 1;
+    }
+    simd::Int sample_count(simd::Float t0, simd::Float t_exit) const {
+        return simd::select(t0 > t_exit, simd::splat(0),
+                            simd::to_int((t_exit - t0) / f_.step) + 1);
     }
 
     // Walks the bricks the segment crosses front to back (Amanatides & Woo) and calls

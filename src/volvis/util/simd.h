@@ -42,6 +42,7 @@ inline Int select(Mask m, Int a, Int b) { return m ? a : b; }
 inline float min(float a, float b) { return a < b ? a : b; }
 inline float max(float a, float b) { return a > b ? a : b; }
 inline float select(bool m, float a, float b) { return m ? a : b; }
+inline bool select(bool m, bool a, bool b) { return m ? a : b; }
 inline float abs(float v) { return std::abs(v); }
 inline float sqrt(float v) { return std::sqrt(v); }
 inline float pow(float base, float exponent) { return std::pow(base, exponent); }
@@ -86,6 +87,12 @@ inline Float pow(Float base, float exponent) {
 // Conversions, truncating toward zero like the scalar casts.
 inline Int to_int(Float v) { return __builtin_convertvector(v, Int); }
 inline Float to_float(Int v) { return __builtin_convertvector(v, Float); }
+// std::ceil lane by lane, for |v| < 2^31.
+inline Float ceil(Float v) {
+    Float truncated = to_float(to_int(v));
+    return select(truncated < v, truncated + 1.f, truncated);
+}
+inline float ceil(float v) { return std::ceil(v); }
 
 // Reductions across lanes, in the hot loop of every packet.
 inline bool any(Mask m) {
