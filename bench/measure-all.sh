@@ -23,13 +23,20 @@ done
 
 suite='(ct-like-256|cthead)/(composite|composite-phong|mip|iso)/(linear|cubic)/512'
 bench() { "$1" bench --frames 3 --datasets "$datasets" "${@:2}" | grep -v '^#'; }
-for _ in $(seq "$rounds"); do
-  if [ -n "$baseline" ]; then
-    echo "== baseline"
-    bench "$baseline" --filter "$suite"
-  fi
-  echo "== volvis"
-  bench "$volvis" --filter "$suite"
+# One process per case, baseline and volvis in turns that swap every round (ABBA): two
+# whole-suite runs one after the other differed by up to 30% with the same executable.
+for round in $(seq "$rounds"); do
+  for case in $("$volvis" bench --list --filter "$suite"); do
+    order="volvis"
+    if [ -n "$baseline" ]; then
+      order=$([ $((round % 2)) = 1 ] && echo "baseline volvis" || echo "volvis baseline")
+    fi
+    for who in $order; do
+      echo "== $who"
+      if [ "$who" = baseline ]; then exe=$baseline; else exe=$volvis; fi
+      bench "$exe" --filter "^$case\$"
+    done
+  done
 done >"$out/suite.txt"
 
 for _ in $(seq "$rounds"); do
