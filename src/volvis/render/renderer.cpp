@@ -446,7 +446,8 @@ class Tracer {
                       const Packet& p) const {
         if (shades_packets()) {
             simd::Vec3 color{cr, cg, cb};
-            shade(f_.scene.shading, color, f_.gradients->interpolate(s.x, s.y, s.z, take),
+            shade(f_.scene.shading, color,
+                  f_.gradients->interpolate(filter_.data(), s.x, s.y, s.z, take),
                   p.to_eye);
             cr = color.x, cg = color.y, cb = color.z;
             return;
@@ -550,7 +551,8 @@ class Tracer {
         p.position(t, x, y, z);
         const Rgb base = f_.scene.iso.color;
         simd::Vec3 color{splat(base.r), splat(base.g), splat(base.b)};
-        shade(shading, color, f_.gradients->interpolate(x, y, z, found), p.to_eye);
+        shade(shading, color, f_.gradients->interpolate(filter_.data(), x, y, z, found),
+              p.to_eye);
         for (int lane = 0; lane < kLanes; ++lane)
             if (found[lane])
                 out[lane] = {{color.x[lane], color.y[lane], color.z[lane], 1.f}, t[lane]};

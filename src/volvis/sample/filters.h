@@ -61,6 +61,9 @@ class NearestFilter {
         return simd::load_lanes(data_, offset);
     }
 
+    // The voxels it reconstructs.
+    const T* data() const { return data_; }
+
   private:
     const T* data_;
     Grid grid_;
@@ -110,6 +113,9 @@ class LinearFilter {
                     c11 = edge(dz_ + dy_);
         return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
     }
+
+    // The voxels it reconstructs.
+    const T* data() const { return data_; }
 
   private:
     template <typename V>
@@ -255,6 +261,9 @@ class CubicFilter {
         return {convolve(t, dx, wy, wz), convolve(t, wx, dy, wz),
                 convolve(t, wx, wy, dz)};
     }
+
+    // The voxels it reconstructs.
+    const T* data() const { return data_; }
 
   private:
     struct Taps {

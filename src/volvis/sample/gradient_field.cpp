@@ -37,7 +37,9 @@ void compute_gradients(const Volume& volume, std::vector<Vec3f>& out, int z_begi
 }  // namespace
 
 GradientField::GradientField(const Volume& volume)
-    : dims_(volume.dims()), gradients_(volume.voxel_count() + 1) {
+    : dims_(volume.dims()),
+      inv_spacing_(Vec3f(1.f, 1.f, 1.f) / volume.spacing()),
+      gradients_(volume.voxel_count() + 1) {
     const std::ptrdiff_t stride[3] = {1, dims_.x, std::ptrdiff_t(dims_.x) * dims_.y};
     for (int a = 0; a < 3; ++a) step_[a] = dims_[a] > 1 ? stride[a] : 0;
     // Slabs of z planes on all cores: this runs once per volume but on large volumes it
@@ -103,6 +105,74 @@ simd::Vec3 GradientField::interpolate(simd::Float x, simd::Float y, simd::Float 
     transpose_rows(rows, column);
     return {column[0], column[1], column[2]};
 }
+
+template <typename T>
+simd::Vec3 GradientField::interpolate(const T* voxels, simd::Float x, simd::Float y,
+                                      simd::Float z, simd::Mask active) const {
+    using namespace simd;
+    Int cx, cy, cz;
+    Float fx = split(x, 0, cx), fy = split(y, 1, cy), fz = split(z, 2, cz);
+    // Central differences at both corners of the cell along an axis need the voxels
+    // one before and one after it.
+    auto inside = [this](Int c, int axis) { return (c >= 1) & (c + 2 < dims_[axis]); };
+    const Mask central = active & inside(cx, 0) & inside(cy, 1) & inside(cz, 2);
+    simd::Vec3 g{splat(0.f), splat(0.f), splat(0.f)};
+    if (any(central)) {
+        const std::int32_t sy = std::int32_t(step_[1]), sz = std::int32_t(step_[2]);
+        // The 4^3 voxels from one before the cell, read as rows along x; other lanes
+        // read the rows at the origin, which exist (the volume is 4 voxels wide at
+        // least where any lane is central).
+        const Int corner =
+            select(central, (cx - 1) + (cy - 1) * sy + (cz - 1) * sz, splat(0));
+        // Per tap 0..3 along an axis: the tri-linear weight, and the weight of the
+        // interpolated central difference (v[i + 1] - v[i - 1]) / 2.
+        auto weights = [](Float f, Float lerp[4], Float difference[4]) {
+            lerp[0] = lerp[3] = splat(0.f), lerp[1] = 1.f - f, lerp[2] = f;
+            difference[0] = -0.5f * lerp[1], difference[1] = -0.5f * f;
+            difference[2] = 0.5f * lerp[1], difference[3] = 0.5f * f;
+        };
+        Float lx[4], dx[4], ly[4], dy[4], lz[4], dz[4];
+        weights(fx, lx, dx);
+        weights(fy, ly, dy);
+        weights(fz, lz, dz);
+        for (int k = 0; k < 4; ++k)
+            for (int j = 0; j < 4; ++j) {
+                const bool inner_y = j == 1 || j == 2, inner_z = k == 1 || k == 2;
+                if (!inner_y && !inner_z) continue;  // no weight on the edge rows
+                Float row[4];
+                load_lane_quads(voxels, corner + (j * sy + k * sz), row);
+                Float along_x = lx[1] * row[1] + lx[2] * row[2];
+                if (inner_y && inner_z)
+                    g.x += (ly[j] * lz[k]) * (dx[0] * row[0] + dx[1] * row[1] +
+                                              dx[2] * row[2] + dx[3] * row[3]);
+                if (inner_z) g.y += (dy[j] * lz[k]) * along_x;
+                if (inner_y) g.z += (ly[j] * dz[k]) * along_x;
+            }
+        auto kept = [central](Float v) { return select(central, v, splat(0.f)); };
+        g = {kept(g.x * inv_spacing_.x), kept(g.y * inv_spacing_.y),
+             kept(g.z * inv_spacing_.z)};
+    }
+    const Mask from_field = active & ~central;
+    if (none(from_field)) return g;
+    for (int i = 0; i < kLanes; ++i) {
+        if (!from_field[i]) continue;
+        Vec3f lane = interpolate(Vec3f{x[i], y[i], z[i]});
+        g.x[i] = lane.x, g.y[i] = lane.y, g.z[i] = lane.z;
+    }
+    return g;
+}
+
+template simd::Vec3 GradientField::interpolate(const std::uint8_t*, simd::Float,
+                                               simd::Float, simd::Float,
+                                               simd::Mask) const;
+template simd::Vec3 GradientField::interpolate(const std::uint16_t*, simd::Float,
+                                               simd::Float, simd::Float,
+                                               simd::Mask) const;
+template simd::Vec3 GradientField::interpolate(const std::int16_t*, simd::Float,
+                                               simd::Float, simd::Float,
+                                               simd::Mask) const;
+template simd::Vec3 GradientField::interpolate(const float*, simd::Float, simd::Float,
+                                               simd::Float, simd::Mask) const;
 
 static_assert(sizeof(Vec3f) == 3 * sizeof(float), "gradients are read as float triples");
 

@@ -34,6 +34,13 @@ class GradientField {
     // `active` is set, 0 elsewhere.
     simd::Vec3 interpolate(simd::Float x, simd::Float y, simd::Float z,
                            simd::Mask active) const;
+    // The same, computed from `voxels` (the volume this field was made from) where the
+    // cell's differences are all central, read from the field elsewhere. The field is 12
+    // bytes per voxel and no cache holds it; the 4^3 voxels around a sample are mostly
+    // in the lines its own reconstruction has just read. T is the voxel type.
+    template <typename T>
+    simd::Vec3 interpolate(const T* voxels, simd::Float x, simd::Float y, simd::Float z,
+                           simd::Mask active) const;
 
   private:
     // The cell of p (clamped to the volume, its upper corner always inside) and the
@@ -46,6 +53,7 @@ class GradientField {
                                   float fz) const;
 
     Vec3i dims_{0, 0, 0};
+    Vec3f inv_spacing_{1.f, 1.f, 1.f};
     std::ptrdiff_t
         step_[3]{};  // from a voxel to its neighbour along each axis (0 if none)
     // One gradient per voxel, and a zero one after the last so that the 16-byte load of

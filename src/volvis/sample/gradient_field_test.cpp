@@ -102,5 +102,51 @@ TEST(GradientField, PacketsGiveTheSingleSampleGradientInActiveLanesAndZeroElsewh
     }
 }
 
+// Gradients computed from the voxels are the field's, for every voxel type, on
+// anisotropic voxels, in central cells and in cells at the border (read from the field).
+template <typename T>
+class VoxelGradients : public ::testing::Test {};
+using VoxelTypes = ::testing::Types<std::uint8_t, std::uint16_t, std::int16_t, float>;
+TYPED_TEST_SUITE(VoxelGradients, VoxelTypes);
+
+TYPED_TEST(VoxelGradients, AreTheFieldsInterpolatedGradients) {
+    using T = TypeParam;
+    const Vec3i dims{9, 7, 6};
+    Volume volume(dims, VoxelTypeOf<T>::value, {1.f, 0.5f, 2.f});
+    // A curved field with differences of every size, within each type's range.
+    for (int z = 0; z < dims.z; ++z)
+        for (int y = 0; y < dims.y; ++y)
+            for (int x = 0; x < dims.x; ++x)
+                volume.data<T>()[volume.index(x, y, z)] =
+                    T((x * 37 + y * y * 11 + z * x * 5 + (x ^ y ^ z) * 13) % 251);
+    volume.update_range();
+    GradientField field(volume);
+    int central = 0;
+    for (int packet = 0; packet < 32; ++packet) {
+        simd::Float x, y, z;
+        simd::Mask active;
+        for (int i = 0; i < simd::kLanes; ++i) {
+            int n = packet * simd::kLanes + i;
+            x[i] = -0.3f + 0.071f * float(n % 131);
+            y[i] = 6.4f - 0.053f * float(n * 7 % 127);
+            z[i] = 0.047f * float(n * 3 % 113);
+            active[i] = n % 5 == 4 ? 0 : -1;
+            central += active[i] && x[i] >= 1.f && x[i] < 6.f && y[i] >= 1.f &&
+                       y[i] < 4.f && z[i] >= 1.f && z[i] < 3.f;
+        }
+        simd::Vec3 g = field.interpolate(volume.data<T>(), x, y, z, active);
+        for (int i = 0; i < simd::kLanes; ++i) {
+            Vec3f expected = active[i] ? field.interpolate(Vec3f{x[i], y[i], z[i]})
+                                       : Vec3f{0.f, 0.f, 0.f};
+            // To the rounding of a different order of the same sums.
+            const float tolerance = 1e-4f * (1.f + length(expected));
+            EXPECT_NEAR(g.x[i], expected.x, tolerance) << "lane " << i;
+            EXPECT_NEAR(g.y[i], expected.y, tolerance) << "lane " << i;
+            EXPECT_NEAR(g.z[i], expected.z, tolerance) << "lane " << i;
+        }
+    }
+    EXPECT_GT(central, 20);  // the voxels' own path was taken
+}
+
 }  // namespace
 }  // namespace volvis
