@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
 #include <type_traits>
 
 #if defined(__SSE4_1__) || defined(__AVX__)
@@ -160,22 +161,77 @@ inline Float voxel_in_words(Int v, int index) {
         return to_float((v >> (kBits * index)) & ((1 << kBits) - 1));
 }
 
+// Lane i of out[] holds the Word (16, 32 or 64 bits) at base + at[i], zero-extended to
+// 32 bits for 16-bit words; 64-bit words fill out[0] (lanes 0-7) and out[1] (lanes 8-15),
+// two 32-bit halves per lane. With AVX-512, 16- and 32-bit loads are inserted into the
+// vectors in registers: a vector read back from sixteen scalar stores waits for them to
+// retire (the stores cannot be forwarded to it), which cost the packet tri-linear filter
+// a third of its speed.
+template <typename Word, typename T>
+inline void load_lane_words(const T* base, const std::int32_t at[kLanes], Int out[]) {
+    static_assert(sizeof(Word) == 2 || sizeof(Word) == 4 || sizeof(Word) == 8);
+    auto word = [&](int i) {
+        Word w;
+        std::memcpy(&w, base + at[i], sizeof w);
+        return w;
+    };
+#if defined(__AVX512F__)
+    if constexpr (sizeof(Word) <= 4) {
+        constexpr int kPerQuarter = 16 / sizeof(Word);  // words in 128 bits
+        __m128i quarters[sizeof(Word) * kLanes / 16];
+        for (int q = 0; q < int(std::size(quarters)); ++q) {
+            const int i = q * kPerQuarter;
+            __m128i x;
+            if constexpr (sizeof(Word) == 2) {
+                x = _mm_cvtsi32_si128(word(i));
+                x = _mm_insert_epi16(x, word(i + 1), 1);
+                x = _mm_insert_epi16(x, word(i + 2), 2);
+                x = _mm_insert_epi16(x, word(i + 3), 3);
+                x = _mm_insert_epi16(x, word(i + 4), 4);
+                x = _mm_insert_epi16(x, word(i + 5), 5);
+                x = _mm_insert_epi16(x, word(i + 6), 6);
+                x = _mm_insert_epi16(x, word(i + 7), 7);
+            } else {
+                x = _mm_cvtsi32_si128(std::int32_t(word(i)));
+                x = _mm_insert_epi32(x, std::int32_t(word(i + 1)), 1);
+                x = _mm_insert_epi32(x, std::int32_t(word(i + 2)), 2);
+                x = _mm_insert_epi32(x, std::int32_t(word(i + 3)), 3);
+            }
+            quarters[q] = x;
+        }
+        if constexpr (sizeof(Word) == 2) {
+            typedef std::uint16_t Words __attribute__((vector_size(32)));
+            out[0] = __builtin_convertvector(
+                Words(_mm256_set_m128i(quarters[1], quarters[0])), Int);
+        } else {
+            __m512i w = _mm512_castsi128_si512(quarters[0]);
+            w = _mm512_inserti32x4(w, quarters[1], 1);
+            w = _mm512_inserti32x4(w, quarters[2], 2);
+            w = _mm512_inserti32x4(w, quarters[3], 3);
+            out[0] = Int(w);
+        }
+        return;
+    }
+#endif
+    // Through memory (without AVX-512, and for 64-bit words, where inserting them was
+    // slower: 8% in the 16-bit tri-cubic filter).
+    using Stored = std::conditional_t<sizeof(Word) == 2, std::int32_t, Word>;
+    alignas(sizeof(Int)) Stored words[kLanes];
+    for (int i = 0; i < kLanes; ++i) words[i] = Stored(word(i));
+    std::memcpy(out, words, sizeof words);
+}
+
 // Lane i of `first` and `second` holds float(base[offset[i]]) and float(base[offset[i] +
 // 1]): for 8- and 16-bit voxels both come from one load per lane, split in the vector.
 template <typename T>
 inline void load_lane_pairs(const T* base, Int offset, Float& first, Float& second) {
     if constexpr (std::is_integral_v<T> && sizeof(T) <= 2) {
         using Pair = std::conditional_t<sizeof(T) == 1, std::uint16_t, std::uint32_t>;
-        alignas(sizeof(Int)) std::int32_t at[kLanes], pairs[kLanes];
+        alignas(sizeof(Int)) std::int32_t at[kLanes];
         std::memcpy(at, &offset, sizeof at);
-        for (int i = 0; i < kLanes; ++i) {
-            Pair pair;
-            std::memcpy(&pair, base + at[i], sizeof pair);
-            pairs[i] = std::int32_t(pair);
-        }
-        Int v;
-        std::memcpy(&v, pairs, sizeof v);
-        first = voxel_in_words<T>(v, 0), second = voxel_in_words<T>(v, 1);
+        Int pairs;
+        load_lane_words<Pair>(base, at, &pairs);
+        first = voxel_in_words<T>(pairs, 0), second = voxel_in_words<T>(pairs, 1);
     } else {
         first = load_lanes(base, offset), second = load_lanes(base + 1, offset);
     }
@@ -260,11 +316,9 @@ inline void load_lane_quads(const T* base, Int offset, Float column[4]) {
         std::memcpy(at, &offset, sizeof at);
         // Four voxels per lane: one 32-bit word of 8-bit voxels, two of 16-bit ones.
         constexpr int kWords = sizeof(T);
-        alignas(sizeof(Int)) std::uint32_t words[kLanes * kWords];
-        for (int i = 0; i < kLanes; ++i)
-            std::memcpy(&words[kWords * i], base + at[i], 4 * sizeof(T));
+        using Quad = std::conditional_t<kWords == 1, std::uint32_t, std::uint64_t>;
         Int v[kWords];
-        std::memcpy(v, words, sizeof v);
+        load_lane_words<Quad>(base, at, v);
         if constexpr (kWords == 1) {
             for (int c = 0; c < 4; ++c) column[c] = voxel_in_words<T>(v[0], c);
         } else {
