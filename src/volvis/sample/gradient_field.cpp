@@ -91,21 +91,6 @@ Vec3f GradientField::interpolate(Vec3f p) const {
     return {g[0], g[1], g[2]};
 }
 
-simd::Vec3 GradientField::interpolate(simd::Float x, simd::Float y, simd::Float z,
-                                      simd::Mask active) const {
-    using namespace simd;
-    Int cx, cy, cz;
-    Float fx = split(x, 0, cx), fy = split(y, 1, cy), fz = split(z, 2, cz);
-    const Int corner = cx + cy * dims_.x + cz * (dims_.x * dims_.y);
-    // Lane by lane, only where active: the per-lane work is a few vector instructions.
-    alignas(sizeof(Float)) Float4 rows[kLanes];
-    for (int i = 0; i < kLanes; ++i)
-        rows[i] = active[i] ? interpolate_cell(corner[i], fx[i], fy[i], fz[i]) : Float4{};
-    Float column[4];
-    transpose_rows(rows, column);
-    return {column[0], column[1], column[2]};
-}
-
 template <typename T>
 simd::Vec3 GradientField::interpolate(const T* voxels, simd::Float x, simd::Float y,
                                       simd::Float z, simd::Mask active) const {

@@ -31,13 +31,11 @@ class GradientField {
     // to the volume, as the scalar filters are).
     Vec3f interpolate(Vec3f p) const;
     // The same at sixteen positions: lane i of the result at (x[i], y[i], z[i]) where
-    // `active` is set, 0 elsewhere.
-    simd::Vec3 interpolate(simd::Float x, simd::Float y, simd::Float z,
-                           simd::Mask active) const;
-    // The same, computed from `voxels` (the volume this field was made from) where the
-    // cell's differences are all central, read from the field elsewhere. The field is 12
-    // bytes per voxel and no cache holds it; the 4^3 voxels around a sample are mostly
-    // in the lines its own reconstruction has just read. T is the voxel type.
+    // `active` is set, 0 elsewhere. Computed from `voxels` (the volume this field was
+    // made from) where the cell's differences are all central, read from the field
+    // elsewhere. The field is 12 bytes per voxel and no cache holds it; the 4^3 voxels
+    // around a sample are mostly in the lines its own reconstruction has just read. T is
+    // the voxel type.
     template <typename T>
     simd::Vec3 interpolate(const T* voxels, simd::Float x, simd::Float y, simd::Float z,
                            simd::Mask active) const;

@@ -82,26 +82,6 @@ TEST(GradientField, InterpolatesTriLinearlyBetweenTheVoxelGradients) {
     EXPECT_EQ(last.z, field.at(4, 5, 3).z);
 }
 
-TEST(GradientField, PacketsGiveTheSingleSampleGradientInActiveLanesAndZeroElsewhere) {
-    GradientField field(curved_volume({5, 6, 4}));
-    simd::Float x, y, z;
-    simd::Mask active;
-    for (int i = 0; i < simd::kLanes; ++i) {
-        // Inside, on and beyond the border; every third lane inactive.
-        x[i] = -0.5f + 0.37f * float(i), y[i] = 5.5f - 0.41f * float(i);
-        z[i] = 0.23f * float(i * i % 17);
-        active[i] = i % 3 == 2 ? 0 : -1;
-    }
-    simd::Vec3 g = field.interpolate(x, y, z, active);
-    for (int i = 0; i < simd::kLanes; ++i) {
-        Vec3f expected =
-            active[i] ? field.interpolate(Vec3f{x[i], y[i], z[i]}) : Vec3f{0.f, 0.f, 0.f};
-        EXPECT_EQ(g.x[i], expected.x) << "lane " << i;
-        EXPECT_EQ(g.y[i], expected.y) << "lane " << i;
-        EXPECT_EQ(g.z[i], expected.z) << "lane " << i;
-    }
-}
-
 // Gradients computed from the voxels are the field's, for every voxel type, on
 // anisotropic voxels, in central cells and in cells at the border (read from the field).
 template <typename T>

@@ -274,11 +274,6 @@ inline void transpose_rows(const Float quads[4], Float column[4]) {
     column[0] = low_halves(xy_lo, xy_hi), column[1] = high_halves(xy_lo, xy_hi);
     column[2] = low_halves(zw_lo, zw_hi), column[3] = high_halves(zw_lo, zw_hi);
 }
-inline void transpose_rows(const Float4 rows[kLanes], Float column[4]) {
-    Float quads[4];
-    std::memcpy(quads, rows, sizeof quads);
-    transpose_rows(quads, column);
-}
 
 // Lane i of column[c] holds base[offset[i] + c]: four neighbouring floats (a table
 // entry's four channels) per lane with one load each.
