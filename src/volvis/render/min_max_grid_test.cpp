@@ -174,10 +174,12 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(Render, EmptySpaceSkippingSkipsTheAir) {
     // The CT-like head fills a small part of its box: most samples lie in clear air.
+    // Samples count where a packet evaluates them, so its 4 x 4 pixels are made finer
+    // than a brick (2 voxels per packet here; a brick is 8 wide).
     static const VolumeData data(make_ct_like(64));
     Scene scene;
     scene.mode = RenderMode::Composite;
-    scene.image.width = scene.image.height = 32;
+    scene.image.width = scene.image.height = 128;
     scene.transfer_function = TransferFunction1D(
         {{0.f, {0, 0, 0, 0}}, {50.f, {1, 1, 1, 0.f}}, {255.f, {1, 1, 1, 0.5f}}});
     RenderOptions off;

@@ -141,7 +141,9 @@ class Tracer {
 
     // Traces the pixels [x0, x1) x [y0, y1), at most 4 x 4 of them, into `image`: as one
     // packet of rays in lock-step where the mode has a packet integrator for this filter,
-    // else ray by ray.
+    // else ray by ray. A packet counts the samples it evaluates in its open lanes,
+    // also those that a single ray would step over because another lane's brick kept
+    // the packet sampling.
     void trace_block(int x0, int y0, int x1, int y1, Image& image,
                      RenderStats& stats) const {
         static_assert(simd::kLanes == kBlock * kBlock);
@@ -292,28 +294,35 @@ class Tracer {
         return c.x + grid.dims.x * (c.y + grid.dims.y * c.z);
     }
 
-    // Sample k of every lane of a packet: its distance along the ray, position and brick.
+    // Sample k of every lane of a packet: its distance along the ray and position.
     struct PacketSample {
         simd::Float t, x, y, z;
-        CellPosition brick;
-        simd::Int brick_index;
     };
     PacketSample sample_at(const Packet& p, int k) const {
         PacketSample s;
         s.t = p.t0 + float(k) * f_.step;
         p.position(s.t, s.x, s.y, s.z);
-        s.brick = cell_position(f_.bricks->brick_grid, s.x, s.y, s.z);
-        s.brick_index = cell_index(f_.bricks->brick_grid, s.brick);
         return s;
+    }
+    // The brick of each lane of a sample.
+    struct PacketBrick {
+        CellPosition cell;
+        simd::Int index;
+    };
+    PacketBrick brick_at(const PacketSample& s) const {
+        PacketBrick b;
+        b.cell = cell_position(f_.bricks->brick_grid, s.x, s.y, s.z);
+        b.index = cell_index(f_.bricks->brick_grid, b.cell);
+        return b;
     }
 
     // The sample after k at which the first of the `open` lanes, sample k of which lies
-    // in brick b, leaves the cube of bricks within `radius` of b (a whole number per
+    // in `brick`, leaves the cube of bricks within `radius` of it (a whole number per
     // lane).
     int next_brick_sample(const Packet& p, int k, simd::Mask open, const PacketSample& s,
-                          simd::Float radius) const {
+                          const PacketBrick& brick, simd::Float radius) const {
         using namespace simd;
-        const CellPosition& b = s.brick;
+        const CellPosition& b = brick.cell;
         const float size = f_.bricks->brick_grid.size;
         // Infinite along an axis the lane does not advance on.
         auto before_face = [&](Float at, Float d, Int brick, Float samples_per_voxel) {
@@ -350,10 +359,11 @@ class Tracer {
             Mask open = (splat(k) < p.n) & (best < top);
             if (none(open)) break;
             PacketSample s = sample_at(p, k);
+            PacketBrick brick = brick_at(s);
             Mask brighter =
-                open & (load_lanes(f_.bricks->brick_max.data(), s.brick_index) > best);
+                open & (load_lanes(f_.bricks->brick_max.data(), brick.index) > best);
             if (none(brighter)) {
-                k = next_brick_sample(p, k, open, s, splat(0.f));
+                k = next_brick_sample(p, k, open, s, brick, splat(0.f));
                 continue;
             }
             // A few samples per brick test, reconstructed before any is compared so that
@@ -369,7 +379,7 @@ class Tracer {
             for (int u = 0; u < run; ++u) {
                 Mask lanes = open & (splat(k + u) < p.n);
                 update(at[u], v[u], lanes);
-                taken -= lanes & brighter;  // a set lane is -1
+                taken -= lanes;  // a set lane is -1
             }
             k += run;
         }
@@ -383,9 +393,11 @@ class Tracer {
 
     // Front-to-back compositing of a packet. Where no open lane lies in a brick that the
     // transfer function leaves visible, the packet steps out of the clear cube of bricks
-    // around them. Elsewhere it takes two samples at a time: their reconstructions do not
-    // depend on each other, so the latencies of their loads overlap; the second is
-    // composited behind the first.
+    // around them. It tests the bricks only after a pair of samples that composited
+    // nothing: within matter the test would find a visible brick, and evaluating a
+    // sample that a brick makes transparent composites nothing. It takes two samples at
+    // a time: their reconstructions do not depend on each other, so the latencies of
+    // their loads overlap; the second is composited behind the first.
     template <bool kUsesGradient>
     void composite(const Packet& p, Pixel out[], RenderStats& stats) const {
         using namespace simd;
@@ -396,27 +408,33 @@ class Tracer {
         auto entries_at = [&](const PacketSample& s, Float entry[4]) {
             f_.lut.corrected_entries(f_.lut.index(filter_(s.x, s.y, s.z)), entry);
         };
-        // Composites sample s with table entries `entry` in the lanes `open`.
+        // Composites sample s with table entries `entry` in the lanes `open`; returns
+        // the lanes it composited.
         auto accumulate = [&](const PacketSample& s, const Float entry[4], Mask open) {
             Float cr = entry[0], cg = entry[1], cb = entry[2], alpha = entry[3];
             Mask take = open & (alpha > 0.f);
-            if (none(take)) return;
+            if (none(take)) return take;
             if constexpr (kUsesGradient) shade_packet(s, take, cr, cg, cb, alpha, p);
             Float w = select(take, (1.f - a) * alpha, splat(0.f));
             depth = select(take & (a == 0.f), s.t, depth);
             r += w * cr, g += w * cg, b += w * cb, a += w;
+            return take;
         };
+        bool in_matter = false;  // the last pair composited something
         for (int k = 0; k < p.n_max;) {
             Mask open = (splat(k) < p.n) & (a < threshold);
             if (none(open)) break;
             PacketSample s = sample_at(p, k);
-            Float distance = load_lanes(f_.bricks->clear_distance.data(), s.brick_index);
-            Mask visible = open & (distance == 0.f);
-            if (none(visible)) {
-                k = next_brick_sample(p, k, open, s, distance - 1.f);
-                continue;
+            if (!in_matter) {
+                PacketBrick brick = brick_at(s);
+                Float distance =
+                    load_lanes(f_.bricks->clear_distance.data(), brick.index);
+                if (none(open & (distance == 0.f))) {
+                    k = next_brick_sample(p, k, open, s, brick, distance - 1.f);
+                    continue;
+                }
             }
-            taken -= visible;  // a set lane is -1
+            taken -= open;  // a set lane is -1
             Float entry[4];
             entries_at(s, entry);
             if (k + 1 == p.n_max) {
@@ -426,11 +444,11 @@ class Tracer {
             PacketSample next = sample_at(p, k + 1);
             Float next_entry[4];
             entries_at(next, next_entry);
-            accumulate(s, entry, open);
+            Mask composited = accumulate(s, entry, open);
             Mask next_open = (splat(k + 1) < p.n) & (a < threshold);
-            taken -= next_open & (load_lanes(f_.bricks->clear_distance.data(),
-                                             next.brick_index) == 0.f);
-            accumulate(next, next_entry, next_open);
+            taken -= next_open;
+            composited |= accumulate(next, next_entry, next_open);
+            in_matter = any(composited);
             k += 2;
         }
         for (int lane = 0; lane < kLanes; ++lane) {
@@ -479,16 +497,16 @@ class Tracer {
             Mask open = (splat(k) < p.n) & ~found;
             if (none(open)) break;
             PacketSample s = sample_at(p, k);
-            Float side = load_lanes(f_.bricks->iso_side.data(), s.brick_index);
+            PacketBrick brick = brick_at(s);
+            Float side = load_lanes(f_.bricks->iso_side.data(), brick.index);
             Mask same_side =
                 (side != 0.f) & (~started | ((d_prev < 0.f) == (side < 0.f)));
             if (none(open & ~same_side)) {
                 // Every open lane is in a brick on its side, which is the brick's side.
-                Float distance =
-                    select(side < 0.f,
-                           load_lanes(f_.bricks->below_distance.data(), s.brick_index),
-                           load_lanes(f_.bricks->above_distance.data(), s.brick_index));
-                int next = next_brick_sample(p, k, open, s, distance - 1.f);
+                Float distance = select(
+                    side < 0.f, load_lanes(f_.bricks->below_distance.data(), brick.index),
+                    load_lanes(f_.bricks->above_distance.data(), brick.index));
+                int next = next_brick_sample(p, k, open, s, brick, distance - 1.f);
                 t_prev = select(open, p.t0 + float(next - 1) * f_.step, t_prev);
                 d_prev = select(open, side, d_prev);
                 started |= open;
@@ -496,7 +514,7 @@ class Tracer {
                 continue;
             }
             Float d = filter_(s.x, s.y, s.z) - iso;
-            taken -= open & ~same_side;
+            taken -= open;
             Mask exact = open & (d == 0.f);
             Mask crossed = open & started & ((d < 0.f) != (d_prev < 0.f)) & ~exact;
             lo = select(exact, s.t, select(crossed, t_prev, lo));

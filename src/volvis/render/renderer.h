@@ -34,7 +34,7 @@ struct RenderOptions {
 
 struct RenderStats {
     std::uint64_t rays = 0;     // rays that hit the volume
-    std::uint64_t samples = 0;  // volume samples taken, bisection steps included
+    std::uint64_t samples = 0;  // volume samples evaluated, bisection steps included
     double milliseconds = 0.0;
     bool cancelled = false;
 };
