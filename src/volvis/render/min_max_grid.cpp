@@ -12,14 +12,16 @@ namespace volvis {
 namespace {
 
 template <typename T>
-void brick_ranges(const Volume& volume, Vec3i bricks, int bz_begin, int bz_end,
-                  std::vector<ValueRange>& out) {
+void brick_ranges(const Volume& volume, Vec3i bricks, FilterTaps taps, int bz_begin,
+                  int bz_end, std::vector<ValueRange>& out) {
     const T* v = volume.data<T>();
     const Vec3i d = volume.dims();
-    constexpr int B = MinMaxGrid::kBrick, A = MinMaxGrid::kApron;
-    auto span = [](int b, int n, int& lo, int& hi) {
-        lo = std::max(b * B - A, 0);
-        hi = std::min((b + 1) * B + A, n - 1);
+    constexpr int B = MinMaxGrid::kBrick;
+    // Beyond the cells' corners: the taps, and a voxel for positions a hair outside.
+    const int apron = (taps == FilterTaps::Cubic ? 1 : 0) + 1;
+    auto span = [apron](int b, int n, int& lo, int& hi) {
+        lo = std::max(b * B - apron, 0);
+        hi = std::min((b + 1) * B + apron, n - 1);
     };
     for (int bz = bz_begin; bz < bz_end; ++bz)
         for (int by = 0; by < bricks.y; ++by)
@@ -100,13 +102,13 @@ std::vector<std::uint8_t> brick_distances(Vec3i dims,
     return distance;
 }
 
-MinMaxGrid::MinMaxGrid(const Volume& volume) {
+MinMaxGrid::MinMaxGrid(const Volume& volume, FilterTaps taps) {
     for (int a = 0; a < 3; ++a)
         bricks_[a] = (std::max(volume.dims()[a] - 1, 1) + kBrick - 1) >> kBrickShift;
     ranges_.resize(std::size_t(brick_count()));
     parallel_ranges(bricks_.z, [&](int z0, int z1) {
         visit_voxel_type(volume.type(), [&](auto tag) {
-            brick_ranges<decltype(tag)>(volume, bricks_, z0, z1, ranges_);
+            brick_ranges<decltype(tag)>(volume, bricks_, taps, z0, z1, ranges_);
         });
     });
 }

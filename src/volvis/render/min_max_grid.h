@@ -3,10 +3,11 @@
 // value or running maximum makes empty and step over them (empty-space skipping).
 //
 // Brick b covers the cells [b kBrick, (b + 1) kBrick) on each axis. Its range is taken over
-// the voxels those cells' filter taps read plus a margin (kApron voxels on every side), so
-// it bounds nearest and tri-linear reconstruction anywhere in the brick, also for sample
-// positions that rounding puts a hair outside it. Tri-cubic reconstruction can overshoot
-// its taps; cubic_overshoot() says by how much.
+// the voxels those cells' filter taps read (the cells' corners, and for tri-cubic
+// reconstruction one voxel more on every side) plus one voxel on every side for sample
+// positions that rounding puts a hair outside the brick. So it bounds the filter anywhere
+// in the brick; tri-cubic reconstruction can overshoot its taps, by as much as
+// cubic_overshoot() says.
 #pragma once
 
 #include <algorithm>
@@ -40,13 +41,16 @@ constexpr int kFarthestBrick = 16;
 std::vector<std::uint8_t> brick_distances(Vec3i dims,
                                           const std::vector<std::uint8_t>& stop);
 
+// The voxels a filter reads for a sample: the corners of its cell (nearest, tri-linear) or
+// those and one voxel more on every side (tri-cubic).
+enum class FilterTaps { Corners, Cubic };
+
 class MinMaxGrid {
   public:
     static constexpr int kBrickShift = 3, kBrick = 1 << kBrickShift;
-    static constexpr int kApron = 2;
 
     MinMaxGrid() = default;
-    explicit MinMaxGrid(const Volume& volume);
+    MinMaxGrid(const Volume& volume, FilterTaps taps);
     // One brick with the range [-inf, inf], whatever the volume: nothing is ever skipped.
     static MinMaxGrid unbounded();
 

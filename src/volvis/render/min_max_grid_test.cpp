@@ -13,20 +13,74 @@
 namespace volvis {
 namespace {
 
-TEST(MinMaxGrid, BricksCoverTheCellsWithAnApron) {
+TEST(MinMaxGrid, BricksCoverTheFiltersTapsAndOneVoxelMore) {
     Volume v({20, 17, 9}, VoxelType::UInt8);
-    v.data<std::uint8_t>()[v.index(9, 3, 4)] = 200;
+    v.data<std::uint8_t>()[v.index(10, 3, 4)] = 200;
     v.update_range();
-    MinMaxGrid grid(v);
+    MinMaxGrid corners(v, FilterTaps::Corners), cubic(v, FilterTaps::Cubic);
     // 19, 16 and 8 cells: 3, 2 and 1 bricks of 8.
-    EXPECT_EQ(grid.bricks(), Vec3i(3, 2, 1));
-    // Voxel x = 9 lies in brick 1 (cells 8..15) and in brick 0's apron (voxels up to 10),
-    // not in brick 2's (voxels from 14).
-    EXPECT_EQ(grid.range(grid.index(0, 0, 0)).max, 200.f);
-    EXPECT_EQ(grid.range(grid.index(1, 0, 0)).max, 200.f);
-    EXPECT_EQ(grid.range(grid.index(2, 0, 0)).max, 0.f);
-    EXPECT_EQ(grid.range(grid.index(1, 1, 0)).max, 0.f);
-    EXPECT_EQ(grid.range(grid.index(1, 0, 0)).min, 0.f);
+    EXPECT_EQ(corners.bricks(), Vec3i(3, 2, 1));
+    EXPECT_EQ(cubic.bricks(), Vec3i(3, 2, 1));
+    // Voxel x = 10 lies in brick 1 (cells 8..15). Brick 0 (cells 0..7) reads voxels up
+    // to 8 tri-linearly and 9 tri-cubically, one more for rounding; brick 2 (cells
+    // 16..18) from 16 or 15, one less.
+    EXPECT_EQ(corners.range(corners.index(0, 0, 0)).max, 0.f);
+    EXPECT_EQ(cubic.range(cubic.index(0, 0, 0)).max, 200.f);
+    for (const MinMaxGrid* grid : {&corners, &cubic}) {
+        EXPECT_EQ(grid->range(grid->index(1, 0, 0)).max, 200.f);
+        EXPECT_EQ(grid->range(grid->index(1, 0, 0)).min, 0.f);
+        EXPECT_EQ(grid->range(grid->index(2, 0, 0)).max, 0.f);
+        EXPECT_EQ(grid->range(grid->index(1, 1, 0)).max, 0.f);
+    }
+}
+
+// Every value a filter reconstructs in a brick, also a hair outside it, lies in the
+// brick's range (widened by the overshoot for tri-cubic). One bright voxel in the dark,
+// moved across the faces of the bricks around it on each axis.
+TEST(MinMaxGrid, ABricksRangeBoundsItsFilterAnywhereInIt) {
+    const Vec3i dims{29, 29, 29};  // 28 cells: 4 bricks on each axis
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> unit(0.f, 1.f);
+    constexpr float kBrick = MinMaxGrid::kBrick, kHair = 1e-3f;
+    const float overshoot = cubic_overshoot(-0.75f);
+    for (int axis = 0; axis < 3; ++axis)
+        for (int at = 5; at <= 19; ++at) {
+            Volume v(dims, VoxelType::UInt8);
+            Vec3i bright{12, 12, 12};
+            bright[axis] = at;
+            v.data<std::uint8_t>()[v.index(bright.x, bright.y, bright.z)] = 200;
+            v.update_range();
+            const MinMaxGrid corners(v, FilterTaps::Corners), cubic(v, FilterTaps::Cubic);
+            const std::uint8_t* voxels = v.data<std::uint8_t>();
+            const NearestFilter<std::uint8_t> nearest(voxels, dims);
+            const LinearFilter<std::uint8_t> linear(voxels, dims);
+            const CubicFilter<std::uint8_t> keys(voxels, dims, -0.75f);
+            for (int i = 0; i < 4000; ++i) {
+                Vec3i b{int(rng() % 4), int(rng() % 4), int(rng() % 4)};
+                Vec3f p;  // on each axis a hair outside a face of b, or anywhere between
+                for (int a = 0; a < 3; ++a) {
+                    float lo = b[a] * kBrick - kHair, hi = (b[a] + 1) * kBrick + kHair;
+                    unsigned where = rng() % 4;
+                    p[a] =
+                        where == 0 ? lo : (where == 1 ? hi : lo + (hi - lo) * unit(rng));
+                    p[a] = std::clamp(p[a], 0.f, float(dims[a] - 1));
+                }
+                const int brick = corners.index(b.x, b.y, b.z);
+                const ValueRange r = corners.range(brick),
+                                 c = widened(cubic.range(brick), overshoot);
+                for (float value : {nearest(p), linear(p)}) {
+                    ASSERT_GE(value, r.min)
+                        << axis << " " << at << " " << p.x << "," << p.y << "," << p.z;
+                    ASSERT_LE(value, r.max)
+                        << axis << " " << at << " " << p.x << "," << p.y << "," << p.z;
+                }
+                const float value = keys(p);
+                ASSERT_GE(value, c.min)
+                    << axis << " " << at << " " << p.x << "," << p.y << "," << p.z;
+                ASSERT_LE(value, c.max)
+                    << axis << " " << at << " " << p.x << "," << p.y << "," << p.z;
+            }
+        }
 }
 
 TEST(BrickDistances, AreTheCappedChebyshevDistancesToTheNearestStop) {
@@ -61,7 +115,7 @@ TEST(BrickDistances, AreTheCappedChebyshevDistancesToTheNearestStop) {
 TEST(MinMaxGrid, ABrickWithANanIsUnbounded) {
     Volume v({9, 9, 9}, VoxelType::Float32);
     v.data<float>()[v.index(4, 4, 4)] = std::nanf("");
-    MinMaxGrid grid(v);
+    MinMaxGrid grid(v, FilterTaps::Corners);
     EXPECT_EQ(grid.range(0).min, -std::numeric_limits<float>::infinity());
     EXPECT_EQ(grid.range(0).max, std::numeric_limits<float>::infinity());
 }

@@ -55,11 +55,12 @@ struct CellGrid {
 }  // namespace
 
 // What a frame's mode knows of the bricks to step over empty space. It depends on the
-// mode, the filter's overshoot and what the scene classifies by (the visible table
-// entries, the iso value), not on the camera: VolumeData keeps the last one, which the
+// grid (which the filter's taps choose), the mode, the filter's overshoot and what the
+// scene classifies by (the visible table entries, the iso value), not on the camera: VolumeData keeps the last one, which the
 // next frame takes over if it would classify alike (a turning camera).
 struct BrickClassification {
     // What it was made for.
+    const MinMaxGrid* grid = nullptr;  // the volume's grid for the frame's filter
     RenderMode mode = RenderMode::Composite;
     float overshoot = 0.f;
     std::vector<int> visible_before;  // composite, 2D: visible table entries before each
@@ -78,8 +79,8 @@ struct BrickClassification {
     std::vector<std::uint8_t> clear_distance, below_distance, above_distance;
 
     bool made_for(const BrickClassification& key) const {
-        return mode == key.mode && overshoot == key.overshoot && iso == key.iso &&
-               visible_before == key.visible_before;
+        return grid == key.grid && mode == key.mode && overshoot == key.overshoot &&
+               iso == key.iso && visible_before == key.visible_before;
     }
 };
 
@@ -929,10 +930,11 @@ void render_with_filter(const Frame& frame, const Volume& volume, Image& image,
     }
 }
 
-// What the frame classifies the bricks by: its mode, the filter's overshoot, and the
-// visible table entries (composite, 2D) or the iso value.
+// What the frame classifies the bricks by: its grid, mode, the filter's overshoot, and
+// the visible table entries (composite, 2D) or the iso value.
 BrickClassification classification_key(const Frame& frame) {
     BrickClassification key;
+    key.grid = frame.grid;
     key.mode = frame.scene.mode;
     key.overshoot = frame.overshoot;
     auto count = [&key](int entries, auto visible) {
@@ -1001,12 +1003,13 @@ void classify_bricks(const Frame& frame, BrickClassification& c) {
     }
 }
 
-// The classification of the frame's bricks: the one `data` keeps if it was made for the
-// same key, else a new one, which `data` then keeps.
+// The classification of the frame's bricks: where `cacheable` (the frame's grid is one of
+// `data`'s), the one `data` keeps if it was made for the same key, else a new one, which
+// `data` then keeps.
 std::shared_ptr<const BrickClassification> classification(const Frame& frame,
-                                                          const VolumeData& data) {
+                                                          const VolumeData& data,
+                                                          bool cacheable) {
     BrickClassification key = classification_key(frame);
-    const bool cacheable = frame.grid == &data.min_max_grid();
     if (cacheable) {
         std::shared_ptr<const BrickClassification> kept = data.kept_classification();
         if (kept && kept->made_for(key)) return kept;
@@ -1084,11 +1087,13 @@ Image render(const VolumeData& data, const Scene& input, const RenderOptions& op
     else
         frame.lut = LookupTable1D(scene.transfer_function, frame.range.min,
                                   frame.range.max, scene.sampling.step);
+    const bool cubic = scene.sampling.interpolation == Interpolation::Cubic;
     const MinMaxGrid unbounded = MinMaxGrid::unbounded();
-    frame.grid = options.empty_space_skipping ? &data.min_max_grid() : &unbounded;
-    if (scene.sampling.interpolation == Interpolation::Cubic)
-        frame.overshoot = cubic_overshoot(scene.sampling.cubic_a);
-    frame.bricks = classification(frame, data);
+    frame.grid = options.empty_space_skipping
+                     ? &data.min_max_grid(cubic ? FilterTaps::Cubic : FilterTaps::Corners)
+                     : &unbounded;
+    if (cubic) frame.overshoot = cubic_overshoot(scene.sampling.cubic_a);
+    frame.bricks = classification(frame, data, options.empty_space_skipping);
     frame.packet_offsets_fit = packet_offsets_fit(volume.dims());
 
     Image image(scene.image.width, scene.image.height, options.depth);

@@ -1,6 +1,6 @@
 // VolumeData: a volume together with what is derived from it once and reused by every
-// frame (gradients, their largest magnitude, the min/max grid), built lazily and thread-safely on first
-// use.
+// frame (gradients, their largest magnitude, the min/max grids), built lazily and
+// thread-safely on first use.
 #pragma once
 
 #include <memory>
@@ -27,9 +27,12 @@ class VolumeData {
         std::call_once(gradients_once_, [this] { gradients_ = GradientField(*volume_); });
         return gradients_;
     }
-    const MinMaxGrid& min_max_grid() const {
-        std::call_once(min_max_once_, [this] { min_max_ = MinMaxGrid(*volume_); });
-        return min_max_;
+    // The min/max grid for filters that read `taps`.
+    const MinMaxGrid& min_max_grid(FilterTaps taps) const {
+        const std::size_t i = std::size_t(taps);
+        std::call_once(min_max_once_[i],
+                       [this, i, taps] { min_max_[i] = MinMaxGrid(*volume_, taps); });
+        return min_max_[i];
     }
 
     // The renderer keeps the classification of its last frame here: the next frame takes
@@ -47,8 +50,8 @@ class VolumeData {
     std::shared_ptr<const Volume> volume_;
     mutable std::once_flag gradients_once_;
     mutable GradientField gradients_;
-    mutable std::once_flag min_max_once_;
-    mutable MinMaxGrid min_max_;
+    mutable std::once_flag min_max_once_[2];
+    mutable MinMaxGrid min_max_[2];
     mutable std::mutex classification_mutex_;
     mutable std::shared_ptr<const BrickClassification> classification_;
 };
