@@ -341,7 +341,7 @@ class Tracer {
         return k + std::max(1, int(std::ceil(skip)));
     }
 
-    static constexpr int kMipRun = 2;  // samples per brick test in mip()
+    static constexpr int kMipRun = 4;  // samples per brick test in mip()
 
     // MIP of a packet, front to back, until each lane reaches the volume's maximum. The
     // packet steps over the bricks whose maximum none of its open lanes can exceed.
