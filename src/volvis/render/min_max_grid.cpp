@@ -12,14 +12,13 @@ namespace volvis {
 namespace {
 
 template <typename T>
-void brick_ranges(const Volume& volume, Vec3i bricks, FilterTaps taps, int bz_begin,
-                  int bz_end, std::vector<ValueRange>& out) {
+void brick_ranges(const Volume& volume, int B, Vec3i bricks, FilterTaps taps,
+                  int bz_begin, int bz_end, std::vector<ValueRange>& out) {
     const T* v = volume.data<T>();
     const Vec3i d = volume.dims();
-    constexpr int B = MinMaxGrid::kBrick;
     // Beyond the cells' corners: the taps, and a voxel for positions a hair outside.
     const int apron = (taps == FilterTaps::Cubic ? 1 : 0) + 1;
-    auto span = [apron](int b, int n, int& lo, int& hi) {
+    auto span = [B, apron](int b, int n, int& lo, int& hi) {
         lo = std::max(b * B - apron, 0);
         hi = std::min((b + 1) * B + apron, n - 1);
     };
@@ -102,13 +101,15 @@ std::vector<std::uint8_t> brick_distances(Vec3i dims,
     return distance;
 }
 
-MinMaxGrid::MinMaxGrid(const Volume& volume, FilterTaps taps) {
+MinMaxGrid::MinMaxGrid(const Volume& volume, FilterTaps taps, int brick_size)
+    : brick_size_(brick_size) {
     for (int a = 0; a < 3; ++a)
-        bricks_[a] = (std::max(volume.dims()[a] - 1, 1) + kBrick - 1) >> kBrickShift;
+        bricks_[a] = (std::max(volume.dims()[a] - 1, 1) + brick_size - 1) / brick_size;
     ranges_.resize(std::size_t(brick_count()));
     parallel_ranges(bricks_.z, [&](int z0, int z1) {
         visit_voxel_type(volume.type(), [&](auto tag) {
-            brick_ranges<decltype(tag)>(volume, bricks_, taps, z0, z1, ranges_);
+            brick_ranges<decltype(tag)>(volume, brick_size, bricks_, taps, z0, z1,
+                                        ranges_);
         });
     });
 }
@@ -116,6 +117,7 @@ MinMaxGrid::MinMaxGrid(const Volume& volume, FilterTaps taps) {
 MinMaxGrid MinMaxGrid::unbounded() {
     constexpr float kInf = std::numeric_limits<float>::infinity();
     MinMaxGrid grid;
+    grid.brick_size_ = 1 << 30;  // larger than any volume
     grid.bricks_ = {1, 1, 1};
     grid.ranges_ = {{-kInf, kInf}};
     return grid;

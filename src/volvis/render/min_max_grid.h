@@ -1,8 +1,8 @@
-// MinMaxGrid: the range of voxel values each brick of kBrick^3 cells can reconstruct to,
+// MinMaxGrid: the range of voxel values each brick of B^3 cells can reconstruct to,
 // derived once per volume, so that a frame can tell which bricks its transfer function, iso
 // value or running maximum makes empty and step over them (empty-space skipping).
 //
-// Brick b covers the cells [b kBrick, (b + 1) kBrick) on each axis. Its range is taken over
+// Brick b covers the cells [b B, (b + 1) B) on each axis. Its range is taken over
 // the voxels those cells' filter taps read (the cells' corners, and for tri-cubic
 // reconstruction one voxel more on every side) plus one voxel on every side for sample
 // positions that rounding puts a hair outside the brick. So it bounds the filter anywhere
@@ -47,13 +47,15 @@ enum class FilterTaps { Corners, Cubic };
 
 class MinMaxGrid {
   public:
-    static constexpr int kBrickShift = 3, kBrick = 1 << kBrickShift;
+    // The brick sizes B (cells per axis) the renderer uses: see brick_size_for().
+    static constexpr int kFineBrick = 4, kCoarseBrick = 8;
 
     MinMaxGrid() = default;
-    MinMaxGrid(const Volume& volume, FilterTaps taps);
+    MinMaxGrid(const Volume& volume, FilterTaps taps, int brick_size);
     // One brick with the range [-inf, inf], whatever the volume: nothing is ever skipped.
     static MinMaxGrid unbounded();
 
+    int brick_size() const { return brick_size_; }
     Vec3i bricks() const { return bricks_; }
     int brick_count() const { return bricks_.x * bricks_.y * bricks_.z; }
     int index(int bx, int by, int bz) const {
@@ -78,6 +80,7 @@ class MinMaxGrid {
     }
 
   private:
+    int brick_size_ = 1;
     Vec3i bricks_{0, 0, 0};
     std::vector<ValueRange> ranges_;
 };

@@ -17,7 +17,7 @@ TEST(MinMaxGrid, BricksCoverTheFiltersTapsAndOneVoxelMore) {
     Volume v({20, 17, 9}, VoxelType::UInt8);
     v.data<std::uint8_t>()[v.index(10, 3, 4)] = 200;
     v.update_range();
-    MinMaxGrid corners(v, FilterTaps::Corners), cubic(v, FilterTaps::Cubic);
+    MinMaxGrid corners(v, FilterTaps::Corners, 8), cubic(v, FilterTaps::Cubic, 8);
     // 19, 16 and 8 cells: 3, 2 and 1 bricks of 8.
     EXPECT_EQ(corners.bricks(), Vec3i(3, 2, 1));
     EXPECT_EQ(cubic.bricks(), Vec3i(3, 2, 1));
@@ -32,55 +32,72 @@ TEST(MinMaxGrid, BricksCoverTheFiltersTapsAndOneVoxelMore) {
         EXPECT_EQ(grid->range(grid->index(2, 0, 0)).max, 0.f);
         EXPECT_EQ(grid->range(grid->index(1, 1, 0)).max, 0.f);
     }
+    // Bricks of 4: 5, 4 and 2 of them. x = 10 is in brick 2 (cells 8..11); brick 1
+    // spans the voxels 3..9 tri-linearly and 2..10 tri-cubically, brick 3 11..17 and
+    // 10..18.
+    MinMaxGrid fine(v, FilterTaps::Corners, 4), fine_cubic(v, FilterTaps::Cubic, 4);
+    EXPECT_EQ(fine.bricks(), Vec3i(5, 4, 2));
+    for (int bx = 0; bx < 5; ++bx) {
+        EXPECT_EQ(fine.range(fine.index(bx, 0, 1)).max, bx == 2 ? 200.f : 0.f) << bx;
+        EXPECT_EQ(fine_cubic.range(fine.index(bx, 0, 1)).max,
+                  bx >= 1 && bx <= 3 ? 200.f : 0.f)
+            << bx;
+    }
 }
 
 // Every value a filter reconstructs in a brick, also a hair outside it, lies in the
 // brick's range (widened by the overshoot for tri-cubic). One bright voxel in the dark,
 // moved across the faces of the bricks around it on each axis.
 TEST(MinMaxGrid, ABricksRangeBoundsItsFilterAnywhereInIt) {
-    const Vec3i dims{29, 29, 29};  // 28 cells: 4 bricks on each axis
+    const Vec3i dims{29, 29, 29};  // 28 cells: 4 bricks of 8, 7 of 4 on each axis
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> unit(0.f, 1.f);
-    constexpr float kBrick = MinMaxGrid::kBrick, kHair = 1e-3f;
+    constexpr float kHair = 1e-3f;
     const float overshoot = cubic_overshoot(-0.75f);
-    for (int axis = 0; axis < 3; ++axis)
-        for (int at = 5; at <= 19; ++at) {
-            Volume v(dims, VoxelType::UInt8);
-            Vec3i bright{12, 12, 12};
-            bright[axis] = at;
-            v.data<std::uint8_t>()[v.index(bright.x, bright.y, bright.z)] = 200;
-            v.update_range();
-            const MinMaxGrid corners(v, FilterTaps::Corners), cubic(v, FilterTaps::Cubic);
-            const std::uint8_t* voxels = v.data<std::uint8_t>();
-            const NearestFilter<std::uint8_t> nearest(voxels, dims);
-            const LinearFilter<std::uint8_t> linear(voxels, dims);
-            const CubicFilter<std::uint8_t> keys(voxels, dims, -0.75f);
-            for (int i = 0; i < 4000; ++i) {
-                Vec3i b{int(rng() % 4), int(rng() % 4), int(rng() % 4)};
-                Vec3f p;  // on each axis a hair outside a face of b, or anywhere between
-                for (int a = 0; a < 3; ++a) {
-                    float lo = b[a] * kBrick - kHair, hi = (b[a] + 1) * kBrick + kHair;
-                    unsigned where = rng() % 4;
-                    p[a] =
-                        where == 0 ? lo : (where == 1 ? hi : lo + (hi - lo) * unit(rng));
-                    p[a] = std::clamp(p[a], 0.f, float(dims[a] - 1));
-                }
-                const int brick = corners.index(b.x, b.y, b.z);
-                const ValueRange r = corners.range(brick),
-                                 c = widened(cubic.range(brick), overshoot);
-                for (float value : {nearest(p), linear(p)}) {
-                    ASSERT_GE(value, r.min)
+    for (int size : {MinMaxGrid::kFineBrick, MinMaxGrid::kCoarseBrick})
+        for (int axis = 0; axis < 3; ++axis)
+            for (int at = 5; at <= 19; ++at) {
+                Volume v(dims, VoxelType::UInt8);
+                Vec3i bright{12, 12, 12};
+                bright[axis] = at;
+                v.data<std::uint8_t>()[v.index(bright.x, bright.y, bright.z)] = 200;
+                v.update_range();
+                const MinMaxGrid corners(v, FilterTaps::Corners, size),
+                    cubic(v, FilterTaps::Cubic, size);
+                const std::uint8_t* voxels = v.data<std::uint8_t>();
+                const NearestFilter<std::uint8_t> nearest(voxels, dims);
+                const LinearFilter<std::uint8_t> linear(voxels, dims);
+                const CubicFilter<std::uint8_t> keys(voxels, dims, -0.75f);
+                for (int i = 0; i < 4000; ++i) {
+                    const unsigned n = unsigned(corners.bricks().x);
+                    Vec3i b{int(rng() % n), int(rng() % n), int(rng() % n)};
+                    Vec3f
+                        p;  // on each axis a hair outside a face of b, or anywhere between
+                    for (int a = 0; a < 3; ++a) {
+                        float lo = float(b[a] * size) - kHair,
+                              hi = float((b[a] + 1) * size) + kHair;
+                        unsigned where = rng() % 4;
+                        p[a] = where == 0
+                                   ? lo
+                                   : (where == 1 ? hi : lo + (hi - lo) * unit(rng));
+                        p[a] = std::clamp(p[a], 0.f, float(dims[a] - 1));
+                    }
+                    const int brick = corners.index(b.x, b.y, b.z);
+                    const ValueRange r = corners.range(brick),
+                                     c = widened(cubic.range(brick), overshoot);
+                    for (float value : {nearest(p), linear(p)}) {
+                        ASSERT_GE(value, r.min) << axis << " " << at << " " << p.x << ","
+                                                << p.y << "," << p.z;
+                        ASSERT_LE(value, r.max) << axis << " " << at << " " << p.x << ","
+                                                << p.y << "," << p.z;
+                    }
+                    const float value = keys(p);
+                    ASSERT_GE(value, c.min)
                         << axis << " " << at << " " << p.x << "," << p.y << "," << p.z;
-                    ASSERT_LE(value, r.max)
+                    ASSERT_LE(value, c.max)
                         << axis << " " << at << " " << p.x << "," << p.y << "," << p.z;
                 }
-                const float value = keys(p);
-                ASSERT_GE(value, c.min)
-                    << axis << " " << at << " " << p.x << "," << p.y << "," << p.z;
-                ASSERT_LE(value, c.max)
-                    << axis << " " << at << " " << p.x << "," << p.y << "," << p.z;
             }
-        }
 }
 
 TEST(BrickDistances, AreTheCappedChebyshevDistancesToTheNearestStop) {
@@ -115,7 +132,7 @@ TEST(BrickDistances, AreTheCappedChebyshevDistancesToTheNearestStop) {
 TEST(MinMaxGrid, ABrickWithANanIsUnbounded) {
     Volume v({9, 9, 9}, VoxelType::Float32);
     v.data<float>()[v.index(4, 4, 4)] = std::nanf("");
-    MinMaxGrid grid(v, FilterTaps::Corners);
+    MinMaxGrid grid(v, FilterTaps::Corners, MinMaxGrid::kCoarseBrick);
     EXPECT_EQ(grid.range(0).min, -std::numeric_limits<float>::infinity());
     EXPECT_EQ(grid.range(0).max, std::numeric_limits<float>::infinity());
 }

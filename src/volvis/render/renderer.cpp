@@ -604,7 +604,7 @@ class Tracer {
     void march(const Segment& s, float t0, int n, Visit&& visit) const {
         if (n == 0) return;
         const Vec3i bricks = f_.grid->bricks();
-        constexpr float kBrick = float(MinMaxGrid::kBrick);
+        const float kBrick = float(f_.grid->brick_size());
         const int stride[3] = {1, bricks.x, bricks.x * bricks.y};
         Vec3f p = s.at(t0);
         int b[3], step[3], brick = 0;
@@ -966,7 +966,7 @@ void classify_bricks(const Frame& frame, BrickClassification& c) {
     };
     const Vec3i dims = frame.grid->bricks();
     const int bricks = frame.grid->brick_count();
-    c.brick_grid = {dims, float(MinMaxGrid::kBrick)};
+    c.brick_grid = {dims, float(frame.grid->brick_size())};
     switch (c.mode) {
         case RenderMode::Mip:
             c.brick_max.resize(std::size_t(bricks));
@@ -1018,6 +1018,15 @@ std::shared_ptr<const BrickClassification> classification(const Frame& frame,
     classify_bricks(frame, *made);
     if (cacheable) data.keep_classification(made);
     return made;
+}
+
+// Compositing and isosurfaces leap over clear cubes of bricks by their distance fields:
+// small bricks bound the matter tighter (4^3 cells made their frames 1.10-1.22x faster
+// than 8^3). MIP's bound, the running maximum, changes along the ray, so it has no
+// distance field and tests brick after brick: larger ones let it step farther per test
+// (4^3 made MIP frames 0.95x as fast).
+int brick_size_for(RenderMode mode) {
+    return mode == RenderMode::Mip ? MinMaxGrid::kCoarseBrick : MinMaxGrid::kFineBrick;
 }
 
 bool mode_uses_gradients(const Scene& scene) {
@@ -1090,7 +1099,8 @@ Image render(const VolumeData& data, const Scene& input, const RenderOptions& op
     const bool cubic = scene.sampling.interpolation == Interpolation::Cubic;
     const MinMaxGrid unbounded = MinMaxGrid::unbounded();
     frame.grid = options.empty_space_skipping
-                     ? &data.min_max_grid(cubic ? FilterTaps::Cubic : FilterTaps::Corners)
+                     ? &data.min_max_grid(cubic ? FilterTaps::Cubic : FilterTaps::Corners,
+                                          brick_size_for(scene.mode))
                      : &unbounded;
     if (cubic) frame.overshoot = cubic_overshoot(scene.sampling.cubic_a);
     frame.bricks = classification(frame, data, options.empty_space_skipping);

@@ -27,11 +27,14 @@ class VolumeData {
         std::call_once(gradients_once_, [this] { gradients_ = GradientField(*volume_); });
         return gradients_;
     }
-    // The min/max grid for filters that read `taps`.
-    const MinMaxGrid& min_max_grid(FilterTaps taps) const {
-        const std::size_t i = std::size_t(taps);
-        std::call_once(min_max_once_[i],
-                       [this, i, taps] { min_max_[i] = MinMaxGrid(*volume_, taps); });
+    // The min/max grid for filters that read `taps`, with bricks of `brick_size`
+    // (MinMaxGrid::kFineBrick or kCoarseBrick) cells.
+    const MinMaxGrid& min_max_grid(FilterTaps taps, int brick_size) const {
+        const std::size_t i =
+            2 * std::size_t(taps) + (brick_size == MinMaxGrid::kCoarseBrick ? 1 : 0);
+        std::call_once(min_max_once_[i], [=, this] {
+            min_max_[i] = MinMaxGrid(*volume_, taps, brick_size);
+        });
         return min_max_[i];
     }
 
@@ -50,8 +53,8 @@ class VolumeData {
     std::shared_ptr<const Volume> volume_;
     mutable std::once_flag gradients_once_;
     mutable GradientField gradients_;
-    mutable std::once_flag min_max_once_[2];
-    mutable MinMaxGrid min_max_[2];
+    mutable std::once_flag min_max_once_[4];
+    mutable MinMaxGrid min_max_[4];
     mutable std::mutex classification_mutex_;
     mutable std::shared_ptr<const BrickClassification> classification_;
 };
