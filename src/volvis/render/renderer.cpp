@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <vector>
 
@@ -880,6 +881,18 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
     int tiles_x = (image.width() + kTileSize - 1) / kTileSize;
     int tiles_y = (image.height() + kTileSize - 1) / kTileSize;
     int tile_count = tiles_x * tiles_y;
+    // From the centre of the image out: the volume, where the work is, is in the middle,
+    // so the tiles taken last are the cheap ones of the border and the threads finish
+    // close together.
+    std::vector<int> order(static_cast<std::size_t>(tile_count));
+    std::iota(order.begin(), order.end(), 0);
+    auto from_centre = [&](int tile) {
+        float dx = float(tile % tiles_x) - 0.5f * float(tiles_x - 1),
+              dy = float(tile / tiles_x) - 0.5f * float(tiles_y - 1);
+        return dx * dx + dy * dy;
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return from_centre(a) < from_centre(b); });
     std::atomic<int> next_tile{0};
     int threads = options.threads > 0 ? options.threads : default_thread_count();
     threads = std::min(threads, tile_count);
@@ -888,7 +901,8 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
         // Counted on the worker's own stack: the per-thread results share a cache line,
         // and counting into them directly cost two threads 15-20% of their speed.
         RenderStats stats;
-        for (int tile; (tile = next_tile++) < tile_count;) {
+        for (int next; (next = next_tile++) < tile_count;) {
+            const int tile = order[std::size_t(next)];
             if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
                 stats.cancelled = true;
                 break;
