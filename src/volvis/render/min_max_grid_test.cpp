@@ -245,8 +245,9 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(Render, EmptySpaceSkippingSkipsTheAir) {
     // The CT-like head fills a small part of its box: most samples lie in clear air.
-    // Samples count where a packet evaluates them, so its 4 x 4 pixels are made finer
-    // than a brick (2 voxels per packet here; a brick is 8 wide).
+    // Samples count where a packet evaluates them, also in lanes whose brick is clear:
+    // more pixels than voxels across, as in real frames, keep packets small against
+    // the bricks.
     static const VolumeData data(make_ct_like(64));
     Scene scene;
     scene.mode = RenderMode::Composite;

@@ -56,9 +56,10 @@ struct CellGrid {
 }  // namespace
 
 // What a frame's mode knows of the bricks to step over empty space. It depends on the
-// grid (which the filter's taps choose), the mode, the filter's overshoot and what the
-// scene classifies by (the visible table entries, the iso value), not on the camera: VolumeData keeps the last one, which the
-// next frame takes over if it would classify alike (a turning camera).
+// grid (which the filter's taps and the mode choose), the mode, the filter's overshoot
+// and what the scene classifies by (the visible table entries, the iso value), not on
+// the camera: VolumeData keeps the last one, which the next frame takes over if it would
+// classify alike (a turning camera).
 struct BrickClassification {
     // What it was made for.
     const MinMaxGrid* grid = nullptr;  // the volume's grid for the frame's filter
@@ -605,18 +606,18 @@ class Tracer {
     void march(const Segment& s, float t0, int n, Visit&& visit) const {
         if (n == 0) return;
         const Vec3i bricks = f_.grid->bricks();
-        const float kBrick = float(f_.grid->brick_size());
+        const float size = float(f_.grid->brick_size());
         const int stride[3] = {1, bricks.x, bricks.x * bricks.y};
         Vec3f p = s.at(t0);
         int b[3], step[3], brick = 0;
         float t_next[3], t_delta[3];
         for (int a = 0; a < 3; ++a) {
-            b[a] = std::clamp(int(std::floor(p[a] / kBrick)), 0, bricks[a] - 1);
+            b[a] = std::clamp(int(std::floor(p[a] / size)), 0, bricks[a] - 1);
             float d = s.direction[a];
             step[a] = d > 0.f ? 1 : (d < 0.f ? -1 : 0);
-            float face = float(b[a] + (step[a] > 0)) * kBrick;
+            float face = float(b[a] + (step[a] > 0)) * size;
             t_next[a] = (face - s.origin[a]) / d;
-            t_delta[a] = kBrick / std::abs(d);
+            t_delta[a] = size / std::abs(d);
             // Beyond the outermost faces lies nothing to step into: positions there are
             // clamped into the outermost bricks.
             int beyond = b[a] + step[a];
