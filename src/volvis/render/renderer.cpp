@@ -79,6 +79,13 @@ struct BrickClassification {
     // the cube of bricks within D - 1 of its own.
     CellGrid brick_grid;
     std::vector<std::uint8_t> clear_distance, below_distance, above_distance;
+    // MIP: for each of kMipLevels thresholds (level j at level_min + j level_width, the
+    // volume's range in equal steps), per brick the distance as above to the nearest
+    // brick whose maximum reaches it, level after level. A lane that can gain nothing
+    // below a threshold leaves the cube of bricks that lie below it in one step.
+    static constexpr int kMipLevels = 8;
+    float level_min = 0.f, level_width = 0.f;
+    std::vector<std::uint8_t> reaching_distance;
 
     bool made_for(const BrickClassification& key) const {
         return grid == key.grid && mode == key.mode && overshoot == key.overshoot &&
@@ -142,13 +149,22 @@ class Tracer {
         return {};
     }
 
+    // What a MIP packet leaves for the next one in its row of a tile: per lane, where on
+    // its ray its maximum lies.
+    struct RowNeighbour {
+        int x1 = -1, y0 = -1;  // the packet's end along x and its first row
+        simd::Float t_best{};
+        simd::Mask hit{};  // lanes whose ray met the volume
+    };
+
     // Traces the pixels [x0, x1) x [y0, y1), at most 4 x 4 of them, into `image`: as one
     // packet of rays in lock-step where the mode has a packet integrator for this filter,
     // else ray by ray. A packet counts the samples it evaluates in its open lanes,
     // also those that a single ray would step over because another lane's brick kept
-    // the packet sampling.
-    void trace_block(int x0, int y0, int x1, int y1, Image& image,
-                     RenderStats& stats) const {
+    // the packet sampling. `left` is what the block traced before it by the same thread
+    // left; the blocks of a tile go row by row, left to right.
+    void trace_block(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
+                     RowNeighbour& left) const {
         static_assert(simd::kLanes == kBlock * kBlock);
         Pixel pixels[simd::kLanes];
         const bool packets = uses_packets();
@@ -156,7 +172,7 @@ class Tracer {
             if (packets) {
                 Packet p = packet(x0, y0, x1, y1, stats);
                 if (f_.scene.mode == RenderMode::Mip)
-                    mip(p, pixels, stats);
+                    mip(p, x0, y0, x1, left, pixels, stats);
                 else if (f_.scene.mode == RenderMode::Isosurface)
                     isosurface(p, pixels, stats);
                 else if (needs_gradient(f_.scene.shading))
@@ -345,12 +361,69 @@ class Tracer {
 
     static constexpr int kMipRun = 4;  // samples per brick test in mip()
 
+    // For MIP lanes that gain nothing from a brick whose maximum lies below `lowest`
+    // (their maximum so far, or their bound), in their brick: the radius of the cube of
+    // bricks around it that they can step over, by the highest level at or below it.
+    simd::Float dim_radius(simd::Float lowest, const PacketBrick& brick) const {
+        using namespace simd;
+        const BrickClassification& c = *f_.bricks;
+        const int last = BrickClassification::kMipLevels - 1;
+        if (!(c.level_width > 0.f)) return splat(0.f);  // a constant volume
+        Int level =
+            to_int(min(max((lowest - c.level_min) * (1.f / c.level_width), splat(0.f)),
+                       splat(float(last))));
+        // The level's threshold as classify_bricks() computes it: one level lower where
+        // rounding put it above `lowest`.
+        level += select(c.level_min + to_float(level) * c.level_width > lowest, splat(-1),
+                        splat(0));
+        level = max(level, splat(0));
+        Float distance =
+            load_lanes(c.reaching_distance.data(),
+                       level * std::int32_t(c.brick_max.size()) + brick.index);
+        return max(distance - 1.f, splat(0.f));
+    }
+
+    // A lower bound on each lane's maximum: one sample of its own ray, the one nearest to
+    // where the packet to its left in the row found the maximum of the pixel beside it
+    // (neighbouring rays mostly meet their brightest structure at the same depth), or
+    // the middle sample where that packet was not traced or its ray missed the volume.
+    simd::Float mip_bound(const Packet& p, int x0, int y0, const RowNeighbour& left,
+                          simd::Int& taken) const {
+        using namespace simd;
+        Float k = to_float(p.n / 2);
+        if (left.x1 == x0 && left.y0 == y0) {
+            // Lane i takes the last column of the row of i in the packet to its left.
+            static_assert(kBlock == 4);
+            auto beside = [](auto v) {
+                return shuffle<3, 3, 3, 3, 7, 7, 7, 7, 11, 11, 11, 11, 15, 15, 15, 15>(v,
+                                                                                       v);
+            };
+            Float t = beside(left.t_best);
+            Mask known = beside(left.hit);
+            Float near = min(
+                max(to_float(to_int((t - p.t0) * (1.f / f_.step) + 0.5f)), splat(0.f)),
+                to_float(p.n - 1));
+            k = select(known, near, k);
+        }
+        Float x, y, z;
+        p.position(p.t0 + k * f_.step, x, y, z);
+        const Mask hit = p.n > 0;
+        taken -= hit;
+        return select(hit, filter_(x, y, z), splat(-kInfinity));
+    }
+
     // MIP of a packet, front to back, until each lane reaches the volume's maximum. The
-    // packet steps over the bricks whose maximum none of its open lanes can exceed.
-    void mip(const Packet& p, Pixel out[], RenderStats& stats) const {
+    // packet steps over the bricks whose maximum none of its open lanes can exceed, or
+    // that lie below a lane's lower bound (mip_bound()): such a brick can neither hold
+    // the ray's maximum nor reach it first, so the result is that of the sweep without
+    // the bound. The packet's pixels are [x0, x1) x [y0, ...); it leaves the depths of
+    // its maxima in `left` for the next packet of the row.
+    void mip(const Packet& p, int x0, int y0, int x1, RowNeighbour& left, Pixel out[],
+             RenderStats& stats) const {
         using namespace simd;
         Float best = splat(-kInfinity), t_best = p.t0;
         Int taken = splat(0);
+        const Float bound = mip_bound(p, x0, y0, left, taken);
         const Float top = splat(f_.range.max);
         // The maximum so far, and the first sample that reached it.
         auto update = [&](const PacketSample& s, Float v, Mask open) {
@@ -363,10 +436,11 @@ class Tracer {
             if (none(open)) break;
             PacketSample s = sample_at(p, k);
             PacketBrick brick = brick_at(s);
-            Mask brighter =
-                open & (load_lanes(f_.bricks->brick_max.data(), brick.index) > best);
+            Float brick_max = load_lanes(f_.bricks->brick_max.data(), brick.index);
+            Mask brighter = open & (brick_max > best) & (brick_max >= bound);
             if (none(brighter)) {
-                k = next_brick_sample(p, k, open, s, brick, splat(0.f));
+                k = next_brick_sample(p, k, open, s, brick,
+                                      dim_radius(max(best, bound), brick));
                 continue;
             }
             // A few samples per brick test, reconstructed before any is compared so that
@@ -386,6 +460,7 @@ class Tracer {
             }
             k += run;
         }
+        left = {x1, y0, t_best, p.n > 0};
         for (int lane = 0; lane < kLanes; ++lane) {
             stats.samples += std::uint64_t(taken[lane]);
             if (p.n[lane] > 0)
@@ -902,6 +977,7 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
         // Counted on the worker's own stack: the per-thread results share a cache line,
         // and counting into them directly cost two threads 15-20% of their speed.
         RenderStats stats;
+        typename Tracer<Filter>::RowNeighbour left;
         for (int next; (next = next_tile++) < tile_count;) {
             const int tile = order[std::size_t(next)];
             if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
@@ -915,7 +991,7 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
             for (int y = y0; y < y1; y += kBlock)
                 for (int x = x0; x < x1; x += kBlock)
                     tracer.trace_block(x, y, std::min(x + kBlock, x1),
-                                       std::min(y + kBlock, y1), image, stats);
+                                       std::min(y + kBlock, y1), image, stats, left);
         }
         per_thread[std::size_t(thread)] = stats;
     });
@@ -983,10 +1059,27 @@ void classify_bricks(const Frame& frame, BrickClassification& c) {
     const int bricks = frame.grid->brick_count();
     c.brick_grid = {dims, float(frame.grid->brick_size())};
     switch (c.mode) {
-        case RenderMode::Mip:
+        case RenderMode::Mip: {
             c.brick_max.resize(std::size_t(bricks));
             for (int b = 0; b < bricks; ++b) c.brick_max[std::size_t(b)] = range(b).max;
+            c.level_min = frame.range.min;
+            c.level_width =
+                (frame.range.max - frame.range.min) / BrickClassification::kMipLevels;
+            // Level 0 is the volume's minimum, which every brick reaches.
+            c.reaching_distance.assign(
+                std::size_t(BrickClassification::kMipLevels) * std::size_t(bricks), 0);
+            std::vector<std::uint8_t> stop(static_cast<std::size_t>(bricks));
+            for (int level = 1; level < BrickClassification::kMipLevels; ++level) {
+                const float threshold = c.level_min + float(level) * c.level_width;
+                for (int b = 0; b < bricks; ++b)
+                    stop[std::size_t(b)] = c.brick_max[std::size_t(b)] >= threshold;
+                std::vector<std::uint8_t> distance = brick_distances(dims, stop);
+                std::copy(distance.begin(), distance.end(),
+                          c.reaching_distance.begin() +
+                              std::ptrdiff_t(level) * std::ptrdiff_t(bricks));
+            }
             break;
+        }
         case RenderMode::Isosurface: {
             c.iso_side.resize(std::size_t(bricks));
             for (int b = 0; b < bricks; ++b) {

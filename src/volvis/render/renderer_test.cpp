@@ -63,6 +63,36 @@ TEST(Render, MipFindsTheKnownMaximumAlongEachRay) {
     EXPECT_GT(checked, 400);  // the 20 x 16 voxel footprint at 0.8 voxels per pixel
 }
 
+TEST(Render, MipStepsOverDimMatterInFrontOfItsMaximum) {
+    // Seen along y: faint noise up to y = 27, a slab of 200 for y in [28, 36) and zero
+    // behind it, and one voxel of 300 in a corner, so that no ray reaches the volume's
+    // maximum and closes early. Front to back, every noisy brick could raise the
+    // running maximum; a ray's own sample in the slab bounds its maximum from below, so
+    // none of them can matter and the packets step over the noise. The image and the
+    // depths are those of a plain march.
+    Vec3i dims{40, 64, 40};
+    VolumeData data(field_volume(dims, [](int x, int y, int z) {
+        if (x == 0 && y == 63 && z == 0) return 300.f;
+        if (y >= 28) return y < 36 ? 200.f : 0.f;
+        return float((x * 7 + y * 13 + z * 5) % 11);
+    }));
+    Scene scene = view_along_y(dims, 64);
+    scene.mode = RenderMode::Mip;
+    RenderOptions on, off;
+    on.depth = off.depth = true;
+    off.empty_space_skipping = false;
+    RenderStats skipped, marched;
+    Image a = render(data, scene, on, &skipped), b = render(data, scene, off, &marched);
+    ASSERT_EQ(a.pixels(), b.pixels());
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x) ASSERT_EQ(a.depth(x, y), b.depth(x, y));
+    // Marched: 64 samples per ray. Skipped: the slab's two bricks of 8 cells (16
+    // samples) and a sample for the bound, 28 more if the noise were sampled.
+    ASSERT_GT(marched.rays, 800u);
+    EXPECT_GE(marched.samples, 64 * marched.rays);
+    EXPECT_LT(skipped.samples, 24 * skipped.rays);
+}
+
 TEST(Render, CompositingAHomogeneousSlabGivesOneMinusOneMinusAlphaToTheN) {
     // 41 voxels deep along y, seen from y = -5: samples at t = 5, 6, ..., 45, so n = 41.
     Vec3i dims{9, 41, 9};

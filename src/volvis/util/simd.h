@@ -36,6 +36,7 @@ inline Int lane_index() {
 inline Float min(Float a, Float b) { return a < b ? a : b; }
 inline Float max(Float a, Float b) { return a > b ? a : b; }
 inline Int min(Int a, Int b) { return a < b ? a : b; }
+inline Int max(Int a, Int b) { return a > b ? a : b; }
 inline Float select(Mask m, Float a, Float b) { return m ? a : b; }
 inline Int select(Mask m, Int a, Int b) { return m ? a : b; }
 
