@@ -300,8 +300,9 @@ class Tracer {
     struct CellPosition {
         simd::Int x, y, z;
     };
-    static CellPosition cell_position(const CellGrid& grid, simd::Float x, simd::Float y,
-                                      simd::Float z) {
+    [[gnu::always_inline]] static CellPosition cell_position(const CellGrid& grid,
+                                                             simd::Float x, simd::Float y,
+                                                             simd::Float z) {
         auto along = [&grid](simd::Float c, int count) {
             return simd::to_int(
                 simd::min(simd::max(c * (1.f / grid.size), simd::splat(0.f)),
@@ -309,7 +310,8 @@ class Tracer {
         };
         return {along(x, grid.dims.x), along(y, grid.dims.y), along(z, grid.dims.z)};
     }
-    static simd::Int cell_index(const CellGrid& grid, const CellPosition& c) {
+    [[gnu::always_inline]] static simd::Int cell_index(const CellGrid& grid,
+                                                       const CellPosition& c) {
         return c.x + grid.dims.x * (c.y + grid.dims.y * c.z);
     }
 
@@ -317,7 +319,7 @@ class Tracer {
     struct PacketSample {
         simd::Float t, x, y, z;
     };
-    PacketSample sample_at(const Packet& p, int k) const {
+    [[gnu::always_inline]] PacketSample sample_at(const Packet& p, int k) const {
         PacketSample s;
         s.t = p.t0 + float(k) * f_.step;
         p.position(s.t, s.x, s.y, s.z);
@@ -328,7 +330,7 @@ class Tracer {
         CellPosition cell;
         simd::Int index;
     };
-    PacketBrick brick_at(const PacketSample& s) const {
+    [[gnu::always_inline]] PacketBrick brick_at(const PacketSample& s) const {
         PacketBrick b;
         b.cell = cell_position(f_.bricks->brick_grid, s.x, s.y, s.z);
         b.index = cell_index(f_.bricks->brick_grid, b.cell);
@@ -477,18 +479,21 @@ class Tracer {
     // a time: their reconstructions do not depend on each other, so the latencies of
     // their loads overlap; the second is composited behind the first.
     template <bool kUsesGradient>
-    void composite(const Packet& p, Pixel out[], RenderStats& stats) const {
+    [[gnu::noinline]] void composite(const Packet& p, Pixel out[],
+                                     RenderStats& stats) const {
         using namespace simd;
         Float r = splat(0.f), g = r, b = r, a = r, depth = splat(kInfinity);
         Int taken = splat(0);
         const Float threshold = splat(f_.scene.sampling.early_termination);
         // The transfer function's entry for each lane of sample s.
-        auto entries_at = [&](const PacketSample& s, Float entry[4]) {
+        auto entries_at = [&](const PacketSample& s, Float entry[4])
+            __attribute__((always_inline)) {
             f_.lut.corrected_entries(f_.lut.index(filter_(s.x, s.y, s.z)), entry);
         };
         // Composites sample s with table entries `entry` in the lanes `open`; returns
         // the lanes it composited.
-        auto accumulate = [&](const PacketSample& s, const Float entry[4], Mask open) {
+        auto accumulate = [&](const PacketSample& s, const Float entry[4], Mask open)
+            __attribute__((always_inline)) {
             Float cr = entry[0], cg = entry[1], cb = entry[2], alpha = entry[3];
             Mask take = open & (alpha > 0.f);
             if (none(take)) return take;
@@ -563,7 +568,8 @@ class Tracer {
     // The first crossing of the iso value in each lane of a packet, refined by bisection
     // of all found lanes at once. A lane steps over a brick wholly on the side of the iso
     // value that it is already on, as in the single-ray isosurface().
-    void isosurface(const Packet& p, Pixel out[], RenderStats& stats) const {
+    [[gnu::noinline]] void isosurface(const Packet& p, Pixel out[],
+                                      RenderStats& stats) const {
         using namespace simd;
         const float iso = *f_.scene.iso.value;
         Float t_prev = splat(0.f), d_prev = splat(0.f);
