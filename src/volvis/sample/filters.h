@@ -93,8 +93,10 @@ class LinearFilter {
     }
 
     // Sixteen samples at once, lane i at (x[i], y[i], z[i]), each the value the scalar
-    // call gives. Offsets are 32-bit: see packet_offsets_fit().
-    simd::Float operator()(simd::Float x, simd::Float y, simd::Float z) const {
+    // call gives. Offsets are 32-bit: see packet_offsets_fit(). Out of line: inlined
+    // into the integrators' sample loops it made MIP frames 0.76-0.91x as fast.
+    [[gnu::noinline]] simd::Float operator()(simd::Float x, simd::Float y,
+                                             simd::Float z) const {
         simd::Int cx, cy, cz;
         simd::Float fx = split(x, 0, cx), fy = split(y, 1, cy), fz = split(z, 2, cz);
         simd::Int c =
