@@ -161,8 +161,8 @@ class Tracer {
     // packet of rays in lock-step where the mode has a packet integrator for this filter,
     // else ray by ray. A packet counts the samples it evaluates in its open lanes,
     // also those that a single ray would step over because another lane's brick kept
-    // the packet sampling. `left` is what the block traced before it by the same thread
-    // left; the blocks of a tile go row by row, left to right.
+    // the packet sampling. `left` holds what the block that this thread traced before
+    // it left for the next one (a tile's blocks go row by row, left to right).
     void trace_block(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
                      RowNeighbour& left) const {
         static_assert(simd::kLanes == kBlock * kBlock);
@@ -1136,9 +1136,9 @@ std::shared_ptr<const BrickClassification> classification(const Frame& frame,
 
 // Compositing and isosurfaces leap over clear cubes of bricks by their distance fields:
 // small bricks bound the matter tighter (4^3 cells made their frames 1.10-1.22x faster
-// than 8^3). MIP's bound, the running maximum, changes along the ray, so it has no
-// distance field and tests brick after brick: larger ones let it step farther per test
-// (4^3 made MIP frames 0.95x as fast).
+// than 8^3). MIP tests its bricks every few samples against bounds that change along
+// the ray: with 4^3 cells it took 6-15% fewer samples but no less time (0.92-1.05x), for
+// eight times the bricks to classify.
 int brick_size_for(RenderMode mode) {
     return mode == RenderMode::Mip ? MinMaxGrid::kCoarseBrick : MinMaxGrid::kFineBrick;
 }
