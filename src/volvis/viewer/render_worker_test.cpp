@@ -26,6 +26,13 @@ std::optional<RenderResult> wait_for_result(RenderWorker& worker) {
     return std::nullopt;
 }
 
+// The worker calls its callback after it hands a frame's result over, so a test that has
+// taken the result waits for the callback before it counts.
+void wait_for_callbacks(const std::atomic<int>& finished, int count) {
+    for (int i = 0; i < 1000 && finished < count; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+}
+
 Scene small_scene(int size) {
     Scene scene;
     scene.image.width = scene.image.height = size;
@@ -60,6 +67,7 @@ TEST(RenderWorker, ACoarserJobCancelsTheFinerOneInFlight) {
     ASSERT_TRUE(result);
     EXPECT_EQ(result->generation, 2u);  // the slow frame was dropped, not shown
     EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+    wait_for_callbacks(finished, 1);
     EXPECT_EQ(finished, 1);
 }
 
@@ -81,6 +89,7 @@ TEST(RenderWorker, AJobOfTheSameLevelWaitsForTheOneInFlight) {
     std::optional<RenderResult> result = worker.take_result();
     ASSERT_TRUE(result);
     EXPECT_EQ(result->generation, 3u);
+    wait_for_callbacks(finished, 2);
     EXPECT_EQ(finished, 2);  // generation 1 finished, 2 was replaced before it started
 }
 
