@@ -86,6 +86,12 @@ struct BrickClassification {
     static constexpr int kMipLevels = 8;
     float level_min = 0.f, level_width = 0.f;
     std::vector<std::uint8_t> reaching_distance;
+    // The threshold of level `level` (a float, or one per lane): one expression where
+    // the fields are made and where a lane picks its level, so the two round alike.
+    template <typename F>
+    F level_threshold(F level) const {
+        return level_min + level * level_width;
+    }
 
     bool made_for(const BrickClassification& key) const {
         return grid == key.grid && mode == key.mode && overshoot == key.overshoot &&
@@ -374,10 +380,8 @@ class Tracer {
         Int level =
             to_int(min(max((lowest - c.level_min) * (1.f / c.level_width), splat(0.f)),
                        splat(float(last))));
-        // The level's threshold as classify_bricks() computes it: one level lower where
-        // rounding put it above `lowest`.
-        level += select(c.level_min + to_float(level) * c.level_width > lowest, splat(-1),
-                        splat(0));
+        // One level lower where rounding put the level's threshold above `lowest`.
+        level += select(c.level_threshold(to_float(level)) > lowest, splat(-1), splat(0));
         level = max(level, splat(0));
         Float distance =
             load_lanes(c.reaching_distance.data(),
@@ -1076,7 +1080,7 @@ void classify_bricks(const Frame& frame, BrickClassification& c) {
                 std::size_t(BrickClassification::kMipLevels) * std::size_t(bricks), 0);
             std::vector<std::uint8_t> stop(static_cast<std::size_t>(bricks));
             for (int level = 1; level < BrickClassification::kMipLevels; ++level) {
-                const float threshold = c.level_min + float(level) * c.level_width;
+                const float threshold = c.level_threshold(float(level));
                 for (int b = 0; b < bricks; ++b)
                     stop[std::size_t(b)] = c.brick_max[std::size_t(b)] >= threshold;
                 std::vector<std::uint8_t> distance = brick_distances(dims, stop);
