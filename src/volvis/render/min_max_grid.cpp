@@ -45,7 +45,100 @@ void brick_ranges(const Volume& volume, int B, Vec3i bricks, FilterTaps taps,
             }
 }
 
+// The cell masks of visible_cells() for the bricks in the slabs [bz_begin, bz_end).
+template <typename T>
+void cell_masks(const Volume& volume, FilterTaps taps, const MinMaxGrid& grid,
+                const std::vector<std::uint8_t>& candidate, float overshoot,
+                const std::function<bool(ValueRange)>& shows, int bz_begin, int bz_end,
+                std::vector<std::uint32_t>& out) {
+    constexpr int B = MinMaxGrid::kFineBrick;
+    static_assert(B * B * B == 64, "two 32-bit words per brick");
+    // A cell c reads the voxels [c - before, c - before + width) along each axis.
+    const int before = taps == FilterTaps::Cubic ? 1 : 0;
+    const int width = taps == FilterTaps::Cubic ? 4 : 2;
+    const int span = B + width - 1;  // the voxels a brick's cells read, per axis
+    constexpr int kSpan = B + 3;
+    const T* v = volume.data<T>();
+    const Vec3i d = volume.dims();
+    const Vec3i bricks = grid.bricks();
+    // The voxels, then their ranges over `width` neighbours along x, then y, then z.
+    float voxels[kSpan][kSpan][kSpan];
+    float lo_x[kSpan][kSpan][B], hi_x[kSpan][kSpan][B];
+    float lo_y[kSpan][B][B], hi_y[kSpan][B][B];
+    for (int bz = bz_begin; bz < bz_end; ++bz)
+        for (int by = 0; by < bricks.y; ++by)
+            for (int bx = 0; bx < bricks.x; ++bx) {
+                const int b = grid.index(bx, by, bz);
+                if (!candidate[std::size_t(b)]) continue;
+                std::uint32_t* words = &out[2 * std::size_t(b)];
+                const ValueRange r = grid.range(b);
+                if (!std::isfinite(r.max - r.min)) {
+                    words[0] = words[1] = ~std::uint32_t(0);
+                    continue;
+                }
+                auto voxel_at = [&](int brick, int i, int axis) {
+                    return std::clamp(brick * B - before + i, 0, d[axis] - 1);
+                };
+                for (int k = 0; k < span; ++k)
+                    for (int j = 0; j < span; ++j) {
+                        const T* row =
+                            v + volume.index(0, voxel_at(by, j, 1), voxel_at(bz, k, 2));
+                        for (int i = 0; i < span; ++i)
+                            voxels[k][j][i] = float(row[voxel_at(bx, i, 0)]);
+                    }
+                for (int k = 0; k < span; ++k)
+                    for (int j = 0; j < span; ++j)
+                        for (int c = 0; c < B; ++c) {
+                            float lo = voxels[k][j][c], hi = lo;
+                            for (int t = 1; t < width; ++t) {
+                                lo = std::min(lo, voxels[k][j][c + t]);
+                                hi = std::max(hi, voxels[k][j][c + t]);
+                            }
+                            lo_x[k][j][c] = lo, hi_x[k][j][c] = hi;
+                        }
+                for (int k = 0; k < span; ++k)
+                    for (int cy = 0; cy < B; ++cy)
+                        for (int cx = 0; cx < B; ++cx) {
+                            float lo = lo_x[k][cy][cx], hi = hi_x[k][cy][cx];
+                            for (int t = 1; t < width; ++t) {
+                                lo = std::min(lo, lo_x[k][cy + t][cx]);
+                                hi = std::max(hi, hi_x[k][cy + t][cx]);
+                            }
+                            lo_y[k][cy][cx] = lo, hi_y[k][cy][cx] = hi;
+                        }
+                words[0] = words[1] = 0;
+                for (int cz = 0; cz < B; ++cz)
+                    for (int cy = 0; cy < B; ++cy)
+                        for (int cx = 0; cx < B; ++cx) {
+                            float lo = lo_y[cz][cy][cx], hi = hi_y[cz][cy][cx];
+                            for (int t = 1; t < width; ++t) {
+                                lo = std::min(lo, lo_y[cz + t][cy][cx]);
+                                hi = std::max(hi, hi_y[cz + t][cy][cx]);
+                            }
+                            if (shows(widened({lo, hi}, overshoot))) {
+                                const int bit = cx + B * (cy + B * cz);
+                                words[bit / 32] |= std::uint32_t(1) << (bit % 32);
+                            }
+                        }
+            }
+}
+
 }  // namespace
+
+std::vector<std::uint32_t> visible_cells(const Volume& volume, FilterTaps taps,
+                                         const MinMaxGrid& grid,
+                                         const std::vector<std::uint8_t>& candidate,
+                                         float overshoot,
+                                         const std::function<bool(ValueRange)>& shows) {
+    std::vector<std::uint32_t> words(2 * std::size_t(grid.brick_count()), 0);
+    parallel_ranges(grid.bricks().z, [&](int z0, int z1) {
+        visit_voxel_type(volume.type(), [&](auto tag) {
+            cell_masks<decltype(tag)>(volume, taps, grid, candidate, overshoot, shows, z0,
+                                      z1, words);
+        });
+    });
+    return words;
+}
 
 std::vector<std::uint8_t> brick_distances(Vec3i dims,
                                           const std::vector<std::uint8_t>& stop) {

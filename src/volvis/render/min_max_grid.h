@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "volvis/render/lookup_tables.h"
@@ -45,6 +46,12 @@ std::vector<std::uint8_t> brick_distances(Vec3i dims,
 // those and one voxel more on every side (tri-cubic).
 enum class FilterTaps { Corners, Cubic };
 
+// Whether any of the table entries `e` is visible, where `visible_before[i]` counts the
+// visible entries before entry i (one element more than the table).
+inline bool any_visible(EntrySpan e, const std::vector<int>& visible_before) {
+    return visible_before[std::size_t(e.last) + 1] > visible_before[std::size_t(e.first)];
+}
+
 class MinMaxGrid {
   public:
     // The brick sizes B (cells per axis) the renderer uses: see brick_size_for().
@@ -72,9 +79,8 @@ class MinMaxGrid {
                                        const std::vector<int>& visible_before) const {
         std::vector<std::uint8_t> visible(ranges_.size());
         for (std::size_t i = 0; i < ranges_.size(); ++i) {
-            EntrySpan e = entries(widened(ranges_[i], overshoot));
             visible[i] =
-                visible_before[std::size_t(e.last) + 1] > visible_before[e.first];
+                any_visible(entries(widened(ranges_[i], overshoot)), visible_before);
         }
         return visible;
     }
@@ -84,5 +90,20 @@ class MinMaxGrid {
     Vec3i bricks_{0, 0, 0};
     std::vector<ValueRange> ranges_;
 };
+
+// Which cells of the bricks of a grid of MinMaxGrid::kFineBrick^3 = 64 cells can
+// reconstruct to a value that `shows` accepts, so that a packet in a visible brick can
+// tell the samples that composite nothing without reconstructing them. Per brick two
+// 32-bit words: bit i of word h is the brick's cell (x, y, z) with x + 4 y + 16 z = 32 h
+// + i, a cell being the one the tri-linear filter reads (Grid::linear_cell()). A cell's
+// range is taken over the voxels a sample in it reads (`taps`, clamped into the volume
+// as the filters clamp them) and widened by `overshoot` as a brick's is. Only the bricks
+// `candidate` marks are looked at; the others have no cell set. Bricks whose range is
+// unbounded (a NaN) have every cell set.
+std::vector<std::uint32_t> visible_cells(const Volume& volume, FilterTaps taps,
+                                         const MinMaxGrid& grid,
+                                         const std::vector<std::uint8_t>& candidate,
+                                         float overshoot,
+                                         const std::function<bool(ValueRange)>& shows);
 
 }  // namespace volvis

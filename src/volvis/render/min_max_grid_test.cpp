@@ -100,6 +100,68 @@ TEST(MinMaxGrid, ABricksRangeBoundsItsFilterAnywhereInIt) {
             }
 }
 
+// Each cell's bit says whether the range of the voxels a sample in it reads (its corners,
+// or one voxel more on every side, clamped into the volume) shows anything; bricks that
+// are not candidates have no bit set, and a brick with a NaN has all.
+TEST(VisibleCells, AreTheCellsWhoseTapsShowAValue) {
+    const Vec3i dims{19, 14, 11};  // 18, 13 and 10 cells: 5, 4 and 3 bricks of 4
+    Volume v(dims, VoxelType::UInt8);
+    std::mt19937 rng(5);
+    for (int i = 0; i < dims.x * dims.y * dims.z; ++i)
+        v.data<std::uint8_t>()[i] = rng() % 8 == 0 ? std::uint8_t(100 + rng() % 100) : 0;
+    v.update_range();
+    // Shows a range that reaches above 150.
+    auto shows = [](ValueRange r) { return r.max > 150.f; };
+    const float overshoot = cubic_overshoot(-0.75f);
+    for (FilterTaps taps : {FilterTaps::Corners, FilterTaps::Cubic}) {
+        const MinMaxGrid grid(v, taps, MinMaxGrid::kFineBrick);
+        const Vec3i bricks = grid.bricks();
+        std::vector<std::uint8_t> candidate(std::size_t(grid.brick_count()));
+        for (std::uint8_t& c : candidate) c = rng() % 4 != 0;
+        const float spread = taps == FilterTaps::Cubic ? overshoot : 0.f;
+        const std::vector<std::uint32_t> words =
+            visible_cells(v, taps, grid, candidate, spread, shows);
+        ASSERT_EQ(words.size(), 2 * std::size_t(grid.brick_count()));
+        const int before = taps == FilterTaps::Cubic ? 1 : 0;
+        const int after = taps == FilterTaps::Cubic ? 2 : 1;
+        int shown = 0;
+        for (int z = 0; z < 4 * bricks.z; ++z)
+            for (int y = 0; y < 4 * bricks.y; ++y)
+                for (int x = 0; x < 4 * bricks.x; ++x) {
+                    float lo = 255.f, hi = 0.f;
+                    for (int k = z - before; k <= z + after; ++k)
+                        for (int j = y - before; j <= y + after; ++j)
+                            for (int i = x - before; i <= x + after; ++i) {
+                                float value = float(v.data<std::uint8_t>()[v.index(
+                                    std::clamp(i, 0, dims.x - 1),
+                                    std::clamp(j, 0, dims.y - 1),
+                                    std::clamp(k, 0, dims.z - 1))]);
+                                lo = std::min(lo, value), hi = std::max(hi, value);
+                            }
+                    const int brick = grid.index(x / 4, y / 4, z / 4);
+                    const int bit = x % 4 + 4 * (y % 4) + 16 * (z % 4);
+                    const bool set =
+                        (words[2 * std::size_t(brick) + bit / 32] >> (bit % 32)) & 1;
+                    const bool expected =
+                        candidate[std::size_t(brick)] && shows(widened({lo, hi}, spread));
+                    ASSERT_EQ(set, expected) << x << "," << y << "," << z;
+                    shown += set;
+                }
+        EXPECT_GT(shown, 100);  // the volume has enough bright voxels to tell
+    }
+    Volume f(dims, VoxelType::Float32);
+    f.data<float>()[f.index(9, 9, 9)] = std::nanf("");
+    f.update_range();
+    const MinMaxGrid grid(f, FilterTaps::Corners, MinMaxGrid::kFineBrick);
+    const std::vector<std::uint8_t> all(std::size_t(grid.brick_count()), 1);
+    const std::vector<std::uint32_t> words = visible_cells(
+        f, FilterTaps::Corners, grid, all, 0.f, [](ValueRange) { return false; });
+    const int brick = grid.index(2, 2, 2);
+    EXPECT_EQ(words[2 * std::size_t(brick)], ~0u);
+    EXPECT_EQ(words[2 * std::size_t(brick) + 1], ~0u);
+    EXPECT_EQ(words[0], 0u);
+}
+
 TEST(BrickDistances, AreTheCappedChebyshevDistancesToTheNearestStop) {
     for (Vec3i dims : {Vec3i{13, 7, 21}, Vec3i{40, 3, 5}, Vec3i{1, 1, 30}}) {
         std::mt19937 rng(7);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -79,6 +80,9 @@ struct BrickClassification {
     // the cube of bricks within D - 1 of its own.
     CellGrid brick_grid;
     std::vector<std::uint8_t> clear_distance, below_distance, above_distance;
+    // Compositing: per brick, which of its cells can reconstruct to a visible value
+    // (visible_cells(); empty where the bricks are not those of 4^3 cells).
+    std::vector<std::uint32_t> visible_cells;
     // MIP: for each of kMipLevels thresholds (level j at level_min + j level_width, the
     // volume's range in equal steps), per brick the distance as above to the nearest
     // brick whose maximum reaches it, level after level. A lane that can gain nothing
@@ -118,9 +122,11 @@ struct Frame {
     // Empty-space skipping: the volume's bricks, how far the filter can reconstruct beyond
     // a brick's range, and what the mode knows of each brick.
     const MinMaxGrid* grid = nullptr;
+    FilterTaps taps = FilterTaps::Corners;
     float overshoot = 0.f;
     std::shared_ptr<const BrickClassification> bricks{};
     bool packet_offsets_fit = false;  // whether packets may trace this volume
+    Grid voxels{Vec3i(1, 1, 1)};      // the volume's cells, as the filters find them
 };
 
 // The per-mode ray integrators for one reconstruction filter.
@@ -367,6 +373,27 @@ class Tracer {
         return k + std::max(1, int(std::ceil(skip)));
     }
 
+    // The `open` lanes of sample s whose cell can reconstruct to a visible value
+    // (BrickClassification::visible_cells, for bricks of 4^3 cells).
+    [[gnu::always_inline]] simd::Mask in_visible_cell(const PacketSample& s,
+                                                      simd::Mask open) const {
+        using namespace simd;
+        static_assert(MinMaxGrid::kFineBrick == 4);
+        const Grid& g = f_.voxels;
+        const Int cx = g.linear_cell(g.clamped(s.x, 0), 0),
+                  cy = g.linear_cell(g.clamped(s.y, 1), 1),
+                  cz = g.linear_cell(g.clamped(s.z, 2), 2);
+        const Vec3i& bricks = f_.bricks->brick_grid.dims;
+        const Int brick = (cx >> 2) + bricks.x * ((cy >> 2) + bricks.y * (cz >> 2));
+        const Int bit = (cx & 3) + ((cy & 3) << 2) + ((cz & 3) << 4);
+        alignas(sizeof(Int)) std::int32_t at[kLanes];
+        const Int word_index = 2 * brick + (bit >> 5);
+        std::memcpy(at, &word_index, sizeof at);
+        Int word;
+        load_lane_words<std::uint32_t>(f_.bricks->visible_cells.data(), at, &word);
+        return open & (((word >> (bit & 31)) & 1) != 0);
+    }
+
     static constexpr int kMipRun = 4;  // samples per brick test in mip()
 
     // For MIP lanes that gain nothing from a brick whose maximum lies below `lowest`
@@ -508,6 +535,7 @@ class Tracer {
             return take;
         };
         bool in_matter = false;  // the last pair composited something
+        const bool cells_tell = !f_.bricks->visible_cells.empty();
         for (int k = 0; k < p.n_max;) {
             Mask open = (splat(k) < p.n) & (a < threshold);
             if (none(open)) break;
@@ -518,6 +546,15 @@ class Tracer {
                     load_lanes(f_.bricks->clear_distance.data(), brick.index);
                 if (none(open & (distance == 0.f))) {
                     k = next_brick_sample(p, k, open, s, brick, distance - 1.f);
+                    continue;
+                }
+                // A pair none of whose open lanes lies in a cell that can reconstruct to
+                // a visible value composites nothing.
+                if (cells_tell && none(in_visible_cell(s, open)) &&
+                    (k + 1 == p.n_max ||
+                     none(in_visible_cell(sample_at(p, k + 1),
+                                          open & (splat(k + 1) < p.n))))) {
+                    k += 2;
                     continue;
                 }
             }
@@ -1061,7 +1098,7 @@ BrickClassification classification_key(const Frame& frame) {
 // function gives any value it holds some opacity (composite, 2D), its maximum (MIP), or
 // on which side of the iso value it lies (isosurface); and the distance fields of the
 // mode. `c` holds the key on entry.
-void classify_bricks(const Frame& frame, BrickClassification& c) {
+void classify_bricks(const Frame& frame, const Volume& volume, BrickClassification& c) {
     auto range = [&frame](int brick) {
         return widened(frame.grid->range(brick), frame.overshoot);
     };
@@ -1108,6 +1145,12 @@ void classify_bricks(const Frame& frame, BrickClassification& c) {
                 frame.overshoot, [&](ValueRange r) { return frame.lut.entries(r); },
                 c.visible_before);
             c.clear_distance = brick_distances(dims, c.visible);
+            if (frame.grid->brick_size() == MinMaxGrid::kFineBrick)
+                c.visible_cells = visible_cells(
+                    volume, frame.taps, *frame.grid, c.visible, frame.overshoot,
+                    [&](ValueRange r) {
+                        return any_visible(frame.lut.entries(r), c.visible_before);
+                    });
             break;
         case RenderMode::TransferFunction2D:
             c.visible = frame.grid->classify(
@@ -1133,7 +1176,7 @@ std::shared_ptr<const BrickClassification> classification(const Frame& frame,
         if (kept && kept->made_for(key)) return kept;
     }
     auto made = std::make_shared<BrickClassification>(std::move(key));
-    classify_bricks(frame, *made);
+    classify_bricks(frame, data.volume(), *made);
     if (cacheable) data.keep_classification(made);
     return made;
 }
@@ -1216,13 +1259,14 @@ Image render(const VolumeData& data, const Scene& input, const RenderOptions& op
                                   frame.range.max, scene.sampling.step);
     const bool cubic = scene.sampling.interpolation == Interpolation::Cubic;
     const MinMaxGrid unbounded = MinMaxGrid::unbounded();
+    frame.taps = cubic ? FilterTaps::Cubic : FilterTaps::Corners;
     frame.grid = options.empty_space_skipping
-                     ? &data.min_max_grid(cubic ? FilterTaps::Cubic : FilterTaps::Corners,
-                                          brick_size_for(scene.mode))
+                     ? &data.min_max_grid(frame.taps, brick_size_for(scene.mode))
                      : &unbounded;
     if (cubic) frame.overshoot = cubic_overshoot(scene.sampling.cubic_a);
     frame.bricks = classification(frame, data, options.empty_space_skipping);
     frame.packet_offsets_fit = packet_offsets_fit(volume.dims());
+    frame.voxels = Grid(volume.dims());
 
     Image image(scene.image.width, scene.image.height, options.depth);
     RenderStats stats;

@@ -117,6 +117,37 @@ TEST(Render, CompositingAHomogeneousSlabGivesOneMinusOneMinusAlphaToTheN) {
     EXPECT_EQ(stats.samples, stats.rays * 81);
 }
 
+TEST(Render, CompositingStepsOverTheClearCellsOfVisibleBricks) {
+    // A bright plane x = X along the rays, which composite it in a few samples; the
+    // transfer function shows only values above 100. Bricks of 4^3 cells read one voxel
+    // beyond their cells: the plane x = 9 makes the bricks of cells 4..7 visible as well
+    // as those of 8..11, the plane x = 10 only the latter, yet only the cells with the
+    // plane at a corner (x in [X - 1, X + 1)) can show anything in either case. Rays
+    // through the other cells of visible bricks must not sample, so both planes cost about
+    // the same (by bricks alone x = 9 costs three times as much: the rays beside the
+    // plane sample their whole length), and both images are those of the plain march.
+    const Vec3i dims{33, 33, 33};
+    auto samples_with_plane_at = [&](int plane) {
+        VolumeData data(field_volume(
+            dims, [plane](int x, int, int) { return x == plane ? 200.f : 0.f; }));
+        Scene scene = view_along_y(dims, 96);
+        scene.view.zoom = 2.f;
+        scene.transfer_function = TransferFunction1D({{0.f, {1, 1, 1, 0}},
+                                                      {100.f, {1, 1, 1, 0}},
+                                                      {101.f, {1, 1, 1, 0.5f}},
+                                                      {200.f, {1, 1, 1, 0.5f}}});
+        RenderOptions off;
+        off.empty_space_skipping = false;
+        RenderStats skipped, marched;
+        Image a = render(data, scene, {}, &skipped),
+              b = render(data, scene, off, &marched);
+        EXPECT_EQ(a.pixels(), b.pixels()) << plane;
+        EXPECT_GT(skipped.samples, 0u);
+        return double(skipped.samples);
+    };
+    EXPECT_LT(samples_with_plane_at(9), 1.5 * samples_with_plane_at(10));
+}
+
 TEST(Render, EarlyRayTerminationStopsAtTheThreshold) {
     Vec3i dims{9, 41, 9};
     VolumeData data(field_volume(dims, [](int, int, int) { return 1.f; }));

@@ -20,14 +20,39 @@ namespace volvis {
 // Index arithmetic shared by the filters.
 struct Grid {
     Vec3i dims;
+    // The lower corner of the last tri-linear cell: dims - 2, so that the upper corner
+    // exists (0 along an axis of one voxel).
+    Vec3i last_cell;
     std::ptrdiff_t stride_y, stride_z;
 
     explicit Grid(Vec3i d)
-        : dims(d), stride_y(d.x), stride_z(std::ptrdiff_t(d.x) * d.y) {}
+        : dims(d),
+          last_cell(std::max(d.x - 2, 0), std::max(d.y - 2, 0), std::max(d.z - 2, 0)),
+          stride_y(d.x),
+          stride_z(std::ptrdiff_t(d.x) * d.y) {}
     std::ptrdiff_t offset(int x, int y, int z) const {
         return x + stride_y * y + stride_z * z;
     }
     int clamp(int i, int axis) const { return std::clamp(i, 0, dims[axis] - 1); }
+
+    // Coordinate p clamped into the volume along `axis`, and the tri-linear cell (its
+    // lower corner) that a clamped coordinate lies in: LinearFilter reconstructs from
+    // that cell's corners, nearest reconstruction takes one of them, and tri-cubic
+    // reconstruction reads them and one voxel more on every side.
+    float clamped(float p, int axis) const {
+        return std::clamp(p, 0.f, float(dims[axis] - 1));
+    }
+    simd::Float clamped(simd::Float p, int axis) const {
+        return simd::min(simd::max(p, simd::splat(0.f)),
+                         simd::splat(float(dims[axis] - 1)));
+    }
+    int linear_cell(float clamped, int axis) const {
+        return std::min(int(clamped), last_cell[axis]);
+    }
+    simd::Int linear_cell(simd::Float clamped, int axis) const {
+        return simd::min(simd::to_int(clamped),
+                         simd::splat(std::int32_t(last_cell[axis])));
+    }
 };
 
 // Whether every offset into a volume of `dims`, or into its gradient field of three
@@ -73,9 +98,9 @@ template <typename T>
 class LinearFilter {
   public:
     LinearFilter(const T* data, Vec3i dims) : data_(data), grid_(dims) {
-        // The lower corner is clamped to dims - 2, so the upper corner always exists and
-        // its offsets are constants (0 along an axis with a single voxel).
-        for (int a = 0; a < 3; ++a) last_cell_[a] = std::max(dims[a] - 2, 0);
+        // The lower corner is clamped to dims - 2 (Grid::linear_cell), so the upper corner
+        // always exists and its offsets are constants (0 along an axis with a single
+        // voxel).
         dx_ = dims.x > 1 ? 1 : 0;
         dy_ = dims.y > 1 ? grid_.stride_y : 0;
         dz_ = dims.z > 1 ? grid_.stride_z : 0;
@@ -127,21 +152,18 @@ class LinearFilter {
     static float lerp(float a, float b, float t) { return a + t * (b - a); }
     // Splits coordinate p into a clamped cell index and the fraction within that cell.
     float split(float p, int axis, int& cell) const {
-        float clamped = std::clamp(p, 0.f, float(grid_.dims[axis] - 1));
-        cell = std::min(int(clamped), last_cell_[axis]);
+        float clamped = grid_.clamped(p, axis);
+        cell = grid_.linear_cell(clamped, axis);
         return clamped - float(cell);
     }
     simd::Float split(simd::Float p, int axis, simd::Int& cell) const {
-        simd::Float clamped = simd::min(simd::max(p, simd::splat(0.f)),
-                                        simd::splat(float(grid_.dims[axis] - 1)));
-        cell =
-            simd::min(simd::to_int(clamped), simd::splat(std::int32_t(last_cell_[axis])));
+        simd::Float clamped = grid_.clamped(p, axis);
+        cell = grid_.linear_cell(clamped, axis);
         return clamped - simd::to_float(cell);
     }
 
     const T* data_;
     Grid grid_;
-    Vec3i last_cell_;
     std::ptrdiff_t dx_, dy_, dz_;
 };
 
