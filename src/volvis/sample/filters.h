@@ -74,12 +74,12 @@ class NearestFilter {
     }
 
     // Sixteen samples at once, each the value the scalar call gives: on the clamped
-    // position, rounding half up is what lround does for it.
-    simd::Float operator()(simd::Float x, simd::Float y, simd::Float z) const {
+    // position, rounding half up is what lround does for it. Out of line, as the
+    // integrators were measured with it.
+    [[gnu::noinline]] simd::Float operator()(simd::Float x, simd::Float y,
+                                             simd::Float z) const {
         auto voxel = [&](simd::Float p, int axis) {
-            simd::Float clamped = simd::min(simd::max(p, simd::splat(0.f)),
-                                            simd::splat(float(grid_.dims[axis] - 1)));
-            return simd::to_int(clamped + 0.5f);
+            return simd::to_int(grid_.clamped(p, axis) + 0.5f);
         };
         simd::Int offset = voxel(x, 0) + voxel(y, 1) * std::int32_t(grid_.stride_y) +
                            voxel(z, 2) * std::int32_t(grid_.stride_z);
@@ -187,8 +187,9 @@ struct KeysKernel {
     // The four weights for taps at cell - 1 .. cell + 2 when the position is cell + f,
     // f in [0, 1]. The taps lie at distances f + 1, f, 1 - f and 2 - f, on the kernel's
     // outer, inner, inner and outer piece, so no distance needs a branch.
+    // Out of line, as the tri-cubic integrators were measured with it.
     template <typename F>  // float, or simd::Float for sixteen fractions at once
-    void weights(F f, F w[4]) const {
+    [[gnu::noinline]] void weights(F f, F w[4]) const {
         auto inner = [this](F t) { return ((a + 2.f) * t - (a + 3.f)) * t * t + 1.f; };
         auto outer = [this](F t) {
             return ((a * t - 5.f * a) * t + 8.f * a) * t - 4.f * a;

@@ -169,7 +169,9 @@ inline Float voxel_in_words(Int v, int index) {
 // retire (the stores cannot be forwarded to it), which cost the packet tri-linear filter
 // a third of its speed.
 template <typename Word, typename T>
-inline void load_lane_words(const T* base, const std::int32_t at[kLanes], Int out[]) {
+[[gnu::always_inline]] inline void load_lane_words(const T* base,
+                                                   const std::int32_t at[kLanes],
+                                                   Int out[]) {
     static_assert(sizeof(Word) == 2 || sizeof(Word) == 4 || sizeof(Word) == 8);
     auto word = [&](int i) {
         Word w;
