@@ -13,10 +13,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <functional>
 #include <vector>
 
 #include "volvis/render/lookup_tables.h"
+#include "volvis/util/thread_pool.h"
 #include "volvis/util/vecmath.h"
 #include "volvis/volume/volume.h"
 
@@ -100,10 +100,112 @@ class MinMaxGrid {
 // as the filters clamp them) and widened by `overshoot` as a brick's is. Only the bricks
 // `candidate` marks are looked at; the others have no cell set. Bricks whose range is
 // unbounded (a NaN) have every cell set.
+namespace detail {
+
+// The cell masks of visible_cells() for the bricks in the slabs [bz_begin, bz_end).
+// A cell c reads the voxels [c - before, c - before + width) along each axis.
+template <typename T, int before, int width, typename Shows>
+void cell_masks(const Volume& volume, const MinMaxGrid& grid,
+                const std::vector<std::uint8_t>& candidate, float overshoot,
+                const Shows& shows, int bz_begin, int bz_end,
+                std::vector<std::uint32_t>& out) {
+    constexpr int B = MinMaxGrid::kFineBrick;
+    static_assert(B * B * B == 64, "two 32-bit words per brick");
+    constexpr int kSpan = B + width - 1;  // the voxels a brick's cells read, per axis
+    const T* v = volume.data<T>();
+    const Vec3i d = volume.dims();
+    const Vec3i bricks = grid.bricks();
+    // The voxels, then their ranges over `width` neighbours along x, then y, then z.
+    float voxels[kSpan][kSpan][kSpan];
+    float lo_x[kSpan][kSpan][B], hi_x[kSpan][kSpan][B];
+    float lo_y[kSpan][B][B], hi_y[kSpan][B][B];
+    for (int bz = bz_begin; bz < bz_end; ++bz)
+        for (int by = 0; by < bricks.y; ++by)
+            for (int bx = 0; bx < bricks.x; ++bx) {
+                const int b = grid.index(bx, by, bz);
+                if (!candidate[std::size_t(b)]) continue;
+                std::uint32_t* words = &out[2 * std::size_t(b)];
+                const ValueRange r = grid.range(b);
+                if (!std::isfinite(r.max - r.min)) {
+                    words[0] = words[1] = ~std::uint32_t(0);
+                    continue;
+                }
+                auto voxel_at = [&](int brick, int i, int axis) {
+                    return std::clamp(brick * B - before + i, 0, d[axis] - 1);
+                };
+                int xs[kSpan];
+                for (int i = 0; i < kSpan; ++i) xs[i] = voxel_at(bx, i, 0);
+                for (int k = 0; k < kSpan; ++k)
+                    for (int j = 0; j < kSpan; ++j) {
+                        const T* row =
+                            v + volume.index(0, voxel_at(by, j, 1), voxel_at(bz, k, 2));
+                        for (int i = 0; i < kSpan; ++i)
+                            voxels[k][j][i] = float(row[xs[i]]);
+                    }
+                for (int k = 0; k < kSpan; ++k)
+                    for (int j = 0; j < kSpan; ++j)
+                        for (int c = 0; c < B; ++c) {
+                            float lo = voxels[k][j][c], hi = lo;
+                            for (int t = 1; t < width; ++t) {
+                                lo = std::min(lo, voxels[k][j][c + t]);
+                                hi = std::max(hi, voxels[k][j][c + t]);
+                            }
+                            lo_x[k][j][c] = lo, hi_x[k][j][c] = hi;
+                        }
+                for (int k = 0; k < kSpan; ++k)
+                    for (int cy = 0; cy < B; ++cy)
+                        for (int cx = 0; cx < B; ++cx) {
+                            float lo = lo_x[k][cy][cx], hi = hi_x[k][cy][cx];
+                            for (int t = 1; t < width; ++t) {
+                                lo = std::min(lo, lo_x[k][cy + t][cx]);
+                                hi = std::max(hi, hi_x[k][cy + t][cx]);
+                            }
+                            lo_y[k][cy][cx] = lo, hi_y[k][cy][cx] = hi;
+                        }
+                float lo_cell[B * B * B], hi_cell[B * B * B];
+                for (int cz = 0; cz < B; ++cz)
+                    for (int cy = 0; cy < B; ++cy)
+                        for (int cx = 0; cx < B; ++cx) {
+                            float lo = lo_y[cz][cy][cx], hi = hi_y[cz][cy][cx];
+                            for (int t = 1; t < width; ++t) {
+                                lo = std::min(lo, lo_y[cz + t][cy][cx]);
+                                hi = std::max(hi, hi_y[cz + t][cy][cx]);
+                            }
+                            lo_cell[cx + B * (cy + B * cz)] = lo;
+                            hi_cell[cx + B * (cy + B * cz)] = hi;
+                        }
+                for (int h = 0; h < 2; ++h) {
+                    std::uint32_t word = 0;
+                    for (int i = 0; i < 32; ++i)
+                        word |=
+                            std::uint32_t(shows(widened(
+                                {lo_cell[32 * h + i], hi_cell[32 * h + i]}, overshoot)))
+                            << i;
+                    words[h] = word;
+                }
+            }
+}
+
+}  // namespace detail
+
+template <typename Shows>
 std::vector<std::uint32_t> visible_cells(const Volume& volume, FilterTaps taps,
                                          const MinMaxGrid& grid,
                                          const std::vector<std::uint8_t>& candidate,
-                                         float overshoot,
-                                         const std::function<bool(ValueRange)>& shows);
+                                         float overshoot, const Shows& shows) {
+    std::vector<std::uint32_t> words(2 * std::size_t(grid.brick_count()), 0);
+    parallel_ranges(grid.bricks().z, [&](int z0, int z1) {
+        visit_voxel_type(volume.type(), [&](auto tag) {
+            using T = decltype(tag);
+            if (taps == FilterTaps::Cubic)
+                detail::cell_masks<T, 1, 4>(volume, grid, candidate, overshoot, shows, z0,
+                                            z1, words);
+            else
+                detail::cell_masks<T, 0, 2>(volume, grid, candidate, overshoot, shows, z0,
+                                            z1, words);
+        });
+    });
+    return words;
+}
 
 }  // namespace volvis

@@ -81,7 +81,8 @@ struct BrickClassification {
     CellGrid brick_grid;
     std::vector<std::uint8_t> clear_distance, below_distance, above_distance;
     // Compositing: per brick, which of its cells can reconstruct to a visible value
-    // (visible_cells(); empty where the bricks are not those of 4^3 cells).
+    // (visible_cells()); empty until the classification serves a second frame
+    // (wants_visible_cells()).
     std::vector<std::uint32_t> visible_cells;
     // MIP: for each of kMipLevels thresholds (level j at level_min + j level_width, the
     // volume's range in equal steps), per brick the distance as above to the nearest
@@ -1098,7 +1099,7 @@ BrickClassification classification_key(const Frame& frame) {
 // function gives any value it holds some opacity (composite, 2D), its maximum (MIP), or
 // on which side of the iso value it lies (isosurface); and the distance fields of the
 // mode. `c` holds the key on entry.
-void classify_bricks(const Frame& frame, const Volume& volume, BrickClassification& c) {
+void classify_bricks(const Frame& frame, BrickClassification& c) {
     auto range = [&frame](int brick) {
         return widened(frame.grid->range(brick), frame.overshoot);
     };
@@ -1145,12 +1146,6 @@ void classify_bricks(const Frame& frame, const Volume& volume, BrickClassificati
                 frame.overshoot, [&](ValueRange r) { return frame.lut.entries(r); },
                 c.visible_before);
             c.clear_distance = brick_distances(dims, c.visible);
-            if (frame.grid->brick_size() == MinMaxGrid::kFineBrick)
-                c.visible_cells = visible_cells(
-                    volume, frame.taps, *frame.grid, c.visible, frame.overshoot,
-                    [&](ValueRange r) {
-                        return any_visible(frame.lut.entries(r), c.visible_before);
-                    });
             break;
         case RenderMode::TransferFunction2D:
             c.visible = frame.grid->classify(
@@ -1164,6 +1159,17 @@ void classify_bricks(const Frame& frame, const Volume& volume, BrickClassificati
     }
 }
 
+// Whether compositing packets would tell the clear cells of visible bricks from the
+// cell masks (bricks of 4^3 cells). The masks are made when a classification serves a
+// second frame: they take a pass over the voxels of the visible bricks (10-20 ms for a
+// 256^3 volume, 90-165 ms for 512^3, on two cores, against 2-6 and 20-60 ms for the rest
+// of the classification), which a single frame, or a transfer function being edited,
+// would not win back.
+bool wants_visible_cells(const Frame& frame) {
+    return frame.scene.mode == RenderMode::Composite &&
+           frame.grid->brick_size() == MinMaxGrid::kFineBrick;
+}
+
 // The classification of the frame's bricks: where `cacheable` (the frame's grid is one of
 // `data`'s), the one `data` keeps if it was made for the same key, else a new one, which
 // `data` then keeps.
@@ -1173,10 +1179,20 @@ std::shared_ptr<const BrickClassification> classification(const Frame& frame,
     BrickClassification key = classification_key(frame);
     if (cacheable) {
         std::shared_ptr<const BrickClassification> kept = data.kept_classification();
-        if (kept && kept->made_for(key)) return kept;
+        if (kept && kept->made_for(key)) {
+            if (!wants_visible_cells(frame) || !kept->visible_cells.empty()) return kept;
+            auto refined = std::make_shared<BrickClassification>(*kept);
+            refined->visible_cells = visible_cells(
+                data.volume(), frame.taps, *frame.grid, refined->visible, frame.overshoot,
+                [&](ValueRange r) {
+                    return any_visible(frame.lut.entries(r), refined->visible_before);
+                });
+            data.keep_classification(refined);
+            return refined;
+        }
     }
     auto made = std::make_shared<BrickClassification>(std::move(key));
-    classify_bricks(frame, data.volume(), *made);
+    classify_bricks(frame, *made);
     if (cacheable) data.keep_classification(made);
     return made;
 }

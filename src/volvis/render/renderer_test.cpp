@@ -139,6 +139,7 @@ TEST(Render, CompositingStepsOverTheClearCellsOfVisibleBricks) {
         RenderOptions off;
         off.empty_space_skipping = false;
         RenderStats skipped, marched;
+        render(data, scene);  // the masks come with the classification's second frame
         Image a = render(data, scene, {}, &skipped),
               b = render(data, scene, off, &marched);
         EXPECT_EQ(a.pixels(), b.pixels()) << plane;
