@@ -187,9 +187,8 @@ struct KeysKernel {
     // The four weights for taps at cell - 1 .. cell + 2 when the position is cell + f,
     // f in [0, 1]. The taps lie at distances f + 1, f, 1 - f and 2 - f, on the kernel's
     // outer, inner, inner and outer piece, so no distance needs a branch.
-    // Out of line, as the tri-cubic integrators were measured with it.
     template <typename F>  // float, or simd::Float for sixteen fractions at once
-    [[gnu::noinline]] void weights(F f, F w[4]) const {
+    void weights(F f, F w[4]) const {
         auto inner = [this](F t) { return ((a + 2.f) * t - (a + 3.f)) * t * t + 1.f; };
         auto outer = [this](F t) {
             return ((a * t - 5.f * a) * t + 8.f * a) * t - 4.f * a;
