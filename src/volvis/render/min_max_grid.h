@@ -7,7 +7,8 @@
 // reconstruction one voxel more on every side) plus one voxel on every side for sample
 // positions that rounding puts a hair outside the brick. So it bounds the filter anywhere
 // in the brick; tri-cubic reconstruction can overshoot its taps, by as much as
-// cubic_overshoot() says.
+// cubic_overshoot() says. visible_cells() looks inside the bricks a transfer function
+// shows, at the cells one by one.
 #pragma once
 
 #include <algorithm>
@@ -91,19 +92,10 @@ class MinMaxGrid {
     std::vector<ValueRange> ranges_;
 };
 
-// Which cells of the bricks of a grid of MinMaxGrid::kFineBrick^3 = 64 cells can
-// reconstruct to a value that `shows` accepts, so that a packet in a visible brick can
-// tell the samples that composite nothing without reconstructing them. Per brick two
-// 32-bit words: bit i of word h is the brick's cell (x, y, z) with x + 4 y + 16 z = 32 h
-// + i, a cell being the one the tri-linear filter reads (Grid::linear_cell()). A cell's
-// range is taken over the voxels a sample in it reads (`taps`, clamped into the volume
-// as the filters clamp them) and widened by `overshoot` as a brick's is. Only the bricks
-// `candidate` marks are looked at; the others have no cell set. Bricks whose range is
-// unbounded (a NaN) have every cell set.
 namespace detail {
 
-// The cell masks of visible_cells() for the bricks in the slabs [bz_begin, bz_end).
-// A cell c reads the voxels [c - before, c - before + width) along each axis.
+// The cell masks of visible_cells() (below) for the bricks in the slabs [bz_begin,
+// bz_end). A cell c reads the voxels [c - before, c - before + width) along each axis.
 template <typename T, int before, int width, typename Shows>
 void cell_masks(const Volume& volume, const MinMaxGrid& grid,
                 const std::vector<std::uint8_t>& candidate, float overshoot,
@@ -188,6 +180,15 @@ void cell_masks(const Volume& volume, const MinMaxGrid& grid,
 
 }  // namespace detail
 
+// Which cells of the bricks of a grid of MinMaxGrid::kFineBrick^3 = 64 cells can
+// reconstruct to a value that `shows` accepts, so that a packet in a visible brick can
+// tell the samples that composite nothing without reconstructing them. Per brick two
+// 32-bit words: bit i of word h is the brick's cell (x, y, z) with x + 4 y + 16 z = 32 h
+// + i, a cell being the one the tri-linear filter reads (Grid::linear_cell()). A cell's
+// range is taken over the voxels a sample in it reads (`taps`, clamped into the volume
+// as the filters clamp them) and widened by `overshoot` as a brick's is. Only the bricks
+// `candidate` marks are looked at; the others have no cell set. Bricks whose range is
+// unbounded (a NaN) have every cell set.
 template <typename Shows>
 std::vector<std::uint32_t> visible_cells(const Volume& volume, FilterTaps taps,
                                          const MinMaxGrid& grid,
