@@ -1161,10 +1161,10 @@ void classify_bricks(const Frame& frame, BrickClassification& c) {
 
 // Whether compositing packets would tell the clear cells of visible bricks from the
 // cell masks (bricks of 4^3 cells). The masks are made when a classification serves a
-// second frame: they take a pass over the voxels of the visible bricks (10-20 ms for a
-// 256^3 volume, 90-165 ms for 512^3, on two cores, against 2-6 and 20-60 ms for the rest
-// of the classification), which a single frame, or a transfer function being edited,
-// would not win back.
+// second frame: they take a pass over the voxels of the visible bricks (10-21 ms for a
+// 256^3 volume, 90-160 ms for 512^3, on two cores, where a 64^2 frame that classifies a
+// new transfer function takes 2.5-6 and 22-57 ms), which a single frame, or a transfer
+// function being edited, would not win back.
 bool wants_visible_cells(const Frame& frame) {
     return frame.scene.mode == RenderMode::Composite &&
            frame.grid->brick_size() == MinMaxGrid::kFineBrick;

@@ -122,11 +122,15 @@ TEST(Render, CompositingStepsOverTheClearCellsOfVisibleBricks) {
     // transfer function shows only values above 100. Bricks of 4^3 cells read one voxel
     // beyond their cells: the plane x = 9 makes the bricks of cells 4..7 visible as well
     // as those of 8..11, the plane x = 10 only the latter, yet only the cells with the
-    // plane at a corner (x in [X - 1, X + 1)) can show anything in either case. Rays
-    // through the other cells of visible bricks must not sample, so both planes cost about
-    // the same (by bricks alone x = 9 costs three times as much: the rays beside the
-    // plane sample their whole length), and both images are those of the plain march.
+    // plane at a corner (x in [X - 1, X + 1)) can show anything in either case. The first
+    // frame of a classification steps by bricks alone, and the rays beside the plane in
+    // visible bricks sample their whole length (x = 9 costs 2.3 times what x = 10 does);
+    // from the second frame on the cell masks keep them from sampling, so both planes
+    // cost about the same (1.2 times) and far less. Every image is that of the plain march.
     const Vec3i dims{33, 33, 33};
+    struct Samples {
+        double bricks, cells;
+    };
     auto samples_with_plane_at = [&](int plane) {
         VolumeData data(field_volume(
             dims, [plane](int x, int, int) { return x == plane ? 200.f : 0.f; }));
@@ -138,15 +142,19 @@ TEST(Render, CompositingStepsOverTheClearCellsOfVisibleBricks) {
                                                       {200.f, {1, 1, 1, 0.5f}}});
         RenderOptions off;
         off.empty_space_skipping = false;
-        RenderStats skipped, marched;
-        render(data, scene);  // the masks come with the classification's second frame
-        Image a = render(data, scene, {}, &skipped),
-              b = render(data, scene, off, &marched);
-        EXPECT_EQ(a.pixels(), b.pixels()) << plane;
-        EXPECT_GT(skipped.samples, 0u);
-        return double(skipped.samples);
+        RenderStats bricks, cells, marched;
+        Image first = render(data, scene, {}, &bricks),
+              second = render(data, scene, {}, &cells),
+              plain = render(data, scene, off, &marched);
+        EXPECT_EQ(first.pixels(), plain.pixels()) << plane;
+        EXPECT_EQ(second.pixels(), plain.pixels()) << plane;
+        EXPECT_GT(cells.samples, 0u);
+        EXPECT_LT(double(cells.samples), 0.5 * double(bricks.samples)) << plane;
+        return Samples{double(bricks.samples), double(cells.samples)};
     };
-    EXPECT_LT(samples_with_plane_at(9), 1.5 * samples_with_plane_at(10));
+    const Samples near = samples_with_plane_at(9), far = samples_with_plane_at(10);
+    EXPECT_GT(near.bricks, 2.0 * far.bricks);
+    EXPECT_LT(near.cells, 1.3 * far.cells);
 }
 
 TEST(Render, EarlyRayTerminationStopsAtTheThreshold) {
