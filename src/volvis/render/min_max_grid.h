@@ -7,8 +7,8 @@
 // reconstruction one voxel more on every side) plus one voxel on every side for sample
 // positions that rounding puts a hair outside the brick. So it bounds the filter anywhere
 // in the brick; tri-cubic reconstruction can overshoot its taps, by as much as
-// cubic_overshoot() says. visible_cells() looks inside the bricks a transfer function
-// shows, at the cells one by one.
+// cubic_overshoot() says. cell_codes() looks inside the bricks that a frame cannot step
+// over, at the cells one by one.
 #pragma once
 
 #include <algorithm>
@@ -94,15 +94,16 @@ class MinMaxGrid {
 
 namespace detail {
 
-// The cell masks of visible_cells() (below) for the bricks in the slabs [bz_begin,
-// bz_end). A cell c reads the voxels [c - before, c - before + width) along each axis.
-template <typename T, int before, int width, typename Shows>
-void cell_masks(const Volume& volume, const MinMaxGrid& grid,
+// The codes of cell_codes() (below) for the bricks in the slabs [bz_begin, bz_end). A
+// cell c reads the voxels [c - before, c - before + width) along each axis.
+template <typename T, int before, int width, int Bits, typename Code>
+void cell_codes(const Volume& volume, const MinMaxGrid& grid,
                 const std::vector<std::uint8_t>& candidate, float overshoot,
-                const Shows& shows, int bz_begin, int bz_end,
+                const Code& code, int bz_begin, int bz_end,
                 std::vector<std::uint32_t>& out) {
     constexpr int B = MinMaxGrid::kFineBrick;
-    static_assert(B * B * B == 64, "two 32-bit words per brick");
+    static_assert(B * B * B == 64, "2 Bits 32-bit words per brick");
+    constexpr int kWords = 2 * Bits, kPerWord = 32 / Bits;
     constexpr int kSpan = B + width - 1;  // the voxels a brick's cells read, per axis
     const T* v = volume.data<T>();
     const Vec3i d = volume.dims();
@@ -116,10 +117,10 @@ void cell_masks(const Volume& volume, const MinMaxGrid& grid,
             for (int bx = 0; bx < bricks.x; ++bx) {
                 const int b = grid.index(bx, by, bz);
                 if (!candidate[std::size_t(b)]) continue;
-                std::uint32_t* words = &out[2 * std::size_t(b)];
+                std::uint32_t* words = &out[kWords * std::size_t(b)];
                 const ValueRange r = grid.range(b);
                 if (!std::isfinite(r.max - r.min)) {
-                    words[0] = words[1] = ~std::uint32_t(0);
+                    std::fill(words, words + kWords, ~std::uint32_t(0));
                     continue;
                 }
                 auto voxel_at = [&](int brick, int i, int axis) {
@@ -166,47 +167,61 @@ void cell_masks(const Volume& volume, const MinMaxGrid& grid,
                             lo_cell[cx + B * (cy + B * cz)] = lo;
                             hi_cell[cx + B * (cy + B * cz)] = hi;
                         }
-                for (int h = 0; h < 2; ++h) {
+                for (int w = 0; w < kWords; ++w) {
                     std::uint32_t word = 0;
-                    for (int i = 0; i < 32; ++i)
-                        word |=
-                            std::uint32_t(shows(widened(
-                                {lo_cell[32 * h + i], hi_cell[32 * h + i]}, overshoot)))
-                            << i;
-                    words[h] = word;
+                    for (int i = 0; i < kPerWord; ++i) {
+                        const int cell = kPerWord * w + i;
+                        word |= std::uint32_t(code(
+                                    widened({lo_cell[cell], hi_cell[cell]}, overshoot)))
+                                << (Bits * i);
+                    }
+                    words[w] = word;
                 }
             }
 }
 
 }  // namespace detail
 
-// Which cells of the bricks of a grid of MinMaxGrid::kFineBrick^3 = 64 cells can
-// reconstruct to a value that `shows` accepts, so that a packet in a visible brick can
-// tell the samples that composite nothing without reconstructing them. Per brick two
-// 32-bit words: bit i of word h is the brick's cell (x, y, z) with x + 4 y + 16 z = 32 h
-// + i, a cell being the one the tri-linear filter reads (Grid::linear_cell()). A cell's
-// range is taken over the voxels a sample in it reads (`taps`, clamped into the volume
-// as the filters clamp them) and widened by `overshoot` as a brick's is. Only the bricks
-// `candidate` marks are looked at; the others have no cell set. Bricks whose range is
-// unbounded (a NaN) have every cell set.
+// Per cell of the bricks of a grid of MinMaxGrid::kFineBrick^3 = 64 cells, a code of
+// `Bits` bits (1 or 2) that `code` gives the range the cell can reconstruct to, so that
+// a packet in a brick that it cannot step over can tell the samples it need not
+// reconstruct. Per brick 2 Bits 32-bit words: cell (x, y, z) with i = x + 4 y + 16 z has
+// the bits [Bits i, Bits (i + 1)) of the brick's words taken as one number, low bits
+// first; a cell being the one the tri-linear filter reads (Grid::linear_cell()). A
+// cell's range is taken over the voxels a sample in it reads (`taps`, clamped into the
+// volume as the filters clamp them) and widened by `overshoot` as a brick's is. Only the
+// bricks `candidate` marks are looked at; the others have every code 0. Bricks whose
+// range is unbounded (a NaN) have every bit set.
+template <int Bits, typename Code>
+std::vector<std::uint32_t> cell_codes(const Volume& volume, FilterTaps taps,
+                                      const MinMaxGrid& grid,
+                                      const std::vector<std::uint8_t>& candidate,
+                                      float overshoot, const Code& code) {
+    static_assert(Bits == 1 || Bits == 2);
+    std::vector<std::uint32_t> words(2 * Bits * std::size_t(grid.brick_count()), 0);
+    parallel_ranges(grid.bricks().z, [&](int z0, int z1) {
+        visit_voxel_type(volume.type(), [&](auto tag) {
+            using T = decltype(tag);
+            if (taps == FilterTaps::Cubic)
+                detail::cell_codes<T, 1, 4, Bits>(volume, grid, candidate, overshoot,
+                                                  code, z0, z1, words);
+            else
+                detail::cell_codes<T, 0, 2, Bits>(volume, grid, candidate, overshoot,
+                                                  code, z0, z1, words);
+        });
+    });
+    return words;
+}
+
+// The cell masks of compositing: the one-bit cell_codes() of whether a cell can
+// reconstruct to a value that `shows` accepts.
 template <typename Shows>
 std::vector<std::uint32_t> visible_cells(const Volume& volume, FilterTaps taps,
                                          const MinMaxGrid& grid,
                                          const std::vector<std::uint8_t>& candidate,
                                          float overshoot, const Shows& shows) {
-    std::vector<std::uint32_t> words(2 * std::size_t(grid.brick_count()), 0);
-    parallel_ranges(grid.bricks().z, [&](int z0, int z1) {
-        visit_voxel_type(volume.type(), [&](auto tag) {
-            using T = decltype(tag);
-            if (taps == FilterTaps::Cubic)
-                detail::cell_masks<T, 1, 4>(volume, grid, candidate, overshoot, shows, z0,
-                                            z1, words);
-            else
-                detail::cell_masks<T, 0, 2>(volume, grid, candidate, overshoot, shows, z0,
-                                            z1, words);
-        });
-    });
-    return words;
+    return cell_codes<1>(volume, taps, grid, candidate, overshoot,
+                         [&](ValueRange r) { return std::uint32_t(shows(r)); });
 }
 
 }  // namespace volvis

@@ -100,18 +100,23 @@ TEST(MinMaxGrid, ABricksRangeBoundsItsFilterAnywhereInIt) {
             }
 }
 
-// Each cell's bit says whether the range of the voxels a sample in it reads (its corners,
-// or one voxel more on every side, clamped into the volume) shows anything; bricks that
-// are not candidates have no bit set, and a brick with a NaN has all.
-TEST(VisibleCells, AreTheCellsWhoseTapsShowAValue) {
+// Each cell's code is what the range of the voxels a sample in it reads (its corners, or
+// one voxel more on every side, clamped into the volume) makes of it: for compositing one
+// bit, whether it shows anything, for isosurfaces two, whether it spans the iso value or
+// else lies below it; bricks that are not candidates have every code 0, and a brick with
+// a NaN has every bit set.
+TEST(CellCodes, AreWhatTheRangesOfTheCellsTapsSay) {
     const Vec3i dims{19, 14, 11};  // 18, 13 and 10 cells: 5, 4 and 3 bricks of 4
     Volume v(dims, VoxelType::UInt8);
     std::mt19937 rng(5);
     for (int i = 0; i < dims.x * dims.y * dims.z; ++i)
         v.data<std::uint8_t>()[i] = rng() % 8 == 0 ? std::uint8_t(100 + rng() % 100) : 0;
     v.update_range();
-    // Shows a range that reaches above 150.
+    // Shows a range that reaches above 150; iso value 150.
     auto shows = [](ValueRange r) { return r.max > 150.f; };
+    auto iso_side = [](ValueRange r) {
+        return r.max < 150.f ? 2u : (r.min > 150.f ? 0u : 1u);
+    };
     const float overshoot = cubic_overshoot(-0.75f);
     for (FilterTaps taps : {FilterTaps::Corners, FilterTaps::Cubic}) {
         const MinMaxGrid grid(v, taps, MinMaxGrid::kFineBrick);
@@ -121,10 +126,13 @@ TEST(VisibleCells, AreTheCellsWhoseTapsShowAValue) {
         const float spread = taps == FilterTaps::Cubic ? overshoot : 0.f;
         const std::vector<std::uint32_t> words =
             visible_cells(v, taps, grid, candidate, spread, shows);
+        const std::vector<std::uint32_t> sides =
+            cell_codes<2>(v, taps, grid, candidate, spread, iso_side);
         ASSERT_EQ(words.size(), 2 * std::size_t(grid.brick_count()));
+        ASSERT_EQ(sides.size(), 4 * std::size_t(grid.brick_count()));
         const int before = taps == FilterTaps::Cubic ? 1 : 0;
         const int after = taps == FilterTaps::Cubic ? 2 : 1;
-        int shown = 0;
+        int shown = 0, sided[4] = {};
         for (int z = 0; z < 4 * bricks.z; ++z)
             for (int y = 0; y < 4 * bricks.y; ++y)
                 for (int x = 0; x < 4 * bricks.x; ++x) {
@@ -146,8 +154,18 @@ TEST(VisibleCells, AreTheCellsWhoseTapsShowAValue) {
                         candidate[std::size_t(brick)] && shows(widened({lo, hi}, spread));
                     ASSERT_EQ(set, expected) << x << "," << y << "," << z;
                     shown += set;
+                    const unsigned side =
+                        (sides[4 * std::size_t(brick) + 2 * bit / 32] >> (2 * bit % 32)) &
+                        3;
+                    ASSERT_EQ(side, candidate[std::size_t(brick)]
+                                        ? iso_side(widened({lo, hi}, spread))
+                                        : 0u)
+                        << x << "," << y << "," << z;
+                    ++sided[side];
                 }
         EXPECT_GT(shown, 100);  // the volume has enough bright voxels to tell
+        EXPECT_GT(sided[1], 100);
+        EXPECT_GT(sided[2], 100);
     }
     Volume f(dims, VoxelType::Float32);
     f.data<float>()[f.index(9, 9, 9)] = std::nanf("");
@@ -156,10 +174,14 @@ TEST(VisibleCells, AreTheCellsWhoseTapsShowAValue) {
     const std::vector<std::uint8_t> all(std::size_t(grid.brick_count()), 1);
     const std::vector<std::uint32_t> words = visible_cells(
         f, FilterTaps::Corners, grid, all, 0.f, [](ValueRange) { return false; });
+    const std::vector<std::uint32_t> sides = cell_codes<2>(
+        f, FilterTaps::Corners, grid, all, 0.f, [](ValueRange) { return 0u; });
     const int brick = grid.index(2, 2, 2);
     EXPECT_EQ(words[2 * std::size_t(brick)], ~0u);
     EXPECT_EQ(words[2 * std::size_t(brick) + 1], ~0u);
     EXPECT_EQ(words[0], 0u);
+    for (int w = 0; w < 4; ++w) EXPECT_EQ(sides[4 * std::size_t(brick) + w], ~0u);
+    EXPECT_EQ(sides[0], 0u);
 }
 
 TEST(BrickDistances, AreTheCappedChebyshevDistancesToTheNearestStop) {

@@ -80,10 +80,13 @@ struct BrickClassification {
     // the cube of bricks within D - 1 of its own.
     CellGrid brick_grid;
     std::vector<std::uint8_t> clear_distance, below_distance, above_distance;
-    // Compositing: per brick, which of its cells can reconstruct to a visible value
-    // (visible_cells()); empty until the classification serves a second frame
-    // (wants_visible_cells()).
-    std::vector<std::uint32_t> visible_cells;
+    // Per cell of the bricks that a packet cannot step over, what it can reconstruct
+    // to (cell_codes()); empty until the classification serves a second frame
+    // (wants_cell_codes()). Compositing: one bit, whether a visible value. Isosurfaces:
+    // two, kIsoSpanned where it can reach the iso value, else kIsoBelow where it lies
+    // wholly below it (neither: wholly above).
+    std::vector<std::uint32_t> visible_cells, iso_cells;
+    static constexpr std::uint32_t kIsoSpanned = 1, kIsoBelow = 2;
     // MIP: for each of kMipLevels thresholds (level j at level_min + j level_width, the
     // volume's range in equal steps), per brick the distance as above to the nearest
     // brick whose maximum reaches it, level after level. A lane that can gain nothing
@@ -374,10 +377,11 @@ class Tracer {
         return k + std::max(1, int(std::ceil(skip)));
     }
 
-    // The `open` lanes of sample s whose cell can reconstruct to a visible value
-    // (BrickClassification::visible_cells, for bricks of 4^3 cells).
-    [[gnu::always_inline]] simd::Mask in_visible_cell(const PacketSample& s,
-                                                      simd::Mask open) const {
+    // The code of each lane's cell of sample s in `codes`, Bits bits per cell
+    // (BrickClassification::visible_cells, iso_cells; for bricks of 4^3 cells).
+    template <int Bits>
+    [[gnu::always_inline]] simd::Int cell_code(const PacketSample& s,
+                                               const std::uint32_t* codes) const {
         using namespace simd;
         static_assert(MinMaxGrid::kFineBrick == 4);
         const Grid& g = f_.voxels;
@@ -386,13 +390,18 @@ class Tracer {
                   cz = g.linear_cell(g.clamped(s.z, 2), 2);
         const Vec3i& bricks = f_.bricks->brick_grid.dims;
         const Int brick = (cx >> 2) + bricks.x * ((cy >> 2) + bricks.y * (cz >> 2));
-        const Int bit = (cx & 3) + ((cy & 3) << 2) + ((cz & 3) << 4);
+        const Int bit = Bits * ((cx & 3) + ((cy & 3) << 2) + ((cz & 3) << 4));
         alignas(sizeof(Int)) std::int32_t at[kLanes];
-        const Int word_index = 2 * brick + (bit >> 5);
+        const Int word_index = (2 * Bits) * brick + (bit >> 5);
         std::memcpy(at, &word_index, sizeof at);
         Int word;
-        load_lane_words<std::uint32_t>(f_.bricks->visible_cells.data(), at, &word);
-        return open & (((word >> (bit & 31)) & 1) != 0);
+        load_lane_words<std::uint32_t>(codes, at, &word);
+        return (word >> (bit & 31)) & ((1 << Bits) - 1);
+    }
+    // The `open` lanes of sample s whose cell can reconstruct to a visible value.
+    [[gnu::always_inline]] simd::Mask in_visible_cell(const PacketSample& s,
+                                                      simd::Mask open) const {
+        return open & (cell_code<1>(s, f_.bricks->visible_cells.data()) != 0);
     }
 
     static constexpr int kMipRun = 4;  // samples per brick test in mip()
@@ -619,6 +628,7 @@ class Tracer {
         // A found lane's crossing lies in [lo, hi] (lo == hi where a sample hit it).
         Float lo = splat(0.f), d_lo = splat(0.f), hi = splat(0.f);
         Int taken = splat(0);
+        const bool cells_tell = !f_.bricks->iso_cells.empty();
         for (int k = 0; k < p.n_max;) {
             Mask open = (splat(k) < p.n) & ~found;
             if (none(open)) break;
@@ -639,8 +649,22 @@ class Tracer {
                 k = next;
                 continue;
             }
-            Float d = filter_(s.x, s.y, s.z) - iso;
-            taken -= open;
+            // Where no open lane's brick or cell can reach the iso value, their signs
+            // are those of their bricks' or cells' sides, and the sign is all that the
+            // search and the bisection ask of a sample.
+            Float d;
+            Mask spanned = side == 0.f, below = side < 0.f;
+            if (cells_tell) {
+                const Int code = cell_code<2>(s, f_.bricks->iso_cells.data());
+                below |= spanned & ((code & BrickClassification::kIsoBelow) != 0);
+                spanned &= (code & BrickClassification::kIsoSpanned) != 0;
+            }
+            if (none(open & spanned)) {
+                d = select(below, splat(-1.f), splat(1.f));
+            } else {
+                d = filter_(s.x, s.y, s.z) - iso;
+                taken -= open;
+            }
             Mask exact = open & (d == 0.f);
             Mask crossed = open & started & ((d < 0.f) != (d_prev < 0.f)) & ~exact;
             lo = select(exact, s.t, select(crossed, t_prev, lo));
@@ -1159,15 +1183,47 @@ void classify_bricks(const Frame& frame, BrickClassification& c) {
     }
 }
 
-// Whether compositing packets would tell the clear cells of visible bricks from the
-// cell masks (bricks of 4^3 cells). The masks are made when a classification serves a
-// second frame: they take a pass over the voxels of the visible bricks (10-21 ms for a
-// 256^3 volume, 90-160 ms for 512^3, on two cores, where a 64^2 frame that classifies a
-// new transfer function takes 2.5-6 and 22-57 ms), which a single frame, or a transfer
-// function being edited, would not win back.
-bool wants_visible_cells(const Frame& frame) {
-    return frame.scene.mode == RenderMode::Composite &&
-           frame.grid->brick_size() == MinMaxGrid::kFineBrick;
+// Whether packets would tell the samples they need not reconstruct from the codes of
+// the cells in the bricks they cannot step over (bricks of 4^3 cells): compositing the
+// clear cells of visible bricks, isosurfaces the cells wholly on one side of the iso
+// value. The codes are made when a classification serves a second frame: they take a
+// pass over the voxels of those bricks (on two cores, for a 256^3 / 512^3 volume: 10-21 /
+// 90-160 ms for compositing, where a 64^2 frame that classifies a new transfer function
+// takes 2.5-6 / 22-57 ms; 5-18 / 120-160 ms for an isosurface, whose new 64^2 frame takes
+// 2-9 / 48-84 ms), which a single frame, or a transfer function or iso value being
+// edited, would not win back.
+bool wants_cell_codes(const Frame& frame) {
+    if (frame.grid->brick_size() != MinMaxGrid::kFineBrick) return false;
+    switch (frame.scene.mode) {
+        case RenderMode::Composite:
+            return true;
+        case RenderMode::Isosurface:
+            // Nearest reconstruction costs no more than reading a cell's code (0.97-0.98x
+            // with them).
+            return frame.scene.sampling.interpolation != Interpolation::Nearest;
+        default:
+            return false;
+    }
+}
+
+// The cell codes of BrickClassification for classification `c` of `frame`.
+void add_cell_codes(const Frame& frame, const Volume& volume, BrickClassification& c) {
+    if (c.mode == RenderMode::Composite) {
+        c.visible_cells =
+            visible_cells(volume, frame.taps, *frame.grid, c.visible, frame.overshoot,
+                          [&](ValueRange r) {
+                              return any_visible(frame.lut.entries(r), c.visible_before);
+                          });
+        return;
+    }
+    std::vector<std::uint8_t> spanned(c.iso_side.size());
+    for (std::size_t b = 0; b < spanned.size(); ++b) spanned[b] = c.iso_side[b] == 0;
+    c.iso_cells =
+        cell_codes<2>(volume, frame.taps, *frame.grid, spanned, frame.overshoot,
+                      [iso = c.iso](ValueRange r) {
+                          if (r.max < iso) return BrickClassification::kIsoBelow;
+                          return r.min > iso ? 0u : BrickClassification::kIsoSpanned;
+                      });
 }
 
 // The classification of the frame's bricks: where `cacheable` (the frame's grid is one of
@@ -1180,13 +1236,11 @@ std::shared_ptr<const BrickClassification> classification(const Frame& frame,
     if (cacheable) {
         std::shared_ptr<const BrickClassification> kept = data.kept_classification();
         if (kept && kept->made_for(key)) {
-            if (!wants_visible_cells(frame) || !kept->visible_cells.empty()) return kept;
+            if (!wants_cell_codes(frame) || !kept->visible_cells.empty() ||
+                !kept->iso_cells.empty())
+                return kept;
             auto refined = std::make_shared<BrickClassification>(*kept);
-            refined->visible_cells = visible_cells(
-                data.volume(), frame.taps, *frame.grid, refined->visible, frame.overshoot,
-                [&](ValueRange r) {
-                    return any_visible(frame.lut.entries(r), refined->visible_before);
-                });
+            add_cell_codes(frame, data.volume(), *refined);
             data.keep_classification(refined);
             return refined;
         }

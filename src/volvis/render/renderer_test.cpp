@@ -157,6 +157,46 @@ TEST(Render, CompositingStepsOverTheClearCellsOfVisibleBricks) {
     EXPECT_LT(near.cells, 1.3 * far.cells);
 }
 
+TEST(Render, IsosurfacesReconstructOnlyTheCellsThatCanReachTheIsoValue) {
+    // A bright plane x = 9 along the rays, iso value 100: the bricks of cells 4..11 can
+    // reach the iso value (they read beyond their cells), and of their cells those that
+    // read voxel 9. The first frame of a classification reconstructs every sample
+    // of the rays in those bricks; from the second frame on the cells' codes give the
+    // signs of the samples in the cells wholly below the iso value. Every image, and
+    // every depth, is that of the plain march.
+    const Vec3i dims{33, 33, 33};
+    VolumeData data(
+        field_volume(dims, [](int x, int, int) { return x == 9 ? 200.f : 0.f; }));
+    for (Interpolation filter : {Interpolation::Linear, Interpolation::Cubic}) {
+        Scene scene = view_along_y(dims, 96);
+        scene.view.zoom = 2.f;
+        scene.mode = RenderMode::Isosurface;
+        scene.iso.value = 100.f;
+        scene.sampling.interpolation = filter;
+        RenderOptions on, off;
+        on.depth = off.depth = true;
+        off.empty_space_skipping = false;
+        RenderStats bricks, cells, marched;
+        Image first = render(data, scene, on, &bricks),
+              second = render(data, scene, on, &cells),
+              plain = render(data, scene, off, &marched);
+        for (const Image* image : {&first, &second}) {
+            ASSERT_EQ(image->pixels(), plain.pixels());
+            for (int y = 0; y < plain.height(); ++y)
+                for (int x = 0; x < plain.width(); ++x)
+                    ASSERT_EQ(image->depth(x, y), plain.depth(x, y)) << x << "," << y;
+        }
+        // Of the 8 cells across those bricks, 2 read voxel 9 tri-linearly (x in [8,
+        // 10)), 4 tri-cubically (one voxel more on either side): the rays in the others
+        // reconstruct nothing.
+        const double spanning = filter == Interpolation::Linear ? 2.0 : 4.0;
+        EXPECT_GT(cells.samples, 0u);
+        EXPECT_LE(double(cells.samples),
+                  (spanning / 8.0 + 0.05) * double(bricks.samples));
+        EXPECT_LT(bricks.samples, marched.samples);
+    }
+}
+
 TEST(Render, EarlyRayTerminationStopsAtTheThreshold) {
     Vec3i dims{9, 41, 9};
     VolumeData data(field_volume(dims, [](int, int, int) { return 1.f; }));
