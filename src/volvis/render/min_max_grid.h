@@ -102,7 +102,8 @@ void cell_codes(const Volume& volume, const MinMaxGrid& grid,
                 const Code& code, int bz_begin, int bz_end,
                 std::vector<std::uint32_t>& out) {
     constexpr int B = MinMaxGrid::kFineBrick;
-    static_assert(B * B * B == 64, "2 Bits 32-bit words per brick");
+    static_assert(B * B * B == 64,
+                  "the 64 codes of a brick fill 2 Bits words of 32 bits");
     constexpr int kWords = 2 * Bits, kPerWord = 32 / Bits;
     constexpr int kSpan = B + width - 1;  // the voxels a brick's cells read, per axis
     const T* v = volume.data<T>();
