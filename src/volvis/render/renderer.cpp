@@ -85,7 +85,7 @@ struct BrickClassification {
     // (wants_cell_codes()). Compositing: one bit, whether a visible value. Isosurfaces:
     // two, kIsoSpanned where it can reach the iso value, else kIsoBelow where it lies
     // wholly below it (neither: wholly above).
-    std::vector<std::uint32_t> visible_cells, iso_cells;
+    std::vector<std::uint32_t> cells;
     static constexpr std::uint32_t kIsoSpanned = 1, kIsoBelow = 2;
     // MIP: for each of kMipLevels thresholds (level j at level_min + j level_width, the
     // volume's range in equal steps), per brick the distance as above to the nearest
@@ -378,7 +378,7 @@ class Tracer {
     }
 
     // The code of each lane's cell of sample s in `codes`, Bits bits per cell
-    // (BrickClassification::visible_cells, iso_cells; for bricks of 4^3 cells).
+    // (BrickClassification::cells, for bricks of 4^3 cells).
     template <int Bits>
     [[gnu::always_inline]] simd::Int cell_code(const PacketSample& s,
                                                const std::uint32_t* codes) const {
@@ -401,7 +401,7 @@ class Tracer {
     // The `open` lanes of sample s whose cell can reconstruct to a visible value.
     [[gnu::always_inline]] simd::Mask in_visible_cell(const PacketSample& s,
                                                       simd::Mask open) const {
-        return open & (cell_code<1>(s, f_.bricks->visible_cells.data()) != 0);
+        return open & (cell_code<1>(s, f_.bricks->cells.data()) != 0);
     }
 
     static constexpr int kMipRun = 4;  // samples per brick test in mip()
@@ -545,7 +545,7 @@ class Tracer {
             return take;
         };
         bool in_matter = false;  // the last pair composited something
-        const bool cells_tell = !f_.bricks->visible_cells.empty();
+        const bool cells_tell = !f_.bricks->cells.empty();
         for (int k = 0; k < p.n_max;) {
             Mask open = (splat(k) < p.n) & (a < threshold);
             if (none(open)) break;
@@ -628,7 +628,7 @@ class Tracer {
         // A found lane's crossing lies in [lo, hi] (lo == hi where a sample hit it).
         Float lo = splat(0.f), d_lo = splat(0.f), hi = splat(0.f);
         Int taken = splat(0);
-        const bool cells_tell = !f_.bricks->iso_cells.empty();
+        const bool cells_tell = !f_.bricks->cells.empty();
         for (int k = 0; k < p.n_max;) {
             Mask open = (splat(k) < p.n) & ~found;
             if (none(open)) break;
@@ -655,7 +655,7 @@ class Tracer {
             Float d;
             Mask spanned = side == 0.f, below = side < 0.f;
             if (cells_tell) {
-                const Int code = cell_code<2>(s, f_.bricks->iso_cells.data());
+                const Int code = cell_code<2>(s, f_.bricks->cells.data());
                 below |= spanned & ((code & BrickClassification::kIsoBelow) != 0);
                 spanned &= (code & BrickClassification::kIsoSpanned) != 0;
             }
@@ -1209,7 +1209,7 @@ bool wants_cell_codes(const Frame& frame) {
 // The cell codes of BrickClassification for classification `c` of `frame`.
 void add_cell_codes(const Frame& frame, const Volume& volume, BrickClassification& c) {
     if (c.mode == RenderMode::Composite) {
-        c.visible_cells =
+        c.cells =
             visible_cells(volume, frame.taps, *frame.grid, c.visible, frame.overshoot,
                           [&](ValueRange r) {
                               return any_visible(frame.lut.entries(r), c.visible_before);
@@ -1218,7 +1218,7 @@ void add_cell_codes(const Frame& frame, const Volume& volume, BrickClassificatio
     }
     std::vector<std::uint8_t> spanned(c.iso_side.size());
     for (std::size_t b = 0; b < spanned.size(); ++b) spanned[b] = c.iso_side[b] == 0;
-    c.iso_cells =
+    c.cells =
         cell_codes<2>(volume, frame.taps, *frame.grid, spanned, frame.overshoot,
                       [iso = c.iso](ValueRange r) {
                           if (r.max < iso) return BrickClassification::kIsoBelow;
@@ -1236,9 +1236,7 @@ std::shared_ptr<const BrickClassification> classification(const Frame& frame,
     if (cacheable) {
         std::shared_ptr<const BrickClassification> kept = data.kept_classification();
         if (kept && kept->made_for(key)) {
-            if (!wants_cell_codes(frame) || !kept->visible_cells.empty() ||
-                !kept->iso_cells.empty())
-                return kept;
+            if (!wants_cell_codes(frame) || !kept->cells.empty()) return kept;
             auto refined = std::make_shared<BrickClassification>(*kept);
             add_cell_codes(frame, data.volume(), *refined);
             data.keep_classification(refined);
