@@ -171,6 +171,47 @@ BENCHMARK_CAPTURE(BM_Ray, iso, "iso", ShadingModel::Phong);
 BENCHMARK_CAPTURE(BM_Ray, tf2d, "tf2d", ShadingModel::Phong);
 BENCHMARK_CAPTURE(BM_Ray, slicer, "slicer", ShadingModel::None);
 
+// Editing: the two 64^2 frames (two threads) after the transfer function or the iso value
+// changed, as the viewer's coarse frames while the user drags a control point: the
+// first classifies the bricks, the second makes the cell codes. Iterations alternate
+// between two settings, so each classifies anew. Arguments: the CT-like volume's size
+// (256: uint8, 512: 12-bit uint16) and 0 for compositing, 1 for isosurfaces.
+void BM_Edit(benchmark::State& state) {
+    const int n = int(state.range(0));
+    const bool iso = state.range(1) == 1;
+    static std::map<int, std::unique_ptr<VolumeData>> volumes;
+    std::unique_ptr<VolumeData>& data = volumes[n];
+    if (!data)
+        data =
+            std::make_unique<VolumeData>(std::make_shared<const Volume>(make_ct_like(n)));
+    const float full = n > 256 ? 4095.f : 255.f;
+    Scene scenes[2];
+    for (int i = 0; i < 2; ++i) {
+        Scene& scene = scenes[i];
+        scene.mode = iso ? RenderMode::Isosurface : RenderMode::Composite;
+        scene.image.width = scene.image.height = 64;
+        const float lo = full * (0.2f + 0.05f * float(i));
+        scene.transfer_function = TransferFunction1D({{0.f, {0, 0, 0, 0}},
+                                                      {lo, {1, 0.8f, 0.7f, 0.f}},
+                                                      {lo + 0.1f * full, {1, 1, 1, 0.3f}},
+                                                      {full, {1, 1, 1, 1}}});
+        scene.iso.value = full * (0.35f + 0.1f * float(i));
+    }
+    RenderOptions options;
+    options.threads = 2;
+    for (const Scene& scene : scenes) render(*data, scene, options);  // grids, untimed
+    int edit = 0;
+    for (auto _ : state) {
+        const Scene& scene = scenes[edit++ % 2];
+        benchmark::DoNotOptimize(render(*data, scene, options));
+        benchmark::DoNotOptimize(render(*data, scene, options));
+    }
+}
+BENCHMARK(BM_Edit)
+    ->ArgsProduct({{256, 512}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 // The peak: 16 parallel rays stepped together, tri-linear on uint8 with no clamping, no
 // transfer function and no early exit; the loop over lanes is what the compiler turns
 // into AVX-512 with one scalar load per tap and lane. Nothing a renderer does per sample

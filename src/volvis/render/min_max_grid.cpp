@@ -13,7 +13,7 @@ namespace {
 
 template <typename T>
 void brick_ranges(const Volume& volume, int B, Vec3i bricks, FilterTaps taps,
-                  int bz_begin, int bz_end, std::vector<ValueRange>& out) {
+                  int bz_begin, int bz_end, LargeArray<ValueRange>& out) {
     const T* v = volume.data<T>();
     const Vec3i d = volume.dims();
     // Beyond the cells' corners: the taps, and a voxel for positions a hair outside.
@@ -47,57 +47,69 @@ void brick_ranges(const Volume& volume, int B, Vec3i bricks, FilterTaps taps,
 
 }  // namespace
 
-std::vector<std::uint8_t> brick_distances(Vec3i dims,
-                                          const std::vector<std::uint8_t>& stop) {
+LargeArray<std::uint8_t> brick_distances(Vec3i dims, std::span<const std::uint8_t> stop) {
     constexpr int K = kFarthestBrick;
-    std::vector<std::uint8_t> distance(stop.size()), previous;
-    for (std::size_t c = 0; c < stop.size(); ++c) distance[c] = stop[c] ? 0 : K;
     // The Chebyshev distance is separable: per axis, each cell takes the smallest
     // max(|o|, distance so far at offset o along the axis). Only |o| < K can lower a
-    // distance of at most K; each offset is one pass over contiguous runs of cells, which
-    // the compiler vectorises.
-    const std::ptrdiff_t stride[3] = {1, dims.x, std::ptrdiff_t(dims.x) * dims.y};
+    // distance of at most K; each offset is a pass over contiguous runs of cells, which
+    // the compiler vectorises. The passes along x and y stay within a plane of cells and
+    // those along z within a block of columns, small enough for the caches, and the
+    // planes and the blocks are shared out among the cores.
     auto relax = [](std::uint8_t* out, const std::uint8_t* in, std::ptrdiff_t count,
                     std::uint8_t offset) {
         for (std::ptrdiff_t i = 0; i < count; ++i)
             out[i] = std::min(out[i], std::max(offset, in[i]));
     };
-    // Along x the rows are short: they are laid end to end with K - 1 cells of 255 on
-    // either side, which never lower a distance, so that each offset is one pass.
-    {
-        const std::ptrdiff_t pad = K - 1, width = dims.x + 2 * pad;
-        const std::ptrdiff_t rows = std::ptrdiff_t(dims.y) * dims.z;
-        std::vector<std::uint8_t> padded(std::size_t(rows * width), 255);
-        for (std::ptrdiff_t row = 0; row < rows; ++row)
-            std::copy_n(distance.data() + row * dims.x, dims.x,
-                        padded.data() + row * width + pad);
-        std::vector<std::uint8_t> relaxed = padded;
-        for (int o = -(K - 1); o <= K - 1; ++o)
-            if (o != 0)
-                relax(relaxed.data() + pad, padded.data() + pad + o,
-                      rows * width - 2 * pad, std::uint8_t(std::abs(o)));
-        for (std::ptrdiff_t row = 0; row < rows; ++row)
-            std::copy_n(relaxed.data() + row * width + pad, dims.x,
-                        distance.data() + row * dims.x);
-    }
-    // Along y and z whole rows or planes are contiguous.
-    for (int axis = 1; axis < 3; ++axis) {
-        previous = distance;
-        const int n = dims[axis];
-        for (int o = -(K - 1); o <= K - 1; ++o) {
-            if (o == 0 || std::abs(o) >= n) continue;
-            // The cells c along the axis whose neighbour c + o exists.
-            const int first = std::max(0, -o), last = std::min(n, n - o);
-            const std::ptrdiff_t run = stride[axis];
-            const std::ptrdiff_t outer = axis == 1 ? dims.z : 1;
-            for (std::ptrdiff_t u = 0; u < outer; ++u) {
-                std::ptrdiff_t base = u * stride[axis] * n;
-                relax(distance.data() + base + first * run,
-                      previous.data() + base + (first + o) * run, (last - first) * run,
-                      std::uint8_t(std::abs(o)));
+    const std::ptrdiff_t nx = dims.x, ny = dims.y, plane = nx * ny;
+    LargeArray<std::uint8_t> in_plane(stop.size());
+    parallel_ranges(dims.z, [&](int z0, int z1) {
+        // Along x the rows are short: they are laid end to end with K - 1 cells of 255 on
+        // either side, which never lower a distance, so that each offset is one pass.
+        const std::ptrdiff_t pad = K - 1, width = nx + 2 * pad;
+        std::vector<std::uint8_t> padded(std::size_t(ny * width), 255), relaxed, along_x;
+        for (int z = z0; z < z1; ++z) {
+            const std::ptrdiff_t first_cell = z * plane;
+            for (std::ptrdiff_t y = 0; y < ny; ++y)
+                for (std::ptrdiff_t x = 0; x < nx; ++x)
+                    padded[std::size_t(y * width + pad + x)] =
+                        stop[std::size_t(first_cell + y * nx + x)] ? 0 : K;
+            relaxed = padded;
+            for (int o = -(K - 1); o <= K - 1; ++o)
+                if (o != 0)
+                    relax(relaxed.data() + pad, padded.data() + pad + o,
+                          ny * width - 2 * pad, std::uint8_t(std::abs(o)));
+            std::uint8_t* out = in_plane.data() + first_cell;
+            for (std::ptrdiff_t y = 0; y < ny; ++y)
+                std::copy_n(relaxed.data() + y * width + pad, nx, out + y * nx);
+            // Along y whole rows are contiguous.
+            along_x.assign(out, out + plane);
+            for (int o = -(K - 1); o <= K - 1; ++o) {
+                if (o == 0 || std::abs(o) >= ny) continue;
+                const std::ptrdiff_t first = std::max(0, -o), last = std::min(ny, ny - o);
+                relax(out + first * nx, along_x.data() + (first + o) * nx,
+                      (last - first) * nx, std::uint8_t(std::abs(o)));
             }
         }
-    }
+    });
+    // Along z the planes' cells are contiguous: each block of columns is relaxed over
+    // all offsets and planes while it is in the cache.
+    LargeArray<std::uint8_t> distance = in_plane;
+    constexpr std::ptrdiff_t kColumns = 256;
+    const std::ptrdiff_t nz = dims.z, blocks = (plane + kColumns - 1) / kColumns;
+    parallel_ranges(int(blocks), [&](int b0, int b1) {
+        for (std::ptrdiff_t c0 = b0 * kColumns; c0 < std::min(b1 * kColumns, plane);
+             c0 += kColumns) {
+            const std::ptrdiff_t columns = std::min(kColumns, plane - c0);
+            for (int o = -(K - 1); o <= K - 1; ++o) {
+                if (o == 0 || std::abs(o) >= nz) continue;
+                const std::ptrdiff_t first = std::max(0, -o), last = std::min(nz, nz - o);
+                for (std::ptrdiff_t z = first; z < last; ++z)
+                    relax(distance.data() + z * plane + c0,
+                          in_plane.data() + (z + o) * plane + c0, columns,
+                          std::uint8_t(std::abs(o)));
+            }
+        }
+    });
     return distance;
 }
 

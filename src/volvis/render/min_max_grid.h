@@ -14,9 +14,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "volvis/render/lookup_tables.h"
+#include "volvis/util/large_arrays.h"
 #include "volvis/util/thread_pool.h"
 #include "volvis/util/vecmath.h"
 #include "volvis/volume/volume.h"
@@ -40,8 +42,7 @@ inline ValueRange widened(ValueRange r, float overshoot) {
 // nearest cell where `stop` is not 0, capped at kFarthestBrick: a packet of rays at distance
 // D crosses no stop cell before it leaves the cube of cells within D - 1 of its own.
 constexpr int kFarthestBrick = 16;
-std::vector<std::uint8_t> brick_distances(Vec3i dims,
-                                          const std::vector<std::uint8_t>& stop);
+LargeArray<std::uint8_t> brick_distances(Vec3i dims, std::span<const std::uint8_t> stop);
 
 // The voxels a filter reads for a sample: the corners of its cell (nearest, tri-linear) or
 // those and one voxel more on every side (tri-cubic).
@@ -76,9 +77,9 @@ class MinMaxGrid {
     // is visible: `entries(range)` gives the EntrySpan of a range, and `visible_before[i]`
     // counts the visible entries before entry i (one element more than the table).
     template <typename Entries>
-    std::vector<std::uint8_t> classify(float overshoot, Entries entries,
-                                       const std::vector<int>& visible_before) const {
-        std::vector<std::uint8_t> visible(ranges_.size());
+    LargeArray<std::uint8_t> classify(float overshoot, Entries entries,
+                                      const std::vector<int>& visible_before) const {
+        LargeArray<std::uint8_t> visible(ranges_.size());
         for (std::size_t i = 0; i < ranges_.size(); ++i) {
             visible[i] =
                 any_visible(entries(widened(ranges_[i], overshoot)), visible_before);
@@ -89,7 +90,7 @@ class MinMaxGrid {
   private:
     int brick_size_ = 1;
     Vec3i bricks_{0, 0, 0};
-    std::vector<ValueRange> ranges_;
+    LargeArray<ValueRange> ranges_;
 };
 
 namespace detail {
@@ -98,9 +99,9 @@ namespace detail {
 // cell c reads the voxels [c - before, c - before + width) along each axis.
 template <typename T, int before, int width, int Bits, typename Code>
 void cell_codes(const Volume& volume, const MinMaxGrid& grid,
-                const std::vector<std::uint8_t>& candidate, float overshoot,
+                std::span<const std::uint8_t> candidate, float overshoot,
                 const Code& code, int bz_begin, int bz_end,
-                std::vector<std::uint32_t>& out) {
+                LargeArray<std::uint32_t>& out) {
     constexpr int B = MinMaxGrid::kFineBrick;
     static_assert(B * B * B == 64,
                   "the 64 codes of a brick fill 2 Bits words of 32 bits");
@@ -194,12 +195,12 @@ void cell_codes(const Volume& volume, const MinMaxGrid& grid,
 // bricks `candidate` marks are looked at; the others have every code 0. Bricks whose
 // range is unbounded (a NaN) have every bit set.
 template <int Bits, typename Code>
-std::vector<std::uint32_t> cell_codes(const Volume& volume, FilterTaps taps,
-                                      const MinMaxGrid& grid,
-                                      const std::vector<std::uint8_t>& candidate,
-                                      float overshoot, const Code& code) {
+LargeArray<std::uint32_t> cell_codes(const Volume& volume, FilterTaps taps,
+                                     const MinMaxGrid& grid,
+                                     std::span<const std::uint8_t> candidate,
+                                     float overshoot, const Code& code) {
     static_assert(Bits == 1 || Bits == 2);
-    std::vector<std::uint32_t> words(2 * Bits * std::size_t(grid.brick_count()), 0);
+    LargeArray<std::uint32_t> words(2 * Bits * std::size_t(grid.brick_count()), 0);
     parallel_ranges(grid.bricks().z, [&](int z0, int z1) {
         visit_voxel_type(volume.type(), [&](auto tag) {
             using T = decltype(tag);
@@ -217,10 +218,10 @@ std::vector<std::uint32_t> cell_codes(const Volume& volume, FilterTaps taps,
 // The cell masks of compositing: the one-bit cell_codes() of whether a cell can
 // reconstruct to a value that `shows` accepts.
 template <typename Shows>
-std::vector<std::uint32_t> visible_cells(const Volume& volume, FilterTaps taps,
-                                         const MinMaxGrid& grid,
-                                         const std::vector<std::uint8_t>& candidate,
-                                         float overshoot, const Shows& shows) {
+LargeArray<std::uint32_t> visible_cells(const Volume& volume, FilterTaps taps,
+                                        const MinMaxGrid& grid,
+                                        std::span<const std::uint8_t> candidate,
+                                        float overshoot, const Shows& shows) {
     return cell_codes<1>(volume, taps, grid, candidate, overshoot,
                          [&](ValueRange r) { return std::uint32_t(shows(r)); });
 }

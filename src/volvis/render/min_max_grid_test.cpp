@@ -124,9 +124,9 @@ TEST(CellCodes, AreWhatTheRangesOfTheCellsTapsSay) {
         std::vector<std::uint8_t> candidate(std::size_t(grid.brick_count()));
         for (std::uint8_t& c : candidate) c = rng() % 4 != 0;
         const float spread = taps == FilterTaps::Cubic ? overshoot : 0.f;
-        const std::vector<std::uint32_t> words =
+        const LargeArray<std::uint32_t> words =
             visible_cells(v, taps, grid, candidate, spread, shows);
-        const std::vector<std::uint32_t> sides =
+        const LargeArray<std::uint32_t> sides =
             cell_codes<2>(v, taps, grid, candidate, spread, iso_side);
         ASSERT_EQ(words.size(), 2 * std::size_t(grid.brick_count()));
         ASSERT_EQ(sides.size(), 4 * std::size_t(grid.brick_count()));
@@ -172,9 +172,9 @@ TEST(CellCodes, AreWhatTheRangesOfTheCellsTapsSay) {
     f.update_range();
     const MinMaxGrid grid(f, FilterTaps::Corners, MinMaxGrid::kFineBrick);
     const std::vector<std::uint8_t> all(std::size_t(grid.brick_count()), 1);
-    const std::vector<std::uint32_t> words = visible_cells(
+    const LargeArray<std::uint32_t> words = visible_cells(
         f, FilterTaps::Corners, grid, all, 0.f, [](ValueRange) { return false; });
-    const std::vector<std::uint32_t> sides = cell_codes<2>(
+    const LargeArray<std::uint32_t> sides = cell_codes<2>(
         f, FilterTaps::Corners, grid, all, 0.f, [](ValueRange) { return 0u; });
     const int brick = grid.index(2, 2, 2);
     EXPECT_EQ(words[2 * std::size_t(brick)], ~0u);
@@ -184,33 +184,54 @@ TEST(CellCodes, AreWhatTheRangesOfTheCellsTapsSay) {
     EXPECT_EQ(sides[0], 0u);
 }
 
+// The capped Chebyshev distance from cell (x, y, z) to the nearest stop, by search.
+int nearest_stop(Vec3i dims, const std::vector<std::uint8_t>& stop, int x, int y, int z) {
+    const int reach = kFarthestBrick - 1;
+    int nearest = kFarthestBrick;
+    for (int w = std::max(z - reach, 0); w <= std::min(z + reach, dims.z - 1); ++w)
+        for (int v = std::max(y - reach, 0); v <= std::min(y + reach, dims.y - 1); ++v)
+            for (int u = std::max(x - reach, 0); u <= std::min(x + reach, dims.x - 1);
+                 ++u)
+                if (stop[std::size_t(u + dims.x * (v + dims.y * w))])
+                    nearest = std::min(
+                        nearest,
+                        std::max({std::abs(u - x), std::abs(v - y), std::abs(w - z)}));
+    return nearest;
+}
+
 TEST(BrickDistances, AreTheCappedChebyshevDistancesToTheNearestStop) {
     for (Vec3i dims : {Vec3i{13, 7, 21}, Vec3i{40, 3, 5}, Vec3i{1, 1, 30}}) {
         std::mt19937 rng(7);
         std::vector<std::uint8_t> stop(std::size_t(dims.x) * dims.y * dims.z);
         for (std::size_t i = 0; i < stop.size(); ++i) stop[i] = rng() % 97 == 0;
-        std::vector<std::uint8_t> d = brick_distances(dims, stop);
-        auto index = [&](int x, int y, int z) {
-            return std::size_t(x + dims.x * (y + dims.y * z));
-        };
+        LargeArray<std::uint8_t> d = brick_distances(dims, stop);
         for (int z = 0; z < dims.z; ++z)
             for (int y = 0; y < dims.y; ++y)
-                for (int x = 0; x < dims.x; ++x) {
-                    int nearest = kFarthestBrick;
-                    for (int w = 0; w < dims.z; ++w)
-                        for (int v = 0; v < dims.y; ++v)
-                            for (int u = 0; u < dims.x; ++u)
-                                if (stop[index(u, v, w)])
-                                    nearest = std::min(
-                                        nearest,
-                                        std::max({std::abs(u - x), std::abs(v - y),
-                                                  std::abs(w - z)}));
-                    EXPECT_EQ(d[index(x, y, z)], nearest) << x << ", " << y << ", " << z;
-                }
+                for (int x = 0; x < dims.x; ++x)
+                    EXPECT_EQ(d[std::size_t(x + dims.x * (y + dims.y * z))],
+                              nearest_stop(dims, stop, x, y, z))
+                        << x << ", " << y << ", " << z;
     }
-    std::vector<std::uint8_t> none =
+    LargeArray<std::uint8_t> none =
         brick_distances({4, 4, 4}, std::vector<std::uint8_t>(64));
-    EXPECT_EQ(none, std::vector<std::uint8_t>(64, kFarthestBrick));
+    EXPECT_EQ(none, LargeArray<std::uint8_t>(64, kFarthestBrick));
+}
+
+// Planes shared out among threads and planes wider than a block of columns: the
+// distances across the seams are those of one pass.
+TEST(BrickDistances, AreTheSameAcrossThePartsTheyAreComputedIn) {
+    const Vec3i dims{70, 45, 38};
+    std::mt19937 rng(11);
+    std::vector<std::uint8_t> stop(std::size_t(dims.x) * dims.y * dims.z);
+    for (std::size_t i = 0; i < stop.size(); ++i) stop[i] = rng() % 3000 == 0;
+    LargeArray<std::uint8_t> d = brick_distances(dims, stop);
+    ASSERT_EQ(d.size(), stop.size());
+    for (int n = 0; n < 4000; ++n) {
+        const int x = int(rng() % 70), y = int(rng() % 45), z = int(rng() % 38);
+        ASSERT_EQ(d[std::size_t(x + dims.x * (y + dims.y * z))],
+                  nearest_stop(dims, stop, x, y, z))
+            << x << ", " << y << ", " << z;
+    }
 }
 
 TEST(MinMaxGrid, ABrickWithANanIsUnbounded) {

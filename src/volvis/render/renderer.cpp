@@ -69,23 +69,23 @@ struct BrickClassification {
     std::vector<int> visible_before;  // composite, 2D: visible table entries before each
     float iso = 0.f;
 
-    std::vector<std::uint8_t> visible;  // composite, 2D: the transfer function shows it
-    std::vector<float> brick_max;       // MIP: the brightest value each brick can hold
+    LargeArray<std::uint8_t> visible;  // composite, 2D: the transfer function shows it
+    LargeArray<float> brick_max;       // MIP: the brightest value each brick can hold
     // Isosurfaces: per brick -1 (wholly below the iso value), 1 (wholly above) or 0.
-    std::vector<std::int8_t> iso_side;
+    LargeArray<std::int8_t> iso_side;
     // The bricks as a cell grid, and per brick how far (in bricks, Chebyshev distance,
     // capped) the nearest brick is that a packet may not step over: a visible one for
     // compositing, one not wholly below or not wholly above the iso value for lanes
     // below or above it. A lane at distance D crosses no such brick before it leaves
     // the cube of bricks within D - 1 of its own.
     CellGrid brick_grid;
-    std::vector<std::uint8_t> clear_distance, below_distance, above_distance;
+    LargeArray<std::uint8_t> clear_distance, below_distance, above_distance;
     // Per cell of the bricks that a packet cannot step over, what it can reconstruct
     // to (cell_codes()); empty until the classification serves a second frame
     // (wants_cell_codes()). Compositing: one bit, whether a visible value. Isosurfaces:
     // two, kIsoSpanned where it can reach the iso value, else kIsoBelow where it lies
     // wholly below it (neither: wholly above).
-    std::vector<std::uint32_t> cells;
+    LargeArray<std::uint32_t> cells;
     static constexpr std::uint32_t kIsoSpanned = 1, kIsoBelow = 2;
     // MIP: for each of kMipLevels thresholds (level j at level_min + j level_width, the
     // volume's range in equal steps), per brick the distance as above to the nearest
@@ -93,7 +93,7 @@ struct BrickClassification {
     // below a threshold leaves the cube of bricks that lie below it in one step.
     static constexpr int kMipLevels = 8;
     float level_min = 0.f, level_width = 0.f;
-    std::vector<std::uint8_t> reaching_distance;
+    LargeArray<std::uint8_t> reaching_distance;
     // The threshold of level `level` (a float, or one per lane): one expression where
     // the fields are made and where a lane picks its level, so the two round alike.
     template <typename F>
@@ -1140,12 +1140,12 @@ void classify_bricks(const Frame& frame, BrickClassification& c) {
             // Level 0 is the volume's minimum, which every brick reaches.
             c.reaching_distance.assign(
                 std::size_t(BrickClassification::kMipLevels) * std::size_t(bricks), 0);
-            std::vector<std::uint8_t> stop(static_cast<std::size_t>(bricks));
+            LargeArray<std::uint8_t> stop(static_cast<std::size_t>(bricks));
             for (int level = 1; level < BrickClassification::kMipLevels; ++level) {
                 const float threshold = c.level_threshold(float(level));
                 for (int b = 0; b < bricks; ++b)
                     stop[std::size_t(b)] = c.brick_max[std::size_t(b)] >= threshold;
-                std::vector<std::uint8_t> distance = brick_distances(dims, stop);
+                LargeArray<std::uint8_t> distance = brick_distances(dims, stop);
                 std::copy(distance.begin(), distance.end(),
                           c.reaching_distance.begin() +
                               std::ptrdiff_t(level) * std::ptrdiff_t(bricks));
@@ -1158,7 +1158,7 @@ void classify_bricks(const Frame& frame, BrickClassification& c) {
                 ValueRange r = range(b);
                 c.iso_side[std::size_t(b)] = r.max < c.iso ? -1 : (r.min > c.iso ? 1 : 0);
             }
-            std::vector<std::uint8_t> stop(c.iso_side.size());
+            LargeArray<std::uint8_t> stop(c.iso_side.size());
             for (int b = 0; b < bricks; ++b) stop[std::size_t(b)] = c.iso_side[b] != -1;
             c.below_distance = brick_distances(dims, stop);
             for (int b = 0; b < bricks; ++b) stop[std::size_t(b)] = c.iso_side[b] != 1;
@@ -1216,7 +1216,7 @@ void add_cell_codes(const Frame& frame, const Volume& volume, BrickClassificatio
                           });
         return;
     }
-    std::vector<std::uint8_t> spanned(c.iso_side.size());
+    LargeArray<std::uint8_t> spanned(c.iso_side.size());
     for (std::size_t b = 0; b < spanned.size(); ++b) spanned[b] = c.iso_side[b] == 0;
     c.cells =
         cell_codes<2>(volume, frame.taps, *frame.grid, spanned, frame.overshoot,

@@ -11,7 +11,7 @@ namespace volvis {
 namespace {
 
 template <typename T>
-void compute_gradients(const Volume& volume, std::vector<Vec3f>& out, int z_begin,
+void compute_gradients(const Volume& volume, LargeArray<Vec3f>& out, int z_begin,
                        int z_end) {
     const T* v = volume.data<T>();
     Vec3i d = volume.dims();

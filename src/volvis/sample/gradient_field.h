@@ -56,7 +56,7 @@ class GradientField {
         step_[3]{};  // from a voxel to its neighbour along each axis (0 if none)
     // One gradient per voxel, and a zero one after the last so that the 16-byte load of
     // the last voxel stays inside.
-    std::vector<Vec3f> gradients_;
+    LargeArray<Vec3f> gradients_;
     float max_magnitude_ = 0.f;
 };
 

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "volvis/util/large_arrays.h"
 #include "volvis/util/vecmath.h"
 
 namespace volvis {
@@ -104,7 +105,7 @@ class Volume {
     Vec3i dims_{0, 0, 0};
     Vec3f spacing_{1.f, 1.f, 1.f};
     VoxelType type_ = VoxelType::UInt8;
-    std::vector<std::byte> bytes_;
+    LargeArray<std::byte> bytes_;
     ValueRange range_;
 };
 
