@@ -11,9 +11,15 @@ namespace volvis {
 
 namespace {
 
+// The ranges of the bricks in the slabs [bz_begin, bz_end). Each brick's range is taken
+// over its span of voxels, separably: per voxel row the range of each brick's span along
+// x, per plane their ranges over each brick's span along y, and those of the planes in
+// each brick's span along z; every plane is read once. A NaN makes a range [-inf, inf],
+// which the later minima and maxima carry through.
 template <typename T>
 void brick_ranges(const Volume& volume, int B, Vec3i bricks, FilterTaps taps,
                   int bz_begin, int bz_end, LargeArray<ValueRange>& out) {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
     const T* v = volume.data<T>();
     const Vec3i d = volume.dims();
     // Beyond the cells' corners: the taps, and a voxel for positions a hair outside.
@@ -22,27 +28,55 @@ void brick_ranges(const Volume& volume, int B, Vec3i bricks, FilterTaps taps,
         lo = std::max(b * B - apron, 0);
         hi = std::min((b + 1) * B + apron, n - 1);
     };
-    for (int bz = bz_begin; bz < bz_end; ++bz)
-        for (int by = 0; by < bricks.y; ++by)
+    auto merge = [](ValueRange a, ValueRange b) {
+        return ValueRange{std::min(a.min, b.min), std::max(a.max, b.max)};
+    };
+    const std::size_t per_slab = std::size_t(bricks.x) * std::size_t(bricks.y);
+    std::fill(out.begin() + std::ptrdiff_t(per_slab) * bz_begin,
+              out.begin() + std::ptrdiff_t(per_slab) * bz_end, ValueRange{kInf, -kInf});
+    std::vector<ValueRange> along_x(std::size_t(d.y) * std::size_t(bricks.x));
+    std::vector<ValueRange> along_xy(per_slab);
+    int first_plane, last_plane, unused;
+    span(bz_begin, d.z, first_plane, unused);
+    span(bz_end - 1, d.z, unused, last_plane);
+    for (int z = first_plane; z <= last_plane; ++z) {
+        for (int y = 0; y < d.y; ++y) {
+            const T* row = v + volume.index(0, y, z);
             for (int bx = 0; bx < bricks.x; ++bx) {
-                int x0, x1, y0, y1, z0, z1;
-                span(bx, d.x, x0, x1), span(by, d.y, y0, y1), span(bz, d.z, z0, z1);
-                T lo = v[volume.index(x0, y0, z0)], hi = lo;
+                int x0, x1;
+                span(bx, d.x, x0, x1);
+                T lo = row[x0], hi = lo;
                 bool nan = false;
-                for (int z = z0; z <= z1; ++z)
-                    for (int y = y0; y <= y1; ++y) {
-                        const T* row = v + volume.index(0, y, z);
-                        for (int x = x0; x <= x1; ++x) {
-                            lo = std::min(lo, row[x]);
-                            hi = std::max(hi, row[x]);
-                            if constexpr (std::is_floating_point_v<T>)
-                                nan |= row[x] != row[x];
-                        }
-                    }
-                constexpr float kInf = std::numeric_limits<float>::infinity();
-                out[std::size_t(bx + bricks.x * (by + bricks.y * bz))] =
+                for (int x = x0; x <= x1; ++x) {
+                    lo = std::min(lo, row[x]);
+                    hi = std::max(hi, row[x]);
+                    if constexpr (std::is_floating_point_v<T>) nan |= row[x] != row[x];
+                }
+                along_x[std::size_t(y) * bricks.x + bx] =
                     nan ? ValueRange{-kInf, kInf} : ValueRange{float(lo), float(hi)};
             }
+        }
+        for (int by = 0; by < bricks.y; ++by) {
+            int y0, y1;
+            span(by, d.y, y0, y1);
+            for (int bx = 0; bx < bricks.x; ++bx) {
+                ValueRange r = along_x[std::size_t(y0) * bricks.x + bx];
+                for (int y = y0 + 1; y <= y1; ++y)
+                    r = merge(r, along_x[std::size_t(y) * bricks.x + bx]);
+                along_xy[std::size_t(by) * bricks.x + bx] = r;
+            }
+        }
+        // The slabs whose span holds plane z.
+        for (int bz = std::max(bz_begin, (z - apron) / B - 1);
+             bz < std::min(bz_end, (z + apron) / B + 1); ++bz) {
+            int z0, z1;
+            span(bz, d.z, z0, z1);
+            if (z < z0 || z > z1) continue;
+            ValueRange* slab = &out[per_slab * std::size_t(bz)];
+            for (std::size_t i = 0; i < per_slab; ++i)
+                slab[i] = merge(slab[i], along_xy[i]);
+        }
+    }
 }
 
 }  // namespace

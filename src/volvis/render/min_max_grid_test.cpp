@@ -45,6 +45,67 @@ TEST(MinMaxGrid, BricksCoverTheFiltersTapsAndOneVoxelMore) {
     }
 }
 
+// Each brick's range is the minimum and maximum of the voxels it spans, found by a
+// search: its cells and their taps (one voxel more for tri-cubic), one voxel of margin,
+// clamped into the volume; [-inf, inf] where one of them is NaN.
+TEST(MinMaxGrid, BrickRangesAreThoseOfTheVoxelsTheySpan) {
+    std::mt19937 rng(5);
+    for (Vec3i dims : {Vec3i{23, 18, 27}, Vec3i{9, 1, 14}, Vec3i{2, 2, 2}})
+        for (VoxelType type : {VoxelType::UInt8, VoxelType::Int16, VoxelType::Float32}) {
+            Volume v(dims, type);
+            for (int z = 0; z < dims.z; ++z)
+                for (int y = 0; y < dims.y; ++y)
+                    for (int x = 0; x < dims.x; ++x) {
+                        const int value =
+                            int(rng() % 200) - (type == VoxelType::Int16 ? 90 : 0);
+                        const std::size_t i = v.index(x, y, z);
+                        if (type == VoxelType::UInt8)
+                            v.data<std::uint8_t>()[i] = std::uint8_t(value);
+                        if (type == VoxelType::Int16)
+                            v.data<std::int16_t>()[i] = std::int16_t(value);
+                        if (type == VoxelType::Float32)
+                            v.data<float>()[i] = float(value) * 0.25f;
+                    }
+            if (type == VoxelType::Float32)
+                v.data<float>()[v.index(dims.x - 1, 0, dims.z / 2)] = std::nanf("");
+            v.update_range();
+            for (FilterTaps taps : {FilterTaps::Corners, FilterTaps::Cubic})
+                for (int size : {MinMaxGrid::kFineBrick, MinMaxGrid::kCoarseBrick}) {
+                    const MinMaxGrid grid(v, taps, size);
+                    const int apron = taps == FilterTaps::Cubic ? 2 : 1;
+                    auto span = [&](int b, int n, int& lo, int& hi) {
+                        lo = std::max(b * size - apron, 0);
+                        hi = std::min((b + 1) * size + apron, n - 1);
+                    };
+                    const Vec3i bricks = grid.bricks();
+                    for (int bz = 0; bz < bricks.z; ++bz)
+                        for (int by = 0; by < bricks.y; ++by)
+                            for (int bx = 0; bx < bricks.x; ++bx) {
+                                int x0, x1, y0, y1, z0, z1;
+                                span(bx, dims.x, x0, x1), span(by, dims.y, y0, y1),
+                                    span(bz, dims.z, z0, z1);
+                                float lo = std::numeric_limits<float>::infinity(),
+                                      hi = -lo;
+                                bool nan = false;
+                                for (int z = z0; z <= z1; ++z)
+                                    for (int y = y0; y <= y1; ++y)
+                                        for (int x = x0; x <= x1; ++x) {
+                                            const float value = v.value(x, y, z);
+                                            nan |= std::isnan(value);
+                                            lo = std::min(lo, value),
+                                            hi = std::max(hi, value);
+                                        }
+                                if (nan)
+                                    lo = -std::numeric_limits<float>::infinity(),
+                                    hi = -lo;
+                                const ValueRange r = grid.range(grid.index(bx, by, bz));
+                                ASSERT_EQ(r.min, lo) << bx << ", " << by << ", " << bz;
+                                ASSERT_EQ(r.max, hi) << bx << ", " << by << ", " << bz;
+                            }
+                }
+        }
+}
+
 // Every value a filter reconstructs in a brick, also a hair outside it, lies in the
 // brick's range (widened by the overshoot for tri-cubic). One bright voxel in the dark,
 // moved across the faces of the bricks around it on each axis.
