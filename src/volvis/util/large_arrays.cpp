@@ -25,12 +25,6 @@ std::size_t block_bytes(std::size_t bytes) {
 // Freed blocks, kept for the next arrays of their size.
 class BlockCache {
   public:
-#if defined(__SANITIZE_ADDRESS__)
-    static constexpr std::size_t kCachedBytes = 0;
-#else
-    static constexpr std::size_t kCachedBytes = std::size_t(128) << 20;
-#endif
-
     void* take(std::size_t bytes) {
         std::lock_guard lock(mutex_);
         auto it = std::find_if(blocks_.begin(), blocks_.end(),

@@ -23,6 +23,12 @@ namespace volvis {
 
 constexpr std::size_t kLargeArrayBytes = std::size_t(64) << 10;
 constexpr std::size_t kHugePageBytes = std::size_t(2) << 20;
+// The most bytes of freed blocks kept for reuse.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr std::size_t kCachedBytes = 0;
+#else
+constexpr std::size_t kCachedBytes = std::size_t(128) << 20;
+#endif
 
 // A block of at least `bytes` (kLargeArrayBytes or more), page-aligned and from
 // kHugePageBytes on huge-page-aligned; std::bad_alloc if there is no such memory.

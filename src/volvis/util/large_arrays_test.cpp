@@ -30,9 +30,9 @@ TEST(LargeArray, HandsEachLiveArrayItsOwnBlock) {
     const float* freed = a.data();
     a = LargeArray<float>();
     LargeArray<float> c(n, 3.f), d(n, 4.f);
-#if !defined(__SANITIZE_ADDRESS__)  // where blocks are cached
-    EXPECT_TRUE(c.data() == freed || d.data() == freed);
-#endif
+    if (kCachedBytes > 0) {
+        EXPECT_TRUE(c.data() == freed || d.data() == freed);
+    }
     EXPECT_NE(c.data(), d.data());
     EXPECT_NE(c.data(), b.data());
     EXPECT_EQ(b[n - 1], 2.f);
@@ -40,14 +40,22 @@ TEST(LargeArray, HandsEachLiveArrayItsOwnBlock) {
     EXPECT_EQ(d[0], 4.f);
 }
 
-TEST(LargeArray, KeepsSmallArraysInTheStandardAllocator) {
-    LargeArray<float> small(1000, 2.5f);
-    LargeArray<float> copy = small;
-    EXPECT_EQ(copy, small);
-    small.clear();
-    small.shrink_to_fit();
-    EXPECT_TRUE(small.empty());
-    EXPECT_EQ(copy.size(), 1000u);
+// Arrays grown across both thresholds: each block goes back the way it was made (a
+// sanitizer build reports a block freed the wrong way), and those from
+// kLargeArrayBytes on are page-aligned.
+TEST(LargeArray, FreesEachBlockTheWayItWasMade) {
+    LargeArray<std::uint8_t> array;
+    for (std::size_t bytes : {kLargeArrayBytes - 1, kLargeArrayBytes, kHugePageBytes - 1,
+                              kHugePageBytes, std::size_t(1000)}) {
+        array.resize(bytes, 9);
+        array.shrink_to_fit();
+        ASSERT_EQ(array.size(), bytes);
+        EXPECT_EQ(array.front(), 9);
+        EXPECT_EQ(array.back(), 9);
+        if (bytes >= kLargeArrayBytes) {
+            EXPECT_EQ(reinterpret_cast<std::uintptr_t>(array.data()) % 4096, 0u) << bytes;
+        }
+    }
 }
 
 TEST(LargeArray, RefusesSizesBeyondTheAddressSpace) {
