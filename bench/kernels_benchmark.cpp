@@ -172,8 +172,8 @@ BENCHMARK_CAPTURE(BM_Ray, tf2d, "tf2d", ShadingModel::Phong);
 BENCHMARK_CAPTURE(BM_Ray, slicer, "slicer", ShadingModel::None);
 
 // Editing: the two 64^2 frames (two threads) after the transfer function or the iso value
-// changed, as the viewer's coarse frames while the user drags a control point: the
-// first classifies the bricks, the second makes the cell codes. Iterations alternate
+// changed: the first classifies the bricks, as every coarse frame of the viewer does
+// while a control is dragged; the second makes the cell codes. Iterations alternate
 // between two settings, so each classifies anew. Arguments: the CT-like volume's size
 // (256: uint8, 512: 12-bit uint16) and 0 for compositing, 1 for isosurfaces.
 void BM_Edit(benchmark::State& state) {
