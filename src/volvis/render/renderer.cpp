@@ -377,6 +377,36 @@ class Tracer {
         return k + std::max(1, int(std::ceil(skip)));
     }
 
+    // Asks the caches for the voxels of sample k of a packet, some samples before it is
+    // taken: the rows of the four cell corners along x in lanes 0, 5, 10 and 15, one
+    // lane per row and column of the packet. A packet's lanes cross new rows of voxels
+    // every sample or two, each a new cache line that no other packet has read for a
+    // while, and the filter waits for them: a MIP frame's samples ran 1.7x as fast when
+    // every lane read voxels near the corner of the volume instead. The rows of the
+    // other lanes lie mostly between those of these four, or are those of the samples
+    // before and after.
+    [[gnu::always_inline]] void prefetch(const Packet& p, int k) const {
+        using namespace simd;
+        const PacketSample s = sample_at(p, k);
+        const Grid& g = f_.voxels;
+        const Int offset =
+            g.linear_cell(g.clamped(s.x, 0), 0) +
+            g.linear_cell(g.clamped(s.y, 1), 1) * std::int32_t(g.stride_y) +
+            g.linear_cell(g.clamped(s.z, 2), 2) * std::int32_t(g.stride_z);
+        // The cell's upper corner, which is the lower one along an axis of one voxel.
+        const std::ptrdiff_t dy = g.dims.y > 1 ? g.stride_y : 0,
+                             dz = g.dims.z > 1 ? g.stride_z : 0;
+        const auto* voxels = filter_.data();
+        for (int lane = 0; lane < kLanes; lane += kBlock + 1) {
+            const auto* cell = voxels + offset[lane];
+            __builtin_prefetch(cell);
+            __builtin_prefetch(cell + dy);
+            __builtin_prefetch(cell + dz);
+            __builtin_prefetch(cell + dz + dy);
+        }
+    }
+    static constexpr int kPrefetchAhead = 8;  // samples
+
     // The code of each lane's cell of sample s in `codes`, Bits bits per cell
     // (BrickClassification::cells, for bricks of 4^3 cells).
     template <int Bits>
@@ -490,6 +520,7 @@ class Tracer {
             // their loads overlap. The later ones may lie in the next brick: they are
             // samples of the ray like any other.
             const int run = std::min(kMipRun, p.n_max - k);
+            prefetch(p, k + kPrefetchAhead);
             Float v[kMipRun];
             PacketSample at[kMipRun];
             for (int u = 0; u < run; ++u) {
@@ -569,6 +600,7 @@ class Tracer {
                 }
             }
             taken -= open;  // a set lane is -1
+            prefetch(p, k + kPrefetchAhead);
             Float entry[4];
             entries_at(s, entry);
             if (k + 1 == p.n_max) {
@@ -662,6 +694,7 @@ class Tracer {
             if (none(open & spanned)) {
                 d = select(below, splat(-1.f), splat(1.f));
             } else {
+                prefetch(p, k + kPrefetchAhead);
                 d = filter_(s.x, s.y, s.z) - iso;
                 taken -= open;
             }
