@@ -378,13 +378,15 @@ class Tracer {
     }
 
     // Asks the caches for the voxels of sample k of a packet, some samples before it is
-    // taken: the rows of the four cell corners along x in lanes 0, 5, 10 and 15, one
-    // lane per row and column of the packet. A packet's lanes cross new rows of voxels
-    // every sample or two, each a new cache line that no other packet has read for a
-    // while, and the filter waits for them: a MIP frame's samples ran 1.7x as fast when
-    // every lane read voxels near the corner of the volume instead. The rows of the
-    // other lanes lie mostly between those of these four, or are those of the samples
-    // before and after.
+    // taken: in lanes 0, 5, 10 and 15, one lane per row and column of the packet, the
+    // rows along x of the cell's four corners, and with kGradientRows also the other
+    // eight rows that the voxel gradient reads (GradientField::interpolate(voxels, ...)
+    // reads the rows y - 1 .. y + 2 by z - 1 .. z + 2 but the four outer corners). A
+    // packet's lanes cross new rows of voxels every sample or two, each a new cache
+    // line that no other packet has read for a while, and the filter waits for them.
+    // The rows of the other lanes lie mostly between those of these four, or are those
+    // of the samples before and after.
+    template <bool kGradientRows = false>
     [[gnu::always_inline]] void prefetch(const Packet& p, int k) const {
         using namespace simd;
         const PacketSample s = sample_at(p, k);
@@ -396,13 +398,21 @@ class Tracer {
         // The cell's upper corner, which is the lower one along an axis of one voxel.
         const std::ptrdiff_t dy = g.dims.y > 1 ? g.stride_y : 0,
                              dz = g.dims.z > 1 ? g.stride_z : 0;
-        const auto* voxels = filter_.data();
+        // The outer rows of a cell at the border of the volume lie outside it: the
+        // addresses are hints, never read, so they are formed as integers.
+        const auto voxels = reinterpret_cast<std::uintptr_t>(filter_.data());
+        constexpr std::ptrdiff_t kSize = sizeof(*filter_.data());
         for (int lane = 0; lane < kLanes; lane += kBlock + 1) {
-            const auto* cell = voxels + offset[lane];
-            __builtin_prefetch(cell);
-            __builtin_prefetch(cell + dy);
-            __builtin_prefetch(cell + dz);
-            __builtin_prefetch(cell + dz + dy);
+            const std::uintptr_t cell = voxels + std::uintptr_t(offset[lane] * kSize);
+            auto row = [cell](std::ptrdiff_t along) {
+                __builtin_prefetch(
+                    reinterpret_cast<const void*>(cell + std::uintptr_t(along * kSize)));
+            };
+            row(0), row(dy), row(dz), row(dz + dy);
+            if constexpr (kGradientRows) {
+                row(-dz), row(-dz + dy), row(2 * dz), row(2 * dz + dy);
+                row(-dy), row(dz - dy), row(2 * dy), row(dz + 2 * dy);
+            }
         }
     }
     static constexpr int kPrefetchAhead = 8;  // samples
@@ -600,7 +610,7 @@ class Tracer {
                 }
             }
             taken -= open;  // a set lane is -1
-            prefetch(p, k + kPrefetchAhead);
+            prefetch<kUsesGradient>(p, k + kPrefetchAhead);
             Float entry[4];
             entries_at(s, entry);
             if (k + 1 == p.n_max) {
