@@ -415,7 +415,8 @@ class Tracer {
             }
         }
     }
-    static constexpr int kPrefetchAhead = 8;  // samples
+    // Samples ahead: 4 was slower, 12, 16 and 24 no faster (MIP frames of both volumes).
+    static constexpr int kPrefetchAhead = 8;
 
     // The code of each lane's cell of sample s in `codes`, Bits bits per cell
     // (BrickClassification::cells, for bricks of 4^3 cells).
