@@ -395,9 +395,7 @@ class Tracer {
             g.linear_cell(g.clamped(s.x, 0), 0) +
             g.linear_cell(g.clamped(s.y, 1), 1) * std::int32_t(g.stride_y) +
             g.linear_cell(g.clamped(s.z, 2), 2) * std::int32_t(g.stride_z);
-        // The cell's upper corner, which is the lower one along an axis of one voxel.
-        const std::ptrdiff_t dy = g.dims.y > 1 ? g.stride_y : 0,
-                             dz = g.dims.z > 1 ? g.stride_z : 0;
+        const std::ptrdiff_t dy = g.upper_corner(1), dz = g.upper_corner(2);
         // The outer rows of a cell at the border of the volume lie outside it: the
         // addresses are hints, never read, so they are formed as integers.
         const auto voxels = reinterpret_cast<std::uintptr_t>(filter_.data());

@@ -33,6 +33,12 @@ struct Grid {
     std::ptrdiff_t offset(int x, int y, int z) const {
         return x + stride_y * y + stride_z * z;
     }
+    // From a tri-linear cell's lower corner to its upper one along `axis`, in voxels:
+    // the neighbour's, or 0 along an axis of a single voxel, whose cells are flat.
+    std::ptrdiff_t upper_corner(int axis) const {
+        const std::ptrdiff_t stride[3] = {1, stride_y, stride_z};
+        return dims[axis] > 1 ? stride[axis] : 0;
+    }
     int clamp(int i, int axis) const { return std::clamp(i, 0, dims[axis] - 1); }
 
     // Coordinate p clamped into the volume along `axis`, and the tri-linear cell (its
@@ -101,9 +107,9 @@ class LinearFilter {
         // The lower corner is clamped to dims - 2 (Grid::linear_cell), so the upper corner
         // always exists and its offsets are constants (0 along an axis with a single
         // voxel).
-        dx_ = dims.x > 1 ? 1 : 0;
-        dy_ = dims.y > 1 ? grid_.stride_y : 0;
-        dz_ = dims.z > 1 ? grid_.stride_z : 0;
+        dx_ = grid_.upper_corner(0);
+        dy_ = grid_.upper_corner(1);
+        dz_ = grid_.upper_corner(2);
     }
 
     float operator()(Vec3f p) const {
