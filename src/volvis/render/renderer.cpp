@@ -1,6 +1,7 @@
 #include "volvis/render/renderer.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -571,6 +572,13 @@ class Tracer {
             __attribute__((always_inline)) {
             f_.lut.corrected_entries(f_.lut.index(filter_(s.x, s.y, s.z)), entry);
         };
+        // Where shading leaves opacity as it is, a sample that only some lanes take
+        // waits in the queue (ShadingQueue); one that all sixteen take is shaded at
+        // once, after the queue, which may hold earlier samples of its lanes. The queue
+        // pays for the vectors it fills, not for full ones: queuing every sample made
+        // the 256^3 volume's Phong frames slower in three runs of four.
+        const bool queues = kUsesGradient && shades_packets();
+        ShadingQueue queue;
         // Composites sample s with table entries `entry` in the lanes `open`; returns
         // the lanes it composited.
         auto accumulate = [&](const PacketSample& s, const Float entry[4], Mask open)
@@ -578,10 +586,20 @@ class Tracer {
             Float cr = entry[0], cg = entry[1], cb = entry[2], alpha = entry[3];
             Mask take = open & (alpha > 0.f);
             if (none(take)) return take;
-            if constexpr (kUsesGradient) shade_packet(s, take, cr, cg, cb, alpha, p);
+            const bool waits = queues && !all(take);
+            if (kUsesGradient && !waits) {
+                if (queue.count > 0) shade_queued(queue, queue.count, p, r, g, b);
+                shade_packet(s, take, cr, cg, cb, alpha, p);
+            }
             Float w = select(take, (1.f - a) * alpha, splat(0.f));
             depth = select(take & (a == 0.f), s.t, depth);
-            r += w * cr, g += w * cg, b += w * cb, a += w;
+            a += w;
+            if (waits) {
+                queue.push(take, s, {cr, cg, cb}, w);
+                if (queue.count >= kLanes) shade_queued(queue, kLanes, p, r, g, b);
+            } else {
+                r += w * cr, g += w * cg, b += w * cb;
+            }
             return take;
         };
         bool in_matter = false;  // the last pair composited something
@@ -626,10 +644,97 @@ class Tracer {
             in_matter = any(composited);
             k += 2;
         }
+        if (queue.count > 0) shade_queued(queue, queue.count, p, r, g, b);
         for (int lane = 0; lane < kLanes; ++lane) {
             stats.samples += std::uint64_t(taken[lane]);
             out[lane] = {{r[lane], g[lane], b[lane], a[lane]}, depth[lane]};
         }
+    }
+
+    // The composited samples of a packet that wait to be shaded. Where shading leaves
+    // opacity as it is, a sample's weight in its pixel, (1 - a) alpha, is known before
+    // its colour is shaded, so a packet can composite the opacities as it goes and
+    // queue the positions, colours and weights of the samples it takes; the queue
+    // shades them sixteen at a time, whichever lanes they come from. A packet's own
+    // samples leave more than a third of the gradient's lanes idle (CT head: 10.3 of 16
+    // lanes per shaded sample on average; 256^3: 12.1).
+    struct ShadingQueue {
+        // Sixteen to shade, and up to fifteen more from the sample that filled them.
+        static constexpr int kCapacity = 2 * simd::kLanes;
+        enum Column { kX, kY, kZ, kRed, kGreen, kBlue, kWeight, kLane, kColumns };
+        alignas(64) float column[kColumns][kCapacity];
+        int count = 0;
+
+        // Appends the lanes `take` of sample s, with their colours and weights.
+        void push(simd::Mask take, const PacketSample& s, const simd::Vec3& color,
+                  simd::Float weight) {
+            using namespace simd;
+            const Int values[kColumns] = {
+                std::bit_cast<Int>(s.x),     std::bit_cast<Int>(s.y),
+                std::bit_cast<Int>(s.z),     std::bit_cast<Int>(color.x),
+                std::bit_cast<Int>(color.y), std::bit_cast<Int>(color.z),
+                std::bit_cast<Int>(weight),  lane_index()};
+            for (int c = 0; c < kColumns; ++c) {
+                const Int packed = compress(take, values[c]);
+                std::memcpy(&column[c][count], &packed, sizeof packed);
+            }
+            count += simd::count(take);
+        }
+        // The first sixteen entries of a column.
+        template <typename V = simd::Float>
+        V first(Column c) const {
+            V v;
+            std::memcpy(&v, column[c], sizeof v);
+            return v;
+        }
+        // Drops the first n entries (n is sixteen, or all of them).
+        void drop(int n) {
+            count -= n;
+            if (count > 0)
+                for (auto& c : column)
+                    std::memcpy(c, c + simd::kLanes, sizeof(simd::Float));
+        }
+    };
+
+    // Shades the first n (at most sixteen) samples of `queue`, adds them to the colours
+    // (r, g, b) of their lanes and drops them from it.
+    void shade_queued(ShadingQueue& queue, int n, const Packet& p, simd::Float& r,
+                      simd::Float& g, simd::Float& b) const {
+        using namespace simd;
+        using Q = ShadingQueue;
+        const Mask entries = lane_index() < n;
+        // Beyond the n entries lie those of earlier samples, or nothing yet.
+        auto first = [&](Q::Column c) {
+            return select(entries, queue.first(c), splat(0.f));
+        };
+        const Int lane = select(entries, queue.first<Int>(Q::kLane), splat(0));
+        simd::Vec3 color{first(Q::kRed), first(Q::kGreen), first(Q::kBlue)};
+        shade(f_.scene.shading, color,
+              f_.gradients->interpolate(filter_.data(), first(Q::kX), first(Q::kY),
+                                        first(Q::kZ), entries),
+              {permute(p.to_eye.x, lane), permute(p.to_eye.y, lane),
+               permute(p.to_eye.z, lane)});
+        const Float w = first(Q::kWeight);
+        const Float add[3] = {w * color.x, w * color.y, w * color.z};
+        Float* sum[3] = {&r, &g, &b};
+        // The entries of one sample lie in rising lanes, so an entry whose lane does not
+        // rise from the one before starts a later sample. Sample by sample, in the order
+        // they were taken, each entry is added to its lane as the packet would have
+        // added it.
+        const Int before = permute(lane, max(lane_index() - 1, splat(0)));
+        unsigned starts = bits(entries & ((lane <= before) | (lane_index() == 0)));
+        while (starts != 0) {
+            const int from = __builtin_ctz(starts);
+            starts &= starts - 1;
+            const int to = starts != 0 ? __builtin_ctz(starts) : n;
+            const Int sample_lanes = shift_down(lane, from);
+            const Mask lanes = mask_of(unsigned(or_lanes(
+                select(lane_index() < to - from, splat(1) << sample_lanes, splat(0)))));
+            for (int c = 0; c < 3; ++c)
+                *sum[c] = select(lanes, *sum[c] + expand(lanes, shift_down(add[c], from)),
+                                 *sum[c]);
+        }
+        queue.drop(n);
     }
 
     // Shades the colours (cr, cg, cb) of sample s in the lanes `take`, and where an

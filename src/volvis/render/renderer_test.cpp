@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "volvis/render/camera.h"
+#include "volvis/volume/ct_phantom.h"
 #include "volvis/volume/phantoms.h"
 
 namespace volvis {
@@ -155,6 +156,42 @@ TEST(Render, CompositingStepsOverTheClearCellsOfVisibleBricks) {
     const Samples near = samples_with_plane_at(9), far = samples_with_plane_at(10);
     EXPECT_GT(near.bricks, 2.0 * far.bricks);
     EXPECT_LT(near.cells, 1.3 * far.cells);
+}
+
+// Shaded compositing queues the samples that only some lanes of a packet take and
+// shades them sixteen at a time, whichever lanes they come from; each must still reach
+// its own pixel, in its turn. A silhouette enhancement of factor 1 (k_sc = 1, k_ss = 0)
+// leaves every opacity as it is but makes packets shade every sample lane by lane as it
+// is taken: the two images agree to the rounding of their gradients (lane by lane they
+// are read from the precomputed field).
+TEST(Render, QueuedShadingAddsEachSampleToItsOwnPixel) {
+    VolumeData data(make_ct_like(64));
+    Scene scene;
+    scene.mode = RenderMode::Composite;
+    scene.shading.model = ShadingModel::Phong;
+    scene.image.width = scene.image.height = 64;
+    scene.view.azimuth = 37.f, scene.view.elevation = 21.f;
+    // Faint skin over opaque bone: rays take some samples of a packet and not others.
+    scene.transfer_function = TransferFunction1D({{0.f, {0, 0, 0, 0}},
+                                                  {50.f, {0.9f, 0.6f, 0.5f, 0.f}},
+                                                  {65.f, {0.9f, 0.6f, 0.5f, 0.02f}},
+                                                  {150.f, {0.95f, 0.85f, 0.75f, 0.05f}},
+                                                  {180.f, {1, 0.95f, 0.85f, 0.6f}},
+                                                  {255.f, {1, 1, 1, 0.9f}}});
+    const Image queued = render(data, scene);
+    scene.shading.silhouette = {true, 1.f, 0.f, 1.f};
+    const Image at_once = render(data, scene);
+    int seen = 0;
+    for (int y = 0; y < queued.height(); ++y)
+        for (int x = 0; x < queued.width(); ++x) {
+            const Rgba a = queued.at(x, y), b = at_once.at(x, y);
+            EXPECT_NEAR(a.r, b.r, 1e-4f) << x << "," << y;
+            EXPECT_NEAR(a.g, b.g, 1e-4f) << x << "," << y;
+            EXPECT_NEAR(a.b, b.b, 1e-4f) << x << "," << y;
+            EXPECT_NEAR(a.a, b.a, 1e-5f) << x << "," << y;
+            seen += a.a > 0.1f;
+        }
+    EXPECT_GT(seen, 500);  // the head covers a sixth of the image
 }
 
 TEST(Render, IsosurfacesReconstructOnlyTheCellsThatCanReachTheIsoValue) {

@@ -127,6 +127,76 @@ inline float min_lane(Float v) {
 }
 inline bool none(Mask m) { return !any(m); }
 
+// Moving lanes: for work queued from some lanes of several packets or samples.
+// The lanes set in m as the bits of an integer, lane i as bit i.
+inline unsigned bits(Mask m) {
+#if defined(__AVX512F__)
+    __m512i v = __m512i(m);
+    return _mm512_test_epi32_mask(v, v);
+#else
+    unsigned b = 0;
+    for (int i = 0; i < kLanes; ++i) b |= unsigned(m[i] != 0) << i;
+    return b;
+#endif
+}
+inline bool all(Mask m) { return bits(m) == (1u << kLanes) - 1; }
+// The mask with lane i set where bit i of b is.
+inline Mask mask_of(unsigned b) {
+    return ((splat(std::int32_t(b)) >> lane_index()) & 1) != 0;
+}
+// The bitwise or of all lanes.
+inline std::int32_t or_lanes(Int v) {
+    std::int32_t result = 0;
+    for (int i = 0; i < kLanes; ++i) result |= v[i];
+    return result;
+}
+// Lane i holds lane index[i] of v (0 <= index[i] < kLanes).
+template <typename V>
+inline V permute(V v, Int index) {
+#if defined(__AVX512F__)
+    if constexpr (std::is_same_v<V, Float>)
+        return Float(_mm512_maskz_permutexvar_ps(0xffff, __m512i(index), __m512(v)));
+    else
+        return Int(_mm512_maskz_permutexvar_epi32(0xffff, __m512i(index), __m512i(v)));
+#else
+    V out;
+    for (int i = 0; i < kLanes; ++i) out[i] = v[index[i]];
+    return out;
+#endif
+}
+// Lane i holds lane i + s of v, 0 beyond the last (0 <= s < kLanes).
+template <typename V>
+inline V shift_down(V v, int s) {
+    const Int from = lane_index() + s;
+    return select(from < kLanes, permute(v, min(from, splat(kLanes - 1))), V{});
+}
+// The inverse of compress(): the first count(m) lanes of v, in their order, in the lanes
+// set in m; the others 0.
+inline Float expand(Mask m, Float v) {
+#if defined(__AVX512F__)
+    return Float(_mm512_maskz_expand_ps(__mmask16(bits(m)), __m512(v)));
+#else
+    Float out{};
+    for (int i = 0, n = 0; i < kLanes; ++i)
+        if (m[i]) out[i] = v[n++];
+    return out;
+#endif
+}
+// The number of lanes set in m.
+inline int count(Mask m) { return __builtin_popcount(bits(m)); }
+// The lanes of v where m is set, in their order, as the first lanes of the result (the
+// others 0).
+inline Int compress(Mask m, Int v) {
+#if defined(__AVX512F__)
+    return Int(_mm512_maskz_compress_epi32(__mmask16(bits(m)), __m512i(v)));
+#else
+    Int packed{};
+    for (int i = 0, n = 0; i < kLanes; ++i)
+        if (m[i]) packed[n++] = v[i];
+    return packed;
+#endif
+}
+
 // Lane i holds float(base[offset[i]]).
 // The lanes go through memory: the offsets are stored once and the values gathered
 // into an array read back as one vector, which compiles to plain scalar loads where
