@@ -16,6 +16,7 @@
 #include "volvis/render/renderer.h"
 #include "volvis/sample/filters.h"
 #include "volvis/sample/gradient_field.h"
+#include "volvis/transfer/transfer_function_1d.h"
 #include "volvis/util/simd.h"
 #include "volvis/volume/ct_phantom.h"
 
@@ -144,12 +145,7 @@ void BM_Ray(benchmark::State& state, const char* mode, ShadingModel shading) {
     scene.shading.model = shading;
     scene.image.width = scene.image.height = 128;
     scene.view.azimuth = 30.f, scene.view.elevation = 20.f;
-    scene.transfer_function = TransferFunction1D({{0.f, {0, 0, 0, 0}},
-                                                  {50.f, {0.9f, 0.6f, 0.5f, 0.f}},
-                                                  {65.f, {0.9f, 0.6f, 0.5f, 0.02f}},
-                                                  {150.f, {0.95f, 0.85f, 0.75f, 0.05f}},
-                                                  {180.f, {1, 0.95f, 0.85f, 0.6f}},
-                                                  {255.f, {1, 1, 1, 0.9f}}});
+    scene.transfer_function = ct_transfer_function(50.f, 150.f, 255.f);
     scene.iso.value = 150.f;
     RenderOptions options;
     options.threads = 1;

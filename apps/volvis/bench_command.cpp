@@ -22,6 +22,7 @@
 #include "volvis/io/volume_io.h"
 #include "volvis/render/renderer.h"
 #include "volvis/scene/scene_json.h"
+#include "volvis/transfer/transfer_function_1d.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
 #include "volvis/util/thread_pool.h"
@@ -42,20 +43,9 @@ struct BenchVolume {
     std::string name;
     std::function<Volume(const BenchArguments&)> load;
     // Composite transfer function and iso value; empty / unset: the renderer's defaults.
-    std::vector<ControlPoint> transfer_function;
+    TransferFunction1D transfer_function;
     std::optional<float> iso;
 };
-
-// Soft tissue faint, bone bright and nearly opaque, air clear: the usual CT look. `skin`
-// and `bone` are where each starts, in data units.
-std::vector<ControlPoint> ct_transfer_function(float skin, float bone, float top) {
-    return {{0.f, {0.f, 0.f, 0.f, 0.f}},
-            {skin, {0.9f, 0.6f, 0.5f, 0.f}},
-            {skin * 1.3f, {0.9f, 0.6f, 0.5f, 0.02f}},
-            {bone, {0.95f, 0.85f, 0.75f, 0.05f}},
-            {bone * 1.2f, {1.f, 0.95f, 0.85f, 0.6f}},
-            {top, {1.f, 1.f, 1.f, 0.9f}}};
-}
 
 Volume read_builtin(const std::string& spec) { return io::read_volume(spec); }
 
@@ -137,8 +127,7 @@ Scene case_scene(const BenchCase& c, const BenchVolume& v) {
         c.mode == "composite" ? ShadingModel::None : ShadingModel::Phong;
     scene.image.width = scene.image.height = c.size;
     scene.view.elevation = 20.f;
-    if (!v.transfer_function.empty())
-        scene.transfer_function = TransferFunction1D(v.transfer_function);
+    if (!v.transfer_function.empty()) scene.transfer_function = v.transfer_function;
     scene.iso.value = v.iso;
     return scene;
 }

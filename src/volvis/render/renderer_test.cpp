@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "volvis/render/camera.h"
+#include "volvis/transfer/transfer_function_1d.h"
 #include "volvis/volume/ct_phantom.h"
 #include "volvis/volume/phantoms.h"
 
@@ -172,12 +173,7 @@ TEST(Render, QueuedShadingAddsEachSampleToItsOwnPixel) {
     scene.image.width = scene.image.height = 64;
     scene.view.azimuth = 37.f, scene.view.elevation = 21.f;
     // Faint skin over opaque bone: rays take some samples of a packet and not others.
-    scene.transfer_function = TransferFunction1D({{0.f, {0, 0, 0, 0}},
-                                                  {50.f, {0.9f, 0.6f, 0.5f, 0.f}},
-                                                  {65.f, {0.9f, 0.6f, 0.5f, 0.02f}},
-                                                  {150.f, {0.95f, 0.85f, 0.75f, 0.05f}},
-                                                  {180.f, {1, 0.95f, 0.85f, 0.6f}},
-                                                  {255.f, {1, 1, 1, 0.9f}}});
+    scene.transfer_function = ct_transfer_function(50.f, 150.f, 255.f);
     const Image queued = render(data, scene);
     scene.shading.silhouette = {true, 1.f, 0.f, 1.f};
     const Image at_once = render(data, scene);

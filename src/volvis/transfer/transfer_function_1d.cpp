@@ -220,4 +220,13 @@ std::vector<std::string_view> transfer_function_preset_names() {
     return names;
 }
 
+TransferFunction1D ct_transfer_function(float skin, float bone, float top) {
+    return TransferFunction1D({{0.f, {0.f, 0.f, 0.f, 0.f}},
+                               {skin, {0.9f, 0.6f, 0.5f, 0.f}},
+                               {skin * 1.3f, {0.9f, 0.6f, 0.5f, 0.02f}},
+                               {bone, {0.95f, 0.85f, 0.75f, 0.05f}},
+                               {bone * 1.2f, {1.f, 0.95f, 0.85f, 0.6f}},
+                               {top, {1.f, 1.f, 1.f, 0.9f}}});
+}
+
 }  // namespace volvis

@@ -17,7 +17,7 @@ struct ControlPoint {
 };
 
 class TransferFunction1D {
-public:
+  public:
     TransferFunction1D() = default;
     // Points are sorted by value; throws Error if fewer than 2, a value is not finite, a colour
     // component lies outside [0, 1], or two points share a value.
@@ -36,7 +36,7 @@ public:
 
     bool operator==(const TransferFunction1D&) const = default;
 
-private:
+  private:
     std::vector<ControlPoint> points_;
 };
 
@@ -55,5 +55,11 @@ private:
 // Throws Error for an unknown name, listing the known ones.
 TransferFunction1D transfer_function_preset(std::string_view name, ValueRange range);
 std::vector<std::string_view> transfer_function_preset_names();
+
+// The usual CT look at given values (data units): air clear, soft tissue faint from
+// `skin` (transparent there, 0.02 at 1.3 skin), bone bright and nearly opaque from
+// `bone` (0.05 there, 0.6 at 1.2 bone) up to 0.9 at `top`. What the benchmarks and the
+// renderer's tests show the CT-like phantom and the CT head with.
+TransferFunction1D ct_transfer_function(float skin, float bone, float top);
 
 }  // namespace volvis
