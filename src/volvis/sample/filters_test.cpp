@@ -118,9 +118,11 @@ TEST(CubicFilter, DefaultKeysKernelReproducesConstantsButNotLinearFields) {
     Vec3i dims{10, 10, 10};
     Volume constant = sample_grid(dims, [](Vec3f) { return 7.f; });
     CubicFilter<float> flat(constant.data<float>(), dims);  // a = -0.75
+    // To the rounding of 64 weighted taps: up to 1.1e-5 without fused multiply-adds
+    // (a build without -march=native), 1e-5 or less with them.
     for (Vec3f p : random_points({0, 0, 0}, {9, 9, 9}, 200)) {
-        EXPECT_NEAR(flat(p), 7.f, 1e-5f);
-        EXPECT_NEAR(length(flat.gradient(p)), 0.f, 1e-5f);
+        EXPECT_NEAR(flat(p), 7.f, 2e-5f);
+        EXPECT_NEAR(length(flat.gradient(p)), 0.f, 2e-5f);
     }
     Volume ramp = sample_grid(dims, [](Vec3f p) { return p.x; });
     CubicFilter<float> filter(ramp.data<float>(), dims);
