@@ -134,6 +134,51 @@ struct Frame {
     Grid voxels{Vec3i(1, 1, 1)};      // the volume's cells, as the filters find them
 };
 
+// The composited samples of a packet that wait to be shaded. Where shading leaves
+// opacity as it is, a sample's weight in its pixel, (1 - a) alpha, is known before
+// its colour is shaded, so a packet can composite the opacities as it goes and
+// queue the positions, colours and weights of the samples it takes; the queue
+// shades them sixteen at a time, whichever lanes they come from. A packet's own
+// samples leave more than a third of the gradient's lanes idle (CT head: 10.3 of 16
+// lanes per shaded sample on average; 256^3: 12.1).
+struct ShadingQueue {
+    // Sixteen to shade, and up to fifteen more from the sample that filled them.
+    static constexpr int kCapacity = 2 * simd::kLanes;
+    enum Column { kX, kY, kZ, kRed, kGreen, kBlue, kWeight, kLane, kColumns };
+    alignas(64) float column[kColumns][kCapacity];
+    int count = 0;
+
+    // Appends the lanes `take` of the samples at `position`, with their colours and
+    // weights.
+    void push(simd::Mask take, const simd::Vec3& position, const simd::Vec3& color,
+              simd::Float weight) {
+        using namespace simd;
+        const Int values[kColumns] = {
+            std::bit_cast<Int>(position.x), std::bit_cast<Int>(position.y),
+            std::bit_cast<Int>(position.z), std::bit_cast<Int>(color.x),
+            std::bit_cast<Int>(color.y),    std::bit_cast<Int>(color.z),
+            std::bit_cast<Int>(weight),     lane_index()};
+        for (int c = 0; c < kColumns; ++c) {
+            const Int packed = compress(take, values[c]);
+            std::memcpy(&column[c][count], &packed, sizeof packed);
+        }
+        count += simd::count(take);
+    }
+    // The first sixteen entries of a column, and of the lanes' column.
+    simd::Float first(Column c) const {
+        simd::Float v;
+        std::memcpy(&v, column[c], sizeof v);
+        return v;
+    }
+    simd::Int first_lanes() const { return std::bit_cast<simd::Int>(first(kLane)); }
+    // Drops the first n entries (n is sixteen, or all of them).
+    void drop(int n) {
+        count -= n;
+        if (count > 0)
+            for (auto& c : column) std::memcpy(c, c + simd::kLanes, sizeof(simd::Float));
+    }
+};
+
 // The per-mode ray integrators for one reconstruction filter.
 template <typename Filter>
 class Tracer {
@@ -595,7 +640,7 @@ class Tracer {
             depth = select(take & (a == 0.f), s.t, depth);
             a += w;
             if (waits) {
-                queue.push(take, s, {cr, cg, cb}, w);
+                queue.push(take, {s.x, s.y, s.z}, {cr, cg, cb}, w);
                 if (queue.count >= kLanes) shade_queued(queue, kLanes, p, r, g, b);
             } else {
                 r += w * cr, g += w * cg, b += w * cb;
@@ -651,51 +696,6 @@ class Tracer {
         }
     }
 
-    // The composited samples of a packet that wait to be shaded. Where shading leaves
-    // opacity as it is, a sample's weight in its pixel, (1 - a) alpha, is known before
-    // its colour is shaded, so a packet can composite the opacities as it goes and
-    // queue the positions, colours and weights of the samples it takes; the queue
-    // shades them sixteen at a time, whichever lanes they come from. A packet's own
-    // samples leave more than a third of the gradient's lanes idle (CT head: 10.3 of 16
-    // lanes per shaded sample on average; 256^3: 12.1).
-    struct ShadingQueue {
-        // Sixteen to shade, and up to fifteen more from the sample that filled them.
-        static constexpr int kCapacity = 2 * simd::kLanes;
-        enum Column { kX, kY, kZ, kRed, kGreen, kBlue, kWeight, kLane, kColumns };
-        alignas(64) float column[kColumns][kCapacity];
-        int count = 0;
-
-        // Appends the lanes `take` of sample s, with their colours and weights.
-        void push(simd::Mask take, const PacketSample& s, const simd::Vec3& color,
-                  simd::Float weight) {
-            using namespace simd;
-            const Int values[kColumns] = {
-                std::bit_cast<Int>(s.x),     std::bit_cast<Int>(s.y),
-                std::bit_cast<Int>(s.z),     std::bit_cast<Int>(color.x),
-                std::bit_cast<Int>(color.y), std::bit_cast<Int>(color.z),
-                std::bit_cast<Int>(weight),  lane_index()};
-            for (int c = 0; c < kColumns; ++c) {
-                const Int packed = compress(take, values[c]);
-                std::memcpy(&column[c][count], &packed, sizeof packed);
-            }
-            count += simd::count(take);
-        }
-        // The first sixteen entries of a column.
-        template <typename V = simd::Float>
-        V first(Column c) const {
-            V v;
-            std::memcpy(&v, column[c], sizeof v);
-            return v;
-        }
-        // Drops the first n entries (n is sixteen, or all of them).
-        void drop(int n) {
-            count -= n;
-            if (count > 0)
-                for (auto& c : column)
-                    std::memcpy(c, c + simd::kLanes, sizeof(simd::Float));
-        }
-    };
-
     // Shades the first n (at most sixteen) samples of `queue`, adds them to the colours
     // (r, g, b) of their lanes and drops them from it.
     void shade_queued(ShadingQueue& queue, int n, const Packet& p, simd::Float& r,
@@ -707,7 +707,7 @@ class Tracer {
         auto first = [&](Q::Column c) {
             return select(entries, queue.first(c), splat(0.f));
         };
-        const Int lane = select(entries, queue.first<Int>(Q::kLane), splat(0));
+        const Int lane = select(entries, queue.first_lanes(), splat(0));
         simd::Vec3 color{first(Q::kRed), first(Q::kGreen), first(Q::kBlue)};
         shade(f_.scene.shading, color,
               f_.gradients->interpolate(filter_.data(), first(Q::kX), first(Q::kY),
