@@ -717,23 +717,24 @@ class Tracer {
         const Float w = first(Q::kWeight);
         const Float add[3] = {w * color.x, w * color.y, w * color.z};
         Float* sum[3] = {&r, &g, &b};
-        // The entries of one sample lie in rising lanes, so an entry whose lane does not
-        // rise from the one before starts a later sample. Sample by sample, in the order
-        // they were taken, each entry is added to its lane as the packet would have
-        // added it.
-        const Int before = permute(lane, max(lane_index() - 1, splat(0)));
-        unsigned starts = bits(entries & ((lane <= before) | (lane_index() == 0)));
-        while (starts != 0) {
-            const int from = __builtin_ctz(starts);
-            starts &= starts - 1;
-            const int to = starts != 0 ? __builtin_ctz(starts) : n;
-            const Int sample_lanes = shift_down(lane, from);
-            const Mask lanes = mask_of(unsigned(or_lanes(
-                select(lane_index() < to - from, splat(1) << sample_lanes, splat(0)))));
+        // Entries `from` and on, in the lanes `set` (rising, one entry each), added to
+        // their lanes as the packet would have added them.
+        auto add_run = [&](int from, unsigned set) {
+            const Mask lanes = mask_of(set);
             for (int c = 0; c < 3; ++c)
                 *sum[c] = select(lanes, *sum[c] + expand(lanes, shift_down(add[c], from)),
                                  *sum[c]);
+        };
+        // The entries of one sample lie in rising lanes, so an entry whose lane does not
+        // rise from the one before starts a later sample: run by run, in the order they
+        // were taken.
+        int from = 0;
+        unsigned set = 0;
+        for (int i = 0; i < n; ++i) {
+            if (i > from && lane[i] <= lane[i - 1]) add_run(from, set), from = i, set = 0;
+            set |= 1u << lane[i];
         }
+        add_run(from, set);
         queue.drop(n);
     }
 

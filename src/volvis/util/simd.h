@@ -97,16 +97,18 @@ inline Float ceil(Float v) {
 inline float ceil(float v) { return std::ceil(v); }
 
 // Reductions across lanes, in the hot loop of every packet.
-inline bool any(Mask m) {
+// The lanes set in m as the bits of an integer, lane i as bit i.
+inline unsigned bits(Mask m) {
 #if defined(__AVX512F__)
     __m512i v = __m512i(m);
-    return _mm512_test_epi32_mask(v, v) != 0;
+    return _mm512_test_epi32_mask(v, v);
 #else
-    for (int i = 0; i < kLanes; ++i)
-        if (m[i]) return true;
-    return false;
+    unsigned b = 0;
+    for (int i = 0; i < kLanes; ++i) b |= unsigned(m[i] != 0) << i;
+    return b;
 #endif
 }
+inline bool any(Mask m) { return bits(m) != 0; }
 // Lane i of the result holds lane i ^ D of v.
 template <int D>
 inline Float swap_lanes(Float v) {
@@ -126,29 +128,12 @@ inline float min_lane(Float v) {
     return v[0];
 }
 inline bool none(Mask m) { return !any(m); }
+inline bool all(Mask m) { return bits(m) == (1u << kLanes) - 1; }
 
 // Moving lanes: for work queued from some lanes of several packets or samples.
-// The lanes set in m as the bits of an integer, lane i as bit i.
-inline unsigned bits(Mask m) {
-#if defined(__AVX512F__)
-    __m512i v = __m512i(m);
-    return _mm512_test_epi32_mask(v, v);
-#else
-    unsigned b = 0;
-    for (int i = 0; i < kLanes; ++i) b |= unsigned(m[i] != 0) << i;
-    return b;
-#endif
-}
-inline bool all(Mask m) { return bits(m) == (1u << kLanes) - 1; }
 // The mask with lane i set where bit i of b is.
 inline Mask mask_of(unsigned b) {
     return ((splat(std::int32_t(b)) >> lane_index()) & 1) != 0;
-}
-// The bitwise or of all lanes.
-inline std::int32_t or_lanes(Int v) {
-    std::int32_t result = 0;
-    for (int i = 0; i < kLanes; ++i) result |= v[i];
-    return result;
 }
 // Lane i holds lane index[i] of v (0 <= index[i] < kLanes).
 template <typename V>

@@ -73,13 +73,5 @@ TEST(SimdLanes, PermuteAndShiftDownMoveLanes) {
     }
 }
 
-TEST(SimdLanes, OrOfAllLanes) {
-    EXPECT_EQ(or_lanes(splat(0)), 0);
-    EXPECT_EQ(or_lanes(splat(1) << lane_index()), 0xffff);
-    Int one{};
-    one[11] = 0x40;
-    EXPECT_EQ(or_lanes(one), 0x40);
-}
-
 }  // namespace
 }  // namespace volvis::simd
