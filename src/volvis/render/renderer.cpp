@@ -219,7 +219,8 @@ class Tracer {
         simd::Mask hit{};  // lanes whose ray met the volume
     };
 
-    // Traces the pixels [x0, x1) x [y0, y1), at most 4 x 4 of them, into `image`: as one
+    // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x kBlockY of them, into
+    // `image`: as one
     // packet of rays in lock-step where the mode has a packet integrator for this filter,
     // else ray by ray. A packet counts the samples it evaluates in its open lanes,
     // also those that a single ray would step over because another lane's brick kept
@@ -227,7 +228,7 @@ class Tracer {
     // it left for the next one (a tile's blocks go row by row, left to right).
     void trace_block(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
                      RowNeighbour& left) const {
-        static_assert(simd::kLanes == kBlock * kBlock);
+        static_assert(simd::kLanes == kBlockX * kBlockY);
         Pixel pixels[simd::kLanes];
         const bool packets = uses_packets();
         if constexpr (kPacketFilter) {
@@ -245,14 +246,17 @@ class Tracer {
         }
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
-                int lane = (y - y0) * kBlock + (x - x0);
+                int lane = (y - y0) * kBlockX + (x - x0);
                 if (!packets) pixels[lane] = trace(x, y, stats);
                 image.at(x, y) = pixels[lane].color;
                 if (image.has_depth()) image.depth(x, y) = pixels[lane].depth;
             }
     }
 
-    static constexpr int kBlock = 4;  // a packet's pixels along x and y
+    // A packet's pixels along x and y: 4 x 4 with sixteen lanes, 4 x 2 with eight.
+    static constexpr int kBlockX = 4, kBlockY = simd::kLanes / kBlockX;
+    // The lane of the last pixel in the row of `lane`.
+    static constexpr int last_in_row(int lane) { return lane | (kBlockX - 1); }
 
   private:
     // A ray clipped to the box, in index space, parametrised by world distance t.
@@ -320,8 +324,8 @@ class Tracer {
 
     Packet packet(int x0, int y0, int x1, int y1, RenderStats& stats) const {
         using namespace simd;
-        const Int px = x0 + (lane_index() & (kBlock - 1)),
-                  py = y0 + lane_index() / kBlock;
+        const Int px = x0 + (lane_index() & (kBlockX - 1)),
+                  py = y0 + lane_index() / kBlockX;
         volvis::Vec3<Float> origin, direction;
         f_.camera.ray(to_float(px), to_float(py), origin, direction);
         Float to_eye_x = -direction.x, to_eye_y = -direction.y, to_eye_z = -direction.z;
@@ -424,8 +428,8 @@ class Tracer {
     }
 
     // Asks the caches for the voxels of sample k of a packet, some samples before it is
-    // taken: in lanes 0, 5, 10 and 15, one lane per row and column of the packet, the
-    // rows along x of the cell's four corners, and with kGradientRows also the other
+    // taken: in the lanes on the packet's diagonal (0, 5, 10 and 15 of 4 x 4 lanes; 0
+    // and 5 of 4 x 2), one lane per row, the rows along x of the cell's four corners, and with kGradientRows also the other
     // eight rows that the voxel gradient reads (GradientField::interpolate(voxels, ...)
     // reads the rows y - 1 .. y + 2 by z - 1 .. z + 2 but the four outer corners). A
     // packet's lanes cross new rows of voxels every sample or two, each a new cache
@@ -446,7 +450,7 @@ class Tracer {
         // addresses are hints, never read, so they are formed as integers.
         const auto voxels = reinterpret_cast<std::uintptr_t>(filter_.data());
         constexpr std::ptrdiff_t kSize = sizeof(*filter_.data());
-        for (int lane = 0; lane < kLanes; lane += kBlock + 1) {
+        for (int lane = 0; lane < kLanes; lane += kBlockX + 1) {
             const std::uintptr_t cell = voxels + std::uintptr_t(offset[lane] * kSize);
             auto row = [cell](std::ptrdiff_t along) {
                 __builtin_prefetch(
@@ -521,11 +525,7 @@ class Tracer {
         Float k = to_float(p.n / 2);
         if (left.x1 == x0 && left.y0 == y0) {
             // Lane i takes the last column of the row of i in the packet to its left.
-            static_assert(kBlock == 4);
-            auto beside = [](auto v) {
-                return shuffle<3, 3, 3, 3, 7, 7, 7, 7, 11, 11, 11, 11, 15, 15, 15, 15>(v,
-                                                                                       v);
-            };
+            auto beside = [](auto v) { return shuffle_by<last_in_row>(v, v); };
             Float t = beside(left.t_best);
             Mask known = beside(left.hit);
             Float near = min(
@@ -1207,11 +1207,12 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
             int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
             int x1 = std::min(x0 + kTileSize, image.width());
             int y1 = std::min(y0 + kTileSize, image.height());
-            constexpr int kBlock = Tracer<Filter>::kBlock;
-            for (int y = y0; y < y1; y += kBlock)
-                for (int x = x0; x < x1; x += kBlock)
-                    tracer.trace_block(x, y, std::min(x + kBlock, x1),
-                                       std::min(y + kBlock, y1), image, stats, left);
+            constexpr int kBlockX = Tracer<Filter>::kBlockX,
+                          kBlockY = Tracer<Filter>::kBlockY;
+            for (int y = y0; y < y1; y += kBlockY)
+                for (int x = x0; x < x1; x += kBlockX)
+                    tracer.trace_block(x, y, std::min(x + kBlockX, x1),
+                                       std::min(y + kBlockY, y1), image, stats, left);
         }
         per_thread[std::size_t(thread)] = stats;
     });

@@ -102,7 +102,7 @@ TYPED_TEST(VoxelGradients, AreTheFieldsInterpolatedGradients) {
     volume.update_range();
     GradientField field(volume);
     int central = 0;
-    for (int packet = 0; packet < 32; ++packet) {
+    for (int packet = 0; packet < 512 / simd::kLanes; ++packet) {
         simd::Float x, y, z;
         simd::Mask active;
         for (int i = 0; i < simd::kLanes; ++i) {

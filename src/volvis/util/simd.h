@@ -1,6 +1,8 @@
-// Sixteen-lane vectors for tracing packets of rays in lock-step, in the compilers' generic
-// vector extensions (GCC and Clang): one AVX-512 register where the CPU has it, two or
-// four narrower ones where it does not, with the same code and results.
+// Vectors for tracing packets of rays in lock-step, in the compilers' generic vector
+// extensions (GCC and Clang), as wide as one of the CPU's registers: sixteen lanes with
+// AVX-512, eight with AVX, four otherwise. A vector wider than the registers would live
+// in memory (GCC has no register for it and keeps it on the stack between operations),
+// which made AVX2 frames five to ten times slower than one register's width of lanes.
 //
 // Lanes are loaded one by one from scalar addresses (load_lanes) rather than with a
 // hardware gather: on the CPUs VolVis is tuned for a 16-lane gather retires about one
@@ -12,6 +14,7 @@
 #include <cstring>
 #include <iterator>
 #include <type_traits>
+#include <utility>
 
 #if defined(__SSE4_1__) || defined(__AVX__)
 #include <immintrin.h>
@@ -19,7 +22,13 @@
 
 namespace volvis::simd {
 
+#if defined(__AVX512F__)
 constexpr int kLanes = 16;
+#elif defined(__AVX__)
+constexpr int kLanes = 8;
+#else
+constexpr int kLanes = 4;
+#endif
 
 typedef float Float __attribute__((vector_size(kLanes * sizeof(float))));
 typedef std::int32_t Int __attribute__((vector_size(kLanes * sizeof(std::int32_t))));
@@ -30,7 +39,8 @@ inline Float splat(float v) { return Float{} + v; }
 inline Int splat(std::int32_t v) { return Int{} + v; }
 // 0, 1, ..., kLanes - 1.
 inline Int lane_index() {
-    return Int{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+    return []<int... I>(std::integer_sequence<int, I...>) { return Int{I...}; }
+    (std::make_integer_sequence<int, kLanes>{});
 }
 
 inline Float min(Float a, Float b) { return a < b ? a : b; }
@@ -49,7 +59,7 @@ inline float abs(float v) { return std::abs(v); }
 inline float sqrt(float v) { return std::sqrt(v); }
 inline float pow(float base, float exponent) { return std::pow(base, exponent); }
 
-// Sixteen 3D vectors, one per lane.
+// kLanes 3D vectors, one per lane.
 struct Vec3 {
     Float x, y, z;
 };
@@ -60,11 +70,12 @@ inline Float dot(const Vec3& a, const Vec3& b) {
 inline Float abs(Float v) { return select(v < 0.f, -v, v); }
 inline Float sqrt(Float v) {
 #if defined(__AVX__)
-    // In halves: GCC 12's AVX-512 square root intrinsic warns of its own undefined operand.
-    __m256 half[2];
-    std::memcpy(half, &v, sizeof v);
-    half[0] = _mm256_sqrt_ps(half[0]), half[1] = _mm256_sqrt_ps(half[1]);
-    std::memcpy(&v, half, sizeof v);
+    // In 256-bit parts: GCC 12's AVX-512 square root intrinsic warns of its own undefined
+    // operand.
+    __m256 part[sizeof v / sizeof(__m256)];
+    std::memcpy(part, &v, sizeof v);
+    for (__m256& x : part) x = _mm256_sqrt_ps(x);
+    std::memcpy(&v, part, sizeof v);
 #else
     for (int i = 0; i < kLanes; ++i) v[i] = std::sqrt(v[i]);
 #endif
@@ -96,12 +107,33 @@ inline Float ceil(Float v) {
 }
 inline float ceil(float v) { return std::ceil(v); }
 
+// The lanes of a and b, numbered 0 to 2 kLanes - 1, picked by the indices I.
+template <int... I, typename V>
+inline V shuffle(V a, V b) {
+    static_assert(sizeof...(I) == kLanes);
+#if defined(__clang__)
+    return __builtin_shufflevector(a, b, I...);
+#else
+    return __builtin_shuffle(a, b, Int{I...});
+#endif
+}
+// Lane i of the result holds lane Index(i) of a and b, numbered as in shuffle().
+template <int (*Index)(int), typename V>
+inline V shuffle_by(V a, V b) {
+    return [&]<int... I>(std::integer_sequence<int, I...>) {
+        return shuffle<Index(I)...>(a, b);
+    }
+    (std::make_integer_sequence<int, kLanes>{});
+}
+
 // Reductions across lanes, in the hot loop of every packet.
 // The lanes set in m as the bits of an integer, lane i as bit i.
 inline unsigned bits(Mask m) {
 #if defined(__AVX512F__)
     __m512i v = __m512i(m);
     return _mm512_test_epi32_mask(v, v);
+#elif defined(__AVX__)
+    return unsigned(_mm256_movemask_ps(__m256(m)));
 #else
     unsigned b = 0;
     for (int i = 0; i < kLanes; ++i) b |= unsigned(m[i] != 0) << i;
@@ -111,18 +143,16 @@ inline unsigned bits(Mask m) {
 inline bool any(Mask m) { return bits(m) != 0; }
 // Lane i of the result holds lane i ^ D of v.
 template <int D>
+constexpr int xor_lane(int i) {
+    return i ^ D;
+}
+template <int D>
 inline Float swap_lanes(Float v) {
-#if defined(__clang__)
-    return __builtin_shufflevector(v, v, 0 ^ D, 1 ^ D, 2 ^ D, 3 ^ D, 4 ^ D, 5 ^ D, 6 ^ D,
-                                   7 ^ D, 8 ^ D, 9 ^ D, 10 ^ D, 11 ^ D, 12 ^ D, 13 ^ D,
-                                   14 ^ D, 15 ^ D);
-#else
-    return __builtin_shuffle(v, lane_index() ^ D);
-#endif
+    return shuffle_by<xor_lane<D>>(v, v);
 }
 inline float min_lane(Float v) {
-    v = min(v, swap_lanes<8>(v));
-    v = min(v, swap_lanes<4>(v));
+    if constexpr (kLanes > 8) v = min(v, swap_lanes<8>(v));
+    if constexpr (kLanes > 4) v = min(v, swap_lanes<4>(v));
     v = min(v, swap_lanes<2>(v));
     v = min(v, swap_lanes<1>(v));
     return v[0];
@@ -143,6 +173,11 @@ inline V permute(V v, Int index) {
         return Float(_mm512_maskz_permutexvar_ps(0xffff, __m512i(index), __m512(v)));
     else
         return Int(_mm512_maskz_permutexvar_epi32(0xffff, __m512i(index), __m512i(v)));
+#elif defined(__AVX2__)
+    if constexpr (std::is_same_v<V, Float>)
+        return Float(_mm256_permutevar8x32_ps(__m256(v), __m256i(index)));
+    else
+        return Int(_mm256_permutevar8x32_epi32(__m256i(v), __m256i(index)));
 #else
     V out;
     for (int i = 0; i < kLanes; ++i) out[i] = v[index[i]];
@@ -218,8 +253,8 @@ inline Float voxel_in_words(Int v, int index) {
 }
 
 // Lane i of out[] holds the Word (16, 32 or 64 bits) at base + at[i], zero-extended to
-// 32 bits for 16-bit words; 64-bit words fill out[0] (lanes 0-7) and out[1] (lanes 8-15),
-// two 32-bit halves per lane. With AVX-512, 16- and 32-bit loads are inserted into the
+// 32 bits for 16-bit words; 64-bit words fill out[0] (the first half of the lanes) and
+// out[1] (the second), two 32-bit halves per lane. With AVX, 16- and 32-bit loads are inserted into the
 // vectors in registers: a vector read back from sixteen scalar stores waits for them to
 // retire (the stores cannot be forwarded to it), which cost the packet tri-linear filter
 // a third of its speed.
@@ -233,7 +268,7 @@ template <typename Word, typename T>
         std::memcpy(&w, base + at[i], sizeof w);
         return w;
     };
-#if defined(__AVX512F__)
+#if defined(__AVX__)
     if constexpr (sizeof(Word) <= 4) {
         constexpr int kPerQuarter = 16 / sizeof(Word);  // words in 128 bits
         __m128i quarters[sizeof(Word) * kLanes / 16];
@@ -258,21 +293,28 @@ template <typename Word, typename T>
             quarters[q] = x;
         }
         if constexpr (sizeof(Word) == 2) {
-            typedef std::uint16_t Words __attribute__((vector_size(32)));
-            out[0] = __builtin_convertvector(
-                Words(_mm256_set_m128i(quarters[1], quarters[0])), Int);
-        } else {
+            typedef std::uint16_t Words __attribute__((vector_size(kLanes * 2)));
+            if constexpr (kLanes == 16)
+                out[0] = __builtin_convertvector(
+                    Words(_mm256_set_m128i(quarters[1], quarters[0])), Int);
+            else
+                out[0] = __builtin_convertvector(Words(quarters[0]), Int);
+        } else if constexpr (kLanes == 16) {
+#if defined(__AVX512F__)
             __m512i w = _mm512_castsi128_si512(quarters[0]);
             w = _mm512_inserti32x4(w, quarters[1], 1);
             w = _mm512_inserti32x4(w, quarters[2], 2);
             w = _mm512_inserti32x4(w, quarters[3], 3);
             out[0] = Int(w);
+#endif
+        } else {
+            out[0] = Int(_mm256_set_m128i(quarters[1], quarters[0]));
         }
         return;
     }
 #endif
-    // Through memory (without AVX-512, and for 64-bit words, where inserting them was
-    // slower: 8% in the 16-bit tri-cubic filter).
+    // Through memory (without AVX, and for 64-bit words, where inserting them was
+    // slower: 8% in the 16-bit tri-cubic filter with AVX-512).
     using Stored = std::conditional_t<sizeof(Word) == 2, std::int32_t, Word>;
     alignas(sizeof(Int)) Stored words[kLanes];
     for (int i = 0; i < kLanes; ++i) words[i] = Stored(word(i));
@@ -298,39 +340,32 @@ inline void load_lane_pairs(const T* base, Int offset, Float& first, Float& seco
 // Four floats: one row of a tri-cubic footprint, one gradient, one table entry.
 typedef float Float4 __attribute__((vector_size(4 * sizeof(float))));
 
-// The lanes of a and b, numbered 0 to 2 kLanes - 1, picked by the indices I.
-template <int... I, typename V>
-inline V shuffle(V a, V b) {
-    static_assert(sizeof...(I) == kLanes);
-#if defined(__clang__)
-    return __builtin_shufflevector(a, b, I...);
-#else
-    return __builtin_shuffle(a, b, Int{I...});
-#endif
-}
+// Lanes picked by transpose_rows(), numbered as in shuffle().
+namespace transpose {
+constexpr int kHalf = kLanes / 2;
+// The first two floats (x, y) of the kHalf rows of four in a and b, then the last two.
+constexpr int xy(int i) { return 4 * (i % kHalf) + i / kHalf; }
+constexpr int zw(int i) { return xy(i) + 2; }
+// The first halves of a and b, and their second halves.
+constexpr int low_halves(int i) { return i < kHalf ? i : kLanes + i - kHalf; }
+constexpr int high_halves(int i) { return low_halves(i) + kHalf; }
+}  // namespace transpose
 
-// Sixteen rows of four floats, rows[i] the four values of lane i, as four vectors: lane i
-// of column[c] holds rows[i][c]. `quads` holds the rows in lane order, four per vector.
+// kLanes rows of four floats, rows[i] the four values of lane i, as four vectors: lane i
+// of column[c] holds rows[i][c]. `quads` holds the rows in lane order, kLanes / 4 per
+// vector.
 inline void transpose_rows(const Float quads[4], Float column[4]) {
-    // First the two columns of a half of the lanes (x0..x7 y0..y7, and z, w), then the
-    // halves joined.
-    auto pick_even = [](Float a, Float b) {
-        return shuffle<0, 4, 8, 12, 16, 20, 24, 28, 1, 5, 9, 13, 17, 21, 25, 29>(a, b);
-    };
-    auto pick_odd = [](Float a, Float b) {
-        return shuffle<2, 6, 10, 14, 18, 22, 26, 30, 3, 7, 11, 15, 19, 23, 27, 31>(a, b);
-    };
-    Float xy_lo = pick_even(quads[0], quads[1]), zw_lo = pick_odd(quads[0], quads[1]);
-    Float xy_hi = pick_even(quads[2], quads[3]), zw_hi = pick_odd(quads[2], quads[3]);
-    auto low_halves = [](Float a, Float b) {
-        return shuffle<0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23>(a, b);
-    };
-    auto high_halves = [](Float a, Float b) {
-        return shuffle<8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31>(a,
-                                                                                     b);
-    };
-    column[0] = low_halves(xy_lo, xy_hi), column[1] = high_halves(xy_lo, xy_hi);
-    column[2] = low_halves(zw_lo, zw_hi), column[3] = high_halves(zw_lo, zw_hi);
+    using namespace transpose;
+    // First the two columns of a half of the lanes (x0..x7 y0..y7, and z, w with sixteen
+    // lanes), then the halves joined.
+    Float xy_lo = shuffle_by<xy>(quads[0], quads[1]),
+          zw_lo = shuffle_by<zw>(quads[0], quads[1]);
+    Float xy_hi = shuffle_by<xy>(quads[2], quads[3]),
+          zw_hi = shuffle_by<zw>(quads[2], quads[3]);
+    column[0] = shuffle_by<low_halves>(xy_lo, xy_hi);
+    column[1] = shuffle_by<high_halves>(xy_lo, xy_hi);
+    column[2] = shuffle_by<low_halves>(zw_lo, zw_hi);
+    column[3] = shuffle_by<high_halves>(zw_lo, zw_hi);
 }
 
 // Lane i of column[c] holds base[offset[i] + c]: four neighbouring floats (a table
@@ -349,6 +384,11 @@ inline void load_lane_quads(const float* base, Int offset, Float column[4]) {
         v = _mm512_insertf32x4(v, _mm_loadu_ps(base + at[4 * q + 3]), 3);
         quads[q] = Float(v);
     }
+#elif defined(__AVX__)
+    for (int q = 0; q < 4; ++q) {
+        __m256 v = _mm256_castps128_ps256(_mm_loadu_ps(base + at[2 * q]));
+        quads[q] = Float(_mm256_insertf128_ps(v, _mm_loadu_ps(base + at[2 * q + 1]), 1));
+    }
 #else
     for (int i = 0; i < kLanes; ++i)
         std::memcpy(reinterpret_cast<float*>(quads) + 4 * i, base + at[i],
@@ -356,6 +396,9 @@ inline void load_lane_quads(const float* base, Int offset, Float column[4]) {
 #endif
     transpose_rows(quads, column);
 }
+
+constexpr int even_lane(int i) { return 2 * i; }
+constexpr int odd_lane(int i) { return 2 * i + 1; }
 
 // Lane i of column[c] holds float(base[offset[i] + c]) for c < 4: four neighbouring
 // voxels per lane, with one load per lane where they fit 8 bytes (8- and 16-bit voxels).
@@ -376,10 +419,8 @@ inline void load_lane_quads(const T* base, Int offset, Float column[4]) {
             for (int c = 0; c < 4; ++c) column[c] = voxel_in_words<T>(v[0], c);
         } else {
             // The lanes' first and second words, each holding two voxels.
-            Int low = shuffle<0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30>(
-                v[0], v[1]);
-            Int high = shuffle<1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31>(
-                v[0], v[1]);
+            Int low = shuffle_by<even_lane>(v[0], v[1]);
+            Int high = shuffle_by<odd_lane>(v[0], v[1]);
             column[0] = voxel_in_words<T>(low, 0), column[1] = voxel_in_words<T>(low, 1);
             column[2] = voxel_in_words<T>(high, 0),
             column[3] = voxel_in_words<T>(high, 1);

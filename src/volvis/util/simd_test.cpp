@@ -7,9 +7,16 @@
 namespace volvis::simd {
 namespace {
 
-// Masks whose lanes follow the bits of these words.
-const unsigned kMaskBits[] = {0u,      1u,      0x8000u, 0xffffu,
-                              0x5a5au, 0x0ff0u, 0x8421u, 0x7ffeu};
+constexpr unsigned kAllLanes = (1u << kLanes) - 1;
+// Masks whose lanes follow the bits of these words (those of the lanes there are).
+const unsigned kMaskBits[] = {0u,
+                              1u,
+                              1u << (kLanes - 1),
+                              kAllLanes,
+                              0x5a5au & kAllLanes,
+                              0x0ff0u & kAllLanes,
+                              0x8421u & kAllLanes,
+                              0x7ffeu & kAllLanes};
 
 Mask lanes_of(unsigned b) {
     Mask m{};
@@ -23,7 +30,7 @@ TEST(SimdLanes, BitsAndMasksAreOneAnother) {
         EXPECT_EQ(bits(m), b);
         EXPECT_EQ(bits(mask_of(b)), b);
         EXPECT_EQ(count(m), __builtin_popcount(b));
-        EXPECT_EQ(all(m), b == 0xffffu);
+        EXPECT_EQ(all(m), b == kAllLanes);
     }
 }
 
