@@ -114,28 +114,33 @@ TEST(Camera, PacketRaysAndTheirBoxIntervalsAreTheSingleOnes) {
             view.elevation = azimuth == 33.f ? 21.f : 0.f;
             const Vec3f extent{63, 47, 31};
             Camera camera(view, extent, 37, 29);
-            simd::Float x, y;
-            for (int i = 0; i < simd::kLanes; ++i)
-                x[i] = float(i % 4) * 11.f - 0.5f, y[i] = float(i / 4) * 9.f + 0.25f;
-            Vec3<simd::Float> origin, direction;
-            camera.ray(x, y, origin, direction);
-            simd::Float t_enter, t_exit;
-            simd::Mask meets =
-                intersect_box(origin, direction, {0, 0, 0}, extent, t_enter, t_exit);
+            // A grid of 4 x 4 pixels, as many packets as that takes.
             int met = 0;
-            for (int i = 0; i < simd::kLanes; ++i) {
-                Ray r = camera.ray(x[i], y[i]);
-                expect_near(r.origin, {origin.x[i], origin.y[i], origin.z[i]}, 1e-4f);
-                expect_near(r.direction, {direction.x[i], direction.y[i], direction.z[i]},
-                            1e-6f);
-                float t0, t1;
-                bool single =
-                    intersect_box(r.origin, r.direction, {0, 0, 0}, extent, t0, t1);
-                ASSERT_EQ(single, meets[i] != 0) << i;
-                if (!single) continue;
-                ++met;
-                EXPECT_NEAR(t0, t_enter[i], 1e-4f);
-                EXPECT_NEAR(t1, t_exit[i], 1e-4f);
+            for (int first = 0; first < 16; first += simd::kLanes) {
+                simd::Float x, y;
+                for (int i = 0; i < simd::kLanes; ++i) {
+                    const int n = first + i;
+                    x[i] = float(n % 4) * 11.f - 0.5f, y[i] = float(n / 4) * 9.f + 0.25f;
+                }
+                Vec3<simd::Float> origin, direction;
+                camera.ray(x, y, origin, direction);
+                simd::Float t_enter, t_exit;
+                simd::Mask meets =
+                    intersect_box(origin, direction, {0, 0, 0}, extent, t_enter, t_exit);
+                for (int i = 0; i < simd::kLanes; ++i) {
+                    Ray r = camera.ray(x[i], y[i]);
+                    expect_near(r.origin, {origin.x[i], origin.y[i], origin.z[i]}, 1e-4f);
+                    expect_near(r.direction,
+                                {direction.x[i], direction.y[i], direction.z[i]}, 1e-6f);
+                    float t0, t1;
+                    bool single =
+                        intersect_box(r.origin, r.direction, {0, 0, 0}, extent, t0, t1);
+                    ASSERT_EQ(single, meets[i] != 0) << i;
+                    if (!single) continue;
+                    ++met;
+                    EXPECT_NEAR(t0, t_enter[i], 1e-4f);
+                    EXPECT_NEAR(t1, t_exit[i], 1e-4f);
+                }
             }
             EXPECT_GT(met, 0);
         }
