@@ -1,6 +1,7 @@
 #include "volvis/render/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -428,13 +429,13 @@ class Tracer {
     }
 
     // Asks the caches for the voxels of sample k of a packet, some samples before it is
-    // taken: in the lanes on the packet's diagonal (0, 5, 10 and 15 of 4 x 4 lanes; 0
-    // and 5 of 4 x 2), one lane per row, the rows along x of the cell's four corners, and with kGradientRows also the other
+    // taken: in the lanes kPrefetchLanes, spread over the packet's rows and columns, the
+    // rows along x of the cell's four corners, and with kGradientRows also the other
     // eight rows that the voxel gradient reads (GradientField::interpolate(voxels, ...)
     // reads the rows y - 1 .. y + 2 by z - 1 .. z + 2 but the four outer corners). A
     // packet's lanes cross new rows of voxels every sample or two, each a new cache
     // line that no other packet has read for a while, and the filter waits for them.
-    // The rows of the other lanes lie mostly between those of these four, or are those
+    // The rows of the other lanes lie mostly between those of these, or are those
     // of the samples before and after.
     template <bool kGradientRows = false>
     [[gnu::always_inline]] void prefetch(const Packet& p, int k) const {
@@ -450,7 +451,7 @@ class Tracer {
         // addresses are hints, never read, so they are formed as integers.
         const auto voxels = reinterpret_cast<std::uintptr_t>(filter_.data());
         constexpr std::ptrdiff_t kSize = sizeof(*filter_.data());
-        for (int lane = 0; lane < kLanes; lane += kBlockX + 1) {
+        for (int lane : kPrefetchLanes) {
             const std::uintptr_t cell = voxels + std::uintptr_t(offset[lane] * kSize);
             auto row = [cell](std::ptrdiff_t along) {
                 __builtin_prefetch(
@@ -463,8 +464,17 @@ class Tracer {
             }
         }
     }
-    // Samples ahead: 4 was slower, 12, 16 and 24 no faster (MIP frames of both volumes).
-    static constexpr int kPrefetchAhead = 8;
+    // The lanes whose rows prefetch() asks for: the diagonal of 4 x 4 lanes; the corners
+    // of 4 x 2, which were 1.01-1.11x as fast as its diagonal (0 and 5) in the comparison
+    // views; all of 4 x 1.
+    static constexpr std::array<int, 4> kPrefetchLanes =
+        simd::kLanes == 16  ? std::array{0, 5, 10, 15}
+        : simd::kLanes == 8 ? std::array{0, 3, 4, 7}
+                            : std::array{0, 1, 2, 3};
+    // Samples ahead. Sixteen lanes: 4 was slower, 12, 16 and 24 no faster (MIP frames of
+    // both volumes). Eight lanes, whose samples take half as long: 12 was 0.98-1.08x as
+    // fast as 8, 16 0.91-1.01x as 12.
+    static constexpr int kPrefetchAhead = simd::kLanes == 16 ? 8 : 12;
 
     // The code of each lane's cell of sample s in `codes`, Bits bits per cell
     // (BrickClassification::cells, for bricks of 4^3 cells).

@@ -9,6 +9,7 @@
 // element per cycle, slower than inserting scalar loads.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -190,16 +191,35 @@ inline V shift_down(V v, int s) {
     const Int from = lane_index() + s;
     return select(from < kLanes, permute(v, min(from, splat(kLanes - 1))), V{});
 }
+#if !defined(__AVX512F__)
+// Lane permutations for compress() and expand() without AVX-512's instructions, for
+// each mask of kLanes (at most eight) lanes, lane i in bits 4i to 4i + 3: the lanes set
+// in the mask in their order (compress), and each set lane's rank among them (expand).
+namespace lane_tables {
+constexpr std::array<std::uint32_t, 1u << kLanes> make(bool ranks) {
+    static_assert(kLanes <= 8);
+    std::array<std::uint32_t, 1u << kLanes> table{};
+    for (unsigned m = 0; m < table.size(); ++m)
+        for (unsigned i = 0, n = 0; i < unsigned(kLanes); ++i)
+            if (m >> i & 1u) table[m] |= (ranks ? n : i) << 4 * (ranks ? i : n), ++n;
+    return table;
+}
+inline constexpr auto kSetLanes = make(false), kRanks = make(true);
+// The permutation index of each lane, out of its four bits of w.
+inline Int lanes(std::uint32_t w) {
+    return (splat(std::int32_t(w)) >> (lane_index() * 4)) & 15;
+}
+}  // namespace lane_tables
+#endif
+
 // The inverse of compress(): the first count(m) lanes of v, in their order, in the lanes
 // set in m; the others 0.
 inline Float expand(Mask m, Float v) {
 #if defined(__AVX512F__)
     return Float(_mm512_maskz_expand_ps(__mmask16(bits(m)), __m512(v)));
 #else
-    Float out{};
-    for (int i = 0, n = 0; i < kLanes; ++i)
-        if (m[i]) out[i] = v[n++];
-    return out;
+    return select(m, permute(v, lane_tables::lanes(lane_tables::kRanks[bits(m)])),
+                  splat(0.f));
 #endif
 }
 // The number of lanes set in m.
@@ -210,10 +230,9 @@ inline Int compress(Mask m, Int v) {
 #if defined(__AVX512F__)
     return Int(_mm512_maskz_compress_epi32(__mmask16(bits(m)), __m512i(v)));
 #else
-    Int packed{};
-    for (int i = 0, n = 0; i < kLanes; ++i)
-        if (m[i]) packed[n++] = v[i];
-    return packed;
+    const unsigned b = bits(m);
+    return select(lane_index() < __builtin_popcount(b),
+                  permute(v, lane_tables::lanes(lane_tables::kSetLanes[b])), splat(0));
 #endif
 }
 
