@@ -1,5 +1,5 @@
 // Google Benchmark kernels of the renderer: sampling per filter and voxel type (one
-// position at a time and in packets of sixteen), gradients, transfer-function lookup,
+// position at a time and in the renderer's packets), gradients, transfer-function lookup,
 // whole rays per mode, and the peak of pure coherent tri-linear sampling that the
 // renderer's samples/s are compared against (docs/performance.md).
 //
@@ -80,8 +80,8 @@ BENCHMARK(BM_Sample<CubicFilter, std::uint8_t>);
 BENCHMARK(BM_Sample<CubicFilter, std::uint16_t>);
 BENCHMARK(BM_Sample<CubicFilter, float>);
 
-// The packet filters the renderer uses: sixteen coherent rays (4 x 4 neighbours) in
-// lock-step, as a packet of pixels marches.
+// The packet filters the renderer uses: kLanes coherent rays (4 x 4 neighbours with
+// sixteen lanes, 4 x 2 with eight) in lock-step, as a packet of pixels marches.
 template <template <typename> class Filter, typename T>
 void BM_SamplePacket(benchmark::State& state) {
     const Volume& v = volume_of_type<T>();
@@ -92,7 +92,8 @@ void BM_SamplePacket(benchmark::State& state) {
     for (auto _ : state) {
         simd::Int lane = simd::lane_index();
         simd::Float x = simd::to_float(lane % 4 + 8 + 4 * (packet % 16)),
-                    y = simd::to_float(lane / 4 + 8 + 4 * ((packet / 16) % 16)),
+                    y = simd::to_float(lane / 4 + 8 +
+                                       simd::kLanes / 4 * ((packet / 16) % 16)),
                     z = simd::splat(4.f);
         ++packet;
         for (int k = 0; k < samples_per_ray; ++k) {
@@ -210,7 +211,7 @@ BENCHMARK(BM_Edit)
 
 // The peak: 16 parallel rays stepped together, tri-linear on uint8 with no clamping, no
 // transfer function and no early exit; the loop over lanes is what the compiler turns
-// into AVX-512 with one scalar load per tap and lane. Nothing a renderer does per sample
+// into the CPU's widest vectors with one scalar load per tap and lane. Nothing a renderer does per sample
 // is cheaper than this.
 void BM_PeakCoherentTrilinear(benchmark::State& state) {
     constexpr int kLanes = 16, kSteps = 200;

@@ -27,7 +27,7 @@ class Camera {
         ray(x, y, r.origin, r.direction);
         return r;
     }
-    // ray() for F = float, or for sixteen pixels at once (F = simd::Float).
+    // ray() for F = float, or for kLanes pixels at once (F = simd::Float).
     template <typename F>
     void ray(F x, F y, Vec3<F>& origin, Vec3<F>& direction) const;
 
@@ -77,7 +77,7 @@ void Camera::ray(F x, F y, Vec3<F>& origin, Vec3<F>& direction) const {
 }
 
 // Where the ray enters and leaves the box [lo, hi], and whether it meets it at all: for
-// F = float, or for sixteen rays at once (F = simd::Float, a mask of the lanes that do).
+// F = float, or for kLanes rays at once (F = simd::Float, a mask of the lanes that do).
 template <typename F>
 auto intersect_box(const Vec3<F>& origin, const Vec3<F>& direction, Vec3f lo, Vec3f hi,
                    F& t_enter, F& t_exit) {

@@ -139,11 +139,12 @@ struct Frame {
 // opacity as it is, a sample's weight in its pixel, (1 - a) alpha, is known before
 // its colour is shaded, so a packet can composite the opacities as it goes and
 // queue the positions, colours and weights of the samples it takes; the queue
-// shades them sixteen at a time, whichever lanes they come from. A packet's own
+// shades them kLanes at a time, whichever lanes they come from. A packet's own
 // samples leave more than a third of the gradient's lanes idle (CT head: 10.3 of 16
-// lanes per shaded sample on average; 256^3: 12.1).
+// lanes per shaded sample on average; 256^3: 12.1). With eight lanes the queue still
+// pays on the CT head (1.04x; 1.00x on the 256^3 volume).
 struct ShadingQueue {
-    // Sixteen to shade, and up to fifteen more from the sample that filled them.
+    // kLanes to shade, and up to kLanes - 1 more from the sample that filled them.
     static constexpr int kCapacity = 2 * simd::kLanes;
     enum Column { kX, kY, kZ, kRed, kGreen, kBlue, kWeight, kLane, kColumns };
     alignas(64) float column[kColumns][kCapacity];
@@ -165,14 +166,14 @@ struct ShadingQueue {
         }
         count += simd::count(take);
     }
-    // The first sixteen entries of a column, and of the lanes' column.
+    // The first kLanes entries of a column, and of the lanes' column.
     simd::Float first(Column c) const {
         simd::Float v;
         std::memcpy(&v, column[c], sizeof v);
         return v;
     }
     simd::Int first_lanes() const { return std::bit_cast<simd::Int>(first(kLane)); }
-    // Drops the first n entries (n is sixteen, or all of them).
+    // Drops the first n entries (n is kLanes, or all of them).
     void drop(int n) {
         count -= n;
         if (count > 0)
@@ -269,7 +270,7 @@ class Tracer {
     };
 
     // Packets of rays exist for MIP, compositing and isosurfaces with a filter that
-    // samples sixteen positions at once. Per-lane work that is rare or branchy (shading,
+    // samples kLanes positions at once. Per-lane work that is rare or branchy (shading,
     // bisection) calls the single-ray code lane by lane.
     static constexpr bool kPacketFilter = requires(const Filter& filter, simd::Float v) {
         filter(v, v, v);
@@ -296,7 +297,7 @@ class Tracer {
                !shading.silhouette.enabled;
     }
 
-    // Sixteen rays, lane i through pixel (x0 + i % 4, y0 + i / 4). Sample k of lane i lies
+    // kLanes rays, lane i through pixel (x0 + i % 4, y0 + i / 4). Sample k of lane i lies
     // at t0[i] + k step, as on the ray's own Segment, for k < n[i]; lanes outside the image
     // or missing the volume have n = 0 (and a ray that stays at the origin).
     struct Packet {
@@ -628,7 +629,7 @@ class Tracer {
             f_.lut.corrected_entries(f_.lut.index(filter_(s.x, s.y, s.z)), entry);
         };
         // Where shading leaves opacity as it is, a sample that only some lanes take
-        // waits in the queue (ShadingQueue); one that all sixteen take is shaded at
+        // waits in the queue (ShadingQueue); one that all lanes take is shaded at
         // once, after the queue, which may hold earlier samples of its lanes. The queue
         // pays for the vectors it fills, not for full ones: queuing every sample made
         // the 256^3 volume's Phong frames slower in three runs of four.
@@ -706,7 +707,7 @@ class Tracer {
         }
     }
 
-    // Shades the first n (at most sixteen) samples of `queue`, adds them to the colours
+    // Shades the first n (at most kLanes) samples of `queue`, adds them to the colours
     // (r, g, b) of their lanes and drops them from it.
     void shade_queued(ShadingQueue& queue, int n, const Packet& p, simd::Float& r,
                       simd::Float& g, simd::Float& b) const {

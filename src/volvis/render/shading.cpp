@@ -7,7 +7,7 @@ namespace volvis {
 
 namespace {
 
-// The shading models, written once for one sample (F = float) and for sixteen lanes
+// The shading models, written once for one sample (F = float) and for kLanes lanes
 // (F = simd::Float) with the lane-wise functions of simd.h.
 template <typename F>
 struct Color {

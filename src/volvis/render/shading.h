@@ -14,7 +14,7 @@ namespace volvis {
 // two-sided normals (the normal is flipped to face the viewer) and the result clamped to
 // [0, 1]. Where the gradient vanishes there is no normal and `base` is returned unshaded.
 Rgb shade(const ShadingSettings& shading, Rgb base, Vec3f gradient, Vec3f to_eye);
-// The same for sixteen samples, colour (red, green, blue in x, y, z) shaded in place.
+// The same for kLanes samples, colour (red, green, blue in x, y, z) shaded in place.
 void shade(const ShadingSettings& shading, simd::Vec3& color, const simd::Vec3& gradient,
            const simd::Vec3& to_eye);
 

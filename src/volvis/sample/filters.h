@@ -79,7 +79,7 @@ class NearestFilter {
         return float(data_[grid_.offset(x, y, z)]);
     }
 
-    // Sixteen samples at once, each the value the scalar call gives: on the clamped
+    // A packet's samples at once, each the value the scalar call gives: on the clamped
     // position, rounding half up is what lround does for it. Out of line, as the
     // integrators were measured with it.
     [[gnu::noinline]] simd::Float operator()(simd::Float x, simd::Float y,
@@ -123,7 +123,7 @@ class LinearFilter {
         return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
     }
 
-    // Sixteen samples at once, lane i at (x[i], y[i], z[i]), each the value the scalar
+    // A packet's samples at once, lane i at (x[i], y[i], z[i]), each the value the scalar
     // call gives. Offsets are 32-bit: see packet_offsets_fit(). Out of line: inlined
     // into the integrators' sample loops it made MIP frames 0.76-0.91x as fast.
     [[gnu::noinline]] simd::Float operator()(simd::Float x, simd::Float y,
@@ -193,7 +193,7 @@ struct KeysKernel {
     // The four weights for taps at cell - 1 .. cell + 2 when the position is cell + f,
     // f in [0, 1]. The taps lie at distances f + 1, f, 1 - f and 2 - f, on the kernel's
     // outer, inner, inner and outer piece, so no distance needs a branch.
-    template <typename F>  // float, or simd::Float for sixteen fractions at once
+    template <typename F>  // float, or simd::Float for kLanes fractions at once
     void weights(F f, F w[4]) const {
         auto inner = [this](F t) { return ((a + 2.f) * t - (a + 3.f)) * t * t + 1.f; };
         auto outer = [this](F t) {
@@ -230,7 +230,7 @@ class CubicFilter {
         return convolve(clamped_taps(cell), wx, wy, wz);
     }
 
-    // Sixteen samples at once, each the value the scalar call gives (to the rounding of
+    // A packet's samples at once, each the value the scalar call gives (to the rounding of
     // the multiply-adds, which the compiler may fuse differently). Where the footprint
     // lies inside the volume, each of its 16 rows of four voxels is read for all lanes
     // at once (one load per lane) and the rows are weighted as convolve_interior() does;

@@ -30,7 +30,7 @@ class GradientField {
     // Tri-linear interpolation of the voxel gradients at index-space position p (clamped
     // to the volume, as the scalar filters are).
     Vec3f interpolate(Vec3f p) const;
-    // The same at sixteen positions: lane i of the result at (x[i], y[i], z[i]) where
+    // The same at kLanes positions: lane i of the result at (x[i], y[i], z[i]) where
     // `active` is set, 0 elsewhere. Computed from `voxels` (the volume this field was
     // made from) where the cell's differences are all central, read from the field
     // elsewhere. The field is 12 bytes per voxel and no cache holds it; the 4^3 voxels
