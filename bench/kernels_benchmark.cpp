@@ -211,8 +211,8 @@ BENCHMARK(BM_Edit)
 
 // The peak: 16 parallel rays stepped together, tri-linear on uint8 with no clamping, no
 // transfer function and no early exit; the loop over lanes is what the compiler turns
-// into the CPU's widest vectors with one scalar load per tap and lane. Nothing a renderer does per sample
-// is cheaper than this.
+// into the CPU's widest vectors with one scalar load per tap and lane. Nothing a
+// renderer does per sample is cheaper than this.
 void BM_PeakCoherentTrilinear(benchmark::State& state) {
     constexpr int kLanes = 16, kSteps = 200;
     const Volume& v = volume_of_type<std::uint8_t>();

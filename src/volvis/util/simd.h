@@ -142,11 +142,11 @@ inline unsigned bits(Mask m) {
 #endif
 }
 inline bool any(Mask m) { return bits(m) != 0; }
-// Lane i of the result holds lane i ^ D of v.
 template <int D>
 constexpr int xor_lane(int i) {
     return i ^ D;
 }
+// Lane i of the result holds lane i ^ D of v.
 template <int D>
 inline Float swap_lanes(Float v) {
     return shuffle_by<xor_lane<D>>(v, v);
@@ -273,10 +273,10 @@ inline Float voxel_in_words(Int v, int index) {
 
 // Lane i of out[] holds the Word (16, 32 or 64 bits) at base + at[i], zero-extended to
 // 32 bits for 16-bit words; 64-bit words fill out[0] (the first half of the lanes) and
-// out[1] (the second), two 32-bit halves per lane. With AVX, 16- and 32-bit loads are inserted into the
-// vectors in registers: a vector read back from sixteen scalar stores waits for them to
-// retire (the stores cannot be forwarded to it), which cost the packet tri-linear filter
-// a third of its speed.
+// out[1] (the second), two 32-bit halves per lane. With AVX, 16- and 32-bit loads are
+// inserted into the vectors in registers: a vector read back from scalar stores waits for
+// them to retire (the stores cannot be forwarded to it), which cost the packet
+// tri-linear filter a third of its speed with AVX-512.
 template <typename Word, typename T>
 [[gnu::always_inline]] inline void load_lane_words(const T* base,
                                                    const std::int32_t at[kLanes],
