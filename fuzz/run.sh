@@ -12,9 +12,10 @@ build=${VOLVIS_FUZZ_BUILD:-build-fuzz}
 
 # Line tables only: clang 14 crashes (in SelectionDAG::salvageDebugInfo) emitting full debug
 # information for the packet tri-cubic filter, and the sanitizers' stack traces need only
-# the lines.
+# the lines. -O1: at -O2 clang unrolls the min/max grid's cell-code loops in full under
+# the instrumentation and spends 11.7 minutes on renderer.cpp (1.9 at -O1).
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
   -DCMAKE_CXX_COMPILER=clang++-14 -DVOLVIS_SANITIZE=ON -DVOLVIS_FUZZ=ON >/dev/null
 cmake --build "$build" -j "$(nproc)" --target volvis_fuzzers
 
