@@ -221,13 +221,18 @@ class Tracer {
         simd::Mask hit{};  // lanes whose ray met the volume
     };
 
+    // Whether MIP traces the blocks of a tile two packets at a time (trace_mip_pair()).
+    bool traces_mip_pairs() const {
+        return kMipPairs && kPacketFilter && f_.scene.mode == RenderMode::Mip &&
+               uses_packets();
+    }
     // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x kBlockY of them, into
-    // `image`: as one
-    // packet of rays in lock-step where the mode has a packet integrator for this filter,
-    // else ray by ray. A packet counts the samples it evaluates in its open lanes,
-    // also those that a single ray would step over because another lane's brick kept
-    // the packet sampling. `left` holds what the block that this thread traced before
-    // it left for the next one (a tile's blocks go row by row, left to right).
+    // `image`: as one packet of rays in lock-step where the mode has a packet integrator
+    // for this filter, else ray by ray. A packet counts the samples it evaluates in its
+    // open lanes, also those that a single ray would step over because another lane's
+    // brick kept the packet sampling. `left` holds what the block that this thread
+    // traced before it left for the next one (a tile's blocks go row by row, left to
+    // right).
     void trace_block(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
                      RowNeighbour& left) const {
         static_assert(simd::kLanes == kBlockX * kBlockY);
@@ -559,28 +564,42 @@ class Tracer {
     // its maxima in `left` for the next packet of the row.
     void mip(const Packet& p, int x0, int y0, int x1, RowNeighbour& left, Pixel out[],
              RenderStats& stats) const {
+        mip_packets<1>(&p, x0, &y0, x1, &left, &out, stats);
+    }
+    // MIP of Count packets at once, the pixels [x0, x1) x [y0[i], ...) of packet i: each
+    // turn takes one step (a brick test and a hop, or a run of samples) of each packet
+    // still open, so that one packet's loads overlap the other's waits.
+    template <int Count>
+    void mip_packets(const Packet* p, int x0, const int* y0, int x1, RowNeighbour* left,
+                     Pixel* const* out, RenderStats& stats) const {
         using namespace simd;
-        Float best = splat(-kInfinity), t_best = p.t0;
-        Int taken = splat(0);
-        const Float bound = mip_bound(p, x0, y0, left, taken);
-        const Float top = splat(f_.range.max);
-        // The maximum so far, and the first sample that reached it.
-        auto update = [&](const PacketSample& s, Float v, Mask open) {
-            Mask better = open & (v > best);
-            best = select(better, v, best);
-            t_best = select(better, s.t, t_best);
+        struct Ray {
+            Float best, t_best;
+            Int taken;
+            Float bound;
+            int k;
+            bool busy;
         };
-        for (int k = 0; k < p.n_max;) {
-            Mask open = (splat(k) < p.n) & (best < top);
-            if (none(open)) break;
+        Ray m[Count];
+        for (int i = 0; i < Count; ++i) {
+            m[i].best = splat(-kInfinity), m[i].t_best = p[i].t0, m[i].taken = splat(0);
+            m[i].bound = mip_bound(p[i], x0, y0[i], left[i], m[i].taken);
+            m[i].k = 0, m[i].busy = true;
+        }
+        const Float top = splat(f_.range.max);
+        auto step = [&](const Packet& p, Ray& m) __attribute__((always_inline)) {
+            if (m.k >= p.n_max) return false;
+            Mask open = (splat(m.k) < p.n) & (m.best < top);
+            if (none(open)) return false;
+            const int k = m.k;
             PacketSample s = sample_at(p, k);
             PacketBrick brick = brick_at(s);
             Float brick_max = load_lanes(f_.bricks->brick_max.data(), brick.index);
-            Mask brighter = open & (brick_max > best) & (brick_max >= bound);
+            Mask brighter = open & (brick_max > m.best) & (brick_max >= m.bound);
             if (none(brighter)) {
-                k = next_brick_sample(p, k, open, s, brick,
-                                      dim_radius(max(best, bound), brick));
-                continue;
+                m.k = next_brick_sample(p, k, open, s, brick,
+                                        dim_radius(max(m.best, m.bound), brick));
+                return true;
             }
             // A few samples per brick test, reconstructed before any is compared so that
             // their loads overlap. The later ones may lie in the next brick: they are
@@ -595,20 +614,63 @@ class Tracer {
             }
             for (int u = 0; u < run; ++u) {
                 Mask lanes = open & (splat(k + u) < p.n);
-                update(at[u], v[u], lanes);
-                taken -= lanes;  // a set lane is -1
+                // The maximum so far, and the first sample that reached it.
+                Mask better = lanes & (v[u] > m.best);
+                m.best = select(better, v[u], m.best);
+                m.t_best = select(better, at[u].t, m.t_best);
+                m.taken -= lanes;  // a set lane is -1
             }
-            k += run;
+            m.k = k + run;
+            return true;
+        };
+        for (bool any_busy = true; any_busy;) {
+            any_busy = false;
+            for (int i = 0; i < Count; ++i)
+                if (m[i].busy) any_busy |= (m[i].busy = step(p[i], m[i]));
         }
-        left = {x1, y0, t_best, p.n > 0};
-        for (int lane = 0; lane < kLanes; ++lane) {
-            stats.samples += std::uint64_t(taken[lane]);
-            if (p.n[lane] > 0)
-                out[lane] = {map_value(best[lane], f_.scene.mip.use_transfer_function),
-                             t_best[lane]};
+        for (int i = 0; i < Count; ++i) {
+            left[i] = {x1, y0[i], m[i].t_best, p[i].n > 0};
+            for (int lane = 0; lane < kLanes; ++lane) {
+                stats.samples += std::uint64_t(m[i].taken[lane]);
+                if (p[i].n[lane] > 0)
+                    out[i][lane] = {
+                        map_value(m[i].best[lane], f_.scene.mip.use_transfer_function),
+                        m[i].t_best[lane]};
+            }
         }
     }
 
+  public:
+    // With eight lanes MIP traces the two packets of a 4 x 4 block in one loop
+    // (mip_packets<2>): 1.04-1.15x (256^3) and 1.04-1.08x (CT head) as fast as one after
+    // the other in the comparison views (three runs of 4-6 rounds, swapped turns).
+    static constexpr bool kMipPairs = simd::kLanes == 8;
+    // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x 2 kBlockY of them, in MIP:
+    // as two packets at once, or one where the block has only kBlockY rows. left[0] and
+    // left[1] hold what the block to the left left for each.
+    void trace_mip_pair(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
+                        RowNeighbour left[2]) const {
+        Pixel pixels[2][simd::kLanes];
+        const int ya = y0, yb = std::min(y0 + kBlockY, y1);
+        if (yb >= y1) {
+            Packet p = packet(x0, ya, x1, y1, stats);
+            mip(p, x0, ya, x1, left[0], pixels[0], stats);
+        } else {
+            Packet p[2] = {packet(x0, ya, x1, yb, stats), packet(x0, yb, x1, y1, stats)};
+            const int ys[2] = {ya, yb};
+            Pixel* outs[2] = {pixels[0], pixels[1]};
+            mip_packets<2>(p, x0, ys, x1, left, outs, stats);
+        }
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) {
+                const int half = (y - y0) / kBlockY;
+                int lane = (y - y0 - half * kBlockY) * kBlockX + (x - x0);
+                image.at(x, y) = pixels[half][lane].color;
+                if (image.has_depth()) image.depth(x, y) = pixels[half][lane].depth;
+            }
+    }
+
+  private:
     // Front-to-back compositing of a packet. Where no open lane lies in a brick that the
     // transfer function leaves visible, the packet steps out of the clear cube of bricks
     // around them. It tests the bricks only after a pair of samples that composited
@@ -1208,7 +1270,7 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
         // Counted on the worker's own stack: the per-thread results share a cache line,
         // and counting into them directly cost two threads 15-20% of their speed.
         RenderStats stats;
-        typename Tracer<Filter>::RowNeighbour left;
+        typename Tracer<Filter>::RowNeighbour left, left_pair[2];
         for (int next; (next = next_tile++) < tile_count;) {
             const int tile = order[std::size_t(next)];
             if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
@@ -1220,10 +1282,18 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
             int y1 = std::min(y0 + kTileSize, image.height());
             constexpr int kBlockX = Tracer<Filter>::kBlockX,
                           kBlockY = Tracer<Filter>::kBlockY;
-            for (int y = y0; y < y1; y += kBlockY)
-                for (int x = x0; x < x1; x += kBlockX)
-                    tracer.trace_block(x, y, std::min(x + kBlockX, x1),
-                                       std::min(y + kBlockY, y1), image, stats, left);
+            if (tracer.traces_mip_pairs()) {
+                for (int y = y0; y < y1; y += 2 * kBlockY)
+                    for (int x = x0; x < x1; x += kBlockX)
+                        tracer.trace_mip_pair(x, y, std::min(x + kBlockX, x1),
+                                              std::min(y + 2 * kBlockY, y1), image, stats,
+                                              left_pair);
+            } else {
+                for (int y = y0; y < y1; y += kBlockY)
+                    for (int x = x0; x < x1; x += kBlockX)
+                        tracer.trace_block(x, y, std::min(x + kBlockX, x1),
+                                           std::min(y + kBlockY, y1), image, stats, left);
+            }
         }
         per_thread[std::size_t(thread)] = stats;
     });
