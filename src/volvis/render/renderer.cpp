@@ -650,17 +650,13 @@ class Tracer {
     // left[1] hold what the block to the left left for each.
     void trace_mip_pair(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
                         RowNeighbour left[2]) const {
+        const int yb = y0 + kBlockY;
+        if (yb >= y1) return trace_block(x0, y0, x1, y1, image, stats, left[0]);
         Pixel pixels[2][simd::kLanes];
-        const int ya = y0, yb = std::min(y0 + kBlockY, y1);
-        if (yb >= y1) {
-            Packet p = packet(x0, ya, x1, y1, stats);
-            mip(p, x0, ya, x1, left[0], pixels[0], stats);
-        } else {
-            Packet p[2] = {packet(x0, ya, x1, yb, stats), packet(x0, yb, x1, y1, stats)};
-            const int ys[2] = {ya, yb};
-            Pixel* outs[2] = {pixels[0], pixels[1]};
-            mip_packets<2>(p, x0, ys, x1, left, outs, stats);
-        }
+        Packet p[2] = {packet(x0, y0, x1, yb, stats), packet(x0, yb, x1, y1, stats)};
+        const int ys[2] = {y0, yb};
+        Pixel* outs[2] = {pixels[0], pixels[1]};
+        mip_packets<2>(p, x0, ys, x1, left, outs, stats);
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
                 const int half = (y - y0) / kBlockY;
