@@ -124,8 +124,14 @@ simd::Vec3 GradientField::interpolate(const T* voxels, simd::Float x, simd::Floa
             for (int j = 0; j < 4; ++j) {
                 const bool inner_y = j == 1 || j == 2, inner_z = k == 1 || k == 2;
                 if (!inner_y && !inner_z) continue;  // no weight on the edge rows
+                // The x difference reads the four voxels of the cell's inner rows; the y
+                // and z differences the two of the cell's own column in all of them.
+                const Int row_start = corner + (j * sy + k * sz);
                 Float row[4];
-                load_lane_quads(voxels, corner + (j * sy + k * sz), row);
+                if (inner_y && inner_z)
+                    load_lane_quads(voxels, row_start, row);
+                else
+                    load_lane_pairs(voxels + 1, row_start, row[1], row[2]);
                 Float along_x = lx[1] * row[1] + lx[2] * row[2];
                 if (inner_y && inner_z)
                     g.x += (ly[j] * lz[k]) * (dx[0] * row[0] + dx[1] * row[1] +
