@@ -221,9 +221,11 @@ class Tracer {
         simd::Mask hit{};  // lanes whose ray met the volume
     };
 
-    // Whether MIP traces the blocks of a tile two packets at a time (trace_mip_pair()).
-    bool traces_mip_pairs() const {
-        return kMipPairs && kPacketFilter && f_.scene.mode == RenderMode::Mip &&
+    // Whether the blocks of a tile are traced two packets at a time (trace_pair()).
+    bool traces_pairs() const {
+        return kPairs && kPacketFilter &&
+               (f_.scene.mode == RenderMode::Mip ||
+                f_.scene.mode == RenderMode::Composite) &&
                uses_packets();
     }
     // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x kBlockY of them, into
@@ -641,22 +643,28 @@ class Tracer {
     }
 
   public:
-    // With eight lanes MIP traces the two packets of a 4 x 4 block in one loop
-    // (mip_packets<2>): 1.04-1.15x (256^3) and 1.04-1.08x (CT head) as fast as one after
-    // the other in the comparison views (three runs of 4-6 rounds, swapped turns).
-    static constexpr bool kMipPairs = simd::kLanes == 8;
-    // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x 2 kBlockY of them, in MIP:
-    // as two packets at once, or one where the block has only kBlockY rows. left[0] and
-    // left[1] hold what the block to the left left for each.
-    void trace_mip_pair(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
-                        RowNeighbour left[2]) const {
+    // With eight lanes MIP and compositing trace the two packets of a 4 x 4 block in one
+    // loop (mip_packets<2>, composite_packets<2>). MIP: 1.04-1.15x (256^3) and
+    // 1.04-1.08x (CT head) as fast as one after the other in the comparison views
+    // (three runs of 4-6 rounds, swapped turns).
+    static constexpr bool kPairs = simd::kLanes == 8;
+    // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x 2 kBlockY of them: as two
+    // packets at once, or one where the block has only kBlockY rows. left[0] and left[1]
+    // hold what the block to the left left for each (MIP).
+    void trace_pair(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
+                    RowNeighbour left[2]) const {
         const int yb = y0 + kBlockY;
         if (yb >= y1) return trace_block(x0, y0, x1, y1, image, stats, left[0]);
         Pixel pixels[2][simd::kLanes];
         Packet p[2] = {packet(x0, y0, x1, yb, stats), packet(x0, yb, x1, y1, stats)};
         const int ys[2] = {y0, yb};
         Pixel* outs[2] = {pixels[0], pixels[1]};
-        mip_packets<2>(p, x0, ys, x1, left, outs, stats);
+        if (f_.scene.mode == RenderMode::Mip)
+            mip_packets<2>(p, x0, ys, x1, left, outs, stats);
+        else if (needs_gradient(f_.scene.shading))
+            composite_packets<true, 2>(p, outs, stats);
+        else
+            composite_packets<false, 2>(p, outs, stats);
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
                 const int half = (y - y0) / kBlockY;
@@ -675,60 +683,80 @@ class Tracer {
     // a time: their reconstructions do not depend on each other, so the latencies of
     // their loads overlap; the second is composited behind the first.
     template <bool kUsesGradient>
-    [[gnu::noinline]] void composite(const Packet& p, Pixel out[],
-                                     RenderStats& stats) const {
+    void composite(const Packet& p, Pixel out[], RenderStats& stats) const {
+        composite_packets<kUsesGradient, 1>(&p, &out, stats);
+    }
+    // composite() of Count packets at once: each turn takes one step (a brick test and a
+    // hop, or a pair of samples) of each packet still open, as mip_packets() does.
+    template <bool kUsesGradient, int Count>
+    [[gnu::noinline]] void composite_packets(const Packet* packets, Pixel* const* out,
+                                             RenderStats& stats) const {
         using namespace simd;
-        Float r = splat(0.f), g = r, b = r, a = r, depth = splat(kInfinity);
-        Int taken = splat(0);
         const Float threshold = splat(f_.scene.sampling.early_termination);
-        // The transfer function's entry for each lane of sample s.
-        auto entries_at = [&](const PacketSample& s, Float entry[4])
-            __attribute__((always_inline)) {
-            f_.lut.corrected_entries(f_.lut.index(filter_(s.x, s.y, s.z)), entry);
-        };
         // Where shading leaves opacity as it is, a sample that only some lanes take
         // waits in the queue (ShadingQueue); one that all lanes take is shaded at
         // once, after the queue, which may hold earlier samples of its lanes. The queue
         // pays for the vectors it fills, not for full ones: queuing every sample made
         // the 256^3 volume's Phong frames slower in three runs of four.
         const bool queues = kUsesGradient && shades_packets();
-        ShadingQueue queue;
+        const bool cells_tell = !f_.bricks->cells.empty();
+        struct Ray {
+            Float r, g, b, a, depth;
+            Int taken;
+            ShadingQueue queue;
+            bool in_matter;  // the last pair composited something
+            int k;
+            bool busy;
+        };
+        Ray rays[Count];
+        for (Ray& ray : rays) {
+            ray.r = ray.g = ray.b = ray.a = splat(0.f), ray.depth = splat(kInfinity);
+            ray.taken = splat(0), ray.in_matter = false, ray.k = 0, ray.busy = true;
+        }
+        // The transfer function's entry for each lane of sample s.
+        auto entries_at = [&](const PacketSample& s, Float entry[4])
+            __attribute__((always_inline)) {
+            f_.lut.corrected_entries(f_.lut.index(filter_(s.x, s.y, s.z)), entry);
+        };
         // Composites sample s with table entries `entry` in the lanes `open`; returns
         // the lanes it composited.
-        auto accumulate = [&](const PacketSample& s, const Float entry[4], Mask open)
+        auto accumulate = [&](const Packet& p, Ray& ray, const PacketSample& s,
+                              const Float entry[4], Mask open)
             __attribute__((always_inline)) {
             Float cr = entry[0], cg = entry[1], cb = entry[2], alpha = entry[3];
             Mask take = open & (alpha > 0.f);
             if (none(take)) return take;
             const bool waits = queues && !all(take);
             if (kUsesGradient && !waits) {
-                if (queue.count > 0) shade_queued(queue, queue.count, p, r, g, b);
+                if (ray.queue.count > 0)
+                    shade_queued(ray.queue, ray.queue.count, p, ray.r, ray.g, ray.b);
                 shade_packet(s, take, cr, cg, cb, alpha, p);
             }
-            Float w = select(take, (1.f - a) * alpha, splat(0.f));
-            depth = select(take & (a == 0.f), s.t, depth);
-            a += w;
+            Float w = select(take, (1.f - ray.a) * alpha, splat(0.f));
+            ray.depth = select(take & (ray.a == 0.f), s.t, ray.depth);
+            ray.a += w;
             if (waits) {
-                queue.push(take, {s.x, s.y, s.z}, {cr, cg, cb}, w);
-                if (queue.count >= kLanes) shade_queued(queue, kLanes, p, r, g, b);
+                ray.queue.push(take, {s.x, s.y, s.z}, {cr, cg, cb}, w);
+                if (ray.queue.count >= kLanes)
+                    shade_queued(ray.queue, kLanes, p, ray.r, ray.g, ray.b);
             } else {
-                r += w * cr, g += w * cg, b += w * cb;
+                ray.r += w * cr, ray.g += w * cg, ray.b += w * cb;
             }
             return take;
         };
-        bool in_matter = false;  // the last pair composited something
-        const bool cells_tell = !f_.bricks->cells.empty();
-        for (int k = 0; k < p.n_max;) {
-            Mask open = (splat(k) < p.n) & (a < threshold);
-            if (none(open)) break;
+        auto step = [&](const Packet& p, Ray& ray) __attribute__((always_inline)) {
+            const int k = ray.k;
+            if (k >= p.n_max) return false;
+            Mask open = (splat(k) < p.n) & (ray.a < threshold);
+            if (none(open)) return false;
             PacketSample s = sample_at(p, k);
-            if (!in_matter) {
+            if (!ray.in_matter) {
                 PacketBrick brick = brick_at(s);
                 Float distance =
                     load_lanes(f_.bricks->clear_distance.data(), brick.index);
                 if (none(open & (distance == 0.f))) {
-                    k = next_brick_sample(p, k, open, s, brick, distance - 1.f);
-                    continue;
+                    ray.k = next_brick_sample(p, k, open, s, brick, distance - 1.f);
+                    return true;
                 }
                 // A pair none of whose open lanes lies in a cell that can reconstruct to
                 // a visible value composites nothing.
@@ -736,32 +764,43 @@ class Tracer {
                     (k + 1 == p.n_max ||
                      none(in_visible_cell(sample_at(p, k + 1),
                                           open & (splat(k + 1) < p.n))))) {
-                    k += 2;
-                    continue;
+                    ray.k = k + 2;
+                    return true;
                 }
             }
-            taken -= open;  // a set lane is -1
+            ray.taken -= open;  // a set lane is -1
             prefetch<kUsesGradient>(p, k + kPrefetchAhead);
             Float entry[4];
             entries_at(s, entry);
             if (k + 1 == p.n_max) {
-                accumulate(s, entry, open);
-                break;
+                accumulate(p, ray, s, entry, open);
+                return false;
             }
             PacketSample next = sample_at(p, k + 1);
             Float next_entry[4];
             entries_at(next, next_entry);
-            Mask composited = accumulate(s, entry, open);
-            Mask next_open = (splat(k + 1) < p.n) & (a < threshold);
-            taken -= next_open;
-            composited |= accumulate(next, next_entry, next_open);
-            in_matter = any(composited);
-            k += 2;
+            Mask composited = accumulate(p, ray, s, entry, open);
+            Mask next_open = (splat(k + 1) < p.n) & (ray.a < threshold);
+            ray.taken -= next_open;
+            composited |= accumulate(p, ray, next, next_entry, next_open);
+            ray.in_matter = any(composited);
+            ray.k = k + 2;
+            return true;
+        };
+        for (bool any_busy = true; any_busy;) {
+            any_busy = false;
+            for (int i = 0; i < Count; ++i)
+                if (rays[i].busy) any_busy |= (rays[i].busy = step(packets[i], rays[i]));
         }
-        if (queue.count > 0) shade_queued(queue, queue.count, p, r, g, b);
-        for (int lane = 0; lane < kLanes; ++lane) {
-            stats.samples += std::uint64_t(taken[lane]);
-            out[lane] = {{r[lane], g[lane], b[lane], a[lane]}, depth[lane]};
+        for (int i = 0; i < Count; ++i) {
+            Ray& ray = rays[i];
+            if (ray.queue.count > 0)
+                shade_queued(ray.queue, ray.queue.count, packets[i], ray.r, ray.g, ray.b);
+            for (int lane = 0; lane < kLanes; ++lane) {
+                stats.samples += std::uint64_t(ray.taken[lane]);
+                out[i][lane] = {{ray.r[lane], ray.g[lane], ray.b[lane], ray.a[lane]},
+                                ray.depth[lane]};
+            }
         }
     }
 
@@ -1278,12 +1317,12 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
             int y1 = std::min(y0 + kTileSize, image.height());
             constexpr int kBlockX = Tracer<Filter>::kBlockX,
                           kBlockY = Tracer<Filter>::kBlockY;
-            if (tracer.traces_mip_pairs()) {
+            if (tracer.traces_pairs()) {
                 for (int y = y0; y < y1; y += 2 * kBlockY)
                     for (int x = x0; x < x1; x += kBlockX)
-                        tracer.trace_mip_pair(x, y, std::min(x + kBlockX, x1),
-                                              std::min(y + 2 * kBlockY, y1), image, stats,
-                                              left_pair);
+                        tracer.trace_pair(x, y, std::min(x + kBlockX, x1),
+                                          std::min(y + 2 * kBlockY, y1), image, stats,
+                                          left_pair);
             } else {
                 for (int y = y0; y < y1; y += kBlockY)
                     for (int x = x0; x < x1; x += kBlockX)
