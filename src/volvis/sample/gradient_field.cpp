@@ -120,7 +120,11 @@ simd::Vec3 GradientField::interpolate(const T* voxels, simd::Float x, simd::Floa
         weights(fx, lx, dx);
         weights(fy, ly, dy);
         weights(fz, lz, dz);
+        // Unrolled, the weights and sums stay in registers and the rows' cases are
+        // known where they are compiled.
+#pragma GCC unroll 4
         for (int k = 0; k < 4; ++k)
+#pragma GCC unroll 4
             for (int j = 0; j < 4; ++j) {
                 const bool inner_y = j == 1 || j == 2, inner_z = k == 1 || k == 2;
                 if (!inner_y && !inner_z) continue;  // no weight on the edge rows
