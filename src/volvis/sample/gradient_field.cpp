@@ -130,12 +130,14 @@ simd::Vec3 GradientField::interpolate(const T* voxels, simd::Float x, simd::Floa
                 if (!inner_y && !inner_z) continue;  // no weight on the edge rows
                 // The x difference reads the four voxels of the cell's inner rows; the y
                 // and z differences the two of the cell's own column in all of them.
-                const Int row_start = corner + (j * sy + k * sz);
+                // The row's offset moves the base, not the lanes' offsets, which are then
+                // the same for every row and taken out of the vector once.
+                const T* row_base = voxels + (j * sy + k * sz);
                 Float row[4];
                 if (inner_y && inner_z)
-                    load_lane_quads(voxels, row_start, row);
+                    load_lane_quads(row_base, corner, row);
                 else
-                    load_lane_pairs(voxels + 1, row_start, row[1], row[2]);
+                    load_lane_pairs(row_base + 1, corner, row[1], row[2]);
                 Float along_x = lx[1] * row[1] + lx[2] * row[2];
                 if (inner_y && inner_z)
                     g.x += (ly[j] * lz[k]) * (dx[0] * row[0] + dx[1] * row[1] +
