@@ -255,10 +255,12 @@ class CubicFilter {
             Int corner =
                 select(interior, (cx - 1) + (cy - 1) * sy + (cz - 1) * sz, splat(0));
             Float columns[4] = {v, v, v, v};
+            // A row's offset moves the base, not the lanes' offsets, which are then the
+            // same for all sixteen rows and taken out of the vector once.
             for (int k = 0; k < 4; ++k)
                 for (int j = 0; j < 4; ++j) {
                     Float row[4];
-                    load_lane_quads(data_, corner + (k * sz + j * sy), row);
+                    load_lane_quads(data_ + (k * sz + j * sy), corner, row);
                     Float w = wy[j] * wz[k];
                     for (int c = 0; c < 4; ++c) columns[c] += w * row[c];
                 }
