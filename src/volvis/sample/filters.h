@@ -256,8 +256,11 @@ class CubicFilter {
                 select(interior, (cx - 1) + (cy - 1) * sy + (cz - 1) * sz, splat(0));
             Float columns[4] = {v, v, v, v};
             // A row's offset moves the base, not the lanes' offsets, which are then the
-            // same for all sixteen rows and taken out of the vector once.
+            // same for all sixteen rows and taken out of the vector once. Unrolled, the
+            // weights stay in registers.
+#pragma GCC unroll 4
             for (int k = 0; k < 4; ++k)
+#pragma GCC unroll 4
                 for (int j = 0; j < 4; ++j) {
                     Float row[4];
                     load_lane_quads(data_ + (k * sz + j * sy), corner, row);
