@@ -221,9 +221,9 @@ class Tracer {
         simd::Mask hit{};  // lanes whose ray met the volume
     };
 
-    // Whether the blocks of a tile are traced two packets at a time (trace_pair()).
-    bool traces_pairs() const {
-        return kPairs && kPacketFilter &&
+    // Whether the blocks of a tile are traced kStack packets at a time (trace_stack()).
+    bool traces_stacks() const {
+        return kStack > 1 && kPacketFilter &&
                (f_.scene.mode == RenderMode::Mip ||
                 f_.scene.mode == RenderMode::Composite) &&
                uses_packets();
@@ -643,35 +643,48 @@ class Tracer {
     }
 
   public:
-    // With eight lanes MIP and compositing trace the two packets of a 4 x 4 block in one
-    // loop (mip_packets<2>, composite_packets<2>). MIP: 1.04-1.15x (256^3) and
-    // 1.04-1.08x (CT head) as fast as one after the other in the comparison views
-    // (three runs of 4-6 rounds, swapped turns).
-    static constexpr bool kPairs = simd::kLanes == 8;
-    // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x 2 kBlockY of them: as two
-    // packets at once, or one where the block has only kBlockY rows. left[0] and left[1]
-    // hold what the block to the left left for each (MIP).
-    void trace_pair(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
-                    RowNeighbour left[2]) const {
-        const int yb = y0 + kBlockY;
-        if (yb >= y1) return trace_block(x0, y0, x1, y1, image, stats, left[0]);
-        Pixel pixels[2][simd::kLanes];
-        Packet p[2] = {packet(x0, y0, x1, yb, stats), packet(x0, yb, x1, y1, stats)};
-        const int ys[2] = {y0, yb};
-        Pixel* outs[2] = {pixels[0], pixels[1]};
-        if (f_.scene.mode == RenderMode::Mip)
-            mip_packets<2>(p, x0, ys, x1, left, outs, stats);
-        else if (needs_gradient(f_.scene.shading))
-            composite_packets<true, 2>(p, outs, stats);
-        else
-            composite_packets<false, 2>(p, outs, stats);
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) {
-                const int half = (y - y0) / kBlockY;
-                int lane = (y - y0 - half * kBlockY) * kBlockX + (x - x0);
-                image.at(x, y) = pixels[half][lane].color;
-                if (image.has_depth()) image.depth(x, y) = pixels[half][lane].depth;
+    // With eight lanes MIP and compositing trace the four packets of a 4 x 8 block in
+    // one loop (mip_packets<4>, composite_packets<4>), so that one packet's loads
+    // overlap the others' waits. Two packets instead of one after the other: MIP
+    // 1.04-1.15x (256^3) and 1.04-1.08x (CT head) in the comparison views (three runs of
+    // 4-6 rounds, swapped turns), compositing 1.20x / 1.10x unshaded and 1.05x / 1.02x
+    // with Phong (256^3 / CT head; medians of 5 processes alternating frames between
+    // the two); four instead of two 1.01-1.04x in the six views (8 processes).
+    static constexpr int kStack = simd::kLanes == 8 ? 4 : 1;
+    // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x Count kBlockY of them, as
+    // one packet per kBlockY rows, all at once. left[i] holds what the block to the left
+    // left for packet i (MIP).
+    template <int Count = kStack>
+    void trace_stack(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
+                     RowNeighbour left[]) const {
+        if constexpr (Count == 1) {
+            trace_block(x0, y0, x1, y1, image, stats, left[0]);
+        } else {
+            if (y0 + (Count - 1) * kBlockY >= y1)
+                return trace_stack<Count - 1>(x0, y0, x1, y1, image, stats, left);
+            Pixel pixels[Count][simd::kLanes];
+            Packet p[Count];
+            int ys[Count];
+            Pixel* outs[Count];
+            for (int i = 0; i < Count; ++i) {
+                ys[i] = y0 + i * kBlockY;
+                p[i] = packet(x0, ys[i], x1, std::min(ys[i] + kBlockY, y1), stats);
+                outs[i] = pixels[i];
             }
+            if (f_.scene.mode == RenderMode::Mip)
+                mip_packets<Count>(p, x0, ys, x1, left, outs, stats);
+            else if (needs_gradient(f_.scene.shading))
+                composite_packets<true, Count>(p, outs, stats);
+            else
+                composite_packets<false, Count>(p, outs, stats);
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) {
+                    const int i = (y - y0) / kBlockY;
+                    const int lane = (y - ys[i]) * kBlockX + (x - x0);
+                    image.at(x, y) = pixels[i][lane].color;
+                    if (image.has_depth()) image.depth(x, y) = pixels[i][lane].depth;
+                }
+        }
     }
 
   private:
@@ -1305,7 +1318,7 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
         // Counted on the worker's own stack: the per-thread results share a cache line,
         // and counting into them directly cost two threads 15-20% of their speed.
         RenderStats stats;
-        typename Tracer<Filter>::RowNeighbour left, left_pair[2];
+        typename Tracer<Filter>::RowNeighbour left, left_stack[Tracer<Filter>::kStack];
         for (int next; (next = next_tile++) < tile_count;) {
             const int tile = order[std::size_t(next)];
             if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
@@ -1317,12 +1330,13 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
             int y1 = std::min(y0 + kTileSize, image.height());
             constexpr int kBlockX = Tracer<Filter>::kBlockX,
                           kBlockY = Tracer<Filter>::kBlockY;
-            if (tracer.traces_pairs()) {
-                for (int y = y0; y < y1; y += 2 * kBlockY)
+            if (tracer.traces_stacks()) {
+                constexpr int kRows = Tracer<Filter>::kStack * kBlockY;
+                for (int y = y0; y < y1; y += kRows)
                     for (int x = x0; x < x1; x += kBlockX)
-                        tracer.trace_pair(x, y, std::min(x + kBlockX, x1),
-                                          std::min(y + 2 * kBlockY, y1), image, stats,
-                                          left_pair);
+                        tracer.trace_stack(x, y, std::min(x + kBlockX, x1),
+                                           std::min(y + kRows, y1), image, stats,
+                                           left_stack);
             } else {
                 for (int y = y0; y < y1; y += kBlockY)
                     for (int x = x0; x < x1; x += kBlockX)
