@@ -87,9 +87,11 @@ auto intersect_box(const Vec3<F>& origin, const Vec3<F>& direction, Vec3f lo, Ve
     Mask meets = t_enter <= t_exit;            // in every lane
     for (int a = 0; a < 3; ++a) {
         F o = origin[a], d = direction[a];
-        // A ray parallel to a slab lies within it everywhere or nowhere.
+        // A ray parallel to a slab lies within it everywhere or nowhere: outside where it
+        // lies below or above the slab, which it cannot both (compared with != so that
+        // bools and masks take the same expression).
         auto parallel = d == 0.f;
-        meets = simd::select(parallel & ((o < lo[a]) | (o > hi[a])), Mask{}, meets);
+        meets = simd::select(parallel & ((o < lo[a]) != (o > hi[a])), Mask{}, meets);
         F inv = 1.f / simd::select(parallel, F{} + 1.f, d);
         F t0 = (lo[a] - o) * inv, t1 = (hi[a] - o) * inv;
         t_enter = simd::select(parallel, t_enter, simd::max(t_enter, simd::min(t0, t1)));
