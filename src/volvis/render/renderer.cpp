@@ -568,6 +568,17 @@ class Tracer {
              RenderStats& stats) const {
         mip_packets<1>(&p, x0, &y0, x1, &left, &out, stats);
     }
+    // Count packets in turns: step(packets[i], rays[i]) for each ray still busy, until none
+    // is; a step says whether its ray goes on.
+    template <int Count, typename Ray, typename Step>
+    [[gnu::always_inline]] static void take_turns(const Packet* packets, Ray* rays,
+                                                  Step&& step) {
+        for (bool any_busy = true; any_busy;) {
+            any_busy = false;
+            for (int i = 0; i < Count; ++i)
+                if (rays[i].busy) any_busy |= (rays[i].busy = step(packets[i], rays[i]));
+        }
+    }
     // MIP of Count packets at once, the pixels [x0, x1) x [y0[i], ...) of packet i: each
     // turn takes one step (a brick test and a hop, or a run of samples) of each packet
     // still open, so that one packet's loads overlap the other's waits.
@@ -625,11 +636,7 @@ class Tracer {
             m.k = k + run;
             return true;
         };
-        for (bool any_busy = true; any_busy;) {
-            any_busy = false;
-            for (int i = 0; i < Count; ++i)
-                if (m[i].busy) any_busy |= (m[i].busy = step(p[i], m[i]));
-        }
+        take_turns<Count>(p, m, step);
         for (int i = 0; i < Count; ++i) {
             left[i] = {x1, y0[i], m[i].t_best, p[i].n > 0};
             for (int lane = 0; lane < kLanes; ++lane) {
@@ -800,11 +807,7 @@ class Tracer {
             ray.k = k + 2;
             return true;
         };
-        for (bool any_busy = true; any_busy;) {
-            any_busy = false;
-            for (int i = 0; i < Count; ++i)
-                if (rays[i].busy) any_busy |= (rays[i].busy = step(packets[i], rays[i]));
-        }
+        take_turns<Count>(packets, rays, step);
         for (int i = 0; i < Count; ++i) {
             Ray& ray = rays[i];
             if (ray.queue.count > 0)
