@@ -223,7 +223,7 @@ class Tracer {
 
     // Whether the blocks of a tile are traced kStack packets at a time (trace_stack()).
     bool traces_stacks() const {
-        return kStack > 1 && kPacketFilter &&
+        return kStack > 1 &&
                (f_.scene.mode == RenderMode::Mip ||
                 f_.scene.mode == RenderMode::Composite) &&
                uses_packets();
@@ -253,12 +253,20 @@ class Tracer {
                     composite<false>(p, pixels, stats);
             }
         }
+        if (!packets)
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x)
+                    pixels[(y - y0) * kBlockX + (x - x0)] = trace(x, y, stats);
+        store(pixels, x0, y0, x1, y1, image);
+    }
+    // Writes the pixels [x0, x1) x [y0, y1) of a block, lane by lane as in Packet.
+    static void store(const Pixel pixels[], int x0, int y0, int x1, int y1,
+                      Image& image) {
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
-                int lane = (y - y0) * kBlockX + (x - x0);
-                if (!packets) pixels[lane] = trace(x, y, stats);
-                image.at(x, y) = pixels[lane].color;
-                if (image.has_depth()) image.depth(x, y) = pixels[lane].depth;
+                const Pixel& pixel = pixels[(y - y0) * kBlockX + (x - x0)];
+                image.at(x, y) = pixel.color;
+                if (image.has_depth()) image.depth(x, y) = pixel.depth;
             }
     }
 
@@ -684,13 +692,8 @@ class Tracer {
                 composite_packets<true, Count>(p, outs, stats);
             else
                 composite_packets<false, Count>(p, outs, stats);
-            for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) {
-                    const int i = (y - y0) / kBlockY;
-                    const int lane = (y - ys[i]) * kBlockX + (x - x0);
-                    image.at(x, y) = pixels[i][lane].color;
-                    if (image.has_depth()) image.depth(x, y) = pixels[i][lane].depth;
-                }
+            for (int i = 0; i < Count; ++i)
+                store(pixels[i], x0, ys[i], x1, std::min(ys[i] + kBlockY, y1), image);
         }
     }
 
