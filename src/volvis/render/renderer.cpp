@@ -519,7 +519,11 @@ class Tracer {
         return open & (cell_code<1>(s, f_.bricks->cells.data()) != 0);
     }
 
-    static constexpr int kMipRun = 4;  // samples per brick test in mip()
+    // Samples per brick test in mip(). Sixteen lanes in stacks of four packets (Zen 5,
+    // comparison views, 5 processes): 8 instead of 4 1.04x / 1.04x (256^3 / CT head), 6,
+    // 12 and 16 instead of 8 0.99-1.01x. Eight lanes (Zen 3, before the stacks): 2 and 8
+    // instead of 4 0.88-0.99x.
+    static constexpr int kMipRun = simd::kLanes == 16 ? 8 : 4;
 
     // For MIP lanes that gain nothing from a brick whose maximum lies below `lowest`
     // (their maximum so far, or their bound), in their brick: the radius of the cube of
