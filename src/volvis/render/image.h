@@ -2,18 +2,52 @@
 // Premultiplied colour and opacity is what compositing partial images (bricks) needs.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "volvis/util/color.h"
 
 namespace volvis {
 
+// std::allocator, except that an element made without a value is left unwritten (its
+// storage holds an object of an implicit-lifetime type with no value set), so that
+// std::vector<T, UnwrittenAllocator<T>>(n) only allocates.
+template <typename T>
+struct UnwrittenAllocator : std::allocator<T> {
+    static_assert(std::is_trivially_destructible_v<T> && std::is_aggregate_v<T>);
+    UnwrittenAllocator() = default;
+    template <typename U>
+    UnwrittenAllocator(const UnwrittenAllocator<U>&) noexcept {}
+
+    template <typename U>
+    void construct(U*) noexcept {}
+    template <typename U, typename... Args>
+    void construct(U* p, Args&&... args) {
+        std::construct_at(p, std::forward<Args>(args)...);
+    }
+};
+
 class Image {
   public:
+    using Pixels = std::vector<Rgba, UnwrittenAllocator<Rgba>>;
+
     Image() = default;
+    // Transparent black, no depth or depth at infinity.
     Image(int width, int height, bool with_depth = false)
+        : Image(width, height, with_depth, Unwritten{}) {
+        std::fill(pixels_.begin(), pixels_.end(), Rgba{});
+    }
+    // With its pixels not yet written (the depths at infinity): for the renderer, which
+    // writes every pixel before it hands the image out. Zeroing a 512 x 512 image took
+    // 0.22 ms on one core while the other waited; without it the comparison views ran
+    // 1.00-1.03x as fast on two (Zen 5, frames alternated in one process).
+    struct Unwritten {};
+    Image(int width, int height, bool with_depth, Unwritten)
         : width_(width),
           height_(height),
           pixels_(std::size_t(width) * height),
@@ -24,7 +58,9 @@ class Image {
     int height() const { return height_; }
     Rgba& at(int x, int y) { return pixels_[std::size_t(y) * width_ + x]; }
     const Rgba& at(int x, int y) const { return pixels_[std::size_t(y) * width_ + x]; }
-    const std::vector<Rgba>& pixels() const { return pixels_; }
+    const Pixels& pixels() const { return pixels_; }
+    // Every pixel set to `value` (the depths left as they are).
+    void fill(Rgba value) { std::fill(pixels_.begin(), pixels_.end(), value); }
 
     // Per-pixel depth (world distance along the ray), present if the image was made with
     // it.
@@ -38,7 +74,7 @@ class Image {
 
   private:
     int width_ = 0, height_ = 0;
-    std::vector<Rgba> pixels_;
+    Pixels pixels_;
     std::vector<float> depth_;
 };
 

@@ -1364,6 +1364,8 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
         total.samples += s.samples;
         total.cancelled |= s.cancelled;
     }
+    // The tiles left untraced were never written.
+    if (total.cancelled) image.fill(Rgba{});
 }
 
 template <typename T>
@@ -1628,7 +1630,8 @@ Image render(const VolumeData& data, const Scene& input, const RenderOptions& op
     frame.packet_offsets_fit = packet_offsets_fit(volume.dims());
     frame.voxels = Grid(volume.dims());
 
-    Image image(scene.image.width, scene.image.height, options.depth);
+    // render_tiles() writes every pixel.
+    Image image(scene.image.width, scene.image.height, options.depth, Image::Unwritten{});
     RenderStats stats;
     visit_voxel_type(volume.type(), [&](auto tag) {
         render_with_filter<decltype(tag)>(frame, volume, image, options, stats);

@@ -19,8 +19,9 @@ struct IndexBox {
 };
 
 struct RenderOptions {
-    int threads = 0;                            // 0: every core
-    const std::atomic<bool>* cancel = nullptr;  // set to abandon the frame early
+    int threads = 0;  // 0: every core
+    // Set to abandon the frame early; the image of an abandoned frame is transparent.
+    const std::atomic<bool>* cancel = nullptr;
     // Render only this part of the volume: the image is then the premultiplied partial
     // image that sort-last compositing combines with the other parts' images.
     std::optional<IndexBox> brick;

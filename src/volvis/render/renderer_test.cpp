@@ -389,9 +389,11 @@ TEST(Render, CancelledFrameStopsEarly) {
     RenderOptions options;
     options.cancel = &cancel;
     RenderStats stats;
-    render(data, Scene{}, options, &stats);
+    Image image = render(data, Scene{}, options, &stats);
     EXPECT_TRUE(stats.cancelled);
     EXPECT_EQ(stats.rays, 0u);
+    // No tile was traced, and no pixel is left unwritten.
+    for (const Rgba& p : image.pixels()) ASSERT_EQ(p, Rgba{});
 }
 
 }  // namespace
