@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (clang++-14, ASan + UBSan) in build-fuzz/ and runs each for
-# SECONDS (default 30), starting from its seeds in fuzz/corpus/<target>/. New inputs go to
-# build-fuzz/corpus/<target>/, findings to build-fuzz/findings/. Prints the executions
-# per target and fails if any target found a crash, hang, leak or sanitizer report.
+# Builds the libFuzzer targets (clang++-14, ASan + UBSan: scripts/build-sanitized.sh) in
+# build-fuzz/ and runs each for SECONDS (default 30), starting from its seeds in
+# fuzz/corpus/<target>/. New inputs go to build-fuzz/corpus/<target>/, findings to
+# build-fuzz/findings/. Prints the executions per target and fails if any target found a
+# crash, hang, leak or sanitizer report.
 # Usage: fuzz/run.sh [SECONDS] [TARGET...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,14 +11,7 @@ seconds=${1:-30}
 shift || true
 build=${VOLVIS_FUZZ_BUILD:-build-fuzz}
 
-# Line tables only: clang 14 crashes (in SelectionDAG::salvageDebugInfo) emitting full debug
-# information for the packet tri-cubic filter, and the sanitizers' stack traces need only
-# the lines. -O1: at -O2 clang unrolls the min/max grid's cell-code loops in full under
-# the instrumentation and spends 11.7 minutes on renderer.cpp (1.9 at -O1).
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" \
-  -DCMAKE_CXX_COMPILER=clang++-14 -DVOLVIS_SANITIZE=ON -DVOLVIS_FUZZ=ON >/dev/null
-cmake --build "$build" -j "$(nproc)" --target volvis_fuzzers
+VOLVIS_FUZZ_BUILD=$build scripts/build-sanitized.sh volvis_fuzzers
 
 if [ $# -eq 0 ]; then
   set -- $(cd fuzz/corpus && ls)
