@@ -223,8 +223,7 @@ class Tracer {
 
     // Whether the blocks of a tile are traced kStack packets at a time (trace_stack()).
     bool traces_stacks() const {
-        return kStack > 1 &&
-               (f_.scene.mode == RenderMode::Mip ||
+        return (f_.scene.mode == RenderMode::Mip ||
                 f_.scene.mode == RenderMode::Composite) &&
                uses_packets();
     }
@@ -662,17 +661,19 @@ class Tracer {
     }
 
   public:
-    // With eight and sixteen lanes MIP and compositing trace the four packets of a
-    // 4 x 8 or 4 x 16 block in one loop (mip_packets<4>, composite_packets<4>), so that
-    // one packet's loads overlap the others' waits. Eight lanes (Zen 3), two packets
-    // instead of one after the other: MIP 1.04-1.15x (256^3) and 1.04-1.08x (CT head) in
-    // the comparison views (three runs of 4-6 rounds, swapped turns), compositing
-    // 1.20x / 1.10x unshaded and 1.05x / 1.02x with Phong (256^3 / CT head; medians of 5
-    // processes alternating frames between the two); four instead of two 1.01-1.04x in
-    // the six views (8 processes). Sixteen lanes (Zen 5, 5 processes each): four
-    // instead of one MIP 1.05x / 1.10x, compositing 1.19x / 1.18x unshaded and
-    // 1.09x / 1.08x with Phong; four instead of two 1.00-1.02x.
-    static constexpr int kStack = simd::kLanes >= 8 ? 4 : 1;
+    // MIP and compositing trace the four packets of a block (4 x 4, 4 x 8 or 4 x 16
+    // pixels with four, eight or sixteen lanes) in one loop (mip_packets<4>,
+    // composite_packets<4>), so that one packet's loads overlap the others' waits. Eight
+    // lanes (Zen 3), two packets instead of one after the other: MIP 1.04-1.15x (256^3)
+    // and 1.04-1.08x (CT head) in the comparison views (three runs of 4-6 rounds,
+    // swapped turns), compositing 1.20x / 1.10x unshaded and 1.05x / 1.02x with Phong
+    // (256^3 / CT head; medians of 5 processes alternating frames between the two); four
+    // instead of two 1.01-1.04x in the six views (8 processes). Sixteen lanes (Zen 5, 5
+    // processes each): four instead of one MIP 1.05x / 1.10x, compositing 1.19x / 1.18x
+    // unshaded and 1.09x / 1.08x with Phong; four instead of two 1.00-1.02x. Four lanes
+    // (SSE2, the same machine): four instead of one MIP 1.08x / 1.14x, compositing
+    // 1.20x / 1.18x unshaded and 1.08x / 1.09x with Phong.
+    static constexpr int kStack = 4;
     // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x Count kBlockY of them, as
     // one packet per kBlockY rows, all at once. left[i] holds what the block to the left
     // left for packet i (MIP).
