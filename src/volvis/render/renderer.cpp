@@ -520,9 +520,10 @@ class Tracer {
 
     // Samples per brick test in mip(). Sixteen lanes in stacks of four packets (Zen 5,
     // comparison views, 5 processes): 8 instead of 4 1.04x / 1.04x (256^3 / CT head), 6,
-    // 12 and 16 instead of 8 0.99-1.01x. Eight lanes (Zen 3, before the stacks): 2 and 8
-    // instead of 4 0.88-0.99x.
-    static constexpr int kMipRun = simd::kLanes == 16 ? 8 : 4;
+    // 12 and 16 instead of 8 0.99-1.01x; four lanes (SSE2, the same machine) 8 instead of
+    // 4 1.03x / 1.02x. Eight lanes (Zen 3, before the stacks): 2 and 8 instead of 4
+    // 0.88-0.99x.
+    static constexpr int kMipRun = simd::kLanes == 8 ? 4 : 8;
 
     // For MIP lanes that gain nothing from a brick whose maximum lies below `lowest`
     // (their maximum so far, or their bound), in their brick: the radius of the cube of
