@@ -221,12 +221,9 @@ class Tracer {
         simd::Mask hit{};  // lanes whose ray met the volume
     };
 
-    // Whether the blocks of a tile are traced kStack packets at a time (trace_stack()).
-    bool traces_stacks() const {
-        return (f_.scene.mode == RenderMode::Mip ||
-                f_.scene.mode == RenderMode::Composite) &&
-               uses_packets();
-    }
+    // Whether the blocks of a tile are traced kStack packets at a time (trace_stack()):
+    // wherever they are traced as packets.
+    bool traces_stacks() const { return uses_packets(); }
     // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x kBlockY of them, into
     // `image`: as one packet of rays in lock-step where the mode has a packet integrator
     // for this filter, else ray by ray. A packet counts the samples it evaluates in its
@@ -662,9 +659,11 @@ class Tracer {
     }
 
   public:
-    // MIP and compositing trace the four packets of a block (4 x 4, 4 x 8 or 4 x 16
-    // pixels with four, eight or sixteen lanes) in one loop (mip_packets<4>,
-    // composite_packets<4>), so that one packet's loads overlap the others' waits. Eight
+    // MIP, compositing and isosurfaces trace the four packets of a block (4 x 4, 4 x 8 or
+    // 4 x 16 pixels with four, eight or sixteen lanes) in one loop (mip_packets<4>,
+    // composite_packets<4>, isosurface_packets<4>), so that one packet's loads overlap
+    // the others' waits. Isosurfaces, sixteen lanes (Zen 5, 5 processes): four instead of
+    // one 1.22x / 1.22x tri-linear, 1.09x / 1.08x tri-cubic (256^3 / CT head). Eight
     // lanes (Zen 3), two packets instead of one after the other: MIP 1.04-1.15x (256^3)
     // and 1.04-1.08x (CT head) in the comparison views (three runs of 4-6 rounds,
     // swapped turns), compositing 1.20x / 1.10x unshaded and 1.05x / 1.02x with Phong
@@ -697,6 +696,8 @@ class Tracer {
             }
             if (f_.scene.mode == RenderMode::Mip)
                 mip_packets<Count>(p, x0, ys, x1, left, outs, stats);
+            else if (f_.scene.mode == RenderMode::Isosurface)
+                isosurface_packets<Count>(p, outs, stats);
             else if (needs_gradient(f_.scene.shading))
                 composite_packets<true, Count>(p, outs, stats);
             else
@@ -902,35 +903,48 @@ class Tracer {
     // The first crossing of the iso value in each lane of a packet, refined by bisection
     // of all found lanes at once. A lane steps over a brick wholly on the side of the iso
     // value that it is already on, as in the single-ray isosurface().
-    [[gnu::noinline]] void isosurface(const Packet& p, Pixel out[],
-                                      RenderStats& stats) const {
+    void isosurface(const Packet& p, Pixel out[], RenderStats& stats) const {
+        isosurface_packets<1>(&p, &out, stats);
+    }
+    // isosurface() of Count packets at once: each turn takes one step (a brick test and
+    // a hop, or a sample) of each packet still searching, as mip_packets() does.
+    template <int Count>
+    [[gnu::noinline]] void isosurface_packets(const Packet* packets, Pixel* const* out,
+                                              RenderStats& stats) const {
         using namespace simd;
         const float iso = *f_.scene.iso.value;
-        Float t_prev = splat(0.f), d_prev = splat(0.f);
-        Mask started = splat(0), found = splat(0);
-        // A found lane's crossing lies in [lo, hi] (lo == hi where a sample hit it).
-        Float lo = splat(0.f), d_lo = splat(0.f), hi = splat(0.f);
-        Int taken = splat(0);
+        struct Ray {
+            Float t_prev = splat(0.f), d_prev = splat(0.f);
+            Mask started = splat(0), found = splat(0);
+            // A found lane's crossing lies in [lo, hi] (lo == hi where a sample hit it).
+            Float lo = splat(0.f), d_lo = splat(0.f), hi = splat(0.f);
+            Int taken = splat(0);
+            int k = 0;
+            bool busy = true;
+        };
+        Ray rays[Count];
         const bool cells_tell = !f_.bricks->cells.empty();
-        for (int k = 0; k < p.n_max;) {
-            Mask open = (splat(k) < p.n) & ~found;
-            if (none(open)) break;
+        auto step = [&](const Packet& p, Ray& r) __attribute__((always_inline)) {
+            const int k = r.k;
+            if (k >= p.n_max) return false;
+            Mask open = (splat(k) < p.n) & ~r.found;
+            if (none(open)) return false;
             PacketSample s = sample_at(p, k);
             PacketBrick brick = brick_at(s);
             Float side = load_lanes(f_.bricks->iso_side.data(), brick.index);
             Mask same_side =
-                (side != 0.f) & (~started | ((d_prev < 0.f) == (side < 0.f)));
+                (side != 0.f) & (~r.started | ((r.d_prev < 0.f) == (side < 0.f)));
             if (none(open & ~same_side)) {
                 // Every open lane is in a brick on its side, which is the brick's side.
                 Float distance = select(
                     side < 0.f, load_lanes(f_.bricks->below_distance.data(), brick.index),
                     load_lanes(f_.bricks->above_distance.data(), brick.index));
                 int next = next_brick_sample(p, k, open, s, brick, distance - 1.f);
-                t_prev = select(open, p.t0 + float(next - 1) * f_.step, t_prev);
-                d_prev = select(open, side, d_prev);
-                started |= open;
-                k = next;
-                continue;
+                r.t_prev = select(open, p.t0 + float(next - 1) * f_.step, r.t_prev);
+                r.d_prev = select(open, side, r.d_prev);
+                r.started |= open;
+                r.k = next;
+                return true;
             }
             // Where no open lane's brick or cell can reach the iso value, their signs
             // are those of their bricks' or cells' sides, and the sign is all that the
@@ -947,25 +961,30 @@ class Tracer {
             } else {
                 prefetch(p, k + kPrefetchAhead);
                 d = filter_(s.x, s.y, s.z) - iso;
-                taken -= open;
+                r.taken -= open;
             }
             Mask exact = open & (d == 0.f);
-            Mask crossed = open & started & ((d < 0.f) != (d_prev < 0.f)) & ~exact;
-            lo = select(exact, s.t, select(crossed, t_prev, lo));
-            d_lo = select(crossed, d_prev, d_lo);
-            hi = select(exact | crossed, s.t, hi);
-            found |= exact | crossed;
-            started |= open;
-            t_prev = select(open, s.t, t_prev);
-            d_prev = select(open, d, d_prev);
-            ++k;
+            Mask crossed = open & r.started & ((d < 0.f) != (r.d_prev < 0.f)) & ~exact;
+            r.lo = select(exact, s.t, select(crossed, r.t_prev, r.lo));
+            r.d_lo = select(crossed, r.d_prev, r.d_lo);
+            r.hi = select(exact | crossed, s.t, r.hi);
+            r.found |= exact | crossed;
+            r.started |= open;
+            r.t_prev = select(open, s.t, r.t_prev);
+            r.d_prev = select(open, d, r.d_prev);
+            r.k = k + 1;
+            return true;
+        };
+        take_turns<Count>(packets, rays, step);
+        for (int i = 0; i < Count; ++i) {
+            Ray& r = rays[i];
+            if (any(r.found)) {
+                Float hit = bisect(packets[i], r.found, r.lo, r.d_lo, r.hi, r.taken);
+                surface(packets[i], r.found, hit, out[i]);
+            }
+            for (int lane = 0; lane < kLanes; ++lane)
+                stats.samples += std::uint64_t(r.taken[lane]);
         }
-        if (any(found)) {
-            Float hit = bisect(p, found, lo, d_lo, hi, taken);
-            surface(p, found, hit, out);
-        }
-        for (int lane = 0; lane < kLanes; ++lane)
-            stats.samples += std::uint64_t(taken[lane]);
     }
 
     // bisect() for the `found` lanes of a packet at once, each lane taking the steps it
