@@ -221,9 +221,6 @@ class Tracer {
         simd::Mask hit{};  // lanes whose ray met the volume
     };
 
-    // Whether the blocks of a tile are traced kStack packets at a time (trace_stack()):
-    // wherever they are traced as packets.
-    bool traces_stacks() const { return uses_packets(); }
     // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x kBlockY of them, into
     // `image`: as one packet of rays in lock-step where the mode has a packet integrator
     // for this filter, else ray by ray. A packet counts the samples it evaluates in its
@@ -675,14 +672,20 @@ class Tracer {
     // 1.20x / 1.18x unshaded and 1.08x / 1.09x with Phong.
     static constexpr int kStack = 4;
     // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x Count kBlockY of them, as
-    // one packet per kBlockY rows, all at once. left[i] holds what the block to the left
-    // left for packet i (MIP).
+    // one packet per kBlockY rows, all at once (else block by block: trace_block()).
+    // left[i] holds what the block to the left left for packet i (MIP).
     template <int Count = kStack>
     void trace_stack(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
                      RowNeighbour left[]) const {
         if constexpr (Count == 1) {
             trace_block(x0, y0, x1, y1, image, stats, left[0]);
         } else {
+            if (!uses_packets()) {
+                for (int y = y0; y < y1; y += kBlockY)
+                    trace_block(x0, y, x1, std::min(y + kBlockY, y1), image, stats,
+                                left[0]);
+                return;
+            }
             if (y0 + (Count - 1) * kBlockY >= y1)
                 return trace_stack<Count - 1>(x0, y0, x1, y1, image, stats, left);
             Pixel pixels[Count][simd::kLanes];
@@ -1352,7 +1355,7 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
         // Counted on the worker's own stack: the per-thread results share a cache line,
         // and counting into them directly cost two threads 15-20% of their speed.
         RenderStats stats;
-        typename Tracer<Filter>::RowNeighbour left, left_stack[Tracer<Filter>::kStack];
+        typename Tracer<Filter>::RowNeighbour left[Tracer<Filter>::kStack];
         for (int next; (next = next_tile++) < tile_count;) {
             const int tile = order[std::size_t(next)];
             if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
@@ -1363,20 +1366,11 @@ void render_tiles(const Frame& frame, Filter filter, Image& image,
             int x1 = std::min(x0 + kTileSize, image.width());
             int y1 = std::min(y0 + kTileSize, image.height());
             constexpr int kBlockX = Tracer<Filter>::kBlockX,
-                          kBlockY = Tracer<Filter>::kBlockY;
-            if (tracer.traces_stacks()) {
-                constexpr int kRows = Tracer<Filter>::kStack * kBlockY;
-                for (int y = y0; y < y1; y += kRows)
-                    for (int x = x0; x < x1; x += kBlockX)
-                        tracer.trace_stack(x, y, std::min(x + kBlockX, x1),
-                                           std::min(y + kRows, y1), image, stats,
-                                           left_stack);
-            } else {
-                for (int y = y0; y < y1; y += kBlockY)
-                    for (int x = x0; x < x1; x += kBlockX)
-                        tracer.trace_block(x, y, std::min(x + kBlockX, x1),
-                                           std::min(y + kBlockY, y1), image, stats, left);
-            }
+                          kRows = Tracer<Filter>::kStack * Tracer<Filter>::kBlockY;
+            for (int y = y0; y < y1; y += kRows)
+                for (int x = x0; x < x1; x += kBlockX)
+                    tracer.trace_stack(x, y, std::min(x + kBlockX, x1),
+                                       std::min(y + kRows, y1), image, stats, left);
         }
         per_thread[std::size_t(thread)] = stats;
     });
