@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <random>
 
@@ -362,13 +363,25 @@ TEST(BrickClassification, AKeptOneIsOnlyReusedForTheSameClassification) {
     }
 }
 
-// Empty-space skipping must not change a single pixel, in any mode, with any filter.
-class SkippingEqualsMarching
-    : public ::testing::TestWithParam<std::tuple<const char*, Interpolation>> {};
+// A volume with matter out to its faces, among clear air: the rays of a packet enter it
+// at different depths, and some of them in matter.
+Volume matter_at_the_faces() {
+    Volume v({40, 36, 44}, VoxelType::UInt8);
+    for (int z = 0; z < 44; ++z)
+        for (int y = 0; y < 36; ++y)
+            for (int x = 0; x < 40; ++x) {
+                const double wave =
+                    std::sin(x / 3.0) * std::sin(y / 4.0) * std::sin(z / 5.0);
+                const bool air = (x / 6 + y / 5 + z / 7) % 3 == 0;
+                v.data<std::uint8_t>()[v.index(x, y, z)] =
+                    air ? 0 : std::uint8_t(130.0 + 120.0 * wave);
+            }
+    v.update_range();
+    return v;
+}
 
-TEST_P(SkippingEqualsMarching, PixelForPixel) {
-    static const VolumeData data(make_ct_like(64));
-    auto [mode, interpolation] = GetParam();
+void expect_skipping_equals_marching(const VolumeData& data, const char* mode,
+                                     Interpolation interpolation) {
     Scene scene;
     scene.mode = parse_render_mode(std::string(mode) == "phong" ? "composite" : mode);
     scene.shading.model =
@@ -399,11 +412,51 @@ TEST_P(SkippingEqualsMarching, PixelForPixel) {
     }
 }
 
+// Empty-space skipping must not change a single pixel, in any mode, with any filter.
+class SkippingEqualsMarching
+    : public ::testing::TestWithParam<std::tuple<const char*, Interpolation>> {};
+
+TEST_P(SkippingEqualsMarching, PixelForPixel) {
+    static const VolumeData head(make_ct_like(64)), faces(matter_at_the_faces());
+    for (const VolumeData* volume : {&head, &faces}) {
+        SCOPED_TRACE(volume == &head ? "CT-like head" : "matter at the faces");
+        expect_skipping_equals_marching(*volume, std::get<0>(GetParam()),
+                                        std::get<1>(GetParam()));
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Modes, SkippingEqualsMarching,
     ::testing::Combine(::testing::Values("mip", "composite", "phong", "iso", "tf2d"),
                        ::testing::Values(Interpolation::Nearest, Interpolation::Linear,
                                          Interpolation::Cubic)));
+
+// The rays of a packet that crosses an edge of the volume enter it at different depths,
+// the later ones further from the edge. Where only those meet matter at once (a layer
+// along one face that stops short of the edge), a packet steps over the air of the
+// first ones but not over the matter the later ones start in.
+TEST(Render, SkippingKeepsTheMatterThatLaterRaysStartIn) {
+    Volume v({32, 32, 32}, VoxelType::UInt8);
+    for (int z = 0; z < 3; ++z)
+        for (int y = 0; y < 32; ++y)
+            for (int x = 5; x < 32; ++x) v.data<std::uint8_t>()[v.index(x, y, z)] = 200;
+    v.update_range();
+    const VolumeData data(std::move(v));
+    for (const char* mode : {"composite", "iso", "mip"})
+        for (float azimuth : {0.f, 90.f, 180.f, 270.f})
+            for (float elevation : {-35.f, 35.f}) {
+                Scene scene;
+                scene.mode = parse_render_mode(mode);
+                scene.image.width = scene.image.height = 64;
+                scene.view.azimuth = azimuth, scene.view.elevation = elevation;
+                scene.transfer_function = ct_transfer_function(50.f, 150.f, 255.f);
+                scene.iso.value = 100.f;
+                RenderOptions off;
+                off.empty_space_skipping = false;
+                ASSERT_EQ(render(data, scene).pixels(), render(data, scene, off).pixels())
+                    << mode << " azimuth " << azimuth << " elevation " << elevation;
+            }
+}
 
 TEST(Render, EmptySpaceSkippingSkipsTheAir) {
     // The CT-like head fills a small part of its box: most samples lie in clear air.

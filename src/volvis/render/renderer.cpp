@@ -283,6 +283,15 @@ class Tracer {
     static constexpr bool kPacketFilter = requires(const Filter& filter, simd::Float v) {
         filter(v, v, v);
     };
+    // The filter's packet sample at (x, y, z), needed in the lanes `lanes` only: a filter
+    // that can tell (CubicFilter) spares the others its slow path.
+    [[gnu::always_inline]] simd::Float sample(simd::Float x, simd::Float y, simd::Float z,
+                                              simd::Mask lanes) const {
+        if constexpr (requires { filter_(x, y, z, lanes); })
+            return filter_(x, y, z, lanes);
+        else
+            return filter_(x, y, z);
+    }
     bool uses_packets() const {
         switch (f_.scene.mode) {
             case RenderMode::Mip:
@@ -305,15 +314,27 @@ class Tracer {
                !shading.silhouette.enabled;
     }
 
-    // kLanes rays, lane i through pixel (x0 + i % 4, y0 + i / 4). Sample k of lane i lies
-    // at t0[i] + k step, as on the ray's own Segment, for k < n[i]; lanes outside the image
-    // or missing the volume have n = 0 (and a ray that stays at the origin).
+    // kLanes rays, lane i through pixel (x0 + i % 4, y0 + i / 4). Lane i takes the n[i]
+    // samples of its ray, t0[i] + j step for j < n[i] as on the ray's own Segment, at the
+    // packet's steps k = k0[i] + j; lanes outside the image or missing the volume have
+    // n = 0 (and a ray that stays at the origin). A lane starts at the step that puts its
+    // samples on the same planes t = const as the other lanes' (but for the jitter), not
+    // at its own first sample: the rays enter the volume at different depths, and taken
+    // from their entries on, a packet's samples at one step lay up to seven cells apart
+    // along an axis in the comparison views, five or more along y in about 40% of the
+    // tri-cubic samples; on common planes they lie within three cells of one another,
+    // and SharedFootprint reads their tri-cubic footprints at once. The brick tests look
+    // for a lane that starts later at its first sample (sample_at()). Against lanes that
+    // start at their own first samples (Zen 5, comparison views, 256^3 / CT head, with
+    // SharedFootprint): tri-cubic MIP 1.08x / 1.09x as fast, compositing 1.08x / 1.08x,
+    // isosurfaces 1.05x / 1.09x; tri-linear MIP 1.02x / 1.03x, compositing 1.00x /
+    // 1.05x unshaded and 1.03x / 1.03x with Phong, isosurfaces 1.00x / 1.02x.
     struct Packet {
         simd::Float ox, oy, oz;  // origin, index space
         simd::Float dx, dy, dz;  // direction, index space per world unit
         simd::Float t0, t_enter, t_exit;
-        simd::Int n;
-        int n_max = 0;
+        simd::Int k0, n;
+        int n_max = 0;  // the packet's steps: the largest k0 + n
         // Samples per voxel along each axis (0 along an axis the lane does not advance on).
         simd::Float samples_x, samples_y, samples_z;
         simd::Vec3 to_eye;
@@ -321,6 +342,18 @@ class Tracer {
         void position(simd::Float t, simd::Float& x, simd::Float& y,
                       simd::Float& z) const {
             x = ox + dx * t, y = oy + dy * t, z = oz + dz * t;
+        }
+        // The lanes that take a sample at step k.
+        simd::Mask takes(int k) const {
+            const simd::Int j = simd::splat(k) - k0;
+            return (j >= 0) & (j < n);
+        }
+        // The lanes that start after step k.
+        simd::Mask starts_after(int k) const { return simd::splat(k) < k0; }
+        // The first step at which one of `lanes` starts, or n_max if none is set.
+        int first_start(simd::Mask lanes) const {
+            using namespace simd;
+            return any(lanes) ? min_lane(select(lanes, k0, splat(n_max))) : n_max;
         }
         // The Segment of lane i, for the code that goes lane by lane.
         Segment segment(int i) const {
@@ -359,8 +392,16 @@ class Tracer {
                 jitter[lane] = pixel_hash(px[lane], py[lane]);
         p.t0 = first_sample(p.t_enter, jitter);
         p.n = select(hit, sample_count(p.t0, p.t_exit), splat(0));
+        // A lane's first step: the steps from the packet's first sample to its own
+        // (rounded, for the jitter).
+        float first = kInfinity;
+        for (int lane = 0; lane < kLanes; ++lane)
+            if (p.n[lane] > 0) first = std::min(first, p.t0[lane]);
+        p.k0 = splat(0);
+        if (first < kInfinity)
+            p.k0 = select(p.n > 0, to_int((p.t0 - first) * (1.f / f_.step) + 0.5f), p.k0);
         for (int lane = 0; lane < kLanes; ++lane) {
-            p.n_max = std::max(p.n_max, p.n[lane]);
+            p.n_max = std::max(p.n_max, p.k0[lane] + p.n[lane]);
             stats.rays += hit[lane] != 0;
         }
         auto per_voxel = [&](Float d) {
@@ -391,13 +432,16 @@ class Tracer {
         return c.x + grid.dims.x * (c.y + grid.dims.y * c.z);
     }
 
-    // Sample k of every lane of a packet: its distance along the ray and position.
+    // Step k of every lane of a packet: its distance along the ray and position. A lane
+    // that starts later lies at its first sample, where the brick tests look for it (and
+    // one that has ended beyond its last).
     struct PacketSample {
         simd::Float t, x, y, z;
     };
     [[gnu::always_inline]] PacketSample sample_at(const Packet& p, int k) const {
         PacketSample s;
-        s.t = p.t0 + float(k) * f_.step;
+        s.t = p.t0 +
+              simd::to_float(simd::max(simd::splat(k) - p.k0, simd::splat(0))) * f_.step;
         p.position(s.t, s.x, s.y, s.z);
         return s;
     }
@@ -413,9 +457,9 @@ class Tracer {
         return b;
     }
 
-    // The sample after k at which the first of the `open` lanes, sample k of which lies
-    // in `brick`, leaves the cube of bricks within `radius` of it (a whole number per
-    // lane).
+    // The step after k at which the first of the `open` lanes, whose sample at k (or first
+    // sample, for a lane that starts later) lies in `brick`, leaves the cube of bricks
+    // within `radius` of it (a whole number per lane).
     int next_brick_sample(const Packet& p, int k, simd::Mask open, const PacketSample& s,
                           const PacketBrick& brick, simd::Float radius) const {
         using namespace simd;
@@ -431,6 +475,10 @@ class Tracer {
         Float before = min(min(before_face(s.x, p.dx, b.x, p.samples_x),
                                before_face(s.y, p.dy, b.y, p.samples_y)),
                            before_face(s.z, p.dz, b.z, p.samples_z));
+        // A lane that starts later counts from its start on, not beyond it if rounding
+        // put its first sample beyond the face.
+        const Mask later = p.starts_after(k);
+        before = select(later, max(before, splat(0.f)) + to_float(p.k0 - k), before);
         before = select(open & (before > 0.f), before, splat(kInfinity));
         float skip = min_lane(before);
         if (skip >= float(p.n_max - k)) return p.n_max;
@@ -561,7 +609,7 @@ class Tracer {
         p.position(p.t0 + k * f_.step, x, y, z);
         const Mask hit = p.n > 0;
         taken -= hit;
-        return select(hit, filter_(x, y, z), splat(-kInfinity));
+        return select(hit, sample(x, y, z, hit), splat(-kInfinity));
     }
 
     // MIP of a packet, front to back, until each lane reaches the volume's maximum. The
@@ -608,16 +656,21 @@ class Tracer {
         const Float top = splat(f_.range.max);
         auto step = [&](const Packet& p, Ray& m) __attribute__((always_inline)) {
             if (m.k >= p.n_max) return false;
-            Mask open = (splat(m.k) < p.n) & (m.best < top);
-            if (none(open)) return false;
             const int k = m.k;
+            const Mask unfinished = m.best < top;
+            const Mask open = p.takes(k) & unfinished, later = p.starts_after(k);
+            if (none(open | later)) return false;
             PacketSample s = sample_at(p, k);
             PacketBrick brick = brick_at(s);
             Float brick_max = load_lanes(f_.bricks->brick_max.data(), brick.index);
-            Mask brighter = open & (brick_max > m.best) & (brick_max >= m.bound);
-            if (none(brighter)) {
-                m.k = next_brick_sample(p, k, open, s, brick,
-                                        dim_radius(max(m.best, m.bound), brick));
+            Mask brighter =
+                (open | later) & (brick_max > m.best) & (brick_max >= m.bound);
+            if (none(open & brighter)) {
+                // Up to the first lane that starts later in a brighter brick.
+                m.k =
+                    std::min(next_brick_sample(p, k, (open | later) & ~brighter, s, brick,
+                                               dim_radius(max(m.best, m.bound), brick)),
+                             p.first_start(brighter));
                 return true;
             }
             // A few samples per brick test, reconstructed before any is compared so that
@@ -629,10 +682,10 @@ class Tracer {
             PacketSample at[kMipRun];
             for (int u = 0; u < run; ++u) {
                 at[u] = u == 0 ? s : sample_at(p, k + u);
-                v[u] = filter_(at[u].x, at[u].y, at[u].z);
+                v[u] = sample(at[u].x, at[u].y, at[u].z, p.takes(k + u) & unfinished);
             }
             for (int u = 0; u < run; ++u) {
-                Mask lanes = open & (splat(k + u) < p.n);
+                Mask lanes = p.takes(k + u) & unfinished;
                 // The maximum so far, and the first sample that reached it.
                 Mask better = lanes & (v[u] > m.best);
                 m.best = select(better, v[u], m.best);
@@ -749,10 +802,11 @@ class Tracer {
             ray.r = ray.g = ray.b = ray.a = splat(0.f), ray.depth = splat(kInfinity);
             ray.taken = splat(0), ray.in_matter = false, ray.k = 0, ray.busy = true;
         }
-        // The transfer function's entry for each lane of sample s.
-        auto entries_at = [&](const PacketSample& s, Float entry[4])
+        // The transfer function's entry for each lane of sample s (as good as any in the
+        // lanes outside `lanes`).
+        auto entries_at = [&](const PacketSample& s, Mask lanes, Float entry[4])
             __attribute__((always_inline)) {
-            f_.lut.corrected_entries(f_.lut.index(filter_(s.x, s.y, s.z)), entry);
+            f_.lut.corrected_entries(f_.lut.index(sample(s.x, s.y, s.z, lanes)), entry);
         };
         // Composites sample s with table entries `entry` in the lanes `open`; returns
         // the lanes it composited.
@@ -783,15 +837,22 @@ class Tracer {
         auto step = [&](const Packet& p, Ray& ray) __attribute__((always_inline)) {
             const int k = ray.k;
             if (k >= p.n_max) return false;
-            Mask open = (splat(k) < p.n) & (ray.a < threshold);
-            if (none(open)) return false;
+            const Mask open = p.takes(k) & (ray.a < threshold), later = p.starts_after(k);
+            if (none(open)) {
+                ray.k = p.first_start(later);
+                return true;
+            }
             PacketSample s = sample_at(p, k);
             if (!ray.in_matter) {
                 PacketBrick brick = brick_at(s);
                 Float distance =
                     load_lanes(f_.bricks->clear_distance.data(), brick.index);
-                if (none(open & (distance == 0.f))) {
-                    ray.k = next_brick_sample(p, k, open, s, brick, distance - 1.f);
+                const Mask visible = (open | later) & (distance == 0.f);
+                if (none(open & visible)) {
+                    // Up to the first lane that starts later in a visible brick.
+                    ray.k = std::min(next_brick_sample(p, k, (open | later) & ~visible, s,
+                                                       brick, distance - 1.f),
+                                     p.first_start(visible));
                     return true;
                 }
                 // A pair none of whose open lanes lies in a cell that can reconstruct to
@@ -799,7 +860,7 @@ class Tracer {
                 if (cells_tell && none(in_visible_cell(s, open)) &&
                     (k + 1 == p.n_max ||
                      none(in_visible_cell(sample_at(p, k + 1),
-                                          open & (splat(k + 1) < p.n))))) {
+                                          p.takes(k + 1) & (ray.a < threshold))))) {
                     ray.k = k + 2;
                     return true;
                 }
@@ -807,16 +868,16 @@ class Tracer {
             ray.taken -= open;  // a set lane is -1
             prefetch<kUsesGradient>(p, k + kPrefetchAhead);
             Float entry[4];
-            entries_at(s, entry);
+            entries_at(s, open, entry);
             if (k + 1 == p.n_max) {
                 accumulate(p, ray, s, entry, open);
                 return false;
             }
             PacketSample next = sample_at(p, k + 1);
             Float next_entry[4];
-            entries_at(next, next_entry);
+            entries_at(next, p.takes(k + 1) & (ray.a < threshold), next_entry);
             Mask composited = accumulate(p, ray, s, entry, open);
-            Mask next_open = (splat(k + 1) < p.n) & (ray.a < threshold);
+            Mask next_open = p.takes(k + 1) & (ray.a < threshold);
             ray.taken -= next_open;
             composited |= accumulate(p, ray, next, next_entry, next_open);
             ray.in_matter = any(composited);
@@ -891,7 +952,7 @@ class Tracer {
             cr = color.x, cg = color.y, cb = color.z;
             return;
         }
-        simd::Int i = f_.lut.index(filter_(s.x, s.y, s.z));
+        simd::Int i = f_.lut.index(sample(s.x, s.y, s.z, take));
         for (int lane = 0; lane < simd::kLanes; ++lane) {
             if (!take[lane]) continue;
             Rgb color;
@@ -930,22 +991,33 @@ class Tracer {
         auto step = [&](const Packet& p, Ray& r) __attribute__((always_inline)) {
             const int k = r.k;
             if (k >= p.n_max) return false;
-            Mask open = (splat(k) < p.n) & ~r.found;
-            if (none(open)) return false;
+            const Mask open = p.takes(k) & ~r.found, later = p.starts_after(k);
+            if (none(open)) {
+                r.k = p.first_start(later);
+                return true;
+            }
             PacketSample s = sample_at(p, k);
             PacketBrick brick = brick_at(s);
             Float side = load_lanes(f_.bricks->iso_side.data(), brick.index);
             Mask same_side =
                 (side != 0.f) & (~r.started | ((r.d_prev < 0.f) == (side < 0.f)));
-            if (none(open & ~same_side)) {
-                // Every open lane is in a brick on its side, which is the brick's side.
+            const Mask searching = (open | later) & ~same_side;
+            if (none(open & searching)) {
+                // Every open lane is in a brick on its side, which is the brick's side;
+                // up to the first lane that starts later in a brick that is not.
                 Float distance = select(
                     side < 0.f, load_lanes(f_.bricks->below_distance.data(), brick.index),
                     load_lanes(f_.bricks->above_distance.data(), brick.index));
-                int next = next_brick_sample(p, k, open, s, brick, distance - 1.f);
-                r.t_prev = select(open, p.t0 + float(next - 1) * f_.step, r.t_prev);
-                r.d_prev = select(open, side, r.d_prev);
-                r.started |= open;
+                const Mask skipping = (open | later) & ~searching;
+                const int next =
+                    std::min(next_brick_sample(p, k, skipping, s, brick, distance - 1.f),
+                             p.first_start(searching));
+                // The lanes whose samples up to next lie in their bricks.
+                const Mask stepped = skipping & (p.k0 < next);
+                r.t_prev = select(
+                    stepped, p.t0 + to_float(splat(next - 1) - p.k0) * f_.step, r.t_prev);
+                r.d_prev = select(stepped, side, r.d_prev);
+                r.started |= stepped;
                 r.k = next;
                 return true;
             }
@@ -963,7 +1035,7 @@ class Tracer {
                 d = select(below, splat(-1.f), splat(1.f));
             } else {
                 prefetch(p, k + kPrefetchAhead);
-                d = filter_(s.x, s.y, s.z) - iso;
+                d = sample(s.x, s.y, s.z, open) - iso;
                 r.taken -= open;
             }
             Mask exact = open & (d == 0.f);
@@ -1002,7 +1074,7 @@ class Tracer {
             if (none(active)) break;
             Float mid = 0.5f * (lo + hi), x, y, z;
             p.position(mid, x, y, z);
-            Float d = filter_(x, y, z) - iso;
+            Float d = sample(x, y, z, active) - iso;
             taken -= active;
             Mask below = active & ((d < 0.f) == (d_lo < 0.f));
             lo = select(below, mid, lo), d_lo = select(below, d, d_lo);

@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "volvis/sample/shared_footprint.h"
 #include "volvis/util/simd.h"
 #include "volvis/util/vecmath.h"
 #include "volvis/volume/volume.h"
@@ -231,11 +232,20 @@ class CubicFilter {
     }
 
     // A packet's samples at once, each the value the scalar call gives (to the rounding of
-    // the multiply-adds, which the compiler may fuse differently). Where the footprint
-    // lies inside the volume, each of its 16 rows of four voxels is read for all lanes
-    // at once (one load per lane) and the rows are weighted as convolve_interior() does;
-    // lanes at the border take the scalar path.
-    simd::Float operator()(simd::Float x, simd::Float y, simd::Float z) const {
+    // the multiply-adds, which the compiler may fuse differently). Where the footprints
+    // lie inside the volume and close together, as a packet's samples at one step do,
+    // SharedFootprint reads them at once. Else, where a footprint lies inside the
+    // volume, each of its 16 rows of four voxels is read for all lanes at once (one
+    // load per lane); either way the rows are weighted as convolve_interior() does.
+    // Lanes at the border take the scalar path, but for those outside `wanted`, whose
+    // value is then some finite number: a packet's lanes that take no sample (rays that
+    // missed the volume, have ended or start later) mostly lie at its border, and their
+    // scalar samples cost about as much as the whole packet's: about one such lane per
+    // packet sample in the comparison views, whose tri-cubic MIP frames are 1.18x /
+    // 1.13x as fast without them (256^3 / CT head; compositing and isosurfaces
+    // 1.02-1.04x).
+    simd::Float operator()(simd::Float x, simd::Float y, simd::Float z,
+                           simd::Mask wanted = simd::splat(-1)) const {
         using namespace simd;
         Int cx, cy, cz;
         Float fx = locate(x, 0, cx), fy = locate(y, 1, cy), fz = locate(z, 2, cz);
@@ -246,6 +256,29 @@ class CubicFilter {
         auto inside = [](Int c, int size) { return (c >= 1) & (c + 2 < size); };
         Mask interior = inside(cx, grid_.dims.x) & inside(cy, grid_.dims.y) &
                         inside(cz, grid_.dims.z);
+        // Weights the 16 rows of four voxels, row(j, k, voxels) giving row j of slice k
+        // of each lane's footprint. Unrolled, the weights stay in registers.
+        auto convolve_rows = [&](auto&& row) __attribute__((always_inline)) {
+            Float columns[4] = {};
+#pragma GCC unroll 4
+            for (int k = 0; k < 4; ++k)
+#pragma GCC unroll 4
+                for (int j = 0; j < 4; ++j) {
+                    Float voxels[4];
+                    row(j, k, voxels);
+                    Float w = wy[j] * wz[k];
+                    for (int c = 0; c < 4; ++c) columns[c] += w * voxels[c];
+                }
+            return wx[0] * columns[0] + wx[1] * columns[1] + wx[2] * columns[2] +
+                   wx[3] * columns[3];
+        };
+        if constexpr (SharedFootprint<T>::kSupported) {
+            SharedFootprint<T> block;
+            if (block.load(data_, grid_.dims, grid_.stride_y, grid_.stride_z, cx, cy, cz,
+                           wanted, interior))
+                return convolve_rows([&](int j, int k, Float voxels[4]) __attribute__((
+                    always_inline)) { block.row(j, k, voxels); });
+        }
         Float v = splat(0.f);
         if (any(interior)) {
             // Border lanes read the footprint at the origin instead, which exists: a lane
@@ -254,25 +287,17 @@ class CubicFilter {
                                sz = std::int32_t(grid_.stride_z);
             Int corner =
                 select(interior, (cx - 1) + (cy - 1) * sy + (cz - 1) * sz, splat(0));
-            Float columns[4] = {v, v, v, v};
             // A row's offset moves the base, not the lanes' offsets, which are then the
-            // same for all sixteen rows and taken out of the vector once. Unrolled, the
-            // weights stay in registers.
-#pragma GCC unroll 4
-            for (int k = 0; k < 4; ++k)
-#pragma GCC unroll 4
-                for (int j = 0; j < 4; ++j) {
-                    Float row[4];
-                    load_lane_quads(data_ + (k * sz + j * sy), corner, row);
-                    Float w = wy[j] * wz[k];
-                    for (int c = 0; c < 4; ++c) columns[c] += w * row[c];
-                }
-            v = wx[0] * columns[0] + wx[1] * columns[1] + wx[2] * columns[2] +
-                wx[3] * columns[3];
+            // same for all sixteen rows and taken out of the vector once.
+            v = convolve_rows([&](int j, int k,
+                                  Float voxels[4]) __attribute__((always_inline)) {
+                load_lane_quads(data_ + (k * sz + j * sy), corner, voxels);
+            });
         }
-        if (none(~interior)) return v;
+        const Mask border = wanted & ~interior;
+        if (none(border)) return v;
         for (int i = 0; i < kLanes; ++i) {
-            if (interior[i]) continue;
+            if (!border[i]) continue;
             float lx[4] = {wx[0][i], wx[1][i], wx[2][i], wx[3][i]};
             float ly[4] = {wy[0][i], wy[1][i], wy[2][i], wy[3][i]};
             float lz[4] = {wz[0][i], wz[1][i], wz[2][i], wz[3][i]};

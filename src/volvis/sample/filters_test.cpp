@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <random>
@@ -195,25 +196,85 @@ void expect_packets_match_single_samples(const char* name, const Filter& filter,
     }
 }
 
+// The largest voxel of random_volume<T>().
+template <typename T>
+double largest_voxel() {
+    return std::is_same_v<T, float> ? 1e4 : double(std::numeric_limits<T>::max());
+}
+
+// Random voxels over the whole range of T (within +-largest_voxel() for float).
+template <typename T>
+Volume random_volume(Vec3i dims, unsigned seed) {
+    Volume v(dims, VoxelTypeOf<T>::value);
+    std::mt19937 rng(seed);
+    const double lo = std::is_same_v<T, float> ? -largest_voxel<T>()
+                                               : double(std::numeric_limits<T>::lowest());
+    for (std::size_t i = 0; i < v.voxel_count(); ++i)
+        v.data<T>()[i] =
+            T(std::uniform_real_distribution<double>(lo, largest_voxel<T>())(rng));
+    return v;
+}
+
 TYPED_TEST(PacketFilters, GiveTheSingleSampleValues) {
     using T = TypeParam;
     const Vec3i dims{9, 8, 7};
-    Volume v(dims, VoxelTypeOf<T>::value);
-    std::mt19937 rng(99);
-    const double lo =
-        std::is_same_v<T, float> ? -1e4 : double(std::numeric_limits<T>::lowest());
-    const double hi =
-        std::is_same_v<T, float> ? 1e4 : double(std::numeric_limits<T>::max());
-    for (std::size_t i = 0; i < v.voxel_count(); ++i)
-        v.data<T>()[i] = T(std::uniform_real_distribution<double>(lo, hi)(rng));
+    const Volume v = random_volume<T>(dims, 99);
+    const float hi = float(largest_voxel<T>());
     const T* data = v.data<T>();
     expect_packets_match_single_samples("nearest", NearestFilter<T>(data, dims), dims);
     expect_packets_match_single_samples("linear", LinearFilter<T>(data, dims), dims);
-    const float rounding = 1e-5f * float(hi);
+    const float rounding = 1e-5f * hi;
     expect_packets_match_single_samples("cubic", CubicFilter<T>(data, dims), dims,
                                         rounding);
     expect_packets_match_single_samples(
         "cubic, a = -1/2", CubicFilter<T>(data, dims, -0.5f), dims, rounding);
+}
+
+// Packets whose lanes lie close together, as a packet's samples at one step do, which
+// CubicFilter reads through SharedFootprint where the CPU can: each wanted lane must
+// have the scalar call's value, for lanes spread up to the most that SharedFootprint
+// takes along each axis and beyond it, near the volume's last voxel (where the block it
+// would load reaches beyond it), and with lanes that are not wanted anywhere, even far
+// outside the volume.
+TYPED_TEST(PacketFilters, GiveTheSingleSampleValuesWhereTheLanesLieClose) {
+    using T = TypeParam;
+    const Vec3i dims{23, 19, 21};
+    const Volume v = random_volume<T>(dims, 7);
+    const CubicFilter<T> filter(v.data<T>(), dims);
+    std::mt19937 rng(7);
+    auto uniform = [&](float a, float b) {
+        return std::uniform_real_distribution<float>(a, b)(rng);
+    };
+    for (float spread : {1.f, 4.9f, 6.f})
+        for (float depth : {0.9f, 1.9f, 3.9f, 5.f})
+            for (int packet = 0; packet < 60; ++packet) {
+                // Every third packet ends at the volume's far corner.
+                const bool at_end = packet % 3 == 0;
+                Vec3f base;
+                for (int a = 0; a < 3; ++a) {
+                    const float extent = a == 2 ? depth : spread;
+                    base[a] = at_end ? float(dims[a]) - 2.01f - extent
+                                     : uniform(1.f, float(dims[a]) - 3.f - extent);
+                }
+                simd::Float x, y, z;
+                simd::Mask wanted;
+                for (int i = 0; i < simd::kLanes; ++i) {
+                    wanted[i] = i == 0 || uniform(0.f, 1.f) < 0.8f ? -1 : 0;
+                    x[i] = base.x + uniform(0.f, spread);
+                    y[i] = base.y + uniform(0.f, spread);
+                    z[i] = base.z + uniform(0.f, depth);
+                    if (!wanted[i]) x[i] += uniform(-30.f, 30.f);
+                }
+                const simd::Float values = filter(x, y, z, wanted);
+                for (int i = 0; i < simd::kLanes; ++i) {
+                    ASSERT_TRUE(std::isfinite(values[i])) << "lane " << i;
+                    if (!wanted[i]) continue;
+                    ASSERT_NEAR(values[i], filter(Vec3f{x[i], y[i], z[i]}),
+                                1e-5f * float(largest_voxel<T>()))
+                        << "spread " << spread << " depth " << depth << " at " << x[i]
+                        << ", " << y[i] << ", " << z[i];
+                }
+            }
 }
 
 }  // namespace

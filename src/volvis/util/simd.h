@@ -147,11 +147,12 @@ constexpr int xor_lane(int i) {
     return i ^ D;
 }
 // Lane i of the result holds lane i ^ D of v.
-template <int D>
-inline Float swap_lanes(Float v) {
+template <int D, typename V>
+inline V swap_lanes(V v) {
     return shuffle_by<xor_lane<D>>(v, v);
 }
-inline float min_lane(Float v) {
+template <typename V>
+inline auto min_lane(V v) {
     if constexpr (kLanes > 8) v = min(v, swap_lanes<8>(v));
     if constexpr (kLanes > 4) v = min(v, swap_lanes<4>(v));
     v = min(v, swap_lanes<2>(v));
