@@ -334,7 +334,10 @@ class Tracer {
         simd::Float dx, dy, dz;  // direction, index space per world unit
         simd::Float t0, t_enter, t_exit;
         simd::Int k0, n;
-        int n_max = 0;  // the packet's steps: the largest k0 + n
+        simd::Int k_end;       // k0 + n
+        simd::Float k0_steps;  // k0 as a float
+        int n_max = 0;         // the packet's steps: the largest k_end
+        int last_start = 0;    // the largest k0
         // Samples per voxel along each axis (0 along an axis the lane does not advance on).
         simd::Float samples_x, samples_y, samples_z;
         simd::Vec3 to_eye;
@@ -345,8 +348,7 @@ class Tracer {
         }
         // The lanes that take a sample at step k.
         simd::Mask takes(int k) const {
-            const simd::Int j = simd::splat(k) - k0;
-            return (j >= 0) & (j < n);
+            return (k0 <= simd::splat(k)) & (simd::splat(k) < k_end);
         }
         // The lanes that start after step k.
         simd::Mask starts_after(int k) const { return simd::splat(k) < k0; }
@@ -400,8 +402,10 @@ class Tracer {
         p.k0 = splat(0);
         if (first < kInfinity)
             p.k0 = select(p.n > 0, to_int((p.t0 - first) * (1.f / f_.step) + 0.5f), p.k0);
+        p.k_end = p.k0 + p.n, p.k0_steps = to_float(p.k0);
         for (int lane = 0; lane < kLanes; ++lane) {
-            p.n_max = std::max(p.n_max, p.k0[lane] + p.n[lane]);
+            p.n_max = std::max(p.n_max, p.k_end[lane]);
+            p.last_start = std::max(p.last_start, p.k0[lane]);
             stats.rays += hit[lane] != 0;
         }
         auto per_voxel = [&](Float d) {
@@ -440,8 +444,10 @@ class Tracer {
     };
     [[gnu::always_inline]] PacketSample sample_at(const Packet& p, int k) const {
         PacketSample s;
-        s.t = p.t0 +
-              simd::to_float(simd::max(simd::splat(k) - p.k0, simd::splat(0))) * f_.step;
+        // The whole numbers k - k0 are exact as floats.
+        simd::Float j = float(k) - p.k0_steps;
+        if (k < p.last_start) j = simd::max(j, simd::splat(0.f));
+        s.t = p.t0 + j * f_.step;
         p.position(s.t, s.x, s.y, s.z);
         return s;
     }
@@ -477,8 +483,11 @@ class Tracer {
                            before_face(s.z, p.dz, b.z, p.samples_z));
         // A lane that starts later counts from its start on, not beyond it if rounding
         // put its first sample beyond the face.
-        const Mask later = p.starts_after(k);
-        before = select(later, max(before, splat(0.f)) + to_float(p.k0 - k), before);
+        if (k < p.last_start) {
+            const Mask later = p.starts_after(k);
+            before =
+                select(later, max(before, splat(0.f)) + (p.k0_steps - float(k)), before);
+        }
         before = select(open & (before > 0.f), before, splat(kInfinity));
         float skip = min_lane(before);
         if (skip >= float(p.n_max - k)) return p.n_max;
@@ -1015,7 +1024,7 @@ class Tracer {
                 // The lanes whose samples up to next lie in their bricks.
                 const Mask stepped = skipping & (p.k0 < next);
                 r.t_prev = select(
-                    stepped, p.t0 + to_float(splat(next - 1) - p.k0) * f_.step, r.t_prev);
+                    stepped, p.t0 + (float(next - 1) - p.k0_steps) * f_.step, r.t_prev);
                 r.d_prev = select(stepped, side, r.d_prev);
                 r.started |= stepped;
                 r.k = next;
