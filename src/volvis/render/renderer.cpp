@@ -320,9 +320,9 @@ class Tracer {
     // n = 0 (and a ray that stays at the origin). A lane starts at the step that puts its
     // samples on the same planes t = const as the other lanes' (but for the jitter), not
     // at its own first sample: the rays enter the volume at different depths, and taken
-    // from their entries on, a packet's samples at one step lay up to seven cells apart
-    // along an axis in the comparison views, five or more along y in about 40% of the
-    // tri-cubic samples; on common planes they lie within three cells of one another,
+    // from their entries on, a packet's tri-cubic samples at one step lay seven or more
+    // cells apart along an axis in the comparison views, five or more along y in 39-61%
+    // of them; on common planes they lie within three cells of one another (MIP views),
     // and SharedFootprint reads their tri-cubic footprints at once. The brick tests look
     // for a lane that starts later at its first sample (sample_at()). Against lanes that
     // start at their own first samples (Zen 5, comparison views, 256^3 / CT head, with
@@ -667,19 +667,17 @@ class Tracer {
             if (m.k >= p.n_max) return false;
             const int k = m.k;
             const Mask unfinished = m.best < top;
-            const Mask open = p.takes(k) & unfinished, later = p.starts_after(k);
-            if (none(open | later)) return false;
+            const Mask open = p.takes(k) & unfinished, tested = open | p.starts_after(k);
+            if (none(tested)) return false;
             PacketSample s = sample_at(p, k);
             PacketBrick brick = brick_at(s);
             Float brick_max = load_lanes(f_.bricks->brick_max.data(), brick.index);
-            Mask brighter =
-                (open | later) & (brick_max > m.best) & (brick_max >= m.bound);
+            Mask brighter = tested & (brick_max > m.best) & (brick_max >= m.bound);
             if (none(open & brighter)) {
                 // Up to the first lane that starts later in a brighter brick.
-                m.k =
-                    std::min(next_brick_sample(p, k, (open | later) & ~brighter, s, brick,
-                                               dim_radius(max(m.best, m.bound), brick)),
-                             p.first_start(brighter));
+                m.k = std::min(next_brick_sample(p, k, tested & ~brighter, s, brick,
+                                                 dim_radius(max(m.best, m.bound), brick)),
+                               p.first_start(brighter));
                 return true;
             }
             // A few samples per brick test, reconstructed before any is compared so that
@@ -851,16 +849,19 @@ class Tracer {
                 ray.k = p.first_start(later);
                 return true;
             }
+            // The lanes of the next sample, before this one composites.
+            const Mask next_lanes = p.takes(k + 1) & (ray.a < threshold);
             PacketSample s = sample_at(p, k);
             if (!ray.in_matter) {
                 PacketBrick brick = brick_at(s);
                 Float distance =
                     load_lanes(f_.bricks->clear_distance.data(), brick.index);
-                const Mask visible = (open | later) & (distance == 0.f);
+                const Mask tested = open | later;
+                const Mask visible = tested & (distance == 0.f);
                 if (none(open & visible)) {
                     // Up to the first lane that starts later in a visible brick.
-                    ray.k = std::min(next_brick_sample(p, k, (open | later) & ~visible, s,
-                                                       brick, distance - 1.f),
+                    ray.k = std::min(next_brick_sample(p, k, tested & ~visible, s, brick,
+                                                       distance - 1.f),
                                      p.first_start(visible));
                     return true;
                 }
@@ -868,8 +869,7 @@ class Tracer {
                 // a visible value composites nothing.
                 if (cells_tell && none(in_visible_cell(s, open)) &&
                     (k + 1 == p.n_max ||
-                     none(in_visible_cell(sample_at(p, k + 1),
-                                          p.takes(k + 1) & (ray.a < threshold))))) {
+                     none(in_visible_cell(sample_at(p, k + 1), next_lanes)))) {
                     ray.k = k + 2;
                     return true;
                 }
@@ -884,7 +884,7 @@ class Tracer {
             }
             PacketSample next = sample_at(p, k + 1);
             Float next_entry[4];
-            entries_at(next, p.takes(k + 1) & (ray.a < threshold), next_entry);
+            entries_at(next, next_lanes, next_entry);
             Mask composited = accumulate(p, ray, s, entry, open);
             Mask next_open = p.takes(k + 1) & (ray.a < threshold);
             ray.taken -= next_open;
@@ -1010,14 +1010,14 @@ class Tracer {
             Float side = load_lanes(f_.bricks->iso_side.data(), brick.index);
             Mask same_side =
                 (side != 0.f) & (~r.started | ((r.d_prev < 0.f) == (side < 0.f)));
-            const Mask searching = (open | later) & ~same_side;
+            const Mask tested = open | later, searching = tested & ~same_side;
             if (none(open & searching)) {
                 // Every open lane is in a brick on its side, which is the brick's side;
                 // up to the first lane that starts later in a brick that is not.
                 Float distance = select(
                     side < 0.f, load_lanes(f_.bricks->below_distance.data(), brick.index),
                     load_lanes(f_.bricks->above_distance.data(), brick.index));
-                const Mask skipping = (open | later) & ~searching;
+                const Mask skipping = tested & ~searching;
                 const int next =
                     std::min(next_brick_sample(p, k, skipping, s, brick, distance - 1.f),
                              p.first_start(searching));

@@ -3,10 +3,10 @@
 //
 // Each lane of a tri-cubic packet sample reads 16 rows of four voxels. Loaded lane by
 // lane, that is 256 loads per sample of sixteen lanes, each inserted into a vector through
-// the shuffle unit, and the inserts bound the filter. But a packet's samples at one step
-// lie on a common plane (Tracer::Packet), their cells within four of one another along
-// each axis, so their footprints overlap: all of them fit a block of 8 x 8 voxels by up to
-// seven slices. SharedFootprint loads that block once, a row of eight voxels at a time,
+// the shuffle unit, which by their count bound the filter. But a packet's samples at one
+// step lie on a common plane (Tracer::Packet), their cells mostly within three of one
+// another along each axis, so their footprints overlap: where the cells lie within four,
+// all of them fit a block of 8 x 8 voxels by up to seven slices. SharedFootprint loads that block once, a row of eight voxels at a time,
 // and picks each lane's four voxels of a row out of it with one permutation across the
 // vector for all lanes (AVX-512 VBMI for 8-bit voxels, BW for 16-bit ones). The values are
 // those that the lane-by-lane loads give, so the filter's results are the same to the bit.
@@ -133,14 +133,13 @@ class SharedFootprint {
     static constexpr int kMostSlices = 4 + kMaxDepth;
     static constexpr int kVectorsPerSlice = kBytes ? 1 : 2;
 
-    using Vector = __m512i;
     using LaneMask = std::conditional_t<kBytes, __mmask64, __mmask32>;
 
     // The kRows rows of kRows voxels from `row0` on, stride_y apart, into the slice's
     // vectors (row r at bytes r * 8 of 8-bit voxels, or words r * 8 of 16-bit ones,
     // across the two vectors).
     [[gnu::always_inline]] static void load_slice(const T* row0, std::ptrdiff_t stride_y,
-                                                  Vector* out) {
+                                                  __m512i* out) {
         constexpr int kRowBytes = kRows * sizeof(T);
         auto rows = [&](int r) {  // rows r and r + 1 (8-bit), or row r (16-bit)
             const T* p = row0 + r * stride_y;
@@ -172,7 +171,7 @@ class SharedFootprint {
             return _mm512_permutex2var_epi16(slice_[slice][0], at, slice_[slice][1]);
     }
 
-    Vector slice_[kMostSlices][kVectorsPerSlice];
+    __m512i slice_[kMostSlices][kVectorsPerSlice];
     simd::Int index_;
     LaneMask deep_lanes_;
     bool deep_ = false;
