@@ -4,29 +4,25 @@
 #include <cmath>
 #include <limits>
 
-#include "volvis/sample/filters.h"
 #include "volvis/util/thread_pool.h"
 
 namespace volvis {
 
 namespace {
 
-// The ranges of the bricks in the slabs [bz_begin, bz_end). Each brick's range is taken
-// over its span of voxels, separably: per voxel row the range of each brick's span along
-// x, per plane their ranges over each brick's span along y, and those of the planes in
-// each brick's span along z; every plane is read once. A NaN makes a range [-inf, inf],
-// which the later minima and maxima carry through.
-template <typename T>
-void brick_ranges(const Volume& volume, int B, Vec3i bricks, FilterTaps taps,
-                  int bz_begin, int bz_end, LargeArray<ValueRange>& out) {
+// The ranges of the bricks in the slabs [bz_begin, bz_end): each brick's range is that of
+// the cells it covers and one cell more on every side, for sample positions that
+// rounding puts a hair outside it. It is taken separably: per row of cells the range of
+// each brick's span along x, per plane their ranges over each brick's span along y, and
+// those of the planes in each brick's span along z; every plane of cells is made once.
+void brick_ranges(const Volume& volume, FilterTaps taps, float cubic_a, int B,
+                  Vec3i bricks, int bz_begin, int bz_end, LargeArray<ValueRange>& out) {
     constexpr float kInf = std::numeric_limits<float>::infinity();
-    const T* v = volume.data<T>();
-    const Vec3i d = volume.dims();
-    // Beyond the cells' corners: the taps, and a voxel for positions a hair outside.
-    const int apron = (taps == FilterTaps::Cubic ? 1 : 0) + 1;
-    auto span = [B, apron](int b, int n, int& lo, int& hi) {
-        lo = std::max(b * B - apron, 0);
-        hi = std::min((b + 1) * B + apron, n - 1);
+    CellRanges cell_ranges(volume, taps, cubic_a);
+    const Vec3i cells = cell_ranges.cells();
+    auto span = [B](int b, int n, int& lo, int& hi) {
+        lo = std::max(b * B - 1, 0);
+        hi = std::min((b + 1) * B, n - 1);
     };
     auto merge = [](ValueRange a, ValueRange b) {
         return ValueRange{std::min(a.min, b.min), std::max(a.max, b.max)};
@@ -34,31 +30,29 @@ void brick_ranges(const Volume& volume, int B, Vec3i bricks, FilterTaps taps,
     const std::size_t per_slab = std::size_t(bricks.x) * std::size_t(bricks.y);
     std::fill(out.begin() + std::ptrdiff_t(per_slab) * bz_begin,
               out.begin() + std::ptrdiff_t(per_slab) * bz_end, ValueRange{kInf, -kInf});
-    std::vector<ValueRange> along_x(std::size_t(d.y) * std::size_t(bricks.x));
+    const std::size_t plane_cells = std::size_t(cells.x) * std::size_t(cells.y);
+    std::vector<float> lo(plane_cells), hi(plane_cells);
+    std::vector<ValueRange> along_x(std::size_t(cells.y) * std::size_t(bricks.x));
     std::vector<ValueRange> along_xy(per_slab);
     int first_plane, last_plane, unused;
-    span(bz_begin, d.z, first_plane, unused);
-    span(bz_end - 1, d.z, unused, last_plane);
+    span(bz_begin, cells.z, first_plane, unused);
+    span(bz_end - 1, cells.z, unused, last_plane);
     for (int z = first_plane; z <= last_plane; ++z) {
-        for (int y = 0; y < d.y; ++y) {
-            const T* row = v + volume.index(0, y, z);
+        cell_ranges.plane(z, lo.data(), hi.data());
+        for (int y = 0; y < cells.y; ++y) {
+            const float* row_lo = &lo[std::size_t(y) * cells.x];
+            const float* row_hi = &hi[std::size_t(y) * cells.x];
             for (int bx = 0; bx < bricks.x; ++bx) {
                 int x0, x1;
-                span(bx, d.x, x0, x1);
-                T lo = row[x0], hi = lo;
-                bool nan = false;
-                for (int x = x0; x <= x1; ++x) {
-                    lo = std::min(lo, row[x]);
-                    hi = std::max(hi, row[x]);
-                    if constexpr (std::is_floating_point_v<T>) nan |= row[x] != row[x];
-                }
-                along_x[std::size_t(y) * bricks.x + bx] =
-                    nan ? ValueRange{-kInf, kInf} : ValueRange{float(lo), float(hi)};
+                span(bx, cells.x, x0, x1);
+                ValueRange r{row_lo[x0], row_hi[x0]};
+                for (int x = x0 + 1; x <= x1; ++x) r = merge(r, {row_lo[x], row_hi[x]});
+                along_x[std::size_t(y) * bricks.x + bx] = r;
             }
         }
         for (int by = 0; by < bricks.y; ++by) {
             int y0, y1;
-            span(by, d.y, y0, y1);
+            span(by, cells.y, y0, y1);
             for (int bx = 0; bx < bricks.x; ++bx) {
                 ValueRange r = along_x[std::size_t(y0) * bricks.x + bx];
                 for (int y = y0 + 1; y <= y1; ++y)
@@ -67,10 +61,10 @@ void brick_ranges(const Volume& volume, int B, Vec3i bricks, FilterTaps taps,
             }
         }
         // The slabs whose span holds plane z.
-        for (int bz = std::max(bz_begin, (z - apron) / B - 1);
-             bz < std::min(bz_end, (z + apron) / B + 1); ++bz) {
+        for (int bz = std::max(bz_begin, (z - 1) / B - 1);
+             bz < std::min(bz_end, (z + 1) / B + 1); ++bz) {
             int z0, z1;
-            span(bz, d.z, z0, z1);
+            span(bz, cells.z, z0, z1);
             if (z < z0 || z > z1) continue;
             ValueRange* slab = &out[per_slab * std::size_t(bz)];
             for (std::size_t i = 0; i < per_slab; ++i)
@@ -147,17 +141,17 @@ LargeArray<std::uint8_t> brick_distances(Vec3i dims, std::span<const std::uint8_
     return distance;
 }
 
-MinMaxGrid::MinMaxGrid(const Volume& volume, FilterTaps taps, int brick_size)
-    : brick_size_(brick_size) {
-    for (int a = 0; a < 3; ++a)
-        bricks_[a] = (std::max(volume.dims()[a] - 1, 1) + brick_size - 1) / brick_size;
+MinMaxGrid::MinMaxGrid(const Volume& volume, FilterTaps taps, int brick_size,
+                       float cubic_a)
+    : brick_size_(brick_size), taps_(taps), cubic_a_(cubic_a) {
+    const Vec3i cells = CellRanges::cells(volume.dims());
+    for (int a = 0; a < 3; ++a) bricks_[a] = (cells[a] + brick_size - 1) / brick_size;
     ranges_.resize(std::size_t(brick_count()));
     parallel_ranges(bricks_.z, [&](int z0, int z1) {
-        visit_voxel_type(volume.type(), [&](auto tag) {
-            brick_ranges<decltype(tag)>(volume, brick_size, bricks_, taps, z0, z1,
-                                        ranges_);
-        });
+        brick_ranges(volume, taps, cubic_a, brick_size, bricks_, z0, z1, ranges_);
     });
+    margin_ = rounding_margin(volume.range());
+    for (ValueRange& range : ranges_) range = widened(range, margin_);
 }
 
 MinMaxGrid MinMaxGrid::unbounded() {
@@ -167,23 +161,6 @@ MinMaxGrid MinMaxGrid::unbounded() {
     grid.bricks_ = {1, 1, 1};
     grid.ranges_ = {{-kInf, kInf}};
     return grid;
-}
-
-float cubic_overshoot(float a) {
-    // The weights sum to 1 on each axis, so with S the largest sum of their magnitudes the
-    // positive 3D weights sum to at most (S^3 + 1) / 2, which bounds the overshoot by
-    // (S^3 - 1) / 2 of the range. S is found by sampling the fraction finely; the kernel is
-    // smooth, so a small margin covers the points between.
-    const KeysKernel kernel{a};
-    float s = 1.f;
-    for (int i = 0; i <= 1024; ++i) {
-        float w[4];
-        kernel.weights(float(i) / 1024.f, w);
-        s = std::max(s,
-                     std::abs(w[0]) + std::abs(w[1]) + std::abs(w[2]) + std::abs(w[3]));
-    }
-    s *= 1.001f;
-    return 0.5f * (s * s * s - 1.f);
 }
 
 }  // namespace volvis

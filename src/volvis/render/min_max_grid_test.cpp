@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <random>
 
+#include "volvis/render/cell_ranges_test_support.h"
 #include "volvis/render/renderer.h"
 #include "volvis/sample/filters.h"
 #include "volvis/transfer/transfer_function_1d.h"
@@ -15,42 +16,54 @@
 namespace volvis {
 namespace {
 
-TEST(MinMaxGrid, BricksCoverTheFiltersTapsAndOneVoxelMore) {
+TEST(MinMaxGrid, BricksCoverTheirCellsAndOneCellMore) {
     Volume v({20, 17, 9}, VoxelType::UInt8);
     v.data<std::uint8_t>()[v.index(10, 3, 4)] = 200;
     v.update_range();
     MinMaxGrid corners(v, FilterTaps::Corners, 8), cubic(v, FilterTaps::Cubic, 8);
+    const float m = corners.margin();
+    EXPECT_EQ(m, cubic.margin());
+    EXPECT_GT(m, 0.f);
+    EXPECT_LT(m, 0.1f);
     // 19, 16 and 8 cells: 3, 2 and 1 bricks of 8.
     EXPECT_EQ(corners.bricks(), Vec3i(3, 2, 1));
     EXPECT_EQ(cubic.bricks(), Vec3i(3, 2, 1));
-    // Voxel x = 10 lies in brick 1 (cells 8..15). Brick 0 (cells 0..7) reads voxels up
-    // to 8 tri-linearly and 9 tri-cubically, one more for rounding; brick 2 (cells
-    // 16..18) from 16 or 15, one less.
-    EXPECT_EQ(corners.range(corners.index(0, 0, 0)).max, 0.f);
-    EXPECT_EQ(cubic.range(cubic.index(0, 0, 0)).max, 200.f);
+    // Voxel x = 10 lies in brick 1 (cells 8..15). Brick 0 covers the cells 0..8, whose
+    // corners end at voxel 9: tri-cubically cell 8 reads voxel 10 with a negative weight,
+    // so brick 0 reaches below 0, and only as high as two negative lobes take it. Brick 2
+    // (cells 15..18) is as dark.
+    EXPECT_EQ(corners.range(corners.index(0, 0, 0)).max, m);
+    const ValueRange lobe = cubic.range(cubic.index(0, 0, 0));
+    EXPECT_LT(lobe.min, -10.f);
+    EXPECT_GT(lobe.max, m);
+    EXPECT_LT(lobe.max, 20.f);
     for (const MinMaxGrid* grid : {&corners, &cubic}) {
-        EXPECT_EQ(grid->range(grid->index(1, 0, 0)).max, 200.f);
-        EXPECT_EQ(grid->range(grid->index(1, 0, 0)).min, 0.f);
-        EXPECT_EQ(grid->range(grid->index(2, 0, 0)).max, 0.f);
-        EXPECT_EQ(grid->range(grid->index(1, 1, 0)).max, 0.f);
+        EXPECT_EQ(grid->range(grid->index(1, 0, 0)).max, 200.f + m);
+        EXPECT_EQ(grid->range(grid->index(2, 0, 0)).max, m);
+        EXPECT_EQ(grid->range(grid->index(1, 1, 0)).max, m);
     }
+    EXPECT_EQ(corners.range(corners.index(1, 0, 0)).min, -m);
     // Bricks of 4: 5, 4 and 2 of them. x = 10 is in brick 2 (cells 8..11); brick 1
-    // spans the voxels 3..9 tri-linearly and 2..10 tri-cubically, brick 3 11..17 and
-    // 10..18.
+    // covers the cells 3..8 and brick 3 11..16, which read it tri-cubically only.
     MinMaxGrid fine(v, FilterTaps::Corners, 4), fine_cubic(v, FilterTaps::Cubic, 4);
     EXPECT_EQ(fine.bricks(), Vec3i(5, 4, 2));
     for (int bx = 0; bx < 5; ++bx) {
-        EXPECT_EQ(fine.range(fine.index(bx, 0, 1)).max, bx == 2 ? 200.f : 0.f) << bx;
-        EXPECT_EQ(fine_cubic.range(fine.index(bx, 0, 1)).max,
-                  bx >= 1 && bx <= 3 ? 200.f : 0.f)
-            << bx;
+        const ValueRange r = fine.range(fine.index(bx, 0, 1)),
+                         c = fine_cubic.range(fine.index(bx, 0, 1));
+        EXPECT_EQ(r.max, bx == 2 ? 200.f + m : m) << bx;
+        EXPECT_EQ(c.max > 100.f, bx == 2) << bx;
+        EXPECT_EQ(c.min < -10.f, bx >= 1 && bx <= 3) << bx;
+        if (bx == 0 || bx == 4) {
+            EXPECT_EQ(c.max, m) << bx;
+        }
     }
 }
 
-// Each brick's range is the minimum and maximum of the voxels it spans, found by a
-// search: its cells and their taps (one voxel more for tri-cubic), one voxel of margin,
-// clamped into the volume; [-inf, inf] where one of them is NaN.
-TEST(MinMaxGrid, BrickRangesAreThoseOfTheVoxelsTheySpan) {
+// Each brick's range is that of its cells and one cell more on every side (clamped into
+// the volume), found by a search, widened by the margin: tri-linearly the range of the
+// voxels they span, tri-cubically that of their Bernstein coefficients; [-inf, inf]
+// where one of the taps is NaN.
+TEST(MinMaxGrid, BrickRangesAreThoseOfTheCellsTheyCover) {
     std::mt19937 rng(5);
     for (Vec3i dims : {Vec3i{23, 18, 27}, Vec3i{9, 1, 14}, Vec3i{2, 2, 2}})
         for (VoxelType type : {VoxelType::UInt8, VoxelType::Int16, VoxelType::Float32}) {
@@ -71,52 +84,85 @@ TEST(MinMaxGrid, BrickRangesAreThoseOfTheVoxelsTheySpan) {
             if (type == VoxelType::Float32)
                 v.data<float>()[v.index(dims.x - 1, 0, dims.z / 2)] = std::nanf("");
             v.update_range();
-            for (FilterTaps taps : {FilterTaps::Corners, FilterTaps::Cubic})
+            const Vec3i cells = CellRanges::cells(dims);
+            for (FilterTaps taps : {FilterTaps::Corners, FilterTaps::Cubic}) {
+                // Per cell: its corners' range, the voxels one further, or its Bernstein
+                // coefficients'.
+                std::vector<ValueRange> cell_range;
+                for (int z = 0; z < cells.z; ++z)
+                    for (int y = 0; y < cells.y; ++y)
+                        for (int x = 0; x < cells.x; ++x) {
+                            if (taps == FilterTaps::Cubic) {
+                                cell_range.push_back(
+                                    testing::bernstein_range(v, taps, -0.75f, {x, y, z}));
+                                continue;
+                            }
+                            ValueRange c{INFINITY, -INFINITY};
+                            bool nan = false;
+                            for (int k = 0; k < 2; ++k)
+                                for (int j = 0; j < 2; ++j)
+                                    for (int i = 0; i < 2; ++i) {
+                                        const float value =
+                                            v.value(std::min(x + i, dims.x - 1),
+                                                    std::min(y + j, dims.y - 1),
+                                                    std::min(z + k, dims.z - 1));
+                                        nan |= std::isnan(value);
+                                        c = {std::min(c.min, value),
+                                             std::max(c.max, value)};
+                                    }
+                            cell_range.push_back(nan ? ValueRange{-INFINITY, INFINITY}
+                                                     : c);
+                        }
                 for (int size : {MinMaxGrid::kFineBrick, MinMaxGrid::kCoarseBrick}) {
-                    const MinMaxGrid grid(v, taps, size);
-                    const int apron = taps == FilterTaps::Cubic ? 2 : 1;
+                    const MinMaxGrid grid(v, taps, size, -0.75f);
                     auto span = [&](int b, int n, int& lo, int& hi) {
-                        lo = std::max(b * size - apron, 0);
-                        hi = std::min((b + 1) * size + apron, n - 1);
+                        lo = std::max(b * size - 1, 0);
+                        hi = std::min((b + 1) * size, n - 1);
                     };
                     const Vec3i bricks = grid.bricks();
                     for (int bz = 0; bz < bricks.z; ++bz)
                         for (int by = 0; by < bricks.y; ++by)
                             for (int bx = 0; bx < bricks.x; ++bx) {
                                 int x0, x1, y0, y1, z0, z1;
-                                span(bx, dims.x, x0, x1), span(by, dims.y, y0, y1),
-                                    span(bz, dims.z, z0, z1);
-                                float lo = std::numeric_limits<float>::infinity(),
-                                      hi = -lo;
-                                bool nan = false;
+                                span(bx, cells.x, x0, x1), span(by, cells.y, y0, y1),
+                                    span(bz, cells.z, z0, z1);
+                                float lo = INFINITY, hi = -INFINITY;
                                 for (int z = z0; z <= z1; ++z)
                                     for (int y = y0; y <= y1; ++y)
                                         for (int x = x0; x <= x1; ++x) {
-                                            const float value = v.value(x, y, z);
-                                            nan |= std::isnan(value);
-                                            lo = std::min(lo, value),
-                                            hi = std::max(hi, value);
+                                            const ValueRange c = cell_range[std::size_t(
+                                                x + cells.x * (y + cells.y * z))];
+                                            lo = std::min(lo, c.min),
+                                            hi = std::max(hi, c.max);
                                         }
-                                if (nan)
-                                    lo = -std::numeric_limits<float>::infinity(),
-                                    hi = -lo;
+                                const ValueRange expected =
+                                    widened({lo, hi}, grid.margin());
                                 const ValueRange r = grid.range(grid.index(bx, by, bz));
-                                ASSERT_EQ(r.min, lo) << bx << ", " << by << ", " << bz;
-                                ASSERT_EQ(r.max, hi) << bx << ", " << by << ", " << bz;
+                                if (std::isinf(lo)) {
+                                    ASSERT_EQ(r.min, lo)
+                                        << bx << ", " << by << ", " << bz;
+                                    ASSERT_EQ(r.max, hi)
+                                        << bx << ", " << by << ", " << bz;
+                                    continue;
+                                }
+                                ASSERT_NEAR(r.min, expected.min, 1e-3f)
+                                    << bx << ", " << by << ", " << bz;
+                                ASSERT_NEAR(r.max, expected.max, 1e-3f)
+                                    << bx << ", " << by << ", " << bz;
                             }
                 }
+            }
         }
 }
 
 // Every value a filter reconstructs in a brick, also a hair outside it, lies in the
-// brick's range (widened by the overshoot for tri-cubic). One bright voxel in the dark,
-// moved across the faces of the bricks around it on each axis.
+// brick's range. One bright voxel in the dark, moved across the faces of the bricks
+// around it on each axis.
 TEST(MinMaxGrid, ABricksRangeBoundsItsFilterAnywhereInIt) {
     const Vec3i dims{29, 29, 29};  // 28 cells: 4 bricks of 8, 7 of 4 on each axis
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> unit(0.f, 1.f);
     constexpr float kHair = 1e-3f;
-    const float overshoot = cubic_overshoot(-0.75f);
     for (int size : {MinMaxGrid::kFineBrick, MinMaxGrid::kCoarseBrick})
         for (int axis = 0; axis < 3; ++axis)
             for (int at = 5; at <= 19; ++at) {
@@ -146,8 +192,7 @@ TEST(MinMaxGrid, ABricksRangeBoundsItsFilterAnywhereInIt) {
                         p[a] = std::clamp(p[a], 0.f, float(dims[a] - 1));
                     }
                     const int brick = corners.index(b.x, b.y, b.z);
-                    const ValueRange r = corners.range(brick),
-                                     c = widened(cubic.range(brick), overshoot);
+                    const ValueRange r = corners.range(brick), c = cubic.range(brick);
                     for (float value : {nearest(p), linear(p)}) {
                         ASSERT_GE(value, r.min) << axis << " " << at << " " << p.x << ","
                                                 << p.y << "," << p.z;
@@ -163,12 +208,12 @@ TEST(MinMaxGrid, ABricksRangeBoundsItsFilterAnywhereInIt) {
             }
 }
 
-// Each cell's code is what the range of the voxels a sample in it reads (its corners, or
-// one voxel more on every side, clamped into the volume) makes of it: for compositing one
-// bit, whether it shows anything, for isosurfaces two, whether it spans the iso value or
-// else lies below it; bricks that are not candidates have every code 0, and a brick with
-// a NaN has every bit set.
-TEST(CellCodes, AreWhatTheRangesOfTheCellsTapsSay) {
+// Each cell's code is what its range (its corners, or its Bernstein coefficients, found
+// by a search; cells beyond the volume's last take the last's) widened by the grid's
+// margin makes of it: for compositing one bit, whether it shows anything, for
+// isosurfaces two, whether it spans the iso value or else lies below it; bricks that are
+// not candidates have every code 0, and a brick with a NaN has every bit set.
+TEST(CellCodes, AreWhatTheCellsRangesSay) {
     const Vec3i dims{19, 14, 11};  // 18, 13 and 10 cells: 5, 4 and 3 bricks of 4
     Volume v(dims, VoxelType::UInt8);
     std::mt19937 rng(5);
@@ -180,49 +225,38 @@ TEST(CellCodes, AreWhatTheRangesOfTheCellsTapsSay) {
     auto iso_side = [](ValueRange r) {
         return r.max < 150.f ? 2u : (r.min > 150.f ? 0u : 1u);
     };
-    const float overshoot = cubic_overshoot(-0.75f);
     for (FilterTaps taps : {FilterTaps::Corners, FilterTaps::Cubic}) {
-        const MinMaxGrid grid(v, taps, MinMaxGrid::kFineBrick);
+        const MinMaxGrid grid(v, taps, MinMaxGrid::kFineBrick, -0.75f);
         const Vec3i bricks = grid.bricks();
         std::vector<std::uint8_t> candidate(std::size_t(grid.brick_count()));
         for (std::uint8_t& c : candidate) c = rng() % 4 != 0;
-        const float spread = taps == FilterTaps::Cubic ? overshoot : 0.f;
-        const LargeArray<std::uint32_t> words =
-            visible_cells(v, taps, grid, candidate, spread, shows);
+        const LargeArray<std::uint32_t> words = visible_cells(v, grid, candidate, shows);
         const LargeArray<std::uint32_t> sides =
-            cell_codes<2>(v, taps, grid, candidate, spread, iso_side);
+            cell_codes<2>(v, grid, candidate, iso_side);
         ASSERT_EQ(words.size(), 2 * std::size_t(grid.brick_count()));
         ASSERT_EQ(sides.size(), 4 * std::size_t(grid.brick_count()));
-        const int before = taps == FilterTaps::Cubic ? 1 : 0;
-        const int after = taps == FilterTaps::Cubic ? 2 : 1;
+        const Vec3i cells = CellRanges::cells(dims);
         int shown = 0, sided[4] = {};
         for (int z = 0; z < 4 * bricks.z; ++z)
             for (int y = 0; y < 4 * bricks.y; ++y)
                 for (int x = 0; x < 4 * bricks.x; ++x) {
-                    float lo = 255.f, hi = 0.f;
-                    for (int k = z - before; k <= z + after; ++k)
-                        for (int j = y - before; j <= y + after; ++j)
-                            for (int i = x - before; i <= x + after; ++i) {
-                                float value = float(v.data<std::uint8_t>()[v.index(
-                                    std::clamp(i, 0, dims.x - 1),
-                                    std::clamp(j, 0, dims.y - 1),
-                                    std::clamp(k, 0, dims.z - 1))]);
-                                lo = std::min(lo, value), hi = std::max(hi, value);
-                            }
+                    const ValueRange range =
+                        widened(testing::bernstein_range(
+                                    v, taps, -0.75f,
+                                    {std::min(x, cells.x - 1), std::min(y, cells.y - 1),
+                                     std::min(z, cells.z - 1)}),
+                                grid.margin());
                     const int brick = grid.index(x / 4, y / 4, z / 4);
                     const int bit = x % 4 + 4 * (y % 4) + 16 * (z % 4);
                     const bool set =
                         (words[2 * std::size_t(brick) + bit / 32] >> (bit % 32)) & 1;
-                    const bool expected =
-                        candidate[std::size_t(brick)] && shows(widened({lo, hi}, spread));
+                    const bool expected = candidate[std::size_t(brick)] && shows(range);
                     ASSERT_EQ(set, expected) << x << "," << y << "," << z;
                     shown += set;
                     const unsigned side =
                         (sides[4 * std::size_t(brick) + 2 * bit / 32] >> (2 * bit % 32)) &
                         3;
-                    ASSERT_EQ(side, candidate[std::size_t(brick)]
-                                        ? iso_side(widened({lo, hi}, spread))
-                                        : 0u)
+                    ASSERT_EQ(side, candidate[std::size_t(brick)] ? iso_side(range) : 0u)
                         << x << "," << y << "," << z;
                     ++sided[side];
                 }
@@ -235,10 +269,10 @@ TEST(CellCodes, AreWhatTheRangesOfTheCellsTapsSay) {
     f.update_range();
     const MinMaxGrid grid(f, FilterTaps::Corners, MinMaxGrid::kFineBrick);
     const std::vector<std::uint8_t> all(std::size_t(grid.brick_count()), 1);
-    const LargeArray<std::uint32_t> words = visible_cells(
-        f, FilterTaps::Corners, grid, all, 0.f, [](ValueRange) { return false; });
-    const LargeArray<std::uint32_t> sides = cell_codes<2>(
-        f, FilterTaps::Corners, grid, all, 0.f, [](ValueRange) { return 0u; });
+    const LargeArray<std::uint32_t> words =
+        visible_cells(f, grid, all, [](ValueRange) { return false; });
+    const LargeArray<std::uint32_t> sides =
+        cell_codes<2>(f, grid, all, [](ValueRange) { return 0u; });
     const int brick = grid.index(2, 2, 2);
     EXPECT_EQ(words[2 * std::size_t(brick)], ~0u);
     EXPECT_EQ(words[2 * std::size_t(brick) + 1], ~0u);
@@ -305,29 +339,12 @@ TEST(MinMaxGrid, ABrickWithANanIsUnbounded) {
     EXPECT_EQ(grid.range(0).max, std::numeric_limits<float>::infinity());
 }
 
-TEST(MinMaxGrid, CubicOvershootBoundsTheReconstruction) {
-    // Random voxels in [0, 1]: no cubic value may leave the widened range of its taps.
-    Volume v({12, 12, 12}, VoxelType::Float32);
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<float> unit(0.f, 1.f);
-    for (std::size_t i = 0; i < v.voxel_count(); ++i) v.data<float>()[i] = unit(rng);
-    for (float a : {-1.f, -0.75f, -0.5f, 0.f}) {
-        ValueRange bound = widened({0.f, 1.f}, cubic_overshoot(a));
-        CubicFilter<float> filter(v.data<float>(), v.dims(), a);
-        for (int i = 0; i < 20000; ++i) {
-            float value = filter(
-                {1.f + 9.f * unit(rng), 1.f + 9.f * unit(rng), 1.f + 9.f * unit(rng)});
-            ASSERT_GE(value, bound.min) << a;
-            ASSERT_LE(value, bound.max) << a;
-        }
-    }
-    EXPECT_LT(cubic_overshoot(0.f), 0.01f);  // no negative lobes: (almost) no margin
-}
-
 // A volume keeps the brick classification of its last frame for the next; frames that
-// classify differently (another transfer function, iso value, filter or mode) must get
-// the image a fresh volume gives them. Two blocks, of 100 and of 200, in bricks of their
-// own: a classification made for the one would hide the other.
+// classify differently (another transfer function, iso value, filter, Keys parameter or
+// mode) must get the image a fresh volume gives them. Two blocks, of 100 and of 200, in
+// bricks of their own: a classification made for the one would hide the other. An iso
+// value of 215 only the Keys cubic's overshoot at the edges of the block of 200 reaches,
+// which it does not with a = 0.
 TEST(BrickClassification, AKeptOneIsOnlyReusedForTheSameClassification) {
     Volume volume({48, 48, 48}, VoxelType::UInt8);
     for (int z = 0; z < 48; ++z)
@@ -346,7 +363,7 @@ TEST(BrickClassification, AKeptOneIsOnlyReusedForTheSameClassification) {
                                    {value + 30.f, {1, 1, 1, 0}}});
     };
     VolumeData kept(volume);
-    std::vector<Scene> scenes(6);
+    std::vector<Scene> scenes(8);
     for (Scene& scene : scenes) scene.image.width = scene.image.height = 40;
     scenes[0].transfer_function = showing(200.f);
     scenes[1].transfer_function = showing(100.f);
@@ -354,13 +371,23 @@ TEST(BrickClassification, AKeptOneIsOnlyReusedForTheSameClassification) {
     scenes[2].view.azimuth = 70.f;  // the same classification, another view
     scenes[3] = scenes[2];
     scenes[3].sampling.interpolation = Interpolation::Cubic;
+    scenes[3].sampling.cubic_a = 0.f;
     scenes[4].mode = scenes[5].mode = RenderMode::Isosurface;
     scenes[4].iso.value = 150.f, scenes[5].iso.value = 50.f;
+    scenes[6] = scenes[4];
+    scenes[6].iso.value = 215.f;
+    scenes[6].sampling.interpolation = Interpolation::Cubic;
+    scenes[6].sampling.cubic_a = 0.f;
+    scenes[7] = scenes[6];
+    scenes[7].sampling.cubic_a = -0.75f;
+    std::vector<Image> images;
     for (std::size_t i = 0; i < scenes.size(); ++i) {
         VolumeData fresh(volume);
-        Image a = render(kept, scenes[i]), b = render(fresh, scenes[i]);
-        ASSERT_EQ(a.pixels(), b.pixels()) << "scene " << i;
+        images.push_back(render(kept, scenes[i]));
+        ASSERT_EQ(images.back().pixels(), render(fresh, scenes[i]).pixels())
+            << "scene " << i;
     }
+    EXPECT_NE(images[6].pixels(), images[7].pixels());
 }
 
 // A volume with matter out to its faces, among clear air: the rays of a packet enter it

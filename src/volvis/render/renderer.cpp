@@ -59,15 +59,15 @@ struct CellGrid {
 }  // namespace
 
 // What a frame's mode knows of the bricks to step over empty space. It depends on the
-// grid (which the filter's taps and the mode choose), the mode, the filter's overshoot
-// and what the scene classifies by (the visible table entries, the iso value), not on
-// the camera: VolumeData keeps the last one, which the next frame takes over if it would
-// classify alike (a turning camera).
+// grid (which the filter and the mode choose), the mode and what the scene classifies by
+// (the visible table entries, the iso value), not on the camera: VolumeData keeps the
+// last one, which the next frame takes over if it would classify alike (a turning
+// camera).
 struct BrickClassification {
     // What it was made for.
-    const MinMaxGrid* grid = nullptr;  // the volume's grid for the frame's filter
+    // The volume's grid for the frame's filter, kept while the classification is.
+    std::shared_ptr<const MinMaxGrid> grid{};
     RenderMode mode = RenderMode::Composite;
-    float overshoot = 0.f;
     std::vector<int> visible_before;  // composite, 2D: visible table entries before each
     float iso = 0.f;
 
@@ -104,8 +104,8 @@ struct BrickClassification {
     }
 
     bool made_for(const BrickClassification& key) const {
-        return grid == key.grid && mode == key.mode && overshoot == key.overshoot &&
-               iso == key.iso && visible_before == key.visible_before;
+        return grid == key.grid && mode == key.mode && iso == key.iso &&
+               visible_before == key.visible_before;
     }
 };
 
@@ -125,11 +125,8 @@ struct Frame {
     float max_gradient = 0.f;
     LookupTable1D lut{};
     LookupTable2D lut2d{};
-    // Empty-space skipping: the volume's bricks, how far the filter can reconstruct beyond
-    // a brick's range, and what the mode knows of each brick.
-    const MinMaxGrid* grid = nullptr;
-    FilterTaps taps = FilterTaps::Corners;
-    float overshoot = 0.f;
+    // Empty-space skipping: the volume's bricks and what the mode knows of each.
+    std::shared_ptr<const MinMaxGrid> grid{};
     std::shared_ptr<const BrickClassification> bricks{};
     bool packet_offsets_fit = false;  // whether packets may trace this volume
     Grid voxels{Vec3i(1, 1, 1)};      // the volume's cells, as the filters find them
@@ -1483,13 +1480,12 @@ void render_with_filter(const Frame& frame, const Volume& volume, Image& image,
     }
 }
 
-// What the frame classifies the bricks by: its grid, mode, the filter's overshoot, and
-// the visible table entries (composite, 2D) or the iso value.
+// What the frame classifies the bricks by: its grid, mode, and the visible table entries
+// (composite, 2D) or the iso value.
 BrickClassification classification_key(const Frame& frame) {
     BrickClassification key;
     key.grid = frame.grid;
     key.mode = frame.scene.mode;
-    key.overshoot = frame.overshoot;
     auto count = [&key](int entries, auto visible) {
         key.visible_before.assign(std::size_t(entries) + 1, 0);
         for (int i = 0; i < entries; ++i)
@@ -1514,9 +1510,7 @@ BrickClassification classification_key(const Frame& frame) {
 // on which side of the iso value it lies (isosurface); and the distance fields of the
 // mode. `c` holds the key on entry.
 void classify_bricks(const Frame& frame, BrickClassification& c) {
-    auto range = [&frame](int brick) {
-        return widened(frame.grid->range(brick), frame.overshoot);
-    };
+    auto range = [&frame](int brick) { return frame.grid->range(brick); };
     const Vec3i dims = frame.grid->bricks();
     const int bricks = frame.grid->brick_count();
     c.brick_grid = {dims, float(frame.grid->brick_size())};
@@ -1557,13 +1551,11 @@ void classify_bricks(const Frame& frame, BrickClassification& c) {
         }
         case RenderMode::Composite:
             c.visible = frame.grid->classify(
-                frame.overshoot, [&](ValueRange r) { return frame.lut.entries(r); },
-                c.visible_before);
+                [&](ValueRange r) { return frame.lut.entries(r); }, c.visible_before);
             c.clear_distance = brick_distances(dims, c.visible);
             break;
         case RenderMode::TransferFunction2D:
             c.visible = frame.grid->classify(
-                frame.overshoot,
                 [&](ValueRange r) { return frame.lut2d.value_entries(r); },
                 c.visible_before);
             c.clear_distance = brick_distances(dims, c.visible);
@@ -1577,10 +1569,10 @@ void classify_bricks(const Frame& frame, BrickClassification& c) {
 // the cells in the bricks they cannot step over (bricks of 4^3 cells): compositing the
 // clear cells of visible bricks, isosurfaces the cells wholly on one side of the iso
 // value. The codes are made when a classification serves a second frame: they take a
-// pass over the voxels of those bricks (on two cores, for a 256^3 / 512^3 volume: 10-21 /
-// 90-160 ms for compositing, where a 64^2 frame that classifies a new transfer function
-// takes 2.5-6 / 22-57 ms; 5-18 / 120-160 ms for an isosurface, whose new 64^2 frame takes
-// 2-9 / 48-84 ms), which a single frame, or a transfer function or iso value being
+// pass over the cells of the slabs of bricks that hold those bricks (CellRanges; on two
+// cores, for every slab of a 256^3 / 512^3 volume: 25 / 200 ms tri-linear, 65 / 654 ms
+// tri-cubic, where a 64^2 frame that classifies a new transfer function took 2.5-6 /
+// 22-57 ms tri-linear), which a single frame, or a transfer function or iso value being
 // edited, would not win back.
 bool wants_cell_codes(const Frame& frame) {
     if (frame.grid->brick_size() != MinMaxGrid::kFineBrick) return false;
@@ -1599,21 +1591,17 @@ bool wants_cell_codes(const Frame& frame) {
 // The cell codes of BrickClassification for classification `c` of `frame`.
 void add_cell_codes(const Frame& frame, const Volume& volume, BrickClassification& c) {
     if (c.mode == RenderMode::Composite) {
-        c.cells =
-            visible_cells(volume, frame.taps, *frame.grid, c.visible, frame.overshoot,
-                          [&](ValueRange r) {
-                              return any_visible(frame.lut.entries(r), c.visible_before);
-                          });
+        c.cells = visible_cells(volume, *frame.grid, c.visible, [&](ValueRange r) {
+            return any_visible(frame.lut.entries(r), c.visible_before);
+        });
         return;
     }
     LargeArray<std::uint8_t> spanned(c.iso_side.size());
     for (std::size_t b = 0; b < spanned.size(); ++b) spanned[b] = c.iso_side[b] == 0;
-    c.cells =
-        cell_codes<2>(volume, frame.taps, *frame.grid, spanned, frame.overshoot,
-                      [iso = c.iso](ValueRange r) {
-                          if (r.max < iso) return BrickClassification::kIsoBelow;
-                          return r.min > iso ? 0u : BrickClassification::kIsoSpanned;
-                      });
+    c.cells = cell_codes<2>(volume, *frame.grid, spanned, [iso = c.iso](ValueRange r) {
+        if (r.max < iso) return BrickClassification::kIsoBelow;
+        return r.min > iso ? 0u : BrickClassification::kIsoSpanned;
+    });
 }
 
 // The classification of the frame's bricks: where `cacheable` (the frame's grid is one of
@@ -1716,12 +1704,11 @@ Image render(const VolumeData& data, const Scene& input, const RenderOptions& op
         frame.lut = LookupTable1D(scene.transfer_function, frame.range.min,
                                   frame.range.max, scene.sampling.step);
     const bool cubic = scene.sampling.interpolation == Interpolation::Cubic;
-    const MinMaxGrid unbounded = MinMaxGrid::unbounded();
-    frame.taps = cubic ? FilterTaps::Cubic : FilterTaps::Corners;
-    frame.grid = options.empty_space_skipping
-                     ? &data.min_max_grid(frame.taps, brick_size_for(scene.mode))
-                     : &unbounded;
-    if (cubic) frame.overshoot = cubic_overshoot(scene.sampling.cubic_a);
+    frame.grid =
+        options.empty_space_skipping
+            ? data.min_max_grid(cubic ? FilterTaps::Cubic : FilterTaps::Corners,
+                                brick_size_for(scene.mode), scene.sampling.cubic_a)
+            : std::make_shared<const MinMaxGrid>(MinMaxGrid::unbounded());
     frame.bricks = classification(frame, data, options.empty_space_skipping);
     frame.packet_offsets_fit = packet_offsets_fit(volume.dims());
     frame.voxels = Grid(volume.dims());

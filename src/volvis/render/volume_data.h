@@ -27,15 +27,21 @@ class VolumeData {
         std::call_once(gradients_once_, [this] { gradients_ = GradientField(*volume_); });
         return gradients_;
     }
-    // The min/max grid for filters that read `taps`, with bricks of `brick_size`
-    // (MinMaxGrid::kFineBrick or kCoarseBrick) cells.
-    const MinMaxGrid& min_max_grid(FilterTaps taps, int brick_size) const {
+    // The min/max grid for filters that read `taps` (tri-cubic ones with the Keys
+    // parameter `cubic_a`), with bricks of `brick_size` (MinMaxGrid::kFineBrick or
+    // kCoarseBrick) cells. Per brick size the tri-cubic grid is kept for the parameter
+    // last asked for: a viewer's slider would otherwise leave one grid for each value it
+    // passed through.
+    std::shared_ptr<const MinMaxGrid> min_max_grid(FilterTaps taps, int brick_size,
+                                                   float cubic_a) const {
         const std::size_t i =
             2 * std::size_t(taps) + (brick_size == MinMaxGrid::kCoarseBrick ? 1 : 0);
-        std::call_once(min_max_once_[i], [=, this] {
-            min_max_[i] = MinMaxGrid(*volume_, taps, brick_size);
-        });
-        return min_max_[i];
+        std::lock_guard<std::mutex> lock(min_max_mutex_);
+        std::shared_ptr<const MinMaxGrid>& grid = min_max_[i];
+        if (!grid || (taps == FilterTaps::Cubic && grid->cubic_a() != cubic_a))
+            grid =
+                std::make_shared<const MinMaxGrid>(*volume_, taps, brick_size, cubic_a);
+        return grid;
     }
 
     // The renderer keeps the classification of its last frame here: the next frame takes
@@ -53,8 +59,8 @@ class VolumeData {
     std::shared_ptr<const Volume> volume_;
     mutable std::once_flag gradients_once_;
     mutable GradientField gradients_;
-    mutable std::once_flag min_max_once_[4];
-    mutable MinMaxGrid min_max_[4];
+    mutable std::mutex min_max_mutex_;
+    mutable std::shared_ptr<const MinMaxGrid> min_max_[4];
     mutable std::mutex classification_mutex_;
     mutable std::shared_ptr<const BrickClassification> classification_;
 };
