@@ -1630,10 +1630,16 @@ std::shared_ptr<const BrickClassification> classification(const Frame& frame,
 // Compositing and isosurfaces leap over clear cubes of bricks by their distance fields:
 // small bricks bound the matter tighter (4^3 cells made their frames 1.10-1.22x faster
 // than 8^3). MIP tests its bricks every few samples against bounds that change along
-// the ray: with 4^3 cells it took 6-15% fewer samples but no less time (0.92-1.05x), for
-// eight times the bricks to classify.
-int brick_size_for(RenderMode mode) {
-    return mode == RenderMode::Mip ? MinMaxGrid::kCoarseBrick : MinMaxGrid::kFineBrick;
+// the ray: with 4^3 cells it took 6-15% fewer samples but no less time tri-linearly
+// (0.92-1.05x; with the bricks bounded by the cells' Bernstein coefficients 0.99x /
+// 1.00x for the CT head / 256^3 comparison views), for eight times the bricks to
+// classify. A tri-cubic sample costs enough more that the samples spared pay: 1.08x /
+// 1.04x (Zen 5, alternating processes, 5 rounds).
+int brick_size_for(const Scene& scene) {
+    if (scene.mode != RenderMode::Mip) return MinMaxGrid::kFineBrick;
+    return scene.sampling.interpolation == Interpolation::Cubic
+               ? MinMaxGrid::kFineBrick
+               : MinMaxGrid::kCoarseBrick;
 }
 
 bool mode_uses_gradients(const Scene& scene) {
@@ -1704,11 +1710,10 @@ Image render(const VolumeData& data, const Scene& input, const RenderOptions& op
         frame.lut = LookupTable1D(scene.transfer_function, frame.range.min,
                                   frame.range.max, scene.sampling.step);
     const bool cubic = scene.sampling.interpolation == Interpolation::Cubic;
-    frame.grid =
-        options.empty_space_skipping
-            ? data.min_max_grid(cubic ? FilterTaps::Cubic : FilterTaps::Corners,
-                                brick_size_for(scene.mode), scene.sampling.cubic_a)
-            : std::make_shared<const MinMaxGrid>(MinMaxGrid::unbounded());
+    frame.grid = options.empty_space_skipping
+                     ? data.min_max_grid(cubic ? FilterTaps::Cubic : FilterTaps::Corners,
+                                         brick_size_for(scene), scene.sampling.cubic_a)
+                     : std::make_shared<const MinMaxGrid>(MinMaxGrid::unbounded());
     frame.bricks = classification(frame, data, options.empty_space_skipping);
     frame.packet_offsets_fit = packet_offsets_fit(volume.dims());
     frame.voxels = Grid(volume.dims());
