@@ -103,6 +103,109 @@ class MinMaxGrid {
     LargeArray<ValueRange> ranges_;
 };
 
+namespace detail {
+
+// The codes of cell_codes() (below) of a tri-linear grid's candidate bricks in the slabs
+// [bz_begin, bz_end), brick by brick: a cell's range is that of its corners, so a brick
+// reads only its 5^3 voxels. Where the candidates are few this is far less than a pass
+// over the cells of their slabs: the editing frames of the 256^3 / 512^3 volume
+// (BM_Edit) took 9.6 / 72 ms (compositing) and 5.3 / 30 ms (isosurfaces) this way,
+// against 22 / 164 and 17 / 114 through CellRanges (and 10.4 / 81 and 6.3 / 34 in the
+// release before). The tri-cubic codes take the pass, whose Bernstein ranges are
+// tighter than any range of a cell's taps.
+template <typename T, int Bits, typename Code>
+void corner_cell_codes(const Volume& volume, const MinMaxGrid& grid,
+                       std::span<const std::uint8_t> candidate, const Code& code,
+                       int bz_begin, int bz_end, LargeArray<std::uint32_t>& out) {
+    constexpr int B = MinMaxGrid::kFineBrick;
+    constexpr int kWords = 2 * Bits, kPerWord = 32 / Bits;
+    constexpr int kSpan = B + 1;  // the voxels a brick's cells read, per axis
+    const T* v = volume.data<T>();
+    const Vec3i d = volume.dims();
+    const Vec3i bricks = grid.bricks();
+    const Vec3i cells = CellRanges::cells(d);
+    // The voxels, then their ranges over two neighbours along x, then y, then z.
+    float voxels[kSpan][kSpan][kSpan];
+    float lo_x[kSpan][kSpan][B], hi_x[kSpan][kSpan][B];
+    float lo_y[kSpan][B][B], hi_y[kSpan][B][B];
+    for (int bz = bz_begin; bz < bz_end; ++bz)
+        for (int by = 0; by < bricks.y; ++by)
+            for (int bx = 0; bx < bricks.x; ++bx) {
+                const int b = grid.index(bx, by, bz);
+                if (!candidate[std::size_t(b)]) continue;
+                std::uint32_t* words = &out[kWords * std::size_t(b)];
+                const ValueRange r = grid.range(b);
+                if (!std::isfinite(r.max - r.min)) {
+                    std::fill(words, words + kWords, ~std::uint32_t(0));
+                    continue;
+                }
+                auto voxel_at = [&](int brick, int i, int axis) {
+                    return std::min(brick * B + i, d[axis] - 1);
+                };
+                int xs[kSpan];
+                for (int i = 0; i < kSpan; ++i) xs[i] = voxel_at(bx, i, 0);
+                for (int k = 0; k < kSpan; ++k)
+                    for (int j = 0; j < kSpan; ++j) {
+                        const T* row =
+                            v + volume.index(0, voxel_at(by, j, 1), voxel_at(bz, k, 2));
+                        for (int i = 0; i < kSpan; ++i)
+                            voxels[k][j][i] = float(row[xs[i]]);
+                    }
+                for (int k = 0; k < kSpan; ++k)
+                    for (int j = 0; j < kSpan; ++j)
+                        for (int c = 0; c < B; ++c) {
+                            lo_x[k][j][c] =
+                                std::min(voxels[k][j][c], voxels[k][j][c + 1]);
+                            hi_x[k][j][c] =
+                                std::max(voxels[k][j][c], voxels[k][j][c + 1]);
+                        }
+                for (int k = 0; k < kSpan; ++k)
+                    for (int cy = 0; cy < B; ++cy)
+                        for (int cx = 0; cx < B; ++cx) {
+                            lo_y[k][cy][cx] =
+                                std::min(lo_x[k][cy][cx], lo_x[k][cy + 1][cx]);
+                            hi_y[k][cy][cx] =
+                                std::max(hi_x[k][cy][cx], hi_x[k][cy + 1][cx]);
+                        }
+                float lo_cell[B][B][B], hi_cell[B][B][B];
+                for (int cz = 0; cz < B; ++cz)
+                    for (int cy = 0; cy < B; ++cy)
+                        for (int cx = 0; cx < B; ++cx) {
+                            lo_cell[cz][cy][cx] =
+                                std::min(lo_y[cz][cy][cx], lo_y[cz + 1][cy][cx]);
+                            hi_cell[cz][cy][cx] =
+                                std::max(hi_y[cz][cy][cx], hi_y[cz + 1][cy][cx]);
+                        }
+                // Cells beyond the volume's last take the last's range.
+                const Vec3i last{cells.x - 1 - bx * B, cells.y - 1 - by * B,
+                                 cells.z - 1 - bz * B};
+                if (last.x < B - 1 || last.y < B - 1 || last.z < B - 1)
+                    for (int cz = 0; cz < B; ++cz)
+                        for (int cy = 0; cy < B; ++cy)
+                            for (int cx = 0; cx < B; ++cx) {
+                                const int x = std::min(cx, last.x),
+                                          y = std::min(cy, last.y),
+                                          z = std::min(cz, last.z);
+                                lo_cell[cz][cy][cx] = lo_cell[z][y][x];
+                                hi_cell[cz][cy][cx] = hi_cell[z][y][x];
+                            }
+                const float* lo = &lo_cell[0][0][0];
+                const float* hi = &hi_cell[0][0][0];
+                for (int w = 0; w < kWords; ++w) {
+                    std::uint32_t word = 0;
+                    for (int i = 0; i < kPerWord; ++i) {
+                        const int cell = kPerWord * w + i;
+                        word |= std::uint32_t(
+                                    code(widened({lo[cell], hi[cell]}, grid.margin())))
+                                << (Bits * i);
+                    }
+                    words[w] = word;
+                }
+            }
+}
+
+}  // namespace detail
+
 // Per cell of the bricks of a grid of MinMaxGrid::kFineBrick^3 = 64 cells, a code of
 // `Bits` bits (1 or 2) that `code` gives the range the cell can reconstruct to, so that
 // a packet in a brick that it cannot step over can tell the samples it need not
@@ -125,6 +228,15 @@ LargeArray<std::uint32_t> cell_codes(const Volume& volume, const MinMaxGrid& gri
     LargeArray<std::uint32_t> words(kWords * std::size_t(grid.brick_count()), 0);
     const Vec3i bricks = grid.bricks();
     const std::size_t per_slab = std::size_t(bricks.x) * std::size_t(bricks.y);
+    if (grid.taps() == FilterTaps::Corners) {
+        parallel_ranges(bricks.z, [&](int bz_begin, int bz_end) {
+            visit_voxel_type(volume.type(), [&](auto tag) {
+                detail::corner_cell_codes<decltype(tag), Bits>(
+                    volume, grid, candidate, code, bz_begin, bz_end, words);
+            });
+        });
+        return words;
+    }
     parallel_ranges(bricks.z, [&](int bz_begin, int bz_end) {
         CellRanges cell_ranges(volume, grid.taps(), grid.cubic_a());
         const Vec3i cells = cell_ranges.cells();

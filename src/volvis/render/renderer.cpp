@@ -1569,11 +1569,11 @@ void classify_bricks(const Frame& frame, BrickClassification& c) {
 // the cells in the bricks they cannot step over (bricks of 4^3 cells): compositing the
 // clear cells of visible bricks, isosurfaces the cells wholly on one side of the iso
 // value. The codes are made when a classification serves a second frame: they take a
-// pass over the cells of the slabs of bricks that hold those bricks (CellRanges; on two
-// cores, for every slab of a 256^3 / 512^3 volume: 25 / 200 ms tri-linear, 65 / 654 ms
-// tri-cubic, where a 64^2 frame that classifies a new transfer function took 2.5-6 /
-// 22-57 ms tri-linear), which a single frame, or a transfer function or iso value being
-// edited, would not win back.
+// pass over the voxels of those bricks, tri-cubically over the cells of the slabs of
+// bricks that hold them (on two cores, for a 256^3 / 512^3 volume: the 64^2 frames after
+// a new transfer function 9.6 / 72 ms, after a new iso value 5.3 / 30 ms, tri-linear;
+// the tri-cubic pass over every slab 65 / 654 ms), which a single frame, or a transfer
+// function or iso value being edited, would not win back.
 bool wants_cell_codes(const Frame& frame) {
     if (frame.grid->brick_size() != MinMaxGrid::kFineBrick) return false;
     switch (frame.scene.mode) {
