@@ -226,7 +226,6 @@ CellRanges::CellRanges(const Volume& volume, FilterTaps taps, float cubic_a) {
 }
 
 CellRanges::~CellRanges() = default;
-CellRanges::CellRanges(CellRanges&&) noexcept = default;
 
 Vec3i CellRanges::cells(Vec3i dims) {
     return {std::max(dims.x - 1, 1), std::max(dims.y - 1, 1), std::max(dims.z - 1, 1)};

@@ -35,7 +35,6 @@ class CellRanges {
     // `cubic_a` is the Keys parameter, read only for FilterTaps::Cubic.
     CellRanges(const Volume& volume, FilterTaps taps, float cubic_a);
     ~CellRanges();
-    CellRanges(CellRanges&&) noexcept;
 
     // max(dims - 1, 1) per axis.
     static Vec3i cells(Vec3i dims);

@@ -35,11 +35,12 @@ inline ValueRange bernstein_range(const Volume& v, FilterTaps taps, float a, Vec
         for (int j = 0; j < n; ++j)
             for (int i = 0; i < n; ++i) {
                 double b = 0;
-                for (int r = 0; r < n; ++r)
-                    for (int q2 = 0; q2 < n; ++q2)
-                        for (int p = 0; p < n; ++p) {
-                            const double w = m[i][p] * m[j][q2] * m[k][r];
-                            const float value = v.value(tap(0, p), tap(1, q2), tap(2, r));
+                for (int tz = 0; tz < n; ++tz)
+                    for (int ty = 0; ty < n; ++ty)
+                        for (int tx = 0; tx < n; ++tx) {
+                            const double w = m[i][tx] * m[j][ty] * m[k][tz];
+                            const float value =
+                                v.value(tap(0, tx), tap(1, ty), tap(2, tz));
                             if (std::isnan(value)) return {-kInf, kInf};
                             if (w != 0) b += w * double(value);
                         }

@@ -29,8 +29,9 @@ namespace volvis {
 
 // How far the filters' float rounding can take a reconstruction beyond its exact value,
 // for a volume whose values lie in `volume_range`: a tri-cubic sample sums 64 products of
-// taps and weights whose magnitudes sum to at most 2.6, each rounding by a few parts in
-// 10^7 of its size, so 10^-4 of the largest magnitude holds with room to spare.
+// taps and weights whose magnitudes sum to at most 3.4 (for a Keys parameter in [-1, 0];
+// 2.6 for a = -0.75), each rounding by a few parts in 10^7 of its size, so 10^-4 of the
+// largest magnitude holds with room to spare.
 inline float rounding_margin(ValueRange volume_range) {
     const float m =
         1e-4f * std::max(std::abs(volume_range.min), std::abs(volume_range.max));
@@ -105,6 +106,21 @@ class MinMaxGrid {
 
 namespace detail {
 
+// The words of brick b's codes in `out` (below), or null where its codes are not to be
+// found from its cells: a brick that is not a candidate keeps codes of 0, and one whose
+// range is unbounded (a NaN) gets every bit set here.
+template <int Bits>
+std::uint32_t* words_to_code(const MinMaxGrid& grid,
+                             std::span<const std::uint8_t> candidate, int b,
+                             LargeArray<std::uint32_t>& out) {
+    if (!candidate[std::size_t(b)]) return nullptr;
+    std::uint32_t* words = &out[2 * Bits * std::size_t(b)];
+    const ValueRange r = grid.range(b);
+    if (std::isfinite(r.max - r.min)) return words;
+    std::fill(words, words + 2 * Bits, ~std::uint32_t(0));
+    return nullptr;
+}
+
 // The codes of cell_codes() (below) of a tri-linear grid's candidate bricks in the slabs
 // [bz_begin, bz_end), brick by brick: a cell's range is that of its corners, so a brick
 // reads only its 5^3 voxels. Where the candidates are few this is far less than a pass
@@ -131,14 +147,9 @@ void corner_cell_codes(const Volume& volume, const MinMaxGrid& grid,
     for (int bz = bz_begin; bz < bz_end; ++bz)
         for (int by = 0; by < bricks.y; ++by)
             for (int bx = 0; bx < bricks.x; ++bx) {
-                const int b = grid.index(bx, by, bz);
-                if (!candidate[std::size_t(b)]) continue;
-                std::uint32_t* words = &out[kWords * std::size_t(b)];
-                const ValueRange r = grid.range(b);
-                if (!std::isfinite(r.max - r.min)) {
-                    std::fill(words, words + kWords, ~std::uint32_t(0));
-                    continue;
-                }
+                std::uint32_t* words =
+                    words_to_code<Bits>(grid, candidate, grid.index(bx, by, bz), out);
+                if (!words) continue;
                 auto voxel_at = [&](int brick, int i, int axis) {
                     return std::min(brick * B + i, d[axis] - 1);
                 };
@@ -204,6 +215,51 @@ void corner_cell_codes(const Volume& volume, const MinMaxGrid& grid,
             }
 }
 
+// The codes of cell_codes() of a tri-cubic grid's candidate bricks in the slabs
+// [bz_begin, bz_end): the CellRanges of the planes of cells of each slab that holds a
+// candidate.
+template <int Bits, typename Code>
+void bernstein_cell_codes(const Volume& volume, const MinMaxGrid& grid,
+                          std::span<const std::uint8_t> candidate, const Code& code,
+                          int bz_begin, int bz_end, LargeArray<std::uint32_t>& out) {
+    constexpr int B = MinMaxGrid::kFineBrick;
+    constexpr int kPerWord = 32 / Bits;
+    const Vec3i bricks = grid.bricks();
+    const std::size_t per_slab = std::size_t(bricks.x) * std::size_t(bricks.y);
+    CellRanges cell_ranges(volume, grid.taps(), grid.cubic_a());
+    const Vec3i cells = cell_ranges.cells();
+    const std::size_t plane_cells = std::size_t(cells.x) * std::size_t(cells.y);
+    std::vector<float> lo(plane_cells), hi(plane_cells);
+    for (int bz = bz_begin; bz < bz_end; ++bz) {
+        const std::uint8_t* wanted = candidate.data() + per_slab * std::size_t(bz);
+        if (std::none_of(wanted, wanted + per_slab, [](std::uint8_t c) { return c; }))
+            continue;
+        for (int k = 0; k < B; ++k) {
+            // A brick's cells beyond the volume's last take the last's codes.
+            const int z = bz * B + k;
+            if (z < cells.z) cell_ranges.plane(z, lo.data(), hi.data());
+            for (int by = 0; by < bricks.y; ++by)
+                for (int bx = 0; bx < bricks.x; ++bx) {
+                    std::uint32_t* words =
+                        words_to_code<Bits>(grid, candidate, grid.index(bx, by, bz), out);
+                    if (!words) continue;
+                    for (int j = 0; j < B; ++j)
+                        for (int i = 0; i < B; ++i) {
+                            const std::size_t at =
+                                std::size_t(std::min(bx * B + i, cells.x - 1)) +
+                                std::size_t(cells.x) *
+                                    std::size_t(std::min(by * B + j, cells.y - 1));
+                            const int cell = i + B * (j + B * k);
+                            words[cell / kPerWord] |=
+                                std::uint32_t(
+                                    code(widened({lo[at], hi[at]}, grid.margin())))
+                                << (Bits * (cell % kPerWord));
+                        }
+                }
+        }
+    }
+}
+
 }  // namespace detail
 
 // Per cell of the bricks of a grid of MinMaxGrid::kFineBrick^3 = 64 cells, a code of
@@ -221,59 +277,19 @@ LargeArray<std::uint32_t> cell_codes(const Volume& volume, const MinMaxGrid& gri
                                      std::span<const std::uint8_t> candidate,
                                      const Code& code) {
     static_assert(Bits == 1 || Bits == 2);
-    constexpr int B = MinMaxGrid::kFineBrick;
-    static_assert(B * B * B == 64,
-                  "the 64 codes of a brick fill 2 Bits words of 32 bits");
-    constexpr int kWords = 2 * Bits, kPerWord = 32 / Bits;
-    LargeArray<std::uint32_t> words(kWords * std::size_t(grid.brick_count()), 0);
-    const Vec3i bricks = grid.bricks();
-    const std::size_t per_slab = std::size_t(bricks.x) * std::size_t(bricks.y);
-    if (grid.taps() == FilterTaps::Corners) {
-        parallel_ranges(bricks.z, [&](int bz_begin, int bz_end) {
+    static_assert(
+        MinMaxGrid::kFineBrick * MinMaxGrid::kFineBrick * MinMaxGrid::kFineBrick == 64,
+        "the 64 codes of a brick fill 2 Bits words of 32 bits");
+    LargeArray<std::uint32_t> words(2 * Bits * std::size_t(grid.brick_count()), 0);
+    parallel_ranges(grid.bricks().z, [&](int bz_begin, int bz_end) {
+        if (grid.taps() == FilterTaps::Corners) {
             visit_voxel_type(volume.type(), [&](auto tag) {
                 detail::corner_cell_codes<decltype(tag), Bits>(
                     volume, grid, candidate, code, bz_begin, bz_end, words);
             });
-        });
-        return words;
-    }
-    parallel_ranges(bricks.z, [&](int bz_begin, int bz_end) {
-        CellRanges cell_ranges(volume, grid.taps(), grid.cubic_a());
-        const Vec3i cells = cell_ranges.cells();
-        const std::size_t plane_cells = std::size_t(cells.x) * std::size_t(cells.y);
-        std::vector<float> lo(plane_cells), hi(plane_cells);
-        for (int bz = bz_begin; bz < bz_end; ++bz) {
-            const std::uint8_t* wanted = candidate.data() + per_slab * std::size_t(bz);
-            if (std::none_of(wanted, wanted + per_slab, [](std::uint8_t c) { return c; }))
-                continue;
-            for (int k = 0; k < B; ++k) {
-                const int z = bz * B + k;
-                if (z < cells.z) cell_ranges.plane(z, lo.data(), hi.data());
-                for (int by = 0; by < bricks.y; ++by)
-                    for (int bx = 0; bx < bricks.x; ++bx) {
-                        const int b = grid.index(bx, by, bz);
-                        if (!candidate[std::size_t(b)]) continue;
-                        std::uint32_t* brick_words = &words[kWords * std::size_t(b)];
-                        const ValueRange r = grid.range(b);
-                        if (!std::isfinite(r.max - r.min)) {
-                            std::fill(brick_words, brick_words + kWords,
-                                      ~std::uint32_t(0));
-                            continue;
-                        }
-                        for (int j = 0; j < B; ++j)
-                            for (int i = 0; i < B; ++i) {
-                                const std::size_t at =
-                                    std::size_t(std::min(bx * B + i, cells.x - 1)) +
-                                    std::size_t(cells.x) *
-                                        std::size_t(std::min(by * B + j, cells.y - 1));
-                                const int cell = i + B * (j + B * k);
-                                const std::uint32_t c =
-                                    code(widened({lo[at], hi[at]}, grid.margin()));
-                                brick_words[cell / kPerWord] |=
-                                    c << (Bits * (cell % kPerWord));
-                            }
-                    }
-            }
+        } else {
+            detail::bernstein_cell_codes<Bits>(volume, grid, candidate, code, bz_begin,
+                                               bz_end, words);
         }
     });
     return words;
