@@ -172,10 +172,13 @@ BENCHMARK_CAPTURE(BM_Ray, slicer, "slicer", ShadingModel::None);
 // changed: the first classifies the bricks, as every coarse frame of the viewer does
 // while a control is dragged; the second makes the cell codes. Iterations alternate
 // between two settings, so each classifies anew. Arguments: the CT-like volume's size
-// (256: uint8, 512: 12-bit uint16) and 0 for compositing, 1 for isosurfaces.
+// (256: uint8, 512: 12-bit uint16), 0 for compositing or 1 for isosurfaces, and 0 for
+// tri-linear or 1 for tri-cubic reconstruction.
 void BM_Edit(benchmark::State& state) {
     const int n = int(state.range(0));
     const bool iso = state.range(1) == 1;
+    const Interpolation interpolation =
+        state.range(2) == 1 ? Interpolation::Cubic : Interpolation::Linear;
     static std::map<int, std::unique_ptr<VolumeData>> volumes;
     std::unique_ptr<VolumeData>& data = volumes[n];
     if (!data)
@@ -186,6 +189,7 @@ void BM_Edit(benchmark::State& state) {
     for (int i = 0; i < 2; ++i) {
         Scene& scene = scenes[i];
         scene.mode = iso ? RenderMode::Isosurface : RenderMode::Composite;
+        scene.sampling.interpolation = interpolation;
         scene.image.width = scene.image.height = 64;
         const float lo = full * (0.2f + 0.05f * float(i));
         scene.transfer_function = TransferFunction1D({{0.f, {0, 0, 0, 0}},
@@ -205,7 +209,7 @@ void BM_Edit(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_Edit)
-    ->ArgsProduct({{256, 512}, {0, 1}})
+    ->ArgsProduct({{256, 512}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -13,6 +13,7 @@ class CellRanges::Planes {
     virtual ~Planes() = default;
     virtual Vec3i cells() const = 0;
     virtual void plane(int z, float* lo, float* hi) = 0;
+    virtual void block(Vec3i first, float* lo, float* hi) const = 0;
 };
 
 namespace {
@@ -24,7 +25,8 @@ namespace {
 // coefficients' planes, from the four planes of voxels around), each reduced to the
 // ranges of its coefficients along x and y per cell, row by row with the few rows of
 // coefficients along x that a row of cells reads kept in L1. The upper corners' plane is
-// kept for the next plane of cells, whose lower one it is.
+// kept for the next plane of cells, whose lower one it is. A block of cells is made from
+// its own taps alone, axis by axis.
 template <typename T, int kPhases>
 class BernsteinPlanes final : public CellRanges::Planes {
   public:
@@ -35,22 +37,13 @@ class BernsteinPlanes final : public CellRanges::Planes {
           q_(-cubic_a / 3.f),
           width_(cells_.x + 1),
           plane_size_(std::size_t(dims_.x) * std::size_t(dims_.y)),
-          cell_plane_size_(std::size_t(cells_.x) * std::size_t(cells_.y)) {
-        for (VoxelPlane& p : voxel_planes_) p.values.resize(plane_size_);
-        weighted_.resize(plane_size_);
-        for (int i = 0; i < kPhases + 1; ++i) {
-            lo_[i].resize(cell_plane_size_);
-            hi_[i].resize(cell_plane_size_);
-        }
-        row_.resize(std::size_t(width_) + 3);
-        for (auto& r : along_x_) r.values.resize(kPhases * std::size_t(width_));
-        y_lo_.resize(kPhases * std::size_t(width_));
-        y_hi_.resize(y_lo_.size());
-    }
+          cell_plane_size_(std::size_t(cells_.x) * std::size_t(cells_.y)) {}
 
     Vec3i cells() const override { return cells_; }
 
     void plane(int z, float* lo, float* hi) override {
+        // The planes' buffers are made on the first plane: blocks need none.
+        if (weighted_.empty()) allocate_planes();
         // The upper corners' ranges of the last plane are the lower corners' of this one.
         if (upper_of_ == z - 1 && z > 0) {
             std::swap(lo_[0], lo_[kPhases]);
@@ -87,7 +80,162 @@ class BernsteinPlanes final : public CellRanges::Planes {
         }
     }
 
+    void block(Vec3i first, float* lo, float* hi) const override {
+        constexpr int B = CellRanges::kBlock;
+        Taps tap;
+        for (int axis = 0; axis < 3; ++axis)
+            for (int t = 0; t < kTaps; ++t)
+                tap[axis][t] = std::clamp(first[axis] - kBefore + t, 0, dims_[axis] - 1);
+        if constexpr (kPhases == 3)
+            cubic_block(tap, lo, hi);
+        else
+            corner_block(tap, lo, hi);
+        constexpr int kCells = B * B * B;
+        if constexpr (kNaNs) {
+            constexpr float kInf = std::numeric_limits<float>::infinity();
+            for (int i = 0; i < kCells; ++i)
+                if (lo[i] != lo[i] || hi[i] != hi[i]) lo[i] = -kInf, hi[i] = kInf;
+        }
+        // Cells beyond the volume's last take the last's range.
+        const Vec3i last = cells_ - Vec3i(1, 1, 1) - first;
+        if (last.x < B - 1 || last.y < B - 1 || last.z < B - 1)
+            for (int k = 0; k < B; ++k)
+                for (int j = 0; j < B; ++j)
+                    for (int i = 0; i < B; ++i) {
+                        const int from =
+                            std::min(i, last.x) +
+                            B * (std::min(j, last.y) + B * std::min(k, last.z));
+                        lo[i + B * (j + B * k)] = lo[from];
+                        hi[i + B * (j + B * k)] = hi[from];
+                    }
+    }
+
   private:
+    static constexpr int kTaps = CellRanges::kBlock + kPhases;  // per axis, of a block
+    static constexpr int kBefore = kPhases == 3 ? 1 : 0;  // taps before a cell's corner
+    // A row of taps as floats, padded to 8 (which made tri-linear blocks 1.1x as fast).
+    static constexpr int kRowOfTaps = 8;
+    static_assert(kTaps <= kRowOfTaps);
+    // Per axis the voxels a block's taps are, clamped into the volume.
+    using Taps = std::array<std::array<int, kTaps>, 3>;
+
+    // The taps of row (y, z), as floats, into r.
+    void read_taps(const Taps& tap, int y, int z, float* r) const {
+        const T* row = voxels_ + std::size_t(tap[2][z]) * plane_size_ +
+                       std::size_t(tap[1][y]) * std::size_t(dims_.x);
+        for (int t = 0; t < kTaps; ++t) r[t] = float(row[tap[0][t]]);
+    }
+
+    // A tri-linear block: the ranges of its voxels over two neighbours along x, then y,
+    // then z.
+    void corner_block(const Taps& tap, float* lo, float* hi) const {
+        constexpr int B = CellRanges::kBlock;
+        float voxels[kTaps][kTaps][kRowOfTaps];
+        for (int z = 0; z < kTaps; ++z)
+            for (int y = 0; y < kTaps; ++y) read_taps(tap, y, z, voxels[z][y]);
+        float lo_x[kTaps][kTaps][B], hi_x[kTaps][kTaps][B];
+        for (int z = 0; z < kTaps; ++z)
+            for (int y = 0; y < kTaps; ++y)
+                for (int i = 0; i < B; ++i) {
+                    lo_x[z][y][i] = lower(voxels[z][y][i], voxels[z][y][i + 1]);
+                    hi_x[z][y][i] = upper(voxels[z][y][i], voxels[z][y][i + 1]);
+                }
+        float lo_y[kTaps][B][B], hi_y[kTaps][B][B];
+        for (int z = 0; z < kTaps; ++z)
+            for (int j = 0; j < B; ++j)
+                for (int i = 0; i < B; ++i) {
+                    lo_y[z][j][i] = lower(lo_x[z][j][i], lo_x[z][j + 1][i]);
+                    hi_y[z][j][i] = upper(hi_x[z][j][i], hi_x[z][j + 1][i]);
+                }
+        for (int k = 0; k < B; ++k)
+            for (int j = 0; j < B; ++j)
+                for (int i = 0; i < B; ++i) {
+                    lo[i + B * (j + B * k)] = lower(lo_y[k][j][i], lo_y[k + 1][j][i]);
+                    hi[i + B * (j + B * k)] = upper(hi_y[k][j][i], hi_y[k + 1][j][i]);
+                }
+    }
+
+    // A tri-cubic block, axis by axis: the coefficients along x per row of taps, then
+    // the inner coefficients along z per column of those (the outer ones are the
+    // corners' rows), then those along y, each cell's reduced with the others' as they
+    // are made. Each step keeps the four cells' coefficients of its axis next to one
+    // another, so that the last two run over vectors of 16 values.
+    void cubic_block(const Taps& tap, float* lo, float* hi) const {
+        constexpr int B = CellRanges::kBlock;
+        constexpr int kRow = 4 * B;  // coefficient c of cell i at c * B + i
+        const float q = q_;
+        // Along x, per row of taps.
+        float along_x[kTaps][kTaps][kRow];
+        for (int z = 0; z < kTaps; ++z)
+            for (int y = 0; y < kTaps; ++y) {
+                float r[kRowOfTaps];
+                read_taps(tap, y, z, r);
+                float* out = along_x[z][y];
+                for (int i = 0; i < B; ++i) {
+                    out[i] = r[i + 1];
+                    out[B + i] = first_inner(q, r[i], r[i + 1], r[i + 2]);
+                    out[2 * B + i] = second_inner(q, r[i + 1], r[i + 2], r[i + 3]);
+                    out[3 * B + i] = r[i + 2];
+                }
+            }
+        // The inner coefficients along z, per column of those.
+        float inner_z[B][2][kTaps][kRow];
+        for (int k = 0; k < B; ++k)
+            for (int y = 0; y < kTaps; ++y)
+                for (int e = 0; e < kRow; ++e) {
+                    const float a = along_x[k][y][e], b = along_x[k + 1][y][e],
+                                c = along_x[k + 2][y][e], d = along_x[k + 3][y][e];
+                    inner_z[k][0][y][e] = first_inner(q, a, b, c);
+                    inner_z[k][1][y][e] = second_inner(q, b, c, d);
+                }
+        // Along y, reduced with the rest.
+        for (int k = 0; k < B; ++k) {
+            const float(*planes[4])[kRow] = {along_x[k + 1], inner_z[k][0], inner_z[k][1],
+                                             along_x[k + 2]};
+            for (int j = 0; j < B; ++j) {
+                float l[kRow], h[kRow];
+                for (int c = 0; c < 4; ++c) {
+                    const float(*__restrict rows)[kRow] = planes[c] + j;
+                    for (int e = 0; e < kRow; ++e) {
+                        const float inner0 =
+                            first_inner(q, rows[0][e], rows[1][e], rows[2][e]);
+                        const float inner1 =
+                            second_inner(q, rows[1][e], rows[2][e], rows[3][e]);
+                        const float lo_y =
+                            lower(lower(rows[1][e], rows[2][e]), lower(inner0, inner1));
+                        const float hi_y =
+                            upper(upper(rows[1][e], rows[2][e]), upper(inner0, inner1));
+                        if (c == 0)
+                            l[e] = lo_y, h[e] = hi_y;
+                        else
+                            l[e] = lower(l[e], lo_y), h[e] = upper(h[e], hi_y);
+                    }
+                }
+                float cells_lo[B], cells_hi[B];
+                for (int i = 0; i < B; ++i)
+                    cells_lo[i] =
+                        lower(lower(l[i], l[B + i]), lower(l[2 * B + i], l[3 * B + i])),
+                    cells_hi[i] =
+                        upper(upper(h[i], h[B + i]), upper(h[2 * B + i], h[3 * B + i]));
+                std::copy_n(cells_lo, B, lo + B * (j + B * k));
+                std::copy_n(cells_hi, B, hi + B * (j + B * k));
+            }
+        }
+    }
+
+    void allocate_planes() {
+        for (VoxelPlane& p : voxel_planes_) p.values.resize(plane_size_);
+        weighted_.resize(plane_size_);
+        for (int i = 0; i < kPhases + 1; ++i) {
+            lo_[i].resize(cell_plane_size_);
+            hi_[i].resize(cell_plane_size_);
+        }
+        row_.resize(std::size_t(width_) + 3);
+        for (auto& r : along_x_) r.values.resize(kPhases * std::size_t(width_));
+        y_lo_.resize(kPhases * std::size_t(width_));
+        y_hi_.resize(y_lo_.size());
+    }
+
     // Only floating-point voxels can be NaN; their minima and maxima keep a NaN.
     static constexpr bool kNaNs = std::is_floating_point_v<T>;
     static float lower(float a, float b) {
@@ -234,5 +382,9 @@ Vec3i CellRanges::cells(Vec3i dims) {
 Vec3i CellRanges::cells() const { return planes_->cells(); }
 
 void CellRanges::plane(int z, float* lo, float* hi) { planes_->plane(z, lo, hi); }
+
+void CellRanges::block(Vec3i first, float* lo, float* hi) const {
+    planes_->block(first, lo, hi);
+}
 
 }  // namespace volvis

@@ -45,6 +45,13 @@ class CellRanges {
     // plane of voxels each: the last few planes' coefficients are kept.
     void plane(int z, float* lo, float* hi);
 
+    // Writes the lower and upper ends of the ranges of the kBlock^3 cells from cell
+    // `first` on, kBlock^3 of each, x fastest; cells beyond the volume's last take the
+    // last's range. It reads only the block's taps ((kBlock + 3)^3 voxels for the
+    // cubic), so a few blocks of a large volume cost far less than their planes.
+    static constexpr int kBlock = 4;
+    void block(Vec3i first, float* lo, float* hi) const;
+
     class Planes;  // the planes' maker, per voxel type and filter
 
   private:

@@ -44,34 +44,60 @@ Volume random_volume(Vec3i dims, VoxelType type, unsigned seed) {
     return v;
 }
 
-// The planes of cells, asked for from `first` on, against the coefficients taken one cell
-// at a time from their definition.
+// [lo, hi] against the range of cell `cell`'s coefficients taken from their definition.
+void expect_definition(const Volume& v, FilterTaps taps, float a, Vec3i cell, float lo,
+                       float hi) {
+    const ValueRange r = bernstein_range(v, taps, a, cell);
+    const float tolerance =
+        1e-5f * std::max(std::abs(v.range().min), std::abs(v.range().max));
+    if (std::isinf(r.min)) {
+        ASSERT_EQ(lo, r.min) << cell.x << "," << cell.y << "," << cell.z;
+        ASSERT_EQ(hi, r.max) << cell.x << "," << cell.y << "," << cell.z;
+    } else {
+        ASSERT_NEAR(lo, r.min, tolerance) << cell.x << "," << cell.y << "," << cell.z;
+        ASSERT_NEAR(hi, r.max, tolerance) << cell.x << "," << cell.y << "," << cell.z;
+    }
+}
+
+// The planes of cells, asked for from `first` on, and blocks of cells from every cell
+// whose coordinates are multiples of 3 (so some cross the volume's last cell), against
+// the coefficients taken one cell at a time from their definition.
 void expect_definition(const Volume& v, FilterTaps taps, float a, int first) {
     CellRanges ranges(v, taps, a);
     const Vec3i cells = ranges.cells();
     ASSERT_EQ(cells, CellRanges::cells(v.dims()));
-    const float tolerance =
-        1e-5f * std::max(std::abs(v.range().min), std::abs(v.range().max));
     std::vector<float> lo(std::size_t(cells.x) * cells.y), hi(lo.size());
     for (int z = first; z < cells.z; ++z) {
         ranges.plane(z, lo.data(), hi.data());
         for (int y = 0; y < cells.y; ++y)
             for (int x = 0; x < cells.x; ++x) {
-                const ValueRange r = bernstein_range(v, taps, a, {x, y, z});
                 const std::size_t i = std::size_t(x) + std::size_t(y) * cells.x;
-                if (std::isinf(r.min)) {
-                    ASSERT_EQ(lo[i], r.min) << x << "," << y << "," << z;
-                    ASSERT_EQ(hi[i], r.max) << x << "," << y << "," << z;
-                } else {
-                    ASSERT_NEAR(lo[i], r.min, tolerance) << x << "," << y << "," << z;
-                    ASSERT_NEAR(hi[i], r.max, tolerance) << x << "," << y << "," << z;
-                }
+                ASSERT_NO_FATAL_FAILURE(
+                    expect_definition(v, taps, a, {x, y, z}, lo[i], hi[i]));
             }
     }
+    constexpr int B = CellRanges::kBlock;
+    float block_lo[B * B * B], block_hi[B * B * B];
+    for (int z = first; z < cells.z; z += 3)
+        for (int y = 0; y < cells.y; y += 3)
+            for (int x = 0; x < cells.x; x += 3) {
+                ranges.block({x, y, z}, block_lo, block_hi);
+                for (int k = 0; k < B; ++k)
+                    for (int j = 0; j < B; ++j)
+                        for (int i = 0; i < B; ++i) {
+                            const Vec3i cell{std::min(x + i, cells.x - 1),
+                                             std::min(y + j, cells.y - 1),
+                                             std::min(z + k, cells.z - 1)};
+                            const int at = i + B * (j + B * k);
+                            ASSERT_NO_FATAL_FAILURE(expect_definition(
+                                v, taps, a, cell, block_lo[at], block_hi[at]))
+                                << "block from " << x << "," << y << "," << z;
+                        }
+            }
 }
 
-// Every voxel type, axes of one and two voxels, a NaN, and planes asked for from the
-// first or from the middle on.
+// Every voxel type, axes of one and two voxels, a NaN, planes asked for from the first
+// or from the middle on, and blocks.
 TEST(CellRanges, AreTheRangesOfEachCellsBernsteinCoefficients) {
     unsigned seed = 1;
     for (Vec3i dims : {Vec3i{13, 9, 11}, Vec3i{7, 1, 6}, Vec3i{2, 5, 2}, Vec3i{1, 1, 4}})

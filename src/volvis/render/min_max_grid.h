@@ -121,87 +121,30 @@ std::uint32_t* words_to_code(const MinMaxGrid& grid,
     return nullptr;
 }
 
-// The codes of cell_codes() (below) of a tri-linear grid's candidate bricks in the slabs
-// [bz_begin, bz_end), brick by brick: a cell's range is that of its corners, so a brick
-// reads only its 5^3 voxels. Where the candidates are few this is far less than a pass
-// over the cells of their slabs: the editing frames of the 256^3 / 512^3 volume
-// (BM_Edit) took 9.6 / 72 ms (compositing) and 5.3 / 30 ms (isosurfaces) this way,
-// against 22 / 164 and 17 / 114 through CellRanges (and 10.4 / 81 and 6.3 / 34 in the
-// release before). The tri-cubic codes take the pass, whose Bernstein ranges are
-// tighter than any range of a cell's taps.
-template <typename T, int Bits, typename Code>
-void corner_cell_codes(const Volume& volume, const MinMaxGrid& grid,
-                       std::span<const std::uint8_t> candidate, const Code& code,
-                       int bz_begin, int bz_end, LargeArray<std::uint32_t>& out) {
+// The codes of cell_codes() (below) of the candidate bricks in the slabs [bz_begin,
+// bz_end), each from the CellRanges of its block of cells, which reads only the brick's
+// taps. Where the candidates are few this is far less than a pass over the planes of
+// cells of their slabs: the tri-cubic editing frames of the 256^3 / 512^3 volume
+// (BM_Edit) took 64-74 / 527-555 ms (compositing) and 57-59 / 474-501 ms (isosurfaces)
+// that way, against 25 / 196-206 and 14 / 76-81 by blocks; tri-linearly, through the
+// planes, 22 / 164 and 17 / 114 against 9.3-10.1 / 72-77 and 5.4-5.5 / 30-31.
+template <int Bits, typename Code>
+void block_cell_codes(const Volume& volume, const MinMaxGrid& grid,
+                      std::span<const std::uint8_t> candidate, const Code& code,
+                      int bz_begin, int bz_end, LargeArray<std::uint32_t>& out) {
     constexpr int B = MinMaxGrid::kFineBrick;
+    static_assert(B == CellRanges::kBlock);
     constexpr int kWords = 2 * Bits, kPerWord = 32 / Bits;
-    constexpr int kSpan = B + 1;  // the voxels a brick's cells read, per axis
-    const T* v = volume.data<T>();
-    const Vec3i d = volume.dims();
     const Vec3i bricks = grid.bricks();
-    const Vec3i cells = CellRanges::cells(d);
-    // The voxels, then their ranges over two neighbours along x, then y, then z.
-    float voxels[kSpan][kSpan][kSpan];
-    float lo_x[kSpan][kSpan][B], hi_x[kSpan][kSpan][B];
-    float lo_y[kSpan][B][B], hi_y[kSpan][B][B];
+    const CellRanges cell_ranges(volume, grid.taps(), grid.cubic_a());
+    float lo[B * B * B], hi[B * B * B];
     for (int bz = bz_begin; bz < bz_end; ++bz)
         for (int by = 0; by < bricks.y; ++by)
             for (int bx = 0; bx < bricks.x; ++bx) {
                 std::uint32_t* words =
                     words_to_code<Bits>(grid, candidate, grid.index(bx, by, bz), out);
                 if (!words) continue;
-                auto voxel_at = [&](int brick, int i, int axis) {
-                    return std::min(brick * B + i, d[axis] - 1);
-                };
-                int xs[kSpan];
-                for (int i = 0; i < kSpan; ++i) xs[i] = voxel_at(bx, i, 0);
-                for (int k = 0; k < kSpan; ++k)
-                    for (int j = 0; j < kSpan; ++j) {
-                        const T* row =
-                            v + volume.index(0, voxel_at(by, j, 1), voxel_at(bz, k, 2));
-                        for (int i = 0; i < kSpan; ++i)
-                            voxels[k][j][i] = float(row[xs[i]]);
-                    }
-                for (int k = 0; k < kSpan; ++k)
-                    for (int j = 0; j < kSpan; ++j)
-                        for (int c = 0; c < B; ++c) {
-                            lo_x[k][j][c] =
-                                std::min(voxels[k][j][c], voxels[k][j][c + 1]);
-                            hi_x[k][j][c] =
-                                std::max(voxels[k][j][c], voxels[k][j][c + 1]);
-                        }
-                for (int k = 0; k < kSpan; ++k)
-                    for (int cy = 0; cy < B; ++cy)
-                        for (int cx = 0; cx < B; ++cx) {
-                            lo_y[k][cy][cx] =
-                                std::min(lo_x[k][cy][cx], lo_x[k][cy + 1][cx]);
-                            hi_y[k][cy][cx] =
-                                std::max(hi_x[k][cy][cx], hi_x[k][cy + 1][cx]);
-                        }
-                float lo_cell[B][B][B], hi_cell[B][B][B];
-                for (int cz = 0; cz < B; ++cz)
-                    for (int cy = 0; cy < B; ++cy)
-                        for (int cx = 0; cx < B; ++cx) {
-                            lo_cell[cz][cy][cx] =
-                                std::min(lo_y[cz][cy][cx], lo_y[cz + 1][cy][cx]);
-                            hi_cell[cz][cy][cx] =
-                                std::max(hi_y[cz][cy][cx], hi_y[cz + 1][cy][cx]);
-                        }
-                // Cells beyond the volume's last take the last's range.
-                const Vec3i last{cells.x - 1 - bx * B, cells.y - 1 - by * B,
-                                 cells.z - 1 - bz * B};
-                if (last.x < B - 1 || last.y < B - 1 || last.z < B - 1)
-                    for (int cz = 0; cz < B; ++cz)
-                        for (int cy = 0; cy < B; ++cy)
-                            for (int cx = 0; cx < B; ++cx) {
-                                const int x = std::min(cx, last.x),
-                                          y = std::min(cy, last.y),
-                                          z = std::min(cz, last.z);
-                                lo_cell[cz][cy][cx] = lo_cell[z][y][x];
-                                hi_cell[cz][cy][cx] = hi_cell[z][y][x];
-                            }
-                const float* lo = &lo_cell[0][0][0];
-                const float* hi = &hi_cell[0][0][0];
+                cell_ranges.block({bx * B, by * B, bz * B}, lo, hi);
                 for (int w = 0; w < kWords; ++w) {
                     std::uint32_t word = 0;
                     for (int i = 0; i < kPerWord; ++i) {
@@ -213,51 +156,6 @@ void corner_cell_codes(const Volume& volume, const MinMaxGrid& grid,
                     words[w] = word;
                 }
             }
-}
-
-// The codes of cell_codes() of a tri-cubic grid's candidate bricks in the slabs
-// [bz_begin, bz_end): the CellRanges of the planes of cells of each slab that holds a
-// candidate.
-template <int Bits, typename Code>
-void bernstein_cell_codes(const Volume& volume, const MinMaxGrid& grid,
-                          std::span<const std::uint8_t> candidate, const Code& code,
-                          int bz_begin, int bz_end, LargeArray<std::uint32_t>& out) {
-    constexpr int B = MinMaxGrid::kFineBrick;
-    constexpr int kPerWord = 32 / Bits;
-    const Vec3i bricks = grid.bricks();
-    const std::size_t per_slab = std::size_t(bricks.x) * std::size_t(bricks.y);
-    CellRanges cell_ranges(volume, grid.taps(), grid.cubic_a());
-    const Vec3i cells = cell_ranges.cells();
-    const std::size_t plane_cells = std::size_t(cells.x) * std::size_t(cells.y);
-    std::vector<float> lo(plane_cells), hi(plane_cells);
-    for (int bz = bz_begin; bz < bz_end; ++bz) {
-        const std::uint8_t* wanted = candidate.data() + per_slab * std::size_t(bz);
-        if (std::none_of(wanted, wanted + per_slab, [](std::uint8_t c) { return c; }))
-            continue;
-        for (int k = 0; k < B; ++k) {
-            // A brick's cells beyond the volume's last take the last's codes.
-            const int z = bz * B + k;
-            if (z < cells.z) cell_ranges.plane(z, lo.data(), hi.data());
-            for (int by = 0; by < bricks.y; ++by)
-                for (int bx = 0; bx < bricks.x; ++bx) {
-                    std::uint32_t* words =
-                        words_to_code<Bits>(grid, candidate, grid.index(bx, by, bz), out);
-                    if (!words) continue;
-                    for (int j = 0; j < B; ++j)
-                        for (int i = 0; i < B; ++i) {
-                            const std::size_t at =
-                                std::size_t(std::min(bx * B + i, cells.x - 1)) +
-                                std::size_t(cells.x) *
-                                    std::size_t(std::min(by * B + j, cells.y - 1));
-                            const int cell = i + B * (j + B * k);
-                            words[cell / kPerWord] |=
-                                std::uint32_t(
-                                    code(widened({lo[at], hi[at]}, grid.margin())))
-                                << (Bits * (cell % kPerWord));
-                        }
-                }
-        }
-    }
 }
 
 }  // namespace detail
@@ -282,15 +180,8 @@ LargeArray<std::uint32_t> cell_codes(const Volume& volume, const MinMaxGrid& gri
         "the 64 codes of a brick fill 2 Bits words of 32 bits");
     LargeArray<std::uint32_t> words(2 * Bits * std::size_t(grid.brick_count()), 0);
     parallel_ranges(grid.bricks().z, [&](int bz_begin, int bz_end) {
-        if (grid.taps() == FilterTaps::Corners) {
-            visit_voxel_type(volume.type(), [&](auto tag) {
-                detail::corner_cell_codes<decltype(tag), Bits>(
-                    volume, grid, candidate, code, bz_begin, bz_end, words);
-            });
-        } else {
-            detail::bernstein_cell_codes<Bits>(volume, grid, candidate, code, bz_begin,
-                                               bz_end, words);
-        }
+        detail::block_cell_codes<Bits>(volume, grid, candidate, code, bz_begin, bz_end,
+                                       words);
     });
     return words;
 }
