@@ -121,41 +121,39 @@ std::uint32_t* words_to_code(const MinMaxGrid& grid,
     return nullptr;
 }
 
-// The codes of cell_codes() (below) of the candidate bricks in the slabs [bz_begin,
-// bz_end), each from the CellRanges of its block of cells, which reads only the brick's
-// taps. Where the candidates are few this is far less than a pass over the planes of
-// cells of their slabs: the tri-cubic editing frames of the 256^3 / 512^3 volume
-// (BM_Edit) took 64-74 / 527-555 ms (compositing) and 57-59 / 474-501 ms (isosurfaces)
-// that way, against 25 / 196-206 and 14 / 76-81 by blocks; tri-linearly, through the
-// planes, 22 / 164 and 17 / 114 against 9.3-10.1 / 72-77 and 5.4-5.5 / 30-31.
+// The codes of cell_codes() (below) of the candidate bricks in slab bz, each from the
+// CellRanges of its block of cells, which reads only the brick's taps. Where the
+// candidates are few this is far less than a pass over the planes of cells of their
+// slabs: the tri-cubic editing frames of the 256^3 / 512^3 volume (BM_Edit) took 64-74 /
+// 527-555 ms (compositing) and 57-59 / 474-501 ms (isosurfaces) that way, against 24 /
+// 203 and 13 / 80 by blocks; tri-linearly, through the planes, 22 / 164 and 17 / 114
+// against 9.4 / 73 and 5.3 / 31.
 template <int Bits, typename Code>
-void block_cell_codes(const Volume& volume, const MinMaxGrid& grid,
-                      std::span<const std::uint8_t> candidate, const Code& code,
-                      int bz_begin, int bz_end, LargeArray<std::uint32_t>& out) {
+void slab_cell_codes(const CellRanges& cell_ranges, const MinMaxGrid& grid,
+                     std::span<const std::uint8_t> candidate, const Code& code, int bz,
+                     LargeArray<std::uint32_t>& out) {
     constexpr int B = MinMaxGrid::kFineBrick;
     static_assert(B == CellRanges::kBlock);
     constexpr int kWords = 2 * Bits, kPerWord = 32 / Bits;
     const Vec3i bricks = grid.bricks();
-    const CellRanges cell_ranges(volume, grid.taps(), grid.cubic_a());
     float lo[B * B * B], hi[B * B * B];
-    for (int bz = bz_begin; bz < bz_end; ++bz)
-        for (int by = 0; by < bricks.y; ++by)
-            for (int bx = 0; bx < bricks.x; ++bx) {
-                std::uint32_t* words =
-                    words_to_code<Bits>(grid, candidate, grid.index(bx, by, bz), out);
-                if (!words) continue;
-                cell_ranges.block({bx * B, by * B, bz * B}, lo, hi);
-                for (int w = 0; w < kWords; ++w) {
-                    std::uint32_t word = 0;
-                    for (int i = 0; i < kPerWord; ++i) {
-                        const int cell = kPerWord * w + i;
-                        word |= std::uint32_t(
-                                    code(widened({lo[cell], hi[cell]}, grid.margin())))
-                                << (Bits * i);
-                    }
-                    words[w] = word;
+    for (int by = 0; by < bricks.y; ++by)
+        for (int bx = 0; bx < bricks.x; ++bx) {
+            std::uint32_t* words =
+                words_to_code<Bits>(grid, candidate, grid.index(bx, by, bz), out);
+            if (!words) continue;
+            cell_ranges.block({bx * B, by * B, bz * B}, lo, hi);
+            for (int w = 0; w < kWords; ++w) {
+                std::uint32_t word = 0;
+                for (int i = 0; i < kPerWord; ++i) {
+                    const int cell = kPerWord * w + i;
+                    word |=
+                        std::uint32_t(code(widened({lo[cell], hi[cell]}, grid.margin())))
+                        << (Bits * i);
                 }
+                words[w] = word;
             }
+        }
 }
 
 }  // namespace detail
@@ -179,9 +177,15 @@ LargeArray<std::uint32_t> cell_codes(const Volume& volume, const MinMaxGrid& gri
         MinMaxGrid::kFineBrick * MinMaxGrid::kFineBrick * MinMaxGrid::kFineBrick == 64,
         "the 64 codes of a brick fill 2 Bits words of 32 bits");
     LargeArray<std::uint32_t> words(2 * Bits * std::size_t(grid.brick_count()), 0);
-    parallel_ranges(grid.bricks().z, [&](int bz_begin, int bz_end) {
-        detail::block_cell_codes<Bits>(volume, grid, candidate, code, bz_begin, bz_end,
-                                       words);
+    // The slabs dealt out in turn: the candidates cluster where the matter is, and
+    // halves of the volume left one thread with more of them (BM_Edit's 256^3
+    // compositing frames 1.06x as fast as in halves).
+    const int slabs = grid.bricks().z;
+    const int threads = std::clamp(slabs, 1, default_thread_count());
+    const CellRanges cell_ranges(volume, grid.taps(), grid.cubic_a());
+    ThreadPool::shared().run(threads, [&](int t) {
+        for (int bz = t; bz < slabs; bz += threads)
+            detail::slab_cell_codes<Bits>(cell_ranges, grid, candidate, code, bz, words);
     });
     return words;
 }
