@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Every measurement of docs/performance.md in one run, into OUT (default bench-out/):
 # VTK against volvis, an older volvis against this one (if BASELINE, a volvis executable,
-# is given) alternating case by case, 1 against 2 threads, the cost against image and
-# volume size, and the kernel benchmarks. Each file holds the raw output; the tables in
-# docs/performance.md are medians over its rounds.
+# is given) alternating case by case, 1 against 2 threads alternating frame by frame,
+# the cost against image and volume size, and the kernel benchmarks. Each file holds the
+# raw output; the tables in docs/performance.md are medians over its rounds.
 # Usage: bench/measure-all.sh [BASELINE [OUT]]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -39,11 +39,9 @@ for round in $(seq "$rounds"); do
   done
 done >"$out/suite.txt"
 
+# 1 and 2 threads frame by frame in one process, so that both see the same load.
 for _ in $(seq "$rounds"); do
-  for threads in 1 2; do
-    echo "== threads $threads"
-    bench "$volvis" --threads "$threads" --filter 'ct-like-256/(composite|composite-phong|mip|iso)/linear/512'
-  done
+  bench "$volvis" --threads 1,2 --filter 'ct-like-256/(composite|composite-phong|mip|iso)/linear/512'
 done >"$out/threads.txt"
 
 for _ in $(seq "$rounds"); do

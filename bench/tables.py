@@ -78,8 +78,10 @@ def main():
     print("### 1 against 2 threads (median ms)\n")
     print("| case | 1 thread | 2 threads | speed-up |\n|---|---|---|---|")
     for case in cases(threads):
-        one, two = threads[("threads 1", case)], threads[("threads 2", case)]
-        print(f"| {case} | {one:.1f} | {two:.1f} | {one / two:.2f}x |")
+        if case.endswith("/threads-1"):
+            base = case[: -len("/threads-1")]
+            one, two = threads[("", case)], threads[("", base + "/threads-2")]
+            print(f"| {base} | {one:.1f} | {two:.1f} | {one / two:.2f}x |")
     print()
 
     runs = defaultdict(list)

@@ -35,7 +35,10 @@ namespace {
 struct BenchArguments {
     std::string filter, json, datasets = "../shared/datasets", volume, scene_file, save;
     bool quick = false, list = false;
-    int frames = 0, threads = 0;
+    int frames = 0;
+    // Render threads (0: every core); with more than one count each case renders its
+    // frames with each count in turn.
+    std::vector<int> threads{0};
 };
 
 // A volume of the suite: how to load it, and the settings that suit its values.
@@ -143,25 +146,34 @@ struct Timing {
     }
 };
 
-// One untimed frame, then `frames` timed ones; `turn` says whether the camera orbits.
-Timing time_scene(const VolumeData& data, Scene scene, int frames, bool turn,
-                  const RenderOptions& options, Image* last) {
-    Timing timing;
-    render(data, scene, options);
+// Per set of options, one untimed frame, then `frames` timed ones; `turn` says whether
+// the camera orbits. With several sets each view is rendered with every set in turn, the
+// order reversed from one view to the next (A B B A ...), so that the sets share the
+// machine's changes of speed, which on a shared VM moved the time of a frame by up to
+// 1.5x within a minute.
+std::vector<Timing> time_scene(const VolumeData& data, Scene scene, int frames, bool turn,
+                               const std::vector<RenderOptions>& options, Image* last) {
+    const int sets = int(options.size());
+    std::vector<Timing> timings(options.size());
+    for (const RenderOptions& o : options) render(data, scene, o);
     const float azimuth = scene.view.azimuth;
     for (int i = 0; i < frames; ++i) {
         if (turn) scene.view.azimuth = azimuth + 360.f * float(i) / float(frames) + 15.f;
-        RenderStats stats;
-        auto start = std::chrono::steady_clock::now();
-        Image image = render(data, scene, options, &stats);
-        timing.milliseconds.push_back(std::chrono::duration<double, std::milli>(
-                                          std::chrono::steady_clock::now() - start)
-                                          .count());
-        timing.rays += stats.rays;
-        timing.samples += stats.samples;
-        if (last && i == frames - 1) *last = std::move(image);
+        for (int k = 0; k < sets; ++k) {
+            const int set = i % 2 ? sets - 1 - k : k;
+            Timing& timing = timings[std::size_t(set)];
+            RenderStats stats;
+            auto start = std::chrono::steady_clock::now();
+            Image image = render(data, scene, options[std::size_t(set)], &stats);
+            timing.milliseconds.push_back(std::chrono::duration<double, std::milli>(
+                                              std::chrono::steady_clock::now() - start)
+                                              .count());
+            timing.rays += stats.rays;
+            timing.samples += stats.samples;
+            if (last && i == frames - 1 && set == 0) *last = std::move(image);
+        }
     }
-    return timing;
+    return timings;
 }
 
 nlohmann::json report(const std::string& name, const Timing& t, int frames) {
@@ -181,8 +193,17 @@ nlohmann::json report(const std::string& name, const Timing& t, int frames) {
 
 void run_bench(const BenchArguments& a) {
     const int frames = a.frames > 0 ? a.frames : (a.quick ? 3 : 7);
-    RenderOptions options;
-    options.threads = a.threads;
+    std::vector<RenderOptions> options(a.threads.size());
+    for (std::size_t i = 0; i < options.size(); ++i) options[i].threads = a.threads[i];
+    // With several thread counts, each result's name ends in /threads-N.
+    auto name_for = [&a](const std::string& name, std::size_t set) {
+        return a.threads.size() == 1 ? name : str_cat(name, "/threads-", a.threads[set]);
+    };
+    auto report_all = [&](const std::string& name, const std::vector<Timing>& timings,
+                          nlohmann::json& results) {
+        for (std::size_t i = 0; i < timings.size(); ++i)
+            results.push_back(report(name_for(name, i), timings[i], frames));
+    };
     const std::vector<BenchVolume> volumes = bench_volumes();
     auto find_volume = [&volumes](const std::string& name) -> const BenchVolume* {
         for (const BenchVolume& v : volumes)
@@ -199,8 +220,8 @@ void run_bench(const BenchArguments& a) {
         VolumeData data(std::move(volume));
         Scene scene = resolve_scene(read_scene_file(a.scene_file), data);
         Image image;
-        Timing t = time_scene(data, scene, frames, false, options, &image);
-        results.push_back(report(a.volume + "/" + a.scene_file, t, frames));
+        report_all(a.volume + "/" + a.scene_file,
+                   time_scene(data, scene, frames, false, options, &image), results);
         if (!a.save.empty())
             io::write_png(a.save, {image.width(), image.height(),
                                    image.to_rgba8(scene.image.background)});
@@ -230,17 +251,19 @@ void run_bench(const BenchArguments& a) {
                 }
                 loaded = c.volume;
             }
-            Timing t =
-                time_scene(*data, case_scene(c, v), frames, true, options, nullptr);
-            results.push_back(report(name, t, frames));
+            report_all(
+                name, time_scene(*data, case_scene(c, v), frames, true, options, nullptr),
+                results);
         }
     }
     if (!a.json.empty()) {
-        nlohmann::json out = {
-            {"threads", a.threads > 0 ? a.threads : default_thread_count()},
-            {"frames", frames},
-            {"compiler", __VERSION__},
-            {"results", results}};
+        std::vector<int> threads;
+        for (int t : a.threads) threads.push_back(t > 0 ? t : default_thread_count());
+        nlohmann::json out = {{"threads", threads.size() == 1 ? nlohmann::json(threads[0])
+                                                              : nlohmann::json(threads)},
+                              {"frames", frames},
+                              {"compiler", __VERSION__},
+                              {"results", results}};
         AtomicFile file(a.json);
         file.stream() << out.dump(2) << "\n";
         file.commit();
@@ -259,7 +282,10 @@ void add_bench_command(CLI::App& app) {
     cmd->add_flag("--list", a->list, "List the cases instead of running them");
     cmd->add_option("--frames", a->frames, "Timed frames per case (default 7, quick 3)")
         ->check(CLI::Range(1, 1000));
-    cmd->add_option("--threads", a->threads, "Render threads (0: every core)")
+    cmd->add_option("--threads", a->threads,
+                    "Render threads (0: every core); a list such as 1,2 renders each "
+                    "view with each count in turn and reports each")
+        ->delimiter(',')
         ->check(CLI::Range(0, 1024));
     cmd->add_option("--json", a->json, "Write the results as JSON to this file");
     cmd->add_option("--datasets", a->datasets,

@@ -13,11 +13,13 @@ namespace {
 
 using testing::ScratchDir;
 
-std::string bench_command(const ScratchDir& dir, const std::string& json) {
+std::string bench_command(const ScratchDir& dir, const std::string& json,
+                          int frames = 1) {
     testing::write_file(dir.file("scene.json"),
                         R"({"image": {"width": 16, "height": 16}})");
     return "bench --scene '" + dir.file("scene.json") +
-           "' --volume builtin:sphere:8 --frames 1 --json '" + json + "'";
+           "' --volume builtin:sphere:8 --frames " + std::to_string(frames) +
+           " --json '" + json + "'";
 }
 
 TEST(BenchJson, ReplacesTheFileWholeAndLeavesNoTemporary) {
@@ -35,6 +37,27 @@ TEST(BenchJson, ReplacesTheFileWholeAndLeavesNoTemporary) {
         ++files;
     }
     EXPECT_EQ(files, 1);
+}
+
+TEST(BenchJson, SeveralThreadCountsReportEachUnderItsOwnName) {
+    ScratchDir dir, out;
+    std::string json = out.file("results.json");
+    testing::CommandResult r =
+        testing::run_volvis(bench_command(dir, json, 3) + " --threads 1,2");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    nlohmann::json results = nlohmann::json::parse(testing::read_file(json));
+    EXPECT_EQ(results["threads"], nlohmann::json::array({1, 2}));
+    ASSERT_EQ(results["results"].size(), 2u);
+    const std::string scene = "builtin:sphere:8/" + dir.file("scene.json");
+    EXPECT_EQ(results["results"][0]["name"], scene + "/threads-1");
+    EXPECT_EQ(results["results"][1]["name"], scene + "/threads-2");
+    // The same views, each traced once per count.
+    for (const auto& result : results["results"]) {
+        EXPECT_EQ(result["frames_ms"].size(), 3u);
+        EXPECT_GT(result["rays_per_frame"], 0);
+        EXPECT_EQ(result["rays_per_frame"], results["results"][0]["rays_per_frame"]);
+    }
+    EXPECT_NE(r.out.find(scene + "/threads-2 "), std::string::npos) << r.out;
 }
 
 TEST(BenchJson, AnUnwritablePathIsAOneLineError) {
