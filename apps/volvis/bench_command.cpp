@@ -1,7 +1,11 @@
 // `volvis bench`: renders a fixed suite of scenes and reports the median time per frame,
-// rays/s and samples/s, optionally as JSON. Each case renders one untimed frame first (it
-// derives the gradients and the min/max grid, which a viewer pays once per volume), then
-// several timed frames while the camera turns about the volume.
+// rays/s and samples/s, optionally as JSON. Each case renders two untimed frames first,
+// then several timed frames while the camera turns about the volume. The first derives
+// the gradients, the min/max grid and the bricks' classification, which a viewer pays
+// once per volume or transfer function; the second makes the cell codes, and is the
+// first whose image reuses the memory of the one before (the first image's own pages,
+// faulted in by the tracing threads, cost a 512^2 MIP frame of 20 ms about 5 ms on the
+// VM the project measures on).
 //
 // With --volume and --scene it renders that one scene instead, with the scene's own view in
 // every frame: this is what bench/vtk_compare drives.
@@ -146,8 +150,8 @@ struct Timing {
     }
 };
 
-// Per set of options, one untimed frame, then `frames` timed ones; `turn` says whether
-// the camera orbits. With several sets each view is rendered with every set in turn, the
+// Per set of options, two untimed frames (above), then `frames` timed ones; `turn` says
+// whether the camera orbits. With several sets each view is rendered with every set in turn, the
 // order reversed from one view to the next (A B B A ...), so that the sets share the
 // machine's changes of speed, which on a shared VM moved the time of a frame by up to
 // 1.5x within a minute.
@@ -155,7 +159,8 @@ std::vector<Timing> time_scene(const VolumeData& data, Scene scene, int frames, 
                                const std::vector<RenderOptions>& options, Image* last) {
     const int sets = int(options.size());
     std::vector<Timing> timings(options.size());
-    for (const RenderOptions& o : options) render(data, scene, o);
+    for (int warm_up = 0; warm_up < 2; ++warm_up)
+        for (const RenderOptions& o : options) render(data, scene, o);
     const float azimuth = scene.view.azimuth;
     for (int i = 0; i < frames; ++i) {
         if (turn) scene.view.azimuth = azimuth + 360.f * float(i) / float(frames) + 15.f;
