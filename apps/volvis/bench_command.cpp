@@ -2,10 +2,9 @@
 // rays/s and samples/s, optionally as JSON. Each case renders two untimed frames first,
 // then several timed frames while the camera turns about the volume. The first derives
 // the gradients, the min/max grid and the bricks' classification, which a viewer pays
-// once per volume or transfer function; the second makes the cell codes, and is the
-// first whose image reuses the memory of the one before (the first image's own pages,
-// faulted in by the tracing threads, cost a 512^2 MIP frame of 20 ms about 5 ms on the
-// VM the project measures on).
+// once per volume or transfer function; the second makes the cell codes. Both images are
+// fresh memory, whose pages the tracing threads fault in (about 5 ms of a 20 ms 512^2
+// MIP frame on the VM the project measures on); from the third on glibc reuses it.
 //
 // With --volume and --scene it renders that one scene instead, with the scene's own view in
 // every frame: this is what bench/vtk_compare drives.
