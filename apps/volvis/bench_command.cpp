@@ -150,10 +150,10 @@ struct Timing {
 };
 
 // Per set of options, two untimed frames (above), then `frames` timed ones; `turn` says
-// whether the camera orbits. With several sets each view is rendered with every set in turn, the
-// order reversed from one view to the next (A B B A ...), so that the sets share the
-// machine's changes of speed, which on a shared VM moved the time of a frame by up to
-// 1.5x within a minute.
+// whether the camera orbits. With several sets each view is rendered with every set in
+// turn, the order reversed from one view to the next (A B B A ...), so that the sets
+// share the machine's changes of speed, which on a shared VM moved the time of a frame
+// by up to 1.5x within minutes.
 std::vector<Timing> time_scene(const VolumeData& data, Scene scene, int frames, bool turn,
                                const std::vector<RenderOptions>& options, Image* last) {
     const int sets = int(options.size());
