@@ -48,7 +48,8 @@ class CellRanges {
     // Writes the lower and upper ends of the ranges of the kBlock^3 cells from cell
     // `first` on, kBlock^3 of each, x fastest; cells beyond the volume's last take the
     // last's range. It reads only the block's taps ((kBlock + 3)^3 voxels for the
-    // cubic), so a few blocks of a large volume cost far less than their planes.
+    // cubic), so a few blocks of a large volume cost far less than their planes. It
+    // changes nothing, so threads may share one CellRanges for blocks.
     static constexpr int kBlock = 4;
     void block(Vec3i first, float* lo, float* hi) const;
 

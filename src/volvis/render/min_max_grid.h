@@ -106,28 +106,13 @@ class MinMaxGrid {
 
 namespace detail {
 
-// The words of brick b's codes in `out` (below), or null where its codes are not to be
-// found from its cells: a brick that is not a candidate keeps codes of 0, and one whose
-// range is unbounded (a NaN) gets every bit set here.
-template <int Bits>
-std::uint32_t* words_to_code(const MinMaxGrid& grid,
-                             std::span<const std::uint8_t> candidate, int b,
-                             LargeArray<std::uint32_t>& out) {
-    if (!candidate[std::size_t(b)]) return nullptr;
-    std::uint32_t* words = &out[2 * Bits * std::size_t(b)];
-    const ValueRange r = grid.range(b);
-    if (std::isfinite(r.max - r.min)) return words;
-    std::fill(words, words + 2 * Bits, ~std::uint32_t(0));
-    return nullptr;
-}
-
 // The codes of cell_codes() (below) of the candidate bricks in slab bz, each from the
 // CellRanges of its block of cells, which reads only the brick's taps. Where the
 // candidates are few this is far less than a pass over the planes of cells of their
-// slabs: the tri-cubic editing frames of the 256^3 / 512^3 volume (BM_Edit) took 64-74 /
-// 527-555 ms (compositing) and 57-59 / 474-501 ms (isosurfaces) that way, against 24 /
-// 203 and 13 / 80 by blocks; tri-linearly, through the planes, 22 / 164 and 17 / 114
-// against 9.4 / 73 and 5.3 / 31.
+// slabs: the tri-cubic editing frames of the 256^3 / 512^3 volume (BM_Edit) took 63-74 /
+// 527-555 ms (compositing) and 57-59 / 474-507 ms (isosurfaces) that way, against 24 /
+// 202-203 and 13 / 79 by blocks; tri-linearly, through the planes, 22 / 164 and 17 / 114
+// against 9.4-9.6 / 72-74 and 5.3-5.4 / 31-32.
 template <int Bits, typename Code>
 void slab_cell_codes(const CellRanges& cell_ranges, const MinMaxGrid& grid,
                      std::span<const std::uint8_t> candidate, const Code& code, int bz,
@@ -139,9 +124,14 @@ void slab_cell_codes(const CellRanges& cell_ranges, const MinMaxGrid& grid,
     float lo[B * B * B], hi[B * B * B];
     for (int by = 0; by < bricks.y; ++by)
         for (int bx = 0; bx < bricks.x; ++bx) {
-            std::uint32_t* words =
-                words_to_code<Bits>(grid, candidate, grid.index(bx, by, bz), out);
-            if (!words) continue;
+            const int b = grid.index(bx, by, bz);
+            if (!candidate[std::size_t(b)]) continue;  // its codes stay 0
+            std::uint32_t* words = &out[kWords * std::size_t(b)];
+            const ValueRange r = grid.range(b);
+            if (!std::isfinite(r.max - r.min)) {  // a NaN: every bit set
+                std::fill(words, words + kWords, ~std::uint32_t(0));
+                continue;
+            }
             cell_ranges.block({bx * B, by * B, bz * B}, lo, hi);
             for (int w = 0; w < kWords; ++w) {
                 std::uint32_t word = 0;

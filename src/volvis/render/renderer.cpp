@@ -1570,9 +1570,9 @@ void classify_bricks(const Frame& frame, BrickClassification& c) {
 // clear cells of visible bricks, isosurfaces the cells wholly on one side of the iso
 // value. The codes are made when a classification serves a second frame: they take a
 // pass over the taps of those bricks (on two cores, for a 256^3 / 512^3 volume, the 64^2
-// frames after a new transfer function: 10 / 72 ms tri-linear, 25 / 200 ms tri-cubic;
-// after a new iso value: 5.5 / 30 ms and 14 / 80 ms), which a single frame, or a
-// transfer function or iso value being edited, would not win back.
+// frames after a new transfer function: 9.4-9.6 / 72-74 ms tri-linear, 24 / 202 ms
+// tri-cubic; after a new iso value: 5.3-5.4 / 31-32 ms and 13 / 79 ms), which a single
+// frame, or a transfer function or iso value being edited, would not win back.
 bool wants_cell_codes(const Frame& frame) {
     if (frame.grid->brick_size() != MinMaxGrid::kFineBrick) return false;
     switch (frame.scene.mode) {
