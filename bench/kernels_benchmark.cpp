@@ -41,10 +41,11 @@ const Volume& volume_of_type() {
     return volume;
 }
 
-const VolumeData& ct_data() {
-    static const VolumeData data(
+// The frames of BM_Ray share what they derive from the volume.
+FrameCache& ct_frames() {
+    static FrameCache frames(
         std::make_shared<const Volume>(volume_of_type<std::uint8_t>()));
-    return data;
+    return frames;
 }
 
 // Calls sample(p) along rays of 256 samples that start on a grid across the volume.
@@ -111,7 +112,7 @@ BENCHMARK(BM_SamplePacket<CubicFilter, std::uint8_t>);
 BENCHMARK(BM_SamplePacket<CubicFilter, std::uint16_t>);
 
 void BM_GradientFieldInterpolate(benchmark::State& state) {
-    const GradientField& g = ct_data().gradients();
+    const GradientField& g = ct_frames().accelerator().prepare_gradients();
     march(state, [&](Vec3f p) { return g.interpolate(p).x; });
 }
 BENCHMARK(BM_GradientFieldInterpolate);
@@ -150,11 +151,11 @@ void BM_Ray(benchmark::State& state, const char* mode, ShadingModel shading) {
     scene.iso.value = 150.f;
     RenderOptions options;
     options.threads = 1;
-    render(ct_data(), scene, options);  // derives what the volume needs, untimed
+    ct_frames().render(scene, options);  // derives what the volume needs, untimed
     std::uint64_t rays = 0, samples = 0;
     for (auto _ : state) {
         RenderStats stats;
-        benchmark::DoNotOptimize(render(ct_data(), scene, options, &stats));
+        benchmark::DoNotOptimize(ct_frames().render(scene, options, &stats));
         rays += stats.rays, samples += stats.samples;
     }
     state.SetItemsProcessed(std::int64_t(rays));
@@ -179,11 +180,11 @@ void BM_Edit(benchmark::State& state) {
     const bool iso = state.range(1) == 1;
     const Interpolation interpolation =
         state.range(2) == 1 ? Interpolation::Cubic : Interpolation::Linear;
-    static std::map<int, std::unique_ptr<VolumeData>> volumes;
-    std::unique_ptr<VolumeData>& data = volumes[n];
-    if (!data)
-        data =
-            std::make_unique<VolumeData>(std::make_shared<const Volume>(make_ct_like(n)));
+    static std::map<int, std::unique_ptr<FrameCache>> volumes;
+    std::unique_ptr<FrameCache>& frames = volumes[n];
+    if (!frames)
+        frames =
+            std::make_unique<FrameCache>(std::make_shared<const Volume>(make_ct_like(n)));
     const float full = n > 256 ? 4095.f : 255.f;
     Scene scenes[2];
     for (int i = 0; i < 2; ++i) {
@@ -200,12 +201,12 @@ void BM_Edit(benchmark::State& state) {
     }
     RenderOptions options;
     options.threads = 2;
-    for (const Scene& scene : scenes) render(*data, scene, options);  // grids, untimed
+    for (const Scene& scene : scenes) frames->render(scene, options);  // grids, untimed
     int edit = 0;
     for (auto _ : state) {
         const Scene& scene = scenes[edit++ % 2];
-        benchmark::DoNotOptimize(render(*data, scene, options));
-        benchmark::DoNotOptimize(render(*data, scene, options));
+        benchmark::DoNotOptimize(frames->render(scene, options));
+        benchmark::DoNotOptimize(frames->render(scene, options));
     }
 }
 BENCHMARK(BM_Edit)

@@ -154,12 +154,12 @@ struct Timing {
 // turn, the order reversed from one view to the next (A B B A ...), so that the sets
 // share the machine's changes of speed, which on a shared VM moved the time of a frame
 // by up to 1.5x within minutes.
-std::vector<Timing> time_scene(const VolumeData& data, Scene scene, int frames, bool turn,
+std::vector<Timing> time_scene(FrameCache& frames_of, Scene scene, int frames, bool turn,
                                const std::vector<RenderOptions>& options, Image* last) {
     const int sets = int(options.size());
     std::vector<Timing> timings(options.size());
     for (int warm_up = 0; warm_up < 2; ++warm_up)
-        for (const RenderOptions& o : options) render(data, scene, o);
+        for (const RenderOptions& o : options) frames_of.render(scene, o);
     const float azimuth = scene.view.azimuth;
     for (int i = 0; i < frames; ++i) {
         if (turn) scene.view.azimuth = azimuth + 360.f * float(i) / float(frames) + 15.f;
@@ -168,7 +168,7 @@ std::vector<Timing> time_scene(const VolumeData& data, Scene scene, int frames, 
             Timing& timing = timings[std::size_t(set)];
             RenderStats stats;
             auto start = std::chrono::steady_clock::now();
-            Image image = render(data, scene, options[std::size_t(set)], &stats);
+            Image image = frames_of.render(scene, options[std::size_t(set)], &stats);
             timing.milliseconds.push_back(std::chrono::duration<double, std::milli>(
                                               std::chrono::steady_clock::now() - start)
                                               .count());
@@ -221,18 +221,18 @@ void run_bench(const BenchArguments& a) {
         const BenchVolume* known = find_volume(a.volume);
         Volume volume = known ? known->load(a) : io::read_volume(a.volume);
         make_voxels_finite(volume);
-        VolumeData data(std::move(volume));
-        Scene scene = resolve_scene(read_scene_file(a.scene_file), data);
+        FrameCache frames_of(std::make_shared<const Volume>(std::move(volume)));
+        Scene scene = resolve_scene(read_scene_file(a.scene_file), frames_of.volume());
         Image image;
         report_all(a.volume + "/" + a.scene_file,
-                   time_scene(data, scene, frames, false, options, &image), results);
+                   time_scene(frames_of, scene, frames, false, options, &image), results);
         if (!a.save.empty())
             io::write_png(a.save, {image.width(), image.height(),
                                    image.to_rgba8(scene.image.background)});
     } else {
         std::optional<std::regex> filter;
         if (!a.filter.empty()) filter.emplace(a.filter);
-        std::unique_ptr<VolumeData> data;
+        std::unique_ptr<FrameCache> frames_of;
         std::string loaded, failed;
         for (const BenchCase& c : bench_suite(a.quick)) {
             std::string name = c.name();
@@ -244,9 +244,10 @@ void run_bench(const BenchArguments& a) {
             if (c.volume == failed) continue;
             const BenchVolume& v = *find_volume(c.volume);
             if (c.volume != loaded) {
-                data.reset();
+                frames_of.reset();
                 try {
-                    data = std::make_unique<VolumeData>(v.load(a));
+                    frames_of = std::make_unique<FrameCache>(
+                        std::make_shared<const Volume>(v.load(a)));
                 } catch (const std::exception& e) {
                     std::printf("%-44s skipped: %s\n", (c.volume + "/*").c_str(),
                                 e.what());
@@ -256,7 +257,8 @@ void run_bench(const BenchArguments& a) {
                 loaded = c.volume;
             }
             report_all(
-                name, time_scene(*data, case_scene(c, v), frames, true, options, nullptr),
+                name,
+                time_scene(*frames_of, case_scene(c, v), frames, true, options, nullptr),
                 results);
         }
     }

@@ -97,17 +97,17 @@ void run_render(const RenderArguments& a) {
     scene = scene_from_json(scene_overrides(a), scene);
     Volume volume = io::read_volume(a.volume, a.volume_options.read_options());
     make_voxels_finite(volume);
-    VolumeData data(std::move(volume));
+    auto shared = std::make_shared<const Volume>(std::move(volume));
     if (a.transfer_function)
         scene.transfer_function =
-            resolve_transfer_function(*a.transfer_function, data.volume());
-    scene = resolve_scene(scene, data);
+            resolve_transfer_function(*a.transfer_function, *shared);
+    scene = resolve_scene(scene, *shared);
     if (!a.dump_scene.empty()) write_scene_file(scene, a.dump_scene);
 
     RenderOptions options;
     options.threads = a.threads;
     RenderStats stats;
-    Image image = render(data, scene, options, &stats);
+    Image image = render(shared, scene, options, &stats);
     io::write_png(a.output, {image.width(), image.height(),
                              image.to_rgba8(scene.image.background)});
     if (a.stats)

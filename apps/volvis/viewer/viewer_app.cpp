@@ -44,17 +44,18 @@ double ViewerApp::now() const {
 }
 
 ValueRange ViewerApp::value_range() const {
-    return loader_.open() ? loader_.open()->data->volume().range() : ValueRange{0.f, 1.f};
+    return loader_.open() ? loader_.open()->frames->volume().range()
+                          : ValueRange{0.f, 1.f};
 }
 
 Vec3f ViewerApp::trackball_extent() const {
-    const Volume& volume = loader_.open()->data->volume();
+    const Volume& volume = loader_.open()->frames->volume();
     return Vec3f(volume.dims() - Vec3i(1, 1, 1)) * volume.spacing();
 }
 
 void ViewerApp::install_scene(const Scene& scene) {
-    scene_ = resolve_scene(scene, *loader_.open()->data);
-    const Volume& volume = loader_.open()->data->volume();
+    scene_ = resolve_scene(scene, loader_.open()->frames->volume());
+    const Volume& volume = loader_.open()->frames->volume();
     trackball_.emplace(scene_.view, trackball_extent());
     tf_editor_ = ControlPointEditor();
     tf2d_editor_.emplace(volume.range(), loader_.open()->joint_histogram.max_gradient());
@@ -276,7 +277,7 @@ void ViewerApp::schedule_render() {
         return;
     submitted_generation_ = scheduler_.generation();
     submitted_level_ = *level;
-    worker_.submit({loader_.open()->data,
+    worker_.submit({loader_.open()->frames,
                     scene_at_quality(scene_, scheduler_.level(*level)),
                     submitted_generation_, *level});
 }

@@ -65,7 +65,7 @@ void ViewerApp::draw_status_and_files() {
 
 void ViewerApp::draw_load_panel() {
     if (loader_.open()) {
-        const Volume& v = loader_.open()->data->volume();
+        const Volume& v = loader_.open()->frames->volume();
         ImGui::Text("Name     %s", loader_.open()->name.c_str());
         ImGui::Text("Dims     %d x %d x %d", v.dims().x, v.dims().y, v.dims().z);
         ImGui::Text("Spacing  %g : %g : %g", v.spacing().x, v.spacing().y, v.spacing().z);

@@ -52,9 +52,4 @@ Camera::Camera(const ViewSettings& view, Vec3f extent, int width, int height)
     }
 }
 
-int default_image_size(Vec3i dims, Vec3f spacing) {
-    Vec3f extent = Vec3f(dims - Vec3i(1, 1, 1)) * spacing;
-    return std::max(1, int(std::ceil(length(extent) / min_component(spacing))));
-}
-
 }  // namespace volvis

@@ -48,10 +48,6 @@ class Camera {
     int width_, height_;
 };
 
-// The default image size: square, as many pixels wide as the volume's diagonal is long in
-// voxels of the smallest spacing.
-int default_image_size(Vec3i dims, Vec3f spacing);
-
 template <typename F>
 void Camera::ray(F x, F y, Vec3<F>& origin, Vec3<F>& direction) const {
     // Pixel centres map to (-1, 1) across the image plane; y grows downwards in the

@@ -84,12 +84,6 @@ TEST(Camera, LookAtIsHonoured) {
     expect_near(camera.eye(), {5, 5, -20});
 }
 
-TEST(Camera, DefaultImageSizeFollowsTheDiagonalInSmallestVoxels) {
-    // 1:1:2 voxels: the box is 255 x 255 x 224 in units of the smallest spacing.
-    EXPECT_EQ(default_image_size({256, 256, 113}, {1, 1, 2}),
-              int(std::ceil(std::sqrt(255.f * 255.f * 2.f + 224.f * 224.f))));
-}
-
 TEST(IntersectBox, ClipsRaysToTheBox) {
     float t0, t1;
     ASSERT_TRUE(intersect_box({-5, 1, 1}, {1, 0, 0}, {0, 0, 0}, {4, 4, 4}, t0, t1));

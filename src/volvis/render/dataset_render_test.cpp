@@ -9,13 +9,14 @@
 namespace volvis {
 namespace {
 
-const VolumeData& ct_head() {
-    static const VolumeData data = [] {
+FrameCache& ct_head() {
+    static FrameCache data = [] {
         io::ReadOptions options;
         options.slice_stack = true;
         options.raw = io::RawLayout{
             {256, 256, 0}, VoxelType::Int16, io::ByteOrder::Big, 0, {1, 1, 2}};
-        return VolumeData(io::read_volume(testing::dataset_path("CThead"), options));
+        return FrameCache(std::make_shared<const Volume>(
+            io::read_volume(testing::dataset_path("CThead"), options)));
     }();
     return data;
 }
@@ -44,7 +45,7 @@ TEST_P(DatasetRender, CtHeadIsNotBlank) {
     bone.opacity = 0.8f;
     scene.transfer_function_2d = TransferFunction2D({bone});
     RenderStats stats;
-    Image image = render(ct_head(), scene, {}, &stats);
+    Image image = ct_head().render(scene, {}, &stats);
     EXPECT_GT(stats.rays, 2000u);
     // The head covers roughly a third of the view; demand a clear share of it.
     EXPECT_GT(lit_fraction(image), 0.1) << to_string(scene.mode);

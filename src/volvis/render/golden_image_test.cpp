@@ -111,8 +111,8 @@ class GoldenImage : public ::testing::TestWithParam<GoldenCase> {};
 
 TEST_P(GoldenImage, MatchesTheStoredImage) {
     const GoldenCase& c = GetParam();
-    VolumeData data(*make_builtin(c.volume));
-    Image image = render(data, c.scene);
+    FrameCache data(std::make_shared<const Volume>(*make_builtin(c.volume)));
+    Image image = data.render(c.scene);
     io::Rgba8Image actual{image.width(), image.height(),
                           image.to_rgba8(c.scene.image.background)};
     std::string path = golden_path(c.name);

@@ -362,7 +362,7 @@ TEST(BrickClassification, AKeptOneIsOnlyReusedForTheSameClassification) {
                                    {value, {1, 0.5f, 0.2f, 0.5f}},
                                    {value + 30.f, {1, 1, 1, 0}}});
     };
-    VolumeData kept(volume);
+    FrameCache kept(std::make_shared<const Volume>(volume));
     std::vector<Scene> scenes(8);
     for (Scene& scene : scenes) scene.image.width = scene.image.height = 40;
     scenes[0].transfer_function = showing(200.f);
@@ -382,9 +382,9 @@ TEST(BrickClassification, AKeptOneIsOnlyReusedForTheSameClassification) {
     scenes[7].sampling.cubic_a = -0.75f;
     std::vector<Image> images;
     for (std::size_t i = 0; i < scenes.size(); ++i) {
-        VolumeData fresh(volume);
-        images.push_back(render(kept, scenes[i]));
-        ASSERT_EQ(images.back().pixels(), render(fresh, scenes[i]).pixels())
+        FrameCache fresh(std::make_shared<const Volume>(volume));
+        images.push_back(kept.render(scenes[i]));
+        ASSERT_EQ(images.back().pixels(), fresh.render(scenes[i]).pixels())
             << "scene " << i;
     }
     EXPECT_NE(images[6].pixels(), images[7].pixels());
@@ -407,7 +407,7 @@ Volume matter_at_the_faces() {
     return v;
 }
 
-void expect_skipping_equals_marching(const VolumeData& data, const char* mode,
+void expect_skipping_equals_marching(FrameCache& data, const char* mode,
                                      Interpolation interpolation) {
     Scene scene;
     scene.mode = parse_render_mode(std::string(mode) == "phong" ? "composite" : mode);
@@ -428,8 +428,8 @@ void expect_skipping_equals_marching(const VolumeData& data, const char* mode,
             on.brick = off.brick = brick;
             off.empty_space_skipping = false;
             RenderStats skipped, marched;
-            Image a = render(data, scene, on, &skipped),
-                  b = render(data, scene, off, &marched);
+            Image a = data.render(scene, on, &skipped),
+                  b = data.render(scene, off, &marched);
             ASSERT_EQ(a.pixels(), b.pixels()) << mode << " jitter " << jitter;
             for (int y = 0; y < a.height(); ++y)
                 for (int x = 0; x < a.width(); ++x)
@@ -444,8 +444,9 @@ class SkippingEqualsMarching
     : public ::testing::TestWithParam<std::tuple<const char*, Interpolation>> {};
 
 TEST_P(SkippingEqualsMarching, PixelForPixel) {
-    static const VolumeData head(make_ct_like(64)), faces(matter_at_the_faces());
-    for (const VolumeData* volume : {&head, &faces}) {
+    static FrameCache head(std::make_shared<const Volume>(make_ct_like(64))),
+        faces(std::make_shared<const Volume>(matter_at_the_faces()));
+    for (FrameCache* volume : {&head, &faces}) {
         SCOPED_TRACE(volume == &head ? "CT-like head" : "matter at the faces");
         expect_skipping_equals_marching(*volume, std::get<0>(GetParam()),
                                         std::get<1>(GetParam()));
@@ -468,7 +469,7 @@ TEST(Render, SkippingKeepsTheMatterThatLaterRaysStartIn) {
         for (int y = 0; y < 32; ++y)
             for (int x = 5; x < 32; ++x) v.data<std::uint8_t>()[v.index(x, y, z)] = 200;
     v.update_range();
-    const VolumeData data(std::move(v));
+    FrameCache data(std::make_shared<const Volume>(std::move(v)));
     for (const char* mode : {"composite", "iso", "mip"})
         for (float azimuth : {0.f, 90.f, 180.f, 270.f})
             for (float elevation : {-35.f, 35.f}) {
@@ -480,7 +481,7 @@ TEST(Render, SkippingKeepsTheMatterThatLaterRaysStartIn) {
                 scene.iso.value = 100.f;
                 RenderOptions off;
                 off.empty_space_skipping = false;
-                ASSERT_EQ(render(data, scene).pixels(), render(data, scene, off).pixels())
+                ASSERT_EQ(data.render(scene).pixels(), data.render(scene, off).pixels())
                     << mode << " azimuth " << azimuth << " elevation " << elevation;
             }
 }
@@ -490,7 +491,7 @@ TEST(Render, EmptySpaceSkippingSkipsTheAir) {
     // Samples count where a packet evaluates them, also in lanes whose brick is clear:
     // more pixels than voxels across, as in real frames, keep packets small against
     // the bricks.
-    static const VolumeData data(make_ct_like(64));
+    static FrameCache data(std::make_shared<const Volume>(make_ct_like(64)));
     Scene scene;
     scene.mode = RenderMode::Composite;
     scene.image.width = scene.image.height = 128;
@@ -499,8 +500,8 @@ TEST(Render, EmptySpaceSkippingSkipsTheAir) {
     RenderOptions off;
     off.empty_space_skipping = false;
     RenderStats skipped, marched;
-    render(data, scene, {}, &skipped);
-    render(data, scene, off, &marched);
+    data.render(scene, {}, &skipped);
+    data.render(scene, off, &marched);
     EXPECT_LT(skipped.samples, marched.samples * 3 / 4);
 }
 

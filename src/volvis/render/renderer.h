@@ -1,50 +1,61 @@
-// render(): a pure function from a volume and a scene to an image. The same inputs give
-// the same pixels whatever the thread count, because each pixel's work depends only on
-// itself.
+// render(): a pure function from a volume, what is derived from it (Accelerator,
+// BrickClassification) and a scene to an image. The same inputs give the same pixels
+// whatever the thread count, because each pixel's work depends only on itself. Callers
+// that render many frames of a volume keep the derived data between frames
+// (FrameCache); a single frame can be rendered from the volume alone.
 #pragma once
 
-#include <atomic>
-#include <cstdint>
-#include <optional>
+#include <memory>
 
+#include "volvis/render/accelerator.h"
+#include "volvis/render/brick_classification.h"
 #include "volvis/render/image.h"
-#include "volvis/render/volume_data.h"
+#include "volvis/render/render_options.h"
+#include "volvis/scene/resolve_scene.h"
 #include "volvis/scene/scene.h"
 
 namespace volvis {
 
-// An axis-aligned box in voxel index space, for rendering part of a volume (a brick).
-struct IndexBox {
-    Vec3f lo, hi;
-};
+// The classification of the volume's bricks that render() needs for `scene` and
+// `options` (which may turn empty-space skipping off). `accelerator` must be prepared
+// for the scene. `previous`, the classification of the caller's last frame, is taken
+// over where it was made alike (see classify(const Frame&, ...)).
+std::shared_ptr<const BrickClassification> classify(
+    const Accelerator& accelerator, const Scene& scene, const RenderOptions& options = {},
+    std::shared_ptr<const BrickClassification> previous = nullptr);
 
-struct RenderOptions {
-    int threads = 0;  // 0: every core
-    // Set to abandon the frame early; the image of an abandoned frame is transparent.
-    const std::atomic<bool>* cancel = nullptr;
-    // Render only this part of the volume: the image is then the premultiplied partial
-    // image that sort-last compositing combines with the other parts' images.
-    std::optional<IndexBox> brick;
-    // Also record each pixel's depth: the world distance from the ray's origin to its
-    // first visible sample (see Image::depth).
-    bool depth = false;
-    // Step over bricks that cannot contribute (see MinMaxGrid). The image is the same
-    // either way; off is for tests and benchmarks that show that and what it gains.
-    bool empty_space_skipping = true;
-};
+// `accelerator` must be prepared for the scene and `classification` made by classify()
+// for the same scene and options; Error otherwise.
+Image render(const Accelerator& accelerator, const BrickClassification& classification,
+             const Scene& scene, const RenderOptions& options = {},
+             RenderStats* stats = nullptr);
 
-struct RenderStats {
-    std::uint64_t rays = 0;     // rays that hit the volume
-    std::uint64_t samples = 0;  // volume samples evaluated, bisection steps included
-    double milliseconds = 0.0;
-    bool cancelled = false;
-};
-
-// The scene with everything left to the volume filled in: the image size, the default
-// transfer functions and the iso value. render() uses this; --dump-scene writes it.
-Scene resolve_scene(const Scene& scene, const VolumeData& data);
-
-Image render(const VolumeData& data, const Scene& scene,
+// One frame from the volume alone: prepares, classifies and renders, keeping nothing.
+Image render(std::shared_ptr<const Volume> volume, const Scene& scene,
              const RenderOptions& options = {}, RenderStats* stats = nullptr);
+
+// What a caller keeps between frames of one volume: the accelerator and the last
+// frame's classification, which the next frame takes over where it classifies alike (a
+// turning camera). Its render() prepares what the scene needs and then renders; its
+// stats time all of it.
+class FrameCache {
+  public:
+    explicit FrameCache(std::shared_ptr<const Volume> volume)
+        : accelerator_(std::move(volume)) {}
+
+    const Volume& volume() const { return accelerator_.volume(); }
+    const std::shared_ptr<const Volume>& shared_volume() const {
+        return accelerator_.shared_volume();
+    }
+    // For callers that build parts of it ahead of the first frame.
+    Accelerator& accelerator() { return accelerator_; }
+
+    Image render(const Scene& scene, const RenderOptions& options = {},
+                 RenderStats* stats = nullptr);
+
+  private:
+    Accelerator accelerator_;
+    std::shared_ptr<const BrickClassification> classification_;
+};
 
 }  // namespace volvis

@@ -43,13 +43,14 @@ TEST(Render, MipFindsTheKnownMaximumAlongEachRay) {
     // z: every ray's maximum is that value at the ray's (x, z), whatever the sample
     // offsets.
     Vec3i dims{21, 30, 17};
-    VolumeData data(field_volume(dims, [](int x, int y, int z) {
-        return y >= 10 && y <= 12 ? 10.f + float(x) + float(z) : 0.f;
-    }));
+    FrameCache data(
+        std::make_shared<const Volume>(field_volume(dims, [](int x, int y, int z) {
+            return y >= 10 && y <= 12 ? 10.f + float(x) + float(z) : 0.f;
+        })));
     Scene scene = view_along_y(dims, 48);
     scene.mode = RenderMode::Mip;
-    Image image = render(data, scene);
-    Scene resolved = resolve_scene(scene, data);
+    Image image = data.render(scene);
+    Scene resolved = resolve_scene(scene, data.volume());
     Camera camera(resolved.view, Vec3f(dims - Vec3i(1, 1, 1)), 48, 48);
     float max_value = 10.f + 20.f + 16.f;
     int checked = 0;
@@ -73,18 +74,19 @@ TEST(Render, MipStepsOverDimMatterInFrontOfItsMaximum) {
     // none of them can matter and the packets step over the noise. The image and the
     // depths are those of a plain march.
     Vec3i dims{40, 64, 40};
-    VolumeData data(field_volume(dims, [](int x, int y, int z) {
-        if (x == 0 && y == 63 && z == 0) return 300.f;
-        if (y >= 28) return y < 36 ? 200.f : 0.f;
-        return float((x * 7 + y * 13 + z * 5) % 11);
-    }));
+    FrameCache data(
+        std::make_shared<const Volume>(field_volume(dims, [](int x, int y, int z) {
+            if (x == 0 && y == 63 && z == 0) return 300.f;
+            if (y >= 28) return y < 36 ? 200.f : 0.f;
+            return float((x * 7 + y * 13 + z * 5) % 11);
+        })));
     Scene scene = view_along_y(dims, 64);
     scene.mode = RenderMode::Mip;
     RenderOptions on, off;
     on.depth = off.depth = true;
     off.empty_space_skipping = false;
     RenderStats skipped, marched;
-    Image a = render(data, scene, on, &skipped), b = render(data, scene, off, &marched);
+    Image a = data.render(scene, on, &skipped), b = data.render(scene, off, &marched);
     ASSERT_EQ(a.pixels(), b.pixels());
     for (int y = 0; y < a.height(); ++y)
         for (int x = 0; x < a.width(); ++x) ASSERT_EQ(a.depth(x, y), b.depth(x, y));
@@ -98,12 +100,13 @@ TEST(Render, MipStepsOverDimMatterInFrontOfItsMaximum) {
 TEST(Render, CompositingAHomogeneousSlabGivesOneMinusOneMinusAlphaToTheN) {
     // 41 voxels deep along y, seen from y = -5: samples at t = 5, 6, ..., 45, so n = 41.
     Vec3i dims{9, 41, 9};
-    VolumeData data(field_volume(dims, [](int, int, int) { return 1.f; }));
+    FrameCache data(std::make_shared<const Volume>(
+        field_volume(dims, [](int, int, int) { return 1.f; })));
     Scene scene = view_along_y(dims, 16);
     scene.transfer_function = constant_opacity(0.f, 2.f, 0.05f);
     scene.sampling.early_termination = 1.f;
     RenderStats stats;
-    Image image = render(data, scene, {}, &stats);
+    Image image = data.render(scene, {}, &stats);
     float expected = 1.f - std::pow(1.f - 0.05f, 41.f);
     EXPECT_NEAR(image.at(8, 8).a, expected, 1e-5f);
     EXPECT_NEAR(image.at(8, 8).r, expected, 1e-5f);  // white, premultiplied
@@ -112,7 +115,7 @@ TEST(Render, CompositingAHomogeneousSlabGivesOneMinusOneMinusAlphaToTheN) {
     // Half the step: 81 samples of the corrected opacity 1 - (1 - a)^0.5, which is the
     // same optical depth up to the half step more that the extra sample covers.
     scene.sampling.step = 0.5f;
-    Image fine = render(data, scene, {}, &stats);
+    Image fine = data.render(scene, {}, &stats);
     float expected_fine = 1.f - std::pow(1.f - 0.05f, 40.5f);
     EXPECT_NEAR(fine.at(8, 8).a, expected_fine, 1e-5f);
     EXPECT_NEAR(fine.at(8, 8).a, image.at(8, 8).a, 0.005f);
@@ -134,8 +137,8 @@ TEST(Render, CompositingStepsOverTheClearCellsOfVisibleBricks) {
         double bricks, cells;
     };
     auto samples_with_plane_at = [&](int plane) {
-        VolumeData data(field_volume(
-            dims, [plane](int x, int, int) { return x == plane ? 200.f : 0.f; }));
+        FrameCache data(std::make_shared<const Volume>(field_volume(
+            dims, [plane](int x, int, int) { return x == plane ? 200.f : 0.f; })));
         Scene scene = view_along_y(dims, 96);
         scene.view.zoom = 2.f;
         scene.transfer_function = TransferFunction1D({{0.f, {1, 1, 1, 0}},
@@ -145,9 +148,9 @@ TEST(Render, CompositingStepsOverTheClearCellsOfVisibleBricks) {
         RenderOptions off;
         off.empty_space_skipping = false;
         RenderStats bricks, cells, marched;
-        Image first = render(data, scene, {}, &bricks),
-              second = render(data, scene, {}, &cells),
-              plain = render(data, scene, off, &marched);
+        Image first = data.render(scene, {}, &bricks),
+              second = data.render(scene, {}, &cells),
+              plain = data.render(scene, off, &marched);
         EXPECT_EQ(first.pixels(), plain.pixels()) << plane;
         EXPECT_EQ(second.pixels(), plain.pixels()) << plane;
         EXPECT_GT(cells.samples, 0u);
@@ -166,7 +169,7 @@ TEST(Render, CompositingStepsOverTheClearCellsOfVisibleBricks) {
 // is taken: the two images agree to the rounding of their gradients (lane by lane they
 // are read from the precomputed field).
 TEST(Render, QueuedShadingAddsEachSampleToItsOwnPixel) {
-    VolumeData data(make_ct_like(64));
+    FrameCache data(std::make_shared<const Volume>(make_ct_like(64)));
     Scene scene;
     scene.mode = RenderMode::Composite;
     scene.shading.model = ShadingModel::Phong;
@@ -174,9 +177,9 @@ TEST(Render, QueuedShadingAddsEachSampleToItsOwnPixel) {
     scene.view.azimuth = 37.f, scene.view.elevation = 21.f;
     // Faint skin over opaque bone: rays take some samples of a packet and not others.
     scene.transfer_function = ct_transfer_function(50.f, 150.f, 255.f);
-    const Image queued = render(data, scene);
+    const Image queued = data.render(scene);
     scene.shading.silhouette = {true, 1.f, 0.f, 1.f};
-    const Image at_once = render(data, scene);
+    const Image at_once = data.render(scene);
     int seen = 0;
     for (int y = 0; y < queued.height(); ++y)
         for (int x = 0; x < queued.width(); ++x) {
@@ -198,8 +201,8 @@ TEST(Render, IsosurfacesReconstructOnlyTheCellsThatCanReachTheIsoValue) {
     // signs of the samples in the cells wholly below the iso value. Every image, and
     // every depth, is that of the plain march.
     const Vec3i dims{33, 33, 33};
-    VolumeData data(
-        field_volume(dims, [](int x, int, int) { return x == 9 ? 200.f : 0.f; }));
+    FrameCache data(std::make_shared<const Volume>(
+        field_volume(dims, [](int x, int, int) { return x == 9 ? 200.f : 0.f; })));
     for (Interpolation filter : {Interpolation::Linear, Interpolation::Cubic}) {
         Scene scene = view_along_y(dims, 96);
         scene.view.zoom = 2.f;
@@ -210,9 +213,9 @@ TEST(Render, IsosurfacesReconstructOnlyTheCellsThatCanReachTheIsoValue) {
         on.depth = off.depth = true;
         off.empty_space_skipping = false;
         RenderStats bricks, cells, marched;
-        Image first = render(data, scene, on, &bricks),
-              second = render(data, scene, on, &cells),
-              plain = render(data, scene, off, &marched);
+        Image first = data.render(scene, on, &bricks),
+              second = data.render(scene, on, &cells),
+              plain = data.render(scene, off, &marched);
         for (const Image* image : {&first, &second}) {
             ASSERT_EQ(image->pixels(), plain.pixels());
             for (int y = 0; y < plain.height(); ++y)
@@ -232,12 +235,13 @@ TEST(Render, IsosurfacesReconstructOnlyTheCellsThatCanReachTheIsoValue) {
 
 TEST(Render, EarlyRayTerminationStopsAtTheThreshold) {
     Vec3i dims{9, 41, 9};
-    VolumeData data(field_volume(dims, [](int, int, int) { return 1.f; }));
+    FrameCache data(std::make_shared<const Volume>(
+        field_volume(dims, [](int, int, int) { return 1.f; })));
     Scene scene = view_along_y(dims, 16);
     scene.transfer_function = constant_opacity(0.f, 2.f, 0.5f);
     scene.sampling.early_termination = 0.9f;
     RenderStats stats;
-    Image image = render(data, scene, {}, &stats);
+    Image image = data.render(scene, {}, &stats);
     // 1 - 0.5^k first reaches 0.9 at k = 4.
     EXPECT_FLOAT_EQ(image.at(8, 8).a, 0.9375f);
     EXPECT_EQ(stats.samples, stats.rays * 4);
@@ -248,10 +252,11 @@ TEST(Render, IsosurfaceOfASquaredDistanceFieldLiesOnTheSphere) {
     // so the only error left is the bisection's.
     int n = 48;
     float c = float(n - 1) / 2.f, radius = 15.f;
-    VolumeData data(field_volume({n, n, n}, [c](int x, int y, int z) {
-        float dx = float(x) - c, dy = float(y) - c, dz = float(z) - c;
-        return dx * dx + dy * dy + dz * dz;
-    }));
+    FrameCache data(
+        std::make_shared<const Volume>(field_volume({n, n, n}, [c](int x, int y, int z) {
+            float dx = float(x) - c, dy = float(y) - c, dz = float(z) - c;
+            return dx * dx + dy * dy + dz * dz;
+        })));
     Scene scene;
     scene.mode = RenderMode::Isosurface;
     scene.iso.value = radius * radius;
@@ -262,8 +267,8 @@ TEST(Render, IsosurfaceOfASquaredDistanceFieldLiesOnTheSphere) {
     scene.image.width = scene.image.height = 64;
     RenderOptions options;
     options.depth = true;
-    Image image = render(data, scene, options);
-    Scene resolved = resolve_scene(scene, data);
+    Image image = data.render(scene, options);
+    Scene resolved = resolve_scene(scene, data.volume());
     Camera camera(resolved.view, Vec3f(float(n - 1), float(n - 1), float(n - 1)), 64, 64);
     int hits = 0;
     for (int y = 0; y < 64; ++y)
@@ -283,15 +288,15 @@ TEST(Render, IsosurfaceOfASquaredDistanceFieldLiesOnTheSphere) {
 TEST(Render, IsosurfaceOfTheBuiltinSphereWithTrilinearSampling) {
     // The distance field is not tri-linear, so reconstruction adds an error of at most
     // about h^2 / (8 r) per axis on top of the bisection tolerance.
-    VolumeData data(make_sphere(64));
+    FrameCache data(std::make_shared<const Volume>(make_sphere(64)));
     Scene scene;
     scene.mode = RenderMode::Isosurface;
     scene.iso.value = 20.f;
     scene.image.width = scene.image.height = 48;
     RenderOptions options;
     options.depth = true;
-    Image image = render(data, scene, options);
-    Camera camera(resolve_scene(scene, data).view, Vec3f(63, 63, 63), 48, 48);
+    Image image = data.render(scene, options);
+    Camera camera(resolve_scene(scene, data.volume()).view, Vec3f(63, 63, 63), 48, 48);
     int hits = 0;
     for (int y = 0; y < 48; ++y)
         for (int x = 0; x < 48; ++x) {
@@ -306,14 +311,14 @@ TEST(Render, IsosurfaceOfTheBuiltinSphereWithTrilinearSampling) {
 }
 
 TEST(Render, UnshadedIsosurfaceIsTheFlatIsoColour) {
-    VolumeData data(make_sphere(32));
+    FrameCache data(std::make_shared<const Volume>(make_sphere(32)));
     Scene scene;
     scene.mode = RenderMode::Isosurface;
     scene.iso.value = 10.f;
     scene.iso.color = {0.2f, 0.4f, 0.8f};
     scene.shading.model = ShadingModel::None;
     scene.image.width = scene.image.height = 24;
-    Image image = render(data, scene);
+    Image image = data.render(scene);
     int hits = 0;
     for (int y = 0; y < 24; ++y)
         for (int x = 0; x < 24; ++x) {
@@ -331,11 +336,12 @@ TEST(Render, UnshadedIsosurfaceIsTheFlatIsoColour) {
 TEST(Render, SlicerShowsTheCentralPlane) {
     // Looking along y, the slicer shows the plane y = centre: grey = x / (dims.x - 1).
     Vec3i dims{11, 9, 11};
-    VolumeData data(field_volume(dims, [](int x, int, int) { return float(x); }));
+    FrameCache data(std::make_shared<const Volume>(
+        field_volume(dims, [](int x, int, int) { return float(x); })));
     Scene scene = view_along_y(dims, 32);
     scene.mode = RenderMode::Slicer;
-    Image image = render(data, scene);
-    Camera camera(resolve_scene(scene, data).view, Vec3f(10, 8, 10), 32, 32);
+    Image image = data.render(scene);
+    Camera camera(resolve_scene(scene, data.volume()).view, Vec3f(10, 8, 10), 32, 32);
     for (int x = 0; x < 32; ++x) {
         Ray r = camera.ray(float(x), 16.f);
         if (r.origin.x < 0 || r.origin.x > 10) {
@@ -350,11 +356,12 @@ TEST(Render, SlicerShowsTheCentralPlane) {
 TEST(Render, AnisotropicSpacingStretchesTheVolume) {
     // A cube of voxels with 1:1:2 spacing is twice as tall as it is wide on screen.
     Vec3i dims{21, 21, 21};
-    VolumeData data(field_volume(dims, [](int, int, int) { return 1.f; }, {1, 1, 2}));
+    FrameCache data(std::make_shared<const Volume>(
+        field_volume(dims, [](int, int, int) { return 1.f; }, {1, 1, 2})));
     Scene scene;
     scene.mode = RenderMode::Slicer;
     scene.image.width = scene.image.height = 100;
-    Image image = render(data, scene);
+    Image image = data.render(scene);
     int wide = 0, tall = 0;
     for (int i = 0; i < 100; ++i) {
         wide += image.at(i, 50).a > 0.f;
@@ -364,7 +371,7 @@ TEST(Render, AnisotropicSpacingStretchesTheVolume) {
 }
 
 TEST(Render, SameImageForOneAndTwoThreads) {
-    VolumeData data(make_marschner_lobb(41));
+    FrameCache data(std::make_shared<const Volume>(make_marschner_lobb(41)));
     for (RenderMode mode : {RenderMode::Slicer, RenderMode::Mip, RenderMode::Composite,
                             RenderMode::Isosurface, RenderMode::TransferFunction2D}) {
         Scene scene;
@@ -375,7 +382,7 @@ TEST(Render, SameImageForOneAndTwoThreads) {
         RenderOptions one, two;
         one.threads = 1;
         two.threads = 2;
-        Image a = render(data, scene, one), b = render(data, scene, two);
+        Image a = data.render(scene, one), b = data.render(scene, two);
         ASSERT_EQ(a.pixels().size(), b.pixels().size());
         for (std::size_t i = 0; i < a.pixels().size(); ++i)
             ASSERT_EQ(a.pixels()[i], b.pixels()[i])
@@ -384,12 +391,12 @@ TEST(Render, SameImageForOneAndTwoThreads) {
 }
 
 TEST(Render, CancelledFrameStopsEarly) {
-    VolumeData data(make_marschner_lobb(41));
+    FrameCache data(std::make_shared<const Volume>(make_marschner_lobb(41)));
     std::atomic<bool> cancel{true};
     RenderOptions options;
     options.cancel = &cancel;
     RenderStats stats;
-    Image image = render(data, Scene{}, options, &stats);
+    Image image = data.render(Scene{}, options, &stats);
     EXPECT_TRUE(stats.cancelled);
     EXPECT_EQ(stats.rays, 0u);
     // No tile was traced, and no pixel is left unwritten.

@@ -7,13 +7,14 @@ namespace volvis::viewer {
 LoadedVolume load_volume(const std::string& name, const io::ReadOptions& options) {
     Volume read = io::read_volume(name, options);
     make_voxels_finite(read);
-    auto data = std::make_shared<const VolumeData>(std::move(read));
-    const Volume& volume = data->volume();
+    auto frames =
+        std::make_shared<FrameCache>(std::make_shared<const Volume>(std::move(read)));
+    const Volume& volume = frames->volume();
     // The gradients are computed here, off the interface thread, rather than by the first
     // frame; the renderer reuses them.
-    return {
-        name, data, Histogram1D::of(volume, kHistogramBins),
-        JointHistogram(volume, data->gradients(), kHistogramBins, kJointGradientBins)};
+    const GradientField& gradients = frames->accelerator().prepare_gradients();
+    return {name, frames, Histogram1D::of(volume, kHistogramBins),
+            JointHistogram(volume, gradients, kHistogramBins, kJointGradientBins)};
 }
 
 }  // namespace volvis::viewer

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "volvis/io/volume_io.h"
-#include "volvis/render/volume_data.h"
+#include "volvis/render/renderer.h"
 #include "volvis/viewer/joint_histogram.h"
 #include "volvis/volume/statistics.h"
 
@@ -14,7 +14,9 @@ namespace volvis::viewer {
 
 struct LoadedVolume {
     std::string name;  // the path or builtin:NAME it was opened from
-    std::shared_ptr<const VolumeData> data;
+    // The volume and what its frames reuse; only the render worker's thread renders
+    // with it once it is handed over.
+    std::shared_ptr<FrameCache> frames;
     Histogram1D histogram;           // under the 1D transfer-function editor
     JointHistogram joint_histogram;  // under the 2D one
 };

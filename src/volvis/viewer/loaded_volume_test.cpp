@@ -10,19 +10,19 @@ namespace {
 TEST(LoadedVolume, ReadsABuiltinAndDerivesItsHistograms) {
     LoadedVolume loaded = load_volume("builtin:sphere:16", {});
     EXPECT_EQ(loaded.name, "builtin:sphere:16");
-    EXPECT_EQ(loaded.data->volume().dims(), (Vec3i{16, 16, 16}));
+    EXPECT_EQ(loaded.frames->volume().dims(), (Vec3i{16, 16, 16}));
     EXPECT_EQ(loaded.histogram.bin_count(), kHistogramBins);
-    EXPECT_EQ(loaded.histogram.total(), loaded.data->volume().voxel_count());
+    EXPECT_EQ(loaded.histogram.total(), loaded.frames->volume().voxel_count());
     EXPECT_EQ(loaded.joint_histogram.gradient_bins(), kJointGradientBins);
     EXPECT_FLOAT_EQ(loaded.joint_histogram.max_gradient(),
-                    loaded.data->gradients().max_magnitude());
+                    loaded.frames->accelerator().gradients()->max_magnitude());
 }
 
 TEST(LoadedVolume, NonFiniteVoxelsAreMadeFiniteForRendering) {
     // Voxels NaN, 1, +inf, 2, -inf, 3, NaN, 4.
     LoadedVolume loaded =
         load_volume(VOLVIS_SOURCE_DIR "/fuzz/regressions/nan-inf-voxels.nrrd", {});
-    const float* voxels = loaded.data->volume().data<float>();
+    const float* voxels = loaded.frames->volume().data<float>();
     const float expected[] = {1.f, 1.f, 4.f, 2.f, 1.f, 3.f, 1.f, 4.f};
     for (int i = 0; i < 8; ++i) EXPECT_EQ(voxels[i], expected[i]) << i;
 }

@@ -69,7 +69,7 @@ void RenderWorker::run() {
         result.generation = job.generation;
         result.level = job.level;
         try {
-            result.image = render(*job.data, job.scene, options, &result.stats);
+            result.image = job.frames->render(job.scene, options, &result.stats);
         } catch (const std::exception& e) {
             result.error = e.what();
         }

@@ -16,13 +16,14 @@
 
 #include "volvis/render/image.h"
 #include "volvis/render/renderer.h"
-#include "volvis/render/volume_data.h"
 #include "volvis/scene/scene.h"
 
 namespace volvis::viewer {
 
 struct RenderJob {
-    std::shared_ptr<const VolumeData> data;
+    // The volume and what its frames reuse: the worker's thread is the only one that
+    // renders with it.
+    std::shared_ptr<FrameCache> frames;
     Scene scene;
     std::uint64_t generation = 0;  // the caller's version of the scene
     int level = 0;                 // the caller's quality level, higher is finer

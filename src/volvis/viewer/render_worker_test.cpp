@@ -40,20 +40,22 @@ Scene small_scene(int size) {
 }
 
 TEST(RenderWorker, RendersTheJobAsRenderDoes) {
-    auto data = std::make_shared<const VolumeData>(make_sphere(16));
+    auto data =
+        std::make_shared<FrameCache>(std::make_shared<const Volume>(make_sphere(16)));
     RenderWorker worker(1);
     worker.submit({data, small_scene(24), 7, 2});
     std::optional<RenderResult> result = wait_for_result(worker);
     ASSERT_TRUE(result);
     EXPECT_EQ(result->generation, 7u);
     EXPECT_EQ(result->level, 2);
-    Image expected = render(*data, small_scene(24));
+    Image expected = render(data->shared_volume(), small_scene(24));
     EXPECT_EQ(result->image.pixels(), expected.pixels());
     EXPECT_FALSE(worker.busy());
 }
 
 TEST(RenderWorker, ACoarserJobCancelsTheFinerOneInFlight) {
-    auto data = std::make_shared<const VolumeData>(make_sphere(96));
+    auto data =
+        std::make_shared<FrameCache>(std::make_shared<const Volume>(make_sphere(96)));
     Scene slow = small_scene(1500);
     slow.sampling.step = 0.05f;
     slow.sampling.interpolation = Interpolation::Cubic;
@@ -74,7 +76,8 @@ TEST(RenderWorker, ACoarserJobCancelsTheFinerOneInFlight) {
 TEST(RenderWorker, AJobOfTheSameLevelWaitsForTheOneInFlight) {
     // While the user drags, every frame brings a new coarse job: each frame in flight
     // finishes, the newest job waiting renders next, and the ones between are skipped.
-    auto data = std::make_shared<const VolumeData>(make_sphere(64));
+    auto data =
+        std::make_shared<FrameCache>(std::make_shared<const Volume>(make_sphere(64)));
     Scene slow = small_scene(800);  // a few hundred milliseconds
     slow.sampling.step = 0.1f;
     slow.sampling.interpolation = Interpolation::Cubic;

@@ -31,7 +31,7 @@ TEST(VolumeLoader, AFailedLoadKeepsTheOpenVolumeAndSaysWhy) {
     ASSERT_TRUE(loader.start("builtin:sphere:8", {}));
     EXPECT_EQ(finish(loader), Outcome::Opened);
     ASSERT_TRUE(loader.open());
-    const VolumeData* sphere = loader.open()->data.get();
+    const FrameCache* sphere = loader.open()->frames.get();
     for (const std::string& bad : {truncated, dir.file("missing.nrrd")}) {
         ASSERT_TRUE(loader.start(bad, {}));
         EXPECT_TRUE(loader.loading());
@@ -41,7 +41,7 @@ TEST(VolumeLoader, AFailedLoadKeepsTheOpenVolumeAndSaysWhy) {
         EXPECT_EQ(loader.error().find('\n'), std::string::npos) << loader.error();
         ASSERT_TRUE(loader.open());
         EXPECT_EQ(loader.open()->name, "builtin:sphere:8");
-        EXPECT_EQ(loader.open()->data.get(), sphere);
+        EXPECT_EQ(loader.open()->frames.get(), sphere);
     }
     ASSERT_TRUE(loader.start("builtin:sphere:4", {}));
     EXPECT_EQ(finish(loader), Outcome::Opened);

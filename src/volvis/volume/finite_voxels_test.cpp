@@ -56,7 +56,7 @@ Volume volume_with_nonfinite_voxels() {
 TEST(FiniteVoxels, AVolumeWithNanAndInfiniteVoxelsRendersInEveryModeToFinitePixels) {
     Volume volume = volume_with_nonfinite_voxels();
     ASSERT_GT(make_voxels_finite(volume), volume.voxel_count() / 7);
-    VolumeData data(std::move(volume));
+    FrameCache data(std::make_shared<const Volume>(std::move(volume)));
     for (RenderMode mode : {RenderMode::Slicer, RenderMode::Mip, RenderMode::Composite,
                             RenderMode::Isosurface, RenderMode::TransferFunction2D})
         for (Interpolation filter :
@@ -76,7 +76,7 @@ TEST(FiniteVoxels, AVolumeWithNanAndInfiniteVoxelsRendersInEveryModeToFinitePixe
                 scene.view.azimuth = 30.f;
                 scene.view.elevation = 20.f;
                 scene.image = {32, 32};
-                Image image = render(data, scene);
+                Image image = data.render(scene);
                 int drawn = 0;
                 for (const Rgba& p : image.pixels()) {
                     ASSERT_TRUE(std::isfinite(p.r) && std::isfinite(p.g) &&

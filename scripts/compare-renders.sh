@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Renders a grid of scenes (every mode, filter and shading model, both projections,
+# jitter on and off, 8-bit, 16-bit and float volumes) with two volvis binaries and
+# reports every image that differs in a single byte. For changes that must keep every
+# image as it was: scripts/compare-renders.sh OLD_VOLVIS NEW_VOLVIS [DATASETS].
+set -euo pipefail
+old=$1 new=$2 datasets=${3:-"$(dirname "$0")/../../shared/datasets"}
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+volumes=(builtin:marschner-lobb builtin:shepp-logan:96)
+[ -f "$datasets/voreen/nucleon.dat" ] && volumes+=("$datasets/voreen/nucleon.dat")
+[ -f "$datasets/voreen/walnut.dat" ] && volumes+=("$datasets/voreen/walnut.dat")
+views=("--azimuth 30 --elevation 20" "--azimuth 200 --elevation -65 --projection perspective"
+       "--azimuth 90 --elevation 0 --jitter")
+cases=0 differing=0
+for volume in "${volumes[@]}"; do
+  for mode in slicer mip composite iso tf2d; do
+    for interp in nearest linear cubic; do
+      for shading in none phong gooch; do
+        case $mode in slicer|mip) [ "$shading" = none ] || continue ;; esac
+        for v in "${!views[@]}"; do
+          args="$volume --mode $mode --interp $interp --shading $shading ${views[$v]} --size 96"
+          # shellcheck disable=SC2086
+          "$old" render $args -o "$out/old.png" >/dev/null
+          # shellcheck disable=SC2086
+          "$new" render $args -o "$out/new.png" >/dev/null
+          cases=$((cases + 1))
+          if ! cmp -s "$out/old.png" "$out/new.png"; then
+            differing=$((differing + 1))
+            echo "differs: $args"
+          fi
+        done
+      done
+    done
+  done
+done
+echo "$cases scenes, $differing differing"
+[ "$differing" -eq 0 ]

@@ -1,0 +1,72 @@
+// Frame: everything a frame's rays need that does not depend on the pixel, set up once
+// per render() call, and the small types every integrator shares: a ray's segment
+// through the volume and what a ray yields.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+
+#include "volvis/render/brick_classification.h"
+#include "volvis/render/camera.h"
+#include "volvis/render/lookup_tables.h"
+#include "volvis/render/min_max_grid.h"
+#include "volvis/render/render_options.h"
+#include "volvis/sample/filters.h"
+#include "volvis/sample/gradient_field.h"
+#include "volvis/scene/scene.h"
+
+namespace volvis {
+
+inline constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+// A well-mixed hash of the pixel, mapped to [0, 1): the jitter of a ray depends on
+// nothing but its pixel, so images do not change with the thread count.
+inline float pixel_hash(int x, int y) {
+    std::uint32_t h = std::uint32_t(x) * 0x8da6b343u ^ std::uint32_t(y) * 0xd8163841u;
+    h ^= h >> 16;
+    h *= 0x7feb352du;
+    h ^= h >> 15;
+    h *= 0x846ca68bu;
+    h ^= h >> 16;
+    return float(h >> 8) * (1.f / 16777216.f);
+}
+
+inline Rgba premultiplied(Rgb c, float a) { return {c.r * a, c.g * a, c.b * a, a}; }
+
+// What one ray yields: its colour, and the world distance along it to the first visible
+// sample (the surface, the maximum, the slice), infinite where nothing is visible.
+struct Pixel {
+    Rgba color;
+    float depth = std::numeric_limits<float>::infinity();
+};
+
+// A ray clipped to the box, in index space, parametrised by world distance t.
+struct Segment {
+    Vec3f origin, direction;
+    Vec3f to_eye;  // world space, unit length
+    float t_enter, t_exit;
+    Vec3f at(float t) const { return origin + direction * t; }
+};
+
+struct Frame {
+    const Scene& scene;  // resolved (resolve_scene())
+    Camera camera;
+    Vec3f inv_spacing;
+    IndexBox box;
+    float step;        // between samples, world units
+    float step_ratio;  // step over the reference step (one voxel of the smallest spacing)
+    float tolerance;   // bisection tolerance, world units
+    ValueRange range;
+    const GradientField* gradients = nullptr;  // null when the mode does not shade
+    float max_gradient = 0.f;
+    LookupTable1D lut{};
+    LookupTable2D lut2d{};
+    // Empty-space skipping: the volume's bricks and what the mode knows of each.
+    std::shared_ptr<const MinMaxGrid> grid{};
+    const BrickClassification* bricks = nullptr;
+    bool packet_offsets_fit = false;  // whether packets may trace this volume
+    Grid voxels{Vec3i(1, 1, 1)};      // the volume's cells, as the filters find them
+};
+
+}  // namespace volvis

@@ -1,0 +1,309 @@
+// Compositing through a 1D transfer function: front to back, each sample's colour and
+// opacity from the table, shaded (Phong, Gooch) where kUsesGradient, with opacity
+// corrected for the step, until the ray's opacity reaches the early-termination
+// threshold.
+#include "volvis/render/integrators/integrators.h"
+#include "volvis/render/ray_integrator.h"
+#include "volvis/render/tile_renderer.h"
+
+namespace volvis {
+
+namespace {
+
+template <typename Filter, bool kUsesGradient>
+class CompositeIntegrator : public RayIntegrator<Filter> {
+    using Base = RayIntegrator<Filter>;
+    using Base::accumulate;
+    using Base::brick_at;
+    using Base::f_;
+    using Base::filter_;
+    using Base::first_sample;
+    using Base::gradient;
+    using Base::intervals;
+    using Base::kPrefetchAhead;
+    using Base::next_brick_sample;
+    using Base::prefetch;
+    using Base::sample;
+    using Base::sample_at;
+    using Base::sample_count;
+    using Base::shades_packets;
+
+  public:
+    using RowState = NoRowState;
+    using Base::Base;
+
+    bool uses_packets() const { return this->packets_fit(); }
+
+    Pixel trace(const Segment& s, int px, int py, RenderStats& stats) const {
+        const float t0 = first_sample(s, px, py);
+        float threshold = f_.scene.sampling.early_termination;
+        Pixel out;
+        std::uint64_t taken = 0;
+        BrickIntervals bricks = intervals(s, t0, sample_count(s, t0));
+        auto march = [&] {
+            for (BrickInterval b; bricks.next(b);) {
+                if (!f_.bricks->visible[std::size_t(b.brick)]) continue;
+                for (int k = b.k_begin; k < b.k_end; ++k) {
+                    if (out.color.a >= threshold) return;
+                    ++taken;
+                    float t = t0 + k * f_.step;
+                    Vec3f p = s.at(t);
+                    int i = f_.lut.index(filter_(p));
+                    float alpha = f_.lut.corrected_alpha(i);
+                    if (alpha <= 0.f) continue;
+                    Rgb color = f_.lut.entry(i).rgb();
+                    if constexpr (kUsesGradient)
+                        shade_sample(p, i, s.to_eye, color, alpha);
+                    accumulate(out, t, color, alpha);
+                }
+            }
+        };
+        march();
+        stats.samples += taken;
+        return out;
+    }
+
+    // Front-to-back compositing of a packet. Where no open lane lies in a brick that the
+    // transfer function leaves visible, the packet steps out of the clear cube of bricks
+    // around them. It tests the bricks only after a pair of samples that composited
+    // nothing: within matter the test would find a visible brick, and evaluating a
+    // sample that a brick makes transparent composites nothing. It takes two samples at
+    // a time: their reconstructions do not depend on each other, so the latencies of
+    // their loads overlap; the second is composited behind the first.
+    template <int Count>
+    void trace_packets(const Packet* p, int, const int*, int, RowState*,
+                       Pixel* const* out, RenderStats& stats) const {
+        composite_packets<Count>(p, out, stats);
+    }
+
+  private:
+    // trace_packets(): each turn takes one step (a brick test and a hop, or a pair of
+    // samples) of each packet still open.
+    template <int Count>
+    [[gnu::noinline]] void composite_packets(const Packet* packets, Pixel* const* out,
+                                             RenderStats& stats) const {
+        using namespace simd;
+        const Float threshold = splat(f_.scene.sampling.early_termination);
+        // Where shading leaves opacity as it is, a sample that only some lanes take
+        // waits in the queue (ShadingQueue); one that all lanes take is shaded at
+        // once, after the queue, which may hold earlier samples of its lanes. The queue
+        // pays for the vectors it fills, not for full ones: queuing every sample made
+        // the 256^3 volume's Phong frames slower in three runs of four.
+        const bool queues = kUsesGradient && shades_packets();
+        const bool cells_tell = !f_.bricks->cells.empty();
+        struct Ray {
+            Float r, g, b, a, depth;
+            Int taken;
+            ShadingQueue queue;
+            bool in_matter;  // the last pair composited something
+            int k;
+            bool busy;
+        };
+        Ray rays[Count];
+        for (Ray& ray : rays) {
+            ray.r = ray.g = ray.b = ray.a = splat(0.f), ray.depth = splat(kInfinity);
+            ray.taken = splat(0), ray.in_matter = false, ray.k = 0, ray.busy = true;
+        }
+        // The transfer function's entry for each lane of sample s (as good as any in the
+        // lanes outside `lanes`).
+        auto entries_at = [&](const PacketSample& s, Mask lanes, Float entry[4])
+            __attribute__((always_inline)) {
+            f_.lut.corrected_entries(f_.lut.index(sample(s.x, s.y, s.z, lanes)), entry);
+        };
+        // Composites sample s with table entries `entry` in the lanes `open`; returns
+        // the lanes it composited.
+        auto accumulate = [&](const Packet& p, Ray& ray, const PacketSample& s,
+                              const Float entry[4], Mask open)
+            __attribute__((always_inline)) {
+            Float cr = entry[0], cg = entry[1], cb = entry[2], alpha = entry[3];
+            Mask take = open & (alpha > 0.f);
+            if (none(take)) return take;
+            const bool waits = queues && !all(take);
+            if (kUsesGradient && !waits) {
+                if (ray.queue.count > 0)
+                    shade_queued(ray.queue, ray.queue.count, p, ray.r, ray.g, ray.b);
+                shade_packet(s, take, cr, cg, cb, alpha, p);
+            }
+            Float w = select(take, (1.f - ray.a) * alpha, splat(0.f));
+            ray.depth = select(take & (ray.a == 0.f), s.t, ray.depth);
+            ray.a += w;
+            if (waits) {
+                ray.queue.push(take, {s.x, s.y, s.z}, {cr, cg, cb}, w);
+                if (ray.queue.count >= kLanes)
+                    shade_queued(ray.queue, kLanes, p, ray.r, ray.g, ray.b);
+            } else {
+                ray.r += w * cr, ray.g += w * cg, ray.b += w * cb;
+            }
+            return take;
+        };
+        auto step = [&](const Packet& p, Ray& ray) __attribute__((always_inline)) {
+            const int k = ray.k;
+            if (k >= p.n_max) return false;
+            const Mask open = p.takes(k) & (ray.a < threshold), later = p.starts_after(k);
+            if (none(open)) {
+                ray.k = p.first_start(later);
+                return true;
+            }
+            // The lanes of the next sample, before this one composites.
+            const Mask next_lanes = p.takes(k + 1) & (ray.a < threshold);
+            PacketSample s = sample_at(p, k);
+            if (!ray.in_matter) {
+                PacketBrick brick = brick_at(s);
+                Float distance =
+                    load_lanes(f_.bricks->clear_distance.data(), brick.index);
+                const Mask tested = open | later;
+                const Mask visible = tested & (distance == 0.f);
+                if (none(open & visible)) {
+                    // Up to the first lane that starts later in a visible brick.
+                    ray.k = std::min(next_brick_sample(p, k, tested & ~visible, s, brick,
+                                                       distance - 1.f),
+                                     p.first_start(visible));
+                    return true;
+                }
+                // A pair none of whose open lanes lies in a cell that can reconstruct to
+                // a visible value composites nothing.
+                if (cells_tell && none(in_visible_cell(s, open)) &&
+                    (k + 1 == p.n_max ||
+                     none(in_visible_cell(sample_at(p, k + 1), next_lanes)))) {
+                    ray.k = k + 2;
+                    return true;
+                }
+            }
+            ray.taken -= open;  // a set lane is -1
+            this->template prefetch<kUsesGradient>(p, k + kPrefetchAhead);
+            Float entry[4];
+            entries_at(s, open, entry);
+            if (k + 1 == p.n_max) {
+                accumulate(p, ray, s, entry, open);
+                return false;
+            }
+            PacketSample next = sample_at(p, k + 1);
+            Float next_entry[4];
+            entries_at(next, next_lanes, next_entry);
+            Mask composited = accumulate(p, ray, s, entry, open);
+            Mask next_open = p.takes(k + 1) & (ray.a < threshold);
+            ray.taken -= next_open;
+            composited |= accumulate(p, ray, next, next_entry, next_open);
+            ray.in_matter = any(composited);
+            ray.k = k + 2;
+            return true;
+        };
+        take_turns<Count>(packets, rays, step);
+        for (int i = 0; i < Count; ++i) {
+            Ray& ray = rays[i];
+            if (ray.queue.count > 0)
+                shade_queued(ray.queue, ray.queue.count, packets[i], ray.r, ray.g, ray.b);
+            for (int lane = 0; lane < kLanes; ++lane) {
+                stats.samples += std::uint64_t(ray.taken[lane]);
+                out[i][lane] = {{ray.r[lane], ray.g[lane], ray.b[lane], ray.a[lane]},
+                                ray.depth[lane]};
+            }
+        }
+    }
+
+    // Shades the first n (at most kLanes) samples of `queue`, adds them to the colours
+    // (r, g, b) of their lanes and drops them from it.
+    void shade_queued(ShadingQueue& queue, int n, const Packet& p, simd::Float& r,
+                      simd::Float& g, simd::Float& b) const {
+        using namespace simd;
+        using Q = ShadingQueue;
+        const Mask entries = lane_index() < n;
+        // Beyond the n entries lie those of earlier samples, or nothing yet.
+        auto first = [&](Q::Column c) {
+            return select(entries, queue.first(c), splat(0.f));
+        };
+        const Int lane = select(entries, queue.first_lanes(), splat(0));
+        simd::Vec3 color{first(Q::kRed), first(Q::kGreen), first(Q::kBlue)};
+        shade(f_.scene.shading, color,
+              f_.gradients->interpolate(filter_.data(), first(Q::kX), first(Q::kY),
+                                        first(Q::kZ), entries),
+              {permute(p.to_eye.x, lane), permute(p.to_eye.y, lane),
+               permute(p.to_eye.z, lane)});
+        const Float w = first(Q::kWeight);
+        const Float add[3] = {w * color.x, w * color.y, w * color.z};
+        Float* sum[3] = {&r, &g, &b};
+        // Entries `from` and on, in the lanes `set` (rising, one entry each), added to
+        // their lanes as the packet would have added them.
+        auto add_run = [&](int from, unsigned set) {
+            const Mask lanes = mask_of(set);
+            for (int c = 0; c < 3; ++c)
+                *sum[c] = select(lanes, *sum[c] + expand(lanes, shift_down(add[c], from)),
+                                 *sum[c]);
+        };
+        // The entries of one sample lie in rising lanes, so an entry whose lane does not
+        // rise from the one before starts a later sample: run by run, in the order they
+        // were taken.
+        int from = 0;
+        unsigned set = 0;
+        for (int i = 0; i < n; ++i) {
+            if (i > from && lane[i] <= lane[i - 1]) add_run(from, set), from = i, set = 0;
+            set |= 1u << lane[i];
+        }
+        add_run(from, set);
+        queue.drop(n);
+    }
+
+    // Shades the colours (cr, cg, cb) of sample s in the lanes `take`, and where an
+    // enhancement is on, modulates their opacity.
+    void shade_packet(const PacketSample& s, simd::Mask take, simd::Float& cr,
+                      simd::Float& cg, simd::Float& cb, simd::Float& alpha,
+                      const Packet& p) const {
+        if (shades_packets()) {
+            simd::Vec3 color{cr, cg, cb};
+            shade(f_.scene.shading, color,
+                  f_.gradients->interpolate(filter_.data(), s.x, s.y, s.z, take),
+                  p.to_eye);
+            cr = color.x, cg = color.y, cb = color.z;
+            return;
+        }
+        simd::Int i = f_.lut.index(sample(s.x, s.y, s.z, take));
+        for (int lane = 0; lane < simd::kLanes; ++lane) {
+            if (!take[lane]) continue;
+            Rgb color;
+            float lane_alpha = alpha[lane];
+            shade_sample({s.x[lane], s.y[lane], s.z[lane]}, i[lane],
+                         p.segment(lane).to_eye, color, lane_alpha);
+            cr[lane] = color.r, cg[lane] = color.g, cb[lane] = color.b;
+            alpha[lane] = lane_alpha;
+        }
+    }
+
+    // The `open` lanes of sample s whose cell can reconstruct to a visible value.
+    [[gnu::always_inline]] simd::Mask in_visible_cell(const PacketSample& s,
+                                                      simd::Mask open) const {
+        return open & (this->template cell_code<1>(s, f_.bricks->cells.data()) != 0);
+    }
+
+    // The colour and opacity of a composited sample at p whose value has table entry i:
+    // the entry's colour shaded with the gradient at p, and where an enhancement is on,
+    // its opacity modulated and corrected for the step (`alpha` holds the corrected
+    // opacity of the entry on entry).
+    void shade_sample(Vec3f p, int i, Vec3f to_eye, Rgb& color, float& alpha) const {
+        const ShadingSettings& shading = f_.scene.shading;
+        Vec3f g = gradient(p);
+        if (shading.boundary.enabled || shading.silhouette.enabled)
+            alpha = correct_opacity(
+                std::min(f_.lut.entry(i).a *
+                             enhancement_factor(shading, g, f_.max_gradient, to_eye),
+                         1.f),
+                f_.step_ratio);
+        color = shade(shading, f_.lut.entry(i).rgb(), g, to_eye);
+    }
+};
+
+template <typename Filter>
+using UnshadedComposite = CompositeIntegrator<Filter, false>;
+template <typename Filter>
+using ShadedComposite = CompositeIntegrator<Filter, true>;
+
+}  // namespace
+
+void render_composite(const Frame& frame, const Volume& volume, Image& image,
+                      const RenderOptions& options, RenderStats& stats) {
+    if (needs_gradient(frame.scene.shading))
+        render_with_filter<ShadedComposite>(frame, volume, image, options, stats);
+    else
+        render_with_filter<UnshadedComposite>(frame, volume, image, options, stats);
+}
+
+}  // namespace volvis

@@ -1,0 +1,238 @@
+// Maximum intensity projection: per ray the brightest value, at the first sample that
+// reaches it, in grey over the volume's range or through the transfer function.
+#include <vector>
+
+#include "volvis/render/integrators/integrators.h"
+#include "volvis/render/ray_integrator.h"
+#include "volvis/render/tile_renderer.h"
+
+namespace volvis {
+
+namespace {
+
+// What a MIP packet leaves for the next one in its row of a tile: per lane, where on
+// its ray its maximum lies.
+struct MipRowState {
+    int x1 = -1, y0 = -1;  // the packet's end along x and its first row
+    simd::Float t_best{};
+    simd::Mask hit{};  // lanes whose ray met the volume
+};
+
+template <typename Filter>
+class MipIntegrator : public RayIntegrator<Filter> {
+    using Base = RayIntegrator<Filter>;
+    using Base::brick_at;
+    using Base::f_;
+    using Base::filter_;
+    using Base::first_sample;
+    using Base::intervals;
+    using Base::kPrefetchAhead;
+    using Base::map_value;
+    using Base::next_brick_sample;
+    using Base::prefetch;
+    using Base::sample;
+    using Base::sample_at;
+    using Base::sample_count;
+
+  public:
+    using RowState = MipRowState;
+    using Base::Base;
+
+    bool uses_packets() const { return this->packets_fit(); }
+
+    // MIP visits the bricks a ray crosses brightest first: front to back, a ray samples
+    // every brick in front of its brightest one, while brightest first, one sample as
+    // bright as the next brick's bound settles the pixel. A few rounds of selection find
+    // the bright bricks; the rest are swept in order against the running maximum, which
+    // keeps the cost linear where many bricks are alike. The result is that of a front
+    // to back sweep: the maximum, at the first sample that reaches it.
+    Pixel trace(const Segment& s, int px, int py, RenderStats& stats) const {
+        const float t0 = first_sample(s, px, py);
+        int n = sample_count(s, t0);
+        if (n == 0) return {};
+        struct Span {
+            float max;
+            int k0, k1;
+        };
+        thread_local std::vector<Span> spans;
+        spans.clear();
+        BrickIntervals bricks = intervals(s, t0, n);
+        for (BrickInterval b; bricks.next(b);)
+            spans.push_back(
+                {f_.bricks->brick_max[std::size_t(b.brick)], b.k_begin, b.k_end});
+        float best = -kInfinity;
+        int k_best = 0;
+        std::uint64_t taken = 0;
+        // Whether the samples of `span` can raise the maximum or reach it earlier;
+        // nothing exceeds the volume's maximum.
+        auto can_change = [&](const Span& span) {
+            if (span.max > best) return best < f_.range.max || span.k0 < k_best;
+            return span.max == best && span.k0 < k_best;
+        };
+        auto take = [&](const Span& span) {
+            for (int k = span.k0; k < span.k1; ++k) {
+                float v = filter_(s.at(t0 + float(k) * f_.step));
+                if (v > best || (v == best && k < k_best)) best = v, k_best = k;
+            }
+            taken += std::uint64_t(span.k1 - span.k0);
+        };
+        auto finish = [&]() -> Pixel {
+            stats.samples += taken;
+            return {map_value(best, f_.scene.mip.use_transfer_function),
+                    t0 + float(k_best) * f_.step};
+        };
+        constexpr int kSelections = 4;
+        std::size_t remaining = spans.size();
+        for (int round = 0; round < kSelections && remaining > 0; ++round) {
+            std::size_t brightest = 0;
+            for (std::size_t i = 1; i < remaining; ++i)
+                if (spans[i].max > spans[brightest].max) brightest = i;
+            Span span = spans[brightest];
+            // Keep the unvisited spans in front, in their order along the ray.
+            spans.erase(spans.begin() + std::ptrdiff_t(brightest));
+            --remaining;
+            if (span.max < best) return finish();  // and so is every other span
+            if (can_change(span)) take(span);
+        }
+        for (std::size_t i = 0; i < remaining; ++i)
+            if (can_change(spans[i])) take(spans[i]);
+        return finish();
+    }
+
+    // MIP of Count packets at once, front to back, until each lane reaches the volume's
+    // maximum; each turn takes one step (a brick test and a hop, or a run of samples) of
+    // each packet still open, so that one packet's loads overlap the other's waits. A
+    // packet steps over the bricks whose maximum none of its open lanes can exceed, or
+    // that lie below a lane's lower bound (mip_bound()): such a brick can neither hold
+    // the ray's maximum nor reach it first, so the result is that of the sweep without
+    // the bound. The packet's pixels are [x0, x1) x [y0, ...); it leaves the depths of
+    // its maxima in `left` for the next packet of the row.
+    template <int Count>
+    void trace_packets(const Packet* p, int x0, const int* y0, int x1, RowState* left,
+                       Pixel* const* out, RenderStats& stats) const {
+        using namespace simd;
+        struct Ray {
+            Float best, t_best;
+            Int taken;
+            Float bound;
+            int k;
+            bool busy;
+        };
+        Ray m[Count];
+        for (int i = 0; i < Count; ++i) {
+            m[i].best = splat(-kInfinity), m[i].t_best = p[i].t0, m[i].taken = splat(0);
+            m[i].bound = mip_bound(p[i], x0, y0[i], left[i], m[i].taken);
+            m[i].k = 0, m[i].busy = true;
+        }
+        const Float top = splat(f_.range.max);
+        auto step = [&](const Packet& p, Ray& m) __attribute__((always_inline)) {
+            if (m.k >= p.n_max) return false;
+            const int k = m.k;
+            const Mask unfinished = m.best < top;
+            const Mask open = p.takes(k) & unfinished, tested = open | p.starts_after(k);
+            if (none(tested)) return false;
+            PacketSample s = sample_at(p, k);
+            PacketBrick brick = brick_at(s);
+            Float brick_max = load_lanes(f_.bricks->brick_max.data(), brick.index);
+            Mask brighter = tested & (brick_max > m.best) & (brick_max >= m.bound);
+            if (none(open & brighter)) {
+                // Up to the first lane that starts later in a brighter brick.
+                m.k = std::min(next_brick_sample(p, k, tested & ~brighter, s, brick,
+                                                 dim_radius(max(m.best, m.bound), brick)),
+                               p.first_start(brighter));
+                return true;
+            }
+            // A few samples per brick test, reconstructed before any is compared so that
+            // their loads overlap. The later ones may lie in the next brick: they are
+            // samples of the ray like any other.
+            const int run = std::min(kMipRun, p.n_max - k);
+            prefetch(p, k + kPrefetchAhead);
+            Float v[kMipRun];
+            PacketSample at[kMipRun];
+            for (int u = 0; u < run; ++u) {
+                at[u] = u == 0 ? s : sample_at(p, k + u);
+                v[u] = sample(at[u].x, at[u].y, at[u].z, p.takes(k + u) & unfinished);
+            }
+            for (int u = 0; u < run; ++u) {
+                Mask lanes = p.takes(k + u) & unfinished;
+                // The maximum so far, and the first sample that reached it.
+                Mask better = lanes & (v[u] > m.best);
+                m.best = select(better, v[u], m.best);
+                m.t_best = select(better, at[u].t, m.t_best);
+                m.taken -= lanes;  // a set lane is -1
+            }
+            m.k = k + run;
+            return true;
+        };
+        take_turns<Count>(p, m, step);
+        for (int i = 0; i < Count; ++i) {
+            left[i] = {x1, y0[i], m[i].t_best, p[i].n > 0};
+            for (int lane = 0; lane < kLanes; ++lane) {
+                stats.samples += std::uint64_t(m[i].taken[lane]);
+                if (p[i].n[lane] > 0)
+                    out[i][lane] = {
+                        map_value(m[i].best[lane], f_.scene.mip.use_transfer_function),
+                        m[i].t_best[lane]};
+            }
+        }
+    }
+
+  private:
+    // Samples per brick test in trace_packets(): enough that their loads overlap, few
+    // enough that a brick test comes soon after the maximum rises.
+    static constexpr int kMipRun = simd::kLanes == 8 ? 4 : 8;
+
+    // For MIP lanes that gain nothing from a brick whose maximum lies below `lowest`
+    // (their maximum so far, or their bound), in their brick: the radius of the cube of
+    // bricks around it that they can step over, by the highest level at or below it.
+    simd::Float dim_radius(simd::Float lowest, const PacketBrick& brick) const {
+        using namespace simd;
+        const BrickClassification& c = *f_.bricks;
+        const int last = BrickClassification::kMipLevels - 1;
+        if (!(c.level_width > 0.f)) return splat(0.f);  // a constant volume
+        Int level =
+            to_int(min(max((lowest - c.level_min) * (1.f / c.level_width), splat(0.f)),
+                       splat(float(last))));
+        // One level lower where rounding put the level's threshold above `lowest`.
+        level += select(c.level_threshold(to_float(level)) > lowest, splat(-1), splat(0));
+        level = max(level, splat(0));
+        Float distance =
+            load_lanes(c.reaching_distance.data(),
+                       level * std::int32_t(c.brick_max.size()) + brick.index);
+        return max(distance - 1.f, splat(0.f));
+    }
+
+    // A lower bound on each lane's maximum: one sample of its own ray, the one nearest to
+    // where the packet to its left in the row found the maximum of the pixel beside it
+    // (neighbouring rays mostly meet their brightest structure at the same depth), or
+    // the middle sample where that packet was not traced or its ray missed the volume.
+    simd::Float mip_bound(const Packet& p, int x0, int y0, const RowState& left,
+                          simd::Int& taken) const {
+        using namespace simd;
+        Float k = to_float(p.n / 2);
+        if (left.x1 == x0 && left.y0 == y0) {
+            // Lane i takes the last column of the row of i in the packet to its left.
+            auto beside = [](auto v) { return shuffle_by<last_in_row>(v, v); };
+            Float t = beside(left.t_best);
+            Mask known = beside(left.hit);
+            Float near = min(
+                max(to_float(to_int((t - p.t0) * (1.f / f_.step) + 0.5f)), splat(0.f)),
+                to_float(p.n - 1));
+            k = select(known, near, k);
+        }
+        Float x, y, z;
+        p.position(p.t0 + k * f_.step, x, y, z);
+        const Mask hit = p.n > 0;
+        taken -= hit;
+        return select(hit, sample(x, y, z, hit), splat(-kInfinity));
+    }
+};
+
+}  // namespace
+
+void render_mip(const Frame& frame, const Volume& volume, Image& image,
+                const RenderOptions& options, RenderStats& stats) {
+    render_with_filter<MipIntegrator>(frame, volume, image, options, stats);
+}
+
+}  // namespace volvis

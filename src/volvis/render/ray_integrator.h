@@ -1,0 +1,303 @@
+// RayIntegrator: what the five integrators (integrators/*.cpp) share for one
+// reconstruction filter: a pixel's ray clipped to the volume, packets of rays and their
+// steps over bricks, prefetching, and the lookups of samples. Each integrator derives
+// from it and adds its mode's scalar form (trace()) and, where the mode has one, its
+// packet form (trace_packets()); tile_renderer.h drives them.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <optional>
+
+#include "volvis/render/brick_intervals.h"
+#include "volvis/render/frame.h"
+#include "volvis/render/packet.h"
+#include "volvis/render/shading.h"
+#include "volvis/util/simd.h"
+
+namespace volvis {
+
+// What an integrator without packets, or whose rows need nothing of the packet to their
+// left, carries from one packet to the next in a row of a tile.
+struct NoRowState {};
+
+template <typename Filter>
+class RayIntegrator {
+  public:
+    RayIntegrator(const Frame& frame, Filter filter) : f_(frame), filter_(filter) {}
+
+    // The ray through pixel (px, py) clipped to the box, or none if it misses; counts
+    // the rays that hit.
+    std::optional<Segment> segment(int px, int py, RenderStats& stats) const {
+        Ray ray = f_.camera.ray(float(px), float(py));
+        Vec3f origin = ray.origin * f_.inv_spacing,
+              direction = ray.direction * f_.inv_spacing;
+        float t_enter, t_exit;
+        if (!intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit))
+            return std::nullopt;
+        ++stats.rays;
+        return Segment{origin, direction, -ray.direction, t_enter, t_exit};
+    }
+
+    Packet packet(int x0, int y0, int x1, int y1, RenderStats& stats) const {
+        using namespace simd;
+        const Int px = x0 + (lane_index() & (kBlockX - 1)),
+                  py = y0 + lane_index() / kBlockX;
+        volvis::Vec3<Float> origin, direction;
+        f_.camera.ray(to_float(px), to_float(py), origin, direction);
+        Float to_eye_x = -direction.x, to_eye_y = -direction.y, to_eye_z = -direction.z;
+        const Vec3f& inv = f_.inv_spacing;
+        origin = {origin.x * inv.x, origin.y * inv.y, origin.z * inv.z};
+        direction = {direction.x * inv.x, direction.y * inv.y, direction.z * inv.z};
+        Float t_enter, t_exit;
+        Mask hit =
+            intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit) &
+            (px < x1) & (py < y1);
+        Packet p;
+        // Lanes that miss hold a ray at the origin, which samples nothing.
+        auto kept = [hit](Float v) { return select(hit, v, splat(0.f)); };
+        p.ox = kept(origin.x), p.oy = kept(origin.y), p.oz = kept(origin.z);
+        p.dx = kept(direction.x), p.dy = kept(direction.y), p.dz = kept(direction.z);
+        p.to_eye = {kept(to_eye_x), kept(to_eye_y), kept(to_eye_z)};
+        p.t_enter = kept(t_enter), p.t_exit = kept(t_exit);
+        Float jitter = splat(0.f);
+        if (f_.scene.sampling.jitter)
+            for (int lane = 0; lane < kLanes; ++lane)
+                jitter[lane] = pixel_hash(px[lane], py[lane]);
+        p.t0 = first_sample(p.t_enter, jitter);
+        p.n = select(hit, sample_count(p.t0, p.t_exit), splat(0));
+        // A lane's first step: the steps from the packet's first sample to its own
+        // (rounded, for the jitter).
+        float first = kInfinity;
+        for (int lane = 0; lane < kLanes; ++lane)
+            if (p.n[lane] > 0) first = std::min(first, p.t0[lane]);
+        p.k0 = splat(0);
+        if (first < kInfinity)
+            p.k0 = select(p.n > 0, to_int((p.t0 - first) * (1.f / f_.step) + 0.5f), p.k0);
+        p.k_end = p.k0 + p.n, p.k0_steps = to_float(p.k0);
+        for (int lane = 0; lane < kLanes; ++lane) {
+            p.n_max = std::max(p.n_max, p.k_end[lane]);
+            p.last_start = std::max(p.last_start, p.k0[lane]);
+            stats.rays += hit[lane] != 0;
+        }
+        auto per_voxel = [&](Float d) {
+            Float step = d * f_.step;
+            return select(step == 0.f, splat(0.f), 1.f / step);
+        };
+        p.samples_x = per_voxel(p.dx), p.samples_y = per_voxel(p.dy);
+        p.samples_z = per_voxel(p.dz);
+        return p;
+    }
+
+    // Packets of rays exist for a filter that samples kLanes positions at once, and a
+    // volume whose offsets fit their lanes.
+    static constexpr bool kPacketFilter = requires(const Filter& filter, simd::Float v) {
+        filter(v, v, v);
+    };
+    bool packets_fit() const { return kPacketFilter && f_.packet_offsets_fit; }
+
+  protected:
+    // The filter's packet sample at (x, y, z), needed in the lanes `lanes` only: a filter
+    // that can tell (CubicFilter) spares the others its slow path.
+    [[gnu::always_inline]] simd::Float sample(simd::Float x, simd::Float y, simd::Float z,
+                                              simd::Mask lanes) const {
+        if constexpr (requires { filter_(x, y, z, lanes); })
+            return filter_(x, y, z, lanes);
+        else
+            return filter_(x, y, z);
+    }
+
+    // Whether packets shade all their lanes at once: with the gradient field's gradients
+    // and no enhancement, which modulates opacity (else shade_sample() per lane).
+    bool shades_packets() const {
+        const ShadingSettings& shading = f_.scene.shading;
+        bool cubic_gradient = false;
+        if constexpr (requires { filter_.gradient(Vec3f{}); })
+            cubic_gradient = f_.scene.sampling.cubic_gradient;
+        return !cubic_gradient && !shading.boundary.enabled &&
+               !shading.silhouette.enabled;
+    }
+
+    // Step k of every lane of a packet (see PacketSample).
+    [[gnu::always_inline]] PacketSample sample_at(const Packet& p, int k) const {
+        PacketSample s;
+        // The whole numbers k - k0 are exact as floats.
+        simd::Float j = float(k) - p.k0_steps;
+        if (k < p.last_start) j = simd::max(j, simd::splat(0.f));
+        s.t = p.t0 + j * f_.step;
+        p.position(s.t, s.x, s.y, s.z);
+        return s;
+    }
+    // The brick of each lane of a sample.
+    [[gnu::always_inline]] PacketBrick brick_at(const PacketSample& s) const {
+        PacketBrick b;
+        b.cell = cell_position(f_.bricks->brick_grid, s.x, s.y, s.z);
+        b.index = cell_index(f_.bricks->brick_grid, b.cell);
+        return b;
+    }
+
+    // The step after k at which the first of the `open` lanes, whose sample at k (or first
+    // sample, for a lane that starts later) lies in `brick`, leaves the cube of bricks
+    // within `radius` of it (a whole number per lane).
+    int next_brick_sample(const Packet& p, int k, simd::Mask open, const PacketSample& s,
+                          const PacketBrick& brick, simd::Float radius) const {
+        using namespace simd;
+        const CellPosition& b = brick.cell;
+        const float size = f_.bricks->brick_grid.size;
+        // Infinite along an axis the lane does not advance on.
+        auto before_face = [&](Float at, Float d, Int brick, Float samples_per_voxel) {
+            Float face =
+                (to_float(brick) + select(d > 0.f, radius + 1.f, -radius)) * size;
+            return select(d == 0.f, splat(kInfinity), (face - at) * samples_per_voxel);
+        };
+        // Negative counts (rounding put the sample beyond the face) are none.
+        Float before = min(min(before_face(s.x, p.dx, b.x, p.samples_x),
+                               before_face(s.y, p.dy, b.y, p.samples_y)),
+                           before_face(s.z, p.dz, b.z, p.samples_z));
+        // A lane that starts later counts from its start on, not beyond it if rounding
+        // put its first sample beyond the face.
+        if (k < p.last_start) {
+            const Mask later = p.starts_after(k);
+            before =
+                select(later, max(before, splat(0.f)) + (p.k0_steps - float(k)), before);
+        }
+        before = select(open & (before > 0.f), before, splat(kInfinity));
+        float skip = min_lane(before);
+        if (skip >= float(p.n_max - k)) return p.n_max;
+        return k + std::max(1, int(std::ceil(skip)));
+    }
+
+    // Asks the caches for the voxels of sample k of a packet, some samples before it is
+    // taken: in the lanes kPrefetchLanes, spread over the packet's rows and columns, the
+    // rows along x of the cell's four corners, and with kGradientRows also the other
+    // eight rows that the voxel gradient reads (GradientField::interpolate(voxels, ...)
+    // reads the rows y - 1 .. y + 2 by z - 1 .. z + 2 but the four outer corners). A
+    // packet's lanes cross new rows of voxels every sample or two, each a new cache
+    // line that no other packet has read for a while, and the filter waits for them.
+    // The rows of the other lanes lie mostly between those of these, or are those
+    // of the samples before and after.
+    template <bool kGradientRows = false>
+    [[gnu::always_inline]] void prefetch(const Packet& p, int k) const {
+        using namespace simd;
+        const PacketSample s = sample_at(p, k);
+        const Grid& g = f_.voxels;
+        const Int offset =
+            g.linear_cell(g.clamped(s.x, 0), 0) +
+            g.linear_cell(g.clamped(s.y, 1), 1) * std::int32_t(g.stride_y) +
+            g.linear_cell(g.clamped(s.z, 2), 2) * std::int32_t(g.stride_z);
+        const std::ptrdiff_t dy = g.upper_corner(1), dz = g.upper_corner(2);
+        // The outer rows of a cell at the border of the volume lie outside it: the
+        // addresses are hints, never read, so they are formed as integers.
+        const auto voxels = reinterpret_cast<std::uintptr_t>(filter_.data());
+        constexpr std::ptrdiff_t kSize = sizeof(*filter_.data());
+        for (int lane : kPrefetchLanes) {
+            const std::uintptr_t cell = voxels + std::uintptr_t(offset[lane] * kSize);
+            auto row = [cell](std::ptrdiff_t along) {
+                __builtin_prefetch(
+                    reinterpret_cast<const void*>(cell + std::uintptr_t(along * kSize)));
+            };
+            row(0), row(dy), row(dz), row(dz + dy);
+            if constexpr (kGradientRows) {
+                row(-dz), row(-dz + dy), row(2 * dz), row(2 * dz + dy);
+                row(-dy), row(dz - dy), row(2 * dy), row(dz + 2 * dy);
+            }
+        }
+    }
+    // The lanes whose rows prefetch() asks for, spread over the packet's rows and
+    // columns: the diagonal of 4 x 4 lanes, the corners of 4 x 2, all of 4 x 1.
+    static constexpr std::array<int, 4> kPrefetchLanes =
+        simd::kLanes == 16  ? std::array{0, 5, 10, 15}
+        : simd::kLanes == 8 ? std::array{0, 3, 4, 7}
+                            : std::array{0, 1, 2, 3};
+    // Samples ahead: far enough for the loads to arrive, near enough to stay in the
+    // caches (eight lanes take their samples in half the time, so look further).
+    static constexpr int kPrefetchAhead = simd::kLanes == 16 ? 8 : 12;
+
+    // The code of each lane's cell of sample s in `codes`, Bits bits per cell
+    // (BrickClassification::cells, for bricks of 4^3 cells).
+    template <int Bits>
+    [[gnu::always_inline]] simd::Int cell_code(const PacketSample& s,
+                                               const std::uint32_t* codes) const {
+        using namespace simd;
+        static_assert(MinMaxGrid::kFineBrick == 4);
+        const Grid& g = f_.voxels;
+        const Int cx = g.linear_cell(g.clamped(s.x, 0), 0),
+                  cy = g.linear_cell(g.clamped(s.y, 1), 1),
+                  cz = g.linear_cell(g.clamped(s.z, 2), 2);
+        const Vec3i& bricks = f_.bricks->brick_grid.dims;
+        const Int brick = (cx >> 2) + bricks.x * ((cy >> 2) + bricks.y * (cz >> 2));
+        const Int bit = Bits * ((cx & 3) + ((cy & 3) << 2) + ((cz & 3) << 4));
+        alignas(sizeof(Int)) std::int32_t at[kLanes];
+        const Int word_index = (2 * Bits) * brick + (bit >> 5);
+        std::memcpy(at, &word_index, sizeof at);
+        Int word;
+        load_lane_words<std::uint32_t>(codes, at, &word);
+        return (word >> (bit & 31)) & ((1 << Bits) - 1);
+    }
+
+    // The first sample lies on the global grid t = k * step (so neighbouring rays sample
+    // common planes), shifted by the pixel's jitter in [0, 1) if enabled. F is float, or
+    // simd::Float for a packet's rays.
+    float first_sample(const Segment& s, int px, int py) const {
+        return first_sample(s.t_enter,
+                            f_.scene.sampling.jitter ? pixel_hash(px, py) : 0.f);
+    }
+    template <typename F>
+    F first_sample(F t_enter, F jitter) const {
+        return (simd::ceil(t_enter / f_.step - jitter) + jitter) * f_.step;
+    }
+    int sample_count(const Segment& s, float t0) const {
+        return t0 > s.t_exit ? 0 : int((s.t_exit - t0) / f_.step) + 1;
+    }
+    simd::Int sample_count(simd::Float t0, simd::Float t_exit) const {
+        return simd::select(t0 > t_exit, simd::splat(0),
+                            simd::to_int((t_exit - t0) / f_.step) + 1);
+    }
+
+    // The intervals of the n samples at t0 + k step that lie in each brick the segment
+    // crosses, front to back.
+    BrickIntervals intervals(const Segment& s, float t0, int n) const {
+        return BrickIntervals(*f_.grid, s, t0, n, f_.step);
+    }
+
+    Vec3f gradient(Vec3f p) const {
+        if constexpr (requires { filter_.gradient(p); }) {
+            if (f_.scene.sampling.cubic_gradient)
+                return filter_.gradient(p) * f_.inv_spacing;
+        }
+        return f_.gradients->interpolate(p);
+    }
+
+    float normalised(float v) const {
+        float span = f_.range.max - f_.range.min;
+        return span > 0.f ? std::clamp((v - f_.range.min) / span, 0.f, 1.f) : 0.f;
+    }
+
+    // Grey over the volume's range (opaque), or the transfer function's colour.
+    Rgba map_value(float v, bool use_transfer_function) const {
+        if (!use_transfer_function) {
+            float g = normalised(v);
+            return {g, g, g, 1.f};
+        }
+        const Rgba& c = f_.lut.entry(f_.lut.index(v));
+        return premultiplied(c.rgb(), c.a);
+    }
+
+    // Front-to-back "under": what lies behind is seen through what is already in front.
+    static void accumulate(Pixel& out, float t, Rgb color, float alpha) {
+        if (out.color.a == 0.f) out.depth = t;
+        float w = (1.f - out.color.a) * alpha;
+        out.color.r += w * color.r;
+        out.color.g += w * color.g;
+        out.color.b += w * color.b;
+        out.color.a += w;
+    }
+
+    const Frame& f_;
+    Filter filter_;
+};
+
+}  // namespace volvis

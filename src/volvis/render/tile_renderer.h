@@ -1,0 +1,192 @@
+// The tile loop every integrator runs in: the image in 64 x 64 pixel tiles, dealt out to
+// the threads from the centre out, each tile traced in stacks of packets (or ray by ray
+// where the integrator or the volume has no packets).
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <numeric>
+#include <vector>
+
+#include "volvis/render/frame.h"
+#include "volvis/render/image.h"
+#include "volvis/render/packet.h"
+#include "volvis/sample/filters.h"
+#include "volvis/util/thread_pool.h"
+#include "volvis/volume/volume.h"
+
+namespace volvis {
+
+// 64x64 pixel tiles: neighbouring rays share the cache lines of their bricks.
+inline constexpr int kTileSize = 64;
+
+// Traces blocks of pixels with an Integrator, which provides
+//   std::optional<Segment> segment(px, py, stats)   the pixel's ray through the box
+//   Pixel trace(segment, px, py, stats)             one ray
+//   bool uses_packets()                             whether packets trace this frame
+//   trace_packets<Count>(packets, x0, y0, x1, row_state, out, stats)
+//                                                   Count packets at once
+//   RowState                                        what a packet leaves the next in
+//                                                   its row of a tile
+template <typename Integrator>
+class BlockTracer {
+  public:
+    using RowState = typename Integrator::RowState;
+
+    explicit BlockTracer(const Integrator& integrator) : in_(integrator) {}
+
+    // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x kBlockY of them, into
+    // `image`: as one packet of rays in lock-step where the integrator has packets for
+    // this frame, else ray by ray. A packet counts the samples it evaluates in its open
+    // lanes, also those that a single ray would step over because another lane's brick
+    // kept the packet sampling. `left` holds what the block that this thread traced
+    // before it left for the next one (a tile's blocks go row by row, left to right).
+    void trace_block(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
+                     RowState& left) const {
+        static_assert(simd::kLanes == kBlockX * kBlockY);
+        Pixel pixels[simd::kLanes];
+        const bool packets = in_.uses_packets();
+        if (packets) {
+            Packet p = in_.packet(x0, y0, x1, y1, stats);
+            Pixel* out = pixels;
+            in_.template trace_packets<1>(&p, x0, &y0, x1, &left, &out, stats);
+        } else {
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) {
+                    Pixel& pixel = pixels[(y - y0) * kBlockX + (x - x0)];
+                    const std::optional<Segment> s = in_.segment(x, y, stats);
+                    pixel = s ? in_.trace(*s, x, y, stats) : Pixel{};
+                }
+        }
+        store(pixels, x0, y0, x1, y1, image);
+    }
+
+    // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x Count kBlockY of them, as
+    // one packet per kBlockY rows, all at once (else block by block: trace_block()).
+    // left[i] holds what the block to the left left for packet i.
+    template <int Count = kStack>
+    void trace_stack(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
+                     RowState left[]) const {
+        if constexpr (Count == 1) {
+            trace_block(x0, y0, x1, y1, image, stats, left[0]);
+        } else {
+            if (!in_.uses_packets()) {
+                for (int y = y0; y < y1; y += kBlockY)
+                    trace_block(x0, y, x1, std::min(y + kBlockY, y1), image, stats,
+                                left[0]);
+                return;
+            }
+            if (y0 + (Count - 1) * kBlockY >= y1)
+                return trace_stack<Count - 1>(x0, y0, x1, y1, image, stats, left);
+            Pixel pixels[Count][simd::kLanes];
+            Packet p[Count];
+            int ys[Count];
+            Pixel* outs[Count];
+            for (int i = 0; i < Count; ++i) {
+                ys[i] = y0 + i * kBlockY;
+                p[i] = in_.packet(x0, ys[i], x1, std::min(ys[i] + kBlockY, y1), stats);
+                outs[i] = pixels[i];
+            }
+            in_.template trace_packets<Count>(p, x0, ys, x1, left, outs, stats);
+            for (int i = 0; i < Count; ++i)
+                store(pixels[i], x0, ys[i], x1, std::min(ys[i] + kBlockY, y1), image);
+        }
+    }
+
+  private:
+    // Writes the pixels [x0, x1) x [y0, y1) of a block, lane by lane as in Packet.
+    static void store(const Pixel pixels[], int x0, int y0, int x1, int y1,
+                      Image& image) {
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) {
+                const Pixel& pixel = pixels[(y - y0) * kBlockX + (x - x0)];
+                image.at(x, y) = pixel.color;
+                if (image.has_depth()) image.depth(x, y) = pixel.depth;
+            }
+    }
+
+    const Integrator& in_;
+};
+
+template <typename Integrator>
+void render_tiles(const Integrator& integrator, Image& image,
+                  const RenderOptions& options, RenderStats& total) {
+    const BlockTracer<Integrator> tracer(integrator);
+    int tiles_x = (image.width() + kTileSize - 1) / kTileSize;
+    int tiles_y = (image.height() + kTileSize - 1) / kTileSize;
+    int tile_count = tiles_x * tiles_y;
+    // From the centre of the image out: the volume, where the work is, is in the middle,
+    // so the tiles taken last are the cheap ones of the border and the threads finish
+    // close together.
+    std::vector<int> order(static_cast<std::size_t>(tile_count));
+    std::iota(order.begin(), order.end(), 0);
+    auto from_centre = [&](int tile) {
+        float dx = float(tile % tiles_x) - 0.5f * float(tiles_x - 1),
+              dy = float(tile / tiles_x) - 0.5f * float(tiles_y - 1);
+        return dx * dx + dy * dy;
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return from_centre(a) < from_centre(b); });
+    std::atomic<int> next_tile{0};
+    int threads = options.threads > 0 ? options.threads : default_thread_count();
+    threads = std::min(threads, tile_count);
+    std::vector<RenderStats> per_thread(threads);
+    ThreadPool::shared().run(threads, [&](int thread) {
+        // Counted on the worker's own stack: the per-thread results would share a cache
+        // line.
+        RenderStats stats;
+        typename Integrator::RowState left[kStack];
+        for (int next; (next = next_tile++) < tile_count;) {
+            const int tile = order[std::size_t(next)];
+            if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
+                stats.cancelled = true;
+                break;
+            }
+            int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
+            int x1 = std::min(x0 + kTileSize, image.width());
+            int y1 = std::min(y0 + kTileSize, image.height());
+            constexpr int kRows = kStack * kBlockY;
+            for (int y = y0; y < y1; y += kRows)
+                for (int x = x0; x < x1; x += kBlockX)
+                    tracer.trace_stack(x, y, std::min(x + kBlockX, x1),
+                                       std::min(y + kRows, y1), image, stats, left);
+        }
+        per_thread[std::size_t(thread)] = stats;
+    });
+    for (const RenderStats& s : per_thread) {
+        total.rays += s.rays;
+        total.samples += s.samples;
+        total.cancelled |= s.cancelled;
+    }
+    // The tiles left untraced were never written.
+    if (total.cancelled) image.fill(Rgba{});
+}
+
+// Renders the frame with Integrator<Filter>, Filter the frame's reconstruction filter for
+// the volume's voxel type.
+template <template <typename> class Integrator>
+void render_with_filter(const Frame& frame, const Volume& volume, Image& image,
+                        const RenderOptions& options, RenderStats& stats) {
+    visit_voxel_type(volume.type(), [&](auto tag) {
+        using T = decltype(tag);
+        const T* voxels = volume.data<T>();
+        switch (frame.scene.sampling.interpolation) {
+            case Interpolation::Nearest:
+                return render_tiles(Integrator<NearestFilter<T>>(
+                                        frame, NearestFilter<T>(voxels, volume.dims())),
+                                    image, options, stats);
+            case Interpolation::Linear:
+                return render_tiles(Integrator<LinearFilter<T>>(
+                                        frame, LinearFilter<T>(voxels, volume.dims())),
+                                    image, options, stats);
+            case Interpolation::Cubic:
+                return render_tiles(
+                    Integrator<CubicFilter<T>>(
+                        frame, CubicFilter<T>(voxels, volume.dims(),
+                                              frame.scene.sampling.cubic_a)),
+                    image, options, stats);
+        }
+    });
+}
+
+}  // namespace volvis

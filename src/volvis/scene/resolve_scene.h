@@ -1,0 +1,19 @@
+// resolve_scene(): the scene with everything it leaves to the volume filled in.
+#pragma once
+
+#include "volvis/scene/scene.h"
+#include "volvis/util/vecmath.h"
+#include "volvis/volume/volume.h"
+
+namespace volvis {
+
+// The default image size: square, as many pixels wide as the volume's diagonal is long in
+// voxels of the smallest spacing.
+int default_image_size(Vec3i dims, Vec3f spacing);
+
+// The scene with the image size, the default transfer functions and the iso value filled
+// in for `volume` where `scene` leaves them unset. render() renders this; --dump-scene
+// writes it.
+Scene resolve_scene(const Scene& scene, const Volume& volume);
+
+}  // namespace volvis
