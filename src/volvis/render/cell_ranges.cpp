@@ -113,7 +113,8 @@ class BernsteinPlanes final : public CellRanges::Planes {
   private:
     static constexpr int kTaps = CellRanges::kBlock + kPhases;  // per axis, of a block
     static constexpr int kBefore = kPhases == 3 ? 1 : 0;  // taps before a cell's corner
-    // A row of taps as floats, padded to 8 (which made tri-linear blocks 1.1x as fast).
+    // A row of taps as floats, padded to 8: whole rows of eight make the tri-linear
+    // blocks' loops faster (the tri-linear cases of BM_Edit).
     static constexpr int kRowOfTaps = 8;
     static_assert(kTaps <= kRowOfTaps);
     // Per axis the voxels a block's taps are, clamped into the volume.

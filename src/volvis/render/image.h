@@ -43,9 +43,8 @@ class Image {
         std::fill(pixels_.begin(), pixels_.end(), Rgba{});
     }
     // With its pixels not yet written (the depths at infinity): for the renderer, which
-    // writes every pixel before it hands the image out. Zeroing a 512 x 512 image took
-    // 0.22 ms on one core while the other waited; without it the comparison views ran
-    // 1.00-1.03x as fast on two (Zen 5, frames alternated in one process).
+    // writes every pixel before it hands the image out, so that no core zeroes the
+    // pixels first while the other threads wait.
     struct Unwritten {};
     Image(int width, int height, bool with_depth, Unwritten)
         : width_(width),

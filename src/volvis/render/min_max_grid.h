@@ -109,10 +109,8 @@ namespace detail {
 // The codes of cell_codes() (below) of the candidate bricks in slab bz, each from the
 // CellRanges of its block of cells, which reads only the brick's taps. Where the
 // candidates are few this is far less than a pass over the planes of cells of their
-// slabs: the tri-cubic editing frames of the 256^3 / 512^3 volume (BM_Edit) took 63-74 /
-// 527-555 ms (compositing) and 57-59 / 474-507 ms (isosurfaces) that way, against 24 /
-// 202-203 and 13 / 79 by blocks; tri-linearly, through the planes, 22 / 164 and 17 / 114
-// against 9.4-9.6 / 72-74 and 5.3-5.4 / 31-32.
+// slabs, for both filters: it is most of what the second frame after an edit costs (see
+// BM_Edit in bench/kernels_benchmark.cpp).
 template <int Bits, typename Code>
 void slab_cell_codes(const CellRanges& cell_ranges, const MinMaxGrid& grid,
                      std::span<const std::uint8_t> candidate, const Code& code, int bz,
@@ -168,8 +166,8 @@ LargeArray<std::uint32_t> cell_codes(const Volume& volume, const MinMaxGrid& gri
         "the 64 codes of a brick fill 2 Bits words of 32 bits");
     LargeArray<std::uint32_t> words(2 * Bits * std::size_t(grid.brick_count()), 0);
     // The slabs dealt out in turn: the candidates cluster where the matter is, and
-    // halves of the volume left one thread with more of them (BM_Edit's 256^3
-    // compositing frames 1.06x as fast as in halves).
+    // halves of the volume would leave one thread with more of them (see BM_Edit in
+    // bench/kernels_benchmark.cpp).
     const int slabs = grid.bricks().z;
     const int threads = std::clamp(slabs, 1, default_thread_count());
     const CellRanges cell_ranges(volume, grid.taps(), grid.cubic_a());

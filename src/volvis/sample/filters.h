@@ -81,8 +81,9 @@ class NearestFilter {
     }
 
     // A packet's samples at once, each the value the scalar call gives: on the clamped
-    // position, rounding half up is what lround does for it. Out of line, as the
-    // integrators were measured with it.
+    // position, rounding half up is what lround does for it. Out of line: the
+    // integrators run faster calling it than inlining it (the nearest-filter cases of
+    // `volvis bench`).
     [[gnu::noinline]] simd::Float operator()(simd::Float x, simd::Float y,
                                              simd::Float z) const {
         auto voxel = [&](simd::Float p, int axis) {
@@ -126,7 +127,8 @@ class LinearFilter {
 
     // A packet's samples at once, lane i at (x[i], y[i], z[i]), each the value the scalar
     // call gives. Offsets are 32-bit: see packet_offsets_fit(). Out of line: inlined
-    // into the integrators' sample loops it made MIP frames 0.76-0.91x as fast.
+    // into the integrators' sample loops it makes their frames slower (the MIP cases of
+    // `volvis bench`).
     [[gnu::noinline]] simd::Float operator()(simd::Float x, simd::Float y,
                                              simd::Float z) const {
         simd::Int cx, cy, cz;
@@ -240,10 +242,8 @@ class CubicFilter {
     // Lanes at the border take the scalar path, but for those outside `wanted`, whose
     // value is then some finite number: a packet's lanes that take no sample (rays that
     // missed the volume, have ended or start later) mostly lie at its border, and their
-    // scalar samples cost about as much as the whole packet's: about one such lane per
-    // packet sample in the comparison views, whose tri-cubic MIP frames are 1.18x /
-    // 1.13x as fast without them (256^3 / CT head; compositing and isosurfaces
-    // 1.02-1.04x).
+    // scalar samples would cost about as much as the whole packet's (the tri-cubic MIP
+    // cases of `volvis bench` gain most from leaving them out).
     simd::Float operator()(simd::Float x, simd::Float y, simd::Float z,
                            simd::Mask wanted = simd::splat(-1)) const {
         using namespace simd;

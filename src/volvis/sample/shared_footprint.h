@@ -11,10 +11,9 @@
 // vector for all lanes (AVX-512 VBMI for 8-bit voxels, BW for 16-bit ones). The values are
 // those that the lane-by-lane loads give, so the filter's results are the same to the bit.
 //
-// On Zen 5 the packet tri-cubic filter, lanes on a plane across the rays, runs 1.31x
-// (uint8) and 1.27x (int16) as fast with it; the comparison views' tri-cubic MIP frames
-// 1.10x / 1.07x (256^3 uint8 / CT head int16), compositing 1.08x / 1.01x unshaded and
-// 0.97x / 1.02x with Phong, isosurfaces 1.05x / 1.04x.
+// It spares the lane-by-lane loads where the lanes lie on a plane across the rays: see
+// BM_SamplePacket<CubicFilter, ...> in bench/kernels_benchmark.cpp, whose packets it
+// takes, and the tri-cubic cases of `volvis bench` for whole frames.
 #pragma once
 
 #include <cstddef>

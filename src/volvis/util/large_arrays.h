@@ -1,16 +1,15 @@
 // Storage for the large arrays that come and go while a volume is rendered: voxels,
 // gradients, brick ranges and classifications, cell codes.
 //
-// Every fresh 4 KiB page faults when it is first written. On the 2-core virtual machines
-// VolVis is measured on a fault costs about 14 us, 3.6 ms per MB, and memory handed back
-// to the system faults anew when it is mapped again: the 32 MB of cell codes that an
-// isosurface of a 512^3 volume makes cost more than 100 ms before a value was computed,
-// with every new iso value. So arrays of kLargeArrayBytes and more are given back to a
-// cache that the next array of the same size takes them from (up to kCachedBytes in all,
-// oldest given back first), and arrays of 2 MiB and more lie on 2 MiB boundaries, advised
-// as transparent huge pages (Linux's MADV_HUGEPAGE), which fault once per 2 MiB: 16 MB
-// took 1.5 ms to write that way instead of 43-57 ms. Sanitizer builds cache nothing, so
-// that every use after a free is caught.
+// Every fresh 4 KiB page faults when it is first written, and memory handed back to the
+// system faults anew when it is mapped again, so every new iso value or transfer function
+// would pay for the faults of its arrays (the 32 MB of cell codes of an isosurface of a
+// 512^3 volume) before a value is computed: see BM_Edit in bench/kernels_benchmark.cpp.
+// So arrays of kLargeArrayBytes and more are given back to a cache that the next array of
+// the same size takes them from (up to kCachedBytes in all, oldest given back first), and
+// arrays of 2 MiB and more lie on 2 MiB boundaries, advised as transparent huge pages
+// (Linux's MADV_HUGEPAGE), which fault once per 2 MiB instead of once per 4 KiB.
+// Sanitizer builds cache nothing, so that every use after a free is caught.
 #pragma once
 
 #include <cstddef>

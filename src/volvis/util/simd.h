@@ -2,7 +2,7 @@
 // extensions (GCC and Clang), as wide as one of the CPU's registers: sixteen lanes with
 // AVX-512, eight with AVX, four otherwise. A vector wider than the registers would live
 // in memory (GCC has no register for it and keeps it on the stack between operations),
-// which made AVX2 frames five to ten times slower than one register's width of lanes.
+// so every operation on it would be a round trip through memory.
 //
 // Lanes are loaded one by one from scalar addresses (load_lanes) rather than with a
 // hardware gather: on the CPUs VolVis is tuned for a 16-lane gather retires about one
@@ -276,8 +276,8 @@ inline Float voxel_in_words(Int v, int index) {
 // 32 bits for 16-bit words; 64-bit words fill out[0] (the first half of the lanes) and
 // out[1] (the second), two 32-bit halves per lane. With AVX, 16- and 32-bit loads are
 // inserted into the vectors in registers: a vector read back from scalar stores waits for
-// them to retire (the stores cannot be forwarded to it), which cost the packet
-// tri-linear filter a third of its speed with AVX-512.
+// them to retire (the stores cannot be forwarded to it), which would slow the packet
+// filters down (BM_SamplePacket in bench/kernels_benchmark.cpp).
 template <typename Word, typename T>
 [[gnu::always_inline]] inline void load_lane_words(const T* base,
                                                    const std::int32_t at[kLanes],
@@ -333,8 +333,8 @@ template <typename Word, typename T>
         return;
     }
 #endif
-    // Through memory (without AVX, and for 64-bit words, where inserting them was
-    // slower: 8% in the 16-bit tri-cubic filter with AVX-512).
+    // Through memory: without AVX, and for 64-bit words, for which inserting them is the
+    // slower way (BM_SamplePacket<CubicFilter, std::uint16_t>).
     using Stored = std::conditional_t<sizeof(Word) == 2, std::int32_t, Word>;
     alignas(sizeof(Int)) Stored words[kLanes];
     for (int i = 0; i < kLanes; ++i) words[i] = Stored(word(i));

@@ -1,6 +1,6 @@
 // Threads that outlive a frame. A thread made for a job starts on its parent's core and
-// can wait a scheduler tick (4 ms here) to move to an idle one, which a 15 ms frame
-// notices; a parked worker woken on its own core started after about 0.1 ms.
+// can wait up to a scheduler tick to move to an idle one, a good part of a short frame;
+// a parked worker is woken on its own core and starts far sooner.
 #pragma once
 
 #include <atomic>
