@@ -23,8 +23,9 @@ done
 
 suite='(ct-like-256|cthead)/(composite|composite-phong|mip|iso)/(linear|cubic)/512'
 bench() { "$1" bench --frames 3 --datasets "$datasets" "${@:2}" | grep -v '^#'; }
-# One process per case, baseline and volvis in turns that swap every round (ABBA): two
-# whole-suite runs one after the other differed by up to 30% with the same executable.
+# One process per case, baseline and volvis in turns that swap every round (ABBA), so
+# that both share the machine's drift, which between two whole-suite runs one after the
+# other is larger than the differences being measured.
 for round in $(seq "$rounds"); do
   for case in $("$volvis" bench --list --filter "$suite"); do
     order="volvis"

@@ -3,8 +3,8 @@
 // then several timed frames while the camera turns about the volume. The first derives
 // the gradients, the min/max grid and the bricks' classification, which a viewer pays
 // once per volume or transfer function; the second makes the cell codes. Both images are
-// fresh memory, whose pages the tracing threads fault in (about 5 ms of a 20 ms 512^2
-// MIP frame on the VM the project measures on); from the third on glibc reuses it.
+// fresh memory, whose pages the tracing threads fault in, a noticeable part of a short
+// frame; from the third on glibc reuses it.
 //
 // With --volume and --scene it renders that one scene instead, with the scene's own view in
 // every frame: this is what bench/vtk_compare drives.
@@ -152,8 +152,8 @@ struct Timing {
 // Per set of options, two untimed frames (above), then `frames` timed ones; `turn` says
 // whether the camera orbits. With several sets each view is rendered with every set in
 // turn, the order reversed from one view to the next (A B B A ...), so that the sets
-// share the machine's changes of speed, which on a shared VM moved the time of a frame
-// by up to 1.5x within minutes.
+// share the machine's changes of speed, which on a shared machine are larger than the
+// differences being measured.
 std::vector<Timing> time_scene(const VolumeData& data, Scene scene, int frames, bool turn,
                                const std::vector<RenderOptions>& options, Image* last) {
     const int sets = int(options.size());
