@@ -26,6 +26,8 @@ struct GoldenCase {
     const char* volume;
     Scene scene;
 };
+// Test listings and failures show the case's name rather than its bytes.
+void PrintTo(const GoldenCase& c, std::ostream* out) { *out << c.name; }
 
 Scene base_scene(RenderMode mode) {
     Scene s;

@@ -456,7 +456,11 @@ INSTANTIATE_TEST_SUITE_P(
     Modes, SkippingEqualsMarching,
     ::testing::Combine(::testing::Values("mip", "composite", "phong", "iso", "tf2d"),
                        ::testing::Values(Interpolation::Nearest, Interpolation::Linear,
-                                         Interpolation::Cubic)));
+                                         Interpolation::Cubic)),
+    [](const auto& info) {
+        return std::string(std::get<0>(info.param)) + "_" +
+               std::string(to_string(std::get<1>(info.param)));
+    });
 
 // The rays of a packet that crosses an edge of the volume enter it at different depths,
 // the later ones further from the edge. Where only those meet matter at once (a layer

@@ -2,7 +2,9 @@
 // --dump-scene, and one-line errors with no output file on bad input.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
+#include <string_view>
 
 #include "test_support.h"
 #include "volvis/io/png.h"
@@ -50,6 +52,8 @@ struct BadRender {
     const char* arguments;
     const char* message;  // part of the one line printed
 };
+// Failures show the arguments rather than the pointers' bytes.
+void PrintTo(const BadRender& bad, std::ostream* out) { *out << bad.arguments; }
 
 class RenderCommandErrors : public ::testing::TestWithParam<BadRender> {};
 
@@ -89,7 +93,22 @@ INSTANTIATE_TEST_SUITE_P(
         BadRender{"render builtin:sphere --scene DIR/syntax.json", "syntax.json"},
         BadRender{"render builtin:sphere --scene DIR/unknown.json", "shading.phong.kx"},
         BadRender{"render builtin:teapot", "unknown built-in volume"},
-        BadRender{"render DIR/missing.nrrd", "missing.nrrd"}));
+        BadRender{"render DIR/missing.nrrd", "missing.nrrd"}),
+    // Named by the arguments after "render", each run of other characters than letters
+    // and digits one '_': builtin_sphere_step_0.
+    [](const auto& info) {
+        std::string_view arguments = info.param.arguments;
+        if (arguments.starts_with("render ")) arguments.remove_prefix(7);
+        std::string name;
+        for (char c : arguments) {
+            if (std::isalnum(static_cast<unsigned char>(c)))
+                name += c;
+            else if (!name.empty() && name.back() != '_')
+                name += '_';
+        }
+        if (name.ends_with('_')) name.pop_back();
+        return name;
+    });
 
 }  // namespace
 }  // namespace volvis
