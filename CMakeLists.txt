@@ -106,7 +106,9 @@ target_compile_definitions(volvis_tests PRIVATE
     VOLVIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(volvis_tests volvis)
 include(GoogleTest)
-gtest_discover_tests(volvis_tests DISCOVERY_TIMEOUT 60)
+# NO_PRETTY_VALUES: every parameterised test is named by its generator, so ctest names need
+# no " # GetParam() = ..." suffix (which would print a struct's bytes).
+gtest_discover_tests(volvis_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
 # The viewer's window tests open windows, so they run as one test under a virtual X server
 # (xvfb-run -a picks a free display number), needing no display of their own.
