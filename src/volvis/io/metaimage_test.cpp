@@ -20,18 +20,13 @@ using testing::gzip_option;
 using testing::pattern_volume;
 using testing::read_file;
 using testing::ScratchDir;
+using testing::tiny_header;
 using testing::with_max_memory;
 using testing::write_file;
 using testing::zlib_compress;
 
 constexpr VoxelType kTypes[] = {VoxelType::UInt8, VoxelType::UInt16, VoxelType::Int16,
                                 VoxelType::Float32};
-
-// A 2 x 2 x 1 MET_UCHAR header with `keys` before its ElementDataFile line.
-std::string tiny_header(const std::string& keys, const std::string& data_file = "LOCAL") {
-    return "ObjectType = Image\nNDims = 3\nDimSize = 2 2 1\nElementType = MET_UCHAR\n" +
-           keys + "ElementDataFile = " + data_file + "\n";
-}
 
 TEST(MetaImage, RoundTripsEveryTypeLocalAndDetachedRawAndCompressed) {
     ScratchDir dir;

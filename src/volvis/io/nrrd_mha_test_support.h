@@ -87,4 +87,17 @@ inline void expect_read_error(const std::string& path, const std::string& named,
     }
 }
 
+// A NRRD file of 2 x 2 x 1 uchar voxels 1, 2, 3, 4 behind an attached header with `fields`.
+inline std::string tiny_nrrd(const std::string& fields,
+                             const std::string& data = "\1\2\3\4") {
+    return "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 1\n" + fields + "\n" + data;
+}
+
+// A 2 x 2 x 1 MET_UCHAR MetaImage header with `keys` before its ElementDataFile line.
+inline std::string tiny_header(const std::string& keys,
+                               const std::string& data_file = "LOCAL") {
+    return "ObjectType = Image\nNDims = 3\nDimSize = 2 2 1\nElementType = MET_UCHAR\n" +
+           keys + "ElementDataFile = " + data_file + "\n";
+}
+
 }  // namespace volvis::testing

@@ -21,17 +21,13 @@ using testing::gzip_option;
 using testing::pattern_volume;
 using testing::read_file;
 using testing::ScratchDir;
+using testing::tiny_nrrd;
 using testing::with_max_memory;
 using testing::write_file;
 using testing::zlib_compress;
 
 constexpr VoxelType kTypes[] = {VoxelType::UInt8, VoxelType::UInt16, VoxelType::Int16,
                                 VoxelType::Float32};
-
-// 2 x 2 x 1 uchar voxels 1, 2, 3, 4 behind an attached header with `fields`.
-std::string tiny_nrrd(const std::string& fields, const std::string& data = "\1\2\3\4") {
-    return "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 1\n" + fields + "\n" + data;
-}
 
 TEST(Nrrd, RoundTripsEveryTypeAttachedAndDetachedRawAndGzip) {
     ScratchDir dir;
