@@ -97,7 +97,8 @@ target_link_libraries(volvis PRIVATE PkgConfig::IMGUI glfw OpenGL::GL ${CMAKE_DL
 enable_testing()
 set(VOLVIS_DATASETS "${CMAKE_SOURCE_DIR}/../shared/datasets" CACHE PATH
     "Folder of the shared test datasets")
-add_executable(volvis_tests ${VOLVIS_TEST_SOURCES} tests/test_support.cpp)
+add_executable(volvis_tests ${VOLVIS_TEST_SOURCES} tests/test_support.cpp
+                            tests/run_volvis.cpp)
 target_include_directories(volvis_tests PRIVATE tests)
 target_link_libraries(volvis_tests PRIVATE volvis_lib GTest::gtest GTest::gtest_main)
 target_compile_definitions(volvis_tests PRIVATE
@@ -112,7 +113,8 @@ gtest_discover_tests(volvis_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
 # The viewer's window tests open windows, so they run as one test under a virtual X server
 # (xvfb-run -a picks a free display number), needing no display of their own.
-add_executable(volvis_viewer_tests ${VOLVIS_VIEWER_TEST_SOURCES} tests/test_support.cpp)
+add_executable(volvis_viewer_tests ${VOLVIS_VIEWER_TEST_SOURCES} tests/test_support.cpp
+                                   tests/run_volvis.cpp)
 target_include_directories(volvis_viewer_tests PRIVATE tests)
 target_link_libraries(volvis_viewer_tests PRIVATE volvis_lib GTest::gtest GTest::gtest_main)
 target_compile_definitions(volvis_viewer_tests PRIVATE

@@ -1,6 +1,5 @@
 #include "test_support.h"
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <array>
@@ -29,19 +28,6 @@ ScratchDir::ScratchDir() {
 ScratchDir::~ScratchDir() {
     std::error_code ec;
     std::filesystem::remove_all(path_, ec);
-}
-
-CommandResult run_volvis(const std::string& arguments) {
-    ScratchDir scratch;
-    std::string out_path = scratch.file("stdout"), err_path = scratch.file("stderr");
-    std::string command = std::string("'") + VOLVIS_BINARY + "' " + arguments + " >'" +
-                          out_path + "' 2>'" + err_path + "' </dev/null";
-    int status = std::system(command.c_str());
-    CommandResult result;
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    result.out = read_file(out_path);
-    result.err = read_file(err_path);
-    return result;
 }
 
 void write_file(const std::string& path, const std::string& bytes) {

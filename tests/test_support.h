@@ -31,6 +31,8 @@ struct CommandResult {
     std::string err;  // stderr
 };
 // Runs the volvis binary with the given argument string (passed through the shell).
+// Defined in run_volvis.cpp, which only the tests of the command link: a library test
+// that calls it fails to link.
 CommandResult run_volvis(const std::string& arguments);
 
 // Writes bytes to a file, for hand-made test inputs.
