@@ -93,23 +93,34 @@ list(REMOVE_ITEM VOLVIS_VIEWER_SOURCES ${VOLVIS_VIEWER_TEST_SOURCES})
 target_sources(volvis PRIVATE ${VOLVIS_VIEWER_SOURCES})
 target_link_libraries(volvis PRIVATE PkgConfig::IMGUI glfw OpenGL::GL ${CMAKE_DL_LIBS})
 
-# Tests: one GoogleTest binary from every *_test.cpp, run under ctest.
+# Tests, run under ctest: the library's (volvis_tests, from every *_test.cpp under
+# src/volvis), which neither run nor wait for the volvis binary, and the command's
+# (volvis_cli_tests, from apps/volvis/tests), which run it as the user runs it. Only the
+# executables that run the binary link tests/run_volvis.cpp.
 enable_testing()
 set(VOLVIS_DATASETS "${CMAKE_SOURCE_DIR}/../shared/datasets" CACHE PATH
     "Folder of the shared test datasets")
-add_executable(volvis_tests ${VOLVIS_TEST_SOURCES} tests/test_support.cpp
-                            tests/run_volvis.cpp)
+include(GoogleTest)
+add_executable(volvis_tests ${VOLVIS_TEST_SOURCES} tests/test_support.cpp)
 target_include_directories(volvis_tests PRIVATE tests)
 target_link_libraries(volvis_tests PRIVATE volvis_lib GTest::gtest GTest::gtest_main)
 target_compile_definitions(volvis_tests PRIVATE
     VOLVIS_DATASETS="${VOLVIS_DATASETS}"
-    VOLVIS_BINARY="$<TARGET_FILE:volvis>"
     VOLVIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(volvis_tests volvis)
-include(GoogleTest)
 # NO_PRETTY_VALUES: every parameterised test is named by its generator, so ctest names need
 # no " # GetParam() = ..." suffix (which would print a struct's bytes).
 gtest_discover_tests(volvis_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+
+file(GLOB VOLVIS_CLI_TEST_SOURCES CONFIGURE_DEPENDS apps/volvis/tests/*_test.cpp)
+add_executable(volvis_cli_tests ${VOLVIS_CLI_TEST_SOURCES} tests/test_support.cpp
+                                tests/run_volvis.cpp)
+target_include_directories(volvis_cli_tests PRIVATE tests)
+target_link_libraries(volvis_cli_tests PRIVATE volvis_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(volvis_cli_tests PRIVATE
+    VOLVIS_DATASETS="${VOLVIS_DATASETS}"
+    VOLVIS_BINARY="$<TARGET_FILE:volvis>")
+add_dependencies(volvis_cli_tests volvis)
+gtest_discover_tests(volvis_cli_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
 # The viewer's window tests open windows, so they run as one test under a virtual X server
 # (xvfb-run -a picks a free display number), needing no display of their own.

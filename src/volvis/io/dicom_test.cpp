@@ -169,23 +169,6 @@ TEST(Dicom, MixedSeriesNeedAChoice) {
     expect_error(dir.path().string(), options, "no DICOM series 1.2.3 here; found: ");
 }
 
-TEST(Dicom, CommandLineChoosesASeries) {
-    ScratchDir dir;
-    write_series(dir, SliceSpec{}, 3);
-    SliceSpec scout;
-    scout.series = "1.2.826.0.1.3680043.9.7777.2";
-    write_slice(dir.file("scout.dcm"), scout, slice_pixels(0));
-    std::string folder = "'" + dir.path().string() + "'";
-    testing::CommandResult result = testing::run_volvis("info " + folder);
-    EXPECT_EQ(result.exit_code, 1);
-    EXPECT_NE(result.err.find("choose one with --series"), std::string::npos)
-        << result.err;
-    result =
-        testing::run_volvis("info " + folder + " --series 1.2.826.0.1.3680043.9.7777.1");
-    EXPECT_EQ(result.exit_code, 0) << result.err;
-    EXPECT_NE(result.out.find("dims:    3 x 2 x 3"), std::string::npos) << result.out;
-}
-
 TEST(Dicom, RefusesBadInput) {
     {
         ScratchDir dir;

@@ -338,17 +338,5 @@ TEST(NrrdBadInput, HeaderLongerThanTheLimit) {
     expect_read_error(path, path, "no blank line ends the header within its first 1 MiB");
 }
 
-TEST(NrrdBadInput, CommandLineReportsOneLine) {
-    ScratchDir dir;
-    std::string path = dir.file("bad.nrrd");
-    write_file(path, tiny_nrrd("encoding: raw\n", "\1"));
-    testing::CommandResult result = testing::run_volvis("info '" + path + "'");
-    EXPECT_NE(result.exit_code, 0);
-    EXPECT_NE(result.err.find(path), std::string::npos) << result.err;
-    EXPECT_NE(result.err.find("truncated"), std::string::npos) << result.err;
-    ASSERT_FALSE(result.err.empty());
-    EXPECT_EQ(result.err.find('\n'), result.err.size() - 1) << result.err;
-}
-
 }  // namespace
 }  // namespace volvis::io
