@@ -20,18 +20,13 @@ using testing::gzip_option;
 using testing::pattern_volume;
 using testing::read_file;
 using testing::ScratchDir;
+using testing::tiny_header;
 using testing::with_max_memory;
 using testing::write_file;
 using testing::zlib_compress;
 
 constexpr VoxelType kTypes[] = {VoxelType::UInt8, VoxelType::UInt16, VoxelType::Int16,
                                 VoxelType::Float32};
-
-// A 2 x 2 x 1 MET_UCHAR header with `keys` before its ElementDataFile line.
-std::string tiny_header(const std::string& keys, const std::string& data_file = "LOCAL") {
-    return "ObjectType = Image\nNDims = 3\nDimSize = 2 2 1\nElementType = MET_UCHAR\n" +
-           keys + "ElementDataFile = " + data_file + "\n";
-}
 
 TEST(MetaImage, RoundTripsEveryTypeLocalAndDetachedRawAndCompressed) {
     ScratchDir dir;
@@ -217,18 +212,6 @@ TEST(MetaImageBadInput, HeaderWithoutDataOrWithGarbage) {
     expect_read_error(path, path, "DimSize: 'two' is not an integer");
     write_file(path, tiny_header(""));
     expect_read_error(path, path, "truncated");
-}
-
-TEST(MetaImageBadInput, CommandLineReportsOneLine) {
-    ScratchDir dir;
-    std::string path = dir.file("bad.mha");
-    write_file(path, tiny_header("ElementType = MET_LONG\n") + "12345678");
-    testing::CommandResult result = testing::run_volvis("info '" + path + "'");
-    EXPECT_NE(result.exit_code, 0);
-    EXPECT_NE(result.err.find(path), std::string::npos) << result.err;
-    EXPECT_NE(result.err.find("MET_LONG"), std::string::npos) << result.err;
-    ASSERT_FALSE(result.err.empty());
-    EXPECT_EQ(result.err.find('\n'), result.err.size() - 1) << result.err;
 }
 
 }  // namespace

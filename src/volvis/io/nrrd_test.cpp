@@ -21,17 +21,13 @@ using testing::gzip_option;
 using testing::pattern_volume;
 using testing::read_file;
 using testing::ScratchDir;
+using testing::tiny_nrrd;
 using testing::with_max_memory;
 using testing::write_file;
 using testing::zlib_compress;
 
 constexpr VoxelType kTypes[] = {VoxelType::UInt8, VoxelType::UInt16, VoxelType::Int16,
                                 VoxelType::Float32};
-
-// 2 x 2 x 1 uchar voxels 1, 2, 3, 4 behind an attached header with `fields`.
-std::string tiny_nrrd(const std::string& fields, const std::string& data = "\1\2\3\4") {
-    return "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 1\n" + fields + "\n" + data;
-}
 
 TEST(Nrrd, RoundTripsEveryTypeAttachedAndDetachedRawAndGzip) {
     ScratchDir dir;
@@ -340,18 +336,6 @@ TEST(NrrdBadInput, HeaderLongerThanTheLimit) {
     while (comments.size() < (2 << 20)) comments += "# padding padding padding\n";
     write_file(path, "NRRD0004\n" + comments);
     expect_read_error(path, path, "no blank line ends the header within its first 1 MiB");
-}
-
-TEST(NrrdBadInput, CommandLineReportsOneLine) {
-    ScratchDir dir;
-    std::string path = dir.file("bad.nrrd");
-    write_file(path, tiny_nrrd("encoding: raw\n", "\1"));
-    testing::CommandResult result = testing::run_volvis("info '" + path + "'");
-    EXPECT_NE(result.exit_code, 0);
-    EXPECT_NE(result.err.find(path), std::string::npos) << result.err;
-    EXPECT_NE(result.err.find("truncated"), std::string::npos) << result.err;
-    ASSERT_FALSE(result.err.empty());
-    EXPECT_EQ(result.err.find('\n'), result.err.size() - 1) << result.err;
 }
 
 }  // namespace
