@@ -65,8 +65,11 @@ struct Frame {
     // Empty-space skipping: the volume's bricks and what the mode knows of each.
     std::shared_ptr<const MinMaxGrid> grid{};
     const BrickClassification* bricks = nullptr;
-    bool packet_offsets_fit = false;  // whether packets may trace this volume
-    Grid voxels{Vec3i(1, 1, 1)};      // the volume's cells, as the filters find them
+    bool packets = true;  // whether the modes that have packets trace them
+    // Whether the voxel offsets fit 32-bit lanes (packet_offsets_fit()): the filters then
+    // take simd::Int offsets, else simd::Long ones.
+    bool packet_offsets_fit = true;
+    Grid voxels{Vec3i(1, 1, 1)};  // the volume's cells, as the filters find them
 };
 
 }  // namespace volvis

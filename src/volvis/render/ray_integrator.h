@@ -92,14 +92,12 @@ class RayIntegrator {
         return p;
     }
 
-    // Packets of rays exist for a filter that samples kLanes positions at once, and a
-    // volume whose offsets fit their lanes.
-    static constexpr bool kPacketFilter = requires(const Filter& filter, simd::Float v) {
-        filter(v, v, v);
-    };
-    bool packets_fit() const { return kPacketFilter && f_.packet_offsets_fit; }
+    // Whether the frame traces packets, where the mode has them.
+    bool packets() const { return f_.packets; }
 
   protected:
+    using Offsets = typename Filter::LaneOffsets;
+
     // The filter's packet sample at (x, y, z), needed in the lanes `lanes` only: a filter
     // that can tell (CubicFilter) spares the others its slow path.
     [[gnu::always_inline]] simd::Float sample(simd::Float x, simd::Float y, simd::Float z,
@@ -184,10 +182,9 @@ class RayIntegrator {
         using namespace simd;
         const PacketSample s = sample_at(p, k);
         const Grid& g = f_.voxels;
-        const Int offset =
-            g.linear_cell(g.clamped(s.x, 0), 0) +
-            g.linear_cell(g.clamped(s.y, 1), 1) * std::int32_t(g.stride_y) +
-            g.linear_cell(g.clamped(s.z, 2), 2) * std::int32_t(g.stride_z);
+        const Offsets offset = g.offsets<Offsets>(g.linear_cell(g.clamped(s.x, 0), 0),
+                                                  g.linear_cell(g.clamped(s.y, 1), 1),
+                                                  g.linear_cell(g.clamped(s.z, 2), 2));
         const std::ptrdiff_t dy = g.upper_corner(1), dz = g.upper_corner(2);
         // The outer rows of a cell at the border of the volume lie outside it: the
         // addresses are hints, never read, so they are formed as integers.
@@ -231,6 +228,7 @@ class RayIntegrator {
         const Int brick = (cx >> 2) + bricks.x * ((cy >> 2) + bricks.y * (cz >> 2));
         const Int bit = Bits * ((cx & 3) + ((cy & 3) << 2) + ((cz & 3) << 4));
         alignas(sizeof(Int)) std::int32_t at[kLanes];
+        // 32 bits hold it: a word holds the codes of 16 or 32 cells.
         const Int word_index = (2 * Bits) * brick + (bit >> 5);
         std::memcpy(at, &word_index, sizeof at);
         Int word;

@@ -27,6 +27,12 @@ struct RenderOptions {
     // Step over bricks that cannot contribute (see MinMaxGrid). The image is the same
     // either way; off is for tests and benchmarks that show that and what it gains.
     bool empty_space_skipping = true;
+    // Trace every ray alone: the modes' scalar integrators, the reference the tests
+    // compare the packets with. The images agree to the filters' rounding.
+    bool packets = true;
+    // 64-bit voxel offsets also where 32 bits hold, for the tests of the path that larger
+    // volumes take. The images are the same either way.
+    bool wide_offsets = false;
 };
 
 struct RenderStats {

@@ -45,7 +45,8 @@ Frame make_frame(const Accelerator& accelerator, const Scene& scene,
     frame.grid = options.empty_space_skipping
                      ? accelerator.min_max_grid(scene)
                      : std::make_shared<const MinMaxGrid>(MinMaxGrid::unbounded());
-    frame.packet_offsets_fit = packet_offsets_fit(volume.dims());
+    frame.packets = options.packets;
+    frame.packet_offsets_fit = packet_offsets_fit(volume.dims()) && !options.wide_offsets;
     frame.voxels = Grid(volume.dims());
     return frame;
 }

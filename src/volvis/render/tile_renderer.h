@@ -163,29 +163,39 @@ void render_tiles(const Integrator& integrator, Image& image,
 }
 
 // Renders the frame with Integrator<Filter>, Filter the frame's reconstruction filter for
-// the volume's voxel type.
+// the volume's voxel type, with 32- or 64-bit lane offsets as the volume needs.
+template <template <typename> class Integrator, simd::LaneOffsets Offsets, typename T>
+void render_with_filter(const Frame& frame, const T* voxels, Vec3i dims, Image& image,
+                        const RenderOptions& options, RenderStats& stats) {
+    switch (frame.scene.sampling.interpolation) {
+        case Interpolation::Nearest:
+            return render_tiles(Integrator<NearestFilter<T, Offsets>>(
+                                    frame, NearestFilter<T, Offsets>(voxels, dims)),
+                                image, options, stats);
+        case Interpolation::Linear:
+            return render_tiles(Integrator<LinearFilter<T, Offsets>>(
+                                    frame, LinearFilter<T, Offsets>(voxels, dims)),
+                                image, options, stats);
+        case Interpolation::Cubic:
+            return render_tiles(
+                Integrator<CubicFilter<T, Offsets>>(
+                    frame,
+                    CubicFilter<T, Offsets>(voxels, dims, frame.scene.sampling.cubic_a)),
+                image, options, stats);
+    }
+}
+
 template <template <typename> class Integrator>
 void render_with_filter(const Frame& frame, const Volume& volume, Image& image,
                         const RenderOptions& options, RenderStats& stats) {
     visit_voxel_type(volume.type(), [&](auto tag) {
         using T = decltype(tag);
-        const T* voxels = volume.data<T>();
-        switch (frame.scene.sampling.interpolation) {
-            case Interpolation::Nearest:
-                return render_tiles(Integrator<NearestFilter<T>>(
-                                        frame, NearestFilter<T>(voxels, volume.dims())),
-                                    image, options, stats);
-            case Interpolation::Linear:
-                return render_tiles(Integrator<LinearFilter<T>>(
-                                        frame, LinearFilter<T>(voxels, volume.dims())),
-                                    image, options, stats);
-            case Interpolation::Cubic:
-                return render_tiles(
-                    Integrator<CubicFilter<T>>(
-                        frame, CubicFilter<T>(voxels, volume.dims(),
-                                              frame.scene.sampling.cubic_a)),
-                    image, options, stats);
-        }
+        if (frame.packet_offsets_fit)
+            render_with_filter<Integrator, simd::Int>(
+                frame, volume.data<T>(), volume.dims(), image, options, stats);
+        else
+            render_with_filter<Integrator, simd::Long>(
+                frame, volume.data<T>(), volume.dims(), image, options, stats);
     });
 }
 

@@ -60,17 +60,30 @@ struct Grid {
         return simd::min(simd::to_int(clamped),
                          simd::splat(std::int32_t(last_cell[axis])));
     }
+    // The lanes' offsets of the voxels (x, y, z), in 32 or 64 bits (simd::Int or Long).
+    template <simd::LaneOffsets Offsets>
+    Offsets offsets(simd::Int x, simd::Int y, simd::Int z) const {
+        if constexpr (std::is_same_v<Offsets, simd::Int>)
+            return x + y * std::int32_t(stride_y) + z * std::int32_t(stride_z);
+        else
+            return simd::widen(x) + simd::widen(y) * stride_y + simd::widen(z) * stride_z;
+    }
 };
 
-// Whether every offset into a volume of `dims`, or into its gradient field of three
-// floats per voxel, fits the 32-bit lanes of the packet filters.
+// Whether every voxel offset of a volume of `dims`, with a margin of a slice for the
+// rows that prefetching forms beyond the last one, fits 32-bit lanes: the packet filters
+// then take simd::Int offsets, else simd::Long ones.
 inline bool packet_offsets_fit(Vec3i dims) {
-    return 3 * std::int64_t(dims.x) * dims.y * dims.z <= std::int64_t(INT32_MAX);
+    return std::int64_t(dims.x) * dims.y * (std::int64_t(dims.z) + 3) <=
+           std::int64_t(INT32_MAX);
 }
 
-template <typename T>
+// Offsets: the lanes' voxel offsets, simd::Int or, for volumes past packet_offsets_fit(),
+// simd::Long (the same for every filter).
+template <typename T, simd::LaneOffsets Offsets = simd::Int>
 class NearestFilter {
   public:
+    using LaneOffsets = Offsets;
     NearestFilter(const T* data, Vec3i dims) : data_(data), grid_(dims) {}
 
     float operator()(Vec3f p) const {
@@ -89,8 +102,8 @@ class NearestFilter {
         auto voxel = [&](simd::Float p, int axis) {
             return simd::to_int(grid_.clamped(p, axis) + 0.5f);
         };
-        simd::Int offset = voxel(x, 0) + voxel(y, 1) * std::int32_t(grid_.stride_y) +
-                           voxel(z, 2) * std::int32_t(grid_.stride_z);
+        const Offsets offset =
+            grid_.offsets<Offsets>(voxel(x, 0), voxel(y, 1), voxel(z, 2));
         return simd::load_lanes(data_, offset);
     }
 
@@ -102,9 +115,10 @@ class NearestFilter {
     Grid grid_;
 };
 
-template <typename T>
+template <typename T, simd::LaneOffsets Offsets = simd::Int>
 class LinearFilter {
   public:
+    using LaneOffsets = Offsets;
     LinearFilter(const T* data, Vec3i dims) : data_(data), grid_(dims) {
         // The lower corner is clamped to dims - 2 (Grid::linear_cell), so the upper corner
         // always exists and its offsets are constants (0 along an axis with a single
@@ -126,15 +140,14 @@ class LinearFilter {
     }
 
     // A packet's samples at once, lane i at (x[i], y[i], z[i]), each the value the scalar
-    // call gives. Offsets are 32-bit: see packet_offsets_fit(). Out of line: inlined
+    // call gives. Out of line: inlined
     // into the integrators' sample loops it makes their frames slower (the MIP cases of
     // `volvis bench`).
     [[gnu::noinline]] simd::Float operator()(simd::Float x, simd::Float y,
                                              simd::Float z) const {
         simd::Int cx, cy, cz;
         simd::Float fx = split(x, 0, cx), fy = split(y, 1, cy), fz = split(z, 2, cz);
-        simd::Int c =
-            cx + cy * std::int32_t(grid_.stride_y) + cz * std::int32_t(grid_.stride_z);
+        const Offsets c = grid_.offsets<Offsets>(cx, cy, cz);
         // Each edge along x: its two voxels are neighbours in memory unless the volume is
         // one voxel wide.
         auto edge = [&](std::ptrdiff_t d) {
@@ -216,9 +229,10 @@ struct KeysKernel {
     }
 };
 
-template <typename T>
+template <typename T, simd::LaneOffsets Offsets = simd::Int>
 class CubicFilter {
   public:
+    using LaneOffsets = Offsets;
     CubicFilter(const T* data, Vec3i dims, float a = -0.75f)
         : data_(data), grid_(dims), kernel_{a} {}
 
@@ -285,8 +299,8 @@ class CubicFilter {
             // is interior only if the volume is at least 4 voxels wide along each axis.
             const std::int32_t sy = std::int32_t(grid_.stride_y),
                                sz = std::int32_t(grid_.stride_z);
-            Int corner =
-                select(interior, (cx - 1) + (cy - 1) * sy + (cz - 1) * sz, splat(0));
+            const Offsets corner = select(
+                interior, grid_.offsets<Offsets>(cx - 1, cy - 1, cz - 1), Offsets{});
             // A row's offset moves the base, not the lanes' offsets, which are then the
             // same for all sixteen rows and taken out of the vector once.
             v = convolve_rows([&](int j, int k,

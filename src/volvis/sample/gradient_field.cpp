@@ -91,7 +91,7 @@ Vec3f GradientField::interpolate(Vec3f p) const {
     return {g[0], g[1], g[2]};
 }
 
-template <typename T>
+template <simd::LaneOffsets Offsets, typename T>
 simd::Vec3 GradientField::interpolate(const T* voxels, simd::Float x, simd::Float y,
                                       simd::Float z, simd::Mask active) const {
     using namespace simd;
@@ -107,8 +107,14 @@ simd::Vec3 GradientField::interpolate(const T* voxels, simd::Float x, simd::Floa
         // The 4^3 voxels from one before the cell, read as rows along x; other lanes
         // read the rows at the origin, which exist (the volume is 4 voxels wide at
         // least where any lane is central).
-        const Int corner =
-            select(central, (cx - 1) + (cy - 1) * sy + (cz - 1) * sz, splat(0));
+        Offsets corner;
+        if constexpr (std::is_same_v<Offsets, Int>)
+            corner = select(central, (cx - 1) + (cy - 1) * sy + (cz - 1) * sz, splat(0));
+        else
+            corner = select(
+                central,
+                widen(cx - 1) + widen(cy - 1) * step_[1] + widen(cz - 1) * step_[2],
+                Long{});
         // Per tap 0..3 along an axis: the tri-linear weight, and the weight of the
         // interpolated central difference (v[i + 1] - v[i - 1]) / 2.
         auto weights = [](Float f, Float lerp[4], Float difference[4]) {
@@ -159,17 +165,30 @@ simd::Vec3 GradientField::interpolate(const T* voxels, simd::Float x, simd::Floa
     return g;
 }
 
-template simd::Vec3 GradientField::interpolate(const std::uint8_t*, simd::Float,
-                                               simd::Float, simd::Float,
-                                               simd::Mask) const;
-template simd::Vec3 GradientField::interpolate(const std::uint16_t*, simd::Float,
-                                               simd::Float, simd::Float,
-                                               simd::Mask) const;
-template simd::Vec3 GradientField::interpolate(const std::int16_t*, simd::Float,
-                                               simd::Float, simd::Float,
-                                               simd::Mask) const;
-template simd::Vec3 GradientField::interpolate(const float*, simd::Float, simd::Float,
-                                               simd::Float, simd::Mask) const;
+template simd::Vec3 GradientField::interpolate<simd::Int>(const std::uint8_t*,
+                                                          simd::Float, simd::Float,
+                                                          simd::Float, simd::Mask) const;
+template simd::Vec3 GradientField::interpolate<simd::Int>(const std::uint16_t*,
+                                                          simd::Float, simd::Float,
+                                                          simd::Float, simd::Mask) const;
+template simd::Vec3 GradientField::interpolate<simd::Int>(const std::int16_t*,
+                                                          simd::Float, simd::Float,
+                                                          simd::Float, simd::Mask) const;
+template simd::Vec3 GradientField::interpolate<simd::Int>(const float*, simd::Float,
+                                                          simd::Float, simd::Float,
+                                                          simd::Mask) const;
+template simd::Vec3 GradientField::interpolate<simd::Long>(const std::uint8_t*,
+                                                           simd::Float, simd::Float,
+                                                           simd::Float, simd::Mask) const;
+template simd::Vec3 GradientField::interpolate<simd::Long>(const std::uint16_t*,
+                                                           simd::Float, simd::Float,
+                                                           simd::Float, simd::Mask) const;
+template simd::Vec3 GradientField::interpolate<simd::Long>(const std::int16_t*,
+                                                           simd::Float, simd::Float,
+                                                           simd::Float, simd::Mask) const;
+template simd::Vec3 GradientField::interpolate<simd::Long>(const float*, simd::Float,
+                                                           simd::Float, simd::Float,
+                                                           simd::Mask) const;
 
 static_assert(sizeof(Vec3f) == 3 * sizeof(float), "gradients are read as float triples");
 

@@ -35,8 +35,8 @@ class GradientField {
     // made from) where the cell's differences are all central, read from the field
     // elsewhere. The field is 12 bytes per voxel and no cache holds it; the 4^3 voxels
     // around a sample are mostly in the lines its own reconstruction has just read. T is
-    // the voxel type.
-    template <typename T>
+    // the voxel type, Offsets the lanes' voxel offsets (see filters.h).
+    template <simd::LaneOffsets Offsets = simd::Int, typename T>
     simd::Vec3 interpolate(const T* voxels, simd::Float x, simd::Float y, simd::Float z,
                            simd::Mask active) const;
 

@@ -51,6 +51,18 @@ inline Int max(Int a, Int b) { return a > b ? a : b; }
 inline Float select(Mask m, Float a, Float b) { return m ? a : b; }
 inline Int select(Mask m, Int a, Int b) { return m ? a : b; }
 
+// 64-bit voxel offsets, for volumes whose last voxels lie 2^31 or more beyond the first;
+// the loads below take either kind (Offsets), as the filters' Offsets parameter says.
+typedef std::int64_t Long __attribute__((vector_size(kLanes * sizeof(std::int64_t))));
+inline Long widen(Int v) { return __builtin_convertvector(v, Long); }
+inline Long select(Mask m, Long a, Long b) { return widen(m) ? a : b; }
+template <typename Offsets>
+concept LaneOffsets = std::is_same_v<Offsets, Int> || std::is_same_v<Offsets, Long>;
+// The scalar type of one lane's offset.
+template <LaneOffsets Offsets>
+using LaneOffset =
+    std::conditional_t<std::is_same_v<Offsets, Long>, std::int64_t, std::int32_t>;
+
 // Scalar twins of the lane-wise functions, for code written once for float and Float.
 inline float min(float a, float b) { return a < b ? a : b; }
 inline float max(float a, float b) { return a > b ? a : b; }
@@ -241,9 +253,9 @@ inline Int compress(Mask m, Int v) {
 // The lanes go through memory: the offsets are stored once and the values gathered
 // into an array read back as one vector, which compiles to plain scalar loads where
 // inserting lane by lane would not.
-template <typename T>
-inline Float load_lanes(const T* base, Int offset) {
-    alignas(sizeof(Int)) std::int32_t at[kLanes];
+template <typename T, LaneOffsets Offsets>
+inline Float load_lanes(const T* base, Offsets offset) {
+    alignas(sizeof(Offsets)) LaneOffset<Offsets> at[kLanes];
     std::memcpy(at, &offset, sizeof at);
     if constexpr (std::is_integral_v<T> && sizeof(T) < sizeof(std::int32_t)) {
         alignas(sizeof(Int)) std::int32_t values[kLanes];
@@ -278,9 +290,8 @@ inline Float voxel_in_words(Int v, int index) {
 // inserted into the vectors in registers: a vector read back from scalar stores waits for
 // them to retire (the stores cannot be forwarded to it), which would slow the packet
 // filters down (BM_SamplePacket in bench/kernels_benchmark.cpp).
-template <typename Word, typename T>
-[[gnu::always_inline]] inline void load_lane_words(const T* base,
-                                                   const std::int32_t at[kLanes],
+template <typename Word, typename T, typename Index>
+[[gnu::always_inline]] inline void load_lane_words(const T* base, const Index at[kLanes],
                                                    Int out[]) {
     static_assert(sizeof(Word) == 2 || sizeof(Word) == 4 || sizeof(Word) == 8);
     auto word = [&](int i) {
@@ -343,11 +354,11 @@ template <typename Word, typename T>
 
 // Lane i of `first` and `second` holds float(base[offset[i]]) and float(base[offset[i] +
 // 1]): for 8- and 16-bit voxels both come from one load per lane, split in the vector.
-template <typename T>
-inline void load_lane_pairs(const T* base, Int offset, Float& first, Float& second) {
+template <typename T, LaneOffsets Offsets>
+inline void load_lane_pairs(const T* base, Offsets offset, Float& first, Float& second) {
     if constexpr (std::is_integral_v<T> && sizeof(T) <= 2) {
         using Pair = std::conditional_t<sizeof(T) == 1, std::uint16_t, std::uint32_t>;
-        alignas(sizeof(Int)) std::int32_t at[kLanes];
+        alignas(sizeof(Offsets)) LaneOffset<Offsets> at[kLanes];
         std::memcpy(at, &offset, sizeof at);
         Int pairs;
         load_lane_words<Pair>(base, at, &pairs);
@@ -390,8 +401,9 @@ inline void transpose_rows(const Float quads[4], Float column[4]) {
 
 // Lane i of column[c] holds base[offset[i] + c]: four neighbouring floats (a table
 // entry's four channels) per lane with one load each.
-inline void load_lane_quads(const float* base, Int offset, Float column[4]) {
-    alignas(sizeof(Int)) std::int32_t at[kLanes];
+template <LaneOffsets Offsets>
+inline void load_lane_quads(const float* base, Offsets offset, Float column[4]) {
+    alignas(sizeof(Offsets)) LaneOffset<Offsets> at[kLanes];
     std::memcpy(at, &offset, sizeof at);
     Float quads[4];
 #if defined(__AVX512F__)
@@ -422,13 +434,13 @@ constexpr int odd_lane(int i) { return 2 * i + 1; }
 
 // Lane i of column[c] holds float(base[offset[i] + c]) for c < 4: four neighbouring
 // voxels per lane, with one load per lane where they fit 8 bytes (8- and 16-bit voxels).
-template <typename T>
-inline void load_lane_quads(const T* base, Int offset, Float column[4]) {
+template <typename T, LaneOffsets Offsets>
+inline void load_lane_quads(const T* base, Offsets offset, Float column[4]) {
     if constexpr (std::is_same_v<T, float>) {
         load_lane_quads(static_cast<const float*>(base), offset, column);
     } else {
         static_assert(sizeof(T) <= 2);
-        alignas(sizeof(Int)) std::int32_t at[kLanes];
+        alignas(sizeof(Offsets)) LaneOffset<Offsets> at[kLanes];
         std::memcpy(at, &offset, sizeof at);
         // Four voxels per lane: one 32-bit word of 8-bit voxels, two of 16-bit ones.
         constexpr int kWords = sizeof(T);

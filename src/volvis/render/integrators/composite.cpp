@@ -27,12 +27,13 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
     using Base::sample_at;
     using Base::sample_count;
     using Base::shades_packets;
+    using typename Base::Offsets;
 
   public:
     using RowState = NoRowState;
     using Base::Base;
 
-    bool uses_packets() const { return this->packets_fit(); }
+    bool uses_packets() const { return this->packets(); }
 
     Pixel trace(const Segment& s, int px, int py, RenderStats& stats) const {
         const float t0 = first_sample(s, px, py);
@@ -215,8 +216,8 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
         const Int lane = select(entries, queue.first_lanes(), splat(0));
         simd::Vec3 color{first(Q::kRed), first(Q::kGreen), first(Q::kBlue)};
         shade(f_.scene.shading, color,
-              f_.gradients->interpolate(filter_.data(), first(Q::kX), first(Q::kY),
-                                        first(Q::kZ), entries),
+              f_.gradients->template interpolate<Offsets>(
+                  filter_.data(), first(Q::kX), first(Q::kY), first(Q::kZ), entries),
               {permute(p.to_eye.x, lane), permute(p.to_eye.y, lane),
                permute(p.to_eye.z, lane)});
         const Float w = first(Q::kWeight);
@@ -251,7 +252,8 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
         if (shades_packets()) {
             simd::Vec3 color{cr, cg, cb};
             shade(f_.scene.shading, color,
-                  f_.gradients->interpolate(filter_.data(), s.x, s.y, s.z, take),
+                  f_.gradients->template interpolate<Offsets>(filter_.data(), s.x, s.y,
+                                                              s.z, take),
                   p.to_eye);
             cr = color.x, cg = color.y, cb = color.z;
             return;

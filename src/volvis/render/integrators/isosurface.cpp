@@ -26,12 +26,13 @@ class IsosurfaceIntegrator : public RayIntegrator<Filter> {
     using Base::sample_at;
     using Base::sample_count;
     using Base::shades_packets;
+    using typename Base::Offsets;
 
   public:
     using RowState = NoRowState;
     using Base::Base;
 
-    bool uses_packets() const { return this->packets_fit(); }
+    bool uses_packets() const { return this->packets(); }
 
     Pixel trace(const Segment& s, int px, int py, RenderStats& stats) const {
         const float t0 = first_sample(s, px, py);
@@ -208,7 +209,8 @@ class IsosurfaceIntegrator : public RayIntegrator<Filter> {
         p.position(t, x, y, z);
         const Rgb base = f_.scene.iso.color;
         simd::Vec3 color{splat(base.r), splat(base.g), splat(base.b)};
-        shade(shading, color, f_.gradients->interpolate(filter_.data(), x, y, z, found),
+        shade(shading, color,
+              f_.gradients->template interpolate<Offsets>(filter_.data(), x, y, z, found),
               p.to_eye);
         for (int lane = 0; lane < kLanes; ++lane)
             if (found[lane])

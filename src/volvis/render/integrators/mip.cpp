@@ -1,7 +1,5 @@
 // Maximum intensity projection: per ray the brightest value, at the first sample that
 // reaches it, in grey over the volume's range or through the transfer function.
-#include <vector>
-
 #include "volvis/render/integrators/integrators.h"
 #include "volvis/render/ray_integrator.h"
 #include "volvis/render/tile_renderer.h"
@@ -38,65 +36,28 @@ class MipIntegrator : public RayIntegrator<Filter> {
     using RowState = MipRowState;
     using Base::Base;
 
-    bool uses_packets() const { return this->packets_fit(); }
+    bool uses_packets() const { return this->packets(); }
 
-    // MIP visits the bricks a ray crosses brightest first: front to back, a ray samples
-    // every brick in front of its brightest one, while brightest first, one sample as
-    // bright as the next brick's bound settles the pixel. A few rounds of selection find
-    // the bright bricks; the rest are swept in order against the running maximum, which
-    // keeps the cost linear where many bricks are alike. The result is that of a front
-    // to back sweep: the maximum, at the first sample that reaches it.
+    // The reference for the packets: front to back, the brightest sample, the first
+    // that reaches it, stepping over the bricks that cannot hold a brighter one and
+    // stopping at the volume's maximum.
     Pixel trace(const Segment& s, int px, int py, RenderStats& stats) const {
         const float t0 = first_sample(s, px, py);
         int n = sample_count(s, t0);
         if (n == 0) return {};
-        struct Span {
-            float max;
-            int k0, k1;
-        };
-        thread_local std::vector<Span> spans;
-        spans.clear();
-        BrickIntervals bricks = intervals(s, t0, n);
-        for (BrickInterval b; bricks.next(b);)
-            spans.push_back(
-                {f_.bricks->brick_max[std::size_t(b.brick)], b.k_begin, b.k_end});
         float best = -kInfinity;
         int k_best = 0;
-        std::uint64_t taken = 0;
-        // Whether the samples of `span` can raise the maximum or reach it earlier;
-        // nothing exceeds the volume's maximum.
-        auto can_change = [&](const Span& span) {
-            if (span.max > best) return best < f_.range.max || span.k0 < k_best;
-            return span.max == best && span.k0 < k_best;
-        };
-        auto take = [&](const Span& span) {
-            for (int k = span.k0; k < span.k1; ++k) {
+        BrickIntervals bricks = intervals(s, t0, n);
+        for (BrickInterval b; best < f_.range.max && bricks.next(b);) {
+            if (!(f_.bricks->brick_max[std::size_t(b.brick)] > best)) continue;
+            for (int k = b.k_begin; k < b.k_end; ++k) {
                 float v = filter_(s.at(t0 + float(k) * f_.step));
-                if (v > best || (v == best && k < k_best)) best = v, k_best = k;
+                if (v > best) best = v, k_best = k;
             }
-            taken += std::uint64_t(span.k1 - span.k0);
-        };
-        auto finish = [&]() -> Pixel {
-            stats.samples += taken;
-            return {map_value(best, f_.scene.mip.use_transfer_function),
-                    t0 + float(k_best) * f_.step};
-        };
-        constexpr int kSelections = 4;
-        std::size_t remaining = spans.size();
-        for (int round = 0; round < kSelections && remaining > 0; ++round) {
-            std::size_t brightest = 0;
-            for (std::size_t i = 1; i < remaining; ++i)
-                if (spans[i].max > spans[brightest].max) brightest = i;
-            Span span = spans[brightest];
-            // Keep the unvisited spans in front, in their order along the ray.
-            spans.erase(spans.begin() + std::ptrdiff_t(brightest));
-            --remaining;
-            if (span.max < best) return finish();  // and so is every other span
-            if (can_change(span)) take(span);
+            stats.samples += std::uint64_t(b.k_end - b.k_begin);
         }
-        for (std::size_t i = 0; i < remaining; ++i)
-            if (can_change(spans[i])) take(spans[i]);
-        return finish();
+        return {map_value(best, f_.scene.mip.use_transfer_function),
+                t0 + float(k_best) * f_.step};
     }
 
     // MIP of Count packets at once, front to back, until each lane reaches the volume's
