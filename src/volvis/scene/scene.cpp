@@ -48,7 +48,31 @@ Enum parse_name(const NameTable<Enum, N>& table, std::string_view what,
     throw Error(str_cat("unknown ", what, " '", name, "' (known: ", known, ")"));
 }
 
+template <typename Enum, std::size_t N>
+std::vector<std::string_view> names_of(const NameTable<Enum, N>& table) {
+    std::vector<std::string_view> names;
+    for (const auto& [value, name] : table) names.push_back(name);
+    return names;
+}
+
 }  // namespace
+
+template <>
+std::vector<std::string_view> known_names<RenderMode>() {
+    return names_of(kRenderModes);
+}
+template <>
+std::vector<std::string_view> known_names<Interpolation>() {
+    return names_of(kInterpolations);
+}
+template <>
+std::vector<std::string_view> known_names<Projection>() {
+    return names_of(kProjections);
+}
+template <>
+std::vector<std::string_view> known_names<ShadingModel>() {
+    return names_of(kShadingModels);
+}
 
 std::string_view to_string(RenderMode mode) { return name_of(kRenderModes, mode); }
 std::string_view to_string(Interpolation interpolation) {

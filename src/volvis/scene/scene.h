@@ -1,10 +1,14 @@
 // Scene: everything that decides the image besides the volume itself. The command line, the
 // viewer and JSON files all build one of these; the renderer only reads it.
+//
+// The member initialisers below are the defaults. Each field's JSON key, command-line flag,
+// valid range and help are in the table of scene_parameters.cpp, not here.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "volvis/transfer/transfer_function_1d.h"
 #include "volvis/transfer/transfer_function_2d.h"
@@ -30,6 +34,18 @@ RenderMode parse_render_mode(std::string_view name);
 Interpolation parse_interpolation(std::string_view name);
 Projection parse_projection(std::string_view name);
 ShadingModel parse_shading_model(std::string_view name);
+// Every name, in the order of the enum's values: known_names<Projection>() is
+// {"orthographic", "perspective"}.
+template <typename Enum>
+std::vector<std::string_view> known_names();
+template <>
+std::vector<std::string_view> known_names<RenderMode>();
+template <>
+std::vector<std::string_view> known_names<Interpolation>();
+template <>
+std::vector<std::string_view> known_names<Projection>();
+template <>
+std::vector<std::string_view> known_names<ShadingModel>();
 
 // An explicit camera in world coordinates (millimetres or whatever the spacing is in, with
 // the voxel centres spanning [0, (dims - 1) * spacing]).
@@ -44,7 +60,7 @@ struct ViewSettings {
     // the eye towards +z, roll turns the image about the view direction. All zero looks along
     // +y with z up.
     float azimuth = 0.f, elevation = 0.f, roll = 0.f;  // degrees
-    float zoom = 1.f;                                  // > 0; 2 shows the volume twice as big
+    float zoom = 1.f;                                  // 2 shows the volume twice as big
     float field_of_view = 30.f;                        // vertical, degrees, perspective only
     std::optional<LookAt> look_at;                     // replaces the orbit when set
     bool operator==(const ViewSettings&) const = default;

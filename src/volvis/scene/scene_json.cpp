@@ -13,6 +13,7 @@
 #include <optional>
 #include <vector>
 
+#include "volvis/scene/scene_parameters.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
 
@@ -37,44 +38,17 @@ std::string element_path(std::string_view path, std::size_t index) {
     throw Error(path, problem);
 }
 
-// ---- Value ranges ---------------------------------------------------------------------
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-struct Bounds {
-    double lo = -kInf, hi = kInf;
-    bool lo_open = false, hi_open = false;
-
-    bool contains(double v) const {
-        return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-    }
-
-    std::string problem(double v) const {
-        if (lo == 0 && lo_open && v <= 0) return "must be positive";
-        if (hi == kInf) {
-            if (lo == 0 && !lo_open) return "must not be negative";
-            return str_cat("must be ", lo_open ? "greater than " : "at least ", lo);
-        }
-        return str_cat("must be within ", lo_open ? "(" : "[", lo, ", ", hi,
-                       hi_open ? ")" : "]");
-    }
-};
-
+// ---- Value ranges and declarations ----------------------------------------------------
+// The scene's own ranges are in the table of scene_parameters.cpp; these are for the parts
+// of colours, points and cameras.
 constexpr Bounds kFinite{};
 constexpr Bounds kUnit{0, 1};
-constexpr Bounds kPositive{0, kInf, true};
-constexpr Bounds kNonNegative{0, kInf};
-constexpr Bounds kElevation{-90, 90};
-constexpr Bounds kZoom{0, 1000, true};
-constexpr Bounds kFieldOfView{0, 180, true, true};
-constexpr Bounds kCubicA{-1, 0};
-constexpr Bounds kStep{0, 100, true};
-constexpr Bounds kEarlyTermination{0, 1, true};
-constexpr Bounds kIsoTolerance{0, 1, true};
-constexpr Bounds kShininess{0, 10000};
-constexpr Bounds kEnhancementFactor{0, 10};
-constexpr Bounds kEnhancementExponent{0, 100};
-constexpr int kMaxImageSize = 16384;
+
+// The readers and writers of composite values, declared here for the templates below that
+// call them (which find functions of this unnamed namespace only if declared before).
+void read_value(const json& j, const std::string& path, std::optional<LookAt>& look_at);
+void read_value(const json& j, const std::string& path, TriangleWidget& widget);
+json to_json_value(const TriangleWidget& widget);
 
 // ---- Reading leaf values --------------------------------------------------------------
 
@@ -181,6 +155,16 @@ class ObjectReader {
     template <typename T, typename... Extra>
     void operator()(std::string_view key, T& field, const Extra&... extra);
 
+    // Marks `key` as known; its value, or null if the object lacks it.
+    const json* take(std::string_view key) {
+        known_.push_back(key);
+        auto it = json_.find(std::string(key));
+        return it == json_.end() ? nullptr : &*it;
+    }
+    bool knows(std::string_view key) const {
+        return std::find(known_.begin(), known_.end(), key) != known_.end();
+    }
+
     bool has(std::string_view key) const { return json_.contains(std::string(key)); }
     const std::string& path() const { return path_; }
 
@@ -190,7 +174,7 @@ class ObjectReader {
 
     void finish() const {
         for (const auto& [key, value] : json_.items()) {
-            if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
+            if (knows(key)) continue;
             std::string known;
             for (std::string_view k : known_)
                 known += str_cat(known.empty() ? "" : ", ", k);
@@ -233,7 +217,7 @@ std::string to_json_value(Projection v) { return std::string(to_string(v)); }
 std::string to_json_value(ShadingModel v) { return std::string(to_string(v)); }
 
 // Collects fields into a JSON object; the counterpart of ObjectReader for the same
-// visit_fields description.
+// visit_fields description (of the structs that are not in the table of parameters).
 class ObjectWriter {
   public:
     // Defined at the end of this file, where every to_json_value overload is declared.
@@ -246,7 +230,9 @@ class ObjectWriter {
 };
 
 // ---- Field lists ----------------------------------------------------------------------
-// One list per struct serves both reading and writing, so the two cannot drift apart.
+// The scene and its triangle widgets are read and written through the table of parameters
+// (scene_parameters.h); the camera and the 1D transfer function's points, which are not
+// parameters, through one list per struct that serves both reading and writing.
 
 template <typename V>
 void visit_fields(LookAt& s, V& v) {
@@ -256,119 +242,9 @@ void visit_fields(LookAt& s, V& v) {
 }
 
 template <typename V>
-void visit_fields(ViewSettings& s, V& v) {
-    v("projection", s.projection);
-    v("azimuth", s.azimuth, kFinite);
-    v("elevation", s.elevation, kElevation);
-    v("roll", s.roll, kFinite);
-    v("zoom", s.zoom, kZoom);
-    v("field_of_view", s.field_of_view, kFieldOfView);
-    v("look_at", s.look_at);
-}
-
-template <typename V>
-void visit_fields(SamplingSettings& s, V& v) {
-    v("interpolation", s.interpolation);
-    v("cubic_a", s.cubic_a, kCubicA);
-    v("cubic_gradient", s.cubic_gradient);
-    v("step", s.step, kStep);
-    v("jitter", s.jitter);
-    v("early_termination", s.early_termination, kEarlyTermination);
-}
-
-template <typename V>
-void visit_fields(SlicerSettings& s, V& v) {
-    v("use_transfer_function", s.use_transfer_function);
-}
-
-template <typename V>
-void visit_fields(MipSettings& s, V& v) {
-    v("use_transfer_function", s.use_transfer_function);
-}
-
-template <typename V>
 void visit_fields(ControlPoint& s, V& v) {
     v("value", s.value, kFinite);
     v("color", s.color);
-}
-
-template <typename V>
-void visit_fields(TriangleWidget& s, V& v) {
-    v("base", s.base, kFinite);
-    v("radius", s.radius, kPositive);
-    v("gradient_min", s.gradient_min, kNonNegative);
-    v("gradient_max", s.gradient_max, kNonNegative);
-    v("color", s.color);
-    v("opacity", s.opacity, kUnit);
-}
-
-template <typename V>
-void visit_fields(IsoSettings& s, V& v) {
-    v("value", s.value, kFinite);
-    v("color", s.color);
-    v("tolerance", s.tolerance, kIsoTolerance);
-}
-
-template <typename V>
-void visit_fields(PhongParameters& s, V& v) {
-    v("ka", s.ka, kUnit);
-    v("kd", s.kd, kUnit);
-    v("ks", s.ks, kUnit);
-    v("shininess", s.shininess, kShininess);
-}
-
-template <typename V>
-void visit_fields(GoochParameters& s, V& v) {
-    v("b", s.b, kUnit);
-    v("y", s.y, kUnit);
-    v("alpha", s.alpha, kUnit);
-    v("beta", s.beta, kUnit);
-}
-
-template <typename V>
-void visit_fields(BoundaryEnhancement& s, V& v) {
-    v("enabled", s.enabled);
-    v("k_gc", s.k_gc, kEnhancementFactor);
-    v("k_gs", s.k_gs, kEnhancementFactor);
-    v("k_ge", s.k_ge, kEnhancementExponent);
-}
-
-template <typename V>
-void visit_fields(SilhouetteEnhancement& s, V& v) {
-    v("enabled", s.enabled);
-    v("k_sc", s.k_sc, kEnhancementFactor);
-    v("k_ss", s.k_ss, kEnhancementFactor);
-    v("k_se", s.k_se, kEnhancementExponent);
-}
-
-template <typename V>
-void visit_fields(ShadingSettings& s, V& v) {
-    v("model", s.model);
-    v("phong", s.phong);
-    v("gooch", s.gooch);
-    v("boundary", s.boundary);
-    v("silhouette", s.silhouette);
-}
-
-template <typename V>
-void visit_fields(ImageSettings& s, V& v) {
-    v("width", s.width);
-    v("height", s.height);
-    v("background", s.background);
-}
-
-template <typename V>
-void visit_fields(Scene& s, V& v) {
-    v("mode", s.mode);
-    v("view", s.view);
-    v("sampling", s.sampling);
-    v("slicer", s.slicer);
-    v("mip", s.mip);
-    v("transfer_function", s.transfer_function);
-    v("transfer_function_2d", s.transfer_function_2d);
-    v("iso", s.iso);
-    v("shading", s.shading);
-    v("image", s.image);
 }
 
 template <typename S>
@@ -377,28 +253,29 @@ concept HasFields = requires(S& s, ObjectReader& r) {
 };
 
 // ---- Rules across fields --------------------------------------------------------------
-// Most structs have none.
-template <typename S>
-void check_fields(const S&, const ObjectReader&) {}
 
 void check_fields(const ControlPoint&, const ObjectReader& r) {
     r.require("value");
     r.require("color");
 }
 
-void check_fields(const TriangleWidget& w, const ObjectReader& r) {
+// The rules of one object read through a table; `prefix` names the object ("image.").
+void check_fields(const TriangleWidget& w, std::string_view, const ObjectReader& r) {
     r.require("base");
     if (w.gradient_max < w.gradient_min)
         fail(member_path(r.path(), "gradient_max"), "must not be below gradient_min");
 }
 
-void check_fields(const ImageSettings& image, const ObjectReader& r) {
+void check_fields(const Scene& scene, std::string_view prefix, const ObjectReader& r) {
+    if (prefix != "image.") return;
+    const ImageSettings& image = scene.image;
     if (image.width == 0 && image.height == 0) return;  // automatic size
     auto check = [&](std::string_view key, int size, std::string_view other) {
-        std::string problem = str_cat("must be from 1 to ", kMaxImageSize);
+        const Bounds& bounds = scene_parameter(str_cat(prefix, key)).bounds;
+        std::string problem = str_cat("must be from ", bounds.lo, " to ", bounds.hi);
         if (size == 0)
             problem += str_cat(" since ", other, " is set (0 x 0 is automatic)");
-        if (size < 1 || size > kMaxImageSize) fail(member_path(r.path(), key), problem);
+        if (!bounds.contains(size)) fail(member_path(r.path(), key), problem);
     };
     check("width", image.width, "height");
     check("height", image.height, "width");
@@ -415,6 +292,45 @@ void check_look_at(const LookAt& look_at, const std::string& path) {
              "must be non-zero and not parallel to target - eye");
 }
 
+// ---- Reading through a table of parameters --------------------------------------------
+
+template <typename Root>
+void read_parameter(const json& j, const std::string& path, const Parameter<Root>& p,
+                    Root& root) {
+    p.visit(root, [&]<typename T>(T& field) {
+        if constexpr (std::is_same_v<T, float> || std::is_same_v<T, std::optional<float>>)
+            read_value(j, path, field, p.bounds);
+        else
+            read_value(j, path, field);
+    });
+}
+
+// Reads the object `j` found at `path` into the entries of `table` whose paths continue
+// `prefix` ("" for the root, "view." for its member "view"): an entry one key further is a
+// field of this object, an entry more keys further is in a member object, read the same
+// way when that key is first met. Keys are read, and listed as known, in table order.
+template <typename Root>
+void read_parameters(const json& j, const std::string& path, std::string_view prefix,
+                     Root& root, std::span<const Parameter<Root>> table) {
+    ObjectReader reader(j, path);
+    for (const Parameter<Root>& p : table) {
+        if (!p.path.starts_with(prefix)) continue;
+        std::string_view rest = p.path.substr(prefix.size());
+        std::size_t dot = rest.find('.');
+        std::string_view key = rest.substr(0, dot);
+        if (dot == std::string_view::npos) {
+            if (const json* value = reader.take(key))
+                read_parameter(*value, member_path(path, key), p, root);
+        } else if (!reader.knows(key)) {
+            if (const json* value = reader.take(key))
+                read_parameters(*value, member_path(path, key),
+                                p.path.substr(0, prefix.size() + dot + 1), root, table);
+        }
+    }
+    reader.finish();
+    check_fields(root, prefix, reader);
+}
+
 // ---- Reading composite values ---------------------------------------------------------
 
 template <HasFields S>
@@ -423,6 +339,10 @@ void read_value(const json& j, const std::string& path, S& s) {
     visit_fields(s, reader);
     reader.finish();
     check_fields(s, reader);
+}
+
+void read_value(const json& j, const std::string& path, TriangleWidget& widget) {
+    read_parameters(j, path, "", widget, widget_parameters());
 }
 
 void read_value(const json& j, const std::string& path, std::optional<LookAt>& look_at) {
@@ -506,6 +426,25 @@ json to_json_value(const std::vector<T>& elements) {
 json to_json_value(const TransferFunction1D& tf) { return to_json_value(tf.points()); }
 json to_json_value(const TransferFunction2D& tf) { return to_json_value(tf.widgets()); }
 
+// ---- Writing through a table of parameters --------------------------------------------
+
+template <typename Root>
+json parameters_to_json(const Root& root, std::span<const Parameter<Root>> table) {
+    json object = json::object();
+    for (const Parameter<Root>& p : table) {
+        std::string pointer = str_cat("/", p.path);
+        std::replace(pointer.begin(), pointer.end(), '.', '/');
+        p.visit(root, [&](const auto& field) {
+            object[json::json_pointer(pointer)] = to_json_value(field);
+        });
+    }
+    return object;
+}
+
+json to_json_value(const TriangleWidget& widget) {
+    return parameters_to_json(widget, widget_parameters());
+}
+
 // ---- Field access, once every overload is declared ------------------------------------
 
 template <typename T, typename... Extra>
@@ -569,11 +508,13 @@ void write_json_file(const json& j, const std::string& path) {
 
 // ---- Public API -----------------------------------------------------------------------
 
-nlohmann::json scene_to_json(const Scene& scene) { return to_json_value(scene); }
+nlohmann::json scene_to_json(const Scene& scene) {
+    return parameters_to_json(scene, scene_parameters());
+}
 
 Scene scene_from_json(const nlohmann::json& json, const Scene& defaults) {
     Scene scene = defaults;
-    read_value(json, "", scene);
+    read_parameters(json, "", "", scene, scene_parameters());
     return scene;
 }
 
