@@ -8,8 +8,8 @@
 //    "shading": {"model": "gooch", "boundary": {"enabled": true}}}
 //
 // The keys, what each accepts and its default are in the table of scene_parameters.cpp
-// (the key "sampling.step" is "step" in the object "sampling"); scene_parameter_listing()
-// lists them all. --dump-scene writes every key.
+// (the key "sampling.step" is "step" in the object "sampling"); `volvis render --help`
+// lists them all, as scene_parameter_listing() writes them. --dump-scene writes every key.
 //
 // Colours are arrays of numbers in [0, 1]; every number must be finite. A transfer
 // function is an array of points (at least 2, distinct values; [] is the unset function

@@ -2,7 +2,9 @@
 // function's TriangleWidget) it holds the key path that JSON files use, the `volvis render`
 // flag if there is one, the values it accepts, a line of help, how the viewer's slider shows
 // it, and where the field lives. The rest takes these from here:
-//   - scene_json.cpp reads, checks and writes scene files by walking the table.
+//   - scene_json.cpp reads, checks and writes scene files by walking the table;
+//   - `volvis render` makes its scene flags and their --help from it, and lists the whole
+//     table at the end of its --help (scene_parameter_listing()).
 //
 // Defaults are not in the table: a parameter's default is what a default-constructed Scene
 // (or TriangleWidget) holds, from the member initialisers in scene.h. The structs are
@@ -131,7 +133,7 @@ std::string accepted_values(const WidgetParameter& parameter);
 std::string default_text(const SceneParameter& parameter);
 std::string default_text(const WidgetParameter& parameter);
 // Every key of a scene file with what it accepts, its default and its help, one line each
-// (widget keys as "transfer_function_2d[].radius").
+// (widget keys as "transfer_function_2d[].radius"); the end of `volvis render --help`.
 std::string scene_parameter_listing();
 
 }  // namespace volvis
