@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "parameter_controls.h"
 #include "viewer_app.h"
 
 namespace volvis::viewer {
@@ -209,13 +210,14 @@ void ViewerApp::draw_transfer_function_2d_panel() {
     changed |=
         ImGui::SliderFloat("radius", &w.radius, plot.dx(1.f), range.max - range.min);
     float gmax = std::min(w.gradient_max, max_gradient);
+    float gradient_floor = float(widget_parameter("gradient_min").bounds.lo);
     if (ImGui::DragFloatRange2("gradient range", &w.gradient_min, &gmax,
-                               max_gradient / 200.f, 0.f, max_gradient)) {
+                               max_gradient / 200.f, gradient_floor, max_gradient)) {
         w.gradient_max = gmax >= max_gradient ? widgets[*selected].gradient_max : gmax;
         changed = true;
     }
     changed |= ImGui::ColorEdit3("widget colour", &w.color.r);
-    changed |= ImGui::SliderFloat("opacity", &w.opacity, 0.f, 1.f);
+    changed |= parameter_slider("opacity", widget_parameter("opacity"), w.opacity);
     if (changed && w.radius > 0.f && w.gradient_min <= w.gradient_max) {
         std::vector<TriangleWidget> updated = widgets;
         updated[*selected] = w;

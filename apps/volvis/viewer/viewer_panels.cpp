@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "parameter_controls.h"
 #include "viewer_app.h"
 #include "volvis/util/error.h"
 #include "volvis/viewer/directory_listing.h"
@@ -26,6 +27,16 @@ void section(const char* title) {
     ImGui::Spacing();
     ImGui::Separator();
     ImGui::TextDisabled("%s", title);
+}
+
+// A combo box for an enum parameter of the scene, with the tooltip of parameter_controls.h.
+template <typename Enum, std::size_t N>
+bool parameter_combo(const char* label, Scene& scene, std::string_view path,
+                     const char* const (&names)[N]) {
+    const SceneParameter& p = scene_parameter(path);
+    Enum& value = p.get<Enum>(scene);
+    bool changed = enum_combo(label, value, names);
+    return explain_and_reset(p, value) || changed;
 }
 
 const char* const kModeNames[] = {"Slicer", "MIP", "Compositing", "Isosurface", "2D TF"};
@@ -133,61 +144,63 @@ void ViewerApp::draw_raycaster_panel() {
     if (!loader_.open()) return;
     Scene& s = scene_;
     ValueRange range = value_range();
-    enum_combo("mode", s.mode, kModeNames);
+    parameter_combo<RenderMode>("mode", s, "mode", kModeNames);
 
     section("Sampling");
-    enum_combo("interpolation", s.sampling.interpolation, kInterpolationNames);
+    parameter_combo<Interpolation>("interpolation", s, "sampling.interpolation",
+                                   kInterpolationNames);
     if (s.sampling.interpolation == Interpolation::Cubic) {
-        ImGui::SliderFloat("cubic a", &s.sampling.cubic_a, -1.f, 0.f);
-        ImGui::Checkbox("tri-cubic gradients", &s.sampling.cubic_gradient);
+        parameter_slider("cubic a", s, "sampling.cubic_a");
+        parameter_checkbox("tri-cubic gradients", s, "sampling.cubic_gradient");
     } else {
         s.sampling.cubic_gradient = false;
     }
-    ImGui::SliderFloat("step (voxels)", &s.sampling.step, 0.1f, 8.f, "%.2f",
-                       ImGuiSliderFlags_Logarithmic);
-    ImGui::SliderFloat("early termination", &s.sampling.early_termination, 0.05f, 1.f);
-    ImGui::Checkbox("jitter", &s.sampling.jitter);
+    parameter_slider("step (voxels)", s, "sampling.step");
+    parameter_slider("early termination", s, "sampling.early_termination");
+    parameter_checkbox("jitter", s, "sampling.jitter");
     if (s.mode == RenderMode::Slicer)
-        ImGui::Checkbox("slicer uses the transfer function",
-                        &s.slicer.use_transfer_function);
+        parameter_checkbox("slicer uses the transfer function", s,
+                           "slicer.use_transfer_function");
     if (s.mode == RenderMode::Mip)
-        ImGui::Checkbox("MIP uses the transfer function", &s.mip.use_transfer_function);
+        parameter_checkbox("MIP uses the transfer function", s,
+                           "mip.use_transfer_function");
 
     section("Isosurface");
+    // Unset is the middle of the range; the slider's range is the volume's.
+    const SceneParameter& iso_value = scene_parameter("iso.value");
     float iso = s.iso.value.value_or(0.5f * (range.min + range.max));
-    if (ImGui::SliderFloat("iso value", &iso, range.min, range.max)) s.iso.value = iso;
+    if (ImGui::SliderFloat("iso value", &iso, range.min, range.max,
+                           iso_value.slider.format, ImGuiSliderFlags_AlwaysClamp))
+        s.iso.value = iso;
+    explain_and_reset(iso_value, s.iso.value);
     ImGui::ColorEdit3("iso colour", &s.iso.color.r);
-    ImGui::SliderFloat("iso tolerance", &s.iso.tolerance, 0.001f, 1.f, "%.3f",
-                       ImGuiSliderFlags_Logarithmic);
+    parameter_slider("iso tolerance", s, "iso.tolerance");
 
     section("Shading");
     ShadingSettings& sh = s.shading;
-    enum_combo("shading", sh.model, kShadingNames);
+    parameter_combo<ShadingModel>("shading", s, "shading.model", kShadingNames);
     if (sh.model == ShadingModel::Phong) {
-        ImGui::SliderFloat("ka", &sh.phong.ka, 0.f, 1.f);
-        ImGui::SliderFloat("kd", &sh.phong.kd, 0.f, 1.f);
-        ImGui::SliderFloat("ks", &sh.phong.ks, 0.f, 1.f);
-        ImGui::SliderFloat("shininess", &sh.phong.shininess, 1.f, 1000.f, "%.0f",
-                           ImGuiSliderFlags_Logarithmic);
+        parameter_slider("ka", s, "shading.phong.ka");
+        parameter_slider("kd", s, "shading.phong.kd");
+        parameter_slider("ks", s, "shading.phong.ks");
+        parameter_slider("shininess", s, "shading.phong.shininess");
     } else if (sh.model == ShadingModel::Gooch) {
-        ImGui::SliderFloat("b (blue)", &sh.gooch.b, 0.f, 1.f);
-        ImGui::SliderFloat("y (yellow)", &sh.gooch.y, 0.f, 1.f);
-        ImGui::SliderFloat("alpha", &sh.gooch.alpha, 0.f, 1.f);
-        ImGui::SliderFloat("beta", &sh.gooch.beta, 0.f, 1.f);
+        parameter_slider("b (blue)", s, "shading.gooch.b");
+        parameter_slider("y (yellow)", s, "shading.gooch.y");
+        parameter_slider("alpha", s, "shading.gooch.alpha");
+        parameter_slider("beta", s, "shading.gooch.beta");
     }
-    ImGui::Checkbox("boundary enhancement", &sh.boundary.enabled);
+    parameter_checkbox("boundary enhancement", s, "shading.boundary.enabled");
     if (sh.boundary.enabled) {
-        ImGui::SliderFloat("k_gc", &sh.boundary.k_gc, 0.f, 10.f);
-        ImGui::SliderFloat("k_gs", &sh.boundary.k_gs, 0.f, 10.f);
-        ImGui::SliderFloat("k_ge", &sh.boundary.k_ge, 0.f, 100.f, "%.2f",
-                           ImGuiSliderFlags_Logarithmic);
+        parameter_slider("k_gc", s, "shading.boundary.k_gc");
+        parameter_slider("k_gs", s, "shading.boundary.k_gs");
+        parameter_slider("k_ge", s, "shading.boundary.k_ge");
     }
-    ImGui::Checkbox("silhouette enhancement", &sh.silhouette.enabled);
+    parameter_checkbox("silhouette enhancement", s, "shading.silhouette.enabled");
     if (sh.silhouette.enabled) {
-        ImGui::SliderFloat("k_sc", &sh.silhouette.k_sc, 0.f, 10.f);
-        ImGui::SliderFloat("k_ss", &sh.silhouette.k_ss, 0.f, 10.f);
-        ImGui::SliderFloat("k_se", &sh.silhouette.k_se, 0.f, 100.f, "%.2f",
-                           ImGuiSliderFlags_Logarithmic);
+        parameter_slider("k_sc", s, "shading.silhouette.k_sc");
+        parameter_slider("k_ss", s, "shading.silhouette.k_ss");
+        parameter_slider("k_se", s, "shading.silhouette.k_se");
     }
 
     section("View");
@@ -200,7 +213,8 @@ void ViewerApp::draw_raycaster_panel() {
                                                : Projection::Orthographic);
     if (s.view.projection == Projection::Perspective) {
         float fov = s.view.field_of_view;
-        if (ImGui::SliderFloat("field of view", &fov, 5.f, 120.f)) {
+        if (parameter_slider("field of view", scene_parameter("view.field_of_view"),
+                             fov)) {
             ViewSettings view = trackball_->view();
             view.field_of_view = fov;
             trackball_.emplace(view, trackball_extent());
@@ -214,8 +228,10 @@ void ViewerApp::draw_raycaster_panel() {
     section("Image");
     int size[2] = {s.image.width, s.image.height};
     if (ImGui::InputInt2("resolution", size, ImGuiInputTextFlags_EnterReturnsTrue)) {
-        s.image.width = std::clamp(size[0], 16, 4096);
-        s.image.height = std::clamp(size[1], 16, 4096);
+        const Slider& width = scene_parameter("image.width").slider;
+        const Slider& height = scene_parameter("image.height").slider;
+        s.image.width = std::clamp(size[0], int(width.min), int(width.max));
+        s.image.height = std::clamp(size[1], int(height.min), int(height.max));
     }
     ImGui::ColorEdit4("background", &s.image.background.r);
 }

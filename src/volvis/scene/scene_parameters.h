@@ -4,7 +4,8 @@
 // it, and where the field lives. The rest takes these from here:
 //   - scene_json.cpp reads, checks and writes scene files by walking the table;
 //   - `volvis render` makes its scene flags and their --help from it, and lists the whole
-//     table at the end of its --help (scene_parameter_listing()).
+//     table at the end of its --help (scene_parameter_listing());
+//   - the viewer's sliders take their ranges, formats and defaults from it.
 //
 // Defaults are not in the table: a parameter's default is what a default-constructed Scene
 // (or TriangleWidget) holds, from the member initialisers in scene.h. The structs are

@@ -5,12 +5,11 @@
 #include <numbers>
 
 #include "volvis/render/camera.h"
+#include "volvis/scene/scene_parameters.h"
 
 namespace volvis::viewer {
 
 namespace {
-
-constexpr float kMinZoom = 0.01f, kMaxZoom = 1000.f;  // the scene file's bounds
 
 // Shoemake's sphere, continued outside radius 1/sqrt(2) by Bell's hyperbola so that drags
 // far from the centre still turn smoothly (about the view axis).
@@ -59,8 +58,10 @@ void Trackball::pan(ViewPoint from, ViewPoint to) {
 }
 
 void Trackball::zoom(float clicks) {
+    // Within the range the viewer shows zoom in, which lies within the scene file's.
+    static const Slider& range = scene_parameter("view.zoom").slider;
     settings_.zoom =
-        std::clamp(settings_.zoom * std::pow(1.1f, clicks), kMinZoom, kMaxZoom);
+        std::clamp(settings_.zoom * std::pow(1.1f, clicks), range.min, range.max);
 }
 
 void Trackball::reset() {
