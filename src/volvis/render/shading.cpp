@@ -79,17 +79,17 @@ float enhancement_factor(const ShadingSettings& shading, Vec3f gradient,
     float factor = 1.f;
     float magnitude = length(gradient);
     if (shading.boundary.enabled) {
-        const BoundaryEnhancement& b = shading.boundary;
+        const OpacityEnhancement& b = shading.boundary;
         float normalised =
             max_gradient > 0.f ? std::min(magnitude / max_gradient, 1.f) : 0.f;
-        factor *= b.k_gc + b.k_gs * std::pow(normalised, b.k_ge);
+        factor *= b.k_c + b.k_s * std::pow(normalised, b.k_e);
     }
     if (shading.silhouette.enabled) {
-        const SilhouetteEnhancement& s = shading.silhouette;
+        const OpacityEnhancement& s = shading.silhouette;
         // No gradient, no surface to see edge-on: treat it as facing the viewer.
         float n_dot_v =
             magnitude > 0.f ? std::abs(dot(gradient, to_eye)) / magnitude : 1.f;
-        factor *= s.k_sc + s.k_ss * std::pow(1.f - n_dot_v, s.k_se);
+        factor *= s.k_c + s.k_s * std::pow(1.f - n_dot_v, s.k_e);
     }
     return factor;
 }

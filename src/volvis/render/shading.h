@@ -18,9 +18,8 @@ Rgb shade(const ShadingSettings& shading, Rgb base, Vec3f gradient, Vec3f to_eye
 void shade(const ShadingSettings& shading, simd::Vec3& color, const simd::Vec3& gradient,
            const simd::Vec3& to_eye);
 
-// The factor the enabled enhancements scale opacity by (1 when none is enabled):
-// boundary k_gc + k_gs * (|grad| / max_gradient)^k_ge, silhouette k_sc + k_ss * (1 -
-// |n.v|)^k_se.
+// The factor the enabled enhancements scale opacity by (1 when none is enabled), each
+// k_c + k_s * m^k_e: boundary with m = |grad| / max_gradient, silhouette with m = 1 - |n.v|.
 float enhancement_factor(const ShadingSettings& shading, Vec3f gradient,
                          float max_gradient, Vec3f to_eye);
 

@@ -108,27 +108,20 @@ struct GoochParameters {
     bool operator==(const GoochParameters&) const = default;
 };
 
-// Rheingans & Ebert 2001: opacity *= k_gc + k_gs * |grad|^k_ge, |grad| normalised to [0, 1]
-// by the volume's largest gradient magnitude.
-struct BoundaryEnhancement {
+// Rheingans & Ebert 2001: opacity *= k_c + k_s * m^k_e. Boundary enhancement takes m =
+// |grad| normalised to [0, 1] by the volume's largest gradient magnitude (its factors are
+// k_gc, k_gs, k_ge in scene files), silhouette enhancement m = 1 - |n . v| (k_sc, k_ss, k_se).
+struct OpacityEnhancement {
     bool enabled = false;
-    float k_gc = 0.f, k_gs = 1.f, k_ge = 1.f;
-    bool operator==(const BoundaryEnhancement&) const = default;
-};
-
-// Rheingans & Ebert 2001: opacity *= k_sc + k_ss * (1 - |n . v|)^k_se.
-struct SilhouetteEnhancement {
-    bool enabled = false;
-    float k_sc = 0.f, k_ss = 1.f, k_se = 1.f;
-    bool operator==(const SilhouetteEnhancement&) const = default;
+    float k_c = 0.f, k_s = 1.f, k_e = 1.f;
+    bool operator==(const OpacityEnhancement&) const = default;
 };
 
 struct ShadingSettings {
     ShadingModel model = ShadingModel::Phong;
     PhongParameters phong;
     GoochParameters gooch;
-    BoundaryEnhancement boundary;
-    SilhouetteEnhancement silhouette;
+    OpacityEnhancement boundary, silhouette;
     bool operator==(const ShadingSettings&) const = default;
 };
 
