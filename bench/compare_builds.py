@@ -23,7 +23,8 @@ def run(exe, volume, frames, datasets, extra_filter, out):
     subprocess.run([exe, "bench", "--frames", str(frames), "--datasets", datasets,
                     "--filter", pattern, "--json", out], check=True,
                    stdout=subprocess.DEVNULL)
-    return {r["name"]: r["median_ms"] for r in json.loads(Path(out).read_text())}
+    report = json.loads(Path(out).read_text())
+    return {r["name"]: r["median_ms"] for r in report["results"]}
 
 
 def main():

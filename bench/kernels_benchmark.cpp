@@ -64,7 +64,8 @@ void march(benchmark::State& state, Sample sample) {
     state.SetItemsProcessed(state.iterations() * samples_per_ray);
 }
 
-template <template <typename> class Filter, typename T>
+// Filter: a filter template, taken with its default (32-bit) offsets.
+template <template <typename...> class Filter, typename T>
 void BM_Sample(benchmark::State& state) {
     const Volume& v = volume_of_type<T>();
     Filter<T> filter(v.data<T>(), v.dims());
@@ -83,7 +84,7 @@ BENCHMARK(BM_Sample<CubicFilter, float>);
 
 // The packet filters the renderer uses: kLanes coherent rays (4 x 4 neighbours with
 // sixteen lanes, 4 x 2 with eight) in lock-step, as a packet of pixels marches.
-template <template <typename> class Filter, typename T>
+template <template <typename...> class Filter, typename T>
 void BM_SamplePacket(benchmark::State& state) {
     const Volume& v = volume_of_type<T>();
     Filter<T> filter(v.data<T>(), v.dims());

@@ -80,8 +80,10 @@ inline bool packet_offsets_fit(Vec3i dims) {
 
 // Offsets: the lanes' voxel offsets, simd::Int or, for volumes past packet_offsets_fit(),
 // simd::Long (the same for every filter).
-template <typename T, simd::LaneOffsets Offsets = simd::Int>
+template <typename T, typename Offsets = simd::Int>
 class NearestFilter {
+    static_assert(simd::LaneOffsets<Offsets>);
+
   public:
     using LaneOffsets = Offsets;
     NearestFilter(const T* data, Vec3i dims) : data_(data), grid_(dims) {}
@@ -115,8 +117,10 @@ class NearestFilter {
     Grid grid_;
 };
 
-template <typename T, simd::LaneOffsets Offsets = simd::Int>
+template <typename T, typename Offsets = simd::Int>
 class LinearFilter {
+    static_assert(simd::LaneOffsets<Offsets>);
+
   public:
     using LaneOffsets = Offsets;
     LinearFilter(const T* data, Vec3i dims) : data_(data), grid_(dims) {
@@ -229,8 +233,10 @@ struct KeysKernel {
     }
 };
 
-template <typename T, simd::LaneOffsets Offsets = simd::Int>
+template <typename T, typename Offsets = simd::Int>
 class CubicFilter {
+    static_assert(simd::LaneOffsets<Offsets>);
+
   public:
     using LaneOffsets = Offsets;
     CubicFilter(const T* data, Vec3i dims, float a = -0.75f)
