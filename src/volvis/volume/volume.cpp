@@ -56,7 +56,59 @@ Volume::Volume(Vec3i dims, VoxelType type, Vec3f spacing) : dims_(dims), type_(t
     if (bytes > std::numeric_limits<std::size_t>::max() / 2)
         throw Error("volume", "too large to allocate");
     set_spacing(spacing);
-    bytes_.resize(std::size_t(bytes));
+    owned_.resize(std::size_t(bytes));
+    bytes_ = owned_;
+}
+
+Volume::Volume(Vec3i dims, VoxelType type, Vec3f spacing, std::span<std::byte> voxels,
+               std::shared_ptr<const void> owner)
+    : dims_(dims), type_(type), owner_(std::move(owner)), bytes_(voxels) {
+    std::uint64_t bytes = checked_volume_bytes("volume", dims.x, dims.y, dims.z, type);
+    if (bytes != voxels.size())
+        throw Error("volume", str_cat(dims.x, "x", dims.y, "x", dims.z, " ",
+                                      to_string(type), " voxels take ", bytes,
+                                      " bytes, the storage given holds ", voxels.size()));
+    if (!owner_) throw Error("volume", "external voxels need an owner");
+    set_spacing(spacing);
+}
+
+Volume::Volume(const Volume& other)
+    : dims_(other.dims_),
+      spacing_(other.spacing_),
+      type_(other.type_),
+      owned_(other.bytes_.begin(), other.bytes_.end()),
+      bytes_(owned_),
+      range_(other.range_) {}
+
+Volume::Volume(Volume&& other) noexcept
+    : dims_(other.dims_),
+      spacing_(other.spacing_),
+      type_(other.type_),
+      owned_(std::move(other.owned_)),
+      owner_(std::move(other.owner_)),
+      bytes_(owner_ ? other.bytes_ : std::span<std::byte>(owned_)),
+      range_(other.range_) {
+    other.owned_.clear();
+    other.bytes_ = {};
+}
+
+Volume& Volume::operator=(const Volume& other) {
+    if (this != &other) *this = Volume(other);
+    return *this;
+}
+
+Volume& Volume::operator=(Volume&& other) noexcept {
+    if (this == &other) return *this;
+    dims_ = other.dims_;
+    spacing_ = other.spacing_;
+    type_ = other.type_;
+    owned_ = std::move(other.owned_);
+    owner_ = std::move(other.owner_);
+    bytes_ = owner_ ? other.bytes_ : std::span<std::byte>(owned_);
+    range_ = other.range_;
+    other.owned_.clear();
+    other.bytes_ = {};
+    return *this;
 }
 
 void Volume::set_spacing(Vec3f spacing) {

@@ -1,9 +1,12 @@
 // Volume: a regular grid of scalar voxels, stored x fastest (index x + dx*(y + dy*z)) in
-// the voxel type the file had, with its physical spacing and cached value range.
+// the voxel type the file had, with its physical spacing and cached value range. The
+// voxels are the volume's own, or storage held by someone else (an array of another
+// library, a memory-mapped file) that the volume keeps alive.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -66,6 +69,21 @@ class Volume {
     // Allocates zeroed voxels. Throws Error if a dimension is not positive or the voxel
     // count overflows.
     Volume(Vec3i dims, VoxelType type, Vec3f spacing = {1.f, 1.f, 1.f});
+    // Wraps voxels stored elsewhere, without copying them: `voxels` holds exactly the
+    // volume's bytes in its layout and stays valid while `owner` lives, which the volume
+    // (and every volume moved from it) shares. Whoever writes through the non-const
+    // accessors writes that storage; the library writes no voxels of a const Volume.
+    // range() is zero until update_range(). Throws Error as above, or if the size of
+    // `voxels` is not dims times the voxel size.
+    Volume(Vec3i dims, VoxelType type, Vec3f spacing, std::span<std::byte> voxels,
+           std::shared_ptr<const void> owner);
+
+    // Copies hold their voxels themselves, also when `other` wraps external storage.
+    Volume(const Volume& other);
+    Volume(Volume&& other) noexcept;
+    Volume& operator=(const Volume& other);
+    Volume& operator=(Volume&& other) noexcept;
+    ~Volume() = default;
 
     Vec3i dims() const { return dims_; }
     Vec3f spacing() const { return spacing_; }
@@ -75,6 +93,8 @@ class Volume {
     std::size_t voxel_count() const { return std::size_t(dims_.x) * dims_.y * dims_.z; }
     std::size_t byte_size() const { return bytes_.size(); }
     bool empty() const { return bytes_.empty(); }
+    // Whether the voxels are storage of another owner (the constructor above).
+    bool external() const { return owner_ != nullptr; }
 
     std::size_t index(int x, int y, int z) const {
         return std::size_t(x) +
@@ -105,7 +125,9 @@ class Volume {
     Vec3i dims_{0, 0, 0};
     Vec3f spacing_{1.f, 1.f, 1.f};
     VoxelType type_ = VoxelType::UInt8;
-    LargeArray<std::byte> bytes_;
+    LargeArray<std::byte> owned_;        // empty when the voxels are external
+    std::shared_ptr<const void> owner_;  // keeps external voxels alive
+    std::span<std::byte> bytes_;         // owned_, or the external voxels
     ValueRange range_;
 };
 

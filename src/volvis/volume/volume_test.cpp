@@ -4,6 +4,9 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <utility>
+#include <vector>
 
 #include "volvis/util/error.h"
 
@@ -41,6 +44,70 @@ TEST(Volume, RejectsBadDimensionsAndSpacing) {
     Volume v({1, 1, 1}, VoxelType::UInt8);
     EXPECT_THROW(v.set_spacing({1.f, 0.f, 1.f}), Error);
     EXPECT_THROW(v.set_spacing({1.f, std::nanf(""), 1.f}), Error);
+}
+
+TEST(Volume, WrapsExternalVoxelsWithoutCopying) {
+    auto storage = std::make_shared<std::vector<std::int16_t>>(2 * 3 * 4);
+    for (std::size_t i = 0; i < storage->size(); ++i) (*storage)[i] = std::int16_t(i - 5);
+    std::weak_ptr<std::vector<std::int16_t>> alive = storage;
+    std::span<std::byte> bytes = std::as_writable_bytes(std::span(*storage));
+    Volume v({2, 3, 4}, VoxelType::Int16, {1.f, 2.f, 3.f}, bytes, storage);
+    storage.reset();  // the volume keeps it alive
+    ASSERT_FALSE(alive.expired());
+    EXPECT_TRUE(v.external());
+    EXPECT_EQ(v.bytes().data(), bytes.data());
+    EXPECT_EQ(v.value(1, 2, 3), float(v.index(1, 2, 3)) - 5.f);
+    EXPECT_EQ(v.spacing().y, 2.f);
+    v.update_range();
+    EXPECT_EQ(v.range().min, -5.f);
+    EXPECT_EQ(v.range().max, 18.f);
+
+    Volume moved = std::move(v);
+    EXPECT_TRUE(moved.external());
+    EXPECT_EQ(moved.bytes().data(), bytes.data());
+    EXPECT_TRUE(v.empty());  // a moved-from volume is empty
+
+    Volume copy = moved;
+    EXPECT_FALSE(copy.external());
+    EXPECT_NE(copy.bytes().data(), bytes.data());
+    EXPECT_EQ(copy.value(1, 2, 3), moved.value(1, 2, 3));
+    EXPECT_EQ(copy.range().max, 18.f);
+
+    moved = Volume();
+    EXPECT_TRUE(alive.expired());
+}
+
+TEST(Volume, OwnVoxelsMoveAndCopy) {
+    Volume v({4, 4, 4}, VoxelType::UInt8);
+    v.data<std::uint8_t>()[5] = 9;
+    const std::byte* data = v.bytes().data();
+    Volume moved(std::move(v));
+    EXPECT_EQ(moved.bytes().data(), data);
+    Volume assigned;
+    assigned = std::move(moved);
+    EXPECT_EQ(assigned.bytes().data(), data);
+    EXPECT_FALSE(assigned.external());
+    Volume copy;
+    copy = assigned;
+    EXPECT_NE(copy.bytes().data(), data);
+    EXPECT_EQ(copy.value(1, 1, 0), 9.f);
+    EXPECT_EQ(copy.byte_size(), 64u);
+}
+
+TEST(Volume, RejectsExternalVoxelsOfTheWrongSize) {
+    auto storage = std::make_shared<std::vector<std::byte>>(23);
+    EXPECT_THROW(Volume({2, 3, 4}, VoxelType::UInt8, {1.f, 1.f, 1.f}, *storage, storage),
+                 Error);
+    EXPECT_THROW(Volume({2, 3, 4}, VoxelType::UInt8, {1.f, 1.f, 1.f},
+                        std::span(*storage).first(24 - 1), nullptr),
+                 Error);
+    storage->resize(24);
+    EXPECT_THROW(Volume({2, 3, 4}, VoxelType::UInt8, {1.f, 1.f, 1.f}, *storage, nullptr),
+                 Error);
+    EXPECT_THROW(Volume({2, 3, 4}, VoxelType::UInt8, {0.f, 1.f, 1.f}, *storage, storage),
+                 Error);
+    EXPECT_NO_THROW(
+        Volume({2, 3, 4}, VoxelType::UInt8, {1.f, 1.f, 1.f}, *storage, storage));
 }
 
 TEST(VoxelType, ParsesNamesAndAliases) {
