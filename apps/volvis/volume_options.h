@@ -5,7 +5,6 @@
 #include <CLI/CLI.hpp>
 #include <cstdint>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "volvis/io/volume_io.h"
@@ -21,8 +20,6 @@ class VolumeOptions {
     io::ReadOptions read_options() const;
 
   private:
-    io::RawLayout raw_layout() const;
-
     std::string raw_dims_, raw_type_, byte_order_ = "little", spacing_;
     std::string max_memory_ = "8G";
     std::string series_;  // DICOM Series Instance UID
@@ -31,8 +28,5 @@ class VolumeOptions {
     CLI::Option* raw_dims_option_ = nullptr;
     std::vector<CLI::Option*> layout_options_;  // meaningful only with --raw-dims
 };
-
-// "8G", "512M", "64K" or a plain number of bytes; the suffixes are powers of 1024.
-std::uint64_t parse_byte_size(std::string_view option, std::string_view text);
 
 }  // namespace volvis::cli
