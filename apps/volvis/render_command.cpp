@@ -10,6 +10,7 @@
 #include "volvis/io/png.h"
 #include "volvis/render/renderer.h"
 #include "volvis/scene/scene_json.h"
+#include "volvis/scene/scene_overrides.h"
 #include "volvis/util/error.h"
 #include "volvis/volume/finite_voxels.h"
 
@@ -26,14 +27,6 @@ struct RenderArguments {
     bool stats = false;
     int threads = 0;
 };
-
-// --tf names a preset (laid over the volume's range) or a JSON file of control points.
-TransferFunction1D resolve_transfer_function(const std::string& name,
-                                             const Volume& volume) {
-    for (std::string_view preset : transfer_function_preset_names())
-        if (name == preset) return transfer_function_preset(name, volume.range());
-    return read_transfer_function_file(name);
-}
 
 void run_render(const RenderArguments& a) {
     Scene scene = a.scene_file.empty() ? Scene{} : read_scene_file(a.scene_file);
