@@ -149,3 +149,13 @@ if(benchmark_FOUND)
   add_executable(volvis_benchmarks bench/kernels_benchmark.cpp)
   target_link_libraries(volvis_benchmarks PRIVATE volvis_lib benchmark::benchmark)
 endif()
+
+# The Python module (python/, `import volvis`): off unless asked for, as scripts/build.sh
+# does. Its extension links the library, which is then position-independent.
+option(VOLVIS_PYTHON "Build the Python module (pybind11 and NumPy, python/)" OFF)
+if(VOLVIS_PYTHON)
+  set_target_properties(volvis_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # Calls within the library stay direct and inlinable, as in an executable.
+  target_compile_options(volvis_lib PRIVATE -fno-semantic-interposition)
+  add_subdirectory(python)
+endif()
