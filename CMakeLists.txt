@@ -72,6 +72,9 @@ target_link_libraries(volvis_lib PUBLIC Threads::Threads ZLIB::ZLIB PNG::PNG
                                         nlohmann_json::nlohmann_json)
 # The DICOM, NIfTI and TIFF readers; public because the tests write their inputs with them.
 target_link_libraries(volvis_lib PUBLIC gdcmMSFF VolVis::nifti2 TIFF::TIFF)
+# Lets the 8-bit conversion of images vectorise (see image.cpp); no result changes.
+set_source_files_properties(src/volvis/render/image.cpp PROPERTIES COMPILE_OPTIONS
+                            -fno-trapping-math)
 if(VOLVIS_FUZZ)
   add_subdirectory(fuzz)
 endif()
