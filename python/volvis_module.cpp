@@ -8,10 +8,10 @@
 #include <pybind11/operators.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <signal.h>
 
 #include <array>
 #include <atomic>
-#include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -530,6 +530,53 @@ RenderRequest render_request(const py::kwargs& kwargs) {
 // Python's main thread (threading.main_thread().ident), set when the module loads.
 unsigned long main_thread_ident = 0;
 
+// Ctrl-C while a frame renders. Python's SIGINT handler only notes the signal, for the
+// main thread to act on when it next runs Python, which it does not before the frame is
+// done. So while the main thread renders, a handler of ours cancels the frame and hands
+// the signal on to Python's. (Frames rendered by other threads are not cancelled.)
+std::atomic<std::atomic<bool>*> sigint_cancels{nullptr};
+struct sigaction python_sigint;
+
+extern "C" void cancel_on_sigint(int signal, siginfo_t* info, void* context) {
+    if (std::atomic<bool>* cancel = sigint_cancels.load()) cancel->store(true);
+    if (python_sigint.sa_flags & SA_SIGINFO)
+        python_sigint.sa_sigaction(signal, info, context);
+    else if (python_sigint.sa_handler != SIG_DFL && python_sigint.sa_handler != SIG_IGN)
+        python_sigint.sa_handler(signal);
+}
+
+// Installs cancel_on_sigint for its lifetime, in the main thread and only over a handler
+// (Python's, unless the program changed it).
+class CancelOnSigint {
+  public:
+    explicit CancelOnSigint(std::atomic<bool>& cancel) {
+        if (PyThread_get_thread_ident() != main_thread_ident) return;
+        struct sigaction current {};
+        if (sigaction(SIGINT, nullptr, &current) != 0) return;
+        if (!(current.sa_flags & SA_SIGINFO) &&
+            (current.sa_handler == SIG_DFL || current.sa_handler == SIG_IGN))
+            return;
+        python_sigint = current;
+        sigint_cancels = &cancel;
+        struct sigaction ours {};
+        ours.sa_sigaction = cancel_on_sigint;
+        ours.sa_flags = (current.sa_flags | SA_SIGINFO) & ~SA_RESETHAND;
+        sigemptyset(&ours.sa_mask);
+        installed_ = sigaction(SIGINT, &ours, nullptr) == 0;
+        if (!installed_) sigint_cancels = nullptr;
+    }
+    ~CancelOnSigint() {
+        if (!installed_) return;
+        sigaction(SIGINT, &python_sigint, nullptr);
+        sigint_cancels = nullptr;
+    }
+    CancelOnSigint(const CancelOnSigint&) = delete;
+    CancelOnSigint& operator=(const CancelOnSigint&) = delete;
+
+  private:
+    bool installed_ = false;
+};
+
 // What `volvis render` does (apps/volvis/render_command.cpp): the overrides over the scene,
 // the transfer function, then the rest resolved for the volume.
 PyImage render_volume(PyVolume& v, const Scene& base, const py::kwargs& kwargs) {
@@ -538,8 +585,6 @@ PyImage render_volume(PyVolume& v, const Scene& base, const py::kwargs& kwargs) 
     if (r.jitter_off) scene.sampling.jitter = false;
     if (r.boundary_off) scene.shading.boundary.enabled = false;
     if (r.silhouette_off) scene.shading.silhouette.enabled = false;
-    const bool from_main_thread = PyThread_get_thread_ident() == main_thread_ident;
-    bool interrupted = false;
     PyImage out;
     {
         py::gil_scoped_release nogil;
@@ -554,35 +599,19 @@ PyImage render_volume(PyVolume& v, const Scene& base, const py::kwargs& kwargs) 
         options.threads = r.threads;
         std::atomic<bool> cancel{false};
         options.cancel = &cancel;
-        Image image;
-        if (!from_main_thread) {
-            image = frames.render(scene, options, &out.stats);
-        } else {
-            // Python runs signal handlers in the main thread only: there the frame renders
-            // on a helper thread while this one looks for Ctrl-C, which cancels it.
-            std::packaged_task<Image()> task(
-                [&] { return frames.render(scene, options, &out.stats); });
-            std::future<Image> done = task.get_future();
-            std::thread helper(std::move(task));
-            while (done.wait_for(std::chrono::milliseconds(50)) !=
-                   std::future_status::ready) {
-                py::gil_scoped_acquire gil;
-                if (PyErr_CheckSignals() != 0) {
-                    interrupted = true;
-                    cancel = true;
-                    break;
-                }
-            }
-            helper.join();
-            image = done.get();  // rethrows what the renderer threw
-        }
-        if (!interrupted) {
+        CancelOnSigint on_ctrl_c(cancel);
+        Image image = frames.render(scene, options, &out.stats);
+        if (!out.stats.cancelled) {
             out.width = image.width();
             out.height = image.height();
             out.rgba = image.to_rgba8(scene.image.background);
         }
     }
-    if (interrupted) throw py::error_already_set();  // KeyboardInterrupt, say
+    if (out.stats.cancelled) {
+        // Python's handler has noted the signal: KeyboardInterrupt, or what it raises.
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        throw Error("render", "cancelled by SIGINT");
+    }
     out.scene = std::move(scene);
     return out;
 }
