@@ -60,8 +60,9 @@ def test_pydicom(tmp_path, cli_render):
     assert spacing == (0.75, 0.5, 2.5)
     numpy.testing.assert_array_equal(array, hu)
     volume = volvis.Volume(array, spacing=spacing)
-    info = __import__("conftest").run_volvis("info", folder).stdout
-    assert "int16" in info
+    read = volvis.read(folder)  # the command's reader (GDCM) agrees
+    numpy.testing.assert_array_equal(numpy.asarray(read), array)
+    assert read.spacing == volume.spacing and read.dtype == numpy.int16
     assert_same_render(cli_render, folder, volume, "--mode", "iso", "--iso", "300",
                        "--azimuth", "120", "--size", "64")
     assert_same_render(cli_render, folder, volume, "--tf", "ct-bone", "--size", "64",
