@@ -10,6 +10,7 @@
 #include <pybind11/stl.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <climits>
@@ -33,6 +34,7 @@
 #include "volvis/scene/resolve_scene.h"
 #include "volvis/scene/scene_json.h"
 #include "volvis/scene/scene_overrides.h"
+#include "volvis/scene/scene_parameters.h"
 #include "volvis/transfer/transfer_function_1d.h"
 #include "volvis/transfer/transfer_function_2d.h"
 #include "volvis/util/error.h"
@@ -133,6 +135,10 @@ json json_argument(py::handle value, const std::string& what) {
             if (c == '\n' || c == '\r') c = ' ';
         throw Error(what, message);
     }
+}
+
+std::string fspath(py::handle path) {
+    return py::str(py::module_::import("os").attr("fspath")(path));
 }
 
 // ---- Volumes --------------------------------------------------------------------------
@@ -408,120 +414,88 @@ std::string encode_png(const PyImage& image) {
 
 // ---- Rendering ------------------------------------------------------------------------
 
-// The overrides by the names of `volvis render`'s flags (dashes as underscores).
-constexpr const char* kRenderOptions =
-    "mode, interp, size, azimuth, elevation, roll, zoom, projection, fov, step, jitter, "
-    "early_termination, iso, iso_color, tf, shading, boundary, silhouette, threads";
+// The keyword arguments of render(): the flags of `volvis render` by name, dashes as
+// underscores: those of the table of scene parameters, size, tf and threads.
+std::string render_option_names() {
+    std::string names;
+    for (const SceneParameter& p : scene_parameters())
+        if (!p.flag.empty()) {
+            std::string name(p.flag.substr(2));
+            std::replace(name.begin(), name.end(), '-', '_');
+            names += (names.empty() ? "" : ", ") + name;
+        }
+    return names + ", size, tf, threads";
+}
 
 struct RenderRequest {
-    SceneOverrides overrides;
-    // Flags given as False: the setting is turned off (the command line can only turn
-    // them on).
-    bool jitter_off = false, boundary_off = false, silhouette_off = false;
+    nlohmann::json patch = nlohmann::json::object();  // over the scene
     std::variant<std::monostate, std::string, TransferFunction1D> tf;
     int threads = 0;
 };
 
+// Text as on the command line: a str as it is, a sequence of numbers joined ("1,0.5,0").
+std::string flag_text(py::handle value, char separator) {
+    if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+    if (py::isinstance<py::int_>(value)) return std::string(py::str(value));
+    std::string joined;
+    for (py::handle item : value) {
+        if (!joined.empty()) joined += separator;
+        joined += std::string(py::str(item));
+    }
+    return joined;
+}
+
 RenderRequest render_request(const py::kwargs& kwargs) {
     RenderRequest r;
-    SceneOverrides& o = r.overrides;
-    auto text = [](py::handle value, char separator) {
-        if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-        if (py::isinstance<py::int_>(value)) return std::string(py::str(value));
-        std::string joined;
-        for (py::handle item : value) {
-            if (!joined.empty()) joined += separator;
-            joined += std::string(
-                py::str(py::float_(py::reinterpret_borrow<py::object>(item))));
-        }
-        return joined;
-    };
     for (auto [key, value] : kwargs) {
         const std::string name = key.cast<std::string>();
         if (value.is_none()) continue;
         set_option(name, value, [&, &value = value] {
+            const std::string flag = flag_name(name);
             // A number, or text that is one ("30"), as on the command line.
             auto number = [&] {
                 try {
                     return float(py::float_(py::reinterpret_borrow<py::object>(value)));
                 } catch (const py::error_already_set&) {
-                    throw Error(flag_name(name), str_cat("'", std::string(py::str(value)),
-                                                         "' is not a number"));
+                    throw Error(flag, str_cat("'", std::string(py::str(value)),
+                                              "' is not a number"));
                 }
             };
-            auto string = [&] {
-                if (!py::isinstance<py::str>(value))
-                    throw Error(flag_name(name), str_cat("expected a string, not ",
-                                                         std::string(py::str(value))));
-                return value.cast<std::string>();
-            };
-            auto flag = [&](bool& on, bool& off) {
-                (value.cast<bool>() ? on : off) = true;
-            };
-            if (name == "mode")
-                o.mode = string();
-            else if (name == "interp")
-                o.interpolation = string();
-            else if (name == "size") {
-                // 256, (320, 240), "256" or "320x240"
-                if (py::isinstance<py::int_>(value) || py::isinstance<py::str>(value))
-                    o.size = std::string(py::str(value));
-                else {
-                    std::string s;
-                    for (py::handle item : value) {
-                        if (!s.empty()) s += 'x';
-                        s += std::string(py::str(item));
-                    }
-                    o.size = s;
-                }
-            } else if (name == "azimuth")
-                o.azimuth = number();
-            else if (name == "elevation")
-                o.elevation = number();
-            else if (name == "roll")
-                o.roll = number();
-            else if (name == "zoom")
-                o.zoom = number();
-            else if (name == "projection")
-                o.projection = string();
-            else if (name == "fov")
-                o.field_of_view = number();
-            else if (name == "step")
-                o.step = number();
-            else if (name == "jitter")
-                flag(o.jitter, r.jitter_off);
-            else if (name == "early_termination")
-                o.early_termination = number();
-            else if (name == "iso")
-                o.iso = number();
-            else if (name == "iso_color")
-                o.iso_color = text(value, ',');
-            else if (name == "shading")
-                o.shading = string();
-            else if (name == "boundary")
-                flag(o.boundary, r.boundary_off);
-            else if (name == "silhouette")
-                flag(o.silhouette, r.silhouette_off);
-            else if (name == "tf") {
+            if (const SceneParameter* p = scene_parameter_of_flag(flag)) {
+                FlagValue given;
+                if (p->holds<bool>())
+                    given.on = value.cast<bool>();  // False turns the setting off
+                else if (p->holds<float>() || p->holds<std::optional<float>>())
+                    given.number = number();
+                else if (p->holds<Rgb>() || p->holds<Rgba>())
+                    given.text = flag_text(value, ',');
+                else if (py::isinstance<py::str>(value))
+                    given.text = value.cast<std::string>();  // a name
+                else
+                    throw Error(flag, str_cat("expected a name, not ",
+                                              std::string(py::str(value))));
+                add_scene_override(r.patch, *p, given);
+            } else if (name == "size") {
+                add_size_override(r.patch, flag_text(value, 'x'));  // 256, (320, 240)
+            } else if (name == "tf") {
                 if (py::isinstance<py::str>(value) || py::hasattr(value, "__fspath__"))
-                    r.tf = std::string(
-                        py::str(py::module_::import("os").attr("fspath")(value)));
+                    r.tf = fspath(value);
                 else if (py::isinstance<TransferFunction1D>(value))
                     r.tf = value.cast<TransferFunction1D>();
                 else
                     r.tf = transfer_function_from_json(to_json(value, "tf"), "tf");
             } else if (name == "threads") {
-                int threads = int(number());
-                if (float(threads) != number())
-                    throw Error("--threads", str_cat("'", std::string(py::str(value)),
-                                                     "' is not a whole number"));
-                if (threads < 0 || threads > 1024)
+                float threads = number();
+                if (threads != std::floor(threads) || threads < 0.f || threads > 1024.f)
                     throw Error("--threads",
-                                str_cat(threads, " not in range [0 - 1024]"));
-                r.threads = threads;
-            } else
-                throw Error("volvis.render", str_cat("unknown option '", name,
-                                                     "' (known: ", kRenderOptions, ")"));
+                                str_cat("'", std::string(py::str(value)),
+                                        "' is not a whole number in [0, 1024]"));
+                r.threads = int(threads);
+            } else {
+                throw Error("volvis.render",
+                            str_cat("unknown option '", name,
+                                    "' (known: ", render_option_names(), ")"));
+            }
         });
     }
     return r;
@@ -581,10 +555,7 @@ class CancelOnSigint {
 // the transfer function, then the rest resolved for the volume.
 PyImage render_volume(PyVolume& v, const Scene& base, const py::kwargs& kwargs) {
     RenderRequest r = render_request(kwargs);
-    Scene scene = scene_from_json(scene_overrides(r.overrides), base);
-    if (r.jitter_off) scene.sampling.jitter = false;
-    if (r.boundary_off) scene.shading.boundary.enabled = false;
-    if (r.silhouette_off) scene.shading.silhouette.enabled = false;
+    Scene scene = scene_from_json(r.patch, base);
     PyImage out;
     {
         py::gil_scoped_release nogil;
@@ -624,10 +595,6 @@ Scene scene_argument(py::handle value) {
         return read_scene_file(py::str(py::module_::import("os").attr("fspath")(value)));
     throw Error("scene",
                 "expected a dict in the scene-file form, a path or a volvis.Scene");
-}
-
-std::string fspath(py::handle path) {
-    return py::str(py::module_::import("os").attr("fspath")(path));
 }
 
 py::tuple rgba_tuple(Rgba c) { return py::make_tuple(c.r, c.g, c.b, c.a); }

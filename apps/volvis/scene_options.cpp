@@ -1,36 +1,11 @@
 #include "scene_options.h"
 
-#include <algorithm>
-#include <charconv>
-#include <cmath>
-#include <string_view>
-
+#include "volvis/scene/scene_overrides.h"
 #include "volvis/util/error.h"
 
 namespace volvis::cli {
 
 namespace {
-
-std::vector<float> parse_numbers(std::string_view option, std::string_view text,
-                                 char separator, std::size_t count) {
-    std::vector<float> numbers;
-    while (true) {
-        std::size_t end = text.find(separator);
-        std::string_view item = text.substr(0, end);
-        float value = 0.f;
-        auto [ptr, ec] = std::from_chars(item.data(), item.data() + item.size(), value);
-        if (ec != std::errc() || ptr != item.data() + item.size() || item.empty())
-            throw Error(option, str_cat("'", text, "' is not ", count,
-                                        " numbers separated by '", separator, "'"));
-        numbers.push_back(value);
-        if (end == std::string_view::npos) break;
-        text.remove_prefix(end + 1);
-    }
-    if (numbers.size() != count)
-        throw Error(option,
-                    str_cat("expected ", count, " numbers, got ", numbers.size()));
-    return numbers;
-}
 
 // The option's help: the table's line, what it accepts and the default. A switch only
 // turns its field on, so it says neither.
@@ -40,12 +15,6 @@ std::string help_of(const SceneParameter& p) {
     std::string accepted =
         p.holds<std::optional<float>>() ? p.bounds.to_string() : accepted_values(p);
     return str_cat(p.help, ": ", accepted, ", default ", default_text(p));
-}
-
-nlohmann::json::json_pointer pointer_of(std::string_view path) {
-    std::string pointer = str_cat("/", path);
-    std::replace(pointer.begin(), pointer.end(), '.', '/');
-    return nlohmann::json::json_pointer(pointer);
 }
 
 }  // namespace
@@ -75,29 +44,11 @@ void SceneOptions::add_to(CLI::App& command) {
 
 nlohmann::json SceneOptions::overrides() const {
     nlohmann::json patch = nlohmann::json::object();
-    for (const Flag& flag : flags_) {
-        const SceneParameter& p = *flag.parameter;
-        nlohmann::json::json_pointer at = pointer_of(p.path);
-        if (flag.on) patch[at] = true;
-        if (flag.number) patch[at] = *flag.number;
-        if (!flag.text) continue;
-        if (p.holds<Rgb>())
-            patch[at] = parse_numbers(p.flag, *flag.text, ',', 3);
-        else if (p.holds<Rgba>())
-            patch[at] = parse_numbers(p.flag, *flag.text, ',', 4);
-        else
-            patch[at] = *flag.text;  // a name
-    }
-    if (size_) {
-        bool square = size_->find('x') == std::string::npos;
-        std::vector<float> wh = square ? parse_numbers("--size", *size_, 'x', 1)
-                                       : parse_numbers("--size", *size_, 'x', 2);
-        for (float v : wh)
-            if (v != std::floor(v))
-                throw Error("--size", str_cat("'", *size_, "' is not whole pixels"));
-        patch[pointer_of("image.width")] = int(wh[0]);
-        patch[pointer_of("image.height")] = int(wh[square ? 0 : 1]);
-    }
+    for (const Flag& flag : flags_)
+        add_scene_override(
+            patch, *flag.parameter,
+            {flag.number, flag.on ? std::optional(true) : std::nullopt, flag.text});
+    if (size_) add_size_override(patch, *size_);
     return patch;
 }
 

@@ -1,5 +1,6 @@
 #include "volvis/scene/scene_overrides.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -7,6 +8,16 @@
 #include "volvis/util/error.h"
 
 namespace volvis {
+
+namespace {
+
+nlohmann::json::json_pointer pointer_of(std::string_view path) {
+    std::string pointer = str_cat("/", path);
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    return nlohmann::json::json_pointer(pointer);
+}
+
+}  // namespace
 
 std::vector<float> parse_numbers(std::string_view option, std::string_view text,
                                  char separator, std::size_t count) {
@@ -30,37 +41,35 @@ std::vector<float> parse_numbers(std::string_view option, std::string_view text,
     return numbers;
 }
 
-nlohmann::json scene_overrides(const SceneOverrides& a) {
-    nlohmann::json patch = nlohmann::json::object();
-    if (a.mode) patch["mode"] = *a.mode;
-    if (a.interpolation) patch["sampling"]["interpolation"] = *a.interpolation;
-    if (a.step) patch["sampling"]["step"] = *a.step;
-    if (a.jitter) patch["sampling"]["jitter"] = true;
-    if (a.early_termination)
-        patch["sampling"]["early_termination"] = *a.early_termination;
-    if (a.projection) patch["view"]["projection"] = *a.projection;
-    if (a.azimuth) patch["view"]["azimuth"] = *a.azimuth;
-    if (a.elevation) patch["view"]["elevation"] = *a.elevation;
-    if (a.roll) patch["view"]["roll"] = *a.roll;
-    if (a.zoom) patch["view"]["zoom"] = *a.zoom;
-    if (a.field_of_view) patch["view"]["field_of_view"] = *a.field_of_view;
-    if (a.iso) patch["iso"]["value"] = *a.iso;
-    if (a.iso_color)
-        patch["iso"]["color"] = parse_numbers("--iso-color", *a.iso_color, ',', 3);
-    if (a.shading) patch["shading"]["model"] = *a.shading;
-    if (a.boundary) patch["shading"]["boundary"]["enabled"] = true;
-    if (a.silhouette) patch["shading"]["silhouette"]["enabled"] = true;
-    if (a.size) {
-        bool square = a.size->find('x') == std::string::npos;
-        std::vector<float> wh = square ? parse_numbers("--size", *a.size, 'x', 1)
-                                       : parse_numbers("--size", *a.size, 'x', 2);
-        for (float v : wh)
-            if (v != std::floor(v))
-                throw Error("--size", str_cat("'", *a.size, "' is not whole pixels"));
-        patch["image"]["width"] = int(wh[0]);
-        patch["image"]["height"] = int(wh[square ? 0 : 1]);
-    }
-    return patch;
+const SceneParameter* scene_parameter_of_flag(std::string_view flag) {
+    for (const SceneParameter& p : scene_parameters())
+        if (!p.flag.empty() && p.flag == flag) return &p;
+    return nullptr;
+}
+
+void add_scene_override(nlohmann::json& patch, const SceneParameter& p,
+                        const FlagValue& value) {
+    nlohmann::json::json_pointer at = pointer_of(p.path);
+    if (value.on) patch[at] = *value.on;
+    if (value.number) patch[at] = *value.number;
+    if (!value.text) return;
+    if (p.holds<Rgb>())
+        patch[at] = parse_numbers(p.flag, *value.text, ',', 3);
+    else if (p.holds<Rgba>())
+        patch[at] = parse_numbers(p.flag, *value.text, ',', 4);
+    else
+        patch[at] = *value.text;  // a name
+}
+
+void add_size_override(nlohmann::json& patch, std::string_view size) {
+    bool square = size.find('x') == std::string_view::npos;
+    std::vector<float> wh = square ? parse_numbers("--size", size, 'x', 1)
+                                   : parse_numbers("--size", size, 'x', 2);
+    for (float v : wh)
+        if (v != std::floor(v))
+            throw Error("--size", str_cat("'", size, "' is not whole pixels"));
+    patch[pointer_of("image.width")] = int(wh[0]);
+    patch[pointer_of("image.height")] = int(wh[square ? 0 : 1]);
 }
 
 TransferFunction1D resolve_transfer_function(const std::string& name,

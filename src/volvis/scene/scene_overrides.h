@@ -1,7 +1,8 @@
-// The render options that override a scene, as `volvis render` takes them on its command
-// line and the Python module's render() as keyword arguments: each one given becomes one
-// entry of a JSON patch, so that they are validated by exactly the rules that apply to
-// scene files.
+// The render options that override a scene: the flags of `volvis render` that the table of
+// scene parameters gives (scene_parameters.h), plus --size for the image's width and height
+// together. The command line and the Python module's render() both turn what they are
+// given into one JSON patch here, so that it is checked by exactly the rules of scene files
+// and its text is read alike.
 #pragma once
 
 #include <cstddef>
@@ -11,25 +12,31 @@
 #include <string_view>
 #include <vector>
 
+#include "volvis/scene/scene_parameters.h"
 #include "volvis/transfer/transfer_function_1d.h"
 #include "volvis/volume/volume.h"
 
 namespace volvis {
 
-struct SceneOverrides {
-    std::optional<std::string> mode, interpolation,
-        size,  // "N" (square) or "WxH"
-        projection, shading,
-        iso_color;  // "r,g,b"
-    std::optional<float> azimuth, elevation, roll, zoom, field_of_view, step, iso,
-        early_termination;
-    // true turns the setting on; false leaves the scene's as it is.
-    bool boundary = false, silhouette = false, jitter = false;
+// The parameter whose flag is `flag` ("--step"), or nullptr if no parameter has it.
+const SceneParameter* scene_parameter_of_flag(std::string_view flag);
+
+// What one flag was given, if anything: a number (number fields), a switch (true on the
+// command line, either from Python) or text (names, and colours as "r,g,b").
+struct FlagValue {
+    std::optional<float> number;
+    std::optional<bool> on;
+    std::optional<std::string> text;
 };
 
-// The patch for scene_from_json(patch, scene). Throws Error naming the option for a
-// malformed size or colour ("--size: '12x' is not 2 numbers separated by 'x'").
-nlohmann::json scene_overrides(const SceneOverrides& overrides);
+// Sets the parameter's entry of `patch` (for scene_from_json) to what `value` gives;
+// nothing when it gives nothing. Throws Error naming the flag for a malformed colour
+// ("--iso-color: expected 3 numbers, got 2").
+void add_scene_override(nlohmann::json& patch, const SceneParameter& parameter,
+                        const FlagValue& value);
+// --size: "N" (square) or "WxH", whole pixels; sets image.width and image.height. Throws
+// Error naming --size otherwise.
+void add_size_override(nlohmann::json& patch, std::string_view size);
 
 // `count` numbers separated by `separator`; throws Error naming `option` otherwise.
 std::vector<float> parse_numbers(std::string_view option, std::string_view text,

@@ -9,49 +9,60 @@
 namespace volvis {
 namespace {
 
-TEST(SceneOverrides, NothingGivenIsAnEmptyPatch) {
-    EXPECT_EQ(scene_overrides({}), nlohmann::json::object());
+std::string message_of(void (*f)(nlohmann::json&)) {
+    nlohmann::json patch;
+    try {
+        f(patch);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(SceneOverrides, FlagsNameTheirParameters) {
+    ASSERT_NE(scene_parameter_of_flag("--step"), nullptr);
+    EXPECT_EQ(scene_parameter_of_flag("--step")->path, "sampling.step");
+    EXPECT_EQ(scene_parameter_of_flag("--iso-color")->path, "iso.color");
+    EXPECT_EQ(scene_parameter_of_flag("--size"), nullptr);  // two parameters
+    EXPECT_EQ(scene_parameter_of_flag("--no-such-flag"), nullptr);
 }
 
 TEST(SceneOverrides, EachGivenFlagIsOneEntry) {
-    SceneOverrides o;
-    o.mode = "mip";
-    o.size = "320x240";
-    o.azimuth = 30.f;
-    o.iso_color = "1,0.5,0";
-    o.boundary = true;
-    nlohmann::json patch = scene_overrides(o);
+    nlohmann::json patch = nlohmann::json::object();
+    add_scene_override(patch, *scene_parameter_of_flag("--mode"), {{}, {}, "mip"});
+    add_scene_override(patch, *scene_parameter_of_flag("--azimuth"), {30.f, {}, {}});
+    add_scene_override(patch, *scene_parameter_of_flag("--iso-color"),
+                       {{}, {}, "1,0.5,0"});
+    add_scene_override(patch, *scene_parameter_of_flag("--boundary"), {{}, true, {}});
+    add_scene_override(patch, *scene_parameter_of_flag("--jitter"), {{}, false, {}});
+    add_scene_override(patch, *scene_parameter_of_flag("--roll"), {});  // not given
+    add_size_override(patch, "320x240");
     EXPECT_EQ(patch["mode"], "mip");
-    EXPECT_EQ(patch["image"]["width"], 320);
-    EXPECT_EQ(patch["image"]["height"], 240);
     EXPECT_EQ(patch["view"]["azimuth"], 30.f);
+    EXPECT_FALSE(patch["view"].contains("roll"));
     EXPECT_EQ(patch["iso"]["color"], nlohmann::json({1.f, 0.5f, 0.f}));
     EXPECT_EQ(patch["shading"]["boundary"]["enabled"], true);
-    EXPECT_FALSE(patch.contains("sampling"));
+    EXPECT_EQ(patch["sampling"]["jitter"], false);
+    EXPECT_EQ(patch["image"]["width"], 320);
+    EXPECT_EQ(patch["image"]["height"], 240);
     Scene scene = scene_from_json(patch);
     EXPECT_EQ(scene.mode, RenderMode::Mip);
-    EXPECT_EQ(scene.image.width, 320);
+    EXPECT_EQ(scene.image.height, 240);
+    nlohmann::json square;
+    add_size_override(square, "96");
+    EXPECT_EQ(square["image"]["height"], 96);
 }
 
-TEST(SceneOverrides, MalformedValuesNameTheFlagAndTheWholeValue) {
-    SceneOverrides o;
-    o.size = "12x";
-    try {
-        scene_overrides(o);
-        FAIL() << "no error";
-    } catch (const Error& e) {
-        EXPECT_STREQ(e.what(), "--size: '12x' is not 2 numbers separated by 'x'");
-    }
-    o.size = "12.5";
-    EXPECT_THROW(scene_overrides(o), Error);
-    o.size.reset();
-    o.iso_color = "1,0";
-    try {
-        scene_overrides(o);
-        FAIL() << "no error";
-    } catch (const Error& e) {
-        EXPECT_STREQ(e.what(), "--iso-color: expected 3 numbers, got 2");
-    }
+TEST(SceneOverrides, MalformedTextNamesTheFlagAndTheWholeValue) {
+    EXPECT_EQ(message_of([](nlohmann::json& p) { add_size_override(p, "12x"); }),
+              "--size: '12x' is not 2 numbers separated by 'x'");
+    EXPECT_EQ(message_of([](nlohmann::json& p) { add_size_override(p, "12.5"); }),
+              "--size: '12.5' is not whole pixels");
+    EXPECT_EQ(message_of([](nlohmann::json& p) {
+                  add_scene_override(p, *scene_parameter_of_flag("--iso-color"),
+                                     {{}, {}, "1,0"});
+              }),
+              "--iso-color: expected 3 numbers, got 2");
 }
 
 TEST(SceneOverrides, TransferFunctionPresetsLieOverTheRange) {
