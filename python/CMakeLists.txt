@@ -15,6 +15,9 @@ set_target_properties(volvis_python PROPERTIES
     OUTPUT_NAME _volvis
     LIBRARY_OUTPUT_DIRECTORY "${VOLVIS_PYTHON_PACKAGE}")
 target_link_libraries(volvis_python PRIVATE volvis_lib)
+# The library's symbols stay inside the module, so that its calls bind directly rather
+# than through the PLT, as in the volvis executable.
+target_link_options(volvis_python PRIVATE -Wl,--exclude-libs,ALL)
 
 file(GLOB VOLVIS_PYTHON_FILES CONFIGURE_DEPENDS volvis/*.py)
 set(VOLVIS_PYTHON_COPIES)
