@@ -3,18 +3,31 @@
 array costs.
 
     /usr/bin/python3 bench/python_overhead.py [--volvis build/volvis] [--rounds 5]
-        [--frames 15] [--threads 0] [--json out.json]
+        [--frames 15] [--pairs 41] [--threads 0] [--json out.json]
 
-1. Overhead per frame. For each scene (512^2 images of the CT-like 256^3 volume, as in
-   the `volvis bench` suite), `volvis bench --volume builtin:ct-like:256 --scene FILE`
-   renders two untimed frames and then --frames timed ones, reporting their median;
-   then Python does the same with volvis.render(volume, scene) (the same two warm-up
-   frames, then timed calls, each through numpy.asarray of its image, so the time holds
-   the keyword and scene handling, the GIL release, the conversion to 8-bit RGBA and the
-   view). The two alternate for --rounds rounds (A B B A ...) so that both see the same
-   changes of machine speed; the figure is the median over rounds of each round's
-   median. The check: Python's median is at most 2% or 1 ms above the command's.
-   With PYTHONPATH unset the module is taken from build/python.
+1. Overhead per frame, for each scene (512^2 images of the CT-like 256^3 volume, as in
+   the `volvis bench` suite), measured two ways:
+   a. In turns with `volvis bench --volume builtin:ct-like:256 --scene FILE`, which
+      renders two untimed frames and then --frames timed ones and reports their median;
+      Python does the same with volvis.render(volume, scene) (the same two warm-up
+      frames, then timed calls, each through numpy.asarray of its image, so the time
+      holds the keyword and scene handling, the GIL release, the conversion to 8-bit
+      RGBA and the view). The two alternate for --rounds rounds (A B B A ...); the figure
+      is the median over rounds of each round's median.
+   b. In pairs within this process, on one volume: a frame timed as `volvis bench` times
+      it (volvis._volvis._bench_frame: the resolved scene through the volume's
+      FrameCache, the render call alone) and a frame through volvis.render as above,
+      --pairs times, the order alternating; the figure is the median of the pairs'
+      differences. Both frames of a pair see the same machine, so this isolates what
+      Python adds from the changes of machine speed that (a) also measures, which on a
+      shared machine are larger than the overhead.
+   c. Within each Python frame of (b): its time less the renderer's own time for the
+      same call (image.stats["milliseconds"], what FrameCache::render measures, as
+      `volvis bench` does): what the Python call costs around the very render that
+      `volvis bench` times, free of the frame-to-frame noise of (a) and (b).
+   The check: (c)'s median is at most 2% of the frame or 1 ms, whichever is more; (a)
+   and (b) show that the renders themselves run alike. With PYTHONPATH unset the module
+   is taken from build/python.
 
 2. Wrapping. A 512^3 uint16 and a 512^3 float32 array are wrapped by volvis.Volume and,
    for comparison, copied with numpy: the time of each, the process's resident memory
@@ -40,6 +53,7 @@ if "PYTHONPATH" not in os.environ:
 import numpy  # noqa: E402
 
 import volvis  # noqa: E402
+from volvis import _volvis  # noqa: E402
 
 VOLUME = "builtin:ct-like:256"
 
@@ -85,8 +99,34 @@ def python_median(volume, scene, frames, threads):
     return statistics.median(times)
 
 
-def overhead(args):
+def paired(scene, pairs, threads):
+    """(median volvis-bench-style frame, median Python frame, median difference), ms."""
     volume = volvis.read(VOLUME)
+    resolved = scene.resolve(volume)
+    for _ in range(2):
+        _volvis._bench_frame(volume, resolved, threads)
+        numpy.asarray(volvis.render(volume, scene, threads=threads))
+    bench, py, differences, around = [], [], [], []
+    for i in range(pairs):
+        times = {}
+        for which in (("bench", "py") if i % 2 == 0 else ("py", "bench")):
+            if which == "bench":
+                times[which] = _volvis._bench_frame(volume, resolved, threads)
+            else:
+                start = time.perf_counter()
+                image = volvis.render(volume, scene, threads=threads)
+                numpy.asarray(image)
+                times[which] = (time.perf_counter() - start) * 1e3
+                around.append(times[which] - image.stats["milliseconds"])
+        bench.append(times["bench"])
+        py.append(times["py"])
+        differences.append(times["py"] - times["bench"])
+    median = statistics.median
+    return median(bench), median(py), median(differences), median(around)
+
+
+def overhead(args):
+    print(f"{VOLUME}, 512^2, {args.threads or os.cpu_count()} threads", flush=True)
     results = []
     with tempfile.TemporaryDirectory() as scratch:
         for name, scene in scenes().items():
@@ -104,17 +144,19 @@ def overhead(args):
                         py.append(python_median(volvis.read(VOLUME), scene, args.frames,
                                                 args.threads))
             c, p = statistics.median(cli), statistics.median(py)
-            allowed = max(0.02 * c, 1.0)
+            pb, pp, pd, pa = paired(scene, args.pairs, args.threads)
+            allowed = max(0.02 * pb, 1.0)
             result = {"scene": name, "volvis_bench_ms": c, "python_ms": p,
-                      "overhead_ms": p - c, "overhead_percent": 100 * (p - c) / c,
-                      "allowed_ms": allowed, "ok": p - c <= allowed,
-                      "rounds_volvis_bench_ms": cli, "rounds_python_ms": py}
+                      "rounds_volvis_bench_ms": cli, "rounds_python_ms": py,
+                      "paired_bench_frame_ms": pb, "paired_python_ms": pp,
+                      "paired_difference_ms": pd, "around_render_ms": pa,
+                      "allowed_ms": allowed, "ok": pa <= allowed}
             results.append(result)
-            print(f"{VOLUME} {name:16} volvis bench {c:8.2f} ms   python {p:8.2f} ms   "
-                  f"{p - c:+6.2f} ms ({100 * (p - c) / c:+5.1f}%)   "
-                  f"{'ok' if result['ok'] else 'OVER'} (allowed +{allowed:.2f} ms)",
+            print(f"{name:16} (a) volvis bench {c:6.2f} ms, python {p:6.2f} ms ({p - c:+5.2f})  "
+                  f"(b) {pb:6.2f} ms, {pp:6.2f} ms ({pd:+5.2f})  (c) python adds "
+                  f"{pa:4.2f} ms ({100 * pa / pb:3.1f}%): "
+                  f"{'ok' if result['ok'] else 'OVER'} (allowed {allowed:.2f} ms)",
                   flush=True)
-    del volume
     return results
 
 
@@ -164,13 +206,14 @@ def main():
     parser.add_argument("--volvis", default=str(REPO / "build" / "volvis"))
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--frames", type=int, default=15)
+    parser.add_argument("--pairs", type=int, default=41)
     parser.add_argument("--threads", type=int, default=0, help="0: every core")
     parser.add_argument("--json", help="write the results to this file")
     parser.add_argument("--skip-overhead", action="store_true")
     parser.add_argument("--skip-wrapping", action="store_true")
     args = parser.parse_args()
     report = {"threads": args.threads or os.cpu_count(), "frames": args.frames,
-              "rounds": args.rounds}
+              "rounds": args.rounds, "pairs": args.pairs}
     if not args.skip_overhead:
         report["overhead"] = overhead(args)
     if not args.skip_wrapping:

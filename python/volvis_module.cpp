@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -960,6 +961,24 @@ counts and time, scene the scene as rendered (resolved for the volume).)")
             return str_cat("volvis.Image(", i.width, "x", i.height, ")");
         });
 
+    // For bench/python_overhead.py: one frame as `volvis bench` times it, the resolved
+    // scene rendered through the volume's FrameCache with nothing around it; returns the
+    // milliseconds of that call alone.
+    m.def(
+        "_bench_frame",
+        [](PyVolume& v, const Scene& scene, int threads) {
+            py::gil_scoped_release nogil;
+            std::lock_guard lock(v.mutex);
+            FrameCache& frames = v.prepare();
+            RenderOptions options;
+            options.threads = threads;
+            auto start = std::chrono::steady_clock::now();
+            Image image = frames.render(scene, options);
+            return std::chrono::duration<double, std::milli>(
+                       std::chrono::steady_clock::now() - start)
+                .count();
+        },
+        py::arg("volume"), py::arg("scene"), py::arg("threads") = 0);
     m.def(
         "_render",
         [](PyVolume& v, py::object scene, py::kwargs overrides) {
