@@ -168,18 +168,21 @@ def test_the_gil_is_released_while_rendering():
     counter = threading.Thread(target=count)
     counter.start()
     try:
+        before = ticks[0]
+        time.sleep(0.2)  # sleeping releases the GIL: the counter's rate alone
+        rate = (ticks[0] - before) / 0.2
+        # One long frame. Held through the call, the GIL would let the counter run for a
+        # switch interval (5 ms) at most; released, the counter runs all along.
+        before = ticks[0]
         start = time.perf_counter()
-        frames = 0
-        while time.perf_counter() - start < 0.5:
-            volvis.render(volume, size=192, mode="composite", interp="cubic", threads=1)
-            frames += 1
+        volvis.render(volume, size=512, mode="composite", interp="cubic", threads=1)
+        seconds = time.perf_counter() - start
+        during = ticks[0] - before
     finally:
         done.set()
         counter.join()
-    # A thread that held the GIL through each frame would leave the counter a few
-    # ticks per switch interval; released, it counts all along.
-    assert frames > 0
-    assert ticks[0] > 100_000
+    assert seconds > 0.05
+    assert during > 0.25 * rate * seconds, (during, rate, seconds)
 
 
 def test_threads_render_one_volume_in_turn():
