@@ -72,6 +72,9 @@ target_link_libraries(volvis_lib PUBLIC Threads::Threads ZLIB::ZLIB PNG::PNG
                                         nlohmann_json::nlohmann_json)
 # The DICOM, NIfTI and TIFF readers; public because the tests write their inputs with them.
 target_link_libraries(volvis_lib PUBLIC gdcmMSFF VolVis::nifti2 TIFF::TIFF)
+# Lets the 8-bit conversion of images vectorise (see image.cpp); no result changes.
+set_source_files_properties(src/volvis/render/image.cpp PROPERTIES COMPILE_OPTIONS
+                            -fno-trapping-math)
 if(VOLVIS_FUZZ)
   add_subdirectory(fuzz)
 endif()
@@ -148,4 +151,14 @@ find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(volvis_benchmarks bench/kernels_benchmark.cpp)
   target_link_libraries(volvis_benchmarks PRIVATE volvis_lib benchmark::benchmark)
+endif()
+
+# The Python module (python/, `import volvis`): off unless asked for, as scripts/build.sh
+# does. Its extension links the library, which is then position-independent.
+option(VOLVIS_PYTHON "Build the Python module (pybind11 and NumPy, python/)" OFF)
+if(VOLVIS_PYTHON)
+  set_target_properties(volvis_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # Calls within the library stay direct and inlinable, as in an executable.
+  target_compile_options(volvis_lib PRIVATE -fno-semantic-interposition)
+  add_subdirectory(python)
 endif()
