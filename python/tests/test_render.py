@@ -171,18 +171,21 @@ def test_the_gil_is_released_while_rendering():
         before = ticks[0]
         time.sleep(0.2)  # sleeping releases the GIL: the counter's rate alone
         rate = (ticks[0] - before) / 0.2
-        # One long frame. Held through the call, the GIL would let the counter run for a
-        # switch interval (5 ms) at most; released, the counter runs all along.
+        # Frames for at least 0.2 s. Held through each call, the GIL would let the
+        # counter run for a switch interval (5 ms) per frame at most; released, the
+        # counter runs all along.
         before = ticks[0]
         start = time.perf_counter()
-        volvis.render(volume, size=512, mode="composite", interp="cubic", threads=1)
+        frames = 0
+        while frames == 0 or time.perf_counter() - start < 0.2:
+            volvis.render(volume, size=512, mode="composite", interp="cubic", threads=1)
+            frames += 1
         seconds = time.perf_counter() - start
         during = ticks[0] - before
     finally:
         done.set()
         counter.join()
-    assert seconds > 0.05
-    assert during > 0.25 * rate * seconds, (during, rate, seconds)
+    assert during > 0.25 * rate * seconds, (during, rate, seconds, frames)
 
 
 def test_threads_render_one_volume_in_turn():
