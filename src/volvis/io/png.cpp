@@ -32,11 +32,11 @@ void write_png(const std::string& path, const Rgba8Image& image) {
         png_set_write_fn(
             png, &file.stream(),
             [](png_structp p, png_bytep data, png_size_t n) {
-                static_cast<std::ofstream*>(png_get_io_ptr(p))
+                static_cast<std::ostream*>(png_get_io_ptr(p))
                     ->write(reinterpret_cast<const char*>(data), std::streamsize(n));
             },
             [](png_structp p) {
-                static_cast<std::ofstream*>(png_get_io_ptr(p))->flush();
+                static_cast<std::ostream*>(png_get_io_ptr(p))->flush();
             });
         png_set_IHDR(png, info, png_uint_32(image.width), png_uint_32(image.height), 8,
                      PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
