@@ -28,6 +28,7 @@
 #include "volvis/transfer/transfer_function_1d.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
+#include "volvis/util/same_file.h"
 #include "volvis/util/thread_pool.h"
 #include "volvis/volume/finite_voxels.h"
 
@@ -44,10 +45,11 @@ struct BenchArguments {
     std::vector<int> threads{0};
 };
 
-// A volume of the suite: how to load it, and the settings that suit its values.
+// A volume of the suite: how to load it (adding the files it reads to the list), and the
+// settings that suit its values.
 struct BenchVolume {
     std::string name;
-    std::function<Volume(const BenchArguments&)> load;
+    std::function<Volume(const BenchArguments&, io::FileList*)> load;
     // Composite transfer function and iso value; empty / unset: the renderer's defaults.
     TransferFunction1D transfer_function;
     std::optional<float> iso;
@@ -56,17 +58,18 @@ struct BenchVolume {
 Volume read_builtin(const std::string& spec) { return io::read_volume(spec); }
 
 // The CT head: 113 big-endian int16 slices of 256^2, voxels 1:1:2.
-Volume read_ct_head(const BenchArguments& a) {
+Volume read_ct_head(const BenchArguments& a, io::FileList* files) {
     io::ReadOptions options;
     options.slice_stack = true;
     options.raw = io::RawLayout{
         {256, 256, 0}, VoxelType::Int16, io::ByteOrder::Big, 0, {1.f, 1.f, 2.f}};
-    return io::read_volume(a.datasets + "/CThead/CThead", options);
+    return io::read_volume(a.datasets + "/CThead/CThead", options, files);
 }
 
 std::vector<BenchVolume> bench_volumes() {
     auto builtin = [](std::string spec) {
-        return [spec](const BenchArguments&) { return read_builtin(spec); };
+        return
+            [spec](const BenchArguments&, io::FileList*) { return read_builtin(spec); };
     };
     return {
         {"marschner-lobb-41", builtin("builtin:marschner-lobb:41"), {}, {}},
@@ -180,12 +183,14 @@ std::vector<Timing> time_scene(const VolumeData& data, Scene scene, int frames, 
     return timings;
 }
 
-nlohmann::json report(const std::string& name, const Timing& t, int frames) {
+// Prints the line of the table to `table` (stdout, or stderr when the JSON goes there).
+nlohmann::json report(std::FILE* table, const std::string& name, const Timing& t,
+                      int frames) {
     double ms = t.median(), per_second = 1000.0 / ms;
     double rays = double(t.rays) / frames, samples = double(t.samples) / frames;
-    std::printf("%-44s %9.2f ms  %8.2f Mrays/s  %9.1f Msamples/s\n", name.c_str(), ms,
-                rays * per_second * 1e-6, samples * per_second * 1e-6);
-    std::fflush(stdout);
+    std::fprintf(table, "%-44s %9.2f ms  %8.2f Mrays/s  %9.1f Msamples/s\n", name.c_str(),
+                 ms, rays * per_second * 1e-6, samples * per_second * 1e-6);
+    std::fflush(table);
     return {{"name", name},
             {"median_ms", ms},
             {"frames_ms", t.milliseconds},
@@ -197,6 +202,12 @@ nlohmann::json report(const std::string& name, const Timing& t, int frames) {
 
 void run_bench(const BenchArguments& a) {
     const int frames = a.frames > 0 ? a.frames : (a.quick ? 3 : 7);
+    // The files read, which --json and --save must not replace, and those two outputs.
+    io::FileList inputs;
+    std::vector<std::string> outputs;
+    for (const std::string* output : {&a.save, &a.json})
+        if (!output->empty()) outputs.push_back(*output);
+    std::FILE* table = is_standard_output(a.json) ? stderr : stdout;
     std::vector<RenderOptions> options(a.threads.size());
     for (std::size_t i = 0; i < options.size(); ++i) options[i].threads = a.threads[i];
     // With several thread counts, each result's name ends in /threads-N.
@@ -206,7 +217,7 @@ void run_bench(const BenchArguments& a) {
     auto report_all = [&](const std::string& name, const std::vector<Timing>& timings,
                           nlohmann::json& results) {
         for (std::size_t i = 0; i < timings.size(); ++i)
-            results.push_back(report(name_for(name, i), timings[i], frames));
+            results.push_back(report(table, name_for(name, i), timings[i], frames));
     };
     const std::vector<BenchVolume> volumes = bench_volumes();
     auto find_volume = [&volumes](const std::string& name) -> const BenchVolume* {
@@ -219,10 +230,13 @@ void run_bench(const BenchArguments& a) {
     if (!a.scene_file.empty()) {
         // One given scene on one volume (a suite name, a builtin or a file), fixed view.
         const BenchVolume* known = find_volume(a.volume);
-        Volume volume = known ? known->load(a) : io::read_volume(a.volume);
+        Volume volume =
+            known ? known->load(a, &inputs) : io::read_volume(a.volume, {}, &inputs);
         make_voxels_finite(volume);
         VolumeData data(std::move(volume));
         Scene scene = resolve_scene(read_scene_file(a.scene_file), data);
+        inputs.push_back(a.scene_file);
+        check_outputs_spare_inputs(outputs, inputs);  // before the frames are timed
         Image image;
         report_all(a.volume + "/" + a.scene_file,
                    time_scene(data, scene, frames, false, options, &image), results);
@@ -238,7 +252,7 @@ void run_bench(const BenchArguments& a) {
             std::string name = c.name();
             if (filter && !std::regex_search(name, *filter)) continue;
             if (a.list) {
-                std::printf("%s\n", name.c_str());
+                std::fprintf(table, "%s\n", name.c_str());
                 continue;
             }
             if (c.volume == failed) continue;
@@ -246,10 +260,10 @@ void run_bench(const BenchArguments& a) {
             if (c.volume != loaded) {
                 data.reset();
                 try {
-                    data = std::make_unique<VolumeData>(v.load(a));
+                    data = std::make_unique<VolumeData>(v.load(a, &inputs));
                 } catch (const std::exception& e) {
-                    std::printf("%-44s skipped: %s\n", (c.volume + "/*").c_str(),
-                                e.what());
+                    std::fprintf(table, "%-44s skipped: %s\n", (c.volume + "/*").c_str(),
+                                 e.what());
                     failed = c.volume;
                     continue;
                 }
@@ -259,6 +273,8 @@ void run_bench(const BenchArguments& a) {
                 name, time_scene(*data, case_scene(c, v), frames, true, options, nullptr),
                 results);
         }
+        check_outputs_spare_inputs(outputs,
+                                   inputs);  // the volumes load as the suite runs
     }
     if (!a.json.empty()) {
         std::vector<int> threads;
@@ -291,7 +307,9 @@ void add_bench_command(CLI::App& app) {
                     "view with each count in turn and reports each")
         ->delimiter(',')
         ->check(CLI::Range(0, 1024));
-    cmd->add_option("--json", a->json, "Write the results as JSON to this file");
+    cmd->add_option("--json", a->json,
+                    "Write the results as JSON to this file (- for standard output, the "
+                    "table then going to stderr)");
     cmd->add_option("--datasets", a->datasets,
                     "Folder of the shared datasets (holds CThead/)");
     cmd->add_option("--volume", a->volume,
@@ -299,7 +317,8 @@ void add_bench_command(CLI::App& app) {
                     "builtin:NAME[:N] or a volume file");
     cmd->add_option("--scene", a->scene_file,
                     "Time this scene file on --volume, with its own view in every frame");
-    cmd->add_option("--save", a->save, "With --scene: write the last frame as PNG");
+    cmd->add_option("--save", a->save,
+                    "With --scene: write the last frame as PNG (- for standard output)");
     cmd->callback([a] {
         if (a->scene_file.empty() != a->volume.empty())
             throw Error("bench", "--scene and --volume go together");

@@ -4,13 +4,14 @@
 #include "commands.h"
 #include "volume_options.h"
 #include "volvis/io/volume_io.h"
+#include "volvis/util/atomic_file.h"
 
 namespace volvis::cli {
 
 namespace {
 
 struct ConvertArguments {
-    std::string input, output;
+    std::string input, output, format;
     bool gzip = false;
     VolumeOptions volume;
 };
@@ -21,21 +22,32 @@ void add_convert_command(CLI::App& app) {
     auto* cmd = app.add_subcommand(
         "convert",
         "Convert a volume to the format that OUT's extension names (.fld, .raw with "
-        "a Voreen .dat beside it, .dat, .nrrd, ...)");
+        "a Voreen .dat beside it, .dat, .nrrd, ...). Files the input was read from are "
+        "never overwritten");
     auto args = std::make_shared<ConvertArguments>();
     cmd->add_option("in", args->input, "Volume file, slice stack or builtin:NAME[:N]")
         ->required();
-    cmd->add_option("out", args->output, "Output file")->required();
+    cmd->add_option("out", args->output,
+                    "Output file; - for standard output (with --format, of one file: "
+                    "nrrd, mha or fld)")
+        ->required();
+    cmd->add_option("--format", args->format,
+                    "Write this format (an extension: nrrd, nhdr, mha, mhd, fld, dat, "
+                    "raw) whatever OUT is called: for - and devices");
     cmd->add_flag("--gzip", args->gzip, "Compress the voxels, where the format can");
     args->volume.add_to(*cmd);
     cmd->callback([args] {
-        Volume volume = io::read_volume(args->input, args->volume.read_options());
         io::WriteOptions options;
         options.gzip = args->gzip;
+        options.format = args->format;
+        Volume volume =
+            io::read_volume(args->input, args->volume.read_options(), &options.inputs);
         io::write_volume(volume, args->output, options);
         Vec3i d = volume.dims();
-        std::printf("%s: %d x %d x %d %s\n", args->output.c_str(), d.x, d.y, d.z,
-                    std::string(to_string(volume.type())).c_str());
+        // Standard output carries the volume, so the summary goes to stderr then.
+        std::fprintf(is_standard_output(args->output) ? stderr : stdout,
+                     "%s: %d x %d x %d %s\n", args->output.c_str(), d.x, d.y, d.z,
+                     std::string(to_string(volume.type())).c_str());
     });
 }
 

@@ -10,7 +10,9 @@
 #include "volvis/io/png.h"
 #include "volvis/render/renderer.h"
 #include "volvis/scene/scene_json.h"
+#include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
+#include "volvis/util/same_file.h"
 #include "volvis/volume/finite_voxels.h"
 
 namespace volvis::cli {
@@ -84,24 +86,31 @@ nlohmann::json scene_overrides(const RenderArguments& a) {
     return patch;
 }
 
-// --tf names a preset (laid over the volume's range) or a JSON file of control points.
+// --tf names a preset (laid over the volume's range) or a JSON file of control points,
+// which is added to `inputs`.
 TransferFunction1D resolve_transfer_function(const std::string& name,
-                                             const Volume& volume) {
+                                             const Volume& volume, io::FileList& inputs) {
     for (std::string_view preset : transfer_function_preset_names())
         if (name == preset) return transfer_function_preset(name, volume.range());
+    inputs.push_back(name);
     return read_transfer_function_file(name);
 }
 
 void run_render(const RenderArguments& a) {
+    io::FileList inputs;  // every file read, which no output may replace
+    if (!a.scene_file.empty()) inputs.push_back(a.scene_file);
     Scene scene = a.scene_file.empty() ? Scene{} : read_scene_file(a.scene_file);
     scene = scene_from_json(scene_overrides(a), scene);
-    Volume volume = io::read_volume(a.volume, a.volume_options.read_options());
+    Volume volume = io::read_volume(a.volume, a.volume_options.read_options(), &inputs);
     make_voxels_finite(volume);
     VolumeData data(std::move(volume));
     if (a.transfer_function)
         scene.transfer_function =
-            resolve_transfer_function(*a.transfer_function, data.volume());
+            resolve_transfer_function(*a.transfer_function, data.volume(), inputs);
     scene = resolve_scene(scene, data);
+    std::vector<std::string> outputs = {a.output};
+    if (!a.dump_scene.empty()) outputs.push_back(a.dump_scene);
+    check_outputs_spare_inputs(outputs, inputs);
     if (!a.dump_scene.empty()) write_scene_file(scene, a.dump_scene);
 
     RenderOptions options;
@@ -110,11 +119,14 @@ void run_render(const RenderArguments& a) {
     Image image = render(data, scene, options, &stats);
     io::write_png(a.output, {image.width(), image.height(),
                              image.to_rgba8(scene.image.background)});
+    // With the image (or the scene) on standard output, the statistics go to stderr.
+    bool stdout_taken = is_standard_output(a.output) || is_standard_output(a.dump_scene);
     if (a.stats)
-        std::printf("%dx%d %s: %llu rays, %llu samples, %.1f ms\n", image.width(),
-                    image.height(), std::string(to_string(scene.mode)).c_str(),
-                    static_cast<unsigned long long>(stats.rays),
-                    static_cast<unsigned long long>(stats.samples), stats.milliseconds);
+        std::fprintf(stdout_taken ? stderr : stdout,
+                     "%dx%d %s: %llu rays, %llu samples, %.1f ms\n", image.width(),
+                     image.height(), std::string(to_string(scene.mode)).c_str(),
+                     static_cast<unsigned long long>(stats.rays),
+                     static_cast<unsigned long long>(stats.samples), stats.milliseconds);
 }
 
 }  // namespace
@@ -123,7 +135,10 @@ void add_render_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("render", "Render a volume to a PNG image");
     auto a = std::make_shared<RenderArguments>();
     cmd->add_option("volume", a->volume, "Volume file or builtin:NAME[:N]")->required();
-    cmd->add_option("-o,--output", a->output, "PNG file to write")->required();
+    cmd->add_option("-o,--output", a->output,
+                    "PNG file to write (- for standard output); never one of the files "
+                    "read")
+        ->required();
     cmd->add_option("--scene", a->scene_file,
                     "Scene JSON file; the flags below override it");
     cmd->add_option("--mode", a->mode, "slicer, mip, composite, iso or tf2d");
@@ -154,7 +169,8 @@ void add_render_command(CLI::App& app) {
                   "Silhouette enhancement (Rheingans & Ebert)");
     cmd->add_option("--threads", a->threads, "Render threads (0: every core)")
         ->check(CLI::Range(0, 1024));
-    cmd->add_option("--dump-scene", a->dump_scene, "Write the effective scene as JSON");
+    cmd->add_option("--dump-scene", a->dump_scene,
+                    "Write the effective scene as JSON (- for standard output)");
     cmd->add_flag("--stats", a->stats, "Print rays, samples and render time");
     a->volume_options.add_to(*cmd);
     cmd->callback([a] { run_render(*a); });

@@ -516,7 +516,7 @@ bool sniff_dicom_folder(const std::string& folder) {
     return false;
 }
 
-Volume read_dicom(const std::string& path, const ReadOptions& options) {
+Volume read_dicom(const std::string& path, const ReadOptions& options, FileList* files) {
     // GDCM prints what it tolerates and what it fails at; what VolVis cannot read becomes
     // its own one-line error instead.
     gdcm::Trace::WarningOff();
@@ -541,7 +541,9 @@ Volume read_dicom(const std::string& path, const ReadOptions& options) {
     if (all.empty()) check_no_damaged_slice(dicom, std::nullopt);
     const Series& series = choose_series(path, all, wanted);
     check_no_damaged_slice(dicom, series.uid);
-    return decode_series(path, order_slices(path, dicom, series), dicom, options);
+    SliceOrder order = order_slices(path, dicom, series);
+    for (const std::string& file : order.files) note_read(files, file);
+    return decode_series(path, order, dicom, options);
 }
 
 }  // namespace volvis::io

@@ -22,6 +22,8 @@ bool sniff_dicom_folder(const std::string& folder);
 // syntax GDCM decodes (JPEG, JPEG-LS, JPEG 2000, RLE) are read; 8-, 16- and 32-bit
 // greyscale, signed or not. The voxel type is the stored one when no rescale applies,
 // int16 when the rescaled values are integers that fit, float32 otherwise.
-Volume read_dicom(const std::string& path, const ReadOptions& options);
+// Every file of the series goes to `files`.
+Volume read_dicom(const std::string& path, const ReadOptions& options,
+                  FileList* files = nullptr);
 
 }  // namespace volvis::io

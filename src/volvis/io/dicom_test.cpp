@@ -5,6 +5,7 @@
 #include <gdcmReader.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <vector>
@@ -154,6 +155,21 @@ TEST(Dicom, OneFileOpensItsSeries) {
     Volume v = read_volume(dir.file("a.dcm"));  // found by the DICM preamble
     ASSERT_EQ(v.dims().z, 4);
     EXPECT_EQ(v.value(2, 1, 3), stored_value(3, 2, 1));
+}
+
+TEST(Dicom, ListsEveryFileOfTheSeries) {
+    ScratchDir dir;
+    write_series(dir, SliceSpec{});
+    for (const std::string& path : {dir.path().string(), dir.file("a.dcm")}) {
+        SCOPED_TRACE(path);
+        FileList files;
+        read_volume(path, {}, &files);
+        std::sort(files.begin(), files.end());
+        FileList series;
+        for (const char* name : {"a.dcm", "b.dcm", "c.dcm", "d.dcm"})
+            series.push_back(dir.file(name));
+        EXPECT_EQ(files, series);
+    }
 }
 
 TEST(Dicom, KeepsTheStoredTypeWithoutRescale) {

@@ -163,7 +163,8 @@ bool sniff_fld(std::span<const std::byte> head, std::uint64_t /*file_size*/) {
     return text.starts_with("# AVS") || has_key_line(text, "ndim", '=');
 }
 
-Volume read_fld(const std::string& path, const ReadOptions& options) {
+Volume read_fld(const std::string& path, const ReadOptions& options, FileList* files) {
+    note_read(files, path);
     std::uint64_t size = file_size(path);
     FldHeader header = parse_header(path, size);
     expect_voxel_bytes(path, size, header.bytes, header.dims[0], header.dims[1],
@@ -186,5 +187,7 @@ void write_fld(const Volume& volume, const std::string& path,
     write_voxels(file.stream(), volume, ByteOrder::Little);
     file.commit();
 }
+
+FileList fld_output_files(const std::string& path, const WriteOptions&) { return {path}; }
 
 }  // namespace volvis::io

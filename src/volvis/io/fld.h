@@ -25,8 +25,10 @@
 namespace volvis::io {
 
 bool sniff_fld(std::span<const std::byte> head, std::uint64_t file_size);
-Volume read_fld(const std::string& path, const ReadOptions& options);
+Volume read_fld(const std::string& path, const ReadOptions& options,
+                FileList* files = nullptr);
 void write_fld(const Volume& volume, const std::string& path,
                const WriteOptions& options);
+FileList fld_output_files(const std::string& path, const WriteOptions& options);
 
 }  // namespace volvis::io

@@ -15,9 +15,11 @@ namespace volvis::io {
 
 std::span<const VolumeFormat> volume_formats() {
     static const std::vector<VolumeFormat> formats = {
-        {"AVS field", {".fld"}, sniff_fld, read_fld, write_fld},
-        {"NRRD", {".nrrd", ".nhdr"}, sniff_nrrd, read_nrrd, write_nrrd},
-        {"MetaImage", {".mha", ".mhd"}, sniff_metaimage, read_metaimage, write_metaimage},
+        {"AVS field", {".fld"}, sniff_fld, read_fld, write_fld, nullptr, fld_output_files},
+        {"NRRD", {".nrrd", ".nhdr"}, sniff_nrrd, read_nrrd, write_nrrd, nullptr,
+         nrrd_output_files},
+        {"MetaImage", {".mha", ".mhd"}, sniff_metaimage, read_metaimage, write_metaimage,
+         nullptr, metaimage_output_files},
         // DICOM and TIFF also read folders: a series, numbered single-page slices.
         {"DICOM series", {".dcm", ".dicom"}, sniff_dicom, read_dicom, nullptr,
          sniff_dicom_folder},
@@ -29,8 +31,9 @@ std::span<const VolumeFormat> volume_formats() {
         // so that a .dat nobody recognised goes to its reader, whose messages fit both kinds.
         // Raw data has no magic at all and is read only with a layout given.
         {"TU Wien dat", {".dat"}, sniff_tuwien_dat, read_tuwien_dat, nullptr},
-        {"Voreen header", {".dat"}, sniff_voreen_dat, read_voreen_dat, write_voreen_dat},
-        {"raw", {".raw"}, nullptr, read_raw, write_raw},
+        {"Voreen header", {".dat"}, sniff_voreen_dat, read_voreen_dat, write_voreen_dat,
+         nullptr, voreen_dat_output_files},
+        {"raw", {".raw"}, nullptr, read_raw, write_raw, nullptr, raw_output_files},
     };
     return formats;
 }

@@ -192,13 +192,16 @@ struct DataStart {
     std::uint64_t offset = 0;
 };
 
-DataStart locate_data(const MetaHeader& h, const std::string& path, std::uint64_t size) {
+DataStart locate_data(const MetaHeader& h, const std::string& path, std::uint64_t size,
+                      FileList* files) {
     if (lowercase(h.data_file) == "local") return {path, size, h.end_of_header};
     std::string data_path = path_beside(path, h.data_file);
     std::error_code ec;
     if (!std::filesystem::is_regular_file(data_path, ec))
         throw Error(path, str_cat("data file '", data_path, "' does not exist"));
-    return {data_path, file_size(data_path), 0};
+    DataStart start{data_path, file_size(data_path), 0};
+    note_read(files, data_path);
+    return start;
 }
 
 Volume read_uncompressed(const MetaHeader& h, const MetaLayout& layout,
@@ -247,6 +250,12 @@ Volume read_compressed(const MetaHeader& h, const MetaLayout& layout,
     return volume;
 }
 
+// The name of the data file a detached header names: NAME.raw (.zraw) for NAME.mhd.
+std::string detached_data_name(const std::string& path, const WriteOptions& options) {
+    return std::filesystem::path(path).stem().string() +
+           (options.gzip ? ".zraw" : ".raw");
+}
+
 std::string header_text(const Volume& volume, const std::string& data_file,
                         std::optional<std::uint64_t> compressed_size) {
     Vec3i d = volume.dims();
@@ -274,11 +283,13 @@ bool sniff_metaimage(std::span<const std::byte> head, std::uint64_t) {
     return key == "ObjectType" || key == "NDims";
 }
 
-Volume read_metaimage(const std::string& path, const ReadOptions& options) {
+Volume read_metaimage(const std::string& path, const ReadOptions& options,
+                      FileList* files) {
+    note_read(files, path);
     std::uint64_t size = file_size(path);
     MetaHeader header = parse_header(path, size);
     MetaLayout layout = check_header(header, path);
-    DataStart start = locate_data(header, path, size);
+    DataStart start = locate_data(header, path, size, files);
     Volume volume = header.compressed
                         ? read_compressed(header, layout, path, start, options)
                         : read_uncompressed(header, layout, path, start, options);
@@ -305,21 +316,25 @@ void write_metaimage(const Volume& volume, const std::string& path,
     };
     std::optional<std::uint64_t> compressed_size;
     if (compressed) compressed_size = compressed->size();
-    std::filesystem::path target(path);
-    if (lowercase(target.extension().string()) != ".mhd") {
+    if (!writes_format(path, options, ".mhd")) {
         AtomicFile file(path);
         file.stream() << header_text(volume, "LOCAL", compressed_size);
         write_data(file.stream());
         file.commit();
         return;
     }
-    std::string data_name = target.stem().string() + (compressed ? ".zraw" : ".raw");
+    std::string data_name = detached_data_name(path, options);
     AtomicFile data(path_beside(path, data_name));
     write_data(data.stream());
     data.commit();
     AtomicFile header(path);
     header.stream() << header_text(volume, data_name, compressed_size);
     header.commit();
+}
+
+FileList metaimage_output_files(const std::string& path, const WriteOptions& options) {
+    if (!writes_format(path, options, ".mhd")) return {path};
+    return {path_beside(path, detached_data_name(path, options)), path};
 }
 
 }  // namespace volvis::io

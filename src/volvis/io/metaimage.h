@@ -25,8 +25,11 @@
 namespace volvis::io {
 
 bool sniff_metaimage(std::span<const std::byte> head, std::uint64_t file_size);
-Volume read_metaimage(const std::string& path, const ReadOptions& options);
+Volume read_metaimage(const std::string& path, const ReadOptions& options,
+                      FileList* files = nullptr);
 void write_metaimage(const Volume& volume, const std::string& path,
                      const WriteOptions& options);
+// `path`, and for .mhd its data file first.
+FileList metaimage_output_files(const std::string& path, const WriteOptions& options);
 
 }  // namespace volvis::io

@@ -156,13 +156,18 @@ bool sniff_nifti(std::span<const std::byte> head, std::uint64_t) {
            (header_size_is(head, 540) && magic_at(head, 4, "n+2", "ni2"));
 }
 
-Volume read_nifti(const std::string& path, const ReadOptions& options) {
+Volume read_nifti(const std::string& path, const ReadOptions& options, FileList* files) {
+    note_read(files, path);
     file_size(path);           // a clear message for a missing file
     nifti_set_debug_level(0);  // the library would print its own errors
     NiftiImage image(nifti_image_read(path.c_str(), 0));
     if (!image)
         throw Error(path,
                     "not a valid NIfTI or Analyze header (or its image file is missing)");
+    // The other file of a pair, which the library found: the .img of a .hdr, or the
+    // other way round.
+    for (const char* name : {image->fname, image->iname})
+        if (name && name != path) note_read(files, name);
     check_datatype(path, image->datatype);
     std::int64_t nx = image->nx, ny = std::max<std::int64_t>(image->ny, 1),
                  nz = std::max<std::int64_t>(image->nz, 1);

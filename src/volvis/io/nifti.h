@@ -21,6 +21,8 @@ bool sniff_nifti(std::span<const std::byte> head, std::uint64_t file_size);
 // scl_slope is applied, giving int16 when the results are integers that fit and float32
 // otherwise. The spacing is pixdim[1..3] in millimetres; orientation (qform/sform) is not
 // applied, the voxels stay in file order.
-Volume read_nifti(const std::string& path, const ReadOptions& options);
+// The header and the image file (one file for .nii) go to `files`.
+Volume read_nifti(const std::string& path, const ReadOptions& options,
+                  FileList* files = nullptr);
 
 }  // namespace volvis::io

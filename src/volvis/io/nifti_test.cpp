@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <nifti2_io.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -111,6 +112,21 @@ TEST(Nifti, ReadsNifti2GzipAndPairs) {
         EXPECT_EQ(sniff_nifti(std::as_bytes(std::span(head)), head.size()),
                   name != std::string("one.nii.gz"))  // compressed: by extension only
             << name;
+    }
+}
+
+// `volvis convert` must not write over either file of a pair, whichever one it was given.
+TEST(Nifti, APairListsBothOfItsFiles) {
+    ScratchDir dir;
+    Spec spec;
+    spec.file_type = NIFTI_FTYPE_NIFTI1_2;
+    write_nifti<std::int16_t>(dir.file("pair.hdr"), spec);
+    for (const char* name : {"pair.hdr", "pair.img"}) {
+        SCOPED_TRACE(name);
+        FileList files;
+        read_volume(dir.file(name), {}, &files);
+        std::sort(files.begin(), files.end());
+        EXPECT_EQ(files, (FileList{dir.file("pair.hdr"), dir.file("pair.img")}));
     }
 }
 

@@ -311,7 +311,7 @@ struct DataStart {
 };
 
 DataStart locate_data(const NrrdHeader& h, const std::string& path, std::uint64_t size,
-                      std::ifstream& in) {
+                      std::ifstream& in, FileList* files) {
     DataStart start{path, size, h.attached_data_offset.value_or(0)};
     if (h.data_file) {
         start.path = path_beside(path, *h.data_file);
@@ -320,6 +320,7 @@ DataStart locate_data(const NrrdHeader& h, const std::string& path, std::uint64_
             throw Error(path, str_cat("data file '", start.path, "' does not exist"));
         start.file_size = file_size(start.path);
         start.offset = 0;
+        note_read(files, start.path);
     }
     in.open(start.path, std::ios::binary);
     if (!in) throw Error(start.path, "cannot open");
@@ -392,6 +393,12 @@ std::string header_text(const Volume& volume, bool gzip, const std::string* data
     return text + "\n";  // the blank line before attached data
 }
 
+// The name of the data file a detached header names: NAME.raw (.raw.gz) for NAME.nhdr.
+std::string detached_data_name(const std::string& path, const WriteOptions& options) {
+    return std::filesystem::path(path).stem().string() +
+           (options.gzip ? ".raw.gz" : ".raw");
+}
+
 void write_data(std::ostream& out, const Volume& volume, bool gzip) {
     if (!gzip) return write_voxels(out, volume, ByteOrder::Little);
     write_deflated(out, Container::Gzip,
@@ -406,12 +413,13 @@ bool sniff_nrrd(std::span<const std::byte> head, std::uint64_t) {
     return is_magic(start);
 }
 
-Volume read_nrrd(const std::string& path, const ReadOptions& options) {
+Volume read_nrrd(const std::string& path, const ReadOptions& options, FileList* files) {
+    note_read(files, path);
     std::uint64_t size = file_size(path);
     NrrdHeader header = parse_header(path, size);
     NrrdLayout layout = check_header(header, path);
     std::ifstream in;
-    DataStart start = locate_data(header, path, size, in);
+    DataStart start = locate_data(header, path, size, in, files);
     Volume volume = layout.encoding == Encoding::Raw
                         ? read_raw_data(header, layout, path, start, in, options)
                         : read_gzip_data(layout, path, start, in, options);
@@ -421,21 +429,25 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options) {
 
 void write_nrrd(const Volume& volume, const std::string& path,
                 const WriteOptions& options) {
-    std::filesystem::path target(path);
-    if (lowercase(target.extension().string()) != ".nhdr") {
+    if (!writes_format(path, options, ".nhdr")) {
         AtomicFile file(path);
         file.stream() << header_text(volume, options.gzip, nullptr);
         write_data(file.stream(), volume, options.gzip);
         file.commit();
         return;
     }
-    std::string data_name = target.stem().string() + (options.gzip ? ".raw.gz" : ".raw");
+    std::string data_name = detached_data_name(path, options);
     AtomicFile data(path_beside(path, data_name));
     write_data(data.stream(), volume, options.gzip);
     data.commit();
     AtomicFile header(path);
     header.stream() << header_text(volume, options.gzip, &data_name);
     header.commit();
+}
+
+FileList nrrd_output_files(const std::string& path, const WriteOptions& options) {
+    if (!writes_format(path, options, ".nhdr")) return {path};
+    return {path_beside(path, detached_data_name(path, options)), path};
 }
 
 }  // namespace volvis::io

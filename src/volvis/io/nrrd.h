@@ -26,8 +26,11 @@
 namespace volvis::io {
 
 bool sniff_nrrd(std::span<const std::byte> head, std::uint64_t file_size);
-Volume read_nrrd(const std::string& path, const ReadOptions& options);
+Volume read_nrrd(const std::string& path, const ReadOptions& options,
+                 FileList* files = nullptr);
 void write_nrrd(const Volume& volume, const std::string& path,
                 const WriteOptions& options);
+// `path`, and for .nhdr its data file first.
+FileList nrrd_output_files(const std::string& path, const WriteOptions& options);
 
 }  // namespace volvis::io

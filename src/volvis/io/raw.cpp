@@ -42,8 +42,9 @@ void expect_voxel_bytes(const std::string& path, std::uint64_t file_size,
                               "-byte header, the file has ", data_bytes));
 }
 
-Volume read_raw(const std::string& path, const ReadOptions& options) {
+Volume read_raw(const std::string& path, const ReadOptions& options, FileList* files) {
     if (!options.raw) throw_missing_layout(path);
+    note_read(files, path);
     const RawLayout& layout = *options.raw;
     Vec3i d = layout.dims;
     expect_voxel_bytes(path, file_size(path), layout.header_bytes, d.x, d.y, d.z,
@@ -61,6 +62,10 @@ void write_raw(const Volume& volume, const std::string& path,
                const WriteOptions& options) {
     if (options.gzip) throw Error(path, "raw files cannot be compressed (--gzip)");
     write_voreen_pair(volume, sidecar_path(path).string(), path);
+}
+
+FileList raw_output_files(const std::string& path, const WriteOptions&) {
+    return {path, sidecar_path(path).string()};
 }
 
 }  // namespace volvis::io

@@ -14,9 +14,12 @@
 namespace volvis::io {
 
 // Reads `path` with the layout options.raw gives; throws Error if options.raw is unset.
-Volume read_raw(const std::string& path, const ReadOptions& options);
+Volume read_raw(const std::string& path, const ReadOptions& options,
+                FileList* files = nullptr);
 void write_raw(const Volume& volume, const std::string& path,
                const WriteOptions& options);
+// NAME.raw and its header NAME.dat.
+FileList raw_output_files(const std::string& path, const WriteOptions& options);
 
 // Throws Error ("truncated" if too short) unless a file of `file_size` bytes holds
 // exactly `header_bytes` followed by dx*dy*dz voxels of `type`. Shared by the formats

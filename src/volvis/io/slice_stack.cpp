@@ -110,7 +110,8 @@ std::vector<fs::path> find_slices(const std::string& path) {
     return files;
 }
 
-Volume read_slice_stack(const std::string& path, const ReadOptions& options) {
+Volume read_slice_stack(const std::string& path, const ReadOptions& options,
+                        FileList* files_read) {
     if (!options.raw)
         throw Error(path,
                     "a slice stack has no header: give its layout with --raw-dims and "
@@ -121,6 +122,7 @@ Volume read_slice_stack(const std::string& path, const ReadOptions& options) {
         throw Error(path, str_cat("stack has ", files.size(), " slices, fewer than the ",
                                   layout.dims.z, " asked for"));
     if (layout.dims.z > 0) files.resize(std::size_t(layout.dims.z));
+    for (const fs::path& file : files) note_read(files_read, file.string());
     // Check every slice before allocating, so a bad one costs no memory.
     for (const fs::path& file : files)
         expect_voxel_bytes(file.string(), file_size(file.string()), layout.header_bytes,

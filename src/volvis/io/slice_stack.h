@@ -17,6 +17,7 @@ namespace volvis::io {
 // The slice files of the stack `path` names, in slice order; throws Error if there are
 // none or the numbering has a gap.
 std::vector<std::filesystem::path> find_slices(const std::string& path);
-Volume read_slice_stack(const std::string& path, const ReadOptions& options);
+Volume read_slice_stack(const std::string& path, const ReadOptions& options,
+                        FileList* files = nullptr);
 
 }  // namespace volvis::io

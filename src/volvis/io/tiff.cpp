@@ -148,7 +148,9 @@ std::byte* slice_data(Volume& volume, int z) {
     return volume.bytes().data() + volume.index(0, 0, z) * voxel_size(volume.type());
 }
 
-Volume read_multi_page(const std::string& path, const ReadOptions& options) {
+Volume read_multi_page(const std::string& path, const ReadOptions& options,
+                       FileList* files) {
+    note_read(files, path);
     file_size(path);  // a clear message for a missing file
     TiffFile file(path);
     tdir_t pages = TIFFNumberOfDirectories(file.get());
@@ -214,8 +216,10 @@ std::vector<std::string> numbered_tiffs(const std::string& folder) {
     return files;
 }
 
-Volume read_folder_of_pages(const std::string& folder, const ReadOptions& options) {
+Volume read_folder_of_pages(const std::string& folder, const ReadOptions& options,
+                            FileList* files_read) {
     std::vector<std::string> files = numbered_tiffs(folder);
+    for (const std::string& file : files) note_read(files_read, file);
     Volume volume;
     PageLayout first;
     for (std::size_t z = 0; z < files.size(); ++z) {
@@ -255,10 +259,10 @@ bool sniff_tiff_folder(const std::string& folder) {
     return false;
 }
 
-Volume read_tiff(const std::string& path, const ReadOptions& options) {
+Volume read_tiff(const std::string& path, const ReadOptions& options, FileList* files) {
     std::error_code ec;
-    if (fs::is_directory(path, ec)) return read_folder_of_pages(path, options);
-    return read_multi_page(path, options);
+    if (fs::is_directory(path, ec)) return read_folder_of_pages(path, options, files);
+    return read_multi_page(path, options, files);
 }
 
 }  // namespace volvis::io

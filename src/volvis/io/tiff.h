@@ -21,6 +21,7 @@ bool sniff_tiff_folder(const std::string& folder);
 // 8-bit, 16-bit signed or unsigned, or 32-bit float, in any compression libtiff decodes,
 // striped or tiled, and must all share size and type. TIFF records no slice spacing, so
 // the spacing is 1 x 1 x 1.
-Volume read_tiff(const std::string& path, const ReadOptions& options);
+Volume read_tiff(const std::string& path, const ReadOptions& options,
+                 FileList* files = nullptr);
 
 }  // namespace volvis::io

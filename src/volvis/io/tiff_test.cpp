@@ -143,6 +143,10 @@ TEST(Tiff, OrdersAFolderByTheNumberInTheNames) {
     ASSERT_EQ(v.dims(), (Vec3i{5, 4, 4}));
     int expected[] = {1, 2, 9, 10};  // not the name order 1, 10, 2, 9
     for (int z = 0; z < 4; ++z) expect_page(v, z, expected[z]);
+    FileList files;
+    read_volume(dir.path().string(), {}, &files);
+    EXPECT_EQ(files, (FileList{dir.file("scan1.tif"), dir.file("scan2.tif"),
+                               dir.file("scan9.tif"), dir.file("scan10.tif")}));
 }
 
 TEST(Tiff, RefusesBadInput) {

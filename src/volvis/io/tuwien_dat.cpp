@@ -50,7 +50,9 @@ bool sniff_tuwien_dat(std::span<const std::byte> head, std::uint64_t file_size) 
            kHeaderBytes + 2 * std::uint64_t(d[0] * d[1] * d[2]) == file_size;
 }
 
-Volume read_tuwien_dat(const std::string& path, const ReadOptions& options) {
+Volume read_tuwien_dat(const std::string& path, const ReadOptions& options,
+                       FileList* files) {
+    note_read(files, path);
     std::uint64_t size = file_size(path);
     auto [dx, dy, dz] = read_header_dims(path, size);
     expect_voxel_bytes(path, size, kHeaderBytes, dx, dy, dz, VoxelType::UInt16);

@@ -14,6 +14,7 @@
 namespace volvis::io {
 
 bool sniff_tuwien_dat(std::span<const std::byte> head, std::uint64_t file_size);
-Volume read_tuwien_dat(const std::string& path, const ReadOptions& options);
+Volume read_tuwien_dat(const std::string& path, const ReadOptions& options,
+                       FileList* files = nullptr);
 
 }  // namespace volvis::io

@@ -1,5 +1,7 @@
 #include "volvis/io/volume_io.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
@@ -8,7 +10,9 @@
 #include "volvis/io/raw.h"
 #include "volvis/io/slice_stack.h"
 #include "volvis/io/voxel_data.h"
+#include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
+#include "volvis/util/same_file.h"
 #include "volvis/volume/phantoms.h"
 
 namespace volvis::io {
@@ -38,14 +42,81 @@ std::string known_formats() {
 }
 
 // Folders have no first bytes to sniff, so each folder-reading format looks inside.
-Volume read_folder(const std::string& path, const ReadOptions& options) {
+Volume read_folder(const std::string& path, const ReadOptions& options, FileList* files) {
     std::string readers;
     for (const VolumeFormat& f : volume_formats()) {
         if (!f.sniff_folder) continue;
-        if (f.sniff_folder(path)) return f.read(path, options);
+        if (f.sniff_folder(path)) return f.read(path, options, files);
         readers += str_cat(readers.empty() ? "" : ", ", f.name);
     }
-    throw Error(path, "folder holds no volume VolVis reads (folders read: " + readers + ")");
+    throw Error(path,
+                "folder holds no volume VolVis reads (folders read: " + readers + ")");
+}
+
+Volume read_any(const std::string& path, const ReadOptions& options, FileList* files) {
+    if (std::optional<Volume> builtin = make_builtin(path)) return std::move(*builtin);
+    if (options.slice_stack) return read_slice_stack(path, options, files);
+    if (options.raw) return read_raw(path, options, files);
+    if (std::filesystem::is_directory(path)) return read_folder(path, options, files);
+    std::uint64_t size = file_size(path);
+    std::vector<std::byte> head(std::min<std::uint64_t>(size, 512));
+    {
+        std::ifstream in(path, std::ios::binary);
+        if (!in) throw Error(path, "cannot open");
+        in.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
+    }
+    for (const VolumeFormat& f : volume_formats())
+        if (f.sniff && f.sniff(head, size)) return f.read(path, options, files);
+    for (const VolumeFormat& f : volume_formats())
+        if (has_extension(f, path)) return f.read(path, options, files);
+    throw Error(path, "unknown volume format (known: " + known_formats() + ")");
+}
+
+std::string writable_extensions() {
+    std::string writable;
+    for (const VolumeFormat& f : volume_formats())
+        if (f.write)
+            for (std::string_view ext : f.extensions)
+                writable += str_cat(writable.empty() ? "" : ", ", ext);
+    return writable;
+}
+
+// The writer for `path`, with options.format set to the extension it writes.
+const VolumeFormat& find_writer(const std::string& path, WriteOptions& options) {
+    if (!options.format.empty()) {
+        options.format = lower(options.format);
+        if (!options.format.starts_with('.')) options.format = "." + options.format;
+        for (const VolumeFormat& f : volume_formats())
+            if (f.write &&
+                std::ranges::find(f.extensions, options.format) != f.extensions.end())
+                return f;
+        throw Error(
+            path, str_cat("format '", options.format,
+                          "' cannot be written (writable: ", writable_extensions(), ")"));
+    }
+    for (const VolumeFormat& f : volume_formats()) {
+        if (!f.write) continue;
+        std::string name = lower(path);
+        for (std::string_view ext : f.extensions)
+            if (name.ends_with(ext)) {
+                options.format = std::string(ext);
+                return f;
+            }
+    }
+    if (is_standard_output(path))
+        throw Error("-", str_cat("standard output has no extension to choose the format "
+                                 "by: name one (--format nrrd, say; writable: ",
+                                 writable_extensions(), ")"));
+    throw Error(path,
+                "cannot write this format (writable: " + writable_extensions() + ")");
+}
+
+// True unless `path` is standard output or names (through its links) an existing file
+// that is not a regular one: a device, a FIFO, a socket.
+bool is_regular_or_new(const std::string& path) {
+    if (is_standard_output(path)) return false;
+    struct stat st {};
+    return ::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode);
 }
 
 }  // namespace
@@ -60,35 +131,37 @@ std::string_view to_string(ByteOrder order) {
     return order == ByteOrder::Little ? "little" : "big";
 }
 
-Volume read_volume(const std::string& path, const ReadOptions& options) {
-    if (std::optional<Volume> builtin = make_builtin(path)) return std::move(*builtin);
-    if (options.slice_stack) return read_slice_stack(path, options);
-    if (options.raw) return read_raw(path, options);
-    if (std::filesystem::is_directory(path)) return read_folder(path, options);
-    std::uint64_t size = file_size(path);
-    std::vector<std::byte> head(std::min<std::uint64_t>(size, 512));
-    {
-        std::ifstream in(path, std::ios::binary);
-        if (!in) throw Error(path, "cannot open");
-        in.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
-    }
-    for (const VolumeFormat& f : volume_formats())
-        if (f.sniff && f.sniff(head, size)) return f.read(path, options);
-    for (const VolumeFormat& f : volume_formats())
-        if (has_extension(f, path)) return f.read(path, options);
-    throw Error(path, "unknown volume format (known: " + known_formats() + ")");
+Volume read_volume(const std::string& path, const ReadOptions& options, FileList* files) {
+    return read_any(path, options, files);
+}
+
+FileList volume_output_files(const std::string& path, const WriteOptions& options) {
+    WriteOptions resolved = options;
+    const VolumeFormat& format = find_writer(path, resolved);
+    return format.output_files(path, resolved);
 }
 
 void write_volume(const Volume& volume, const std::string& path,
                   const WriteOptions& options) {
-    for (const VolumeFormat& f : volume_formats())
-        if (f.write && has_extension(f, path)) return f.write(volume, path, options);
-    std::string writable;
-    for (const VolumeFormat& f : volume_formats())
-        if (f.write)
-            for (std::string_view ext : f.extensions)
-                writable += str_cat(writable.empty() ? "" : ", ", ext);
-    throw Error(path, "cannot write this format (writable: " + writable + ")");
+    WriteOptions resolved = options;
+    const VolumeFormat& format = find_writer(path, resolved);
+    FileList outputs = format.output_files(path, resolved);
+    if (outputs.size() > 1 && !is_regular_or_new(path))
+        throw Error(path, str_cat(is_standard_output(path) ? "is standard output"
+                                                           : "is not a regular file",
+                                  ", and ", resolved.format, " writes ", outputs.size(),
+                                  " files, the others beside it; choose a format of "
+                                  "one file (.nrrd, .mha, .fld)"));
+    for (const std::string& output : outputs) {
+        const std::string* input = find_same_file(output, options.inputs);
+        if (!input) continue;
+        throw Error(path, str_cat(output == path ? "" : output,
+                                  output == path ? "" : ", written with it, ",
+                                  "would overwrite the input ", *input,
+                                  "; nothing was written (choose another output "
+                                  "name)"));
+    }
+    format.write(volume, path, resolved);
 }
 
 }  // namespace volvis::io

@@ -1,5 +1,9 @@
 // Reading and writing volumes: one reader (and optionally one writer) per format, chosen
 // by magic bytes first and file-name extension second.
+//
+// A read can list the files it took bytes from, and a write refuses to replace any file
+// it is given as an input: `volvis convert be.nhdr be.mhd` would otherwise write be.raw
+// over the be.raw it is converting.
 #pragma once
 
 #include <cstdint>
@@ -28,6 +32,10 @@ struct RawLayout {
     Vec3f spacing{1.f, 1.f, 1.f};
 };
 
+// The files a read takes bytes from, in the order it opens them: the file named, the data
+// file its header names, every slice of a stack or series.
+using FileList = std::vector<std::string>;
+
 // Readers refuse volumes whose voxels would take more than this many bytes.
 constexpr std::uint64_t kDefaultMaxMemory = std::uint64_t(8) << 30;
 
@@ -42,6 +50,14 @@ struct ReadOptions {
 
 struct WriteOptions {
     bool gzip = false;  // for formats that can compress (NRRD)
+    // The format to write, as its extension (".nrrd", ".nhdr"; "nrrd" will do). Empty:
+    // the extension of the path. Needed where the path has none, as "-" (standard
+    // output) or a device such as /dev/null.
+    std::string format;
+    // Files the write must not replace, as the files the volume was read from: if one of
+    // the files the write would write is one of them (the same device and inode), it
+    // throws Error before writing anything.
+    FileList inputs;
 };
 
 struct VolumeFormat {
@@ -50,24 +66,41 @@ struct VolumeFormat {
     // True if the first bytes of a file (up to 512) identify this format; null when the
     // format has no magic. file_size is the whole file's size.
     bool (*sniff)(std::span<const std::byte> head, std::uint64_t file_size) = nullptr;
-    Volume (*read)(const std::string& path, const ReadOptions& options) = nullptr;
-    // Null for read-only formats. Writers go through AtomicFile.
+    // Appends every file it reads to `files` unless that is null.
+    Volume (*read)(const std::string& path, const ReadOptions& options,
+                   FileList* files) = nullptr;
+    // Null for read-only formats. Writers go through AtomicFile, so "-" is standard
+    // output.
     void (*write)(const Volume& volume, const std::string& path,
                   const WriteOptions& options) = nullptr;
     // Null unless the format reads a whole folder (a DICOM series, numbered TIFF slices):
     // true if the folder holds files of this format, which read() is then given.
     bool (*sniff_folder)(const std::string& folder) = nullptr;
+    // Set where write is: the files write(volume, path, options) writes, `path` among them
+    // (a detached header's data file too).
+    FileList (*output_files)(const std::string& path,
+                             const WriteOptions& options) = nullptr;
 };
 
 // Every format known, in the order magic bytes are tried.
 std::span<const VolumeFormat> volume_formats();
 
 // Reads "builtin:NAME[:N]", a raw file or slice stack (options.raw), or a file of any
-// known format. Throws Error with a one-line message naming the file and the problem.
-Volume read_volume(const std::string& path, const ReadOptions& options = {});
+// known format, and appends the files it read to `files` unless that is null. Throws
+// Error with a one-line message naming the file and the problem.
+Volume read_volume(const std::string& path, const ReadOptions& options = {},
+                   FileList* files = nullptr);
 
-// Writes in the format given by the extension of `path`; throws Error if none can write
-// it.
+// The files write_volume(volume, path, options) writes: `path`, and the data file of a
+// detached header (.nhdr, .mhd, .dat) or the header of a .raw. Throws Error as
+// write_volume does if no format can write `path`.
+FileList volume_output_files(const std::string& path, const WriteOptions& options = {});
+
+// Writes in the format options.format or the extension of `path` names; "-" is standard
+// output. Throws Error, before anything is written, if no format can write it, if one of
+// the files it writes is one of options.inputs, or if a format of two files (a detached
+// header) is asked to go to standard output, a device or a FIFO (its data file would land
+// beside it, in /dev say); else as the writer and AtomicFile do.
 void write_volume(const Volume& volume, const std::string& path,
                   const WriteOptions& options = {});
 

@@ -66,6 +66,10 @@ std::string data_file(const KeyValues& values, const std::string& path) {
     return file;
 }
 
+std::string raw_beside(const std::string& dat_path) {
+    return std::filesystem::path(dat_path).replace_extension(".raw").string();
+}
+
 RawLayout data_layout(const KeyValues& values, const std::string& path) {
     std::string_view model = values.contains("objectmodel")
                                  ? required(values, path, "ObjectModel")
@@ -111,18 +115,23 @@ bool sniff_voreen_dat(std::span<const std::byte> head, std::uint64_t /*file_size
     return looks_like_text(head) && has_key_line(as_text(head), "ObjectFileName", ':');
 }
 
-Volume read_voreen_dat(const std::string& path, const ReadOptions& options) {
+Volume read_voreen_dat(const std::string& path, const ReadOptions& options,
+                       FileList* files) {
+    note_read(files, path);
     KeyValues values = parse_key_values(read_header_text(path, file_size(path)), ':');
     ReadOptions data_options = options;
     data_options.raw = data_layout(values, path);
-    return read_raw(data_file(values, path), data_options);
+    return read_raw(data_file(values, path), data_options, files);
 }
 
 void write_voreen_dat(const Volume& volume, const std::string& path,
                       const WriteOptions& options) {
     if (options.gzip) throw Error(path, "Voreen volumes cannot be compressed (--gzip)");
-    write_voreen_pair(volume, path,
-                      std::filesystem::path(path).replace_extension(".raw").string());
+    write_voreen_pair(volume, path, raw_beside(path));
+}
+
+FileList voreen_dat_output_files(const std::string& path, const WriteOptions&) {
+    return {raw_beside(path), path};
 }
 
 void write_voreen_pair(const Volume& volume, const std::string& dat_path,
@@ -139,7 +148,10 @@ void write_voreen_pair(const Volume& volume, const std::string& dat_path,
     try {
         dat.commit();
     } catch (const Error&) {
-        std::filesystem::remove(raw_path);  // a data file without its header is useless
+        // A data file without its header is useless; a device or FIFO written in place
+        // stays.
+        std::error_code ec;
+        if (!raw.direct()) std::filesystem::remove(raw.target_path(), ec);
         throw;
     }
 }

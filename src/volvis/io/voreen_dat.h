@@ -16,10 +16,13 @@
 namespace volvis::io {
 
 bool sniff_voreen_dat(std::span<const std::byte> head, std::uint64_t file_size);
-Volume read_voreen_dat(const std::string& path, const ReadOptions& options);
+Volume read_voreen_dat(const std::string& path, const ReadOptions& options,
+                       FileList* files = nullptr);
 // Writes the header `path` and the data file beside it with the same name and .raw.
 void write_voreen_dat(const Volume& volume, const std::string& path,
                       const WriteOptions& options);
+// The data file NAME.raw and the header NAME.dat.
+FileList voreen_dat_output_files(const std::string& path, const WriteOptions& options);
 
 // Writes the voxels (little-endian) to `raw_path` and a header naming it to `dat_path`;
 // both files appear only once both are complete. Refuses to replace an existing

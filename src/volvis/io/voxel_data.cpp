@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -19,6 +20,15 @@ constexpr ByteOrder kNativeOrder =
     std::endian::native == std::endian::little ? ByteOrder::Little : ByteOrder::Big;
 
 }  // namespace
+
+bool writes_format(const std::string& path, const WriteOptions& options,
+                   std::string_view extension) {
+    if (!options.format.empty()) return options.format == extension;
+    std::string name = path;
+    std::transform(name.begin(), name.end(), name.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    return name.ends_with(extension);
+}
 
 std::uint64_t file_size(const std::string& path) {
     std::error_code ec;

@@ -10,6 +10,16 @@
 
 namespace volvis::io {
 
+// Appends `path` to `files` unless that is null: each reader names every file it reads.
+inline void note_read(FileList* files, const std::string& path) {
+    if (files) files->push_back(path);
+}
+
+// True if a writer is to write the format of `extension` (lower case, with the dot, such
+// as ".nhdr"): options.format when it is set, else the end of `path`.
+bool writes_format(const std::string& path, const WriteOptions& options,
+                   std::string_view extension);
+
 // Size of the file in bytes; throws Error naming the file if it cannot be opened.
 std::uint64_t file_size(const std::string& path);
 
