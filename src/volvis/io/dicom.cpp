@@ -74,12 +74,10 @@ bool has_dicom_preamble(const fs::path& file) {
 // The files directly in the folder that have the DICOM preamble, by name (so that
 // messages are stable), each with its structure checked: only sound ones go to GDCM.
 std::map<std::string, DicomStructure> dicom_files(const std::string& folder) {
-    std::error_code ec;
     std::map<std::string, DicomStructure> files;
-    for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec))
-        if (entry.is_regular_file() && has_dicom_preamble(entry.path()))
-            files[entry.path().string()] = check_dicom_structure(entry.path().string());
-    if (ec) throw Error(folder, str_cat("cannot list the folder: ", ec.message()));
+    for (const fs::path& file : regular_files_in(folder))
+        if (has_dicom_preamble(file))
+            files[file.string()] = check_dicom_structure(file.string());
     return files;
 }
 
@@ -511,9 +509,8 @@ bool sniff_dicom(std::span<const std::byte> head, std::uint64_t) {
 
 bool sniff_dicom_folder(const std::string& folder) {
     std::error_code ec;
-    for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec))
-        if (entry.is_regular_file() && has_dicom_preamble(entry.path())) return true;
-    return false;
+    std::vector<fs::path> files = regular_files_in(folder, ec);
+    return std::any_of(files.begin(), files.end(), has_dicom_preamble);
 }
 
 Volume read_dicom(const std::string& path, const ReadOptions& options, FileList* files) {

@@ -175,6 +175,21 @@ TEST(ConvertCommand, ASymbolicLinkOutputStaysALinkToTheNewFile) {
     EXPECT_EQ(entries_of(dir.file("store")), std::set<std::string>{"v.nrrd"});
 }
 
+// The name is cut short and the line says what the system said, not what
+// std::filesystem::filesystem_error would have printed (the whole name, bytes and all).
+TEST(ConvertCommand, ANameTooLongForTheSystemIsOneShortLine) {
+    ScratchDir dir;
+    std::string dat = dir.file("long.dat");
+    // The escape character lies beyond the 512 bytes that identify the format.
+    write_file(dat, "ObjectFileName: " + std::string(4000, 'x') +
+                        "\x1b[2J\nResolution: 1 1 1\nFormat: UCHAR\n");
+    CommandResult r = run_volvis("convert " + shell_quoted(dat) + " " +
+                                 shell_quoted(dir.file("o.nrrd")));
+    EXPECT_TRUE(failed_saying(r, dat + ": data file 'xxx"));
+    EXPECT_TRUE(failed_saying(r, "(ObjectFileName): File name too long"));
+    EXPECT_LT(r.err.size(), 200u) << r.err;
+}
+
 // `volvis render` reads a volume, maybe a scene file and a transfer-function file; its
 // PNG and --dump-scene may be none of them, nor each other.
 TEST(RenderCommand, NeverWritesOverWhatItReads) {

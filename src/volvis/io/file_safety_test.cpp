@@ -1,6 +1,7 @@
 // What the readers and writers promise about files: a read lists every file it read, a
 // write lists and checks every file it writes before writing any, never replaces an
-// input, and never puts a second file beside a device or standard output.
+// input, never puts a second file beside a device or standard output, and every failure
+// is one printable line.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -11,6 +12,7 @@
 #include "test_support.h"
 #include "volvis/io/classic_io_test_support.h"
 #include "volvis/io/volume_io.h"
+#include "volvis/scene/scene_json.h"
 #include "volvis/util/error.h"
 
 namespace volvis::io {
@@ -161,6 +163,38 @@ TEST(WriteVolume, RefusesToPutADataFileBesideStandardOutputOrADevice) {
     EXPECT_THROW(write_volume(volume, "-", nhdr), Error);
     EXPECT_FALSE(fs::exists("-.raw"));
     EXPECT_FALSE(fs::exists(".raw"));
+}
+
+// A Voreen ObjectFileName longer than a file name may be made std::filesystem throw
+// filesystem_error out of read_volume; it is an Error, one line, the name cut short.
+TEST(ReadVolumeErrors, ANameTooLongForTheSystemIsAnError) {
+    ScratchDir dir;
+    std::string dat = dir.file("long.dat");
+    write_file(dat, "ObjectFileName: " + std::string(300, 'x') +
+                        "\nResolution: 1 1 1\nFormat: UCHAR\n");
+    EXPECT_EQ(error_of([&] { read_volume(dat); }),
+              dat + ": data file '" + std::string(40, 'x') +
+                  "...' (ObjectFileName): File name too long");
+}
+
+TEST(ReadVolumeErrors, BytesThatAreNotPrintableAreEscaped) {
+    ScratchDir dir;
+    std::string nhdr = dir.file("escape.nhdr");
+    write_file(nhdr,
+               "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n"
+               "data file: \x1b[2J\xff.raw\n");
+    EXPECT_EQ(
+        error_of([&] { read_volume(nhdr); }),
+        nhdr + ": data file '" + dir.file("\\x1b[2J\\xff.raw") + "' does not exist");
+}
+
+// Reading a folder as a scene threw std::ios_base::failure, whose message named nothing.
+TEST(ReadSceneErrors, AFolderIsAnErrorThatNamesIt) {
+    ScratchDir dir;
+    std::string message = error_of([&] { read_scene_file(dir.path().string()); });
+    EXPECT_EQ(message,
+              dir.path().string() +
+                  ": basic_filebuf::underflow error reading the file: Is a directory");
 }
 
 }  // namespace

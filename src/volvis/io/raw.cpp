@@ -18,7 +18,9 @@ std::filesystem::path sidecar_path(const std::string& raw_path) {
 [[noreturn]] void throw_missing_layout(const std::string& path) {
     std::string hint;
     std::filesystem::path sidecar = sidecar_path(path);
-    if (std::filesystem::exists(sidecar)) hint = str_cat(", or read ", sidecar.string());
+    std::error_code ec;
+    if (std::filesystem::exists(sidecar, ec))
+        hint = str_cat(", or read ", sidecar.string());
     throw Error(path,
                 str_cat("raw data has no header: give its layout with --raw-dims and "
                         "--raw-type",

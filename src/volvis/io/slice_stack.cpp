@@ -34,11 +34,12 @@ std::optional<std::uint64_t> slice_number(const fs::path& file) {
 // NAME.N.
 std::pair<fs::path, std::string> stack_folder_and_name(const std::string& path) {
     fs::path p(path);
-    if (fs::is_directory(p)) {
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
         std::optional<std::string> name;
-        for (const fs::directory_entry& entry : fs::directory_iterator(p)) {
-            if (!entry.is_regular_file() || !slice_number(entry.path())) continue;
-            std::string stem = entry.path().stem().string();
+        for (const fs::path& file : regular_files_in(path)) {
+            if (!slice_number(file)) continue;
+            std::string stem = file.stem().string();
             if (name && *name != stem)
                 throw Error(
                     path, str_cat("holds the slices of more than one stack ('", *name,
@@ -49,7 +50,7 @@ std::pair<fs::path, std::string> stack_folder_and_name(const std::string& path) 
             throw Error(path, "folder holds no numbered slice files NAME.1 ... NAME.N");
         return {p, *name};
     }
-    if (fs::is_regular_file(p) && slice_number(p))
+    if (fs::is_regular_file(p, ec) && slice_number(p))
         return {p.parent_path(), p.stem().string()};
     return {p.parent_path(), p.filename().string()};
 }
@@ -58,13 +59,13 @@ std::vector<Slice> collect_slices(const std::string& path, const fs::path& folde
                                   const std::string& name) {
     std::vector<Slice> slices;
     std::error_code ec;
-    fs::directory_iterator it(folder.empty() ? fs::path(".") : folder, ec);
+    std::vector<fs::path> files =
+        regular_files_in(folder.empty() ? "." : folder.string(), ec);
     if (ec)
         throw Error(path, str_cat("cannot list the folder of the stack: ", ec.message()));
-    for (const fs::directory_entry& entry : it) {
-        std::optional<std::uint64_t> number = slice_number(entry.path());
-        if (number && entry.path().stem() == name && entry.is_regular_file())
-            slices.push_back({*number, entry.path()});
+    for (const fs::path& file : files) {
+        std::optional<std::uint64_t> number = slice_number(file);
+        if (number && file.stem() == name) slices.push_back({*number, file});
     }
     std::sort(slices.begin(), slices.end(),
               [](const Slice& a, const Slice& b) { return a.number < b.number; });

@@ -193,16 +193,13 @@ std::optional<std::uint64_t> slice_number(const fs::path& file) {
 
 // The TIFF files of the folder in slice-number order.
 std::vector<std::string> numbered_tiffs(const std::string& folder) {
-    std::error_code ec;
     std::vector<std::pair<std::uint64_t, std::string>> numbered;
-    for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
-        if (!entry.is_regular_file() || !is_tiff_name(entry.path())) continue;
-        std::optional<std::uint64_t> number = slice_number(entry.path().filename());
-        if (!number)
-            throw Error(entry.path().string(), "no slice number in the file name");
-        numbered.emplace_back(*number, entry.path().string());
+    for (const fs::path& file : regular_files_in(folder)) {
+        if (!is_tiff_name(file)) continue;
+        std::optional<std::uint64_t> number = slice_number(file.filename());
+        if (!number) throw Error(file.string(), "no slice number in the file name");
+        numbered.emplace_back(*number, file.string());
     }
-    if (ec) throw Error(folder, str_cat("cannot list the folder: ", ec.message()));
     if (numbered.empty()) throw Error(folder, "no .tif or .tiff files in this folder");
     std::sort(numbered.begin(), numbered.end());
     for (std::size_t i = 1; i < numbered.size(); ++i)
@@ -254,9 +251,8 @@ bool sniff_tiff(std::span<const std::byte> head, std::uint64_t) {
 
 bool sniff_tiff_folder(const std::string& folder) {
     std::error_code ec;
-    for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec))
-        if (entry.is_regular_file() && is_tiff_name(entry.path())) return true;
-    return false;
+    std::vector<fs::path> files = regular_files_in(folder, ec);
+    return std::any_of(files.begin(), files.end(), is_tiff_name);
 }
 
 Volume read_tiff(const std::string& path, const ReadOptions& options, FileList* files) {

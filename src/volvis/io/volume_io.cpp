@@ -6,12 +6,15 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <new>
 
+#include "volvis/io/header_fields.h"
 #include "volvis/io/raw.h"
 #include "volvis/io/slice_stack.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
+#include "volvis/util/printable.h"
 #include "volvis/util/same_file.h"
 #include "volvis/volume/phantoms.h"
 
@@ -57,7 +60,8 @@ Volume read_any(const std::string& path, const ReadOptions& options, FileList* f
     if (std::optional<Volume> builtin = make_builtin(path)) return std::move(*builtin);
     if (options.slice_stack) return read_slice_stack(path, options, files);
     if (options.raw) return read_raw(path, options, files);
-    if (std::filesystem::is_directory(path)) return read_folder(path, options, files);
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) return read_folder(path, options, files);
     std::uint64_t size = file_size(path);
     std::vector<std::byte> head(std::min<std::uint64_t>(size, 512));
     {
@@ -70,6 +74,28 @@ Volume read_any(const std::string& path, const ReadOptions& options, FileList* f
     for (const VolumeFormat& f : volume_formats())
         if (has_extension(f, path)) return f.read(path, options, files);
     throw Error(path, "unknown volume format (known: " + known_formats() + ")");
+}
+
+// Runs `f`, which reads or writes `path`, turning whatever it throws into one printable
+// line that starts with the path: the Errors of the readers and writers (whose messages
+// quote names and values from the files), and what the standard library throws.
+template <typename F>
+auto as_one_line_error(const std::string& path, F&& f) {
+    try {
+        return f();
+    } catch (const Error& e) {
+        throw Error(printable(e.what()));
+    } catch (const std::filesystem::filesystem_error& e) {
+        // "filesystem error: status: File name too long [NAME]": the name, cut short,
+        // and the problem.
+        std::string name = e.path1().empty() ? "" : quoted_excerpt(e.path1().string());
+        throw Error(printable(path),
+                    str_cat(name, name.empty() ? "" : ": ", e.code().message()));
+    } catch (const std::bad_alloc&) {
+        throw Error(printable(path), "out of memory");
+    } catch (const std::exception& e) {  // std::length_error and the like
+        throw Error(printable(path), printable(e.what()));
+    }
 }
 
 std::string writable_extensions() {
@@ -132,36 +158,41 @@ std::string_view to_string(ByteOrder order) {
 }
 
 Volume read_volume(const std::string& path, const ReadOptions& options, FileList* files) {
-    return read_any(path, options, files);
+    return as_one_line_error(path, [&] { return read_any(path, options, files); });
 }
 
 FileList volume_output_files(const std::string& path, const WriteOptions& options) {
-    WriteOptions resolved = options;
-    const VolumeFormat& format = find_writer(path, resolved);
-    return format.output_files(path, resolved);
+    return as_one_line_error(path, [&] {
+        WriteOptions resolved = options;
+        const VolumeFormat& format = find_writer(path, resolved);
+        return format.output_files(path, resolved);
+    });
 }
 
 void write_volume(const Volume& volume, const std::string& path,
                   const WriteOptions& options) {
-    WriteOptions resolved = options;
-    const VolumeFormat& format = find_writer(path, resolved);
-    FileList outputs = format.output_files(path, resolved);
-    if (outputs.size() > 1 && !is_regular_or_new(path))
-        throw Error(path, str_cat(is_standard_output(path) ? "is standard output"
-                                                           : "is not a regular file",
-                                  ", and ", resolved.format, " writes ", outputs.size(),
-                                  " files, the others beside it; choose a format of "
-                                  "one file (.nrrd, .mha, .fld)"));
-    for (const std::string& output : outputs) {
-        const std::string* input = find_same_file(output, options.inputs);
-        if (!input) continue;
-        throw Error(path, str_cat(output == path ? "" : output,
-                                  output == path ? "" : ", written with it, ",
-                                  "would overwrite the input ", *input,
-                                  "; nothing was written (choose another output "
-                                  "name)"));
-    }
-    format.write(volume, path, resolved);
+    as_one_line_error(path, [&] {
+        WriteOptions resolved = options;
+        const VolumeFormat& format = find_writer(path, resolved);
+        FileList outputs = format.output_files(path, resolved);
+        if (outputs.size() > 1 && !is_regular_or_new(path))
+            throw Error(path,
+                        str_cat(is_standard_output(path) ? "is standard output"
+                                                         : "is not a regular file",
+                                ", and ", resolved.format, " writes ", outputs.size(),
+                                " files, the others beside it; choose a format of "
+                                "one file (.nrrd, .mha, .fld)"));
+        for (const std::string& output : outputs) {
+            const std::string* input = find_same_file(output, options.inputs);
+            if (!input) continue;
+            throw Error(path, str_cat(output == path ? "" : output,
+                                      output == path ? "" : ", written with it, ",
+                                      "would overwrite the input ", *input,
+                                      "; nothing was written (choose another output "
+                                      "name)"));
+        }
+        format.write(volume, path, resolved);
+    });
 }
 
 }  // namespace volvis::io

@@ -87,7 +87,9 @@ std::span<const VolumeFormat> volume_formats();
 
 // Reads "builtin:NAME[:N]", a raw file or slice stack (options.raw), or a file of any
 // known format, and appends the files it read to `files` unless that is null. Throws
-// Error with a one-line message naming the file and the problem.
+// Error with a one-line message naming the file and the problem, and nothing else: what
+// the system or a library throws (std::filesystem_error, std::bad_alloc, ...) becomes
+// such an Error, with bytes that are not printable escaped.
 Volume read_volume(const std::string& path, const ReadOptions& options = {},
                    FileList* files = nullptr);
 
@@ -100,7 +102,7 @@ FileList volume_output_files(const std::string& path, const WriteOptions& option
 // output. Throws Error, before anything is written, if no format can write it, if one of
 // the files it writes is one of options.inputs, or if a format of two files (a detached
 // header) is asked to go to standard output, a device or a FIFO (its data file would land
-// beside it, in /dev say); else as the writer and AtomicFile do.
+// beside it, in /dev say); else as the writer and AtomicFile do, also as one line.
 void write_volume(const Volume& volume, const std::string& path,
                   const WriteOptions& options = {});
 

@@ -56,11 +56,17 @@ Vec3f slice_thickness(const KeyValues& values, const std::string& path) {
     return spacing;
 }
 
-// ObjectFileName, resolved against the header's folder; throws if that file is missing.
+// ObjectFileName, resolved against the header's folder; throws if that file is missing or
+// cannot be looked up (a name longer than the system allows, say).
 std::string data_file(const KeyValues& values, const std::string& path) {
     const std::string& name = required(values, path, "ObjectFileName");
     std::string file = path_beside(path, name);
-    if (!std::filesystem::is_regular_file(file))
+    std::error_code ec;
+    bool found = std::filesystem::is_regular_file(file, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory)
+        throw Error(path, str_cat("data file ", quoted_excerpt(name),
+                                  " (ObjectFileName): ", ec.message()));
+    if (!found)
         throw Error(path, str_cat("data file ", quoted_excerpt(name),
                                   " (ObjectFileName) not found at ", file));
     return file;
@@ -136,7 +142,8 @@ FileList voreen_dat_output_files(const std::string& path, const WriteOptions&) {
 
 void write_voreen_pair(const Volume& volume, const std::string& dat_path,
                        const std::string& raw_path) {
-    if (std::filesystem::exists(dat_path) && !is_voreen_header(dat_path))
+    std::error_code ec;
+    if (std::filesystem::exists(dat_path, ec) && !is_voreen_header(dat_path))
         throw Error(raw_path,
                     str_cat("would replace ", dat_path,
                             ", which is not a Voreen header; choose another name"));
@@ -150,7 +157,6 @@ void write_voreen_pair(const Volume& volume, const std::string& dat_path,
     } catch (const Error&) {
         // A data file without its header is useless; a device or FIFO written in place
         // stays.
-        std::error_code ec;
         if (!raw.direct()) std::filesystem::remove(raw.target_path(), ec);
         throw;
     }

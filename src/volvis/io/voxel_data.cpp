@@ -30,6 +30,25 @@ bool writes_format(const std::string& path, const WriteOptions& options,
     return name.ends_with(extension);
 }
 
+std::vector<std::filesystem::path> regular_files_in(const std::string& folder,
+                                                    std::error_code& ec) {
+    namespace fs = std::filesystem;
+    std::vector<fs::path> files;
+    ec.clear();
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+        std::error_code status;
+        if (it->is_regular_file(status)) files.push_back(it->path());
+    }
+    return files;
+}
+
+std::vector<std::filesystem::path> regular_files_in(const std::string& folder) {
+    std::error_code ec;
+    std::vector<std::filesystem::path> files = regular_files_in(folder, ec);
+    if (ec) throw Error(folder, str_cat("cannot list the folder: ", ec.message()));
+    return files;
+}
+
 std::uint64_t file_size(const std::string& path) {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw Error(path, "no such file");

@@ -3,8 +3,11 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <iosfwd>
 #include <string>
+#include <system_error>
+#include <vector>
 
 #include "volvis/io/volume_io.h"
 
@@ -19,6 +22,13 @@ inline void note_read(FileList* files, const std::string& path) {
 // as ".nhdr"): options.format when it is set, else the end of `path`.
 bool writes_format(const std::string& path, const WriteOptions& options,
                    std::string_view extension);
+
+// The regular files directly in `folder` (links followed), in no particular order. The
+// first sets `ec` if the folder cannot be listed, also part way; the second throws Error
+// "FOLDER: cannot list the folder: ...".
+std::vector<std::filesystem::path> regular_files_in(const std::string& folder,
+                                                    std::error_code& ec);
+std::vector<std::filesystem::path> regular_files_in(const std::string& folder);
 
 // Size of the file in bytes; throws Error naming the file if it cannot be opened.
 std::uint64_t file_size(const std::string& path);

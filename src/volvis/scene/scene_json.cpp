@@ -15,6 +15,7 @@
 
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
+#include "volvis/util/printable.h"
 
 namespace volvis {
 
@@ -548,14 +549,26 @@ json read_json_file(const std::string& path) {
     }
 }
 
-// Runs `read` on the file's JSON, prefixing its errors with the file name.
+// Runs `read` on the file's JSON, prefixing its errors with the file name. Whatever else
+// is thrown (a folder read as a file, memory running out) becomes such an Error too, and
+// bytes that are not printable (in a key, say) are escaped, so that it is one line.
 template <typename Read>
 auto read_file_as(const std::string& path, Read read) {
-    json j = read_json_file(path);
     try {
-        return read(j);
+        json j = read_json_file(path);
+        try {
+            return read(j);
+        } catch (const Error& e) {
+            throw Error(path, e.what());
+        }
     } catch (const Error& e) {
-        throw Error(path, e.what());
+        throw Error(printable(e.what()));
+    } catch (const json::exception& e) {
+        throw Error(printable(path), printable(parse_problem(e)));
+    } catch (const std::bad_alloc&) {
+        throw Error(printable(path), "out of memory");
+    } catch (const std::exception& e) {
+        throw Error(printable(path), printable(e.what()));
     }
 }
 
