@@ -148,7 +148,9 @@ std::byte* slice_data(Volume& volume, int z) {
     return volume.bytes().data() + volume.index(0, 0, z) * voxel_size(volume.type());
 }
 
-Volume read_multi_page(const std::string& path, const ReadOptions& options) {
+Volume read_multi_page(const std::string& path, const ReadOptions& options,
+                       FileList* files) {
+    note_read(files, path);
     file_size(path);  // a clear message for a missing file
     TiffFile file(path);
     tdir_t pages = TIFFNumberOfDirectories(file.get());
@@ -191,16 +193,13 @@ std::optional<std::uint64_t> slice_number(const fs::path& file) {
 
 // The TIFF files of the folder in slice-number order.
 std::vector<std::string> numbered_tiffs(const std::string& folder) {
-    std::error_code ec;
     std::vector<std::pair<std::uint64_t, std::string>> numbered;
-    for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
-        if (!entry.is_regular_file() || !is_tiff_name(entry.path())) continue;
-        std::optional<std::uint64_t> number = slice_number(entry.path().filename());
-        if (!number)
-            throw Error(entry.path().string(), "no slice number in the file name");
-        numbered.emplace_back(*number, entry.path().string());
+    for (const fs::path& file : regular_files_in(folder)) {
+        if (!is_tiff_name(file)) continue;
+        std::optional<std::uint64_t> number = slice_number(file.filename());
+        if (!number) throw Error(file.string(), "no slice number in the file name");
+        numbered.emplace_back(*number, file.string());
     }
-    if (ec) throw Error(folder, str_cat("cannot list the folder: ", ec.message()));
     if (numbered.empty()) throw Error(folder, "no .tif or .tiff files in this folder");
     std::sort(numbered.begin(), numbered.end());
     for (std::size_t i = 1; i < numbered.size(); ++i)
@@ -214,8 +213,10 @@ std::vector<std::string> numbered_tiffs(const std::string& folder) {
     return files;
 }
 
-Volume read_folder_of_pages(const std::string& folder, const ReadOptions& options) {
+Volume read_folder_of_pages(const std::string& folder, const ReadOptions& options,
+                            FileList* files_read) {
     std::vector<std::string> files = numbered_tiffs(folder);
+    for (const std::string& file : files) note_read(files_read, file);
     Volume volume;
     PageLayout first;
     for (std::size_t z = 0; z < files.size(); ++z) {
@@ -250,15 +251,14 @@ bool sniff_tiff(std::span<const std::byte> head, std::uint64_t) {
 
 bool sniff_tiff_folder(const std::string& folder) {
     std::error_code ec;
-    for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec))
-        if (entry.is_regular_file() && is_tiff_name(entry.path())) return true;
-    return false;
+    std::vector<fs::path> files = regular_files_in(folder, ec);
+    return std::any_of(files.begin(), files.end(), is_tiff_name);
 }
 
-Volume read_tiff(const std::string& path, const ReadOptions& options) {
+Volume read_tiff(const std::string& path, const ReadOptions& options, FileList* files) {
     std::error_code ec;
-    if (fs::is_directory(path, ec)) return read_folder_of_pages(path, options);
-    return read_multi_page(path, options);
+    if (fs::is_directory(path, ec)) return read_folder_of_pages(path, options, files);
+    return read_multi_page(path, options, files);
 }
 
 }  // namespace volvis::io

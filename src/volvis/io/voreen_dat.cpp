@@ -56,14 +56,24 @@ Vec3f slice_thickness(const KeyValues& values, const std::string& path) {
     return spacing;
 }
 
-// ObjectFileName, resolved against the header's folder; throws if that file is missing.
+// ObjectFileName, resolved against the header's folder; throws if that file is missing or
+// cannot be looked up (a name longer than the system allows, say).
 std::string data_file(const KeyValues& values, const std::string& path) {
     const std::string& name = required(values, path, "ObjectFileName");
     std::string file = path_beside(path, name);
-    if (!std::filesystem::is_regular_file(file))
+    std::error_code ec;
+    bool found = std::filesystem::is_regular_file(file, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory)
+        throw Error(path, str_cat("data file ", quoted_excerpt(name),
+                                  " (ObjectFileName): ", ec.message()));
+    if (!found)
         throw Error(path, str_cat("data file ", quoted_excerpt(name),
                                   " (ObjectFileName) not found at ", file));
     return file;
+}
+
+std::string raw_beside(const std::string& dat_path) {
+    return std::filesystem::path(dat_path).replace_extension(".raw").string();
 }
 
 RawLayout data_layout(const KeyValues& values, const std::string& path) {
@@ -111,23 +121,29 @@ bool sniff_voreen_dat(std::span<const std::byte> head, std::uint64_t /*file_size
     return looks_like_text(head) && has_key_line(as_text(head), "ObjectFileName", ':');
 }
 
-Volume read_voreen_dat(const std::string& path, const ReadOptions& options) {
+Volume read_voreen_dat(const std::string& path, const ReadOptions& options,
+                       FileList* files) {
+    note_read(files, path);
     KeyValues values = parse_key_values(read_header_text(path, file_size(path)), ':');
     ReadOptions data_options = options;
     data_options.raw = data_layout(values, path);
-    return read_raw(data_file(values, path), data_options);
+    return read_raw(data_file(values, path), data_options, files);
 }
 
 void write_voreen_dat(const Volume& volume, const std::string& path,
                       const WriteOptions& options) {
     if (options.gzip) throw Error(path, "Voreen volumes cannot be compressed (--gzip)");
-    write_voreen_pair(volume, path,
-                      std::filesystem::path(path).replace_extension(".raw").string());
+    write_voreen_pair(volume, path, raw_beside(path));
+}
+
+FileList voreen_dat_output_files(const std::string& path, const WriteOptions&) {
+    return {raw_beside(path), path};
 }
 
 void write_voreen_pair(const Volume& volume, const std::string& dat_path,
                        const std::string& raw_path) {
-    if (std::filesystem::exists(dat_path) && !is_voreen_header(dat_path))
+    std::error_code ec;
+    if (std::filesystem::exists(dat_path, ec) && !is_voreen_header(dat_path))
         throw Error(raw_path,
                     str_cat("would replace ", dat_path,
                             ", which is not a Voreen header; choose another name"));
@@ -139,7 +155,9 @@ void write_voreen_pair(const Volume& volume, const std::string& dat_path,
     try {
         dat.commit();
     } catch (const Error&) {
-        std::filesystem::remove(raw_path);  // a data file without its header is useless
+        // A data file without its header is useless; a device or FIFO written in place
+        // stays.
+        if (!raw.direct()) std::filesystem::remove(raw.target_path(), ec);
         throw;
     }
 }

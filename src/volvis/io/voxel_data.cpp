@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -19,6 +20,34 @@ constexpr ByteOrder kNativeOrder =
     std::endian::native == std::endian::little ? ByteOrder::Little : ByteOrder::Big;
 
 }  // namespace
+
+bool writes_format(const std::string& path, const WriteOptions& options,
+                   std::string_view extension) {
+    if (!options.format.empty()) return options.format == extension;
+    std::string name = path;
+    std::transform(name.begin(), name.end(), name.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    return name.ends_with(extension);
+}
+
+std::vector<std::filesystem::path> regular_files_in(const std::string& folder,
+                                                    std::error_code& ec) {
+    namespace fs = std::filesystem;
+    std::vector<fs::path> files;
+    ec.clear();
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+        std::error_code status;
+        if (it->is_regular_file(status)) files.push_back(it->path());
+    }
+    return files;
+}
+
+std::vector<std::filesystem::path> regular_files_in(const std::string& folder) {
+    std::error_code ec;
+    std::vector<std::filesystem::path> files = regular_files_in(folder, ec);
+    if (ec) throw Error(folder, str_cat("cannot list the folder: ", ec.message()));
+    return files;
+}
 
 std::uint64_t file_size(const std::string& path) {
     std::error_code ec;
