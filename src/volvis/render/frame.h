@@ -3,6 +3,7 @@
 // through the volume and what a ray yields.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -33,6 +34,19 @@ inline float pixel_hash(int x, int y) {
 }
 
 inline Rgba premultiplied(Rgb c, float a) { return {c.r * a, c.g * a, c.b * a, a}; }
+
+// What the slicer and MIP show of value v: grey over `range` (opaque), or the colour of
+// the transfer function's table entry.
+inline Rgba value_color(float v, bool use_transfer_function, const LookupTable1D& lut,
+                        ValueRange range) {
+    if (!use_transfer_function) {
+        float span = range.max - range.min;
+        float g = span > 0.f ? std::clamp((v - range.min) / span, 0.f, 1.f) : 0.f;
+        return {g, g, g, 1.f};
+    }
+    const Rgba& c = lut.entry(lut.index(v));
+    return premultiplied(c.rgb(), c.a);
+}
 
 // What one ray yields: its colour, and the world distance along it to the first visible
 // sample (the surface, the maximum, the slice), infinite where nothing is visible.
@@ -67,6 +81,13 @@ struct Frame {
     const BrickClassification* bricks = nullptr;
     bool packet_offsets_fit = false;  // whether packets may trace this volume
     Grid voxels{Vec3i(1, 1, 1)};      // the volume's cells, as the filters find them
+    // Rendering a part of a larger volume (RenderOptions::part): `box` and `whole` (the
+    // whole volume's box) are in the whole volume's index space, where the rays are
+    // clipped, and the samples are taken in the part's, `part_offset` below it.
+    bool part = false;
+    IndexBox whole{};
+    Vec3f part_offset{0.f, 0.f, 0.f};
+    bool mip_values = false;  // RenderOptions::mip_values
 };
 
 }  // namespace volvis

@@ -39,6 +39,11 @@ class RayIntegrator {
         if (!intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit))
             return std::nullopt;
         ++stats.rays;
+        if (f_.part) {
+            take_part_samples(origin, direction, t_enter, t_exit,
+                              f_.scene.sampling.jitter ? pixel_hash(px, py) : 0.f);
+            origin -= f_.part_offset;
+        }
         return Segment{origin, direction, -ray.direction, t_enter, t_exit};
     }
 
@@ -56,6 +61,15 @@ class RayIntegrator {
         Mask hit =
             intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit) &
             (px < x1) & (py < y1);
+        Float jitter = splat(0.f);
+        if (f_.scene.sampling.jitter)
+            for (int lane = 0; lane < kLanes; ++lane)
+                jitter[lane] = pixel_hash(px[lane], py[lane]);
+        if (f_.part) {
+            take_part_samples(origin, direction, t_enter, t_exit, jitter);
+            const Vec3f& offset = f_.part_offset;
+            origin = {origin.x - offset.x, origin.y - offset.y, origin.z - offset.z};
+        }
         Packet p;
         // Lanes that miss hold a ray at the origin, which samples nothing.
         auto kept = [hit](Float v) { return select(hit, v, splat(0.f)); };
@@ -63,10 +77,6 @@ class RayIntegrator {
         p.dx = kept(direction.x), p.dy = kept(direction.y), p.dz = kept(direction.z);
         p.to_eye = {kept(to_eye_x), kept(to_eye_y), kept(to_eye_z)};
         p.t_enter = kept(t_enter), p.t_exit = kept(t_exit);
-        Float jitter = splat(0.f);
-        if (f_.scene.sampling.jitter)
-            for (int lane = 0; lane < kLanes; ++lane)
-                jitter[lane] = pixel_hash(px[lane], py[lane]);
         p.t0 = first_sample(p.t_enter, jitter);
         p.n = select(hit, sample_count(p.t0, p.t_exit), splat(0));
         // A lane's first step: the steps from the packet's first sample to its own
@@ -249,6 +259,33 @@ class RayIntegrator {
     F first_sample(F t_enter, F jitter) const {
         return (simd::ceil(t_enter / f_.step - jitter) + jitter) * f_.step;
     }
+
+    // For a part (Frame::part): narrows the segment [t_enter, t_exit] of a ray through the
+    // brick, in the whole volume's index space, to the samples that are the part's. Where
+    // the ray leaves through a face shared with another brick (not through the whole
+    // volume's), the brick behind takes the samples from its first one on, which it finds
+    // by first_sample() from the same t (the face's, computed alike by both bricks): this
+    // brick ends half a step before that sample. Isosurfaces start one or two samples
+    // before a shared face they enter through, never before the whole volume, so that
+    // the crossing between the last sample in front of the face and the first behind it
+    // is found here; those samples are also the brick's in front, which finds any
+    // crossing before them. The slicer takes one sample on its plane, where the brick
+    // holds it, and is left as it is. F is float, or simd::Float for a packet's rays.
+    template <typename F>
+    void take_part_samples(const Vec3<F>& origin, const Vec3<F>& direction, F& t_enter,
+                           F& t_exit, F jitter) const {
+        if (f_.scene.mode == RenderMode::Slicer) return;
+        F whole_enter, whole_exit;
+        intersect_box(origin, direction, f_.whole.lo, f_.whole.hi, whole_enter,
+                      whole_exit);
+        const F behind = simd::ceil(t_exit / f_.step - jitter);
+        t_exit =
+            simd::select(t_exit < whole_exit, (behind - 0.5f + jitter) * f_.step, t_exit);
+        if (f_.scene.mode == RenderMode::Isosurface)
+            t_enter =
+                simd::select(t_enter > whole_enter,
+                             simd::max(t_enter - 1.5f * f_.step, whole_enter), t_enter);
+    }
     int sample_count(const Segment& s, float t0) const {
         return t0 > s.t_exit ? 0 : int((s.t_exit - t0) / f_.step) + 1;
     }
@@ -271,19 +308,9 @@ class RayIntegrator {
         return f_.gradients->interpolate(p);
     }
 
-    float normalised(float v) const {
-        float span = f_.range.max - f_.range.min;
-        return span > 0.f ? std::clamp((v - f_.range.min) / span, 0.f, 1.f) : 0.f;
-    }
-
     // Grey over the volume's range (opaque), or the transfer function's colour.
     Rgba map_value(float v, bool use_transfer_function) const {
-        if (!use_transfer_function) {
-            float g = normalised(v);
-            return {g, g, g, 1.f};
-        }
-        const Rgba& c = f_.lut.entry(f_.lut.index(v));
-        return premultiplied(c.rgb(), c.a);
+        return value_color(v, use_transfer_function, f_.lut, f_.range);
     }
 
     // Front-to-back "under": what lies behind is seen through what is already in front.

@@ -6,12 +6,26 @@
 #include <optional>
 
 #include "volvis/util/vecmath.h"
+#include "volvis/volume/volume.h"
 
 namespace volvis {
 
 // An axis-aligned box in voxel index space, for rendering part of a volume (a brick).
 struct IndexBox {
     Vec3f lo, hi;
+};
+
+// A volume that is part of a larger one (a brick of it and the ghost voxels around it,
+// as sort-last rendering hands each process): what the frame must take from the whole
+// rather than from the part. The camera frames the whole volume, the transfer-function
+// tables, the grey scale and the MIP levels span its range, and the 2D transfer function
+// and the enhancements divide by its largest gradient magnitude, so that every part
+// renders with the same frame and the parts' images composite to the whole's.
+struct VolumePart {
+    Vec3i offset{0, 0, 0};  // the whole volume's index of the part's voxel (0, 0, 0)
+    Vec3i whole_dims{1, 1, 1};
+    ValueRange whole_range;
+    float whole_max_gradient = 0.f;  // GradientField::max_magnitude() of the whole
 };
 
 struct RenderOptions {
@@ -21,6 +35,19 @@ struct RenderOptions {
     // Render only this part of the volume: the image is then the premultiplied partial
     // image that sort-last compositing combines with the other parts' images.
     std::optional<IndexBox> brick;
+    // The volume rendered is this part of a larger one. `brick` is then in the whole
+    // volume's index space, the scene must be resolved for the whole volume
+    // (resolve_scene()), and the rays take the samples on the common planes t = k step
+    // that lie in the brick, a sample on a face the brick shares with another brick
+    // going to the brick behind that face: the bricks of a volume take each of its
+    // samples once. Isosurfaces also take the one or two samples before a shared face
+    // through which a ray enters, so that a crossing between the last sample in front
+    // of it and the first behind it is found (the part must hold them: ghost voxels).
+    std::optional<VolumePart> part;
+    // MIP: each pixel holds its ray's maximum value in r (a = 1; transparent where the
+    // ray took no sample) rather than its colour, for compositing parts by maximum;
+    // color_mip_values() then gives the colours.
+    bool mip_values = false;
     // Also record each pixel's depth: the world distance from the ray's origin to its
     // first visible sample (see Image::depth).
     bool depth = false;

@@ -14,11 +14,21 @@ namespace {
 Frame make_frame(const Accelerator& accelerator, const Scene& scene,
                  const RenderOptions& options) {
     const Volume& volume = accelerator.volume();
+    // A part takes the camera, the range and the largest gradient from the whole volume,
+    // its voxels from itself (VolumePart).
+    const VolumePart* part = options.part ? &*options.part : nullptr;
+    const Vec3i dims = part ? part->whole_dims : volume.dims();
     Vec3f spacing = volume.spacing();
-    Vec3f extent = Vec3f(volume.dims() - Vec3i(1, 1, 1)) * spacing;
+    Vec3f extent = Vec3f(dims - Vec3i(1, 1, 1)) * spacing;
     float reference_step = min_component(spacing);
 
-    IndexBox box{{0.f, 0.f, 0.f}, Vec3f(volume.dims() - Vec3i(1, 1, 1))};
+    const IndexBox whole{{0.f, 0.f, 0.f}, Vec3f(dims - Vec3i(1, 1, 1))};
+    IndexBox box = whole;
+    if (part) {
+        const Vec3f offset(part->offset);
+        box = {max(box.lo, offset),
+               min(box.hi, offset + Vec3f(volume.dims() - Vec3i(1, 1, 1)))};
+    }
     if (options.brick)
         box = {max(box.lo, options.brick->lo), min(box.hi, options.brick->hi)};
 
@@ -29,12 +39,13 @@ Frame make_frame(const Accelerator& accelerator, const Scene& scene,
                 scene.sampling.step * reference_step,
                 scene.sampling.step,
                 scene.iso.tolerance * reference_step,
-                volume.range()};
+                part ? part->whole_range : volume.range()};
     if (!accelerator.prepared_for(scene))
         throw Error("render: the accelerator is not prepared for the scene");
     if (mode_uses_gradients(scene)) {
         frame.gradients = accelerator.gradients();
-        frame.max_gradient = frame.gradients->max_magnitude();
+        frame.max_gradient =
+            part ? part->whole_max_gradient : frame.gradients->max_magnitude();
     }
     if (scene.mode == RenderMode::TransferFunction2D)
         frame.lut2d = LookupTable2D(scene.transfer_function_2d, frame.range.min,
@@ -47,15 +58,43 @@ Frame make_frame(const Accelerator& accelerator, const Scene& scene,
                      : std::make_shared<const MinMaxGrid>(MinMaxGrid::unbounded());
     frame.packet_offsets_fit = packet_offsets_fit(volume.dims());
     frame.voxels = Grid(volume.dims());
+    if (part) {
+        frame.part = true;
+        frame.whole = whole;
+        frame.part_offset = Vec3f(part->offset);
+    }
+    frame.mip_values = options.mip_values;
     return frame;
+}
+
+// The scene resolved for the volume: for a part, the caller resolved it for the whole
+// volume, whose defaults the part alone would not give.
+Scene resolved_scene(const Scene& scene, const Volume& volume,
+                     const RenderOptions& options) {
+    if (options.part && (scene.image.width <= 0 || scene.image.height <= 0 ||
+                         scene.transfer_function.empty() ||
+                         scene.transfer_function_2d.empty() || !scene.iso.value))
+        throw Error("render: the scene of a part must be resolved for the whole volume");
+    return resolve_scene(scene, volume);
 }
 
 }  // namespace
 
+void color_mip_values(Image& image, const Scene& scene, ValueRange range) {
+    const LookupTable1D lut(scene.transfer_function, range.min, range.max,
+                            scene.sampling.step);
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
+            Rgba& pixel = image.at(x, y);
+            if (pixel.a > 0.f)
+                pixel = value_color(pixel.r, scene.mip.use_transfer_function, lut, range);
+        }
+}
+
 std::shared_ptr<const BrickClassification> classify(
     const Accelerator& accelerator, const Scene& input, const RenderOptions& options,
     std::shared_ptr<const BrickClassification> previous) {
-    const Scene scene = resolve_scene(input, accelerator.volume());
+    const Scene scene = resolved_scene(input, accelerator.volume(), options);
     const Frame frame = make_frame(accelerator, scene, options);
     return classify(frame, accelerator.volume(), std::move(previous));
 }
@@ -63,7 +102,7 @@ std::shared_ptr<const BrickClassification> classify(
 Image render(const Accelerator& accelerator, const BrickClassification& classification,
              const Scene& input, const RenderOptions& options, RenderStats* stats_out) {
     auto start = std::chrono::steady_clock::now();
-    const Scene scene = resolve_scene(input, accelerator.volume());
+    const Scene scene = resolved_scene(input, accelerator.volume(), options);
     Frame frame = make_frame(accelerator, scene, options);
     // A classification of another grid (volume, filter, skipping) or for other table
     // entries or iso value would skip what is visible.
@@ -113,7 +152,7 @@ Image render(std::shared_ptr<const Volume> volume, const Scene& scene,
 Image FrameCache::render(const Scene& input, const RenderOptions& options,
                          RenderStats* stats_out) {
     auto start = std::chrono::steady_clock::now();
-    const Scene scene = resolve_scene(input, accelerator_.volume());
+    const Scene scene = resolved_scene(input, accelerator_.volume(), options);
     accelerator_.prepare(scene);
     std::shared_ptr<const BrickClassification> classification =
         classify(accelerator_, scene, options,

@@ -34,6 +34,11 @@ Image render(const Accelerator& accelerator, const BrickClassification& classifi
 Image render(std::shared_ptr<const Volume> volume, const Scene& scene,
              const RenderOptions& options = {}, RenderStats* stats = nullptr);
 
+// Gives the pixels of an image of MIP maxima (RenderOptions::mip_values) the colours MIP
+// gives them for the resolved scene, the maxima mapped over `range` (the whole volume's,
+// for parts): what compositing parts by maximum ends with.
+void color_mip_values(Image& image, const Scene& scene, ValueRange range);
+
 // What a caller keeps between frames of one volume: the accelerator and the last
 // frame's classification, which the next frame takes over where it classifies alike (a
 // turning camera). Its render() prepares what the scene needs and then renders; its

@@ -11,10 +11,13 @@ int default_image_size(Vec3i dims, Vec3f spacing) {
 }
 
 Scene resolve_scene(const Scene& scene, const Volume& volume) {
+    return resolve_scene(scene, volume.dims(), volume.spacing(), volume.range());
+}
+
+Scene resolve_scene(const Scene& scene, Vec3i dims, Vec3f spacing, ValueRange range) {
     Scene resolved = scene;
-    ValueRange range = volume.range();
     if (resolved.image.width <= 0 || resolved.image.height <= 0) {
-        int size = default_image_size(volume.dims(), volume.spacing());
+        int size = default_image_size(dims, spacing);
         resolved.image.width = resolved.image.height = size;
     }
     if (resolved.transfer_function.empty())

@@ -15,5 +15,8 @@ int default_image_size(Vec3i dims, Vec3f spacing);
 // in for `volume` where `scene` leaves them unset. render() renders this; --dump-scene
 // writes it.
 Scene resolve_scene(const Scene& scene, const Volume& volume);
+// The same for a volume known by its dimensions, spacing and value range (one that no
+// process holds whole: distributed rendering).
+Scene resolve_scene(const Scene& scene, Vec3i dims, Vec3f spacing, ValueRange range);
 
 }  // namespace volvis

@@ -78,8 +78,7 @@ class MipIntegrator : public RayIntegrator<Filter> {
         };
         auto finish = [&]() -> Pixel {
             stats.samples += taken;
-            return {map_value(best, f_.scene.mip.use_transfer_function),
-                    t0 + float(k_best) * f_.step};
+            return {maximum(best), t0 + float(k_best) * f_.step};
         };
         constexpr int kSelections = 4;
         std::size_t remaining = spans.size();
@@ -170,14 +169,19 @@ class MipIntegrator : public RayIntegrator<Filter> {
             for (int lane = 0; lane < kLanes; ++lane) {
                 stats.samples += std::uint64_t(m[i].taken[lane]);
                 if (p[i].n[lane] > 0)
-                    out[i][lane] = {
-                        map_value(m[i].best[lane], f_.scene.mip.use_transfer_function),
-                        m[i].t_best[lane]};
+                    out[i][lane] = {maximum(m[i].best[lane]), m[i].t_best[lane]};
             }
         }
     }
 
   private:
+    // The pixel of a ray whose maximum is `best`: its colour, or with Frame::mip_values
+    // the maximum itself.
+    Rgba maximum(float best) const {
+        if (f_.mip_values) return {best, 0.f, 0.f, 1.f};
+        return map_value(best, f_.scene.mip.use_transfer_function);
+    }
+
     // Samples per brick test in trace_packets(): enough that their loads overlap, few
     // enough that a brick test comes soon after the maximum rises.
     static constexpr int kMipRun = simd::kLanes == 8 ? 4 : 8;
