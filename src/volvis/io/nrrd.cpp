@@ -12,6 +12,7 @@
 
 #include "volvis/io/gzip.h"
 #include "volvis/io/header_fields.h"
+#include "volvis/io/raw_source.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
@@ -404,6 +405,26 @@ bool sniff_nrrd(std::span<const std::byte> head, std::uint64_t) {
     if (head.size() < 8) return false;
     std::string_view start(reinterpret_cast<const char*>(head.data()), 8);
     return is_magic(start);
+}
+
+std::optional<RawSource> locate_nrrd(const std::string& path, const ReadOptions&) {
+    std::uint64_t size = file_size(path);
+    NrrdHeader header = parse_header(path, size);
+    NrrdLayout layout = check_header(header, path);
+    if (layout.encoding != Encoding::Raw) return std::nullopt;
+    std::ifstream in;
+    DataStart start = locate_data(header, path, size, in);
+    std::uint64_t bytes = checked_volume_bytes(path, layout.dims[0], layout.dims[1],
+                                               layout.dims[2], layout.type);
+    std::uint64_t skip = locate_voxel_data(start.path, start.file_size - start.offset,
+                                           header.byte_skip, bytes);
+    RawLayout raw;
+    raw.dims = {int(layout.dims[0]), int(layout.dims[1]), int(layout.dims[2])};
+    raw.type = layout.type;
+    raw.byte_order = layout.order;
+    raw.header_bytes = start.offset + skip;
+    raw.spacing = layout.spacing;
+    return RawSource{{start.path}, raw};
 }
 
 Volume read_nrrd(const std::string& path, const ReadOptions& options) {

@@ -5,6 +5,7 @@
 
 #include "volvis/io/header_text.h"
 #include "volvis/io/raw.h"
+#include "volvis/io/raw_source.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
 
@@ -59,6 +60,17 @@ Volume read_tuwien_dat(const std::string& path, const ReadOptions& options) {
     in.seekg(std::streamoff(kHeaderBytes));
     read_voxels(in, path, volume, ByteOrder::Little);
     return volume;
+}
+
+std::optional<RawSource> locate_tuwien_dat(const std::string& path, const ReadOptions&) {
+    std::uint64_t size = file_size(path);
+    auto [dx, dy, dz] = read_header_dims(path, size);
+    expect_voxel_bytes(path, size, kHeaderBytes, dx, dy, dz, VoxelType::UInt16);
+    RawLayout layout;
+    layout.dims = {int(dx), int(dy), int(dz)};
+    layout.type = VoxelType::UInt16;
+    layout.header_bytes = kHeaderBytes;
+    return RawSource{{path}, layout};
 }
 
 }  // namespace volvis::io

@@ -45,7 +45,8 @@ Volume read_folder(const std::string& path, const ReadOptions& options) {
         if (f.sniff_folder(path)) return f.read(path, options);
         readers += str_cat(readers.empty() ? "" : ", ", f.name);
     }
-    throw Error(path, "folder holds no volume VolVis reads (folders read: " + readers + ")");
+    throw Error(path,
+                "folder holds no volume VolVis reads (folders read: " + readers + ")");
 }
 
 }  // namespace
@@ -65,6 +66,10 @@ Volume read_volume(const std::string& path, const ReadOptions& options) {
     if (options.slice_stack) return read_slice_stack(path, options);
     if (options.raw) return read_raw(path, options);
     if (std::filesystem::is_directory(path)) return read_folder(path, options);
+    return format_of(path).read(path, options);
+}
+
+const VolumeFormat& format_of(const std::string& path) {
     std::uint64_t size = file_size(path);
     std::vector<std::byte> head(std::min<std::uint64_t>(size, 512));
     {
@@ -73,9 +78,9 @@ Volume read_volume(const std::string& path, const ReadOptions& options) {
         in.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
     }
     for (const VolumeFormat& f : volume_formats())
-        if (f.sniff && f.sniff(head, size)) return f.read(path, options);
+        if (f.sniff && f.sniff(head, size)) return f;
     for (const VolumeFormat& f : volume_formats())
-        if (has_extension(f, path)) return f.read(path, options);
+        if (has_extension(f, path)) return f;
     throw Error(path, "unknown volume format (known: " + known_formats() + ")");
 }
 

@@ -65,6 +65,9 @@ std::span<const VolumeFormat> volume_formats();
 // Reads "builtin:NAME[:N]", a raw file or slice stack (options.raw), or a file of any
 // known format. Throws Error with a one-line message naming the file and the problem.
 Volume read_volume(const std::string& path, const ReadOptions& options = {});
+// The format of the file `path` (not a folder), as read_volume() picks it: by magic bytes,
+// else by extension; throws Error if none fits.
+const VolumeFormat& format_of(const std::string& path);
 
 // Writes in the format given by the extension of `path`; throws Error if none can write
 // it.

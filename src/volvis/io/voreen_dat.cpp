@@ -6,6 +6,7 @@
 
 #include "volvis/io/header_text.h"
 #include "volvis/io/raw.h"
+#include "volvis/io/raw_source.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
@@ -116,6 +117,14 @@ Volume read_voreen_dat(const std::string& path, const ReadOptions& options) {
     ReadOptions data_options = options;
     data_options.raw = data_layout(values, path);
     return read_raw(data_file(values, path), data_options);
+}
+
+std::optional<RawSource> locate_voreen_dat(const std::string& path,
+                                           const ReadOptions& options) {
+    KeyValues values = parse_key_values(read_header_text(path, file_size(path)), ':');
+    ReadOptions data_options = options;
+    data_options.raw = data_layout(values, path);
+    return raw_source(data_file(values, path), data_options);
 }
 
 void write_voreen_dat(const Volume& volume, const std::string& path,
