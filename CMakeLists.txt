@@ -13,6 +13,7 @@ option(VOLVIS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(VOLVIS_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
 option(VOLVIS_WERROR "Treat warnings as errors" OFF)
 option(VOLVIS_FUZZ "Build the libFuzzer targets of fuzz/ (needs clang)" OFF)
+option(VOLVIS_MPI "Build distributed rendering over MPI (mpirun -np N volvis render ...)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -64,6 +65,13 @@ set_target_properties(VolVis::nifti2 PROPERTIES
 file(GLOB_RECURSE VOLVIS_SOURCES CONFIGURE_DEPENDS src/volvis/*.cpp)
 file(GLOB_RECURSE VOLVIS_TEST_SOURCES CONFIGURE_DEPENDS src/volvis/*_test.cpp)
 list(REMOVE_ITEM VOLVIS_SOURCES ${VOLVIS_TEST_SOURCES})
+# The MPI side of distributed rendering has a library of its own (see the MPI section).
+file(GLOB_RECURSE VOLVIS_MPI_SOURCES CONFIGURE_DEPENDS src/volvis/distributed/mpi/*.cpp)
+file(GLOB_RECURSE VOLVIS_MPI_TEST_SOURCES CONFIGURE_DEPENDS
+     src/volvis/distributed/mpi/*_test.cpp)
+list(REMOVE_ITEM VOLVIS_MPI_SOURCES ${VOLVIS_MPI_TEST_SOURCES})
+list(REMOVE_ITEM VOLVIS_SOURCES ${VOLVIS_MPI_SOURCES})
+list(REMOVE_ITEM VOLVIS_TEST_SOURCES ${VOLVIS_MPI_TEST_SOURCES})
 
 add_library(volvis_lib STATIC ${VOLVIS_SOURCES})
 set_target_properties(volvis_lib PROPERTIES OUTPUT_NAME volvis)
@@ -133,4 +141,37 @@ find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(volvis_benchmarks bench/kernels_benchmark.cpp)
   target_link_libraries(volvis_benchmarks PRIVATE volvis_lib benchmark::benchmark)
+endif()
+
+# Distributed rendering over MPI (Open MPI from Debian): the volvis_mpi library (the MPI
+# glue of src/volvis/distributed/mpi; the renderer and volvis_lib never link MPI), linked
+# into volvis, and the tests that run `mpirun --oversubscribe -np N build/volvis render`.
+if(VOLVIS_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  add_library(volvis_mpi STATIC ${VOLVIS_MPI_SOURCES})
+  target_link_libraries(volvis_mpi PUBLIC volvis_lib MPI::MPI_CXX)
+  target_compile_definitions(volvis_mpi PUBLIC VOLVIS_MPI)
+  target_link_libraries(volvis PRIVATE volvis_mpi)
+
+  add_executable(volvis_mpi_tests ${VOLVIS_MPI_TEST_SOURCES} tests/test_support.cpp)
+  target_include_directories(volvis_mpi_tests PRIVATE tests)
+  target_link_libraries(volvis_mpi_tests PRIVATE volvis_lib GTest::gtest GTest::gtest_main)
+  target_compile_definitions(volvis_mpi_tests PRIVATE
+      VOLVIS_DATASETS="${VOLVIS_DATASETS}"
+      VOLVIS_BINARY="$<TARGET_FILE:volvis>"
+      VOLVIS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(volvis_mpi_tests volvis)
+  # One ctest test per rank count, which ctest can run side by side, and one for the
+  # other cases. Open MPI refuses to run as root unless told that it is meant (CI
+  # containers run as root).
+  foreach(ranks 2 3 4)
+    add_test(NAME mpi_render_${ranks}_ranks COMMAND volvis_mpi_tests
+             --gtest_filter=Ranks/MpiRender.EqualsTheOneProcessImage/${ranks}_ranks_*)
+  endforeach()
+  add_test(NAME mpi_render_scatter_and_errors COMMAND volvis_mpi_tests
+           --gtest_filter=-Ranks/*)
+  set_tests_properties(mpi_render_2_ranks mpi_render_3_ranks mpi_render_4_ranks
+                       mpi_render_scatter_and_errors PROPERTIES
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+                       TIMEOUT 900)
 endif()

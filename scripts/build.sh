@@ -3,5 +3,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${VOLVIS_BUILD:-build}
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release ${VOLVIS_CMAKE_ARGS:-} >/dev/null
+# Distributed rendering over MPI is built by default here (VOLVIS_CMAKE_ARGS can turn it
+# off: -DVOLVIS_MPI=OFF).
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DVOLVIS_MPI=ON \
+    ${VOLVIS_CMAKE_ARGS:-} >/dev/null
 cmake --build "$build" -j "$(nproc)"

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.h"
+#include "distributed.h"
 #include "volume_options.h"
 #include "volvis/io/png.h"
 #include "volvis/render/renderer.h"
@@ -84,23 +85,22 @@ nlohmann::json scene_overrides(const RenderArguments& a) {
     return patch;
 }
 
-// --tf names a preset (laid over the volume's range) or a JSON file of control points.
-TransferFunction1D resolve_transfer_function(const std::string& name,
-                                             const Volume& volume) {
-    for (std::string_view preset : transfer_function_preset_names())
-        if (name == preset) return transfer_function_preset(name, volume.range());
-    return read_transfer_function_file(name);
-}
-
 void run_render(const RenderArguments& a) {
-    Scene scene = a.scene_file.empty() ? Scene{} : read_scene_file(a.scene_file);
-    scene = scene_from_json(scene_overrides(a), scene);
+    auto make_scene = [&a] {
+        Scene scene = a.scene_file.empty() ? Scene{} : read_scene_file(a.scene_file);
+        return scene_from_json(scene_overrides(a), scene);
+    };
+    if (distributed_session())
+        return run_distributed_render(
+            {a.volume, [&a] { return a.volume_options.read_options(); }, make_scene,
+             a.transfer_function, a.output, a.dump_scene, a.threads, a.stats});
+    Scene scene = make_scene();
     Volume volume = io::read_volume(a.volume, a.volume_options.read_options());
     make_voxels_finite(volume);
     auto shared = std::make_shared<const Volume>(std::move(volume));
     if (a.transfer_function)
         scene.transfer_function =
-            resolve_transfer_function(*a.transfer_function, *shared);
+            resolve_transfer_function(*a.transfer_function, shared->range());
     scene = resolve_scene(scene, *shared);
     if (!a.dump_scene.empty()) write_scene_file(scene, a.dump_scene);
 
@@ -118,6 +118,13 @@ void run_render(const RenderArguments& a) {
 }
 
 }  // namespace
+
+// --tf names a preset (laid over the volume's range) or a JSON file of control points.
+TransferFunction1D resolve_transfer_function(const std::string& name, ValueRange range) {
+    for (std::string_view preset : transfer_function_preset_names())
+        if (name == preset) return transfer_function_preset(name, range);
+    return read_transfer_function_file(name);
+}
 
 void add_render_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("render", "Render a volume to a PNG image");

@@ -1,0 +1,44 @@
+// The distributed paths of `volvis render` and `volvis bench --mpi`, for builds with
+// VOLVIS_MPI: under mpirun (or srun) every rank runs the command, renders its brick of
+// the volume and takes part in compositing; rank 0 writes the image and the report.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "volvis/io/volume_io.h"
+#include "volvis/scene/scene.h"
+#include "volvis/transfer/transfer_function_1d.h"
+
+namespace volvis::cli {
+
+// --tf: a preset laid over `range`, or a JSON file of control points.
+TransferFunction1D resolve_transfer_function(const std::string& name, ValueRange range);
+
+// Whether this process is one rank of an MPI job (always false without VOLVIS_MPI).
+bool distributed_session();
+
+// What `volvis render` was asked; the read options and the scene (not yet resolved)
+// are made by every rank, so that a bad option or scene file fails on all alike.
+struct DistributedRender {
+    std::string volume;
+    std::function<io::ReadOptions()> read_options;
+    std::function<Scene()> scene;
+    std::optional<std::string> transfer_function;
+    std::string output, dump_scene;
+    int threads = 0;
+    bool stats = false;
+};
+void run_distributed_render(const DistributedRender& r);
+
+struct DistributedBench {
+    std::string volume, datasets, scene_file, filter, json;
+    int frames = 0;
+    int threads = 0;
+    bool quick = false, list = false;
+};
+void run_distributed_bench(const DistributedBench& b);
+
+}  // namespace volvis::cli
