@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "distributed.h"
 #include "volvis/io/png.h"
 #include "volvis/io/volume_io.h"
 #include "volvis/render/renderer.h"
@@ -37,7 +38,7 @@ namespace {
 
 struct BenchArguments {
     std::string filter, json, datasets = "../shared/datasets", volume, scene_file, save;
-    bool quick = false, list = false;
+    bool quick = false, list = false, mpi = false;
     int frames = 0;
     // Render threads (0: every core); with more than one count each case renders its
     // frames with each count in turn.
@@ -302,7 +303,14 @@ void add_bench_command(CLI::App& app) {
     cmd->add_option("--scene", a->scene_file,
                     "Time this scene file on --volume, with its own view in every frame");
     cmd->add_option("--save", a->save, "With --scene: write the last frame as PNG");
+    cmd->add_flag("--mpi", a->mpi,
+                  "Distributed: run under mpirun, time each frame's render per rank, "
+                  "compositing and bytes sent (on ct-like-256 unless --volume says)");
     cmd->callback([a] {
+        if (a->mpi)
+            return run_distributed_bench({a->volume, a->datasets, a->scene_file,
+                                          a->filter, a->json, a->frames,
+                                          a->threads.front(), a->quick, a->list});
         if (a->scene_file.empty() != a->volume.empty())
             throw Error("bench", "--scene and --volume go together");
         run_bench(*a);

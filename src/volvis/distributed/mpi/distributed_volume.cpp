@@ -231,18 +231,18 @@ Image DistributedVolume::render(const Scene& scene, const RenderOptions& base,
     const double composite_ms = milliseconds_since(composite_start);
 
     if (stats_out) {
+        // Three reductions rather than one per figure: on a loaded machine each costs a
+        // wait for the slowest rank to be scheduled.
         FrameStats& s = *stats_out;
         s.ranks = size_;
-        MPI_Allreduce(&render_ms, &s.render_ms_min, 1, MPI_DOUBLE, MPI_MIN,
-                      MPI_COMM_WORLD);
-        MPI_Allreduce(&render_ms, &s.render_ms_max, 1, MPI_DOUBLE, MPI_MAX,
-                      MPI_COMM_WORLD);
-        MPI_Allreduce(&composite_ms, &s.composite_ms, 1, MPI_DOUBLE, MPI_MAX,
-                      MPI_COMM_WORLD);
-        MPI_Allreduce(&sent, &s.bytes_sent, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+        double times[3] = {-render_ms, render_ms, composite_ms}, largest[3];
+        MPI_Allreduce(times, largest, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+        s.render_ms_min = -largest[0], s.render_ms_max = largest[1];
+        s.composite_ms = largest[2];
+        std::uint64_t counts[2] = {sent, render_stats.samples}, sums[2];
+        MPI_Allreduce(counts, sums, 2, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+        s.bytes_sent = sums[0], s.samples = sums[1];
         MPI_Allreduce(&sent, &s.bytes_sent_max, 1, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
-        std::uint64_t samples = render_stats.samples;
-        MPI_Allreduce(&samples, &s.samples, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
         s.frame_ms = milliseconds_since(frame_start);
     }
     if (rank_ != 0) return {};
