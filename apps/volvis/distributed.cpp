@@ -194,10 +194,10 @@ void run_distributed_bench(const DistributedBench& b) {
             volume.read_by_offsets() ? "bricks read by offsets"
                                      : "read by rank 0, scattered",
             p.x, p.y, p.z, load_ms);
-        std::printf("%-36s %5s %9s %9s %9s %9s %9s\n", "case", "frame", "render",
-                    "render", "composite", "sent", "frame");
-        std::printf("%-36s %5s %9s %9s %9s %9s %9s\n", "", "", "min ms", "max ms", "ms",
-                    "MB", "ms");
+        std::printf("%-36s %5s %9s %9s %9s %9s %9s %9s\n", "case", "frame", "render",
+                    "render", "composite", "sent", "frame", "samples");
+        std::printf("%-36s %5s %9s %9s %9s %9s %9s %9s\n", "", "", "min ms", "max ms",
+                    "ms", "MB", "ms", "M");
     }
     RenderOptions options;
     options.threads = b.threads;
@@ -209,7 +209,7 @@ void run_distributed_bench(const DistributedBench& b) {
         for (int warm_up = 0; warm_up < 2; ++warm_up) volume.render(scene, options);
         const float azimuth = scene.view.azimuth;
         std::vector<double> render_min, render_max, composite, frame;
-        std::vector<std::uint64_t> sent;
+        std::vector<std::uint64_t> sent, samples;
         for (int i = 0; i < frames; ++i) {
             if (b.scene_file.empty())
                 scene.view.azimuth = azimuth + 360.f * float(i) / float(frames) + 15.f;
@@ -217,16 +217,18 @@ void run_distributed_bench(const DistributedBench& b) {
             volume.render(scene, options, &s);
             render_min.push_back(s.render_ms_min), render_max.push_back(s.render_ms_max);
             composite.push_back(s.composite_ms), frame.push_back(s.frame_ms);
-            sent.push_back(s.bytes_sent);
+            sent.push_back(s.bytes_sent), samples.push_back(s.samples);
             if (rank_0)
-                std::printf("%-36s %5d %9.2f %9.2f %9.2f %9.2f %9.2f\n", name.c_str(), i,
-                            s.render_ms_min, s.render_ms_max, s.composite_ms,
-                            double(s.bytes_sent) * 1e-6, s.frame_ms);
+                std::printf("%-36s %5d %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f\n",
+                            name.c_str(), i, s.render_ms_min, s.render_ms_max,
+                            s.composite_ms, double(s.bytes_sent) * 1e-6, s.frame_ms,
+                            double(s.samples) * 1e-6);
         }
         if (rank_0) {
-            std::printf("%-36s %5s %9.2f %9.2f %9.2f %9.2f %9.2f\n", name.c_str(), "med",
-                        median(render_min), median(render_max), median(composite),
-                        double(sent.back()) * 1e-6, median(frame));
+            std::printf("%-36s %5s %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f\n", name.c_str(),
+                        "med", median(render_min), median(render_max), median(composite),
+                        double(sent.back()) * 1e-6, median(frame),
+                        double(samples.back()) * 1e-6);
             std::fflush(stdout);
         }
         results.push_back({{"name", name},
@@ -236,6 +238,7 @@ void run_distributed_bench(const DistributedBench& b) {
                            {"composite_ms", composite},
                            {"frame_ms", frame},
                            {"bytes_sent", sent},
+                           {"samples", samples},
                            {"median_frame_ms", median(frame)},
                            {"median_composite_ms", median(composite)}});
     }
