@@ -38,7 +38,7 @@ namespace {
 
 struct BenchArguments {
     std::string filter, json, datasets = "../shared/datasets", volume, scene_file, save;
-    bool quick = false, list = false, mpi = false;
+    bool quick = false, list = false, mpi = false, in_turn = false;
     int frames = 0;
     // Render threads (0: every core); with more than one count each case renders its
     // frames with each count in turn.
@@ -306,11 +306,14 @@ void add_bench_command(CLI::App& app) {
     cmd->add_flag("--mpi", a->mpi,
                   "Distributed: run under mpirun, time each frame's render per rank, "
                   "compositing and bytes sent (on ct-like-256 unless --volume says)");
+    cmd->add_flag("--ranks-in-turn", a->in_turn,
+                  "With --mpi: the ranks render one after another, each timed alone (for "
+                  "machines with fewer cores than ranks)");
     cmd->callback([a] {
         if (a->mpi)
-            return run_distributed_bench({a->volume, a->datasets, a->scene_file,
-                                          a->filter, a->json, a->frames,
-                                          a->threads.front(), a->quick, a->list});
+            return run_distributed_bench(
+                {a->volume, a->datasets, a->scene_file, a->filter, a->json, a->frames,
+                 a->threads.front(), a->quick, a->list, a->in_turn});
         if (a->scene_file.empty() != a->volume.empty())
             throw Error("bench", "--scene and --volume go together");
         run_bench(*a);

@@ -194,6 +194,7 @@ void run_distributed_bench(const DistributedBench& b) {
             volume.read_by_offsets() ? "bricks read by offsets"
                                      : "read by rank 0, scattered",
             p.x, p.y, p.z, load_ms);
+        if (b.in_turn) std::printf("the ranks render in turn, each alone\n");
         std::printf("%-36s %5s %9s %9s %9s %9s %9s %9s\n", "case", "frame", "render",
                     "render", "composite", "sent", "frame", "samples");
         std::printf("%-36s %5s %9s %9s %9s %9s %9s %9s\n", "", "", "min ms", "max ms",
@@ -214,7 +215,7 @@ void run_distributed_bench(const DistributedBench& b) {
             if (b.scene_file.empty())
                 scene.view.azimuth = azimuth + 360.f * float(i) / float(frames) + 15.f;
             FrameStats s;
-            volume.render(scene, options, &s);
+            volume.render(scene, options, &s, b.in_turn);
             render_min.push_back(s.render_ms_min), render_max.push_back(s.render_ms_max);
             composite.push_back(s.composite_ms), frame.push_back(s.frame_ms);
             sent.push_back(s.bytes_sent), samples.push_back(s.samples);
@@ -247,6 +248,7 @@ void run_distributed_bench(const DistributedBench& b) {
         AtomicFile file(b.json);
         file.stream() << nlohmann::json{{"ranks", ranks},
                                         {"threads_per_rank", b.threads},
+                                        {"ranks_in_turn", b.in_turn},
                                         {"frames", frames},
                                         {"load_ms", load_ms},
                                         {"results", results}}

@@ -38,6 +38,7 @@ struct DistributedBench {
     int frames = 0;
     int threads = 0;
     bool quick = false, list = false;
+    bool in_turn = false;  // the ranks render one after another (DistributedVolume)
 };
 void run_distributed_bench(const DistributedBench& b);
 

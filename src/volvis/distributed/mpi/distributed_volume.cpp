@@ -156,9 +156,10 @@ Scene DistributedVolume::resolve(const Scene& scene) const {
 }
 
 Image DistributedVolume::render(const Scene& scene, const RenderOptions& base,
-                                FrameStats* stats_out) {
+                                FrameStats* stats_out, bool in_turn) {
     const auto frame_start = std::chrono::steady_clock::now();
     collectively([&] { cache_->accelerator().prepare(scene); });
+    const double prepare_ms = milliseconds_since(frame_start);
     if (mode_uses_gradients(scene) && !max_gradient_) {
         float mine = brick_max_gradient(*cache_->accelerator().gradients(),
                                         split_->brick(rank_), box_.lo),
@@ -171,9 +172,24 @@ Image DistributedVolume::render(const Scene& scene, const RenderOptions& base,
                      max_gradient_.value_or(0.f));
     const CompositeOp op = composite_op(scene.mode);
     RenderStats render_stats;
-    std::vector<float> fragments = collectively(
-        [&] { return to_fragments(cache_->render(scene, options, &render_stats), op); });
-    const double render_ms = milliseconds_since(frame_start);
+    std::vector<float> fragments;
+    std::optional<std::string> failure;
+    double render_ms = 0.0;
+    auto render_part = [&] {
+        const auto start = std::chrono::steady_clock::now();
+        try {
+            fragments = to_fragments(cache_->render(scene, options, &render_stats), op);
+        } catch (const std::exception& e) {
+            failure = e.what();
+        }
+        render_ms = prepare_ms + milliseconds_since(start);
+    };
+    if (!in_turn) render_part();
+    for (int turn = 0; in_turn && turn < size_; ++turn) {
+        MPI_Barrier(MPI_COMM_WORLD);
+        if (turn == rank_) render_part();
+    }
+    agree(failure);
     MPI_Barrier(MPI_COMM_WORLD);
 
     const auto composite_start = std::chrono::steady_clock::now();

@@ -55,8 +55,10 @@ class DistributedVolume {
 
     // Renders `scene` (resolved, see resolve()) with the options (threads; the brick
     // and part are this rank's). The image on rank 0, an empty one on the others.
+    // `in_turn` is for timing on a machine with fewer cores than ranks: the ranks render
+    // one after another, each with the machine to itself, as each would on its own node.
     Image render(const Scene& scene, const RenderOptions& options = {},
-                 FrameStats* stats = nullptr);
+                 FrameStats* stats = nullptr, bool in_turn = false);
 
   private:
     int rank_ = 0, size_ = 1, ghost_ = 0;
