@@ -186,11 +186,10 @@ Image DistributedVolume::render(const Scene& scene, const RenderOptions& base,
     };
     if (!in_turn) render_part();
     for (int turn = 0; in_turn && turn < size_; ++turn) {
-        MPI_Barrier(MPI_COMM_WORLD);
+        barrier_asleep();
         if (turn == rank_) render_part();
     }
-    agree(failure);
-    MPI_Barrier(MPI_COMM_WORLD);
+    agree(failure);  // and every rank has rendered
 
     const auto composite_start = std::chrono::steady_clock::now();
     const std::size_t pixels = std::size_t(scene.image.width) * scene.image.height;

@@ -2,7 +2,9 @@
 
 #include <mpi.h>
 
+#include <chrono>
 #include <cstdlib>
+#include <thread>
 
 namespace volvis::distributed {
 
@@ -50,7 +52,18 @@ int world_size() {
     return size;
 }
 
+void barrier_asleep() {
+    MPI_Request request;
+    MPI_Ibarrier(MPI_COMM_WORLD, &request);
+    for (int done = 0;;) {
+        MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+        if (done) return;
+        std::this_thread::sleep_for(std::chrono::microseconds(100));
+    }
+}
+
 void agree(const std::optional<std::string>& failure) {
+    barrier_asleep();
     const int rank = world_rank(), size = world_size();
     int mine = failure ? rank : size, first = size;
     MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);

@@ -49,13 +49,20 @@ class CollectiveError : public Error {
     using Error::Error;
 };
 
+// Collective: MPI_Barrier, but waiting asleep. A rank that arrives early polls the
+// barrier every 100 microseconds instead of spinning in MPI, leaving the cores to the
+// ranks (and render threads) still at work: on a machine with fewer cores than ranks a
+// spinning rank slows the others down several times.
+void barrier_asleep();
+
 // Collective: every rank learns whether any rank's step failed (`failure` set); if one
 // did, every rank throws CollectiveError with the message of the lowest failing rank
 // (naming the rank where there are several).
 void agree(const std::optional<std::string>& failure);
 
 // Collective: runs `step` on this rank and agrees on its outcome with the other ranks
-// (agree()); returns what it returns where no rank failed.
+// (agree()); returns what it returns where no rank failed. The ranks that finish
+// first wait asleep (barrier_asleep()).
 template <typename F>
 auto collectively(F&& step) -> decltype(step()) {
     using R = decltype(step());

@@ -129,6 +129,17 @@ TEST(MpiRender, ScattersAVolumeReadWhole) {
                           str_cat(mode, " ", common_flags(), " --step 0.5"), 3);
 }
 
+// One rank (the whole volume as its part) and eight, more than the 40^3 volume has
+// cells along an axis for a single cut.
+TEST(MpiRender, OneAndEightRanks) {
+    for (int ranks : {1, 8})
+        for (const Mode& mode : {kModes[2], kModes[3]})
+            expect_same_image(ct_volume(),
+                              str_cat(mode.flags, " --projection perspective --jitter ",
+                                      common_flags()),
+                              ranks);
+}
+
 int lines(const std::string& text) {
     std::istringstream in(text);
     int n = 0;
