@@ -195,11 +195,19 @@ void run_distributed_bench(const DistributedBench& b) {
                                      : "read by rank 0, scattered",
             p.x, p.y, p.z, load_ms);
         if (b.in_turn) std::printf("the ranks render in turn, each alone\n");
-        std::printf("%-36s %5s %9s %9s %9s %9s %9s %9s\n", "case", "frame", "render",
-                    "render", "composite", "sent", "frame", "samples");
-        std::printf("%-36s %5s %9s %9s %9s %9s %9s %9s\n", "", "", "min ms", "max ms",
-                    "ms", "MB", "ms", "M");
+        std::printf("%-34s %5s %17s %17s %9s %8s %9s %8s\n", "case", "frame", "render ms",
+                    "render cpu ms", "composite", "sent", "frame", "samples");
+        std::printf("%-34s %5s %8s %8s %8s %8s %9s %8s %9s %8s\n", "", "", "min", "max",
+                    "min", "max", "ms", "MB", "ms", "M");
     }
+    // One line of the table: a frame's figures, or their medians.
+    auto print = [](const std::string& name, const std::string& frame, double render_min,
+                    double render_max, double cpu_min, double cpu_max, double composite,
+                    std::uint64_t sent, double frame_ms, std::uint64_t samples) {
+        std::printf("%-34s %5s %8.2f %8.2f %8.2f %8.2f %9.2f %8.2f %9.2f %8.2f\n",
+                    name.c_str(), frame.c_str(), render_min, render_max, cpu_min, cpu_max,
+                    composite, double(sent) * 1e-6, frame_ms, double(samples) * 1e-6);
+    };
     RenderOptions options;
     options.threads = b.threads;
     nlohmann::json results = nlohmann::json::array();
@@ -209,7 +217,7 @@ void run_distributed_bench(const DistributedBench& b) {
         // and classification, the second the cell codes.
         for (int warm_up = 0; warm_up < 2; ++warm_up) volume.render(scene, options);
         const float azimuth = scene.view.azimuth;
-        std::vector<double> render_min, render_max, composite, frame;
+        std::vector<double> render_min, render_max, cpu_min, cpu_max, composite, frame;
         std::vector<std::uint64_t> sent, samples;
         for (int i = 0; i < frames; ++i) {
             if (b.scene_file.empty())
@@ -217,25 +225,27 @@ void run_distributed_bench(const DistributedBench& b) {
             FrameStats s;
             volume.render(scene, options, &s, b.in_turn);
             render_min.push_back(s.render_ms_min), render_max.push_back(s.render_ms_max);
+            cpu_min.push_back(s.render_cpu_ms_min),
+                cpu_max.push_back(s.render_cpu_ms_max);
             composite.push_back(s.composite_ms), frame.push_back(s.frame_ms);
             sent.push_back(s.bytes_sent), samples.push_back(s.samples);
             if (rank_0)
-                std::printf("%-36s %5d %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f\n",
-                            name.c_str(), i, s.render_ms_min, s.render_ms_max,
-                            s.composite_ms, double(s.bytes_sent) * 1e-6, s.frame_ms,
-                            double(s.samples) * 1e-6);
+                print(name, std::to_string(i), s.render_ms_min, s.render_ms_max,
+                      s.render_cpu_ms_min, s.render_cpu_ms_max, s.composite_ms,
+                      s.bytes_sent, s.frame_ms, s.samples);
         }
         if (rank_0) {
-            std::printf("%-36s %5s %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f\n", name.c_str(),
-                        "med", median(render_min), median(render_max), median(composite),
-                        double(sent.back()) * 1e-6, median(frame),
-                        double(samples.back()) * 1e-6);
+            print(name, "med", median(render_min), median(render_max), median(cpu_min),
+                  median(cpu_max), median(composite), sent.back(), median(frame),
+                  samples.back());
             std::fflush(stdout);
         }
         results.push_back({{"name", name},
                            {"ranks", ranks},
                            {"render_ms_min", render_min},
                            {"render_ms_max", render_max},
+                           {"render_cpu_ms_min", cpu_min},
+                           {"render_cpu_ms_max", cpu_max},
                            {"composite_ms", composite},
                            {"frame_ms", frame},
                            {"bytes_sent", sent},

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <limits>
 
 #include "volvis/distributed/brick_reader.h"
@@ -20,6 +21,14 @@ namespace volvis::distributed {
 namespace {
 
 constexpr int kPartTag = 1, kFoldTag = 2, kSwapTag = 3;
+
+// The CPU time of this process (all its threads): what its rendering costs whatever
+// else the machine runs.
+double cpu_milliseconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
 
 double milliseconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
@@ -158,8 +167,14 @@ Scene DistributedVolume::resolve(const Scene& scene) const {
 Image DistributedVolume::render(const Scene& scene, const RenderOptions& base,
                                 FrameStats* stats_out, bool in_turn) {
     const auto frame_start = std::chrono::steady_clock::now();
-    collectively([&] { cache_->accelerator().prepare(scene); });
-    const double prepare_ms = milliseconds_since(frame_start);
+    double prepare_ms = 0.0, prepare_cpu_ms = 0.0;
+    collectively([&] {
+        const auto start = std::chrono::steady_clock::now();
+        const double cpu_start = cpu_milliseconds();
+        cache_->accelerator().prepare(scene);
+        prepare_ms = milliseconds_since(start);
+        prepare_cpu_ms = cpu_milliseconds() - cpu_start;
+    });
     if (mode_uses_gradients(scene) && !max_gradient_) {
         float mine = brick_max_gradient(*cache_->accelerator().gradients(),
                                         split_->brick(rank_), box_.lo),
@@ -174,15 +189,17 @@ Image DistributedVolume::render(const Scene& scene, const RenderOptions& base,
     RenderStats render_stats;
     std::vector<float> fragments;
     std::optional<std::string> failure;
-    double render_ms = 0.0;
+    double render_ms = 0.0, render_cpu_ms = 0.0;
     auto render_part = [&] {
         const auto start = std::chrono::steady_clock::now();
+        const double cpu_start = cpu_milliseconds();
         try {
             fragments = to_fragments(cache_->render(scene, options, &render_stats), op);
         } catch (const std::exception& e) {
             failure = e.what();
         }
         render_ms = prepare_ms + milliseconds_since(start);
+        render_cpu_ms = prepare_cpu_ms + cpu_milliseconds() - cpu_start;
     };
     if (!in_turn) render_part();
     for (int turn = 0; in_turn && turn < size_; ++turn) {
@@ -250,10 +267,13 @@ Image DistributedVolume::render(const Scene& scene, const RenderOptions& base,
         // wait for the slowest rank to be scheduled.
         FrameStats& s = *stats_out;
         s.ranks = size_;
-        double times[3] = {-render_ms, render_ms, composite_ms}, largest[3];
-        MPI_Allreduce(times, largest, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+        double times[5] = {-render_ms, render_ms, composite_ms, -render_cpu_ms,
+                           render_cpu_ms},
+               largest[5];
+        MPI_Allreduce(times, largest, 5, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
         s.render_ms_min = -largest[0], s.render_ms_max = largest[1];
         s.composite_ms = largest[2];
+        s.render_cpu_ms_min = -largest[3], s.render_cpu_ms_max = largest[4];
         std::uint64_t counts[2] = {sent, render_stats.samples}, sums[2];
         MPI_Allreduce(counts, sums, 2, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
         s.bytes_sent = sums[0], s.samples = sums[1];

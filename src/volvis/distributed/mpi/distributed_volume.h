@@ -25,6 +25,9 @@ struct FrameStats {
     // Per rank: preparing its part for the scene (gradients, min/max grid on a first
     // frame) and rendering it; the least and the most of the ranks.
     double render_ms_min = 0.0, render_ms_max = 0.0;
+    // The same in CPU time (all the rank's threads): the work of a part, which on a
+    // machine shared with other ranks or jobs the wall-clock time overstates.
+    double render_cpu_ms_min = 0.0, render_cpu_ms_max = 0.0;
     // Binary swap and gathering, from the moment the slowest rank finished rendering.
     double composite_ms = 0.0;
     double frame_ms = 0.0;  // the whole frame on rank 0
