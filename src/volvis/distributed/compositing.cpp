@@ -22,8 +22,14 @@ CompositeOp composite_op(RenderMode mode) {
 int channels(CompositeOp op) { return op == CompositeOp::Over ? 4 : 5; }
 
 std::vector<float> to_fragments(const Image& image, CompositeOp op) {
+    std::vector<float> out;
+    to_fragments(image, op, out);
+    return out;
+}
+
+void to_fragments(const Image& image, CompositeOp op, std::vector<float>& out) {
     const int c = channels(op);
-    std::vector<float> out(std::size_t(image.width()) * image.height() * std::size_t(c));
+    out.resize(std::size_t(image.width()) * image.height() * std::size_t(c));
     float* f = out.data();
     for (int y = 0; y < image.height(); ++y)
         for (int x = 0; x < image.width(); ++x, f += c) {
@@ -33,13 +39,12 @@ std::vector<float> to_fragments(const Image& image, CompositeOp op) {
                 f[4] = image.has_depth() ? image.depth(x, y)
                                          : std::numeric_limits<float>::infinity();
         }
-    return out;
 }
 
 Image from_fragments(std::span<const float> fragments, int width, int height,
                      CompositeOp op) {
     const std::size_t c = std::size_t(channels(op));
-    Image image(width, height);
+    Image image(width, height, false, Image::Unwritten{});  // every pixel written below
     const float* f = fragments.data();
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x, f += c) image.at(x, y) = {f[0], f[1], f[2], f[3]};

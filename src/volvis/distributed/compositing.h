@@ -37,6 +37,8 @@ int channels(CompositeOp op);
 // The fragments of a part's image (rendered with depth for Nearest and Maximum, and
 // with RenderOptions::mip_values for Maximum).
 std::vector<float> to_fragments(const Image& image, CompositeOp op);
+// The same into `out`, which keeps its storage where it is large enough.
+void to_fragments(const Image& image, CompositeOp op, std::vector<float>& out);
 // The image of a whole fragment buffer, colours and opacity only (for Maximum, the
 // maxima; see color_mip_values()).
 Image from_fragments(std::span<const float> fragments, int width, int height,

@@ -187,14 +187,14 @@ Image DistributedVolume::render(const Scene& scene, const RenderOptions& base,
                      max_gradient_.value_or(0.f));
     const CompositeOp op = composite_op(scene.mode);
     RenderStats render_stats;
-    std::vector<float> fragments;
+    std::vector<float>& fragments = fragments_;
     std::optional<std::string> failure;
     double render_ms = 0.0, render_cpu_ms = 0.0;
     auto render_part = [&] {
         const auto start = std::chrono::steady_clock::now();
         const double cpu_start = cpu_milliseconds();
         try {
-            fragments = to_fragments(cache_->render(scene, options, &render_stats), op);
+            to_fragments(cache_->render(scene, options, &render_stats), op, fragments);
         } catch (const std::exception& e) {
             failure = e.what();
         }
@@ -222,7 +222,7 @@ Image DistributedVolume::render(const Scene& scene, const RenderOptions& base,
                  MPI_COMM_WORLD);
         sent += pixels * c * sizeof(float);
     }
-    std::vector<float> received;
+    std::vector<float>& received = received_;
     if (plan.fold_from >= 0) {
         received.resize(pixels * c);
         MPI_Recv(received.data(), int(pixels), pixel.get(), plan.fold_from, kFoldTag,
@@ -247,7 +247,7 @@ Image DistributedVolume::render(const Scene& scene, const RenderOptions& base,
     }
     // Rank 0 gathers the finished pieces.
     std::vector<int> counts, offsets;
-    std::vector<float> image;
+    std::vector<float>& image = gathered_;
     if (rank_ == 0) {
         for (const PixelRange& r : result_ranges(*split_, pixels)) {
             counts.push_back(int(r.size()));

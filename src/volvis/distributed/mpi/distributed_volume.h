@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "volvis/distributed/kd_split.h"
 #include "volvis/io/volume_io.h"
@@ -73,6 +74,9 @@ class DistributedVolume {
     VoxelBox box_;  // the part's voxels: the brick and its ghosts
     std::unique_ptr<FrameCache> cache_;
     std::optional<float> max_gradient_;  // the whole volume's, once a scene needed it
+    // The fragment buffers, kept from frame to frame: taken afresh, their pages would be
+    // faulted in every frame (the allocator returns such large blocks to the system).
+    std::vector<float> fragments_, received_, gathered_;
 };
 
 }  // namespace volvis::distributed
