@@ -43,11 +43,6 @@ namespace {
 
 bool is_rank_0() { return distributed::world_rank() == 0; }
 
-void write_image(const std::string& path, const Image& image, const Scene& scene) {
-    io::write_png(
-        path, {image.width(), image.height(), image.to_rgba8(scene.image.background)});
-}
-
 }  // namespace
 
 void run_distributed_render(const DistributedRender& r) {
@@ -69,19 +64,22 @@ void run_distributed_render(const DistributedRender& r) {
     RenderOptions options;
     options.threads = r.threads;
     FrameStats stats;
-    const Image image = volume.render(scene, options, &stats);
+    std::vector<std::uint8_t> pixels = volume.render_rgba8(scene, options, &stats);
     // Only a whole image is written, and only once every rank has rendered its part.
     collectively([&] {
-        if (rank_0) write_image(r.output, image, scene);
+        if (rank_0)
+            io::write_png(r.output,
+                          {scene.image.width, scene.image.height, std::move(pixels)});
     });
     if (r.stats && rank_0)
         std::printf(
             "%dx%d %s: %d ranks, %llu samples, render %.1f .. %.1f ms per rank, "
             "composite %.1f ms, %.2f MB sent, %.1f ms\n",
-            image.width(), image.height(), std::string(to_string(scene.mode)).c_str(),
-            stats.ranks, static_cast<unsigned long long>(stats.samples),
-            stats.render_ms_min, stats.render_ms_max, stats.composite_ms,
-            double(stats.bytes_sent) * 1e-6, stats.frame_ms);
+            scene.image.width, scene.image.height,
+            std::string(to_string(scene.mode)).c_str(), stats.ranks,
+            static_cast<unsigned long long>(stats.samples), stats.render_ms_min,
+            stats.render_ms_max, stats.composite_ms, double(stats.bytes_sent) * 1e-6,
+            stats.frame_ms);
 }
 
 namespace {
@@ -215,7 +213,7 @@ void run_distributed_bench(const DistributedBench& b) {
         Scene scene = volume.resolve(input);
         // Two untimed frames, as the suite: the first builds the gradients, min/max grid
         // and classification, the second the cell codes.
-        for (int warm_up = 0; warm_up < 2; ++warm_up) volume.render(scene, options);
+        for (int warm_up = 0; warm_up < 2; ++warm_up) volume.render_rgba8(scene, options);
         const float azimuth = scene.view.azimuth;
         std::vector<double> render_min, render_max, cpu_min, cpu_max, composite, frame;
         std::vector<std::uint64_t> sent, samples;
@@ -223,7 +221,7 @@ void run_distributed_bench(const DistributedBench& b) {
             if (b.scene_file.empty())
                 scene.view.azimuth = azimuth + 360.f * float(i) / float(frames) + 15.f;
             FrameStats s;
-            volume.render(scene, options, &s, b.in_turn);
+            volume.render_rgba8(scene, options, &s, b.in_turn);
             render_min.push_back(s.render_ms_min), render_max.push_back(s.render_ms_max);
             cpu_min.push_back(s.render_cpu_ms_min),
                 cpu_max.push_back(s.render_cpu_ms_max);

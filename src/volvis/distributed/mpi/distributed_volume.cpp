@@ -164,9 +164,11 @@ Scene DistributedVolume::resolve(const Scene& scene) const {
     return resolve_scene(scene, dims_, spacing_, range_);
 }
 
-Image DistributedVolume::render(const Scene& scene, const RenderOptions& base,
-                                FrameStats* stats_out, bool in_turn) {
-    const auto frame_start = std::chrono::steady_clock::now();
+DistributedVolume::Swapped DistributedVolume::render_and_swap(const Scene& scene,
+                                                              const RenderOptions& base,
+                                                              bool in_turn) {
+    Swapped f;
+    f.frame_start = std::chrono::steady_clock::now();
     double prepare_ms = 0.0, prepare_cpu_ms = 0.0;
     collectively([&] {
         const auto start = std::chrono::steady_clock::now();
@@ -185,11 +187,10 @@ Image DistributedVolume::render(const Scene& scene, const RenderOptions& base,
     const RenderOptions options =
         part_options(base, scene.mode, split_->brick(rank_), box_, dims_, range_,
                      max_gradient_.value_or(0.f));
-    const CompositeOp op = composite_op(scene.mode);
+    const CompositeOp op = f.op = composite_op(scene.mode);
     RenderStats render_stats;
     std::vector<float>& fragments = fragments_;
     std::optional<std::string> failure;
-    double render_ms = 0.0, render_cpu_ms = 0.0;
     auto render_part = [&] {
         const auto start = std::chrono::steady_clock::now();
         const double cpu_start = cpu_milliseconds();
@@ -198,8 +199,8 @@ Image DistributedVolume::render(const Scene& scene, const RenderOptions& base,
         } catch (const std::exception& e) {
             failure = e.what();
         }
-        render_ms = prepare_ms + milliseconds_since(start);
-        render_cpu_ms = prepare_cpu_ms + cpu_milliseconds() - cpu_start;
+        f.render_ms = prepare_ms + milliseconds_since(start);
+        f.render_cpu_ms = prepare_cpu_ms + cpu_milliseconds() - cpu_start;
     };
     if (!in_turn) render_part();
     for (int turn = 0; in_turn && turn < size_; ++turn) {
@@ -207,20 +208,21 @@ Image DistributedVolume::render(const Scene& scene, const RenderOptions& base,
         if (turn == rank_) render_part();
     }
     agree(failure);  // and every rank has rendered
+    f.samples = render_stats.samples;
 
-    const auto composite_start = std::chrono::steady_clock::now();
+    f.composite_start = std::chrono::steady_clock::now();
     const std::size_t pixels = std::size_t(scene.image.width) * scene.image.height;
     const std::size_t c = std::size_t(channels(op));
     const PixelType pixel{int(c)};
     const Vec3f extent = Vec3f(dims_ - Vec3i(1, 1, 1)) * spacing_;
     const VisibilityOrder order(
         Camera(scene.view, extent, scene.image.width, scene.image.height), spacing_);
-    const CompositePlan plan = composite_plan(*split_, order, rank_, pixels);
-    std::uint64_t sent = 0;
+    f.plan = composite_plan(*split_, order, rank_, pixels);
+    const CompositePlan& plan = f.plan;
     if (plan.fold_to >= 0) {
         MPI_Send(fragments.data(), int(pixels), pixel.get(), plan.fold_to, kFoldTag,
                  MPI_COMM_WORLD);
-        sent += pixels * c * sizeof(float);
+        f.sent += pixels * c * sizeof(float);
     }
     std::vector<float>& received = received_;
     if (plan.fold_from >= 0) {
@@ -238,52 +240,66 @@ Image DistributedVolume::render(const Scene& scene, const RenderOptions& base,
                      pixel.get(), round.partner, kSwapTag, received.data(),
                      int(round.keep.size()), pixel.get(), round.partner, kSwapTag,
                      MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        sent += round.give.size() * c * sizeof(float);
+        f.sent += round.give.size() * c * sizeof(float);
         float* kept = fragments.data() + round.keep.begin * c;
         if (round.front)
             combine(op, kept, received.data(), kept, round.keep.size());
         else
             combine(op, received.data(), kept, kept, round.keep.size());
     }
-    // Rank 0 gathers the finished pieces.
+    return f;
+}
+
+void DistributedVolume::report(const Swapped& f, FrameStats* stats_out) const {
+    const double composite_ms = milliseconds_since(f.composite_start);
+    if (!stats_out) return;
+    // Three reductions rather than one per figure: on a loaded machine each costs a wait
+    // for the slowest rank to be scheduled.
+    FrameStats& s = *stats_out;
+    s.ranks = size_;
+    double times[5] = {-f.render_ms, f.render_ms, composite_ms, -f.render_cpu_ms,
+                       f.render_cpu_ms},
+           largest[5];
+    MPI_Allreduce(times, largest, 5, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    s.render_ms_min = -largest[0], s.render_ms_max = largest[1];
+    s.composite_ms = largest[2];
+    s.render_cpu_ms_min = -largest[3], s.render_cpu_ms_max = largest[4];
+    std::uint64_t counts[2] = {f.sent, f.samples}, sums[2];
+    MPI_Allreduce(counts, sums, 2, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+    s.bytes_sent = sums[0], s.samples = sums[1];
+    MPI_Allreduce(&f.sent, &s.bytes_sent_max, 1, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
+    s.frame_ms = milliseconds_since(f.frame_start);
+}
+
+std::vector<std::uint8_t> DistributedVolume::render_rgba8(const Scene& scene,
+                                                          const RenderOptions& options,
+                                                          FrameStats* stats,
+                                                          bool in_turn) {
+    Swapped f = render_and_swap(scene, options, in_turn);
+    // Each rank makes its finished pixels what the image will hold, as rank 0 would.
+    const PixelRange& mine = f.plan.result;
+    const std::size_t c = std::size_t(channels(f.op));
+    Image piece = from_fragments(
+        std::span<const float>(fragments_).subspan(mine.begin * c, mine.size() * c),
+        int(mine.size()), 1, f.op);
+    if (f.op == CompositeOp::Maximum) color_mip_values(piece, scene, range_);
+    const std::vector<std::uint8_t> bytes = piece.to_rgba8(scene.image.background);
+    const std::size_t pixels = std::size_t(scene.image.width) * scene.image.height;
     std::vector<int> counts, offsets;
-    std::vector<float>& image = gathered_;
+    std::vector<std::uint8_t> image;
     if (rank_ == 0) {
         for (const PixelRange& r : result_ranges(*split_, pixels)) {
-            counts.push_back(int(r.size()));
-            offsets.push_back(int(r.begin));
+            counts.push_back(int(4 * r.size()));
+            offsets.push_back(int(4 * r.begin));
         }
-        image.resize(pixels * c);
+        image.resize(4 * pixels);
     } else {
-        sent += plan.result.size() * c * sizeof(float);
+        f.sent += bytes.size();
     }
-    MPI_Gatherv(fragments.data() + plan.result.begin * c, int(plan.result.size()),
-                pixel.get(), image.data(), counts.data(), offsets.data(), pixel.get(), 0,
-                MPI_COMM_WORLD);
-    const double composite_ms = milliseconds_since(composite_start);
-
-    if (stats_out) {
-        // Three reductions rather than one per figure: on a loaded machine each costs a
-        // wait for the slowest rank to be scheduled.
-        FrameStats& s = *stats_out;
-        s.ranks = size_;
-        double times[5] = {-render_ms, render_ms, composite_ms, -render_cpu_ms,
-                           render_cpu_ms},
-               largest[5];
-        MPI_Allreduce(times, largest, 5, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-        s.render_ms_min = -largest[0], s.render_ms_max = largest[1];
-        s.composite_ms = largest[2];
-        s.render_cpu_ms_min = -largest[3], s.render_cpu_ms_max = largest[4];
-        std::uint64_t counts[2] = {sent, render_stats.samples}, sums[2];
-        MPI_Allreduce(counts, sums, 2, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
-        s.bytes_sent = sums[0], s.samples = sums[1];
-        MPI_Allreduce(&sent, &s.bytes_sent_max, 1, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD);
-        s.frame_ms = milliseconds_since(frame_start);
-    }
-    if (rank_ != 0) return {};
-    Image out = from_fragments(image, scene.image.width, scene.image.height, op);
-    if (op == CompositeOp::Maximum) color_mip_values(out, scene, range_);
-    return out;
+    MPI_Gatherv(bytes.data(), int(bytes.size()), MPI_BYTE, image.data(), counts.data(),
+                offsets.data(), MPI_BYTE, 0, MPI_COMM_WORLD);
+    report(f, stats);
+    return image;
 }
 
 }  // namespace volvis::distributed

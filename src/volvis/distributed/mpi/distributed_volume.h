@@ -1,19 +1,21 @@
 // A volume rendered by every rank of MPI_COMM_WORLD, sort-last: each rank holds one
 // brick of its k-d split (with the ghost voxels the scenes need), renders it as a part
 // of the whole (RenderOptions::part), and the parts' images are composited by binary
-// swap and gathered on rank 0 (compositing.h).
+// swap and gathered on rank 0 (compositing.h), as 8-bit pixels.
 //
 // Every member is collective: all ranks call it, in the same order. A failure on any
 // rank (a file it cannot read, memory) makes every rank throw the same CollectiveError,
 // with the first failing rank's message, before any image is made.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "volvis/distributed/compositing.h"
 #include "volvis/distributed/kd_split.h"
 #include "volvis/io/volume_io.h"
 #include "volvis/render/renderer.h"
@@ -58,13 +60,33 @@ class DistributedVolume {
     Scene resolve(const Scene& scene) const;
 
     // Renders `scene` (resolved, see resolve()) with the options (threads; the brick
-    // and part are this rank's). The image on rank 0, an empty one on the others.
-    // `in_turn` is for timing on a machine with fewer cores than ranks: the ranks render
-    // one after another, each with the machine to itself, as each would on its own node.
-    Image render(const Scene& scene, const RenderOptions& options = {},
-                 FrameStats* stats = nullptr, bool in_turn = false);
+    // and part are this rank's): on rank 0 the image's 8-bit RGBA pixels over the scene's
+    // background, rows top to bottom, as Image::to_rgba8() gives them; nothing on the
+    // other ranks. Each rank quantises the finished pixels it holds after binary swap
+    // before rank 0 gathers them, so that the gather moves 4 bytes a pixel rather than
+    // the 16 or 20 of the fragments. `in_turn` is for timing on a machine with fewer
+    // cores than ranks: the ranks render one after another, each with the machine to
+    // itself, as each would on its own node.
+    std::vector<std::uint8_t> render_rgba8(const Scene& scene,
+                                           const RenderOptions& options = {},
+                                           FrameStats* stats = nullptr,
+                                           bool in_turn = false);
 
   private:
+    // What a frame leaves on a rank once binary swap is done: its finished pixels are
+    // fragments_ over plan.result.
+    struct Swapped {
+        CompositePlan plan;
+        CompositeOp op = CompositeOp::Over;
+        std::chrono::steady_clock::time_point frame_start, composite_start;
+        double render_ms = 0.0, render_cpu_ms = 0.0;
+        std::uint64_t sent = 0, samples = 0;
+    };
+    Swapped render_and_swap(const Scene& scene, const RenderOptions& options,
+                            bool in_turn);
+    // The frame's statistics, once the gather is done (collective).
+    void report(const Swapped& frame, FrameStats* stats) const;
+
     int rank_ = 0, size_ = 1, ghost_ = 0;
     Vec3i dims_{1, 1, 1};
     Vec3f spacing_{1.f, 1.f, 1.f};
@@ -76,7 +98,7 @@ class DistributedVolume {
     std::optional<float> max_gradient_;  // the whole volume's, once a scene needed it
     // The fragment buffers, kept from frame to frame: taken afresh, their pages would be
     // faulted in every frame (the allocator returns such large blocks to the system).
-    std::vector<float> fragments_, received_, gathered_;
+    std::vector<float> fragments_, received_;
 };
 
 }  // namespace volvis::distributed
