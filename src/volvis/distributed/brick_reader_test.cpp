@@ -62,16 +62,18 @@ void expect_bricks_read_alike(const std::string& path,
     }
 }
 
-TEST(BrickReader, ReadsBricksOfRawVoreenAndNrrdFiles) {
+TEST(BrickReader, ReadsBricksOfRawVoreenNrrdMetaImageAndAvsFiles) {
     ScratchDir dir;
     for (VoxelType type : {VoxelType::UInt8, VoxelType::Int16, VoxelType::Float32}) {
         const Volume v = sample_volume(type);
         io::write_volume(v, dir.file("v.raw"));   // v.raw and a Voreen v.dat beside it
         io::write_volume(v, dir.file("v.nrrd"));  // attached
         io::write_volume(v, dir.file("d.nhdr"));  // detached, beside d.raw
-        expect_bricks_read_alike(dir.file("v.dat"));
-        expect_bricks_read_alike(dir.file("v.nrrd"));
-        expect_bricks_read_alike(dir.file("d.nhdr"));
+        io::write_volume(v, dir.file("v.mha"));   // data in the same file
+        io::write_volume(v, dir.file("m.mhd"));   // beside m.raw
+        io::write_volume(v, dir.file("v.fld"));
+        for (const char* name : {"v.dat", "v.nrrd", "d.nhdr", "v.mha", "m.mhd", "v.fld"})
+            expect_bricks_read_alike(dir.file(name));
         io::ReadOptions raw;
         raw.raw = io::RawLayout{v.dims(), type, io::ByteOrder::Little, 0, v.spacing()};
         expect_bricks_read_alike(dir.file("v.raw"), raw);
@@ -129,7 +131,9 @@ TEST(BrickReader, RefusesVolumesThatMustBeReadWhole) {
     EXPECT_FALSE(io::raw_source("builtin:sphere", {}));
     ScratchDir dir;
     io::write_volume(sample_volume(VoxelType::UInt8), dir.file("g.nrrd"), {true});
+    io::write_volume(sample_volume(VoxelType::UInt8), dir.file("g.mha"), {true});
     EXPECT_FALSE(io::raw_source(dir.file("g.nrrd"), {}));
+    EXPECT_FALSE(io::raw_source(dir.file("g.mha"), {}));
     EXPECT_THROW(io::raw_source(dir.file("missing.dat"), {}), Error);
 }
 

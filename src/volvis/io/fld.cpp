@@ -7,6 +7,7 @@
 
 #include "volvis/io/header_text.h"
 #include "volvis/io/raw.h"
+#include "volvis/io/raw_source.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
@@ -161,6 +162,19 @@ std::string header_text(const Volume& volume, std::string_view data) {
 bool sniff_fld(std::span<const std::byte> head, std::uint64_t /*file_size*/) {
     std::string_view text = as_text(head);
     return text.starts_with("# AVS") || has_key_line(text, "ndim", '=');
+}
+
+std::optional<RawSource> locate_fld(const std::string& path, const ReadOptions&) {
+    std::uint64_t size = file_size(path);
+    FldHeader header = parse_header(path, size);
+    expect_voxel_bytes(path, size, header.bytes, header.dims[0], header.dims[1],
+                       header.dims[2], header.type);
+    RawLayout raw;
+    raw.dims = {int(header.dims[0]), int(header.dims[1]), int(header.dims[2])};
+    raw.type = header.type;
+    raw.header_bytes = header.bytes;
+    raw.spacing = header.spacing;
+    return RawSource{{path}, raw};
 }
 
 Volume read_fld(const std::string& path, const ReadOptions& options) {

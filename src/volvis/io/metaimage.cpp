@@ -9,6 +9,7 @@
 
 #include "volvis/io/gzip.h"
 #include "volvis/io/header_fields.h"
+#include "volvis/io/raw_source.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
@@ -272,6 +273,25 @@ bool sniff_metaimage(std::span<const std::byte> head, std::uint64_t) {
     if (equals == first.npos) return false;
     std::string_view key = trim(first.substr(0, equals));
     return key == "ObjectType" || key == "NDims";
+}
+
+std::optional<RawSource> locate_metaimage(const std::string& path, const ReadOptions&) {
+    std::uint64_t size = file_size(path);
+    MetaHeader header = parse_header(path, size);
+    MetaLayout layout = check_header(header, path);
+    if (header.compressed) return std::nullopt;
+    DataStart start = locate_data(header, path, size);
+    std::uint64_t bytes = checked_volume_bytes(path, layout.dims[0], layout.dims[1],
+                                               layout.dims[2], layout.type);
+    std::uint64_t skip = locate_voxel_data(start.path, start.file_size - start.offset,
+                                           header.header_size, bytes);
+    RawLayout raw;
+    raw.dims = {int(layout.dims[0]), int(layout.dims[1]), int(layout.dims[2])};
+    raw.type = layout.type;
+    raw.byte_order = layout.order;
+    raw.header_bytes = start.offset + skip;
+    raw.spacing = layout.spacing;
+    return RawSource{{start.path}, raw};
 }
 
 Volume read_metaimage(const std::string& path, const ReadOptions& options) {

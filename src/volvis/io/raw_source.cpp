@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "volvis/io/fld.h"
+#include "volvis/io/metaimage.h"
 #include "volvis/io/nrrd.h"
 #include "volvis/io/raw.h"
 #include "volvis/io/slice_stack.h"
@@ -51,6 +53,8 @@ std::optional<RawSource> raw_source(const std::string& path, const ReadOptions& 
     if (format.read == read_tuwien_dat) return locate_tuwien_dat(path, options);
     if (format.read == read_voreen_dat) return locate_voreen_dat(path, options);
     if (format.read == read_nrrd) return locate_nrrd(path, options);
+    if (format.read == read_metaimage) return locate_metaimage(path, options);
+    if (format.read == read_fld) return locate_fld(path, options);
     return std::nullopt;
 }
 

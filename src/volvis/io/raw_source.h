@@ -32,5 +32,8 @@ std::optional<RawSource> locate_tuwien_dat(const std::string& path,
 std::optional<RawSource> locate_voreen_dat(const std::string& path,
                                            const ReadOptions& options);
 std::optional<RawSource> locate_nrrd(const std::string& path, const ReadOptions& options);
+std::optional<RawSource> locate_metaimage(const std::string& path,
+                                          const ReadOptions& options);
+std::optional<RawSource> locate_fld(const std::string& path, const ReadOptions& options);
 
 }  // namespace volvis::io
