@@ -43,12 +43,19 @@ void to_fragments(const Image& image, CompositeOp op, std::vector<float>& out) {
 
 Image from_fragments(std::span<const float> fragments, int width, int height,
                      CompositeOp op) {
+    Image image;
+    from_fragments(fragments, width, height, op, image);
+    return image;
+}
+
+void from_fragments(std::span<const float> fragments, int width, int height,
+                    CompositeOp op, Image& image) {
     const std::size_t c = std::size_t(channels(op));
-    Image image(width, height, false, Image::Unwritten{});  // every pixel written below
+    if (image.width() != width || image.height() != height || image.has_depth())
+        image = Image(width, height, false, Image::Unwritten{});  // all written below
     const float* f = fragments.data();
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x, f += c) image.at(x, y) = {f[0], f[1], f[2], f[3]};
-    return image;
 }
 
 void combine(CompositeOp op, const float* front, const float* back, float* out,

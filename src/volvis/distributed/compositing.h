@@ -43,6 +43,9 @@ void to_fragments(const Image& image, CompositeOp op, std::vector<float>& out);
 // maxima; see color_mip_values()).
 Image from_fragments(std::span<const float> fragments, int width, int height,
                      CompositeOp op);
+// The same into `out`, which keeps its storage where it has that size already.
+void from_fragments(std::span<const float> fragments, int width, int height,
+                    CompositeOp op, Image& out);
 
 // Combines `pixels` pixels of `front` with as many of `back` (which lies behind it in the
 // view) into `out`, which may be either of them.

@@ -279,9 +279,10 @@ std::vector<std::uint8_t> DistributedVolume::render_rgba8(const Scene& scene,
     // Each rank makes its finished pixels what the image will hold, as rank 0 would.
     const PixelRange& mine = f.plan.result;
     const std::size_t c = std::size_t(channels(f.op));
-    Image piece = from_fragments(
+    Image& piece = piece_;
+    from_fragments(
         std::span<const float>(fragments_).subspan(mine.begin * c, mine.size() * c),
-        int(mine.size()), 1, f.op);
+        int(mine.size()), 1, f.op, piece);
     if (f.op == CompositeOp::Maximum) color_mip_values(piece, scene, range_);
     const std::vector<std::uint8_t> bytes = piece.to_rgba8(scene.image.background);
     const std::size_t pixels = std::size_t(scene.image.width) * scene.image.height;

@@ -99,6 +99,7 @@ class DistributedVolume {
     // The fragment buffers, kept from frame to frame: taken afresh, their pages would be
     // faulted in every frame (the allocator returns such large blocks to the system).
     std::vector<float> fragments_, received_;
+    Image piece_;  // this rank's finished pixels, to quantise
 };
 
 }  // namespace volvis::distributed
