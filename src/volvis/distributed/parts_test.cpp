@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <random>
@@ -338,6 +339,7 @@ void expect_parts_equal_whole(const Volume& volume, const Scene& base,
         {"tf2d", RenderMode::TransferFunction2D, ShadingModel::Phong},
     };
     FrameCache whole(std::make_shared<const Volume>(volume));
+    int largest = 0, differing = 0, images = 0;
     for (const Case& c : cases)
         for (Projection projection : {Projection::Orthographic, Projection::Perspective})
             for (bool jitter : {false, true}) {
@@ -356,9 +358,13 @@ void expect_parts_equal_whole(const Volume& volume, const Scene& base,
                                  << c.name << ", " << to_string(projection)
                                  << (jitter ? ", jitter" : "") << ", " << n << " parts");
                     const Image parts = render_in_parts(volume, scene, n);
-                    EXPECT_LE(max_difference(expected, parts, scene.image.background), 1);
+                    const int d = max_difference(expected, parts, scene.image.background);
+                    EXPECT_LE(d, 1);
+                    largest = std::max(largest, d), differing += d > 0, ++images;
                 }
             }
+    std::printf("largest difference %d/255; %d of %d images differ at all\n", largest,
+                differing, images);
 }
 
 TEST(PartsRender, EqualsTheWholeOnAnObliqueView) {
