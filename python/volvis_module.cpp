@@ -563,7 +563,8 @@ PyImage render_volume(PyVolume& v, const Scene& base, const py::kwargs& kwargs) 
         std::lock_guard lock(v.mutex);
         FrameCache& frames = v.prepare();
         if (auto* name = std::get_if<std::string>(&r.tf))
-            scene.transfer_function = resolve_transfer_function(*name, frames.volume());
+            scene.transfer_function =
+                resolve_transfer_function(*name, frames.volume().range());
         else if (auto* tf = std::get_if<TransferFunction1D>(&r.tf))
             scene.transfer_function = *tf;
         scene = resolve_scene(scene, frames.volume());

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "distributed.h"
 #include "scene_options.h"
 #include "volume_options.h"
 #include "volvis/io/png.h"
@@ -32,22 +33,38 @@ struct RenderArguments {
     int threads = 0;
 };
 
-void run_render(const RenderArguments& a) {
-    io::FileList inputs;  // every file read, which no output may replace
+// The files named on the command line that are read besides the volume: the scene file
+// and a transfer function file.
+io::FileList named_inputs(const RenderArguments& a) {
+    io::FileList inputs;
     if (!a.scene_file.empty()) inputs.push_back(a.scene_file);
-    Scene scene = a.scene_file.empty() ? Scene{} : read_scene_file(a.scene_file);
-    scene = scene_from_json(a.scene_options.overrides(), scene);
-    Volume volume = io::read_volume(a.volume, a.volume_options.read_options(), &inputs);
-    make_voxels_finite(volume);
-    auto shared = std::make_shared<const Volume>(std::move(volume));
     if (a.transfer_function) {
-        scene.transfer_function =
-            resolve_transfer_function(*a.transfer_function, *shared);
         const std::vector<std::string_view> presets = transfer_function_preset_names();
         if (std::find(presets.begin(), presets.end(), *a.transfer_function) ==
             presets.end())
             inputs.push_back(*a.transfer_function);  // a file of control points
     }
+    return inputs;
+}
+
+void run_render(const RenderArguments& a) {
+    auto make_scene = [&a] {
+        Scene scene = a.scene_file.empty() ? Scene{} : read_scene_file(a.scene_file);
+        return scene_from_json(a.scene_options.overrides(), scene);
+    };
+    io::FileList inputs =
+        named_inputs(a);  // every file read, which no output may replace
+    if (distributed_session())
+        return run_distributed_render(
+            {a.volume, [&a] { return a.volume_options.read_options(); }, make_scene,
+             a.transfer_function, inputs, a.output, a.dump_scene, a.threads, a.stats});
+    Scene scene = make_scene();
+    Volume volume = io::read_volume(a.volume, a.volume_options.read_options(), &inputs);
+    make_voxels_finite(volume);
+    auto shared = std::make_shared<const Volume>(std::move(volume));
+    if (a.transfer_function)
+        scene.transfer_function =
+            resolve_transfer_function(*a.transfer_function, shared->range());
     scene = resolve_scene(scene, *shared);
     std::vector<std::string> outputs = {a.output};
     if (!a.dump_scene.empty()) outputs.push_back(a.dump_scene);

@@ -56,12 +56,8 @@ Volume read_folder(const std::string& path, const ReadOptions& options, FileList
                 "folder holds no volume VolVis reads (folders read: " + readers + ")");
 }
 
-Volume read_any(const std::string& path, const ReadOptions& options, FileList* files) {
-    if (std::optional<Volume> builtin = make_builtin(path)) return std::move(*builtin);
-    if (options.slice_stack) return read_slice_stack(path, options, files);
-    if (options.raw) return read_raw(path, options, files);
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) return read_folder(path, options, files);
+// The format of the file `path`: by magic bytes, else by extension.
+const VolumeFormat& detect_format(const std::string& path) {
     std::uint64_t size = file_size(path);
     std::vector<std::byte> head(std::min<std::uint64_t>(size, 512));
     {
@@ -70,10 +66,19 @@ Volume read_any(const std::string& path, const ReadOptions& options, FileList* f
         in.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
     }
     for (const VolumeFormat& f : volume_formats())
-        if (f.sniff && f.sniff(head, size)) return f.read(path, options, files);
+        if (f.sniff && f.sniff(head, size)) return f;
     for (const VolumeFormat& f : volume_formats())
-        if (has_extension(f, path)) return f.read(path, options, files);
+        if (has_extension(f, path)) return f;
     throw Error(path, "unknown volume format (known: " + known_formats() + ")");
+}
+
+Volume read_any(const std::string& path, const ReadOptions& options, FileList* files) {
+    if (std::optional<Volume> builtin = make_builtin(path)) return std::move(*builtin);
+    if (options.slice_stack) return read_slice_stack(path, options, files);
+    if (options.raw) return read_raw(path, options, files);
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) return read_folder(path, options, files);
+    return detect_format(path).read(path, options, files);
 }
 
 // Runs `f`, which reads or writes `path`, turning whatever it throws into one printable
@@ -159,6 +164,10 @@ std::string_view to_string(ByteOrder order) {
 
 Volume read_volume(const std::string& path, const ReadOptions& options, FileList* files) {
     return as_one_line_error(path, [&] { return read_any(path, options, files); });
+}
+
+const VolumeFormat& format_of(const std::string& path) {
+    return *as_one_line_error(path, [&] { return &detect_format(path); });
 }
 
 FileList volume_output_files(const std::string& path, const WriteOptions& options) {

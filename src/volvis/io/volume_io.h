@@ -92,6 +92,9 @@ std::span<const VolumeFormat> volume_formats();
 // such an Error, with bytes that are not printable escaped.
 Volume read_volume(const std::string& path, const ReadOptions& options = {},
                    FileList* files = nullptr);
+// The format of the file `path` (not a folder), as read_volume() picks it: by magic bytes,
+// else by extension; throws Error if none fits.
+const VolumeFormat& format_of(const std::string& path);
 
 // The files write_volume(volume, path, options) writes: `path`, and the data file of a
 // detached header (.nhdr, .mhd, .dat) or the header of a .raw. Throws Error as

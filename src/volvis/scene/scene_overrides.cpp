@@ -72,10 +72,9 @@ void add_size_override(nlohmann::json& patch, std::string_view size) {
     patch[pointer_of("image.height")] = int(wh[square ? 0 : 1]);
 }
 
-TransferFunction1D resolve_transfer_function(const std::string& name,
-                                             const Volume& volume) {
+TransferFunction1D resolve_transfer_function(const std::string& name, ValueRange range) {
     for (std::string_view preset : transfer_function_preset_names())
-        if (name == preset) return transfer_function_preset(name, volume.range());
+        if (name == preset) return transfer_function_preset(name, range);
     return read_transfer_function_file(name);
 }
 

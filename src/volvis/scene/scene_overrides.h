@@ -42,9 +42,8 @@ void add_size_override(nlohmann::json& patch, std::string_view size);
 std::vector<float> parse_numbers(std::string_view option, std::string_view text,
                                  char separator, std::size_t count);
 
-// --tf: a preset (transfer_function_preset_names()) laid over the volume's range, or a
-// JSON file of control points (read_transfer_function_file).
-TransferFunction1D resolve_transfer_function(const std::string& name,
-                                             const Volume& volume);
+// --tf: a preset (transfer_function_preset_names()) laid over `range` (the volume's), or
+// a JSON file of control points (read_transfer_function_file).
+TransferFunction1D resolve_transfer_function(const std::string& name, ValueRange range);
 
 }  // namespace volvis

@@ -67,9 +67,9 @@ TEST(SceneOverrides, MalformedTextNamesTheFlagAndTheWholeValue) {
 
 TEST(SceneOverrides, TransferFunctionPresetsLieOverTheRange) {
     Volume volume = *make_builtin("builtin:sphere:8");
-    TransferFunction1D grey = resolve_transfer_function("grey", volume);
+    TransferFunction1D grey = resolve_transfer_function("grey", volume.range());
     EXPECT_EQ(grey, transfer_function_preset("grey", volume.range()));
-    EXPECT_THROW(resolve_transfer_function("no-such-file.json", volume), Error);
+    EXPECT_THROW(resolve_transfer_function("no-such-file.json", volume.range()), Error);
 }
 
 }  // namespace
