@@ -25,7 +25,7 @@ namespace volvis::cli {
 
 bool distributed_session() { return false; }
 
-void run_distributed_render(const DistributedRender&) {
+void run_distributed_render(const RenderRequest&) {
     throw Error("render", "this volvis was built without MPI (-DVOLVIS_MPI=ON)");
 }
 
@@ -47,7 +47,7 @@ bool is_rank_0() { return distributed::world_rank() == 0; }
 
 }  // namespace
 
-void run_distributed_render(const DistributedRender& r) {
+void run_distributed_render(const RenderRequest& r) {
     const bool rank_0 = is_rank_0();
     io::ReadOptions read_options;
     Scene scene;

@@ -3,33 +3,16 @@
 // the volume and takes part in compositing; rank 0 writes the image and the report.
 #pragma once
 
-#include <functional>
-#include <optional>
 #include <string>
-#include <vector>
 
-#include "volvis/io/volume_io.h"
-#include "volvis/scene/scene.h"
+#include "render_request.h"
 
 namespace volvis::cli {
 
 // Whether this process is one rank of an MPI job (always false without VOLVIS_MPI).
 bool distributed_session();
 
-// What `volvis render` was asked; the read options and the scene (not yet resolved)
-// are made by every rank, so that a bad option or scene file fails on all alike.
-struct DistributedRender {
-    std::string volume;
-    std::function<io::ReadOptions()> read_options;
-    std::function<Scene()> scene;
-    std::optional<std::string> transfer_function;
-    io::FileList
-        inputs;  // the files read besides the volume, which no output may replace
-    std::string output, dump_scene;
-    int threads = 0;
-    bool stats = false;
-};
-void run_distributed_render(const DistributedRender& r);
+void run_distributed_render(const RenderRequest& r);
 
 struct DistributedBench {
     std::string volume, datasets, scene_file, filter, json;

@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "distributed.h"
+#include "out_of_core_render.h"
 #include "scene_options.h"
 #include "volume_options.h"
 #include "volvis/io/png.h"
@@ -52,14 +53,25 @@ void run_render(const RenderArguments& a) {
         Scene scene = a.scene_file.empty() ? Scene{} : read_scene_file(a.scene_file);
         return scene_from_json(a.scene_options.overrides(), scene);
     };
-    io::FileList inputs =
-        named_inputs(a);  // every file read, which no output may replace
-    if (distributed_session())
-        return run_distributed_render(
-            {a.volume, [&a] { return a.volume_options.read_options(); }, make_scene,
-             a.transfer_function, inputs, a.output, a.dump_scene, a.threads, a.stats});
+    // Every file read, which no output may replace.
+    io::FileList inputs = named_inputs(a);
+    const RenderRequest request{
+        .volume = a.volume,
+        .read_options = [&a] { return a.volume_options.read_options(); },
+        .scene = make_scene,
+        .transfer_function = a.transfer_function,
+        .inputs = inputs,
+        .output = a.output,
+        .dump_scene = a.dump_scene,
+        .threads = a.threads,
+        .stats = a.stats,
+    };
+    if (distributed_session()) return run_distributed_render(request);
+    const io::ReadOptions read_options = a.volume_options.read_options();
+    if (std::optional<io::RawSource> source = out_of_core_source(a.volume, read_options))
+        return run_out_of_core_render(request, std::move(*source));
     Scene scene = make_scene();
-    Volume volume = io::read_volume(a.volume, a.volume_options.read_options(), &inputs);
+    Volume volume = io::read_volume(a.volume, read_options, &inputs);
     make_voxels_finite(volume);
     auto shared = std::make_shared<const Volume>(std::move(volume));
     if (a.transfer_function)

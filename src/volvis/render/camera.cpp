@@ -52,4 +52,16 @@ Camera::Camera(const ViewSettings& view, Vec3f extent, int width, int height)
     }
 }
 
+std::optional<ImagePoint> Camera::image_position(Vec3f p) const {
+    const Vec3f d = p - eye_;
+    float sx = dot(d, right_), sy = dot(d, up_);
+    if (projection_ == Projection::Perspective) {
+        const float depth = dot(d, forward_);
+        if (!(depth > 0.f)) return std::nullopt;
+        sx /= depth, sy /= depth;
+    }
+    return ImagePoint{(sx / half_width_ + 1.f) * 0.5f * float(width_) - 0.5f,
+                      (1.f - sy / half_height_) * 0.5f * float(height_) - 0.5f};
+}
+
 }  // namespace volvis

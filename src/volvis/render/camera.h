@@ -3,6 +3,7 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 
 #include "volvis/scene/scene.h"
 #include "volvis/util/simd.h"
@@ -13,6 +14,11 @@ namespace volvis {
 struct Ray {
     Vec3f origin;
     Vec3f direction;  // unit length
+};
+
+// A position in the image, in pixels (pixel centres at integers, row 0 at the top).
+struct ImagePoint {
+    float x = 0.f, y = 0.f;
 };
 
 class Camera {
@@ -30,6 +36,10 @@ class Camera {
     // ray() for F = float, or for kLanes pixels at once (F = simd::Float).
     template <typename F>
     void ray(F x, F y, Vec3<F>& origin, Vec3<F>& direction) const;
+
+    // The image position (x, y) in pixels of the world point p, as ray() maps positions
+    // to rays; none for a point that a perspective view has at or behind its eye.
+    std::optional<ImagePoint> image_position(Vec3f p) const;
 
     Vec3f forward() const { return forward_; }
     Vec3f right() const { return right_; }

@@ -90,7 +90,8 @@ struct Frame {
     bool part = false;
     IndexBox whole{};
     Vec3f part_offset{0.f, 0.f, 0.f};
-    bool mip_values = false;  // RenderOptions::mip_values
+    bool mip_values = false;          // RenderOptions::mip_values
+    const Image* in_front = nullptr;  // RenderOptions::in_front
 };
 
 }  // namespace volvis

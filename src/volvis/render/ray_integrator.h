@@ -14,6 +14,7 @@
 
 #include "volvis/render/brick_intervals.h"
 #include "volvis/render/frame.h"
+#include "volvis/render/image.h"
 #include "volvis/render/packet.h"
 #include "volvis/render/shading.h"
 #include "volvis/util/simd.h"
@@ -104,6 +105,13 @@ class RayIntegrator {
 
     // Whether the frame traces packets, where the mode has them.
     bool packets() const { return f_.packets; }
+
+    // What the ray of pixel (px, py) starts from: the pixel of the parts in front
+    // (RenderOptions::in_front), or nothing.
+    Pixel start_pixel(int px, int py) const {
+        if (!f_.in_front) return {};
+        return {f_.in_front->at(px, py), kInfinity};
+    }
 
   protected:
     using Offsets = typename Filter::LaneOffsets;

@@ -10,6 +10,8 @@
 
 namespace volvis {
 
+class Image;
+
 // An axis-aligned box in voxel index space, for rendering part of a volume (a brick).
 struct IndexBox {
     Vec3f lo, hi;
@@ -44,6 +46,12 @@ struct RenderOptions {
     // through which a ray enters, so that a crossing between the last sample in front
     // of it and the first behind it is found (the part must hold them: ghost voxels).
     std::optional<VolumePart> part;
+    // Compositing and 2D transfer functions of a part: the image of the parts in front
+    // of it (premultiplied, the scene's size), from whose pixels the rays continue, so
+    // that the parts rendered one after another in visibility order give the whole
+    // volume's image bit for bit. A ray that the parts in front made opaque takes no
+    // sample here.
+    const Image* in_front = nullptr;
     // MIP: each pixel holds its ray's maximum value in r (a = 1; transparent where the
     // ray took no sample) rather than its colour, for compositing parts by maximum;
     // color_mip_values() then gives the colours.

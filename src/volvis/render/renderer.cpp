@@ -65,6 +65,7 @@ Frame make_frame(const Accelerator& accelerator, const Scene& scene,
         frame.part_offset = Vec3f(part->offset);
     }
     frame.mip_values = options.mip_values;
+    frame.in_front = options.in_front;
     return frame;
 }
 
@@ -116,6 +117,11 @@ Image render(const Accelerator& accelerator, const BrickClassification& classifi
         throw Error("render: the classification was made for another scene");
     }
     frame.bricks = &classification;
+    if (options.in_front && ((scene.mode != RenderMode::Composite &&
+                              scene.mode != RenderMode::TransferFunction2D) ||
+                             options.in_front->width() != scene.image.width ||
+                             options.in_front->height() != scene.image.height))
+        throw Error("render: an image in front is for compositing a frame of its size");
 
     // The integrators write every pixel.
     Image image(scene.image.width, scene.image.height, options.depth, Image::Unwritten{});

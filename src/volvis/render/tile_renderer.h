@@ -55,7 +55,7 @@ class BlockTracer {
                 for (int x = x0; x < x1; ++x) {
                     Pixel& pixel = pixels[(y - y0) * kBlockX + (x - x0)];
                     const std::optional<Segment> s = in_.segment(x, y, stats);
-                    pixel = s ? in_.trace(*s, x, y, stats) : Pixel{};
+                    pixel = s ? in_.trace(*s, x, y, stats) : in_.start_pixel(x, y);
                 }
         }
         store(pixels, x0, y0, x1, y1, image);

@@ -37,18 +37,28 @@ class BlockCache {
     }
     // Keeps block p of `bytes`, freeing the oldest blocks to make room.
     void keep(void* p, std::size_t bytes) {
-        if (bytes > kCachedBytes) return std::free(p);
         std::lock_guard lock(mutex_);
-        while (cached_ + bytes > kCachedBytes) {
+        if (bytes > limit_) return std::free(p);
+        drop_beyond(limit_ - bytes);
+        blocks_.push_back({p, bytes});
+        cached_ += bytes;
+    }
+    void limit(std::size_t bytes) {
+        std::lock_guard lock(mutex_);
+        limit_ = std::min(limit_, bytes);
+        drop_beyond(limit_);
+    }
+
+  private:
+    // Frees the oldest blocks until at most `bytes` are kept.
+    void drop_beyond(std::size_t bytes) {
+        while (cached_ > bytes) {
             std::free(blocks_.front().p);
             cached_ -= blocks_.front().bytes;
             blocks_.erase(blocks_.begin());
         }
-        blocks_.push_back({p, bytes});
-        cached_ += bytes;
     }
 
-  private:
     struct Block {
         void* p;
         std::size_t bytes;
@@ -56,6 +66,7 @@ class BlockCache {
     std::mutex mutex_;
     std::vector<Block> blocks_;  // oldest first
     std::size_t cached_ = 0;
+    std::size_t limit_ = kCachedBytes;
 };
 
 // Never destroyed: arrays in static objects may be freed after every other static.
@@ -82,5 +93,7 @@ void* allocate_large_array(std::size_t bytes) {
 void free_large_array(void* p, std::size_t bytes) noexcept {
     block_cache().keep(p, block_bytes(bytes));
 }
+
+void limit_large_array_cache(std::size_t bytes) { block_cache().limit(bytes); }
 
 }  // namespace volvis

@@ -34,6 +34,9 @@ constexpr std::size_t kCachedBytes = std::size_t(128) << 20;
 void* allocate_large_array(std::size_t bytes);
 // Gives back a block from allocate_large_array(bytes).
 void free_large_array(void* p, std::size_t bytes) noexcept;
+// Keeps at most `bytes` of freed blocks from now on (never more than kCachedBytes), for
+// callers held to a memory budget.
+void limit_large_array_cache(std::size_t bytes);
 
 template <typename T>
 struct LargeArrayAllocator {

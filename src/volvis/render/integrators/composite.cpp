@@ -38,7 +38,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
     Pixel trace(const Segment& s, int px, int py, RenderStats& stats) const {
         const float t0 = first_sample(s, px, py);
         float threshold = f_.scene.sampling.early_termination;
-        Pixel out;
+        Pixel out = this->start_pixel(px, py);
         std::uint64_t taken = 0;
         BrickIntervals bricks = intervals(s, t0, sample_count(s, t0));
         auto march = [&] {
@@ -72,16 +72,17 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
     // a time: their reconstructions do not depend on each other, so the latencies of
     // their loads overlap; the second is composited behind the first.
     template <int Count>
-    void trace_packets(const Packet* p, int, const int*, int, RowState*,
+    void trace_packets(const Packet* p, int x0, const int* y0, int, RowState*,
                        Pixel* const* out, RenderStats& stats) const {
-        composite_packets<Count>(p, out, stats);
+        composite_packets<Count>(p, x0, y0, out, stats);
     }
 
   private:
     // trace_packets(): each turn takes one step (a brick test and a hop, or a pair of
     // samples) of each packet still open.
     template <int Count>
-    [[gnu::noinline]] void composite_packets(const Packet* packets, Pixel* const* out,
+    [[gnu::noinline]] void composite_packets(const Packet* packets, int x0, const int* y0,
+                                             Pixel* const* out,
                                              RenderStats& stats) const {
         using namespace simd;
         const Float threshold = splat(f_.scene.sampling.early_termination);
@@ -101,9 +102,11 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
             bool busy;
         };
         Ray rays[Count];
-        for (Ray& ray : rays) {
+        for (int i = 0; i < Count; ++i) {
+            Ray& ray = rays[i];
             ray.r = ray.g = ray.b = ray.a = splat(0.f), ray.depth = splat(kInfinity);
             ray.taken = splat(0), ray.in_matter = false, ray.k = 0, ray.busy = true;
+            if (f_.in_front) start_from_front(x0, y0[i], ray.r, ray.g, ray.b, ray.a);
         }
         // The transfer function's entry for each lane of sample s (as good as any in the
         // lanes outside `lanes`).
@@ -199,6 +202,19 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
                 out[i][lane] = {{ray.r[lane], ray.g[lane], ray.b[lane], ray.a[lane]},
                                 ray.depth[lane]};
             }
+        }
+    }
+
+    // The lanes' pixels of the parts in front (RenderOptions::in_front), for the packet
+    // of the block whose top left pixel is (x0, y0); lanes beyond the image start empty.
+    void start_from_front(int x0, int y0, simd::Float& r, simd::Float& g, simd::Float& b,
+                          simd::Float& a) const {
+        const Image& front = *f_.in_front;
+        for (int lane = 0; lane < simd::kLanes; ++lane) {
+            const int x = x0 + lane % kBlockX, y = y0 + lane / kBlockX;
+            if (x >= front.width() || y >= front.height()) continue;
+            const Rgba& pixel = front.at(x, y);
+            r[lane] = pixel.r, g[lane] = pixel.g, b[lane] = pixel.b, a[lane] = pixel.a;
         }
     }
 

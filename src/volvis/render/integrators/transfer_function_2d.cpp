@@ -32,7 +32,7 @@ class TransferFunction2DIntegrator : public RayIntegrator<Filter> {
         const float t0 = first_sample(s, px, py);
         const ShadingSettings& shading = f_.scene.shading;
         float threshold = f_.scene.sampling.early_termination;
-        Pixel out;
+        Pixel out = this->start_pixel(px, py);
         std::uint64_t taken = 0;
         BrickIntervals bricks = intervals(s, t0, sample_count(s, t0));
         auto march = [&] {

@@ -1,0 +1,158 @@
+// Out-of-core rendering: a volume rendered part by part within a memory budget gives the
+// image of the whole volume in memory, byte for byte, and reads no part a frame cannot
+// see.
+#include "volvis/distributed/out_of_core.h"
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+#include "volvis/distributed/part.h"
+#include "volvis/io/volume_io.h"
+#include "volvis/transfer/transfer_function_1d.h"
+#include "volvis/util/error.h"
+#include "volvis/volume/ct_phantom.h"
+
+namespace volvis::distributed {
+namespace {
+
+using testing::ScratchDir;
+
+// A CT-like head as 16-bit voxels with values up to 4000, written raw (by offsets).
+struct StoredVolume {
+    ScratchDir dir;
+    Volume volume;
+    io::RawSource source;
+};
+
+std::unique_ptr<StoredVolume> stored_ct(int n, VoxelType type = VoxelType::UInt16) {
+    auto s = std::make_unique<StoredVolume>();
+    const Volume ct = make_ct_like(n);
+    s->volume = Volume(ct.dims(), type, {1.f, 1.f, 1.25f});
+    for (std::size_t i = 0; i < ct.voxel_count(); ++i)
+        visit_voxel_type(type, [&](auto t) {
+            s->volume.data<decltype(t)>()[i] =
+                decltype(t)(ct.data<std::uint8_t>()[i] * 15);
+        });
+    s->volume.update_range();
+    const std::string path = s->dir.file("ct.nrrd");
+    io::write_volume(s->volume, path);
+    s->source = *io::raw_source(path, {});
+    return s;
+}
+
+std::vector<std::uint8_t> in_memory(const Volume& volume, const Scene& scene) {
+    return render(std::make_shared<const Volume>(volume), scene)
+        .to_rgba8(scene.image.background);
+}
+
+// How two images of the same size differ.
+struct Difference {
+    int bytes = 0, largest = 0;
+};
+Difference difference(const std::vector<std::uint8_t>& a,
+                      const std::vector<std::uint8_t>& b) {
+    EXPECT_EQ(a.size(), b.size());
+    Difference d;
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+        if (a[i] != b[i])
+            ++d.bytes, d.largest = std::max(d.largest, std::abs(a[i] - b[i]));
+    return d;
+}
+
+struct Case {
+    const char* name;
+    RenderMode mode;
+    ShadingModel shading = ShadingModel::None;
+    Interpolation interpolation = Interpolation::Linear;
+};
+
+// Every mode, filters and shading, both projections, jitter on and off, early
+// termination on: the parts' image is the whole volume's, byte for byte without jitter.
+TEST(OutOfCore, RendersTheImageOfTheVolumeInMemory) {
+    const auto stored = stored_ct(48);
+    const Case cases[] = {
+        {"slicer", RenderMode::Slicer},
+        {"mip", RenderMode::Mip},
+        {"mip-cubic", RenderMode::Mip, ShadingModel::None, Interpolation::Cubic},
+        {"composite", RenderMode::Composite},
+        {"composite-nearest", RenderMode::Composite, ShadingModel::None,
+         Interpolation::Nearest},
+        {"composite-phong", RenderMode::Composite, ShadingModel::Phong},
+        {"composite-gooch-cubic", RenderMode::Composite, ShadingModel::Gooch,
+         Interpolation::Cubic},
+        {"iso", RenderMode::Isosurface, ShadingModel::Phong},
+        {"tf2d", RenderMode::TransferFunction2D},
+    };
+    // About 24 parts of the 48^3 volume (1.3 MiB with its gradients).
+    OutOfCoreVolume ooc(stored->source, {}, 4 * 48 * 48 * 48 * 14 / 24, 4);
+    EXPECT_GE(ooc.part_count(), 16);
+    EXPECT_EQ(ooc.range().min, stored->volume.range().min);
+    EXPECT_EQ(ooc.range().max, stored->volume.range().max);
+    for (const Case& c : cases)
+        for (Projection projection : {Projection::Orthographic, Projection::Perspective})
+            for (bool jitter : {false, true}) {
+                SCOPED_TRACE(::testing::Message()
+                             << c.name << " perspective "
+                             << (projection == Projection::Perspective) << " jitter "
+                             << jitter);
+                Scene scene;
+                scene.mode = c.mode;
+                scene.shading.model = c.shading;
+                scene.sampling.interpolation = c.interpolation;
+                scene.sampling.jitter = jitter;
+                scene.transfer_function = ct_transfer_function(600.f, 1500.f, 3825.f);
+                scene.iso.value = 1500.f;
+                scene.view.projection = projection;
+                scene.view.azimuth = 37.f;
+                scene.view.elevation = 21.f;
+                scene.image.width = scene.image.height = 64;
+                const Scene resolved = ooc.resolve(scene);
+                const Difference d =
+                    difference(ooc.render(resolved).to_rgba8(scene.image.background),
+                               in_memory(stored->volume, scene));
+                if (!jitter) {
+                    EXPECT_EQ(d.bytes, 0) << "by up to " << d.largest;
+                } else {
+                    // A part finds its first jittered sample from where its ray enters
+                    // it, which can put the samples an ulp from the whole's.
+                    EXPECT_LE(d.bytes, 8) << "by up to " << d.largest;
+                    EXPECT_LE(d.largest, 3) << d.bytes << " bytes";
+                }
+            }
+}
+
+// With the parts that the transfer function leaves empty and those behind opaque
+// pixels never read, and a cache too small for all parts, the image stays the same.
+TEST(OutOfCore, ReadsOnlyThePartsAFrameCanSee) {
+    const auto stored = stored_ct(48);
+    OutOfCoreVolume ooc(stored->source, {}, 4 * 48 * 48 * 48 * 14 / 24, 4);
+    Scene scene;
+    scene.mode = RenderMode::Composite;
+    scene.image.width = scene.image.height = 64;
+    // Only the bone (values above 3000) is visible, and it is opaque.
+    scene.transfer_function = TransferFunction1D(
+        {{0.f, {0, 0, 0, 0}}, {3000.f, {0, 0, 0, 0}}, {3001.f, {1, 1, 1, 1}}});
+    const Scene resolved = ooc.resolve(scene);
+    OutOfCoreStats stats;
+    const std::vector<std::uint8_t> image =
+        ooc.render(resolved, {}, &stats).to_rgba8(scene.image.background);
+    EXPECT_EQ(image, in_memory(stored->volume, scene));
+    EXPECT_GT(stats.empty, 0);
+    EXPECT_EQ(stats.rendered + stats.empty + stats.occluded, stats.parts);
+    EXPECT_LE(ooc.cached_bytes(), std::uint64_t(4 * 48 * 48 * 48 * 14 / 24));
+    // An opaque transfer function: the parts behind the first layer are never read.
+    scene.transfer_function =
+        TransferFunction1D({{0.f, {1, 1, 1, 1}}, {4000.f, {1, 1, 1, 1}}});
+    const Scene opaque = ooc.resolve(scene);
+    EXPECT_EQ(ooc.render(opaque, {}, &stats).to_rgba8(scene.image.background),
+              in_memory(stored->volume, scene));
+    EXPECT_GT(stats.occluded, 0);
+}
+
+TEST(OutOfCore, RefusesABudgetTooSmallForAnyPart) {
+    const auto stored = stored_ct(24);
+    EXPECT_THROW(OutOfCoreVolume(stored->source, {}, 1000, 4), Error);
+}
+
+}  // namespace
+}  // namespace volvis::distributed
