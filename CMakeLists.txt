@@ -43,6 +43,9 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(GTest REQUIRED)
 find_package(TIFF REQUIRED)
+# Blosc, one of the chunk compressors of OME-Zarr stores (Debian ships no CMake config).
+find_path(BLOSC_INCLUDE_DIR blosc.h REQUIRED)
+find_library(BLOSC_LIBRARY blosc REQUIRED)
 # Debian's GDCM config lists every program of the separate gdcm-tools package as missing, at
 # STATUS level; keep that out of the configure output.
 set(VOLVIS_SAVED_LOG_LEVEL "${CMAKE_MESSAGE_LOG_LEVEL}")
@@ -80,6 +83,8 @@ target_link_libraries(volvis_lib PUBLIC Threads::Threads ZLIB::ZLIB PNG::PNG
                                         nlohmann_json::nlohmann_json)
 # The DICOM, NIfTI and TIFF readers; public because the tests write their inputs with them.
 target_link_libraries(volvis_lib PUBLIC gdcmMSFF VolVis::nifti2 TIFF::TIFF)
+target_include_directories(volvis_lib PRIVATE "${BLOSC_INCLUDE_DIR}")
+target_link_libraries(volvis_lib PRIVATE "${BLOSC_LIBRARY}")
 # Lets the 8-bit conversion of images vectorise (see image.cpp); no result changes.
 set_source_files_properties(src/volvis/render/image.cpp PROPERTIES COMPILE_OPTIONS
                             -fno-trapping-math)

@@ -13,6 +13,7 @@ namespace {
 struct ConvertArguments {
     std::string input, output, format;
     bool gzip = false;
+    std::string compression;
     VolumeOptions volume;
 };
 
@@ -35,10 +36,14 @@ void add_convert_command(CLI::App& app) {
                     "Write this format (an extension: nrrd, nhdr, mha, mhd, fld, dat, "
                     "raw) whatever OUT is called: for - and devices");
     cmd->add_flag("--gzip", args->gzip, "Compress the voxels, where the format can");
+    cmd->add_option("--compression", args->compression,
+                    "Chunk compression of an .ome.zarr store (default blosc, with lz4)")
+        ->check(CLI::IsMember({"none", "zlib", "blosc"}));
     args->volume.add_to(*cmd);
     cmd->callback([args] {
         io::WriteOptions options;
         options.gzip = args->gzip;
+        options.compression = args->compression;
         options.format = args->format;
         Volume volume =
             io::read_volume(args->input, args->volume.read_options(), &options.inputs);

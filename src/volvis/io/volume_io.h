@@ -50,6 +50,8 @@ struct ReadOptions {
 
 struct WriteOptions {
     bool gzip = false;  // for formats that can compress (NRRD)
+    // The chunk compression of OME-Zarr stores: "none", "zlib" or "blosc"; empty: blosc.
+    std::string compression;
     // The format to write, as its extension (".nrrd", ".nhdr"; "nrrd" will do). Empty:
     // the extension of the path. Needed where the path has none, as "-" (standard
     // output) or a device such as /dev/null.
