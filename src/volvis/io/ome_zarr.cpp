@@ -44,11 +44,16 @@ json read_json(const std::string& path, FileList* files) {
     return value;
 }
 
+// A JSON value quoted for a message: strings without their JSON quotes.
+std::string shown(const json& value) {
+    return quoted_excerpt(value.is_string() ? value.get<std::string>() : value.dump());
+}
+
 void check_zarr_format(const json& metadata, const std::string& path) {
     auto it = metadata.find("zarr_format");
     if (it == metadata.end()) throw Error(path, "has no \"zarr_format\"");
     if (*it != 2)
-        throw Error(path, str_cat("zarr_format ", it->dump(), " is not read (read: 2)"));
+        throw Error(path, str_cat("zarr_format ", shown(*it), " is not read (read: 2)"));
 }
 
 // A list of positive integers that fit an int, as "shape" and "chunks" are.
@@ -61,7 +66,7 @@ std::vector<int> positive_ints(const json& metadata, const char* key,
     for (const json& v : *it) {
         if (!v.is_number_integer() || v.get<std::int64_t>() <= 0 ||
             v.get<std::int64_t>() > std::numeric_limits<int>::max())
-            throw Error(path, str_cat("\"", key, "\" holds ", quoted_excerpt(v.dump()),
+            throw Error(path, str_cat("\"", key, "\" holds ", shown(v),
                                       ", not a positive integer below 2^31"));
         values.push_back(v.get<int>());
     }
@@ -72,7 +77,7 @@ std::vector<int> positive_ints(const json& metadata, const char* key,
 void parse_dtype(const json& metadata, const std::string& path, ZarrLevel& level) {
     auto it = metadata.find("dtype");
     if (it == metadata.end()) throw Error(path, "has no \"dtype\"");
-    std::string dtype = it->is_string() ? it->get<std::string>() : it->dump();
+    std::string dtype = it->is_string() ? it->get<std::string>() : "";
     static const struct {
         std::string_view code;
         VoxelType type;
@@ -89,7 +94,7 @@ void parse_dtype(const json& metadata, const std::string& path, ZarrLevel& level
             return;
         }
     }
-    throw Error(path, str_cat("dtype ", quoted_excerpt(dtype),
+    throw Error(path, str_cat("dtype ", shown(*it),
                               " is not read (read: |u1, <u2, >u2, <i2, >i2, <f4, >f4)"));
 }
 
@@ -112,8 +117,8 @@ double parse_fill_value(const json& value, const std::string& path, VoxelType ty
             type, [](auto t) { return double(std::numeric_limits<decltype(t)>::max()); });
         if (fill == std::floor(fill) && fill >= lowest && fill <= highest) return fill;
     }
-    throw Error(path, str_cat("fill_value ", quoted_excerpt(value.dump()),
-                              " does not fit ", to_string(type)));
+    throw Error(path,
+                str_cat("fill_value ", shown(value), " does not fit ", to_string(type)));
 }
 
 // The chunk ranges of the "volvis" key of an array's .zattrs (see ome_zarr.h).
@@ -180,7 +185,7 @@ ZarrLevel open_array(const fs::path& folder, Vec3f spacing, const ReadOptions& o
 
     if (auto order = zarray.find("order"); order == zarray.end() || *order != "C")
         throw Error(path,
-                    str_cat("order ", order == zarray.end() ? "missing" : order->dump(),
+                    str_cat("order ", order == zarray.end() ? "missing" : shown(*order),
                             " is not read (read: \"C\")"));
     if (auto filters = zarray.find("filters");
         filters != zarray.end() && !filters->is_null() && !filters->empty())
@@ -190,9 +195,8 @@ ZarrLevel open_array(const fs::path& folder, Vec3f spacing, const ReadOptions& o
         parse_fill_value(zarray.value("fill_value", json()), path, level.type);
     if (auto separator = zarray.find("dimension_separator"); separator != zarray.end()) {
         if (*separator != "." && *separator != "/")
-            throw Error(path,
-                        str_cat("dimension_separator ", quoted_excerpt(separator->dump()),
-                                " is neither \".\" nor \"/\""));
+            throw Error(path, str_cat("dimension_separator ", shown(*separator),
+                                      " is neither \".\" nor \"/\""));
         level.separator = separator->get<std::string>()[0];
     }
 
@@ -219,8 +223,8 @@ void apply_scales(const json& object, const std::string& path, Vec3f& spacing) {
             const json& s = scale[scale.size() - 1 - i];
             if (!s.is_number() || !(s.get<double>() > 0) ||
                 !std::isfinite(s.get<double>()))
-                throw Error(path, str_cat("scale ", quoted_excerpt(s.dump()),
-                                          " is not a positive number"));
+                throw Error(path,
+                            str_cat("scale ", shown(s), " is not a positive number"));
             spacing[int(i)] *= s.get<float>();
         }
     }
@@ -249,7 +253,7 @@ std::vector<Dataset> multiscale_datasets(const json& attributes,
             name.is_string() ? fs::path(name.get<std::string>()) : fs::path();
         if (relative.empty() || relative.is_absolute() ||
             std::ranges::find(relative, "..") != relative.end())
-            throw Error(path, str_cat("dataset path ", quoted_excerpt(name.dump()),
+            throw Error(path, str_cat("dataset path ", shown(name),
                                       " is not a folder inside the group"));
         Vec3f spacing{1.f, 1.f, 1.f};
         apply_scales(d, path, spacing);
@@ -345,7 +349,8 @@ std::optional<ValueRange> ZarrStore::chunk_range(int level_index, Vec3i chunk) c
 }
 
 bool sniff_zarr_folder(const std::string& folder) {
-    return path_exists(fs::path(folder) / ".zarray") || path_exists(fs::path(folder) / ".zgroup");
+    return path_exists(fs::path(folder) / ".zarray") ||
+           path_exists(fs::path(folder) / ".zgroup");
 }
 
 Volume read_ome_zarr(const std::string& path, const ReadOptions& options,

@@ -101,9 +101,10 @@ void write_ome_zarr(const Volume& volume, const std::string& path,
                     const WriteOptions& options);
 FileList ome_zarr_output_files(const std::string& path, const WriteOptions& options);
 
-// The names options.compression takes, and the codec of one; throws Error otherwise.
+// The names options.compression takes, and the codec of one; throws Error naming `path`
+// otherwise.
 inline constexpr std::string_view kZarrCompressions = "none, zlib, blosc";
-ZarrCodec zarr_codec_named(std::string_view name);
+ZarrCodec zarr_codec_named(std::string_view name, const std::string& path);
 
 // Level k+1 of the pyramid from level k: each voxel the mean of a 2x2x2 block (of the
 // voxels there are where a dimension is odd), rounded to the nearest integer, halves away

@@ -223,7 +223,7 @@ json multiscales(Vec3f spacing, int levels) {
 
 }  // namespace
 
-ZarrCodec zarr_codec_named(std::string_view name) {
+ZarrCodec zarr_codec_named(std::string_view name, const std::string& path) {
     ZarrCodec codec;
     if (name == "none") return codec;
     if (name == "zlib") {
@@ -235,8 +235,8 @@ ZarrCodec zarr_codec_named(std::string_view name) {
         codec.kind = ZarrCodec::Kind::Blosc;  // lz4, clevel 5, byte shuffle
         return codec;
     }
-    throw Error(
-        str_cat("unknown compression '", name, "' (known: ", kZarrCompressions, ")"));
+    throw Error(path, str_cat("unknown compression '", name,
+                              "' (known: ", kZarrCompressions, ")"));
 }
 
 FileList ome_zarr_output_files(const std::string& path, const WriteOptions&) {
@@ -248,7 +248,7 @@ void write_ome_zarr(const Volume& volume, const std::string& path,
     if (is_standard_output(path))
         throw Error("-",
                     "an OME-Zarr store is a folder; it cannot go to standard output");
-    ZarrCodec codec = zarr_codec_named(options.compression);
+    ZarrCodec codec = zarr_codec_named(options.compression, path);
     fs::path target = fs::path(path).lexically_normal();
     if (!target.has_filename()) target = target.parent_path();
     std::error_code ec;
