@@ -1,5 +1,6 @@
 # libFuzzer targets (built when VOLVIS_FUZZ is on, with clang): one per volume reader,
-# one for numbered slice stacks and one for the scene / transfer-function JSON.
+# one for numbered slice stacks, one for Zarr folders and one for the scene /
+# transfer-function JSON.
 # fuzz/run.sh builds and runs them.
 add_library(volvis_fuzz_support STATIC fuzz_input_file.cpp)
 target_link_libraries(volvis_fuzz_support PUBLIC volvis_lib)
@@ -31,4 +32,5 @@ while(VOLVIS_FUZZ_READERS)
   target_compile_definitions(fuzz_${name} PRIVATE VOLVIS_FUZZ_EXTENSION="${extension}")
 endwhile()
 volvis_add_fuzzer(slice_stack slice_stack_fuzzer.cpp)
+volvis_add_fuzzer(zarr zarr_fuzzer.cpp)
 volvis_add_fuzzer(scene_json scene_json_fuzzer.cpp)
