@@ -6,12 +6,14 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "volvis/io/header_fields.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
+#include "volvis/util/thread_pool.h"
 
 namespace volvis::io {
 
@@ -363,29 +365,64 @@ Volume read_ome_zarr(const std::string& path, const ReadOptions& options,
     Volume volume = allocate_volume(path, level.dims.x, level.dims.y, level.dims.z,
                                     level.type, options);
     volume.set_spacing(level.spacing);
-    std::vector<std::byte> chunk(level.chunk_bytes());
     const std::size_t voxel_bytes = voxel_size(level.type);
     const Vec3i s = level.chunk_shape;
-    for (int cz = 0; cz < level.chunk_counts.z; ++cz)
-        for (int cy = 0; cy < level.chunk_counts.y; ++cy)
-            for (int cx = 0; cx < level.chunk_counts.x; ++cx) {
-                store.read_chunk(0, {cx, cy, cz}, chunk, files);
-                // Edge chunks overhang the volume: copy the part inside.
-                Vec3i origin{cx * s.x, cy * s.y, cz * s.z};
-                int nx = std::min(s.x, level.dims.x - origin.x);
-                int ny = std::min(s.y, level.dims.y - origin.y);
-                int nz = std::min(s.z, level.dims.z - origin.z);
-                for (int z = 0; z < nz; ++z)
-                    for (int y = 0; y < ny; ++y) {
-                        std::size_t from = (std::size_t(z) * s.y + y) * std::size_t(s.x);
-                        std::memcpy(
-                            volume.bytes().data() +
-                                volume.index(origin.x, origin.y + y, origin.z + z) *
-                                    voxel_bytes,
-                            chunk.data() + from * voxel_bytes,
-                            std::size_t(nx) * voxel_bytes);
-                    }
+    const Vec3i counts = level.chunk_counts;
+
+    // Rows of chunks along x are decoded in parallel, each thread with a chunk buffer of
+    // its own: as many threads as the memory budget leaves buffers for, at least one.
+    const std::int64_t rows = std::int64_t(counts.y) * counts.z;
+    const std::uint64_t spare =
+        options.max_memory -
+        std::min<std::uint64_t>(options.max_memory, volume.byte_size());
+    const int threads = int(std::clamp<std::uint64_t>(
+        std::min<std::uint64_t>({std::uint64_t(rows),
+                                 std::uint64_t(default_thread_count()),
+                                 spare / level.chunk_bytes()}),
+        1, std::uint64_t(default_thread_count())));
+    // Per row, the chunk files read (appended to `files` in row order) and the first
+    // error, so that a store with several bad chunks names the same one every time.
+    std::vector<FileList> row_files(std::size_t(files ? rows : 0));
+    std::mutex failure_mutex;
+    std::int64_t failed_row = rows;
+    std::exception_ptr failure;
+    ThreadPool::shared().run(threads, [&](int thread) {
+        std::vector<std::byte> chunk;
+        for (std::int64_t row = thread; row < rows; row += threads) {
+            try {
+                chunk.resize(level.chunk_bytes());
+                const int cy = int(row % counts.y), cz = int(row / counts.y);
+                for (int cx = 0; cx < counts.x; ++cx) {
+                    store.read_chunk(0, {cx, cy, cz}, chunk,
+                                     files ? &row_files[std::size_t(row)] : nullptr);
+                    // Edge chunks overhang the volume: copy the part inside.
+                    Vec3i origin{cx * s.x, cy * s.y, cz * s.z};
+                    int nx = std::min(s.x, level.dims.x - origin.x);
+                    int ny = std::min(s.y, level.dims.y - origin.y);
+                    int nz = std::min(s.z, level.dims.z - origin.z);
+                    for (int z = 0; z < nz; ++z)
+                        for (int y = 0; y < ny; ++y) {
+                            std::size_t from =
+                                (std::size_t(z) * s.y + y) * std::size_t(s.x);
+                            std::memcpy(
+                                volume.bytes().data() +
+                                    volume.index(origin.x, origin.y + y, origin.z + z) *
+                                        voxel_bytes,
+                                chunk.data() + from * voxel_bytes,
+                                std::size_t(nx) * voxel_bytes);
+                        }
+                }
+            } catch (...) {
+                std::lock_guard lock(failure_mutex);
+                if (row < failed_row)
+                    failed_row = row, failure = std::current_exception();
+                return;
             }
+        }
+    });
+    if (failure) std::rethrow_exception(failure);
+    for (FileList& read : row_files)
+        files->insert(files->end(), read.begin(), read.end());
     volume.update_range();
     return volume;
 }
