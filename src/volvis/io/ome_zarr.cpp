@@ -8,6 +8,7 @@
 #include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "volvis/io/header_fields.h"
@@ -49,6 +50,15 @@ json read_json(const std::string& path, FileList* files) {
 // A JSON value quoted for a message: strings without their JSON quotes.
 std::string shown(const json& value) {
     return quoted_excerpt(value.is_string() ? value.get<std::string>() : value.dump());
+}
+
+// A JSON number that a float holds (finite, within the float range), or nullopt.
+std::optional<float> finite_float(const json& value) {
+    if (!value.is_number()) return std::nullopt;
+    double v = value.get<double>();
+    if (!std::isfinite(v) || std::abs(v) > std::numeric_limits<float>::max())
+        return std::nullopt;
+    return float(v);
 }
 
 void check_zarr_format(const json& metadata, const std::string& path) {
@@ -111,13 +121,14 @@ double parse_fill_value(const json& value, const std::string& path, VoxelType ty
     }
     if (value.is_number()) {
         double fill = value.get<double>();
-        if (is_float) return fill;
+        if (is_float && finite_float(value)) return fill;
         double lowest = visit_voxel_type(type, [](auto t) {
             return double(std::numeric_limits<decltype(t)>::lowest());
         });
         double highest = visit_voxel_type(
             type, [](auto t) { return double(std::numeric_limits<decltype(t)>::max()); });
-        if (fill == std::floor(fill) && fill >= lowest && fill <= highest) return fill;
+        if (!is_float && fill == std::floor(fill) && fill >= lowest && fill <= highest)
+            return fill;
     }
     throw Error(path,
                 str_cat("fill_value ", shown(value), " does not fit ", to_string(type)));
@@ -142,13 +153,11 @@ void parse_chunk_ranges(const json& attributes, const std::string& path,
     level.chunk_ranges.resize(chunks);
     for (std::size_t i = 0; i < chunks; ++i) {
         if (minima[i].is_null() && maxima[i].is_null()) continue;
-        if (!minima[i].is_number() || !maxima[i].is_number() ||
-            minima[i].get<double>() > maxima[i].get<double>())
+        std::optional<float> min = finite_float(minima[i]), max = finite_float(maxima[i]);
+        if (!min || !max || *min > *max)
             throw Error(path, str_cat("\"volvis\" range of chunk ", i,
-                                      " is not a pair of "
-                                      "numbers, min <= max"));
-        level.chunk_ranges[i] =
-            ValueRange{minima[i].get<float>(), maxima[i].get<float>()};
+                                      " is not a pair of finite numbers, min <= max"));
+        level.chunk_ranges[i] = ValueRange{*min, *max};
     }
 }
 
@@ -223,11 +232,11 @@ void apply_scales(const json& object, const std::string& path, Vec3f& spacing) {
             throw Error(path, "a \"scale\" transformation has no list of scales");
         for (std::size_t i = 0; i < std::min<std::size_t>(3, scale.size()); ++i) {
             const json& s = scale[scale.size() - 1 - i];
-            if (!s.is_number() || !(s.get<double>() > 0) ||
-                !std::isfinite(s.get<double>()))
+            std::optional<float> factor = finite_float(s);
+            if (!factor || !(*factor > 0))
                 throw Error(path,
                             str_cat("scale ", shown(s), " is not a positive number"));
-            spacing[int(i)] *= s.get<float>();
+            spacing[int(i)] *= *factor;
         }
     }
 }
@@ -260,6 +269,10 @@ std::vector<Dataset> multiscale_datasets(const json& attributes,
         Vec3f spacing{1.f, 1.f, 1.f};
         apply_scales(d, path, spacing);
         apply_scales(multiscale, path, spacing);
+        for (int i = 0; i < 3; ++i)
+            if (!(spacing[i] > 0) || !std::isfinite(spacing[i]))
+                throw Error(path, str_cat("the scales of dataset ", shown(name),
+                                          " multiply to a spacing out of range"));
         result.push_back({relative.string(), spacing});
     }
     return result;

@@ -439,6 +439,14 @@ INSTANTIATE_TEST_SUITE_P(
             "RangesBackwards", "",
             R"({"volvis": {"chunk_min": [3,0,0,0,0,0,0,0], "chunk_max": [2,0,0,0,0,0,0,0]}})",
             "range of chunk 0"},
+        MalformedCase{
+            "RangeBeyondFloat", "",
+            R"({"volvis": {"chunk_min": [0,0,0,0,0,0,0,0], "chunk_max": [1e300,0,0,0,0,0,0,0]}})",
+            "range of chunk 0"},
+        MalformedCase{"FloatFillBeyondFloat",
+                      "{\"zarr_format\": 2, \"shape\": [3, 5, 6], \"chunks\": [2, 4, 4], "
+                      "\"dtype\": \"<f4\", \"fill_value\": 1e300, \"order\": \"C\"}",
+                      nullptr, "fill_value '1e+300' does not fit float32"},
         MalformedCase{"ZattrsNotJson", "", "{", "malformed JSON"}),
     [](const auto& info) { return std::string(info.param.name); });
 
@@ -462,6 +470,10 @@ TEST(MalformedZarr, GroupsWithoutImagesOrWithPathsOutOfThem) {
         "coordinateTransformations": [{"type": "scale", "scale": [1, -1, 1]}]}]}]})");
     write_hand_made(group / "0", {});
     expect_one_line_error([&] { read_volume(group.string()); }, zattrs, "scale '-1'");
+    write_file(zattrs, R"({"multiscales": [{"datasets": [{"path": "0",
+        "coordinateTransformations": [{"type": "scale", "scale": [1, 1e30, 1]}]}],
+        "coordinateTransformations": [{"type": "scale", "scale": [1, 1e30, 1]}]}]})");
+    expect_one_line_error([&] { read_volume(group.string()); }, zattrs, "out of range");
     expect_one_line_error([&] { read_volume(dir.file("missing.zarr")); }, "missing.zarr",
                           "no such file");
     write_file(dir.file("file.zarr"), "{}");
