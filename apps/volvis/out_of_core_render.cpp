@@ -1,9 +1,11 @@
 #include "out_of_core_render.h"
 
 #include <cstdio>
+#include <filesystem>
 
 #include "volvis/distributed/out_of_core.h"
 #include "volvis/distributed/part.h"
+#include "volvis/io/ome_zarr.h"
 #include "volvis/io/png.h"
 #include "volvis/scene/scene_json.h"
 #include "volvis/scene/scene_overrides.h"
@@ -12,25 +14,30 @@
 
 namespace volvis::cli {
 
-std::optional<io::RawSource> out_of_core_source(const std::string& path,
-                                                const io::ReadOptions& options) {
-    std::optional<io::RawSource> source = io::raw_source(path, options);
-    if (!source) return std::nullopt;
-    const io::RawLayout& l = source->layout;
-    const std::uint64_t bytes = std::uint64_t(l.dims.x) * std::uint64_t(l.dims.y) *
-                                std::uint64_t(l.dims.z) * voxel_size(l.type);
-    if (bytes <= options.max_memory) return std::nullopt;
-    return source;
+std::unique_ptr<const distributed::BrickSource> out_of_core_source(
+    const std::string& path, const io::ReadOptions& options) {
+    std::unique_ptr<const distributed::BrickSource> source;
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec) && io::sniff_zarr_folder(path))
+        source = std::make_unique<distributed::ZarrBrickSource>(path, options);
+    else if (std::optional<io::RawSource> raw = io::raw_source(path, options))
+        source =
+            std::make_unique<distributed::RawBrickSource>(path, std::move(*raw), options);
+    if (!source) return nullptr;
+    const Vec3i d = source->dims();
+    const std::uint64_t bytes = std::uint64_t(d.x) * std::uint64_t(d.y) *
+                                std::uint64_t(d.z) * voxel_size(source->type());
+    return bytes > options.max_memory ? std::move(source) : nullptr;
 }
 
-void run_out_of_core_render(const RenderRequest& r, io::RawSource source) {
+void run_out_of_core_render(const RenderRequest& r,
+                            std::unique_ptr<const distributed::BrickSource> source) {
     const io::ReadOptions read_options = r.read_options();
     Scene scene = r.scene();
     io::FileList inputs = r.inputs;
-    inputs.push_back(r.volume);
-    inputs.insert(inputs.end(), source.files.begin(), source.files.end());
-    distributed::OutOfCoreVolume volume(std::move(source), read_options,
-                                        read_options.max_memory,
+    const io::FileList files = source->files();
+    inputs.insert(inputs.end(), files.begin(), files.end());
+    distributed::OutOfCoreVolume volume(std::move(source), read_options.max_memory,
                                         distributed::ghost_voxels(scene));
     if (r.transfer_function)
         scene.transfer_function =

@@ -68,8 +68,8 @@ void run_render(const RenderArguments& a) {
     };
     if (distributed_session()) return run_distributed_render(request);
     const io::ReadOptions read_options = a.volume_options.read_options();
-    if (std::optional<io::RawSource> source = out_of_core_source(a.volume, read_options))
-        return run_out_of_core_render(request, std::move(*source));
+    if (auto source = out_of_core_source(a.volume, read_options))
+        return run_out_of_core_render(request, std::move(source));
     Scene scene = make_scene();
     Volume volume = io::read_volume(a.volume, read_options, &inputs);
     make_voxels_finite(volume);

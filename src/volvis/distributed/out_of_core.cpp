@@ -111,36 +111,39 @@ double milliseconds_since(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
-OutOfCoreVolume::OutOfCoreVolume(io::RawSource source, const io::ReadOptions& options,
+OutOfCoreVolume::OutOfCoreVolume(std::unique_ptr<const BrickSource> source,
                                  std::uint64_t budget, int ghost)
-    : source_(std::move(source)), options_(options), budget_(budget), ghost_(ghost) {
-    const io::RawLayout& layout = source_.layout;
-    dims_ = layout.dims;
-    spacing_ = layout.spacing;
+    : source_(std::move(source)), budget_(budget), ghost_(ghost) {
+    dims_ = source_->dims();
+    spacing_ = source_->spacing();
     // Freed arrays that the process keeps for reuse count against the budget.
     const std::uint64_t reuse = budget_ / kReuseShare;
     limit_large_array_cache(reuse);
     budget_ -= std::min(budget_, reuse);
-    split_ = split_for(dims_, layout.type, ghost_, budget_ / kPartsPerBudget,
-                       source_.files.front());
-    options_.max_memory = budget_;
-    // Every part's range, and with them the whole volume's. Parts of integer volumes stay
-    // in the cache while they fit; those of float volumes are read again once the whole
-    // range is known, which their non-finite voxels take (make_part_finite()).
-    const bool keep = layout.type != VoxelType::Float32;
+    split_ = split_for(dims_, source_->type(), ghost_, budget_ / kPartsPerBudget,
+                       source_->path());
+    // Every part's range, and with them the whole volume's. Parts read to measure it stay
+    // in the cache while they fit, but those of float volumes, which are read again once
+    // the whole range is known, as their non-finite voxels take it (make_part_finite()).
+    const bool keep = source_->type() != VoxelType::Float32;
     ValueRange combined{std::numeric_limits<float>::infinity(),
                         -std::numeric_limits<float>::infinity()};
+    std::uint64_t bytes_read = 0;
     for (int i = 0; i < split_->count(); ++i) {
-        Volume part = read_part(i);
-        const ValueRange r = finite_range(part);
-        part_ranges_.push_back(r);
-        combined = {std::min(combined.min, r.min), std::max(combined.max, r.max)};
-        if (!keep) continue;
-        const std::uint64_t bytes = part.bytes().size();
+        std::optional<ValueRange> r = source_->range(split_->with_ghosts(i, ghost_));
+        std::optional<Volume> part;
+        if (!r) {
+            part = read_part(i, bytes_read);
+            r = finite_range(*part);
+        }
+        part_ranges_.push_back(*r);
+        combined = {std::min(combined.min, r->min), std::max(combined.max, r->max)};
+        if (!part || !keep) continue;
+        const std::uint64_t bytes = part->bytes().size();
         if (cached_bytes_ + bytes > budget_) continue;
         keep_part({i,
                    std::make_unique<FrameCache>(
-                       std::make_shared<const Volume>(std::move(part))),
+                       std::make_shared<const Volume>(std::move(*part))),
                    bytes});
     }
     range_ = whole_range(combined);
@@ -148,8 +151,10 @@ OutOfCoreVolume::OutOfCoreVolume(io::RawSource source, const io::ReadOptions& op
 
 OutOfCoreVolume::~OutOfCoreVolume() = default;
 
-Volume OutOfCoreVolume::read_part(int i) const {
-    return read_brick(source_, split_->with_ghosts(i, ghost_), options_);
+Volume OutOfCoreVolume::read_part(int i, std::uint64_t& bytes_read) const {
+    Volume part = source_->read(split_->with_ghosts(i, ghost_));
+    bytes_read += part.bytes().size();
+    return part;
 }
 
 Scene OutOfCoreVolume::resolve(const Scene& scene) const {
@@ -176,8 +181,7 @@ FrameCache& OutOfCoreVolume::part(int i, const Scene& scene, bool& loaded,
                                [i](const CachedPart& p) { return p.index == i; });
     loaded = cached == cache_.end();
     if (loaded) {
-        Volume voxels = read_part(i);
-        bytes_read += voxels.bytes().size();
+        Volume voxels = read_part(i, bytes_read);
         make_part_finite(voxels, range_);
         const std::uint64_t bytes = voxels.bytes().size();
         // Room for what the scene's frames build (gradients) too, before they build it.

@@ -8,7 +8,8 @@
 // continues each ray from the image of the parts in front (RenderOptions::in_front) and
 // the other modes combine the parts' images as sort-last rendering does (compositing.h),
 // so that the image is the one the whole volume in memory gives, bit for bit. Each part's
-// value range is measured once, when the volume is opened; a part that the frame's
+// value range comes from the source (a Zarr store's chunk ranges) or is measured once,
+// when the volume is opened; a part that the frame's
 // transfer function or isovalue leaves empty, or whose pixels the parts in front have
 // all made opaque, is never read.
 #pragma once
@@ -19,8 +20,8 @@
 #include <optional>
 #include <vector>
 
+#include "volvis/distributed/brick_source.h"
 #include "volvis/distributed/kd_split.h"
-#include "volvis/io/raw_source.h"
 #include "volvis/render/renderer.h"
 
 namespace volvis::distributed {
@@ -39,13 +40,13 @@ struct OutOfCoreStats {
 
 class OutOfCoreVolume {
   public:
-    // Opens the volume that `source` locates, to be rendered within `budget` bytes with
-    // scenes that need at most `ghost` ghost voxels (ghost_voxels()): splits it into
-    // parts, and reads each once to measure its value range (keeping in the cache what
-    // fits). Throws Error, naming the file, for a budget too small for any split and as
-    // read_brick() does.
-    OutOfCoreVolume(io::RawSource source, const io::ReadOptions& options,
-                    std::uint64_t budget, int ghost);
+    // Opens the volume of `source`, to be rendered within `budget` bytes with scenes that
+    // need at most `ghost` ghost voxels (ghost_voxels()): splits it into parts, and where
+    // the source knows no range for them reads each once to measure it (keeping in the
+    // cache what fits). Throws Error, naming the file, for a budget too small for any
+    // split and as the source's reads do.
+    OutOfCoreVolume(std::unique_ptr<const BrickSource> source, std::uint64_t budget,
+                    int ghost);
     ~OutOfCoreVolume();
 
     Vec3i dims() const { return dims_; }
@@ -74,7 +75,7 @@ class OutOfCoreVolume {
     // Part i, from the cache or read from the file (dropping the least recently used
     // parts until it fits); `loaded` tells which.
     FrameCache& part(int i, const Scene& scene, bool& loaded, std::uint64_t& bytes_read);
-    Volume read_part(int i) const;
+    Volume read_part(int i, std::uint64_t& bytes_read) const;
     // Keeps `part` as the most recently used one.
     FrameCache& keep_part(CachedPart part);
     void fit_within_budget(std::uint64_t incoming);
@@ -84,8 +85,7 @@ class OutOfCoreVolume {
     // Whether part i can show anything in frames of `scene` (by its value range).
     bool can_show(int i, const Scene& scene) const;
 
-    io::RawSource source_;
-    io::ReadOptions options_;
+    std::unique_ptr<const BrickSource> source_;
     std::uint64_t budget_;
     int ghost_;
     Vec3i dims_;

@@ -21,7 +21,11 @@ using testing::ScratchDir;
 struct StoredVolume {
     ScratchDir dir;
     Volume volume;
-    io::RawSource source;
+    std::string path;
+    std::unique_ptr<const BrickSource> source() const {
+        return std::make_unique<RawBrickSource>(path, *io::raw_source(path, {}),
+                                                io::ReadOptions{});
+    }
 };
 
 std::unique_ptr<StoredVolume> stored_ct(int n, VoxelType type = VoxelType::UInt16) {
@@ -34,9 +38,8 @@ std::unique_ptr<StoredVolume> stored_ct(int n, VoxelType type = VoxelType::UInt1
                 decltype(t)(ct.data<std::uint8_t>()[i] * 15);
         });
     s->volume.update_range();
-    const std::string path = s->dir.file("ct.nrrd");
-    io::write_volume(s->volume, path);
-    s->source = *io::raw_source(path, {});
+    s->path = s->dir.file("ct.nrrd");
+    io::write_volume(s->volume, s->path);
     return s;
 }
 
@@ -84,7 +87,7 @@ TEST(OutOfCore, RendersTheImageOfTheVolumeInMemory) {
         {"tf2d", RenderMode::TransferFunction2D},
     };
     // About 24 parts of the 48^3 volume (1.3 MiB with its gradients).
-    OutOfCoreVolume ooc(stored->source, {}, 4 * 48 * 48 * 48 * 14 / 24, 4);
+    OutOfCoreVolume ooc(stored->source(), 4 * 48 * 48 * 48 * 14 / 24, 4);
     EXPECT_GE(ooc.part_count(), 16);
     EXPECT_EQ(ooc.range().min, stored->volume.range().min);
     EXPECT_EQ(ooc.range().max, stored->volume.range().max);
@@ -125,7 +128,7 @@ TEST(OutOfCore, RendersTheImageOfTheVolumeInMemory) {
 // pixels never read, and a cache too small for all parts, the image stays the same.
 TEST(OutOfCore, ReadsOnlyThePartsAFrameCanSee) {
     const auto stored = stored_ct(48);
-    OutOfCoreVolume ooc(stored->source, {}, 4 * 48 * 48 * 48 * 14 / 24, 4);
+    OutOfCoreVolume ooc(stored->source(), 4 * 48 * 48 * 48 * 14 / 24, 4);
     Scene scene;
     scene.mode = RenderMode::Composite;
     scene.image.width = scene.image.height = 64;
@@ -149,9 +152,37 @@ TEST(OutOfCore, ReadsOnlyThePartsAFrameCanSee) {
     EXPECT_GT(stats.occluded, 0);
 }
 
+// From an OME-Zarr store, whose chunk ranges tell the parts' ranges without reading
+// them: the same images, and a part whose chunks are gone is never needed where they
+// hold nothing visible.
+TEST(OutOfCore, RendersAZarrStoreChunkByChunk) {
+    const auto stored = stored_ct(48);
+    const std::string store = stored->dir.file("ct.ome.zarr");
+    io::write_volume(stored->volume, store);
+    OutOfCoreVolume ooc(std::make_unique<ZarrBrickSource>(store, io::ReadOptions{}),
+                        4 * 48 * 48 * 48 * 14 / 24, 4);
+    EXPECT_EQ(ooc.range().min, stored->volume.range().min);
+    EXPECT_EQ(ooc.range().max, stored->volume.range().max);
+    for (RenderMode mode :
+         {RenderMode::Mip, RenderMode::Composite, RenderMode::Isosurface}) {
+        Scene scene;
+        scene.mode = mode;
+        scene.shading.model = ShadingModel::Phong;
+        scene.transfer_function = ct_transfer_function(600.f, 1500.f, 3825.f);
+        scene.iso.value = 1500.f;
+        scene.view.azimuth = 200.f;
+        scene.view.elevation = -30.f;
+        scene.image.width = scene.image.height = 64;
+        const Difference d =
+            difference(ooc.render(ooc.resolve(scene)).to_rgba8(scene.image.background),
+                       in_memory(stored->volume, scene));
+        EXPECT_EQ(d.bytes, 0) << to_string(mode) << ": by up to " << d.largest;
+    }
+}
+
 TEST(OutOfCore, RefusesABudgetTooSmallForAnyPart) {
     const auto stored = stored_ct(24);
-    EXPECT_THROW(OutOfCoreVolume(stored->source, {}, 1000, 4), Error);
+    EXPECT_THROW(OutOfCoreVolume(stored->source(), 1000, 4), Error);
 }
 
 }  // namespace
