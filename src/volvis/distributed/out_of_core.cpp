@@ -167,9 +167,8 @@ FrameCache& OutOfCoreVolume::keep_part(CachedPart part) {
     return *cache_.front().frames;
 }
 
-void OutOfCoreVolume::fit_within_budget(std::uint64_t incoming) {
-    // The front part is the one in use; the others go, least recently used first.
-    while (cache_.size() > 1 && cached_bytes_ + incoming > budget_) {
+void OutOfCoreVolume::fit_within_budget(std::uint64_t incoming, std::size_t keep) {
+    while (cache_.size() > keep && cached_bytes_ + incoming > budget_) {
         cached_bytes_ -= cache_.back().bytes;
         cache_.pop_back();
     }
@@ -181,16 +180,18 @@ FrameCache& OutOfCoreVolume::part(int i, const Scene& scene, bool& loaded,
                                [i](const CachedPart& p) { return p.index == i; });
     loaded = cached == cache_.end();
     if (loaded) {
-        Volume voxels = read_part(i, bytes_read);
-        make_part_finite(voxels, range_);
-        const std::uint64_t bytes = voxels.bytes().size();
-        // Room for what the scene's frames build (gradients) too, before they build it.
-        fit_within_budget(bytes + (mode_uses_gradients(scene)
-                                       ? voxels.voxel_count() * sizeof(Vec3f)
-                                       : 0));
+        // Room for its voxels and what the scene's frames build (gradients), before they
+        // are read and built.
+        const std::uint64_t voxels = voxel_count(split_->with_ghosts(i, ghost_));
+        fit_within_budget(voxels * (voxel_size(source_->type()) +
+                                    (mode_uses_gradients(scene) ? sizeof(Vec3f) : 0)),
+                          0);
+        Volume part = read_part(i, bytes_read);
+        make_part_finite(part, range_);
+        const std::uint64_t bytes = part.bytes().size();
         keep_part({i,
                    std::make_unique<FrameCache>(
-                       std::make_shared<const Volume>(std::move(voxels))),
+                       std::make_shared<const Volume>(std::move(part))),
                    bytes});
     } else {
         cache_.splice(cache_.begin(), cache_, cached);
@@ -201,7 +202,7 @@ FrameCache& OutOfCoreVolume::part(int i, const Scene& scene, bool& loaded,
     const std::uint64_t bytes = held_bytes(*front.frames);
     cached_bytes_ += bytes - front.bytes;
     front.bytes = bytes;
-    fit_within_budget(0);
+    fit_within_budget(0, 1);
     return *front.frames;
 }
 

@@ -78,7 +78,9 @@ class OutOfCoreVolume {
     Volume read_part(int i, std::uint64_t& bytes_read) const;
     // Keeps `part` as the most recently used one.
     FrameCache& keep_part(CachedPart part);
-    void fit_within_budget(std::uint64_t incoming);
+    // Drops the least recently used parts, but the `keep` most recent ones, until
+    // `incoming` more bytes fit in the budget.
+    void fit_within_budget(std::uint64_t incoming, std::size_t keep);
     // The whole volume's largest gradient magnitude, measured on the first scene that
     // needs it (every part read once).
     float max_gradient(const Scene& scene);
