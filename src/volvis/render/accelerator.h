@@ -34,6 +34,9 @@ class Accelerator {
 
     // The gradient field, or null where no prepared scene needed it.
     const GradientField* gradients() const { return gradients_.get(); }
+    // The bytes that the gradients hold (0 before they are prepared): a field of a few
+    // members, which reads the volume's voxels, not a gradient per voxel.
+    std::size_t gradient_bytes() const { return gradients_ ? gradients_->bytes() : 0; }
     // The min/max grid for `scene`, or null where it is not prepared.
     std::shared_ptr<const MinMaxGrid> min_max_grid(const Scene& scene) const;
 

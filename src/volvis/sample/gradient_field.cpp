@@ -1,57 +1,65 @@
 #include "volvis/sample/gradient_field.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <type_traits>
+#include <vector>
 
 #include "volvis/util/thread_pool.h"
 
 namespace volvis {
 
-namespace {
-
-template <typename T>
-void compute_gradients(const Volume& volume, LargeArray<Vec3f>& out, int z_begin,
-                       int z_end) {
-    const T* v = volume.data<T>();
-    Vec3i d = volume.dims();
-    Vec3f inv_spacing = Vec3f(1.f, 1.f, 1.f) / volume.spacing();
-    std::ptrdiff_t sy = d.x, sz = std::ptrdiff_t(d.x) * d.y;
-    // Difference quotient along one axis: central inside, one-sided at the border.
-    auto diff = [&](std::ptrdiff_t at, int i, int n, std::ptrdiff_t stride) {
-        int lo = std::max(i - 1, 0), hi = std::min(i + 1, n - 1);
-        if (hi == lo) return 0.f;
-        return (float(v[at + (hi - i) * stride]) - float(v[at - (i - lo) * stride])) /
-               float(hi - lo);
-    };
-    for (int z = z_begin; z < z_end; ++z)
-        for (int y = 0; y < d.y; ++y)
-            for (int x = 0; x < d.x; ++x) {
-                std::ptrdiff_t at = x + sy * y + sz * z;
-                out[at] = Vec3f(diff(at, x, d.x, 1), diff(at, y, d.y, sy),
-                                diff(at, z, d.z, sz)) *
-                          inv_spacing;
-            }
-}
-
-}  // namespace
-
 GradientField::GradientField(const Volume& volume)
-    : dims_(volume.dims()),
-      inv_spacing_(Vec3f(1.f, 1.f, 1.f) / volume.spacing()),
-      gradients_(volume.voxel_count() + 1) {
+    : volume_(&volume),
+      dims_(volume.dims()),
+      inv_spacing_(Vec3f(1.f, 1.f, 1.f) / volume.spacing()) {
     const std::ptrdiff_t stride[3] = {1, dims_.x, std::ptrdiff_t(dims_.x) * dims_.y};
     for (int a = 0; a < 3; ++a) step_[a] = dims_[a] > 1 ? stride[a] : 0;
-    // Slabs of z planes on all cores: this runs once per volume but on large volumes it
-    // is the longest part of loading.
+    // The largest magnitude in one pass over slabs of z planes on all cores, each
+    // keeping its own largest: on large volumes this is the longest part of loading.
+    std::vector<float> slab_max(std::size_t(std::max(dims_.z, 1)), 0.f);
     parallel_ranges(dims_.z, [&](int z0, int z1) {
         visit_voxel_type(volume.type(), [&](auto tag) {
-            compute_gradients<decltype(tag)>(volume, gradients_, z0, z1);
+            const auto* v = volume.data<decltype(tag)>();
+            float max_squared = 0.f;
+            for (int z = z0; z < z1; ++z)
+                for (int y = 0; y < dims_.y; ++y)
+                    for (int x = 0; x < dims_.x; ++x) {
+                        simd::Float4 g = voxel_gradient(v, x, y, z);
+                        max_squared = std::max(max_squared,
+                                               g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+                    }
+            slab_max[std::size_t(z0)] = max_squared;
         });
     });
-    float max_squared = 0.f;
-    for (const Vec3f& g : gradients_) max_squared = std::max(max_squared, dot(g, g));
-    max_magnitude_ = std::sqrt(max_squared);
+    max_magnitude_ = std::sqrt(*std::max_element(slab_max.begin(), slab_max.end()));
+}
+
+template <typename T>
+simd::Float4 GradientField::voxel_gradient(const T* v, int x, int y, int z) const {
+    const int at[3] = {x, y, z};
+    const std::ptrdiff_t voxel =
+        x + std::ptrdiff_t(dims_.x) * (y + std::ptrdiff_t(dims_.y) * z);
+    simd::Float4 g{0.f, 0.f, 0.f, 0.f};
+    // Difference quotient along each axis: central inside, one-sided at the border, none
+    // on a single voxel.
+    for (int a = 0; a < 3; ++a) {
+        const int i = at[a], n = dims_[a];
+        const int lo = std::max(i - 1, 0), hi = std::min(i + 1, n - 1);
+        if (hi == lo) continue;
+        g[a] = (float(v[voxel + (hi - i) * step_[a]]) -
+                float(v[voxel - (i - lo) * step_[a]])) /
+               float(hi - lo) * inv_spacing_[a];
+    }
+    return g;
+}
+
+Vec3f GradientField::at(int x, int y, int z) const {
+    simd::Float4 g = visit_voxel_type(volume_->type(), [&](auto tag) {
+        return voxel_gradient(volume_->data<decltype(tag)>(), x, y, z);
+    });
+    return {g[0], g[1], g[2]};
 }
 
 template <typename F, typename I>
@@ -67,28 +75,48 @@ F GradientField::split(F p, int axis, I& cell) const {
     }
 }
 
-simd::Float4 GradientField::interpolate_cell(std::ptrdiff_t corner, float fx, float fy,
-                                             float fz) const {
-    const float* c = &gradients_[std::size_t(corner)].x;
-    auto at = [c](std::ptrdiff_t voxel) {
-        simd::Float4 g;
-        std::memcpy(&g, c + 3 * voxel, sizeof g);
-        return g;
-    };
-    auto lerp = [](simd::Float4 a, simd::Float4 b, float t) { return a + t * (b - a); };
+template <typename T>
+Vec3f GradientField::interpolate(const T* v, Vec3f p) const {
+    using simd::Float4;
+    int cx, cy, cz;
+    const float fx = split(p.x, 0, cx), fy = split(p.y, 1, cy), fz = split(p.z, 2, cz);
     const std::ptrdiff_t dx = step_[0], dy = step_[1], dz = step_[2];
-    simd::Float4 c00 = lerp(at(0), at(dx), fx), c10 = lerp(at(dy), at(dy + dx), fx);
-    simd::Float4 c01 = lerp(at(dz), at(dz + dx), fx),
-                 c11 = lerp(at(dz + dy), at(dz + dy + dx), fx);
-    return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
+    const std::ptrdiff_t corner =
+        cx + std::ptrdiff_t(dims_.x) * (cy + std::ptrdiff_t(dims_.y) * cz);
+    // The gradients of the cell's corners, from voxel `corner` + `offset`, which is at
+    // (x, y, z): where every difference of the cell is central, with the offsets known
+    // here, so the voxels that two corners share are read once; else as at() computes
+    // them. Both are (v[i+1] - v[i-1]) * (1/2 / spacing), the same to the bit.
+    const bool central = cx >= 1 && cx + 2 < dims_.x && cy >= 1 && cy + 2 < dims_.y &&
+                         cz >= 1 && cz + 2 < dims_.z;
+    const Float4 half_inv_spacing{0.5f * inv_spacing_.x, 0.5f * inv_spacing_.y,
+                                  0.5f * inv_spacing_.z, 0.f};
+    auto gradient = [&](std::ptrdiff_t offset, int x, int y, int z) {
+        if (!central)
+            return voxel_gradient(v, std::min(x, dims_.x - 1), std::min(y, dims_.y - 1),
+                                  std::min(z, dims_.z - 1));
+        const T* at = v + (corner + offset);
+        auto difference = [at](std::ptrdiff_t step) {
+            return float(at[step]) - float(at[-step]);
+        };
+        return Float4{difference(dx), difference(dy), difference(dz), 0.f} *
+               half_inv_spacing;
+    };
+    auto lerp = [](Float4 a, Float4 b, float t) { return a + t * (b - a); };
+    const int x1 = cx + 1, y1 = cy + 1, z1 = cz + 1;
+    Float4 c00 = lerp(gradient(0, cx, cy, cz), gradient(dx, x1, cy, cz), fx);
+    Float4 c10 = lerp(gradient(dy, cx, y1, cz), gradient(dy + dx, x1, y1, cz), fx);
+    Float4 c01 = lerp(gradient(dz, cx, cy, z1), gradient(dz + dx, x1, cy, z1), fx);
+    Float4 c11 =
+        lerp(gradient(dz + dy, cx, y1, z1), gradient(dz + dy + dx, x1, y1, z1), fx);
+    Float4 g = lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
+    return {g[0], g[1], g[2]};
 }
 
 Vec3f GradientField::interpolate(Vec3f p) const {
-    int cx, cy, cz;
-    float fx = split(p.x, 0, cx), fy = split(p.y, 1, cy), fz = split(p.z, 2, cz);
-    simd::Float4 g = interpolate_cell(
-        cx + std::ptrdiff_t(dims_.x) * (cy + std::ptrdiff_t(dims_.y) * cz), fx, fy, fz);
-    return {g[0], g[1], g[2]};
+    return visit_voxel_type(volume_->type(), [&](auto tag) {
+        return interpolate(volume_->data<decltype(tag)>(), p);
+    });
 }
 
 template <simd::LaneOffsets Offsets, typename T>
@@ -159,7 +187,7 @@ simd::Vec3 GradientField::interpolate(const T* voxels, simd::Float x, simd::Floa
     if (none(from_field)) return g;
     for (int i = 0; i < kLanes; ++i) {
         if (!from_field[i]) continue;
-        Vec3f lane = interpolate(Vec3f{x[i], y[i], z[i]});
+        Vec3f lane = interpolate(voxels, Vec3f{x[i], y[i], z[i]});
         g.x[i] = lane.x, g.y[i] = lane.y, g.z[i] = lane.z;
     }
     return g;
@@ -189,7 +217,5 @@ template simd::Vec3 GradientField::interpolate<simd::Long>(const std::int16_t*,
 template simd::Vec3 GradientField::interpolate<simd::Long>(const float*, simd::Float,
                                                            simd::Float, simd::Float,
                                                            simd::Mask) const;
-
-static_assert(sizeof(Vec3f) == 3 * sizeof(float), "gradients are read as float triples");
 
 }  // namespace volvis

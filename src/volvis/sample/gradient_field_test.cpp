@@ -19,7 +19,8 @@ Volume linear_volume(Vec3i dims, Vec3f spacing) {
 
 TEST(GradientField, IsExactForLinearFieldsIncludingTheBorder) {
     Vec3f spacing{0.5f, 1.f, 2.f};
-    GradientField field(linear_volume({6, 5, 4}, spacing));
+    Volume volume = linear_volume({6, 5, 4}, spacing);
+    GradientField field(volume);
     for (int z = 0; z < 4; ++z)
         for (int y = 0; y < 5; ++y)
             for (int x = 0; x < 6; ++x) {
@@ -63,7 +64,8 @@ Volume curved_volume(Vec3i dims) {
 }
 
 TEST(GradientField, InterpolatesTriLinearlyBetweenTheVoxelGradients) {
-    GradientField field(curved_volume({5, 6, 4}));
+    Volume volume = curved_volume({5, 6, 4});
+    GradientField field(volume);
     Vec3f p{1.25f, 3.5f, 2.75f};
     auto lerp = [](Vec3f a, Vec3f b, float t) { return a + (b - a) * t; };
     Vec3f c00 = lerp(field.at(1, 3, 2), field.at(2, 3, 2), 0.25f);
