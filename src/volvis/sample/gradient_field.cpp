@@ -78,37 +78,58 @@ F GradientField::split(F p, int axis, I& cell) const {
 template <typename T>
 Vec3f GradientField::interpolate(const T* v, Vec3f p) const {
     using simd::Float4;
-    int cx, cy, cz;
-    const float fx = split(p.x, 0, cx), fy = split(p.y, 1, cy), fz = split(p.z, 2, cz);
+    int cell[3];
+    const float fx = split(p.x, 0, cell[0]), fy = split(p.y, 1, cell[1]),
+                fz = split(p.z, 2, cell[2]);
+    // Per axis, for the cell's lower and upper corner: the corner's offset from the
+    // lower one, those of the voxels its difference takes (one before and one after it,
+    // or the corner itself at a face) and the difference's factor, 1 / their distance /
+    // spacing. (d / 2) / spacing, which at() computes, and d * (1/2 / spacing) are the
+    // same float, so the gradients are at()'s (but where the compiler fuses their
+    // scaling into the interpolation's multiply-adds).
+    struct Corner {
+        std::ptrdiff_t offset, before, after;
+        float scale;
+    };
+    Corner corners[3][2];
+    for (int a = 0; a < 3; ++a)
+        for (int o = 0; o < 2; ++o) {
+            const int i = std::min(cell[a] + o, dims_[a] - 1);
+            const int lo = std::max(i - 1, 0), hi = std::min(i + 1, dims_[a] - 1);
+            corners[a][o] = {o * step_[a], (i - lo) * step_[a], (hi - i) * step_[a],
+                             hi == lo ? 0.f : inv_spacing_[a] / float(hi - lo)};
+        }
+    const std::ptrdiff_t lower =
+        cell[0] + std::ptrdiff_t(dims_.x) * (cell[1] + std::ptrdiff_t(dims_.y) * cell[2]);
+    // Where every difference of the cell is central (most cells), the offsets are the
+    // same for all corners, and written so the voxels that two corners share are read
+    // once.
+    const bool central = cell[0] >= 1 && cell[0] + 2 < dims_.x && cell[1] >= 1 &&
+                         cell[1] + 2 < dims_.y && cell[2] >= 1 && cell[2] + 2 < dims_.z;
     const std::ptrdiff_t dx = step_[0], dy = step_[1], dz = step_[2];
-    const std::ptrdiff_t corner =
-        cx + std::ptrdiff_t(dims_.x) * (cy + std::ptrdiff_t(dims_.y) * cz);
-    // The gradients of the cell's corners, from voxel `corner` + `offset`, which is at
-    // (x, y, z): where every difference of the cell is central, with the offsets known
-    // here, so the voxels that two corners share are read once; else as at() computes
-    // them. Both are (v[i+1] - v[i-1]) * (1/2 / spacing), the same to the bit.
-    const bool central = cx >= 1 && cx + 2 < dims_.x && cy >= 1 && cy + 2 < dims_.y &&
-                         cz >= 1 && cz + 2 < dims_.z;
-    const Float4 half_inv_spacing{0.5f * inv_spacing_.x, 0.5f * inv_spacing_.y,
-                                  0.5f * inv_spacing_.z, 0.f};
-    auto gradient = [&](std::ptrdiff_t offset, int x, int y, int z) {
-        if (!central)
-            return voxel_gradient(v, std::min(x, dims_.x - 1), std::min(y, dims_.y - 1),
-                                  std::min(z, dims_.z - 1));
-        const T* at = v + (corner + offset);
-        auto difference = [at](std::ptrdiff_t step) {
-            return float(at[step]) - float(at[-step]);
+    const Float4 half_inv_spacing{corners[0][0].scale, corners[1][0].scale,
+                                  corners[2][0].scale, 0.f};
+    auto gradient = [&](int ox, int oy, int oz) {
+        if (central) {
+            const T* at = v + (lower + ox * dx + oy * dy + oz * dz);
+            auto difference = [at](std::ptrdiff_t step) {
+                return float(at[step]) - float(at[-step]);
+            };
+            return Float4{difference(dx), difference(dy), difference(dz), 0.f} *
+                   half_inv_spacing;
+        }
+        const Corner &x = corners[0][ox], &y = corners[1][oy], &z = corners[2][oz];
+        const T* at = v + (lower + x.offset + y.offset + z.offset);
+        auto difference = [at](const Corner& c) {
+            return (float(at[c.after]) - float(at[-c.before])) * c.scale;
         };
-        return Float4{difference(dx), difference(dy), difference(dz), 0.f} *
-               half_inv_spacing;
+        return Float4{difference(x), difference(y), difference(z), 0.f};
     };
     auto lerp = [](Float4 a, Float4 b, float t) { return a + t * (b - a); };
-    const int x1 = cx + 1, y1 = cy + 1, z1 = cz + 1;
-    Float4 c00 = lerp(gradient(0, cx, cy, cz), gradient(dx, x1, cy, cz), fx);
-    Float4 c10 = lerp(gradient(dy, cx, y1, cz), gradient(dy + dx, x1, y1, cz), fx);
-    Float4 c01 = lerp(gradient(dz, cx, cy, z1), gradient(dz + dx, x1, cy, z1), fx);
-    Float4 c11 =
-        lerp(gradient(dz + dy, cx, y1, z1), gradient(dz + dy + dx, x1, y1, z1), fx);
+    Float4 c00 = lerp(gradient(0, 0, 0), gradient(1, 0, 0), fx);
+    Float4 c10 = lerp(gradient(0, 1, 0), gradient(1, 1, 0), fx);
+    Float4 c01 = lerp(gradient(0, 0, 1), gradient(1, 0, 1), fx);
+    Float4 c11 = lerp(gradient(0, 1, 1), gradient(1, 1, 1), fx);
     Float4 g = lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
     return {g[0], g[1], g[2]};
 }
@@ -143,45 +164,55 @@ simd::Vec3 GradientField::interpolate(const T* voxels, simd::Float x, simd::Floa
                 central,
                 widen(cx - 1) + widen(cy - 1) * step_[1] + widen(cz - 1) * step_[2],
                 Long{});
-        // Per tap 0..3 along an axis: the tri-linear weight, and the weight of the
-        // interpolated central difference (v[i + 1] - v[i - 1]) / 2.
-        auto weights = [](Float f, Float lerp[4], Float difference[4]) {
-            lerp[0] = lerp[3] = splat(0.f), lerp[1] = 1.f - f, lerp[2] = f;
-            difference[0] = -0.5f * lerp[1], difference[1] = -0.5f * f;
-            difference[2] = 0.5f * lerp[1], difference[3] = 0.5f * f;
-        };
-        Float lx[4], dx[4], ly[4], dy[4], lz[4], dz[4];
-        weights(fx, lx, dx);
-        weights(fy, ly, dy);
-        weights(fz, lz, dz);
-        // Unrolled, the weights and sums stay in registers and the rows' cases are
-        // known where they are compiled.
-#pragma GCC unroll 4
-        for (int k = 0; k < 4; ++k)
-#pragma GCC unroll 4
-            for (int j = 0; j < 4; ++j) {
-                const bool inner_y = j == 1 || j == 2, inner_z = k == 1 || k == 2;
-                if (!inner_y && !inner_z) continue;  // no weight on the edge rows
-                // The x difference reads the four voxels of the cell's inner rows; the y
-                // and z differences the two of the cell's own column in all of them.
-                // The row's offset moves the base, not the lanes' offsets, which are then
-                // the same for every row and taken out of the vector once.
-                const T* row_base = voxels + (j * sy + k * sz);
-                Float row[4];
-                if (inner_y && inner_z)
-                    load_lane_quads(row_base, corner, row);
-                else
-                    load_lane_pairs(row_base + 1, corner, row[1], row[2]);
-                Float along_x = lx[1] * row[1] + lx[2] * row[2];
-                if (inner_y && inner_z)
-                    g.x += (ly[j] * lz[k]) * (dx[0] * row[0] + dx[1] * row[1] +
-                                              dx[2] * row[2] + dx[3] * row[3]);
-                if (inner_z) g.y += (dy[j] * lz[k]) * along_x;
-                if (inner_y) g.z += (ly[j] * dz[k]) * along_x;
+        // The tri-linear weights of the cell's lower and upper corner along each axis.
+        const Float ux = 1.f - fx, uy = 1.f - fy, uz = 1.f - fz;
+        auto row = [&](int j, int k) { return voxels + (j * sy + k * sz); };
+        // The cell's four inner rows along x (y and z at the cell's corners), four
+        // voxels each, from one before the cell to one after it.
+        Float inner[2][2][4];
+#pragma GCC unroll 2
+        for (int k = 0; k < 2; ++k)
+#pragma GCC unroll 2
+            for (int j = 0; j < 2; ++j)
+                load_lane_quads(row(j + 1, k + 1), corner, inner[k][j]);
+                // Each component interpolates the central differences v[i + 1] - v[i - 1] of the
+                // cell's corners, subtracted before they are weighted, so that wherever the
+                // voxels are equal (a plateau) the gradient is exactly 0 rather than the
+                // rounding residue of weighted voxels that cancel.
+#pragma GCC unroll 2
+        for (int k = 0; k < 2; ++k)
+#pragma GCC unroll 2
+            for (int j = 0; j < 2; ++j) {
+                const Float* r = inner[k][j];
+                g.x += ((j ? fy : uy) * (k ? fz : uz)) *
+                       (ux * (r[2] - r[0]) + fx * (r[3] - r[1]));
             }
+        // Along y and z, the voxels of the cell's own columns in the rows before and
+        // after the inner ones; along_x() interpolates their differences along x.
+        auto along_x = [&](const Float lower[2], const Float before[2],
+                           const Float upper[2], const Float after[2], Float u, Float f) {
+            return ux * (u * (upper[0] - before[0]) + f * (after[0] - lower[0])) +
+                   fx * (u * (upper[1] - before[1]) + f * (after[1] - lower[1]));
+        };
+#pragma GCC unroll 2
+        for (int k = 0; k < 2; ++k) {
+            Float before[2], after[2];
+            load_lane_pairs(row(0, k + 1) + 1, corner, before[0], before[1]);
+            load_lane_pairs(row(3, k + 1) + 1, corner, after[0], after[1]);
+            g.y += (k ? fz : uz) *
+                   along_x(inner[k][0] + 1, before, inner[k][1] + 1, after, uy, fy);
+        }
+#pragma GCC unroll 2
+        for (int j = 0; j < 2; ++j) {
+            Float before[2], after[2];
+            load_lane_pairs(row(j + 1, 0) + 1, corner, before[0], before[1]);
+            load_lane_pairs(row(j + 1, 3) + 1, corner, after[0], after[1]);
+            g.z += (j ? fy : uy) *
+                   along_x(inner[0][j] + 1, before, inner[1][j] + 1, after, uz, fz);
+        }
         auto kept = [central](Float v) { return select(central, v, splat(0.f)); };
-        g = {kept(g.x * inv_spacing_.x), kept(g.y * inv_spacing_.y),
-             kept(g.z * inv_spacing_.z)};
+        g = {kept(g.x * (0.5f * inv_spacing_.x)), kept(g.y * (0.5f * inv_spacing_.y)),
+             kept(g.z * (0.5f * inv_spacing_.z))};
     }
     const Mask from_field = active & ~central;
     if (none(from_field)) return g;

@@ -8,8 +8,8 @@
 // sample's own reconstruction has just read, whereas the field's 96 bytes per cell are
 // not; only the border cells and the scalar path read the field. Computing those too
 // from the voxels costs more arithmetic per scalar sample but no memory (see
-// docs/performance.md), and gives the field's values to the bit: the same differences,
-// scaled and interpolated in the same order.
+// docs/performance.md), and gives the field's values: the same differences, scaled and
+// interpolated alike.
 #pragma once
 
 #include <cstddef>

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
+
 namespace volvis {
 namespace {
 
@@ -82,6 +85,77 @@ TEST(GradientField, InterpolatesTriLinearlyBetweenTheVoxelGradients) {
     EXPECT_EQ(last.x, field.at(4, 5, 3).x);
     EXPECT_EQ(last.y, field.at(4, 5, 3).y);
     EXPECT_EQ(last.z, field.at(4, 5, 3).z);
+}
+
+// The interpolation computes the corners' gradients as at() does, in the cells whose
+// differences are all central and in those at the border: the same differences, scaled
+// alike, so the result is the interpolation of at() but for the last bit of its steps
+// (the compiler may fuse their multiply-adds differently in each).
+TEST(GradientField, InterpolatesTheVoxelGradientsToFloatRounding) {
+    const Vec3i dims{7, 6, 5};
+    Volume volume(dims, VoxelType::UInt16, {0.7f, 1.3f, 2.9f});
+    for (std::size_t i = 0; i < volume.voxel_count(); ++i)
+        volume.data<std::uint16_t>()[i] = std::uint16_t(i * 2654435761u >> 18);
+    volume.update_range();
+    GradientField field(volume);
+    auto lerp = [](Vec3f a, Vec3f b, float t) { return a + (b - a) * t; };
+    int central = 0, border = 0;
+    for (int n = 0; n < 400; ++n) {
+        const Vec3f p{0.017f * float(n * 37 % 353), 0.013f * float(n * 11 % 384),
+                      0.011f * float(n * 7 % 363)};
+        const int x = std::min(int(p.x), dims.x - 2), y = std::min(int(p.y), dims.y - 2),
+                  z = std::min(int(p.z), dims.z - 2);
+        const float fx = p.x - float(x), fy = p.y - float(y), fz = p.z - float(z);
+        auto along_x = [&](int j, int k) {
+            return lerp(field.at(x, y + j, z + k), field.at(x + 1, y + j, z + k), fx);
+        };
+        const Vec3f expected = lerp(lerp(along_x(0, 0), along_x(1, 0), fy),
+                                    lerp(along_x(0, 1), along_x(1, 1), fy), fz);
+        const Vec3f g = field.interpolate(p);
+        const float ulps =
+            4.f * std::numeric_limits<float>::epsilon() * field.max_magnitude();
+        EXPECT_NEAR(g.x, expected.x, ulps) << p.x << " " << p.y << " " << p.z;
+        EXPECT_NEAR(g.y, expected.y, ulps) << p.x << " " << p.y << " " << p.z;
+        EXPECT_NEAR(g.z, expected.z, ulps) << p.x << " " << p.y << " " << p.z;
+        const bool inside = x >= 1 && x + 2 < dims.x && y >= 1 && y + 2 < dims.y &&
+                            z >= 1 && z + 2 < dims.z;
+        (inside ? central : border) += 1;
+    }
+    EXPECT_GT(central, 20);
+    EXPECT_GT(border, 20);
+}
+
+// Where the voxels are equal the gradient is exactly 0, in the packets' central cells
+// as elsewhere, at float positions of every fraction: differences are subtracted before
+// they are weighted, so no rounding residue is left for shading to take for a normal.
+TEST(GradientField, IsExactlyZeroOnAPlateau) {
+    const Vec3i dims{12, 11, 10};
+    Volume volume(dims, VoxelType::Float32, {1.f, 0.5f, 3.f});
+    for (std::size_t i = 0; i < volume.voxel_count(); ++i)
+        volume.data<float>()[i] = 200.3f;
+    volume.update_range();
+    GradientField field(volume);
+    EXPECT_EQ(field.max_magnitude(), 0.f);
+    for (int packet = 0; packet < 64; ++packet) {
+        simd::Float x, y, z;
+        for (int i = 0; i < simd::kLanes; ++i) {
+            const int n = packet * simd::kLanes + i;
+            x[i] = 0.0137f * float(n * 13 % 800);
+            y[i] = 0.0111f * float(n * 7 % 900);
+            z[i] = 0.0093f * float(n * 3 % 960);
+        }
+        const simd::Vec3 g =
+            field.interpolate(volume.data<float>(), x, y, z, simd::splat(-1));
+        for (int i = 0; i < simd::kLanes; ++i) {
+            EXPECT_EQ(g.x[i], 0.f);
+            EXPECT_EQ(g.y[i], 0.f);
+            EXPECT_EQ(g.z[i], 0.f);
+            const Vec3f one = field.interpolate(Vec3f{x[i], y[i], z[i]});
+            EXPECT_EQ(one.x, 0.f);
+            EXPECT_EQ(one.y, 0.f);
+            EXPECT_EQ(one.z, 0.f);
+        }
+    }
 }
 
 // Gradients computed from the voxels are the field's, for every voxel type, on
