@@ -43,7 +43,7 @@ Color<F> gooch(const GoochParameters& p, const Color<F>& base, F n_dot_l) {
 }
 
 // Two-sided: whichever way the gradient points, the surface faces the viewer. The
-// caller keeps `base` where the gradient vanishes.
+// caller keeps `base` where the gradient is not significant.
 template <typename F>
 Color<F> shade_lit(const ShadingSettings& shading, const Color<F>& base, F g_dot_eye,
                    F magnitude) {
@@ -54,22 +54,25 @@ Color<F> shade_lit(const ShadingSettings& shading, const Color<F>& base, F g_dot
 
 }  // namespace
 
-Rgb shade(const ShadingSettings& shading, Rgb base, Vec3f gradient, Vec3f to_eye) {
+Rgb shade(const ShadingSettings& shading, Rgb base, Vec3f gradient, float max_gradient,
+          Vec3f to_eye) {
     float magnitude = length(gradient);
-    if (shading.model == ShadingModel::None || magnitude == 0.f) return base;
+    if (shading.model == ShadingModel::None ||
+        !(magnitude > kSignificantGradient * max_gradient))
+        return base;
     Color<float> c = shade_lit(shading, Color<float>{base.r, base.g, base.b},
                                dot(gradient, to_eye), magnitude);
     return {c.r, c.g, c.b};
 }
 
 void shade(const ShadingSettings& shading, simd::Vec3& color, const simd::Vec3& gradient,
-           const simd::Vec3& to_eye) {
+           float max_gradient, const simd::Vec3& to_eye) {
     if (shading.model == ShadingModel::None) return;
     simd::Float magnitude = simd::sqrt(simd::dot(gradient, gradient));
     Color<simd::Float> c =
         shade_lit(shading, Color<simd::Float>{color.x, color.y, color.z},
                   simd::dot(gradient, to_eye), magnitude);
-    simd::Mask lit = magnitude != 0.f;
+    simd::Mask lit = magnitude > kSignificantGradient * max_gradient;
     color = {simd::select(lit, c.r, color.x), simd::select(lit, c.g, color.y),
              simd::select(lit, c.b, color.z)};
 }

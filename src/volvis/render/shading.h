@@ -10,13 +10,25 @@
 
 namespace volvis {
 
+// Gradients shorter than this fraction of the volume's largest magnitude give no normal.
+// It lies well above the rounding residue of gradients near a plateau (a few float
+// roundings of the voxel values, under 10^-5 of the largest magnitude unless the values
+// are over a hundred times their largest step), whose direction is noise, and well below
+// the smallest gradient of integer data at one step of a full-range edge (a central
+// difference of 1/2 against 255/2 for 8 bits: 4 x 10^-3), so that real boundaries stay
+// shaded.
+constexpr float kSignificantGradient = 1e-3f;
+
 // Phong (ambient + diffuse + white specular) or Gooch tone shading of `base`, with
 // two-sided normals (the normal is flipped to face the viewer) and the result clamped to
-// [0, 1]. Where the gradient vanishes there is no normal and `base` is returned unshaded.
-Rgb shade(const ShadingSettings& shading, Rgb base, Vec3f gradient, Vec3f to_eye);
+// [0, 1]. Where the gradient is not longer than kSignificantGradient times the volume's
+// largest magnitude `max_gradient` (0 is never longer) there is no normal and `base` is
+// returned unshaded.
+Rgb shade(const ShadingSettings& shading, Rgb base, Vec3f gradient, float max_gradient,
+          Vec3f to_eye);
 // The same for kLanes samples, colour (red, green, blue in x, y, z) shaded in place.
 void shade(const ShadingSettings& shading, simd::Vec3& color, const simd::Vec3& gradient,
-           const simd::Vec3& to_eye);
+           float max_gradient, const simd::Vec3& to_eye);
 
 // The factor the enabled enhancements scale opacity by (1 when none is enabled), each
 // k_c + k_s * m^k_e: boundary with m = |grad| / max_gradient, silhouette with m = 1 - |n.v|.

@@ -14,11 +14,14 @@ void expect_rgb(Rgb a, Rgb b, float eps = 1e-5f) {
 }
 
 const Vec3f kToEye{0, 0, 1};
+// The volume's largest gradient magnitude, which the gradients below are significant
+// against.
+constexpr float kMaxGradient = 4.f;
 
 TEST(Phong, FacingTheHeadlight) {
     ShadingSettings s;  // ka 0.1, kd 0.7, ks 0.2, shininess 100
     // n.l = 1: 0.1 c + 0.7 c + 0.2 (R.V = 1).
-    expect_rgb(shade(s, {0.5f, 0.25f, 1.f}, {0, 0, 3}, kToEye),
+    expect_rgb(shade(s, {0.5f, 0.25f, 1.f}, {0, 0, 3}, kMaxGradient, kToEye),
                {0.5f * 0.8f + 0.2f, 0.25f * 0.8f + 0.2f, 1.f});  // blue clamps at 1
 }
 
@@ -28,20 +31,48 @@ TEST(Phong, AtSixtyDegreesAndTwoSided) {
     // n.l = 0.5, R.V = 2 (0.5)^2 - 1 < 0: no highlight. The normal points away from the
     // viewer: two-sided shading flips it.
     Vec3f g{std::sqrt(3.f) / 2.f, 0.f, -0.5f};
-    expect_rgb(shade(s, {1.f, 0.5f, 0.f}, g * 4.f, kToEye),
+    expect_rgb(shade(s, {1.f, 0.5f, 0.f}, g * 4.f, kMaxGradient, kToEye),
                {0.1f + 0.35f, 0.5f * 0.45f, 0.f});
     // n.l = cos 30 degrees: R.V = 2 * 0.75 - 1 = 0.5, highlight 0.2 * 0.5^2 = 0.05.
     Vec3f g30{0.5f, 0.f, std::sqrt(3.f) / 2.f};
     float diffuse = 0.1f + 0.7f * std::sqrt(3.f) / 2.f;
-    expect_rgb(shade(s, {0.5f, 0.5f, 0.5f}, g30, kToEye),
+    expect_rgb(shade(s, {0.5f, 0.5f, 0.5f}, g30, kMaxGradient, kToEye),
                {0.5f * diffuse + 0.05f, 0.5f * diffuse + 0.05f, 0.5f * diffuse + 0.05f});
 }
 
 TEST(Shading, NoneAndZeroGradientLeaveTheColour) {
     ShadingSettings s;
-    expect_rgb(shade(s, {0.3f, 0.6f, 0.9f}, {0, 0, 0}, kToEye), {0.3f, 0.6f, 0.9f});
+    expect_rgb(shade(s, {0.3f, 0.6f, 0.9f}, {0, 0, 0}, kMaxGradient, kToEye),
+               {0.3f, 0.6f, 0.9f});
     s.model = ShadingModel::None;
-    expect_rgb(shade(s, {0.3f, 0.6f, 0.9f}, {1, 0, 0}, kToEye), {0.3f, 0.6f, 0.9f});
+    expect_rgb(shade(s, {0.3f, 0.6f, 0.9f}, {1, 0, 0}, kMaxGradient, kToEye),
+               {0.3f, 0.6f, 0.9f});
+}
+
+// Gradients no longer than kSignificantGradient times the largest are rounding residue
+// or noise, not a surface: the colour is left as it is, one sample at a time and in
+// packets.
+TEST(Shading, InsignificantGradientsLeaveTheColour) {
+    const Rgb c{0.5f, 0.25f, 1.f}, lit{0.5f * 0.8f + 0.2f, 0.25f * 0.8f + 0.2f, 1.f};
+    const float largest = 200.f, below = 0.9f * kSignificantGradient * largest,
+                above = 1.1f * kSignificantGradient * largest;
+    for (ShadingModel model : {ShadingModel::Phong, ShadingModel::Gooch}) {
+        ShadingSettings s;
+        s.model = model;
+        expect_rgb(shade(s, c, {0, 0, below}, largest, kToEye), c);
+        expect_rgb(shade(s, c, {0, below, 0}, largest, kToEye), c);
+        const Rgb shaded = shade(s, c, {0, 0, above}, largest, kToEye);
+        if (model == ShadingModel::Phong) expect_rgb(shaded, lit);
+        EXPECT_GT(std::abs(shaded.r - c.r) + std::abs(shaded.g - c.g), 0.1f);
+        // Lanes alternate between below and above the threshold.
+        simd::Vec3 colors{simd::splat(c.r), simd::splat(c.g), simd::splat(c.b)};
+        simd::Vec3 gradients{simd::splat(0.f), simd::splat(0.f), simd::splat(0.f)};
+        for (int i = 0; i < simd::kLanes; ++i) gradients.z[i] = i % 2 ? above : below;
+        shade(s, colors, gradients, largest,
+              {simd::splat(0.f), simd::splat(0.f), simd::splat(1.f)});
+        for (int i = 0; i < simd::kLanes; ++i)
+            expect_rgb({colors.x[i], colors.y[i], colors.z[i]}, i % 2 ? shaded : c);
+    }
 }
 
 TEST(Gooch, BlendsCoolToWarm) {
@@ -49,9 +80,10 @@ TEST(Gooch, BlendsCoolToWarm) {
     s.model = ShadingModel::Gooch;  // b 0.4, y 0.4, alpha 0.2, beta 0.6
     Rgb c{0.5f, 0.5f, 0.5f};
     // Facing the light: all warm, (y, y, 0) + beta c.
-    expect_rgb(shade(s, c, {0, 0, 1}, kToEye), {0.4f + 0.3f, 0.4f + 0.3f, 0.3f});
+    expect_rgb(shade(s, c, {0, 0, 1}, kMaxGradient, kToEye),
+               {0.4f + 0.3f, 0.4f + 0.3f, 0.3f});
     // Edge-on: half warm, half cool; cool = (0, 0, b) + alpha c = (0.1, 0.1, 0.5).
-    expect_rgb(shade(s, c, {1, 0, 0}, kToEye),
+    expect_rgb(shade(s, c, {1, 0, 0}, kMaxGradient, kToEye),
                {0.5f * 0.7f + 0.5f * 0.1f, 0.5f * 0.7f + 0.5f * 0.1f,
                 0.5f * 0.3f + 0.5f * 0.5f});
 }

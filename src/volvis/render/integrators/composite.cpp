@@ -218,6 +218,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
         shade(f_.scene.shading, color,
               f_.gradients->template interpolate<Offsets>(
                   filter_.data(), first(Q::kX), first(Q::kY), first(Q::kZ), entries),
+              f_.max_gradient,
               {permute(p.to_eye.x, lane), permute(p.to_eye.y, lane),
                permute(p.to_eye.z, lane)});
         const Float w = first(Q::kWeight);
@@ -254,7 +255,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
             shade(f_.scene.shading, color,
                   f_.gradients->template interpolate<Offsets>(filter_.data(), s.x, s.y,
                                                               s.z, take),
-                  p.to_eye);
+                  f_.max_gradient, p.to_eye);
             cr = color.x, cg = color.y, cb = color.z;
             return;
         }
@@ -289,7 +290,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
                              enhancement_factor(shading, g, f_.max_gradient, to_eye),
                          1.f),
                 f_.step_ratio);
-        color = shade(shading, f_.lut.entry(i).rgb(), g, to_eye);
+        color = shade(shading, f_.lut.entry(i).rgb(), g, f_.max_gradient, to_eye);
     }
 };
 

@@ -49,7 +49,8 @@ class TransferFunction2DIntegrator : public RayIntegrator<Filter> {
                     float alpha = std::min(
                         c.a * enhancement_factor(shading, g, f_.max_gradient, s.to_eye),
                         1.f);
-                    accumulate(out, t, shade(shading, c.rgb(), g, s.to_eye),
+                    accumulate(out, t,
+                               shade(shading, c.rgb(), g, f_.max_gradient, s.to_eye),
                                correct_opacity(alpha, f_.step_ratio));
                 }
             }
