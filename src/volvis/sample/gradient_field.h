@@ -2,14 +2,14 @@
 // computed from the voxels where they are read.
 //
 // Nothing per voxel is stored: a field of float gradients would take 12 bytes a voxel,
-// six times a 16-bit volume itself (1.5 GiB for 512^3, 96 GiB for 2048^3). The packet
-// path already computed its gradients from the voxels in the interior, where most
-// samples lie, because the 4^3 voxels it reads are mostly in the cache lines that the
-// sample's own reconstruction has just read, whereas the field's 96 bytes per cell are
-// not; only the border cells and the scalar path read the field. Computing those too
-// from the voxels costs more arithmetic per scalar sample but no memory (see
-// docs/performance.md), and gives the field's values: the same differences, scaled and
-// interpolated alike.
+// six times a 16-bit volume itself (1.5 GiB for 512^3, 96 GiB for 2048^3). Packets
+// compute their gradients for all lanes at once in the cells whose differences are all
+// central, where most samples lie: the 4^3 voxels they read are mostly in the cache lines
+// that the sample's own reconstruction has just read, where a field's 96 bytes per cell
+// are not. The cells at the border and the paths that sample one ray at a time compute
+// theirs from the voxels too, for more arithmetic per sample than reading a field and no
+// memory (see docs/performance.md), with the same differences, scaled and interpolated
+// as a field's would be.
 #pragma once
 
 #include <cstddef>
