@@ -22,25 +22,23 @@ namespace {
 // a frame turning around the volume finds most of the parts it needs.
 constexpr std::uint64_t kPartsPerBudget = 4;
 
-// The share of the budget (one in kReuseShare) left to freed arrays kept for reuse
-// (large_arrays.h): parts come and go in like sizes.
-constexpr std::uint64_t kReuseShare = 8;
+// The shares of the budget (one in kReuseShare, one in kWorkShare) left to freed arrays
+// kept for reuse (large_arrays.h) and to what rendering a part builds beside its voxels
+// and gradients (min/max grids, classifications, images); the parts have the rest.
+constexpr std::uint64_t kReuseShare = 16, kWorkShare = 8;
 
-// What a part costs at most per voxel: its voxels and, for the shaded modes, the
-// gradient field its accelerator builds.
-std::uint64_t bytes_per_voxel(VoxelType type) { return voxel_size(type) + sizeof(Vec3f); }
+// What a part costs per voxel: its voxels (the gradients are computed from them, see
+// GradientField).
+std::uint64_t bytes_per_voxel(VoxelType type) { return voxel_size(type); }
 
 std::uint64_t voxel_count(const VoxelBox& box) {
     const Vec3i d = box.dims();
     return std::uint64_t(d.x) * std::uint64_t(d.y) * std::uint64_t(d.z);
 }
 
-// What a cached part holds: its voxels and its accelerator's gradient field.
+// What a cached part holds: its voxels and its accelerator's gradients.
 std::uint64_t held_bytes(FrameCache& part) {
-    const Volume& v = part.volume();
-    std::uint64_t bytes = v.bytes().size();
-    if (part.accelerator().gradients()) bytes += v.voxel_count() * sizeof(Vec3f);
-    return bytes;
+    return part.volume().bytes().size() + part.accelerator().gradient_bytes();
 }
 
 // The fewest parts whose largest, with its ghosts, costs at most `part_budget`.
@@ -119,7 +117,7 @@ OutOfCoreVolume::OutOfCoreVolume(std::unique_ptr<const BrickSource> source,
     // Freed arrays that the process keeps for reuse count against the budget.
     const std::uint64_t reuse = budget_ / kReuseShare;
     limit_large_array_cache(reuse);
-    budget_ -= std::min(budget_, reuse);
+    budget_ -= reuse + budget_ / kWorkShare;
     split_ = split_for(dims_, source_->type(), ghost_, budget_ / kPartsPerBudget,
                        source_->path());
     // Every part's range, and with them the whole volume's. Parts read to measure it stay
@@ -180,11 +178,9 @@ FrameCache& OutOfCoreVolume::part(int i, const Scene& scene, bool& loaded,
                                [i](const CachedPart& p) { return p.index == i; });
     loaded = cached == cache_.end();
     if (loaded) {
-        // Room for its voxels and what the scene's frames build (gradients), before they
-        // are read and built.
-        const std::uint64_t voxels = voxel_count(split_->with_ghosts(i, ghost_));
-        fit_within_budget(voxels * (voxel_size(source_->type()) +
-                                    (mode_uses_gradients(scene) ? sizeof(Vec3f) : 0)),
+        // Room for its voxels before they are read.
+        fit_within_budget(voxel_count(split_->with_ghosts(i, ghost_)) *
+                              bytes_per_voxel(source_->type()),
                           0);
         Volume part = read_part(i, bytes_read);
         make_part_finite(part, range_);

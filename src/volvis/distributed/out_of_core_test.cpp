@@ -86,8 +86,8 @@ TEST(OutOfCore, RendersTheImageOfTheVolumeInMemory) {
         {"iso", RenderMode::Isosurface, ShadingModel::Phong},
         {"tf2d", RenderMode::TransferFunction2D},
     };
-    // About 24 parts of the 48^3 volume (1.3 MiB with its gradients).
-    OutOfCoreVolume ooc(stored->source(), 4 * 48 * 48 * 48 * 14 / 24, 4);
+    // About 24 parts of the 48^3 volume.
+    OutOfCoreVolume ooc(stored->source(), 4 * 48 * 48 * 48 * 2 / 24, 4);
     EXPECT_GE(ooc.part_count(), 16);
     EXPECT_EQ(ooc.range().min, stored->volume.range().min);
     EXPECT_EQ(ooc.range().max, stored->volume.range().max);
@@ -128,7 +128,7 @@ TEST(OutOfCore, RendersTheImageOfTheVolumeInMemory) {
 // pixels never read, and a cache too small for all parts, the image stays the same.
 TEST(OutOfCore, ReadsOnlyThePartsAFrameCanSee) {
     const auto stored = stored_ct(48);
-    OutOfCoreVolume ooc(stored->source(), 4 * 48 * 48 * 48 * 14 / 24, 4);
+    OutOfCoreVolume ooc(stored->source(), 4 * 48 * 48 * 48 * 2 / 24, 4);
     Scene scene;
     scene.mode = RenderMode::Composite;
     scene.image.width = scene.image.height = 64;
@@ -142,7 +142,7 @@ TEST(OutOfCore, ReadsOnlyThePartsAFrameCanSee) {
     EXPECT_EQ(image, in_memory(stored->volume, scene));
     EXPECT_GT(stats.empty, 0);
     EXPECT_EQ(stats.rendered + stats.empty + stats.occluded, stats.parts);
-    EXPECT_LE(ooc.cached_bytes(), std::uint64_t(4 * 48 * 48 * 48 * 14 / 24));
+    EXPECT_LE(ooc.cached_bytes(), std::uint64_t(4 * 48 * 48 * 48 * 2 / 24));
     // An opaque transfer function: the parts behind the first layer are never read.
     scene.transfer_function =
         TransferFunction1D({{0.f, {1, 1, 1, 1}}, {4000.f, {1, 1, 1, 1}}});
@@ -160,7 +160,7 @@ TEST(OutOfCore, RendersAZarrStoreChunkByChunk) {
     const std::string store = stored->dir.file("ct.ome.zarr");
     io::write_volume(stored->volume, store);
     OutOfCoreVolume ooc(std::make_unique<ZarrBrickSource>(store, io::ReadOptions{}),
-                        4 * 48 * 48 * 48 * 14 / 24, 4);
+                        4 * 48 * 48 * 48 * 2 / 24, 4);
     EXPECT_EQ(ooc.range().min, stored->volume.range().min);
     EXPECT_EQ(ooc.range().max, stored->volume.range().max);
     for (RenderMode mode :

@@ -34,7 +34,7 @@ class BrickIntervals {
             float d = s.direction[a];
             step_[a] = d > 0.f ? 1 : (d < 0.f ? -1 : 0);
             float face = float(b_[a] + (step_[a] > 0)) * size;
-            t_next_[a] = (face - s.origin[a]) / d;
+            t_next_[a] = (face + s.offset[a] - s.origin[a]) / d;
             t_delta_[a] = size / std::abs(d);
             // Beyond the outermost faces lies nothing to step into: positions there are
             // clamped into the outermost bricks.

@@ -57,10 +57,14 @@ struct Pixel {
 
 // A ray clipped to the box, in index space, parametrised by world distance t.
 struct Segment {
-    Vec3f origin, direction;
-    Vec3f to_eye;  // world space, unit length
+    Vec3f origin, direction;  // the whole volume's index space
+    Vec3f to_eye;             // world space, unit length
     float t_enter, t_exit;
-    Vec3f at(float t) const { return origin + direction * t; }
+    // Where the volume's voxel (0, 0, 0) lies in the whole volume's (Frame::part_offset;
+    // 0 but for parts). Positions are found in the whole volume's space and moved by it,
+    // so that a part samples where the whole volume does, to the last bit.
+    Vec3f offset{0.f, 0.f, 0.f};
+    Vec3f at(float t) const { return (origin + direction * t) - offset; }
 };
 
 struct Frame {

@@ -33,7 +33,7 @@ inline constexpr int kStack = 4;
 // SharedFootprint reads their tri-cubic footprints at once. The brick tests look for a
 // lane that starts later at its first sample (PacketTracer::sample_at()).
 struct Packet {
-    simd::Float ox, oy, oz;  // origin, index space
+    simd::Float ox, oy, oz;  // origin, the whole volume's index space
     simd::Float dx, dy, dz;  // direction, index space per world unit
     simd::Float t0, t_enter, t_exit;
     simd::Int k0, n;
@@ -44,9 +44,11 @@ struct Packet {
     // Samples per voxel along each axis (0 along an axis the lane does not advance on).
     simd::Float samples_x, samples_y, samples_z;
     simd::Vec3 to_eye;
+    Vec3f offset{0.f, 0.f, 0.f};  // as Segment::offset
 
     void position(simd::Float t, simd::Float& x, simd::Float& y, simd::Float& z) const {
-        x = ox + dx * t, y = oy + dy * t, z = oz + dz * t;
+        x = (ox + dx * t) - offset.x, y = (oy + dy * t) - offset.y,
+        z = (oz + dz * t) - offset.z;
     }
     // The lanes that take a sample at step k.
     simd::Mask takes(int k) const {
@@ -65,7 +67,8 @@ struct Packet {
                 {dx[i], dy[i], dz[i]},
                 {to_eye.x[i], to_eye.y[i], to_eye.z[i]},
                 t_enter[i],
-                t_exit[i]};
+                t_exit[i],
+                offset};
     }
 };
 

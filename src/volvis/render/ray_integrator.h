@@ -40,12 +40,11 @@ class RayIntegrator {
         if (!intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit))
             return std::nullopt;
         ++stats.rays;
-        if (f_.part) {
+        if (f_.part)
             take_part_samples(origin, direction, t_enter, t_exit,
                               f_.scene.sampling.jitter ? pixel_hash(px, py) : 0.f);
-            origin -= f_.part_offset;
-        }
-        return Segment{origin, direction, -ray.direction, t_enter, t_exit};
+        return Segment{origin,  direction, -ray.direction,
+                       t_enter, t_exit,    f_.part_offset};
     }
 
     Packet packet(int x0, int y0, int x1, int y1, RenderStats& stats) const {
@@ -66,12 +65,9 @@ class RayIntegrator {
         if (f_.scene.sampling.jitter)
             for (int lane = 0; lane < kLanes; ++lane)
                 jitter[lane] = pixel_hash(px[lane], py[lane]);
-        if (f_.part) {
-            take_part_samples(origin, direction, t_enter, t_exit, jitter);
-            const Vec3f& offset = f_.part_offset;
-            origin = {origin.x - offset.x, origin.y - offset.y, origin.z - offset.z};
-        }
+        if (f_.part) take_part_samples(origin, direction, t_enter, t_exit, jitter);
         Packet p;
+        p.offset = f_.part_offset;
         // Lanes that miss hold a ray at the origin, which samples nothing.
         auto kept = [hit](Float v) { return select(hit, v, splat(0.f)); };
         p.ox = kept(origin.x), p.oy = kept(origin.y), p.oz = kept(origin.z);

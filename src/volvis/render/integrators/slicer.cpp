@@ -27,8 +27,7 @@ class SlicerIntegrator : public RayIntegrator<Filter> {
     Pixel trace(const Segment& s, int, int, RenderStats& stats) const {
         // The plane through the view target facing the viewer.
         Vec3f forward = f_.camera.forward();
-        const Vec3f origin = f_.part ? s.origin + f_.part_offset : s.origin;
-        Ray ray{origin / f_.inv_spacing, -s.to_eye};
+        Ray ray{s.origin / f_.inv_spacing, -s.to_eye};
         float t =
             dot(f_.camera.target() - ray.origin, forward) / dot(ray.direction, forward);
         if (!(t >= s.t_enter && t <= s.t_exit)) return {};
