@@ -27,6 +27,7 @@
 #include "volvis/io/rescale.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
+#include "volvis/util/progress.h"
 
 namespace volvis::io {
 
@@ -471,13 +472,17 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
                      const ReadOptions& options) {
     // Every slice stays decoded until the voxel type is known, which takes all of them.
     std::vector<DecodedSlice> slices;
+    std::optional<Progress> progress;  // once the first slice gives the series' size
     for (const std::string& file : order.files) {
         slices.push_back(decode_slice(file, files.at(file).attributes));
-        if (slices.size() == 1)
-            check_memory_budget(path, slices.front().stored.size() * order.files.size(),
-                                options);
-        else
+        std::uint64_t slice_bytes = slices.front().stored.size();
+        if (slices.size() == 1) {
+            check_memory_budget(path, slice_bytes * order.files.size(), options);
+            progress.emplace("reading", slice_bytes * order.files.size());
+        } else {
             check_same_layout(file, slices.back(), slices.front());
+        }
+        progress->advance(slice_bytes);
     }
     const DecodedSlice& first = slices.front();
     std::size_t per_slice = std::size_t(first.columns) * first.rows * first.frames;

@@ -9,14 +9,16 @@
 #include <vector>
 
 #include "volvis/util/error.h"
+#include "volvis/util/progress.h"
 
 namespace volvis::io {
 
 namespace {
 
 constexpr std::size_t kChunk = 256 * 1024;
-// zlib counts buffer sizes in 32-bit uInt, so larger outputs are handed over in slices.
-constexpr std::size_t kMaxSlice = std::size_t(1) << 30;
+// zlib counts buffer sizes in 32-bit uInt, so larger outputs are handed over in slices;
+// slices of a few MiB also let a progress bar move while a volume inflates.
+constexpr std::size_t kMaxSlice = std::size_t(4) << 20;
 
 // Owns a z_stream set up for inflating; inflateEnd runs however the caller leaves.
 class Inflater {
@@ -138,6 +140,7 @@ void inflate_exact(std::istream& in, const std::string& path, std::span<std::byt
     z_stream& stream = inflater.stream();
     ChunkReader reader(in, max_input);
     std::size_t produced = 0;
+    Progress progress("reading", out.size());
     Bytef overflow_probe;  // output space once `out` is full, to catch excess data
     for (;;) {
         reader.refill(stream);
@@ -152,6 +155,7 @@ void inflate_exact(std::istream& in, const std::string& path, std::span<std::byt
             throw Error(path, str_cat("compressed data expands beyond the ", out.size(),
                                       " bytes of voxel data the header promises"));
         produced += written;
+        progress.advance(written);
         if (rc == Z_STREAM_END) {
             if (produced == out.size()) return;
             if (!reader.refill(stream)) throw_truncated(path, produced, out.size());

@@ -246,8 +246,7 @@ Volume read_compressed(const MetaHeader& h, const MetaLayout& layout,
     std::ifstream in(start.path, std::ios::binary);
     in.seekg(std::streamoff(start.offset + skip));
     inflate_exact(in, start.path, volume.bytes(), compressed);
-    to_native_order(volume.bytes(), volume.type(), layout.order);
-    volume.update_range();
+    finish_voxels(volume, layout.order);
     return volume;
 }
 

@@ -362,8 +362,7 @@ Volume read_gzip_data(const NrrdLayout& layout, const std::string& path,
     Volume volume = allocate_volume(path, layout.dims[0], layout.dims[1], layout.dims[2],
                                     layout.type, options);
     inflate_exact(in, start.path, volume.bytes());
-    to_native_order(volume.bytes(), volume.type(), layout.order);
-    volume.update_range();
+    finish_voxels(volume, layout.order);
     return volume;
 }
 

@@ -8,6 +8,7 @@
 #include "volvis/io/raw.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
+#include "volvis/util/progress.h"
 
 namespace volvis::io {
 
@@ -132,11 +133,17 @@ Volume read_slice_stack(const std::string& path, const ReadOptions& options,
                                     std::int64_t(files.size()), layout.type, options);
     volume.set_spacing(layout.spacing);
     std::size_t slice_bytes = volume.byte_size() / files.size();
-    for (std::size_t z = 0; z < files.size(); ++z)
-        read_slice(files[z], layout.header_bytes,
-                   volume.bytes().subspan(z * slice_bytes, slice_bytes));
-    to_native_order(volume.bytes(), volume.type(), layout.byte_order);
-    volume.update_range();
+    Progress progress("reading", volume.byte_size());
+    ValueRangeAccumulator range;
+    for (std::size_t z = 0; z < files.size(); ++z) {
+        std::span<std::byte> slice = volume.bytes().subspan(z * slice_bytes, slice_bytes);
+        read_slice(files[z], layout.header_bytes, slice);
+        // Swapped and ranged while the slice is in cache, not in passes of their own.
+        to_native_order(slice, volume.type(), layout.byte_order);
+        range.add(slice, volume.type());
+        progress.advance(slice_bytes);
+    }
+    volume.set_range(range);
     return volume;
 }
 

@@ -15,6 +15,7 @@
 
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
+#include "volvis/util/progress.h"
 
 namespace volvis::io {
 
@@ -144,8 +145,17 @@ void read_page(const TiffFile& file, const PageLayout& layout, std::byte* out) {
     }
 }
 
-std::byte* slice_data(Volume& volume, int z) {
-    return volume.bytes().data() + volume.index(0, 0, z) * voxel_size(volume.type());
+std::span<std::byte> slice_bytes(Volume& volume, int z) {
+    std::size_t bytes =
+        std::size_t(volume.dims().x) * volume.dims().y * voxel_size(volume.type());
+    return volume.bytes().subspan(std::size_t(z) * bytes, bytes);
+}
+
+// Adds a page that was just read to the range while it is in cache, and counts it.
+void add_page(const Volume& volume, std::span<const std::byte> page,
+              ValueRangeAccumulator& range, Progress& progress) {
+    range.add(page, volume.type());
+    progress.advance(page.size());
 }
 
 Volume read_multi_page(const std::string& path, const ReadOptions& options,
@@ -157,6 +167,8 @@ Volume read_multi_page(const std::string& path, const ReadOptions& options,
     PageLayout first = page_layout(file);
     Volume volume =
         allocate_volume(path, first.width, first.height, pages, first.type, options);
+    Progress progress("reading", volume.byte_size());
+    ValueRangeAccumulator range;
     for (tdir_t page = 0; page < pages; ++page) {
         if (!TIFFSetDirectory(file.get(), page))
             file.fail(str_cat("cannot read page ", page + 1));
@@ -164,9 +176,11 @@ Volume read_multi_page(const std::string& path, const ReadOptions& options,
         if (layout != first)
             file.fail(str_cat("page ", page + 1, " is ", describe(layout), ", page 1 is ",
                               describe(first)));
-        read_page(file, layout, slice_data(volume, int(page)));
+        std::span<std::byte> slice = slice_bytes(volume, int(page));
+        read_page(file, layout, slice.data());
+        add_page(volume, slice, range, progress);
     }
-    volume.update_range();
+    volume.set_range(range);
     return volume;
 }
 
@@ -219,6 +233,8 @@ Volume read_folder_of_pages(const std::string& folder, const ReadOptions& option
     for (const std::string& file : files) note_read(files_read, file);
     Volume volume;
     PageLayout first;
+    std::optional<Progress> progress;  // once the first slice gives the volume's size
+    ValueRangeAccumulator range;
     for (std::size_t z = 0; z < files.size(); ++z) {
         TiffFile file(files[z]);
         PageLayout layout = page_layout(file);
@@ -226,6 +242,7 @@ Volume read_folder_of_pages(const std::string& folder, const ReadOptions& option
             first = layout;
             volume = allocate_volume(folder, first.width, first.height,
                                      std::int64_t(files.size()), first.type, options);
+            progress.emplace("reading", volume.byte_size());
         } else if (layout != first) {
             file.fail(str_cat("slice is ", describe(layout), ", the first slice ",
                               fs::path(files[0]).filename().string(), " is ",
@@ -233,9 +250,11 @@ Volume read_folder_of_pages(const std::string& folder, const ReadOptions& option
         }
         if (TIFFNumberOfDirectories(file.get()) != 1)
             file.fail("has several pages; a folder is read as single-page slices");
-        read_page(file, layout, slice_data(volume, int(z)));
+        std::span<std::byte> slice = slice_bytes(volume, int(z));
+        read_page(file, layout, slice.data());
+        add_page(volume, slice, range, *progress);
     }
-    volume.update_range();
+    volume.set_range(range);
     return volume;
 }
 

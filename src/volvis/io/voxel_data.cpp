@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "volvis/util/error.h"
+#include "volvis/util/progress.h"
 
 namespace volvis::io {
 
@@ -76,11 +77,54 @@ Volume allocate_volume(const std::string& path, std::int64_t dx, std::int64_t dy
     return Volume({int(dx), int(dy), int(dz)}, type);
 }
 
+namespace {
+
+// Swaps every value of type U (an unsigned integer of the value's size) in place. One
+// builtin per value, which compilers turn into vector shuffles.
+template <typename U, typename Swap>
+void swap_values(std::span<std::byte> values, Swap swap) {
+    U value;
+    for (std::size_t at = 0; at + sizeof(U) <= values.size(); at += sizeof(U)) {
+        std::memcpy(&value, values.data() + at, sizeof(U));
+        value = swap(value);
+        std::memcpy(values.data() + at, &value, sizeof(U));
+    }
+}
+
+}  // namespace
+
+void to_native_order(std::span<std::byte> values, std::size_t value_size,
+                     ByteOrder order) {
+    if (order == kNativeOrder) return;
+    switch (value_size) {
+        case 2:
+            return swap_values<std::uint16_t>(
+                values, [](std::uint16_t v) { return __builtin_bswap16(v); });
+        case 4:
+            return swap_values<std::uint32_t>(
+                values, [](std::uint32_t v) { return __builtin_bswap32(v); });
+        case 8:
+            return swap_values<std::uint64_t>(
+                values, [](std::uint64_t v) { return __builtin_bswap64(v); });
+        default:
+            return;  // single bytes have no order
+    }
+}
+
 void to_native_order(std::span<std::byte> voxels, VoxelType type, ByteOrder order) {
-    std::size_t size = voxel_size(type);
-    if (order == kNativeOrder || size == 1) return;
-    for (std::size_t i = 0; i + size <= voxels.size(); i += size)
-        std::reverse(voxels.begin() + i, voxels.begin() + i + size);
+    to_native_order(voxels, voxel_size(type), order);
+}
+
+void finish_voxels(Volume& volume, ByteOrder order) {
+    std::span<std::byte> bytes = volume.bytes();
+    ValueRangeAccumulator range;
+    for (std::size_t at = 0; at < bytes.size(); at += kVoxelChunkBytes) {
+        std::span<std::byte> chunk =
+            bytes.subspan(at, std::min(kVoxelChunkBytes, bytes.size() - at));
+        to_native_order(chunk, volume.type(), order);
+        range.add(chunk, volume.type());
+    }
+    volume.set_range(range);
 }
 
 std::uint64_t locate_voxel_data(const std::string& data_path, std::uint64_t available,
@@ -98,30 +142,44 @@ std::uint64_t locate_voxel_data(const std::string& data_path, std::uint64_t avai
 void read_voxels(std::istream& in, const std::string& path, Volume& volume,
                  ByteOrder order) {
     std::span<std::byte> bytes = volume.bytes();
-    in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
-    auto got = std::uint64_t(in.gcount());
-    if (got != bytes.size())
-        throw Error(path, str_cat("truncated: expected ", bytes.size(),
-                                  " bytes of voxel data, found ", got));
-    to_native_order(bytes, volume.type(), order);
-    volume.update_range();
+    Progress progress("reading", bytes.size());
+    ValueRangeAccumulator range;
+    for (std::size_t at = 0; at < bytes.size();) {
+        std::span<std::byte> chunk =
+            bytes.subspan(at, std::min(kVoxelChunkBytes, bytes.size() - at));
+        in.read(reinterpret_cast<char*>(chunk.data()), std::streamsize(chunk.size()));
+        auto got = std::uint64_t(in.gcount());
+        if (got != chunk.size())
+            throw Error(path, str_cat("truncated: expected ", bytes.size(),
+                                      " bytes of voxel data, found ", at + got));
+        to_native_order(chunk, volume.type(), order);
+        range.add(chunk, volume.type());
+        progress.advance(chunk.size());
+        at += chunk.size();
+    }
+    volume.set_range(range);
 }
 
 void write_voxels(std::ostream& out, const Volume& volume, ByteOrder order) {
     std::span<const std::byte> bytes = volume.bytes();
+    Progress progress("writing", bytes.size());
     if (order == kNativeOrder || voxel_size(volume.type()) == 1) {
-        out.write(reinterpret_cast<const char*>(bytes.data()),
-                  std::streamsize(bytes.size()));
+        for (std::size_t at = 0; at < bytes.size(); at += kVoxelChunkBytes) {
+            std::size_t n = std::min(kVoxelChunkBytes, bytes.size() - at);
+            out.write(reinterpret_cast<const char*>(bytes.data() + at),
+                      std::streamsize(n));
+            progress.advance(n);
+        }
         return;
     }
     // Swap in chunks so that writing never doubles the memory a volume takes.
-    constexpr std::size_t kChunk = 1 << 20;
     std::vector<std::byte> chunk;
-    for (std::size_t at = 0; at < bytes.size(); at += kChunk) {
-        std::size_t n = std::min(kChunk, bytes.size() - at);
+    for (std::size_t at = 0; at < bytes.size(); at += kVoxelChunkBytes) {
+        std::size_t n = std::min(kVoxelChunkBytes, bytes.size() - at);
         chunk.assign(bytes.begin() + at, bytes.begin() + at + n);
         to_native_order(chunk, volume.type(), order);  // swapping is its own inverse
         out.write(reinterpret_cast<const char*>(chunk.data()), std::streamsize(n));
+        progress.advance(n);
     }
 }
 

@@ -48,13 +48,27 @@ Volume allocate_volume(const std::string& path, std::int64_t dx, std::int64_t dy
 std::uint64_t locate_voxel_data(const std::string& data_path, std::uint64_t available,
                                 std::int64_t skip, std::uint64_t bytes);
 
-// Reads exactly `volume.byte_size()` bytes into the volume (converting from `order`) and
-// updates its range; throws Error "truncated ..." if the stream ends early.
+// Reads exactly `volume.byte_size()` bytes into the volume's own storage, without a copy,
+// in chunks that are each converted from `order` in place and added to the volume's range
+// while still in cache, reporting each to a Progress; throws Error "truncated ..." if the
+// stream ends early.
 void read_voxels(std::istream& in, const std::string& path, Volume& volume,
                  ByteOrder order);
 
-// Swaps the bytes of every voxel if `order` is not the machine's.
+// The bytes read_voxels() reads at a time: large enough that reading costs one system
+// call per chunk, small enough to stay in cache for the byte swap and the range.
+constexpr std::size_t kVoxelChunkBytes = std::size_t(4) << 20;
+
+// Swaps the bytes of every value of `value_size` bytes (1, 2, 4 or 8) if `order` is not
+// the machine's.
+void to_native_order(std::span<std::byte> values, std::size_t value_size,
+                     ByteOrder order);
+// The same for voxels of `type`.
 void to_native_order(std::span<std::byte> voxels, VoxelType type, ByteOrder order);
+
+// Converts voxels filled in `order` (inflated, say) to the machine's order and updates the
+// range, in one pass over the volume, a chunk at a time.
+void finish_voxels(Volume& volume, ByteOrder order);
 
 // Writes the voxels in `order`.
 void write_voxels(std::ostream& out, const Volume& volume, ByteOrder order);

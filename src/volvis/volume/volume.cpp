@@ -124,12 +124,12 @@ float Volume::value(int x, int y, int z) const {
     return visit_voxel_type(type_, [&](auto t) { return float(data<decltype(t)>()[i]); });
 }
 
-void Volume::update_range() {
-    visit_voxel_type(type_, [&](auto t) {
+void ValueRangeAccumulator::add(std::span<const std::byte> voxels, VoxelType type) {
+    visit_voxel_type(type, [&](auto t) {
         using T = decltype(t);
-        const T* v = data<T>();
-        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-        for (std::size_t i = 0, n = voxel_count(); i < n; ++i) {
+        const T* v = reinterpret_cast<const T*>(voxels.data());
+        float lo = lo_, hi = hi_;
+        for (std::size_t i = 0, n = voxels.size() / sizeof(T); i < n; ++i) {
             float f = float(v[i]);
             // NaN and infinities are skipped: an infinite range would make the presets,
             // histograms and lookup tables laid over it meaningless.
@@ -137,9 +137,20 @@ void Volume::update_range() {
             if (f < lo) lo = f;
             if (f > hi) hi = f;
         }
-        if (lo > hi) lo = hi = 0.f;  // empty or all NaN
-        range_ = {lo, hi};
+        lo_ = lo;
+        hi_ = hi;
     });
+}
+
+ValueRange ValueRangeAccumulator::range() const {
+    if (lo_ > hi_) return {0.f, 0.f};  // empty or all NaN
+    return {lo_, hi_};
+}
+
+void Volume::update_range() {
+    ValueRangeAccumulator range;
+    range.add(bytes_, type_);
+    set_range(range);
 }
 
 }  // namespace volvis

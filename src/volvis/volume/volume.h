@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -61,6 +62,19 @@ decltype(auto) visit_voxel_type(VoxelType type, F&& f) {
 
 struct ValueRange {
     float min = 0.f, max = 0.f;
+};
+
+// The minimum and maximum finite voxel value of voxels given in parts, so that a reader
+// computes the range of each part while it is still in cache from being read.
+class ValueRangeAccumulator {
+  public:
+    // Adds whole voxels of `type` in the machine's byte order.
+    void add(std::span<const std::byte> voxels, VoxelType type);
+    // Zero if no finite value was added.
+    ValueRange range() const;
+
+  private:
+    float lo_ = std::numeric_limits<float>::infinity(), hi_ = -lo_;
 };
 
 class Volume {
@@ -120,6 +134,8 @@ class Volume {
     // update_range(), which whoever fills the voxels must call once they are final.
     ValueRange range() const { return range_; }
     void update_range();
+    // Sets the range that a reader accumulated while it filled every voxel.
+    void set_range(const ValueRangeAccumulator& range) { range_ = range.range(); }
 
   private:
     Vec3i dims_{0, 0, 0};
