@@ -7,13 +7,16 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <type_traits>
+#include <vector>
 
 #include "volvis/io/rescale.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
+#include "volvis/util/progress.h"
 
 namespace volvis::io {
 
@@ -118,6 +121,32 @@ Rescale scaling_of(const nifti_image& image) {
     return {image.scl_slope, image.scl_inter};
 }
 
+[[noreturn]] void throw_truncated(const std::string& path, std::uint64_t bytes) {
+    throw Error(
+        path, str_cat("truncated or unreadable voxel data (", bytes, " bytes expected)"));
+}
+
+// Whether the image file holds its voxels uncompressed, to be read in place.
+bool stored_uncompressed(const nifti_image& image) {
+    return image.iname && !nifti_is_gzfile(image.iname);
+}
+
+ByteOrder file_order(const nifti_image& image) {
+    constexpr int kMsbFirst = 2;  // MSB_FIRST, which nifti2_io.h #undefs at its end
+    return image.byteorder == kMsbFirst ? ByteOrder::Big : ByteOrder::Little;
+}
+
+// Opens the uncompressed image file, checking that the first volume's `bytes` are there.
+void open_image_file(const std::string& path, const nifti_image& image,
+                     std::uint64_t bytes, std::ifstream& file) {
+    std::uint64_t size = file_size(image.iname);
+    if (image.iname_offset < 0 || size < std::uint64_t(image.iname_offset) ||
+        size - std::uint64_t(image.iname_offset) < bytes)
+        throw_truncated(path, bytes);
+    file.open(image.iname, std::ios::binary);
+    if (!file) throw Error(image.iname, "cannot open");
+}
+
 float millimetres(double spacing, int units) {
     if (!std::isfinite(spacing) || spacing == 0.0) return 1.f;  // unset in many files
     double mm = std::abs(spacing);
@@ -135,11 +164,58 @@ NiftiBuffer read_first_volume(const std::string& path, nifti_image& image,
     void* data = nullptr;
     std::int64_t got = nifti_read_collapsed_image(&image, first_volume, &data);
     NiftiBuffer owned(data);
-    if (got < 0 || std::uint64_t(got) != bytes)
-        throw Error(path, str_cat("truncated or unreadable voxel data (", bytes,
-                                  " bytes expected)"));
+    if (got < 0 || std::uint64_t(got) != bytes) throw_truncated(path, bytes);
     return owned;
 }
+
+// The stored values of the first volume, in the machine's byte order, handed over a
+// chunk at a time. An uncompressed image file is read in chunks, so that no copy of the
+// whole volume is ever held; a compressed one is inflated by the library, whole.
+template <typename T>
+class StoredValues {
+  public:
+    StoredValues(const std::string& path, nifti_image& image, std::uint64_t count)
+        : path_(path), image_(image), count_(count) {
+        if (!stored_uncompressed(image)) {
+            inflated_ = read_first_volume(path, image, count * sizeof(T));
+            return;
+        }
+        open_image_file(path, image, count * sizeof(T), file_);
+    }
+
+    // Calls f(values, index of the first value) for every chunk, in order.
+    template <typename F>
+    void for_each_chunk(Progress& progress, F&& f) {
+        if (inflated_) {
+            f(std::span<const T>(static_cast<const T*>(inflated_.get()), count_), 0);
+            progress.advance(count_ * sizeof(T));
+            return;
+        }
+        file_.clear();
+        file_.seekg(std::streamoff(image_.iname_offset));
+        std::vector<T> chunk(kVoxelChunkBytes / sizeof(T));
+        for (std::uint64_t first = 0; first < count_;) {
+            std::size_t n =
+                std::size_t(std::min<std::uint64_t>(chunk.size(), count_ - first));
+            file_.read(reinterpret_cast<char*>(chunk.data()),
+                       std::streamsize(n * sizeof(T)));
+            if (std::uint64_t(file_.gcount()) != n * sizeof(T))
+                throw_truncated(path_, count_ * sizeof(T));  // it shrank meanwhile
+            to_native_order(std::as_writable_bytes(std::span(chunk.data(), n)), sizeof(T),
+                            file_order(image_));
+            f(std::span<const T>(chunk.data(), n), std::size_t(first));
+            progress.advance(n * sizeof(T));
+            first += n;
+        }
+    }
+
+  private:
+    const std::string& path_;
+    nifti_image& image_;
+    std::uint64_t count_;
+    NiftiBuffer inflated_;
+    std::ifstream file_;
+};
 
 void note_extra_volumes(const std::string& path, const nifti_image& image,
                         std::int64_t volumes) {
@@ -178,25 +254,50 @@ Volume read_nifti(const std::string& path, const ReadOptions& options, FileList*
     Rescale scaling = scaling_of(*image);
     std::optional<VoxelType> kept = kept_type(image->datatype);
     check_memory_budget(path, bytes, options);
-    NiftiBuffer stored = read_first_volume(path, *image, bytes);
     Volume volume;
-    visit_datatype(image->datatype, [&](auto zero) {
-        using T = decltype(zero);
-        std::span<const T> values(static_cast<const T*>(stored.get()), voxels);
-        VoxelType type = kept ? *kept : VoxelType::Float32;
-        if (!scaling.identity()) {
-            auto [lo, hi] = std::minmax_element(values.begin(), values.end());
-            double a = scaling(double(*lo)), b = scaling(double(*hi));
-            type = rescaled_type(std::min(a, b), std::max(a, b),
-                                 std::is_integral_v<T> && scaling.integral());
-        }
-        volume = allocate_volume(path, nx, ny, nz, type, options);
-        copy_rescaled(values, scaling, volume, 0);
-    });
+    if (kept && scaling.identity() && stored_uncompressed(*image)) {
+        // The common case: the file's voxels are the volume's, read straight into it.
+        volume = allocate_volume(path, nx, ny, nz, *kept, options);
+        std::ifstream file;
+        open_image_file(path, *image, bytes, file);
+        file.seekg(std::streamoff(image->iname_offset));
+        read_voxels(file, path, volume, file_order(*image));
+    } else {
+        visit_datatype(image->datatype, [&](auto zero) {
+            using T = decltype(zero);
+            StoredValues<T> stored(path, *image, voxels);
+            VoxelType type = kept ? *kept : VoxelType::Float32;
+            // Rescaled values need their bounds first, for the type that holds them:
+            // then the stored values are gone through twice.
+            const int passes = scaling.identity() ? 1 : 2;
+            Progress progress("reading", std::uint64_t(passes) * bytes);
+            if (!scaling.identity()) {
+                double lo = HUGE_VAL, hi = -HUGE_VAL;
+                stored.for_each_chunk(progress, [&](std::span<const T> values,
+                                                    std::size_t) {
+                    auto [min, max] = std::minmax_element(values.begin(), values.end());
+                    lo = std::min(lo, double(*min));
+                    hi = std::max(hi, double(*max));
+                });
+                double a = scaling(lo), b = scaling(hi);
+                type = rescaled_type(std::min(a, b), std::max(a, b),
+                                     std::is_integral_v<T> && scaling.integral());
+            }
+            volume = allocate_volume(path, nx, ny, nz, type, options);
+            ValueRangeAccumulator range;
+            stored.for_each_chunk(
+                progress, [&](std::span<const T> values, std::size_t first) {
+                    copy_rescaled(values, scaling, volume, first);
+                    range.add(volume.bytes().subspan(first * voxel_size(type),
+                                                     values.size() * voxel_size(type)),
+                              type);
+                });
+            volume.set_range(range);
+        });
+    }
     volume.set_spacing({millimetres(image->dx, image->xyz_units),
                         millimetres(image->dy, image->xyz_units),
                         millimetres(image->dz, image->xyz_units)});
-    volume.update_range();
     return volume;
 }
 

@@ -153,6 +153,70 @@ TEST(Nifti, AppliesScaling) {
     expect_voxels(v);
 }
 
+TEST(Nifti, AppliesScalingToCompressedFiles) {
+    ScratchDir dir;
+    Spec spec;
+    spec.slope = 0.25;
+    spec.intercept = -1000.0;
+    write_nifti<std::int16_t>(dir.file("fraction.nii.gz"), spec);
+    Volume v = read_volume(dir.file("fraction.nii.gz"));
+    EXPECT_EQ(v.type(), VoxelType::Float32);
+    expect_voxels(v, 0.25f, -1000.f);
+}
+
+// A big-endian NIfTI-1 file of 2 x 2 x 2 voxels, written byte by byte after the
+// standard: `voxels` are the values' bytes, most significant first.
+std::string big_endian_nifti(std::int16_t datatype, std::int16_t bits, float slope,
+                             const std::string& voxels) {
+    std::string file(352, '\0');  // the 348-byte header and 4 bytes of no extensions
+    auto put = [&](std::size_t at, auto value) {
+        char bytes[sizeof value];
+        std::memcpy(bytes, &value, sizeof value);
+        std::reverse(bytes, bytes + sizeof value);
+        std::memcpy(&file[at], bytes, sizeof value);
+    };
+    put(0, std::int32_t(348));
+    const std::int16_t dims[8] = {3, 2, 2, 2, 1, 1, 1, 1};
+    for (int i = 0; i < 8; ++i) put(40 + 2 * i, dims[i]);
+    put(70, datatype);
+    put(72, bits);
+    for (int i = 0; i < 8; ++i) put(76 + 4 * i, 1.f);  // pixdim
+    put(108, 352.f);                                   // vox_offset
+    put(112, slope);
+    std::memcpy(&file[344], "n+1", 4);
+    return file + voxels;
+}
+
+TEST(Nifti, SwapsBigEndianVoxels) {
+    ScratchDir dir;
+    // int16 -300, 1, 258, 32767, -1, 0, 1000, -32768, kept as they are.
+    const std::string int16s(
+        "\xfe\xd4\x00\x01\x01\x02\x7f\xff\xff\xff\x00\x00\x03\xe8\x80\x00", 16);
+    testing::write_file(dir.file("i16.nii"), big_endian_nifti(DT_INT16, 16, 0.f, int16s));
+    Volume v = read_volume(dir.file("i16.nii"));
+    ASSERT_EQ(v.type(), VoxelType::Int16);
+    const float want16[] = {-300, 1, 258, 32767, -1, 0, 1000, -32768};
+    for (int i = 0; i < 8; ++i)
+        EXPECT_EQ(v.value(i % 2, i / 2 % 2, i / 4), want16[i]) << i;
+    EXPECT_EQ(v.range().min, -32768.f);
+    EXPECT_EQ(v.range().max, 32767.f);
+
+    // int32 0, 1, 65536, -2, 16777216, 3, -65536, 7, halved into float32.
+    std::string int32s;
+    for (std::uint32_t value :
+         {0u, 1u, 65536u, 0xfffffffeu, 16777216u, 3u, 0xffff0000u, 7u})
+        for (int shift = 24; shift >= 0; shift -= 8) int32s += char(value >> shift);
+    testing::write_file(dir.file("i32.nii"),
+                        big_endian_nifti(DT_INT32, 32, 0.5f, int32s));
+    v = read_volume(dir.file("i32.nii"));
+    ASSERT_EQ(v.type(), VoxelType::Float32);
+    const float want32[] = {0, 0.5f, 32768, -1, 8388608, 1.5f, -32768, 3.5f};
+    for (int i = 0; i < 8; ++i)
+        EXPECT_EQ(v.value(i % 2, i / 2 % 2, i / 4), want32[i]) << i;
+    EXPECT_EQ(v.range().min, -32768.f);
+    EXPECT_EQ(v.range().max, 8388608.f);
+}
+
 TEST(Nifti, ConvertsOtherRealTypesToFloat) {
     ScratchDir dir;
     Spec spec;
