@@ -214,5 +214,30 @@ TEST(Tiff, RefusesBadFolders) {
     }
 }
 
+TEST(Tiff, RefusesAVolumeOverTheMemoryBudget) {
+    // Three pages of 5 x 4 uint16: 120 bytes, in one file and as a folder of slices.
+    ScratchDir dir, folder;
+    write_tiff<std::uint16_t>(dir.file("pages.tif"),
+                              {PageSpec{}, PageSpec{}, PageSpec{}});
+    for (int number : {1, 2, 3})
+        write_tiff<std::uint16_t>(folder.file(str_cat("s", number, ".tif")), {PageSpec{}},
+                                  number);
+    for (const std::string& path : {dir.file("pages.tif"), folder.path().string()}) {
+        ReadOptions options;
+        options.max_memory = 119;
+        try {
+            read_volume(path, options);
+            ADD_FAILURE() << "no error for " << path;
+        } catch (const Error& e) {
+            EXPECT_EQ(std::string(e.what()),
+                      path +
+                          ": volume needs 120 bytes, more than the memory budget of "
+                          "119 (see --max-memory)");
+        }
+        options.max_memory = 120;
+        EXPECT_EQ(read_volume(path, options).byte_size(), 120u);
+    }
+}
+
 }  // namespace
 }  // namespace volvis::io
