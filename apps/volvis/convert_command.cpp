@@ -1,10 +1,12 @@
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include "commands.h"
 #include "volume_options.h"
 #include "volvis/io/volume_io.h"
 #include "volvis/util/atomic_file.h"
+#include "volvis/util/progress.h"
 
 namespace volvis::cli {
 
@@ -40,6 +42,8 @@ void add_convert_command(CLI::App& app) {
         io::WriteOptions options;
         options.gzip = args->gzip;
         options.format = args->format;
+        std::unique_ptr<ProgressReporter> bar = terminal_progress_bar(stderr);
+        ScopedProgressReporter reporting(bar.get());
         Volume volume =
             io::read_volume(args->input, args->volume.read_options(), &options.inputs);
         io::write_volume(volume, args->output, options);

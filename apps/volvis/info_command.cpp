@@ -1,11 +1,13 @@
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "commands.h"
 #include "volume_options.h"
 #include "volvis/io/volume_io.h"
+#include "volvis/util/progress.h"
 #include "volvis/volume/statistics.h"
 
 namespace volvis::cli {
@@ -83,6 +85,8 @@ void add_info_command(CLI::App& app) {
     cmd->add_flag("--json", args->json, "Print the same as JSON");
     args->volume.add_to(*cmd);
     cmd->callback([args] {
+        std::unique_ptr<ProgressReporter> bar = terminal_progress_bar(stderr);
+        ScopedProgressReporter reporting(bar.get());
         Volume volume = io::read_volume(args->path, args->volume.read_options());
         double mean = mean_value(volume);
         Histogram1D histogram = Histogram1D::of(volume, kHistogramBins);

@@ -16,6 +16,7 @@
 #include "volvis/scene/scene_overrides.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
+#include "volvis/util/progress.h"
 #include "volvis/util/same_file.h"
 #include "volvis/volume/finite_voxels.h"
 
@@ -59,6 +60,8 @@ void run_render(const RenderArguments& a) {
             {a.volume, [&a] { return a.volume_options.read_options(); }, make_scene,
              a.transfer_function, inputs, a.output, a.dump_scene, a.threads, a.stats});
     Scene scene = make_scene();
+    std::unique_ptr<ProgressReporter> bar = terminal_progress_bar(stderr);
+    ScopedProgressReporter reporting(bar.get());
     Volume volume = io::read_volume(a.volume, a.volume_options.read_options(), &inputs);
     make_voxels_finite(volume);
     auto shared = std::make_shared<const Volume>(std::move(volume));
