@@ -467,31 +467,39 @@ VoxelType choose_voxel_type(const std::vector<DecodedSlice>& slices) {
     return rescaled_type(min, max, integral);
 }
 
+// The voxel type when the attributes alone give it, as choose_voxel_type() would: no
+// slice rescaled, and 8-bit unsigned or 16-bit stored values. Nullopt otherwise, also
+// where an attribute is bad, which decoding then reports in the series' order.
+std::optional<VoxelType> type_before_decoding(
+    const SliceOrder& order, const std::map<std::string, DicomStructure>& files) {
+    try {
+        for (const std::string& file : order.files)
+            if (!rescale_of(file, files.at(file).attributes).identity())
+                return std::nullopt;
+        const std::string& file = order.files.front();
+        gdcm::PixelFormat f = layout_of(file, files.at(file).attributes).format;
+        bool is_signed = f.GetPixelRepresentation() == 1;
+        if (f.GetBitsAllocated() == 8 && !is_signed) return VoxelType::UInt8;
+        if (f.GetBitsAllocated() == 16)
+            return is_signed ? VoxelType::Int16 : VoxelType::UInt16;
+    } catch (const Error&) {
+    }
+    return std::nullopt;
+}
+
 Volume decode_series(const std::string& path, const SliceOrder& order,
                      const std::map<std::string, DicomStructure>& files,
                      const ReadOptions& options) {
-    // Every slice stays decoded until the voxel type is known, which takes all of them.
+    // Where the voxel type is known beforehand each slice goes into the volume as soon as
+    // it is decoded; otherwise every slice stays decoded until the type is known, which
+    // takes all of them.
+    const std::optional<VoxelType> known_type = type_before_decoding(order, files);
     std::vector<DecodedSlice> slices;
+    Volume volume;
     std::optional<Progress> progress;  // once the first slice gives the series' size
-    for (const std::string& file : order.files) {
-        slices.push_back(decode_slice(file, files.at(file).attributes));
-        std::uint64_t slice_bytes = slices.front().stored.size();
-        if (slices.size() == 1) {
-            check_memory_budget(path, slice_bytes * order.files.size(), options);
-            progress.emplace("reading", slice_bytes * order.files.size());
-        } else {
-            check_same_layout(file, slices.back(), slices.front());
-        }
-        progress->advance(slice_bytes);
-    }
-    const DecodedSlice& first = slices.front();
-    std::size_t per_slice = std::size_t(first.columns) * first.rows * first.frames;
-    Volume volume =
-        allocate_volume(path, first.columns, first.rows,
-                        std::int64_t(first.frames) * std::int64_t(slices.size()),
-                        choose_voxel_type(slices), options);
-    for (std::size_t i = 0; i < slices.size(); ++i) {
-        DecodedSlice& s = slices[i];
+    std::size_t per_slice = 0;
+    ValueRangeAccumulator range;
+    auto copy_into_volume = [&](DecodedSlice& s, std::size_t i) {
         visit_stored_type(s.format, [&](auto zero) {
             using T = decltype(zero);
             std::span<const T> values(reinterpret_cast<const T*>(s.stored.data()),
@@ -499,10 +507,37 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
             copy_rescaled(values, s.rescale, volume, i * per_slice);
         });
         std::vector<char>().swap(s.stored);  // free as we go
+        std::size_t bytes = per_slice * voxel_size(volume.type());
+        range.add(volume.bytes().subspan(i * bytes, bytes), volume.type());
+    };
+    auto allocate = [&](const DecodedSlice& first, VoxelType type) {
+        volume = allocate_volume(
+            path, first.columns, first.rows,
+            std::int64_t(first.frames) * std::int64_t(order.files.size()), type, options);
+    };
+    for (const std::string& file : order.files) {
+        slices.push_back(decode_slice(file, files.at(file).attributes));
+        std::uint64_t slice_bytes = slices.back().stored.size();
+        if (slices.size() == 1) {
+            check_memory_budget(path, slice_bytes * order.files.size(), options);
+            progress.emplace("reading", slice_bytes * order.files.size());
+            per_slice =
+                std::size_t(slices[0].columns) * slices[0].rows * slices[0].frames;
+            if (known_type) allocate(slices[0], *known_type);
+        } else {
+            check_same_layout(file, slices.back(), slices.front());
+        }
+        if (known_type) copy_into_volume(slices.back(), slices.size() - 1);
+        progress->advance(slice_bytes);
     }
+    if (!known_type) {
+        allocate(slices.front(), choose_voxel_type(slices));
+        for (std::size_t i = 0; i < slices.size(); ++i) copy_into_volume(slices[i], i);
+    }
+    const DecodedSlice& first = slices.front();
     double z = order.spacing > 0 ? order.spacing : first.spacing[2];
     volume.set_spacing({float(first.spacing[0]), float(first.spacing[1]), float(z)});
-    volume.update_range();
+    volume.set_range(range);
     return volume;
 }
 
