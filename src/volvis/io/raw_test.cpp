@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include "test_support.h"
@@ -42,6 +44,39 @@ TEST(Raw, ReadsBigEndianAfterAHeader) {
     EXPECT_EQ(v.spacing(), Vec3f(1.f, 2.f, 3.f));
     EXPECT_EQ(v.value(1, 0, 0), 2.f);
     EXPECT_EQ(v.value(2, 1, 0), -32768.f);
+}
+
+TEST(Raw, ReadsBigEndianVolumesOfSeveralChunks) {
+    // 1024 x 1024 x 5 float32 voxels, 20 MiB: several read chunks and a part of one.
+    // Voxel i holds i / 16 - 1000, except the lowest at the very end and the highest in
+    // the middle of the second chunk; a NaN and an infinity stay out of the range.
+    const Vec3i dims{1024, 1024, 5};
+    const std::size_t count = std::size_t(dims.x) * dims.y * dims.z;
+    auto value = [&](std::size_t i) {
+        if (i == count - 1) return -5000.f;
+        if (i == 1536 * 1024) return 1e6f;
+        if (i == 7) return NAN;
+        if (i == 8) return INFINITY;
+        return float(i) / 16 - 1000;
+    };
+    std::string bytes(count * 4, '\0');
+    for (std::size_t i = 0; i < count; ++i) {
+        std::uint32_t bits;
+        float f = value(i);
+        std::memcpy(&bits, &f, 4);
+        for (int b = 0; b < 4; ++b) bytes[4 * i + b] = char(bits >> (24 - 8 * b));
+    }
+    ScratchDir dir;
+    write_file(dir.file("big.raw"), bytes);
+    Volume v = read_volume(dir.file("big.raw"),
+                           layout(dims, VoxelType::Float32, ByteOrder::Big));
+    for (std::size_t i :
+         {std::size_t(0), std::size_t(1) << 20, (std::size_t(1) << 20) + 1,
+          std::size_t(1536 * 1024), count / 2, count - 2, count - 1})
+        EXPECT_EQ(v.data<float>()[i], value(i)) << i;
+    EXPECT_TRUE(std::isnan(v.data<float>()[7]));
+    EXPECT_EQ(v.range().min, -5000.f);
+    EXPECT_EQ(v.range().max, 1e6f);
 }
 
 TEST(Raw, ReadsLittleEndianUint16) {
