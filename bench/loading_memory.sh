@@ -5,11 +5,11 @@
 # BASELINE volvis, in turns. Files are written to a scratch folder under $TMPDIR (/tmp),
 # one format at a time, and removed. Prints one line per format and executable: the
 # median seconds and peak RSS over ROUNDS runs (3), and the peak as a multiple of the
-# voxel bytes.
+# voxel bytes. FORMATS, a regular expression, picks formats by the names printed.
 # Usage: bench/loading_memory.sh [VOLVIS [BASELINE]]
 set -euo pipefail
-volvis=${1:-build/volvis}
-baseline=${2:-}
+volvis=$(realpath "${1:-build/volvis}")
+baseline=${2:+$(realpath "$2")}
 rounds=${ROUNDS:-3}
 nx=${NX:-1024} ny=${NY:-1024} nz=${NZ:-512}
 bytes=$((nx * ny * nz * 2))
@@ -25,6 +25,7 @@ median() { sort -g | awk '{v[NR] = $1} END {print v[int((NR + 1) / 2)]}'; }
 measure() {
   local name=$1
   shift
+  [[ $name =~ ${FORMATS:-.} ]] || return 0
   local exes=("$volvis")
   [[ -n $baseline ]] && exes=("$baseline" "$volvis")
   rm -f usage.*
@@ -65,7 +66,12 @@ measure mhd-detached detached.mhd
 attached() {
   local name=$1 file=$2
   shift 2
-  cat header voxels.raw >"$file"
+  [[ $name =~ ${FORMATS:-.} ]] || return 0
+  if [[ $file == *.gz ]]; then
+    cat header voxels.raw | gzip -1 >"$file"
+  else
+    cat header voxels.raw >"$file"
+  fi
   measure "$name" "$file" "$@"
   rm -f "$file"
 }
@@ -94,6 +100,7 @@ open("header", "wb").write(nifti_header(0.0))
 open("header-scaled", "wb").write(nifti_header(0.5))
 EOF
 attached nifti attached.nii
+attached nifti-gz attached.nii.gz
 mv header-scaled header
 attached nifti-scaled scaled.nii
 # TU Wien .dat: X, Y and Z as uint16 little-endian.

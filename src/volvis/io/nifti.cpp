@@ -1,11 +1,11 @@
 #include "volvis/io/nifti.h"
 
 #include <nifti2_io.h>
+#include <znzlib.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <memory>
@@ -26,11 +26,6 @@ struct ImageFree {
     void operator()(nifti_image* image) const { nifti_image_free(image); }
 };
 using NiftiImage = std::unique_ptr<nifti_image, ImageFree>;
-
-struct BufferFree {
-    void operator()(void* data) const { std::free(data); }
-};
-using NiftiBuffer = std::unique_ptr<void, BufferFree>;
 
 std::int32_t int32_at(std::span<const std::byte> head, std::size_t at, bool swap) {
     std::int32_t v;
@@ -136,15 +131,13 @@ ByteOrder file_order(const nifti_image& image) {
     return image.byteorder == kMsbFirst ? ByteOrder::Big : ByteOrder::Little;
 }
 
-// Opens the uncompressed image file, checking that the first volume's `bytes` are there.
-void open_image_file(const std::string& path, const nifti_image& image,
-                     std::uint64_t bytes, std::ifstream& file) {
+// Throws unless the uncompressed image file holds the first volume's `bytes`.
+void check_image_size(const std::string& path, const nifti_image& image,
+                      std::uint64_t bytes) {
     std::uint64_t size = file_size(image.iname);
     if (image.iname_offset < 0 || size < std::uint64_t(image.iname_offset) ||
         size - std::uint64_t(image.iname_offset) < bytes)
         throw_truncated(path, bytes);
-    file.open(image.iname, std::ios::binary);
-    if (!file) throw Error(image.iname, "cannot open");
 }
 
 float millimetres(double spacing, int units) {
@@ -155,52 +148,34 @@ float millimetres(double spacing, int units) {
     return float(mm);
 }
 
-// Reads the first 3D volume into a buffer the library allocates (it frees the buffer it
-// is given when a read fails, so it cannot be the volume's); throws Error unless all
-// `bytes` arrive.
-NiftiBuffer read_first_volume(const std::string& path, nifti_image& image,
-                              std::uint64_t bytes) {
-    const std::int64_t first_volume[8] = {0, -1, -1, -1, 0, 0, 0, 0};
-    void* data = nullptr;
-    std::int64_t got = nifti_read_collapsed_image(&image, first_volume, &data);
-    NiftiBuffer owned(data);
-    if (got < 0 || std::uint64_t(got) != bytes) throw_truncated(path, bytes);
-    return owned;
-}
+struct ZnzClose {
+    void operator()(znzptr* file) const { znzclose(file); }
+};
 
 // The stored values of the first volume, in the machine's byte order, handed over a
-// chunk at a time. An uncompressed image file is read in chunks, so that no copy of the
-// whole volume is ever held; a compressed one is inflated by the library, whole.
+// chunk at a time from the image file, plain or gzip-compressed (through the NIfTI
+// library's znzlib), so that no copy of the whole volume is ever held.
 template <typename T>
 class StoredValues {
   public:
-    StoredValues(const std::string& path, nifti_image& image, std::uint64_t count)
+    StoredValues(const std::string& path, const nifti_image& image, std::uint64_t count)
         : path_(path), image_(image), count_(count) {
-        if (!stored_uncompressed(image)) {
-            inflated_ = read_first_volume(path, image, count * sizeof(T));
-            return;
-        }
-        open_image_file(path, image, count * sizeof(T), file_);
+        if (stored_uncompressed(image)) check_image_size(path, image, count * sizeof(T));
+        file_.reset(znzopen(image.iname, "rb", nifti_is_gzfile(image.iname)));
+        if (!file_) throw Error(image.iname, "cannot open");
     }
 
     // Calls f(values, index of the first value) for every chunk, in order.
     template <typename F>
     void for_each_chunk(Progress& progress, F&& f) {
-        if (inflated_) {
-            f(std::span<const T>(static_cast<const T*>(inflated_.get()), count_), 0);
-            progress.advance(count_ * sizeof(T));
-            return;
-        }
-        file_.clear();
-        file_.seekg(std::streamoff(image_.iname_offset));
+        if (znzseek(file_.get(), image_.iname_offset, SEEK_SET) < 0)
+            throw_truncated(path_, count_ * sizeof(T));
         std::vector<T> chunk(kVoxelChunkBytes / sizeof(T));
         for (std::uint64_t first = 0; first < count_;) {
             std::size_t n =
                 std::size_t(std::min<std::uint64_t>(chunk.size(), count_ - first));
-            file_.read(reinterpret_cast<char*>(chunk.data()),
-                       std::streamsize(n * sizeof(T)));
-            if (std::uint64_t(file_.gcount()) != n * sizeof(T))
-                throw_truncated(path_, count_ * sizeof(T));  // it shrank meanwhile
+            if (znzread(chunk.data(), sizeof(T), n, file_.get()) != n)
+                throw_truncated(path_, count_ * sizeof(T));
             to_native_order(std::as_writable_bytes(std::span(chunk.data(), n)), sizeof(T),
                             file_order(image_));
             f(std::span<const T>(chunk.data(), n), std::size_t(first));
@@ -211,10 +186,9 @@ class StoredValues {
 
   private:
     const std::string& path_;
-    nifti_image& image_;
+    const nifti_image& image_;
     std::uint64_t count_;
-    NiftiBuffer inflated_;
-    std::ifstream file_;
+    std::unique_ptr<znzptr, ZnzClose> file_;
 };
 
 void note_extra_volumes(const std::string& path, const nifti_image& image,
@@ -258,8 +232,9 @@ Volume read_nifti(const std::string& path, const ReadOptions& options, FileList*
     if (kept && scaling.identity() && stored_uncompressed(*image)) {
         // The common case: the file's voxels are the volume's, read straight into it.
         volume = allocate_volume(path, nx, ny, nz, *kept, options);
-        std::ifstream file;
-        open_image_file(path, *image, bytes, file);
+        check_image_size(path, *image, bytes);
+        std::ifstream file(image->iname, std::ios::binary);
+        if (!file) throw Error(image->iname, "cannot open");
         file.seekg(std::streamoff(image->iname_offset));
         read_voxels(file, path, volume, file_order(*image));
     } else {

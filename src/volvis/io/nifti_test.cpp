@@ -252,6 +252,14 @@ TEST(Nifti, RefusesBadInput) {
     expect_error(dir.file("cut.nii"),
                  "truncated or unreadable voxel data (48 bytes expected)");
 
+    Spec large;  // enough voxels that cutting the compressed file leaves the header
+    large.nx = large.ny = large.nz = 64;
+    write_nifti<std::int16_t>(dir.file("cut.nii.gz"), large);
+    std::filesystem::resize_file(dir.file("cut.nii.gz"),
+                                 std::filesystem::file_size(dir.file("cut.nii.gz")) / 2);
+    expect_error(dir.file("cut.nii.gz"),
+                 "truncated or unreadable voxel data (524288 bytes expected)");
+
     Spec rgb;
     rgb.datatype = DT_RGB24;
     write_nifti<std::uint8_t>(dir.file("rgb.nii"), rgb);
