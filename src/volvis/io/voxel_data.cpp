@@ -79,8 +79,9 @@ Volume allocate_volume(const std::string& path, std::int64_t dx, std::int64_t dy
 
 namespace {
 
-// Swaps every value of type U (an unsigned integer of the value's size) in place. One
-// builtin per value, which compilers turn into vector shuffles.
+// Swaps every value of type U (an unsigned integer of the value's size) in place: a
+// byte-swap builtin per value, a loop the compiler can vectorize, where reversing the
+// bytes of each value one by one is not.
 template <typename U, typename Swap>
 void swap_values(std::span<std::byte> values, Swap swap) {
     U value;

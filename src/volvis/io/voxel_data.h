@@ -55,8 +55,8 @@ std::uint64_t locate_voxel_data(const std::string& data_path, std::uint64_t avai
 void read_voxels(std::istream& in, const std::string& path, Volume& volume,
                  ByteOrder order);
 
-// The bytes read_voxels() reads at a time: large enough that reading costs one system
-// call per chunk, small enough to stay in cache for the byte swap and the range.
+// The bytes read_voxels() and write_voxels() move at a time: large enough that each
+// costs one system call, small enough to stay in cache for the byte swap and the range.
 constexpr std::size_t kVoxelChunkBytes = std::size_t(4) << 20;
 
 // Swaps the bytes of every value of `value_size` bytes (1, 2, 4 or 8) if `order` is not
