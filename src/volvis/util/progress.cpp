@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -12,8 +13,9 @@ namespace volvis {
 
 namespace {
 
-ProgressReporter* installed_reporter = nullptr;
-int open_jobs = 0;  // Progress objects alive: only the outermost reports
+// Atomic, as readers may run on several threads at once (the Python module's, say).
+std::atomic<ProgressReporter*> installed_reporter = nullptr;
+std::atomic<int> open_jobs = 0;  // Progress objects alive: only the first reports
 
 }  // namespace
 
@@ -25,10 +27,9 @@ ScopedProgressReporter::ScopedProgressReporter(ProgressReporter* reporter)
 ScopedProgressReporter::~ScopedProgressReporter() { installed_reporter = previous_; }
 
 Progress::Progress(std::string_view label, std::uint64_t total)
-    : reporter_(open_jobs == 0 ? installed_reporter : nullptr),
+    : reporter_(open_jobs.fetch_add(1) == 0 ? installed_reporter.load() : nullptr),
       label_(label),
       total_(total) {
-    ++open_jobs;
     if (reporter_) reporter_->update(label_, 0, total_);  // the job's clock starts
 }
 

@@ -41,7 +41,8 @@ class ScopedProgressReporter {
 
 // One job of `total` bytes, counted by whoever does it. A Progress made while another is
 // alive belongs to that outer job (a slice of a stack, the data file of a header) and
-// reports nothing itself, so the outer job's bar runs once from 0 to 100%.
+// reports nothing itself, so the outer job's bar runs once from 0 to 100%; so does one
+// made on another thread meanwhile. Each Progress is used on the thread that made it.
 class Progress {
   public:
     // Tells the reporter that the job starts (0 of `total` done).
