@@ -47,8 +47,9 @@ TEST(ProgressCli, AShortLoadOnATerminalDrawsNothing) {
     if (!have_script()) GTEST_SKIP() << "no script(1) to open a terminal";
     testing::CommandResult piped = testing::run_volvis("info builtin:sphere:32");
     ASSERT_EQ(piped.exit_code, 0) << piped.err;
-    EXPECT_EQ(terminal_output(std::string("'") + VOLVIS_BINARY + "' info builtin:sphere:32"),
-              piped.out);
+    EXPECT_EQ(
+        terminal_output(std::string("'") + VOLVIS_BINARY + "' info builtin:sphere:32"),
+        piped.out);
 }
 
 TEST(ProgressCli, ALongJobOnATerminalDrawsTheBarAndErasesIt) {
