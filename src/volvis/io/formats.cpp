@@ -10,6 +10,7 @@
 #include "volvis/io/dicom.h"
 #include "volvis/io/nifti.h"
 #include "volvis/io/tiff.h"
+#include "volvis/io/ome_zarr.h"
 
 namespace volvis::io {
 
@@ -20,6 +21,9 @@ std::span<const VolumeFormat> volume_formats() {
          nrrd_output_files},
         {"MetaImage", {".mha", ".mhd"}, sniff_metaimage, read_metaimage, write_metaimage,
          nullptr, metaimage_output_files},
+        // A folder format: an OME-Zarr group or one of its levels, or a plain Zarr array.
+        {"OME-Zarr", {".ome.zarr", ".zarr"}, nullptr, read_ome_zarr, write_ome_zarr,
+         sniff_zarr_folder, ome_zarr_output_files},
         // DICOM and TIFF also read folders: a series, numbered single-page slices.
         {"DICOM series", {".dcm", ".dicom"}, sniff_dicom, read_dicom, nullptr,
          sniff_dicom_folder},
