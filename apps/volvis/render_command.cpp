@@ -17,6 +17,7 @@
 #include "volvis/scene/scene_overrides.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
+#include "volvis/util/progress.h"
 #include "volvis/util/same_file.h"
 #include "volvis/volume/finite_voxels.h"
 
@@ -71,6 +72,8 @@ void run_render(const RenderArguments& a) {
     if (auto source = out_of_core_source(a.volume, read_options))
         return run_out_of_core_render(request, std::move(source));
     Scene scene = make_scene();
+    std::unique_ptr<ProgressReporter> bar = terminal_progress_bar(stderr);
+    ScopedProgressReporter reporting(bar.get());
     Volume volume = io::read_volume(a.volume, read_options, &inputs);
     make_voxels_finite(volume);
     auto shared = std::make_shared<const Volume>(std::move(volume));
