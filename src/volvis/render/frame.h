@@ -60,6 +60,9 @@ struct Segment {
     Vec3f origin, direction;
     Vec3f to_eye;  // world space, unit length
     float t_enter, t_exit;
+    // Whether t_enter and t_exit lie on the outer faces of what is rendered, not on a
+    // face a part shares with another brick (Frame::part): MIP samples the outer faces.
+    bool entry_face = true, exit_face = true;
     Vec3f at(float t) const { return origin + direction * t; }
 };
 

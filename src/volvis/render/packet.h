@@ -36,6 +36,9 @@ struct Packet {
     simd::Float ox, oy, oz;  // origin, index space
     simd::Float dx, dy, dz;  // direction, index space per world unit
     simd::Float t0, t_enter, t_exit;
+    // The lanes whose t_enter and t_exit lie on outer faces (Segment::entry_face); none
+    // of the lanes that miss.
+    simd::Mask entry_face, exit_face;
     simd::Int k0, n;
     simd::Int k_end;       // k0 + n
     simd::Float k0_steps;  // k0 as a float
@@ -65,7 +68,9 @@ struct Packet {
                 {dx[i], dy[i], dz[i]},
                 {to_eye.x[i], to_eye.y[i], to_eye.z[i]},
                 t_enter[i],
-                t_exit[i]};
+                t_exit[i],
+                entry_face[i] != 0,
+                exit_face[i] != 0};
     }
 };
 

@@ -39,12 +39,15 @@ class RayIntegrator {
         if (!intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit))
             return std::nullopt;
         ++stats.rays;
+        bool entry_face = true, exit_face = true;
         if (f_.part) {
             take_part_samples(origin, direction, t_enter, t_exit,
-                              f_.scene.sampling.jitter ? pixel_hash(px, py) : 0.f);
+                              f_.scene.sampling.jitter ? pixel_hash(px, py) : 0.f,
+                              entry_face, exit_face);
             origin -= f_.part_offset;
         }
-        return Segment{origin, direction, -ray.direction, t_enter, t_exit};
+        return Segment{origin, direction,  -ray.direction, t_enter,
+                       t_exit, entry_face, exit_face};
     }
 
     Packet packet(int x0, int y0, int x1, int y1, RenderStats& stats) const {
@@ -65,8 +68,10 @@ class RayIntegrator {
         if (f_.scene.sampling.jitter)
             for (int lane = 0; lane < kLanes; ++lane)
                 jitter[lane] = pixel_hash(px[lane], py[lane]);
+        Mask entry_face = hit, exit_face = hit;
         if (f_.part) {
-            take_part_samples(origin, direction, t_enter, t_exit, jitter);
+            take_part_samples(origin, direction, t_enter, t_exit, jitter, entry_face,
+                              exit_face);
             const Vec3f& offset = f_.part_offset;
             origin = {origin.x - offset.x, origin.y - offset.y, origin.z - offset.z};
         }
@@ -77,6 +82,7 @@ class RayIntegrator {
         p.dx = kept(direction.x), p.dy = kept(direction.y), p.dz = kept(direction.z);
         p.to_eye = {kept(to_eye_x), kept(to_eye_y), kept(to_eye_z)};
         p.t_enter = kept(t_enter), p.t_exit = kept(t_exit);
+        p.entry_face = entry_face, p.exit_face = exit_face;
         p.t0 = first_sample(p.t_enter, jitter);
         p.n = select(hit, sample_count(p.t0, p.t_exit), splat(0));
         // A lane's first step: the steps from the packet's first sample to its own
@@ -268,14 +274,18 @@ class RayIntegrator {
     // the crossing between the last sample in front of the face and the first behind it
     // is found here; those samples are also the brick's in front, which finds any
     // crossing before them. The slicer takes one sample on its plane, where the brick
-    // holds it, and is left as it is. F is float, or simd::Float for a packet's rays.
-    template <typename F>
+    // holds it, and is left as it is. F is float, or simd::Float for a packet's rays;
+    // entry_face and exit_face (bool, or simd::Mask) lose the rays whose ends lie on
+    // shared faces.
+    template <typename F, typename M>
     void take_part_samples(const Vec3<F>& origin, const Vec3<F>& direction, F& t_enter,
-                           F& t_exit, F jitter) const {
+                           F& t_exit, F jitter, M& entry_face, M& exit_face) const {
         if (f_.scene.mode == RenderMode::Slicer) return;
         F whole_enter, whole_exit;
         intersect_box(origin, direction, f_.whole.lo, f_.whole.hi, whole_enter,
                       whole_exit);
+        entry_face = entry_face & M(t_enter <= whole_enter);
+        exit_face = exit_face & M(t_exit >= whole_exit);
         const F behind = simd::ceil(t_exit / f_.step - jitter);
         t_exit =
             simd::select(t_exit < whole_exit, (behind - 0.5f + jitter) * f_.step, t_exit);

@@ -40,23 +40,32 @@ class MipIntegrator : public RayIntegrator<Filter> {
 
     // The reference for the packets: front to back, the brightest sample, the first
     // that reaches it, stepping over the bricks that cannot hold a brighter one and
-    // stopping at the volume's maximum.
+    // stopping at the volume's maximum. The samples on the grid t = k step miss the
+    // faces where the ray enters and leaves, where a ramp's maximum lies: the ray
+    // samples those too, the entry before the grid, the exit after it.
     Pixel trace(const Segment& s, int px, int py, RenderStats& stats) const {
         const float t0 = first_sample(s, px, py);
         int n = sample_count(s, t0);
-        if (n == 0) return {};
-        float best = -kInfinity;
-        int k_best = 0;
+        float best = -kInfinity, t_best = s.t_enter;
+        if (s.entry_face) best = filter_(s.at(s.t_enter)), ++stats.samples;
         BrickIntervals bricks = intervals(s, t0, n);
         for (BrickInterval b; best < f_.range.max && bricks.next(b);) {
             if (!(f_.bricks->brick_max[std::size_t(b.brick)] > best)) continue;
             for (int k = b.k_begin; k < b.k_end; ++k) {
-                float v = filter_(s.at(t0 + float(k) * f_.step));
-                if (v > best) best = v, k_best = k;
+                const float t = t0 + float(k) * f_.step;
+                float v = filter_(s.at(t));
+                if (v > best) best = v, t_best = t;
             }
             stats.samples += std::uint64_t(b.k_end - b.k_begin);
         }
-        return {maximum(best), t0 + float(k_best) * f_.step};
+        if (s.exit_face && best < f_.range.max) {
+            float v = filter_(s.at(s.t_exit));
+            ++stats.samples;
+            if (v > best) best = v, t_best = s.t_exit;
+        }
+        // A part's ray with no sample of its own.
+        if (best == -kInfinity) return {};
+        return {maximum(best), t_best};
     }
 
     // MIP of Count packets at once, front to back, until each lane reaches the volume's
@@ -65,8 +74,9 @@ class MipIntegrator : public RayIntegrator<Filter> {
     // packet steps over the bricks whose maximum none of its open lanes can exceed, or
     // that lie below a lane's lower bound (mip_bound()): such a brick can neither hold
     // the ray's maximum nor reach it first, so the result is that of the sweep without
-    // the bound. The packet's pixels are [x0, x1) x [y0, ...); it leaves the depths of
-    // its maxima in `left` for the next packet of the row.
+    // the bound. The entry and exit faces are sampled as in trace(). The packet's
+    // pixels are [x0, x1) x [y0, ...); it leaves the depths of its maxima in `left` for
+    // the next packet of the row.
     template <int Count>
     void trace_packets(const Packet* p, int x0, const int* y0, int x1, RowState* left,
                        Pixel* const* out, RenderStats& stats) const {
@@ -80,7 +90,11 @@ class MipIntegrator : public RayIntegrator<Filter> {
         };
         Ray m[Count];
         for (int i = 0; i < Count; ++i) {
-            m[i].best = splat(-kInfinity), m[i].t_best = p[i].t0, m[i].taken = splat(0);
+            const Mask entry = p[i].entry_face;
+            m[i].taken = splat(0);
+            m[i].best = select(entry, face_sample(p[i], p[i].t_enter, entry, m[i].taken),
+                               splat(-kInfinity));
+            m[i].t_best = p[i].t_enter;
             m[i].bound = mip_bound(p[i], x0, y0[i], left[i], m[i].taken);
             m[i].k = 0, m[i].busy = true;
         }
@@ -126,16 +140,33 @@ class MipIntegrator : public RayIntegrator<Filter> {
         };
         take_turns<Count>(p, m, step);
         for (int i = 0; i < Count; ++i) {
-            left[i] = {x1, y0[i], m[i].t_best, p[i].n > 0};
+            const Mask exit = p[i].exit_face & (m[i].best < top);
+            if (any(exit)) {
+                const Float v = face_sample(p[i], p[i].t_exit, exit, m[i].taken);
+                const Mask better = exit & (v > m[i].best);
+                m[i].best = select(better, v, m[i].best);
+                m[i].t_best = select(better, p[i].t_exit, m[i].t_best);
+            }
+            const Mask sampled = m[i].best > splat(-kInfinity);
+            left[i] = {x1, y0[i], m[i].t_best, sampled};
             for (int lane = 0; lane < kLanes; ++lane) {
                 stats.samples += std::uint64_t(m[i].taken[lane]);
-                if (p[i].n[lane] > 0)
+                if (sampled[lane])
                     out[i][lane] = {maximum(m[i].best[lane]), m[i].t_best[lane]};
             }
         }
     }
 
   private:
+    // The sample at t of the lanes `lanes`, counted in `taken`.
+    simd::Float face_sample(const Packet& p, simd::Float t, simd::Mask lanes,
+                            simd::Int& taken) const {
+        simd::Float x, y, z;
+        p.position(t, x, y, z);
+        taken -= lanes;  // a set lane is -1
+        return sample(x, y, z, lanes);
+    }
+
     // The pixel of a ray whose maximum is `best`: its colour, or with Frame::mip_values
     // the maximum itself.
     Rgba maximum(float best) const {
