@@ -557,6 +557,7 @@ class CancelOnSigint {
 PyImage render_volume(PyVolume& v, const Scene& base, const py::kwargs& kwargs) {
     RenderRequest r = render_request(kwargs);
     Scene scene = scene_from_json(r.patch, base);
+    apply_flags_to_mode(scene, r.patch, !std::holds_alternative<std::monostate>(r.tf));
     PyImage out;
     {
         py::gil_scoped_release nogil;

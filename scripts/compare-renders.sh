@@ -19,7 +19,12 @@ for volume in "${volumes[@]}"; do
       for shading in none phong gooch; do
         case $mode in slicer|mip) [ "$shading" = none ] || continue ;; esac
         for v in "${!views[@]}"; do
-          args="$volume --mode $mode --interp $interp --shading $shading ${views[$v]} --size 96"
+          # A flag the mode does not read is refused: the slicer and MIP take no
+          # --shading, the slicer (one sample on its plane) no --jitter.
+          view=${views[$v]} shading_flag="--shading $shading"
+          case $mode in slicer|mip) shading_flag="" ;; esac
+          [ "$mode" = slicer ] && view=${view% --jitter}
+          args="$volume --mode $mode --interp $interp $shading_flag $view --size 96"
           # shellcheck disable=SC2086
           "$old" render $args -o "$out/old.png" >/dev/null
           # shellcheck disable=SC2086

@@ -50,7 +50,10 @@ io::FileList named_inputs(const RenderArguments& a) {
 void run_render(const RenderArguments& a) {
     auto make_scene = [&a] {
         Scene scene = a.scene_file.empty() ? Scene{} : read_scene_file(a.scene_file);
-        return scene_from_json(a.scene_options.overrides(), scene);
+        const nlohmann::json patch = a.scene_options.overrides();
+        scene = scene_from_json(patch, scene);
+        apply_flags_to_mode(scene, patch, a.transfer_function.has_value());
+        return scene;
     };
     io::FileList inputs =
         named_inputs(a);  // every file read, which no output may replace

@@ -56,10 +56,11 @@ def test_a_scene_as_dict_path_or_scene_renders_alike(tmp_path, cli_render):
 
 def test_the_image_scene_is_the_dumped_scene(tmp_path):
     dump = tmp_path / "dump.json"
-    __import__("conftest").run_volvis("render", "builtin:sphere:32", "--mode", "iso",
+    __import__("conftest").run_volvis("render", "builtin:sphere:32", "--mode", "mip",
                                       "--tf", "ct-bone", "--dump-scene", dump, "-o",
                                       tmp_path / "x.png")
-    image = volvis.render(volvis.builtin("sphere", 32), mode="iso", tf="ct-bone")
+    image = volvis.render(volvis.builtin("sphere", 32), mode="mip", tf="ct-bone")
+    assert image.scene.mip.use_transfer_function  # --tf turns it on
     assert image.scene.to_json() == json.loads(dump.read_text())
     assert image.scene == volvis.Scene.read(dump)
 
@@ -137,6 +138,8 @@ def test_frames_of_a_turning_camera_match_single_renders(cli_render):
     ({"tf": "no-such-preset.json"}, "no-such-preset.json: cannot open"),
     ({"threads": -1}, "--threads"),
     ({"azimut": 30}, "volvis.render: unknown option 'azimut'"),
+    ({"mode": "mip", "iso": 3}, "--iso: not used by --mode mip"),
+    ({"mode": "iso", "tf": "grey"}, "--tf: not used by --mode iso"),
 ])
 def test_errors_are_the_commands_messages(tmp_path, overrides, message):
     with pytest.raises(volvis.Error) as error:

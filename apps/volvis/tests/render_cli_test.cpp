@@ -5,9 +5,11 @@
 #include <cctype>
 #include <filesystem>
 #include <string_view>
+#include <vector>
 
 #include "test_support.h"
 #include "volvis/io/png.h"
+#include "volvis/util/error.h"
 
 namespace volvis {
 namespace {
@@ -46,6 +48,33 @@ TEST(RenderCommand, DumpedSceneRendersTheSameImage) {
                              "' -o '" + b + "'");
     ASSERT_EQ(second.exit_code, 0) << second.err;
     EXPECT_EQ(io::read_png(a).pixels, io::read_png(b).pixels);
+}
+
+// --tf with the slicer and MIP colours their values by the transfer function: one that
+// maps every value of the sphere to opaque red makes the middle pixel red, where the
+// grey ramp, without --tf, gives equal channels.
+TEST(RenderCommand, TransferFunctionFlagColoursTheSlicerAndMip) {
+    ScratchDir dir;
+    const std::string tf = dir.file("red.json"), out = dir.file("out.png");
+    testing::write_file(tf, R"([{"value": 0, "color": [1, 0, 0, 1]},
+                                {"value": 100, "color": [1, 0, 0, 1]}])");
+    for (const char* mode : {"slicer", "mip"}) {
+        SCOPED_TRACE(mode);
+        auto middle = [&](const std::string& flags) {
+            auto r = run_volvis(str_cat("render builtin:sphere --size 33 --mode ", mode,
+                                        flags, " -o '", out, "'"));
+            EXPECT_EQ(r.exit_code, 0) << r.err;
+            const io::Rgba8Image image = io::read_png(out);
+            const std::size_t at = 4 * (16 * 33 + 16);
+            return std::vector<int>(image.pixels.begin() + at,
+                                    image.pixels.begin() + at + 4);
+        };
+        EXPECT_EQ(middle(str_cat(" --tf '", tf, "'")),
+                  (std::vector<int>{255, 0, 0, 255}));
+        const std::vector<int> grey = middle("");
+        EXPECT_EQ(grey[0], grey[1]);
+        EXPECT_EQ(grey[1], grey[2]);
+    }
 }
 
 struct BadRender {
@@ -93,6 +122,23 @@ INSTANTIATE_TEST_SUITE_P(
         BadRender{"render builtin:sphere --scene DIR/syntax.json", "syntax.json"},
         BadRender{"render builtin:sphere --scene DIR/unknown.json", "shading.phong.kx"},
         BadRender{"render builtin:teapot", "unknown built-in volume"},
+        // A flag the mode does not read.
+        BadRender{"render builtin:sphere --mode mip --iso 10",
+                  "--iso: not used by --mode mip"},
+        BadRender{"render builtin:sphere --mode composite --iso-color 1,0,0",
+                  "--iso-color: not used by --mode composite"},
+        BadRender{"render builtin:sphere --mode slicer --shading gooch",
+                  "--shading: not used by --mode slicer"},
+        BadRender{"render builtin:sphere --mode mip --boundary",
+                  "--boundary: not used by --mode mip"},
+        BadRender{"render builtin:sphere --mode slicer --step 0.5",
+                  "--step: not used by --mode slicer"},
+        BadRender{"render builtin:sphere --mode iso --early-termination 0.5",
+                  "--early-termination: not used by --mode iso"},
+        BadRender{"render builtin:sphere --mode iso --tf grey",
+                  "--tf: not used by --mode iso"},
+        BadRender{"render builtin:sphere --mode tf2d --tf grey",
+                  "--tf: not used by --mode tf2d"},
         BadRender{"render DIR/missing.nrrd", "missing.nrrd"}),
     // Named by the arguments after "render", each run of other characters than letters
     // and digits one '_': builtin_sphere_step_0.

@@ -61,6 +61,21 @@ void add_scene_override(nlohmann::json& patch, const SceneParameter& p,
         patch[at] = *value.text;  // a name
 }
 
+void apply_flags_to_mode(Scene& scene, const nlohmann::json& patch,
+                         bool transfer_function) {
+    auto refuse = [&](std::string_view flag) {
+        throw Error(flag, str_cat("not used by --mode ", to_string(scene.mode)));
+    };
+    for (const SceneParameter& p : scene_parameters())
+        if (!p.flag.empty() && !p.modes.contains(scene.mode) &&
+            patch.contains(pointer_of(p.path)))
+            refuse(p.flag);
+    if (!transfer_function) return;
+    if (!kTransferFunctionFlagModes.contains(scene.mode)) refuse("--tf");
+    scene.slicer.use_transfer_function |= scene.mode == RenderMode::Slicer;
+    scene.mip.use_transfer_function |= scene.mode == RenderMode::Mip;
+}
+
 void add_size_override(nlohmann::json& patch, std::string_view size) {
     bool square = size.find('x') == std::string_view::npos;
     std::vector<float> wh = square ? parse_numbers("--size", size, 'x', 1)

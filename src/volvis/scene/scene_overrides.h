@@ -38,6 +38,18 @@ void add_scene_override(nlohmann::json& patch, const SceneParameter& parameter,
 // Error naming --size otherwise.
 void add_size_override(nlohmann::json& patch, std::string_view size);
 
+// The modes that use --tf: the slicer and MIP, whose colours it turns to the transfer
+// function's, and compositing.
+inline constexpr ModeSet kTransferFunctionFlagModes{RenderMode::Slicer, RenderMode::Mip,
+                                                    RenderMode::Composite};
+
+// Checks the flags given, the entries of `patch` and --tf where `transfer_function` is
+// set, against the mode of `scene` (the scene with the patch applied): throws Error
+// naming the first flag the mode does not read and the mode ("--iso: not used by --mode
+// mip"). A --tf given to the slicer or MIP turns on their use of the transfer function.
+void apply_flags_to_mode(Scene& scene, const nlohmann::json& patch,
+                         bool transfer_function);
+
 // `count` numbers separated by `separator`; throws Error naming `option` otherwise.
 std::vector<float> parse_numbers(std::string_view option, std::string_view text,
                                  char separator, std::size_t count);

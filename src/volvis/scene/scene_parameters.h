@@ -14,6 +14,7 @@
 // would be a second copy that could drift from the first.
 #pragma once
 
+#include <initializer_list>
 #include <limits>
 #include <optional>
 #include <span>
@@ -56,6 +57,24 @@ struct Slider {
     const char* format = "%.3f";
 };
 
+// A set of render modes: those that read a parameter. A flag given for a mode that does
+// not read it is an error (check_flags_fit_mode() in scene_overrides.h).
+class ModeSet {
+  public:
+    constexpr ModeSet(std::initializer_list<RenderMode> modes) {
+        for (RenderMode m : modes) bits_ |= bit(m);
+    }
+    static constexpr ModeSet every() {
+        return {RenderMode::Slicer, RenderMode::Mip, RenderMode::Composite,
+                RenderMode::Isosurface, RenderMode::TransferFunction2D};
+    }
+    constexpr bool contains(RenderMode m) const { return (bits_ & bit(m)) != 0; }
+
+  private:
+    static constexpr unsigned bit(RenderMode m) { return 1u << unsigned(m); }
+    unsigned bits_ = 0;
+};
+
 // Where a parameter lives: a function from the root struct to the field.
 template <typename Root, typename T>
 using FieldOf = T& (*)(Root&);
@@ -79,6 +98,7 @@ struct Parameter {
     // What the default means where its value does not say it ("" otherwise): the unset
     // iso value is the middle of the volume's range.
     std::string_view default_note{};
+    ModeSet modes = ModeSet::every();  // the modes that read it
 
     template <typename T>
     bool holds() const {
