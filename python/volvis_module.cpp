@@ -446,6 +446,18 @@ std::string flag_text(py::handle value, char separator) {
     return joined;
 }
 
+// Clipping planes as --clip-plane takes them: one (nx, ny, nz, d) or a sequence of them.
+std::vector<std::string> plane_texts(py::handle value) {
+    if (py::isinstance<py::str>(value)) return {value.cast<std::string>()};
+    std::vector<std::string> texts;
+    bool nested = false;
+    for (py::handle item : value)
+        nested |= !py::isinstance<py::float_>(item) && !py::isinstance<py::int_>(item);
+    if (!nested) return {flag_text(value, ',')};
+    for (py::handle plane : value) texts.push_back(flag_text(plane, ','));
+    return texts;
+}
+
 RenderRequest render_request(const py::kwargs& kwargs) {
     RenderRequest r;
     for (auto [key, value] : kwargs) {
@@ -468,8 +480,11 @@ RenderRequest render_request(const py::kwargs& kwargs) {
                     given.on = value.cast<bool>();  // False turns the setting off
                 else if (p->holds<float>() || p->holds<std::optional<float>>())
                     given.number = number();
-                else if (p->holds<Rgb>() || p->holds<Rgba>())
+                else if (p->holds<Rgb>() || p->holds<Rgba>() ||
+                         p->holds<std::optional<CropBox>>())
                     given.text = flag_text(value, ',');
+                else if (p->holds<std::vector<ClipPlane>>())
+                    given.texts = plane_texts(value);
                 else if (py::isinstance<py::str>(value))
                     given.text = value.cast<std::string>();  // a name
                 else

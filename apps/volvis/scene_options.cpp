@@ -32,6 +32,8 @@ void SceneOptions::add_to(CLI::App& command) {
             command.add_flag(name, flag->on, help);
         else if (p.holds<float>() || p.holds<std::optional<float>>())
             command.add_option(name, flag->number, help);
+        else if (p.holds<std::vector<ClipPlane>>())
+            command.add_option(name, flag->texts, help)->take_all()->expected(1);
         else
             command.add_option(name, flag->text, help);
         ++flag;
@@ -45,9 +47,9 @@ void SceneOptions::add_to(CLI::App& command) {
 nlohmann::json SceneOptions::overrides() const {
     nlohmann::json patch = nlohmann::json::object();
     for (const Flag& flag : flags_)
-        add_scene_override(
-            patch, *flag.parameter,
-            {flag.number, flag.on ? std::optional(true) : std::nullopt, flag.text});
+        add_scene_override(patch, *flag.parameter,
+                           {flag.number, flag.on ? std::optional(true) : std::nullopt,
+                            flag.text, flag.texts});
     if (size_) add_size_override(patch, *size_);
     return patch;
 }

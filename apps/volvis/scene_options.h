@@ -27,7 +27,8 @@ class SceneOptions {
     struct Flag {
         const SceneParameter* parameter = nullptr;
         std::optional<float> number;      // number fields
-        std::optional<std::string> text;  // names and colours
+        std::optional<std::string> text;  // names, colours and the crop box
+        std::vector<std::string> texts;   // a flag given once per element
         bool on = false;                  // switches
     };
     std::vector<Flag> flags_;

@@ -29,6 +29,12 @@ CASES = [
       "jitter": True, "step": 0.5, "projection": "perspective", "fov": 40, "zoom": 1.5,
       "early_termination": 0.9, "size": 64, "threads": 2}),
     (["--mode", "slicer", "--size", "50"], {"mode": "slicer", "size": 50}),
+    (["--mode", "composite", "--clip-plane", "1,0,0,20", "--clip-plane", "0,1,1,40",
+      "--crop", "2,38,3,35,0,40", "--flat-cut-faces", "--size", "48"],
+     {"mode": "composite", "clip_plane": [(1, 0, 0, 20), (0, 1, 1, 40)],
+      "crop": (2, 38, 3, 35, 0, 40), "flat_cut_faces": True, "size": 48}),
+    (["--mode", "mip", "--clip-plane", "0,-1,0,-10", "--size", "40"],
+     {"mode": "mip", "clip_plane": "0,-1,0,-10", "size": 40}),
     (["--mode", "tf2d", "--interp", "nearest", "--size", "60"],
      {"mode": "tf2d", "interp": "nearest", "size": 60}),
 ]

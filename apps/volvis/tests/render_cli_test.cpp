@@ -77,6 +77,31 @@ TEST(RenderCommand, TransferFunctionFlagColoursTheSlicerAndMip) {
     }
 }
 
+// Each --clip-plane adds a plane; the scene dumped holds them all, and the crop box.
+TEST(RenderCommand, ClipPlanesAddUpAndTheCropBoxIsKept) {
+    ScratchDir dir;
+    const std::string scene = dir.file("scene.json"), out = dir.file("out.png");
+    auto r =
+        run_volvis(str_cat("render builtin:sphere:16 --size 16 --clip-plane 1,0,0,7 ",
+                           "--clip-plane 0,0.5,0.5,-2 --crop 0,10,1,11,2,12 ",
+                           "--dump-scene '", scene, "' -o '", out, "'"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string text = testing::read_file(scene);
+    const auto compact = [](std::string s) {
+        std::erase_if(s,
+                      [](char c) { return std::isspace(static_cast<unsigned char>(c)); });
+        return s;
+    };
+    EXPECT_NE(compact(text).find(R"("planes":[{"distance":7.0,"normal":[1.0,0.0,0.0]},)"
+                                 R"({"distance":-2.0,"normal":[0.0,0.5,0.5]}])"),
+              std::string::npos)
+        << text;
+    EXPECT_NE(
+        compact(text).find(R"("crop":{"max":[10.0,11.0,12.0],"min":[0.0,1.0,2.0]})"),
+        std::string::npos)
+        << text;
+}
+
 struct BadRender {
     const char* arguments;
     const char* message;  // part of the one line printed
@@ -122,6 +147,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadRender{"render builtin:sphere --scene DIR/syntax.json", "syntax.json"},
         BadRender{"render builtin:sphere --scene DIR/unknown.json", "shading.phong.kx"},
         BadRender{"render builtin:teapot", "unknown built-in volume"},
+        BadRender{"render builtin:sphere --clip-plane 1,0,0",
+                  "--clip-plane: expected 4 numbers"},
+        BadRender{"render builtin:sphere --clip-plane 0,0,0,1",
+                  "clip.planes[0].normal: must not be zero"},
+        BadRender{"render builtin:sphere --crop 0,1,0,1,0", "--crop: expected 6 numbers"},
+        BadRender{"render builtin:sphere --crop 0,10,5,1,0,10",
+                  "clip.crop.max: must be above min on every axis"},
         // A flag the mode does not read.
         BadRender{"render builtin:sphere --mode mip --iso 10",
                   "--iso: not used by --mode mip"},

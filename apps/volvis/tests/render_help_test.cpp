@@ -36,7 +36,9 @@ TEST(SceneParameters, RenderHelpGivesEachFlagsRangeAndDefaultFromTheTable) {
                   std::string::npos)
             << line;
     }
-    EXPECT_EQ(flags, 16);  // as many as `volvis render` had before the table
+    // The 16 `volvis render` had before the table, and --clip-plane, --crop and
+    // --flat-cut-faces.
+    EXPECT_EQ(flags, 19);
     EXPECT_NE(help_line(r.out, "--early-termination").find("(0, 1], default 0.95"),
               std::string::npos);
     EXPECT_NE(

@@ -63,6 +63,9 @@ struct Segment {
     // Whether t_enter and t_exit lie on the outer faces of what is rendered, not on a
     // face a part shares with another brick (Frame::part): MIP samples the outer faces.
     bool entry_face = true, exit_face = true;
+    // Where the ray enters through a clipping plane's or the crop box's face: its world
+    // normal, unit length; zero elsewhere.
+    Vec3f cut_normal{0.f, 0.f, 0.f};
     Vec3f at(float t) const { return origin + direction * t; }
 };
 

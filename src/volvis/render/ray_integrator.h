@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstring>
 #include <optional>
+#include <type_traits>
 
 #include "volvis/render/brick_intervals.h"
 #include "volvis/render/frame.h"
@@ -24,10 +25,34 @@ namespace volvis {
 // left, carries from one packet to the next in a row of a tile.
 struct NoRowState {};
 
+// A half-space p . normal <= distance that a cut keeps, in index space.
+struct IndexHalfSpace {
+    Vec3f normal;
+    float distance;
+    Vec3f world_normal;  // unit length, for flat cut faces
+};
+
 template <typename Filter>
 class RayIntegrator {
   public:
-    RayIntegrator(const Frame& frame, Filter filter) : f_(frame), filter_(filter) {}
+    RayIntegrator(const Frame& frame, Filter filter) : f_(frame), filter_(filter) {
+        // World points are index points times the spacing: n . (p spacing) = (n spacing)
+        // . p. The crop box is its six faces' half-spaces.
+        const Vec3f spacing = Vec3f(1.f, 1.f, 1.f) / f_.inv_spacing;
+        auto keep = [&](Vec3f normal, float distance) {
+            cuts_[std::size_t(cut_count_++)] = {normal * spacing, distance,
+                                                normal * (1.f / length(normal))};
+        };
+        const ClipSettings& clip = f_.scene.clip;
+        for (const ClipPlane& plane : clip.planes) keep(plane.normal, plane.distance);
+        if (clip.crop)
+            for (int a = 0; a < 3; ++a) {
+                Vec3f axis{0.f, 0.f, 0.f};
+                axis[a] = 1.f;
+                keep(axis, clip.crop->max[a]);
+                keep(-axis, -clip.crop->min[a]);
+            }
+    }
 
     // The ray through pixel (px, py) clipped to the box, or none if it misses; counts
     // the rays that hit.
@@ -38,6 +63,9 @@ class RayIntegrator {
         float t_enter, t_exit;
         if (!intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit))
             return std::nullopt;
+        int cut = -1;
+        if (cut_count_ > 0 && !clip(origin, direction, t_enter, t_exit, &cut))
+            return std::nullopt;
         ++stats.rays;
         bool entry_face = true, exit_face = true;
         if (f_.part) {
@@ -46,8 +74,11 @@ class RayIntegrator {
                               entry_face, exit_face);
             origin -= f_.part_offset;
         }
-        return Segment{origin, direction,  -ray.direction, t_enter,
-                       t_exit, entry_face, exit_face};
+        return Segment{
+            origin,         direction,
+            -ray.direction, t_enter,
+            t_exit,         entry_face,
+            exit_face,      cut >= 0 ? cuts_[std::size_t(cut)].world_normal : Vec3f{}};
     }
 
     Packet packet(int x0, int y0, int x1, int y1, RenderStats& stats) const {
@@ -64,6 +95,7 @@ class RayIntegrator {
         Mask hit =
             intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit) &
             (px < x1) & (py < y1);
+        if (cut_count_ > 0) hit &= clip(origin, direction, t_enter, t_exit);
         Float jitter = splat(0.f);
         if (f_.scene.sampling.jitter)
             for (int lane = 0; lane < kLanes; ++lane)
@@ -110,6 +142,8 @@ class RayIntegrator {
 
     // Whether the frame traces packets, where the mode has them.
     bool packets() const { return f_.packets; }
+    // Whether cut faces are shaded flat (Segment::cut_normal), which only trace() does.
+    bool flat_cut_faces() const { return cut_count_ > 0 && f_.scene.clip.flat_faces; }
 
   protected:
     using Offsets = typename Filter::LaneOffsets;
@@ -284,6 +318,7 @@ class RayIntegrator {
         F whole_enter, whole_exit;
         intersect_box(origin, direction, f_.whole.lo, f_.whole.hi, whole_enter,
                       whole_exit);
+        if (cut_count_ > 0) clip(origin, direction, whole_enter, whole_exit);
         entry_face = entry_face & M(t_enter <= whole_enter);
         exit_face = exit_face & M(t_exit >= whole_exit);
         const F behind = simd::ceil(t_exit / f_.step - jitter);
@@ -294,6 +329,40 @@ class RayIntegrator {
                 simd::select(t_enter > whole_enter,
                              simd::max(t_enter - 1.5f * f_.step, whole_enter), t_enter);
     }
+    // Narrows [t_enter, t_exit] of a ray in index space to what the cuts keep, and says
+    // whether anything is left: for F = float, or for kLanes rays at once (F =
+    // simd::Float, a mask of the lanes). With `cut`, a scalar ray's is the index of the
+    // half-space it enters through where one moved t_enter, else it stays -1.
+    template <typename F>
+    auto clip(const Vec3<F>& origin, const Vec3<F>& direction, F& t_enter, F& t_exit,
+              int* cut = nullptr) const {
+        using Mask = decltype(t_enter <= t_exit);  // bool, or simd::Mask
+        Mask meets = t_enter <= t_exit;
+        for (int i = 0; i < cut_count_; ++i) {
+            const IndexHalfSpace& h = cuts_[std::size_t(i)];
+            const F along = h.normal.x * direction.x + h.normal.y * direction.y +
+                            h.normal.z * direction.z;
+            const F above = h.normal.x * origin.x + h.normal.y * origin.y +
+                            h.normal.z * origin.z - h.distance;
+            // A ray parallel to the plane lies wholly on one side of it.
+            const Mask crosses = along != 0.f;
+            meets = meets & (crosses | Mask(above <= 0.f));
+            const F t = -above / simd::select(crosses, along, F{} + 1.f);
+            const Mask enters = Mask(along < 0.f) & Mask(t > t_enter);
+            if constexpr (std::is_same_v<F, float>)
+                if (cut && enters) *cut = i;
+            t_enter = simd::select(enters, t, t_enter);
+            t_exit = simd::select(along > 0.f, simd::min(t_exit, t), t_exit);
+        }
+        return Mask(meets & Mask(t_enter <= t_exit));
+    }
+
+    // The normal that sample k of a ray is shaded with in place of its gradient: the
+    // cut face's for the first sample behind it where cut faces are flat, else zero.
+    Vec3f flat_normal(const Segment& s, int k) const {
+        return k == 0 && f_.scene.clip.flat_faces ? s.cut_normal : Vec3f{};
+    }
+
     int sample_count(const Segment& s, float t0) const {
         return t0 > s.t_exit ? 0 : int((s.t_exit - t0) / f_.step) + 1;
     }
@@ -333,6 +402,9 @@ class RayIntegrator {
 
     const Frame& f_;
     Filter filter_;
+    // The clipping planes' and the crop box's half-spaces (ClipSettings).
+    std::array<IndexHalfSpace, ClipSettings::kMaxPlanes + 6> cuts_{};
+    int cut_count_ = 0;
 };
 
 }  // namespace volvis

@@ -61,8 +61,8 @@ struct ViewSettings {
     // +y with z up.
     float azimuth = 0.f, elevation = 0.f, roll = 0.f;  // degrees
     float zoom = 1.f;                                  // 2 shows the volume twice as big
-    float field_of_view = 30.f;                        // vertical, degrees, perspective only
-    std::optional<LookAt> look_at;                     // replaces the orbit when set
+    float field_of_view = 30.f;     // vertical, degrees, perspective only
+    std::optional<LookAt> look_at;  // replaces the orbit when set
     bool operator==(const ViewSettings&) const = default;
 };
 
@@ -75,7 +75,7 @@ struct SamplingSettings {
     // Distance between samples along a ray, in voxels of the smallest spacing. 1 is one
     // sample per voxel; transfer-function opacities are defined for a step of 1.
     float step = 1.f;
-    bool jitter = false;              // offset each ray's first sample by a per-pixel hash
+    bool jitter = false;  // offset each ray's first sample by a per-pixel hash
     float early_termination = 0.95f;  // stop a ray once its opacity reaches this
     bool operator==(const SamplingSettings&) const = default;
 };
@@ -125,6 +125,33 @@ struct ShadingSettings {
     bool operator==(const ShadingSettings&) const = default;
 };
 
+// A plane n . x = distance in world coordinates that cuts away the side its normal points
+// to (n . x > distance), as ParaView's Clip with Invert does; n need not be unit length.
+struct ClipPlane {
+    Vec3f normal{1.f, 0.f, 0.f};
+    float distance = 0.f;
+    bool operator==(const ClipPlane&) const = default;
+};
+
+// An axis-aligned box in world coordinates outside which the volume is cut away.
+struct CropBox {
+    Vec3f min, max;
+    bool operator==(const CropBox&) const = default;
+};
+
+// Cuts that remove parts of the volume before it is sampled, in every mode.
+struct ClipSettings {
+    static constexpr std::size_t kMaxPlanes = 6;
+    std::vector<ClipPlane> planes;  // at most kMaxPlanes
+    std::optional<CropBox> crop;
+    // How the faces the cuts expose are shaded in compositing: from the volume's gradient
+    // as anywhere else, or flat, the first sample behind a cut face with the normal of
+    // its plane (as ParaView and 3D Slicer can).
+    bool flat_faces = false;
+    bool active() const { return !planes.empty() || crop.has_value(); }
+    bool operator==(const ClipSettings&) const = default;
+};
+
 struct ImageSettings {
     // 0 x 0: square and as many pixels wide as the volume's diagonal is voxels long.
     int width = 0, height = 0;
@@ -144,6 +171,7 @@ struct Scene {
     TransferFunction2D transfer_function_2d;
     IsoSettings iso;
     ShadingSettings shading;
+    ClipSettings clip;
     ImageSettings image;
     bool operator==(const Scene&) const = default;
 };

@@ -48,6 +48,9 @@ constexpr Bounds kUnit{0, 1};
 // The readers and writers of composite values, declared here for the templates below that
 // call them (which find functions of this unnamed namespace only if declared before).
 void read_value(const json& j, const std::string& path, std::optional<LookAt>& look_at);
+void read_value(const json& j, const std::string& path, std::optional<CropBox>& crop);
+template <typename T>
+void read_value(const json& j, const std::string& path, std::vector<T>& elements);
 void read_value(const json& j, const std::string& path, TriangleWidget& widget);
 json to_json_value(const TriangleWidget& widget);
 
@@ -248,6 +251,18 @@ void visit_fields(ControlPoint& s, V& v) {
     v("color", s.color);
 }
 
+template <typename V>
+void visit_fields(ClipPlane& s, V& v) {
+    v("normal", s.normal);
+    v("distance", s.distance, kFinite);
+}
+
+template <typename V>
+void visit_fields(CropBox& s, V& v) {
+    v("min", s.min);
+    v("max", s.max);
+}
+
 template <typename S>
 concept HasFields = requires(S& s, ObjectReader& r) {
     visit_fields(s, r);
@@ -268,6 +283,10 @@ void check_fields(const TriangleWidget& w, std::string_view, const ObjectReader&
 }
 
 void check_fields(const Scene& scene, std::string_view prefix, const ObjectReader& r) {
+    if (prefix == "clip." && scene.clip.planes.size() > ClipSettings::kMaxPlanes)
+        fail(member_path(r.path(), "planes"),
+             str_cat("at most ", ClipSettings::kMaxPlanes, " planes, not ",
+                     scene.clip.planes.size()));
     if (prefix != "image.") return;
     const ImageSettings& image = scene.image;
     if (image.width == 0 && image.height == 0) return;  // automatic size
@@ -280,6 +299,20 @@ void check_fields(const Scene& scene, std::string_view prefix, const ObjectReade
     };
     check("width", image.width, "height");
     check("height", image.height, "width");
+}
+
+void check_fields(const ClipPlane& plane, const ObjectReader& r) {
+    r.require("normal");
+    r.require("distance");
+    if (plane.normal == Vec3f{})
+        fail(member_path(r.path(), "normal"), "must not be zero");
+}
+
+void check_fields(const CropBox& box, const ObjectReader& r) {
+    r.require("min");
+    r.require("max");
+    if (!(box.min.x < box.max.x && box.min.y < box.max.y && box.min.z < box.max.z))
+        fail(member_path(r.path(), "max"), "must be above min on every axis");
 }
 
 void check_look_at(const LookAt& look_at, const std::string& path) {
@@ -361,6 +394,16 @@ void read_value(const json& j, const std::string& path, std::optional<LookAt>& l
     }
     check_look_at(value, path);
     look_at = value;
+}
+
+void read_value(const json& j, const std::string& path, std::optional<CropBox>& crop) {
+    if (j.is_null()) {
+        crop.reset();
+        return;
+    }
+    CropBox box;
+    read_value(j, path, box);
+    crop = box;
 }
 
 template <typename T>

@@ -40,6 +40,8 @@ Scene full_scene() {
     s.shading.gooch = {0.5f, 0.3f, 0.25f, 0.5f};
     s.shading.boundary = {true, 0.1f, 2.f, 0.5f};
     s.shading.silhouette = {true, 0.2f, 3.f, 4.f};
+    s.clip = {
+        {{{0.f, 0.f, 1.f}, 30.5f}}, CropBox{{1.f, 2.f, 3.f}, {40.f, 50.f, 60.f}}, true};
     s.image = {640, 480, {0.1f, 0.2f, 0.3f, 0.5f}};
     return s;
 }
@@ -201,7 +203,7 @@ TEST(SceneJson, UnknownKeysAreErrors) {
     EXPECT_EQ(error_of_scene(R"({"colour": 1})"),
               "colour: unknown key (known: mode, view, sampling, slicer, mip, "
               "transfer_function, "
-              "transfer_function_2d, iso, shading, image)");
+              "transfer_function_2d, iso, shading, clip, image)");
     EXPECT_EQ(error_of_scene(R"({"shading": {"phong": {"kq": 1}}})"),
               "shading.phong.kq: unknown key (known: ka, kd, ks, shininess)");
     EXPECT_EQ(
@@ -223,6 +225,26 @@ TEST(SceneJson, LookAtMustBeACamera) {
         json::parse(R"({"view": {"look_at": {"eye": [0, 0, 0], "target": [0, 5, 0]}}})"));
     ASSERT_TRUE(scene.view.look_at);
     EXPECT_EQ(scene.view.look_at->up, (Vec3f{0.f, 0.f, 1.f}));
+}
+
+TEST(SceneJson, ClippingMustCutSomething) {
+    EXPECT_EQ(
+        error_of_scene(R"({"clip": {"planes": [{"normal": [0, 0, 0], "distance": 1}]}})"),
+        "clip.planes[0].normal: must not be zero");
+    EXPECT_EQ(error_of_scene(R"({"clip": {"planes": [{"normal": [0, 0, 1]}]}})"),
+              "clip.planes[0].distance: missing");
+    EXPECT_EQ(
+        error_of_scene(R"({"clip": {"crop": {"min": [0, 0, 0], "max": [1, 0, 1]}}})"),
+        "clip.crop.max: must be above min on every axis");
+    json seven = json::parse(R"({"clip": {"planes": []}})");
+    for (int i = 0; i < 7; ++i)
+        seven["clip"]["planes"].push_back({{"normal", {1, 0, 0}}, {"distance", i}});
+    EXPECT_EQ(error_of([&] { scene_from_json(seven); }),
+              "clip.planes: at most 6 planes, not 7");
+    const Scene cropped = scene_from_json(
+        json::parse(R"({"clip": {"crop": {"min": [0, 1, 2], "max": [3, 4, 5]}}})"));
+    ASSERT_TRUE(cropped.clip.crop);
+    EXPECT_EQ(cropped.clip.crop->max, (Vec3f{3.f, 4.f, 5.f}));
 }
 
 const char* kTwoPoints = R"({"value": 0, "color": [0, 0, 0, 0]},

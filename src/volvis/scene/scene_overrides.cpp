@@ -52,8 +52,19 @@ void add_scene_override(nlohmann::json& patch, const SceneParameter& p,
     nlohmann::json::json_pointer at = pointer_of(p.path);
     if (value.on) patch[at] = *value.on;
     if (value.number) patch[at] = *value.number;
+    if (p.holds<std::vector<ClipPlane>>() && !value.texts.empty()) {
+        nlohmann::json planes = nlohmann::json::array();
+        for (const std::string& text : value.texts) {
+            const std::vector<float> v = parse_numbers(p.flag, text, ',', 4);
+            planes.push_back({{"normal", {v[0], v[1], v[2]}}, {"distance", v[3]}});
+        }
+        patch[at] = planes;
+    }
     if (!value.text) return;
-    if (p.holds<Rgb>())
+    if (p.holds<std::optional<CropBox>>()) {
+        const std::vector<float> v = parse_numbers(p.flag, *value.text, ',', 6);
+        patch[at] = {{"min", {v[0], v[2], v[4]}}, {"max", {v[1], v[3], v[5]}}};
+    } else if (p.holds<Rgb>())
         patch[at] = parse_numbers(p.flag, *value.text, ',', 3);
     else if (p.holds<Rgba>())
         patch[at] = parse_numbers(p.flag, *value.text, ',', 4);

@@ -22,11 +22,14 @@ namespace volvis {
 const SceneParameter* scene_parameter_of_flag(std::string_view flag);
 
 // What one flag was given, if anything: a number (number fields), a switch (true on the
-// command line, either from Python) or text (names, and colours as "r,g,b").
+// command line, either from Python), text (names, colours as "r,g,b", the crop box as
+// "x0,x1,y0,y1,z0,z1") or, for a flag given once per element (--clip-plane
+// "nx,ny,nz,d"), the text of each.
 struct FlagValue {
     std::optional<float> number;
     std::optional<bool> on;
     std::optional<std::string> text;
+    std::vector<std::string> texts;
 };
 
 // Sets the parameter's entry of `patch` (for scene_from_json) to what `value` gives;

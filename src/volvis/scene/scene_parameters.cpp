@@ -266,6 +266,24 @@ constexpr SceneParameter kSceneParameters[] = {
      .slider = kExponentSlider,
      .modes = kShaded},
 
+    {.path = "clip.planes",
+     .flag = "--clip-plane",
+     .help =
+         "Clipping plane nx,ny,nz,d in world units, cutting away n.x > d (repeatable, "
+         "at most 6); in files [{\"normal\": [x, y, z], \"distance\": d}, ...]",
+     .field = FIELD(Scene, clip.planes)},
+    {.path = "clip.crop",
+     .flag = "--crop",
+     .help = "Crop box x0,x1,y0,y1,z0,z1 in world units; in files {\"min\": [x, y, z], "
+             "\"max\": [x, y, z]}",
+     .field = FIELD(Scene, clip.crop)},
+    {.path = "clip.flat_faces",
+     .flag = "--flat-cut-faces",
+     .help = "Shade the faces the cuts expose flat, with the plane's normal, not the "
+             "gradient",
+     .field = FIELD(Scene, clip.flat_faces),
+     .modes = kCompositing},
+
     // Width and height are both 0 (automatic) or both within the bounds; --size sets both.
     // The viewer's resolution box keeps them within its slider range.
     {.path = "image.width",
@@ -362,6 +380,10 @@ std::string accepted_values_of(const Parameter<Root>& p) {
                 return "4 numbers in [0, 1]";
             } else if constexpr (std::is_same_v<T, std::optional<LookAt>>) {
                 return "null or a camera";
+            } else if constexpr (std::is_same_v<T, std::vector<ClipPlane>>) {
+                return str_cat("up to ", ClipSettings::kMaxPlanes, " planes");
+            } else if constexpr (std::is_same_v<T, std::optional<CropBox>>) {
+                return "null or a box with min below max";
             } else if constexpr (std::is_same_v<T, TransferFunction1D>) {
                 return "[] or at least 2 points of distinct values";
             } else {
@@ -394,6 +416,10 @@ std::string default_text_of(const Parameter<Root>& p) {
                 return numbers_text(v.r, v.g, v.b, v.a);
             } else if constexpr (std::is_same_v<T, std::optional<LookAt>>) {
                 return v ? "a camera" : "null";
+            } else if constexpr (std::is_same_v<T, std::vector<ClipPlane>>) {
+                return v.empty() ? "[]" : "planes";
+            } else if constexpr (std::is_same_v<T, std::optional<CropBox>>) {
+                return v ? "a box" : "null";
             } else {
                 return v.empty() ? "[]" : "a function";
             }

@@ -79,13 +79,13 @@ class ModeSet {
 template <typename Root, typename T>
 using FieldOf = T& (*)(Root&);
 template <typename Root>
-using Field =
-    std::variant<FieldOf<Root, float>, FieldOf<Root, std::optional<float>>,
-                 FieldOf<Root, int>, FieldOf<Root, bool>, FieldOf<Root, RenderMode>,
-                 FieldOf<Root, Interpolation>, FieldOf<Root, Projection>,
-                 FieldOf<Root, ShadingModel>, FieldOf<Root, Rgb>, FieldOf<Root, Rgba>,
-                 FieldOf<Root, std::optional<LookAt>>, FieldOf<Root, TransferFunction1D>,
-                 FieldOf<Root, TransferFunction2D>>;
+using Field = std::variant<
+    FieldOf<Root, float>, FieldOf<Root, std::optional<float>>, FieldOf<Root, int>,
+    FieldOf<Root, bool>, FieldOf<Root, RenderMode>, FieldOf<Root, Interpolation>,
+    FieldOf<Root, Projection>, FieldOf<Root, ShadingModel>, FieldOf<Root, Rgb>,
+    FieldOf<Root, Rgba>, FieldOf<Root, std::optional<LookAt>>,
+    FieldOf<Root, std::vector<ClipPlane>>, FieldOf<Root, std::optional<CropBox>>,
+    FieldOf<Root, TransferFunction1D>, FieldOf<Root, TransferFunction2D>>;
 
 template <typename Root>
 struct Parameter {

@@ -78,6 +78,10 @@ void set_another_value(const Parameter<Root>& p, Root& root) {
             v = {0.1f, 0.2f, 0.3f, 0.4f};
         } else if constexpr (std::is_same_v<T, std::optional<LookAt>>) {
             v = LookAt{{0.f, -100.f, 50.f}, {50.f, 50.f, 40.f}, {0.f, 0.1f, 1.f}};
+        } else if constexpr (std::is_same_v<T, std::vector<ClipPlane>>) {
+            v = {{{0.f, 1.f, 0.f}, 10.f}, {{1.f, -1.f, 0.5f}, -2.f}};
+        } else if constexpr (std::is_same_v<T, std::optional<CropBox>>) {
+            v = CropBox{{1.f, 2.f, 3.f}, {10.f, 20.f, 30.f}};
         } else if constexpr (std::is_same_v<T, TransferFunction1D>) {
             v = TransferFunction1D({{0.f, {0, 0, 0, 0}}, {1.f, {1, 1, 1, 1}}});
         } else {
@@ -290,6 +294,11 @@ TEST(SceneParameters, ASceneWrittenAndReadBackIsTheSame) {
 // The file format, key for key, as the code before the table wrote it: files written
 // before must read the same, and --dump-scene writes the same bytes.
 const char* const kDefaultSceneFile = R"({
+  "clip": {
+    "crop": null,
+    "flat_faces": false,
+    "planes": []
+  },
   "image": {
     "background": [
       0.0,

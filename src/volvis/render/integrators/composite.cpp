@@ -18,6 +18,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
     using Base::f_;
     using Base::filter_;
     using Base::first_sample;
+    using Base::flat_normal;
     using Base::gradient;
     using Base::intervals;
     using Base::kPrefetchAhead;
@@ -33,7 +34,10 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
     using RowState = NoRowState;
     using Base::Base;
 
-    bool uses_packets() const { return this->packets(); }
+    // Flat cut faces are shaded ray by ray (trace()).
+    bool uses_packets() const {
+        return this->packets() && !(kUsesGradient && this->flat_cut_faces());
+    }
 
     Pixel trace(const Segment& s, int px, int py, RenderStats& stats) const {
         const float t0 = first_sample(s, px, py);
@@ -54,7 +58,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
                     if (alpha <= 0.f) continue;
                     Rgb color = f_.lut.entry(i).rgb();
                     if constexpr (kUsesGradient)
-                        shade_sample(p, i, s.to_eye, color, alpha);
+                        shade_sample(p, i, s.to_eye, color, alpha, flat_normal(s, k));
                     accumulate(out, t, color, alpha);
                 }
             }
@@ -279,8 +283,10 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
     // The colour and opacity of a composited sample at p whose value has table entry i:
     // the entry's colour shaded with the gradient at p, and where an enhancement is on,
     // its opacity modulated and corrected for the step (`alpha` holds the corrected
-    // opacity of the entry on entry).
-    void shade_sample(Vec3f p, int i, Vec3f to_eye, Rgb& color, float& alpha) const {
+    // opacity of the entry on entry). A non-zero `flat` (flat_normal()) is shaded in
+    // place of the gradient's direction.
+    void shade_sample(Vec3f p, int i, Vec3f to_eye, Rgb& color, float& alpha,
+                      Vec3f flat = {}) const {
         const ShadingSettings& shading = f_.scene.shading;
         Vec3f g = gradient(p);
         if (shading.boundary.enabled || shading.silhouette.enabled)
@@ -289,7 +295,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
                              enhancement_factor(shading, g, f_.max_gradient, to_eye),
                          1.f),
                 f_.step_ratio);
-        color = shade(shading, f_.lut.entry(i).rgb(), g, to_eye);
+        color = shade(shading, f_.lut.entry(i).rgb(), flat == Vec3f{} ? g : flat, to_eye);
     }
 };
 

@@ -15,6 +15,7 @@ class TransferFunction2DIntegrator : public RayIntegrator<Filter> {
     using Base::f_;
     using Base::filter_;
     using Base::first_sample;
+    using Base::flat_normal;
     using Base::gradient;
     using Base::intervals;
     using Base::sample_count;
@@ -49,8 +50,11 @@ class TransferFunction2DIntegrator : public RayIntegrator<Filter> {
                     float alpha = std::min(
                         c.a * enhancement_factor(shading, g, f_.max_gradient, s.to_eye),
                         1.f);
-                    accumulate(out, t, shade(shading, c.rgb(), g, s.to_eye),
-                               correct_opacity(alpha, f_.step_ratio));
+                    const Vec3f flat = flat_normal(s, k);
+                    accumulate(
+                        out, t,
+                        shade(shading, c.rgb(), flat == Vec3f{} ? g : flat, s.to_eye),
+                        correct_opacity(alpha, f_.step_ratio));
                 }
             }
         };
