@@ -36,9 +36,9 @@ TEST(SceneParameters, RenderHelpGivesEachFlagsRangeAndDefaultFromTheTable) {
                   std::string::npos)
             << line;
     }
-    // The 16 `volvis render` had before the table, and --clip-plane, --crop and
-    // --flat-cut-faces.
-    EXPECT_EQ(flags, 19);
+    // The 16 `volvis render` had before the table, --clip-plane, --crop and
+    // --flat-cut-faces, and --light-azimuth and --light-elevation.
+    EXPECT_EQ(flags, 21);
     EXPECT_NE(help_line(r.out, "--early-termination").find("(0, 1], default 0.95"),
               std::string::npos);
     EXPECT_NE(

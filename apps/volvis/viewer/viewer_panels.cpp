@@ -179,6 +179,10 @@ void ViewerApp::draw_raycaster_panel() {
     section("Shading");
     ShadingSettings& sh = s.shading;
     parameter_combo<ShadingModel>("shading", s, "shading.model", kShadingNames);
+    if (sh.model != ShadingModel::None) {
+        parameter_slider("light azimuth", s, "shading.light.azimuth");
+        parameter_slider("light elevation", s, "shading.light.elevation");
+    }
     if (sh.model == ShadingModel::Phong) {
         parameter_slider("ka", s, "shading.phong.ka");
         parameter_slider("kd", s, "shading.phong.kd");

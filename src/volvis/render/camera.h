@@ -31,6 +31,11 @@ class Camera {
     template <typename F>
     void ray(F x, F y, Vec3<F>& origin, Vec3<F>& direction) const;
 
+    // A direction in the view's frame (x to the right, y up, z towards the viewer) in
+    // world coordinates.
+    Vec3f to_world(Vec3f view) const {
+        return right_ * view.x + up_ * view.y - forward_ * view.z;
+    }
     Vec3f forward() const { return forward_; }
     Vec3f right() const { return right_; }
     Vec3f up() const { return up_; }

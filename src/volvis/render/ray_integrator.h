@@ -35,7 +35,10 @@ struct IndexHalfSpace {
 template <typename Filter>
 class RayIntegrator {
   public:
-    RayIntegrator(const Frame& frame, Filter filter) : f_(frame), filter_(filter) {
+    RayIntegrator(const Frame& frame, Filter filter)
+        : f_(frame),
+          filter_(filter),
+          to_light_(frame.camera.to_world(light_direction(frame.scene.shading.light))) {
         // World points are index points times the spacing: n . (p spacing) = (n spacing)
         // . p. The crop box is its six faces' half-spaces.
         const Vec3f spacing = Vec3f(1.f, 1.f, 1.f) / f_.inv_spacing;
@@ -402,6 +405,7 @@ class RayIntegrator {
 
     const Frame& f_;
     Filter filter_;
+    Vec3f to_light_;  // world space, unit length (shading.h)
     // The clipping planes' and the crop box's half-spaces (ClipSettings).
     std::array<IndexHalfSpace, ClipSettings::kMaxPlanes + 6> cuts_{};
     int cut_count_ = 0;

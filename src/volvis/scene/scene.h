@@ -117,8 +117,19 @@ struct OpacityEnhancement {
     bool operator==(const OpacityEnhancement&) const = default;
 };
 
+// A directional light fixed to the camera, its direction from the volume in the view's
+// frame: azimuth turns it to the right of the view direction (towards the viewer),
+// elevation lifts it towards the image's up; 0, 0 is a headlight. The default is a key
+// light above and to the left of the viewer, as Gooch et al. 1998 place it, so that
+// surfaces turned away from it take the cool tone.
+struct LightSettings {
+    float azimuth = -30.f, elevation = 30.f;  // degrees
+    bool operator==(const LightSettings&) const = default;
+};
+
 struct ShadingSettings {
     ShadingModel model = ShadingModel::Phong;
+    LightSettings light;
     PhongParameters phong;
     GoochParameters gooch;
     OpacityEnhancement boundary, silhouette;

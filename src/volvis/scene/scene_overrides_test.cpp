@@ -29,12 +29,12 @@ TEST(SceneOverrides, FlagsNameTheirParameters) {
 
 TEST(SceneOverrides, EachGivenFlagIsOneEntry) {
     nlohmann::json patch = nlohmann::json::object();
-    add_scene_override(patch, *scene_parameter_of_flag("--mode"), {.text = "mip"});
-    add_scene_override(patch, *scene_parameter_of_flag("--azimuth"), {.number = 30.f});
+    add_scene_override(patch, *scene_parameter_of_flag("--mode"), {{}, {}, "mip", {}});
+    add_scene_override(patch, *scene_parameter_of_flag("--azimuth"), {30.f, {}, {}, {}});
     add_scene_override(patch, *scene_parameter_of_flag("--iso-color"),
-                       {.text = "1,0.5,0"});
-    add_scene_override(patch, *scene_parameter_of_flag("--boundary"), {.on = true});
-    add_scene_override(patch, *scene_parameter_of_flag("--jitter"), {.on = false});
+                       {{}, {}, "1,0.5,0", {}});
+    add_scene_override(patch, *scene_parameter_of_flag("--boundary"), {{}, true, {}, {}});
+    add_scene_override(patch, *scene_parameter_of_flag("--jitter"), {{}, false, {}, {}});
     add_scene_override(patch, *scene_parameter_of_flag("--roll"), {});  // not given
     add_size_override(patch, "320x240");
     EXPECT_EQ(patch["mode"], "mip");
@@ -60,7 +60,7 @@ TEST(SceneOverrides, MalformedTextNamesTheFlagAndTheWholeValue) {
               "--size: '12.5' is not whole pixels");
     EXPECT_EQ(message_of([](nlohmann::json& p) {
                   add_scene_override(p, *scene_parameter_of_flag("--iso-color"),
-                                     {.text = "1,0"});
+                                     {{}, {}, "1,0", {}});
               }),
               "--iso-color: expected 3 numbers, got 2");
 }

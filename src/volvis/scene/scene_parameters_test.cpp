@@ -343,6 +343,10 @@ const char* const kDefaultSceneFile = R"({
       "beta": 0.6,
       "y": 0.4
     },
+    "light": {
+      "azimuth": -30.0,
+      "elevation": 30.0
+    },
     "model": "phong",
     "phong": {
       "ka": 0.1,

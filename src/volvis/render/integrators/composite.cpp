@@ -223,7 +223,8 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
               f_.gradients->template interpolate<Offsets>(
                   filter_.data(), first(Q::kX), first(Q::kY), first(Q::kZ), entries),
               {permute(p.to_eye.x, lane), permute(p.to_eye.y, lane),
-               permute(p.to_eye.z, lane)});
+               permute(p.to_eye.z, lane)},
+              this->to_light_);
         const Float w = first(Q::kWeight);
         const Float add[3] = {w * color.x, w * color.y, w * color.z};
         Float* sum[3] = {&r, &g, &b};
@@ -258,7 +259,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
             shade(f_.scene.shading, color,
                   f_.gradients->template interpolate<Offsets>(filter_.data(), s.x, s.y,
                                                               s.z, take),
-                  p.to_eye);
+                  p.to_eye, this->to_light_);
             cr = color.x, cg = color.y, cb = color.z;
             return;
         }
@@ -295,7 +296,8 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
                              enhancement_factor(shading, g, f_.max_gradient, to_eye),
                          1.f),
                 f_.step_ratio);
-        color = shade(shading, f_.lut.entry(i).rgb(), flat == Vec3f{} ? g : flat, to_eye);
+        color = shade(shading, f_.lut.entry(i).rgb(), flat == Vec3f{} ? g : flat, to_eye,
+                      this->to_light_);
     }
 };
 

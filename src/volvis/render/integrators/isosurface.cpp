@@ -211,7 +211,7 @@ class IsosurfaceIntegrator : public RayIntegrator<Filter> {
         simd::Vec3 color{splat(base.r), splat(base.g), splat(base.b)};
         shade(shading, color,
               f_.gradients->template interpolate<Offsets>(filter_.data(), x, y, z, found),
-              p.to_eye);
+              p.to_eye, this->to_light_);
         for (int lane = 0; lane < kLanes; ++lane)
             if (found[lane])
                 out[lane] = {{color.x[lane], color.y[lane], color.z[lane], 1.f}, t[lane]};
@@ -239,7 +239,10 @@ class IsosurfaceIntegrator : public RayIntegrator<Filter> {
         Vec3f g = gradient(s.at(t));
         float alpha = std::clamp(
             enhancement_factor(shading, g, f_.max_gradient, s.to_eye), 0.f, 1.f);
-        return {premultiplied(shade(shading, f_.scene.iso.color, g, s.to_eye), alpha), t};
+        return {
+            premultiplied(
+                shade(shading, f_.scene.iso.color, g, s.to_eye, this->to_light_), alpha),
+            t};
     }
 };
 

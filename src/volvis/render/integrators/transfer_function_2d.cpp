@@ -51,10 +51,10 @@ class TransferFunction2DIntegrator : public RayIntegrator<Filter> {
                         c.a * enhancement_factor(shading, g, f_.max_gradient, s.to_eye),
                         1.f);
                     const Vec3f flat = flat_normal(s, k);
-                    accumulate(
-                        out, t,
-                        shade(shading, c.rgb(), flat == Vec3f{} ? g : flat, s.to_eye),
-                        correct_opacity(alpha, f_.step_ratio));
+                    accumulate(out, t,
+                               shade(shading, c.rgb(), flat == Vec3f{} ? g : flat,
+                                     s.to_eye, this->to_light_),
+                               correct_opacity(alpha, f_.step_ratio));
                 }
             }
         };
