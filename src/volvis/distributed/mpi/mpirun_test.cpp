@@ -68,22 +68,25 @@ const std::string& ct_volume() {
     return path;
 }
 
+// Each mode with the flags it reads (a flag a mode does not read is refused): early
+// termination off where the mode composites.
 struct Mode {
     const char* name;
     const char* flags;
+    bool jitters = true;  // the slicer takes one sample on its plane
 };
 constexpr Mode kModes[] = {
-    {"slicer", "--mode slicer"},
+    {"slicer", "--mode slicer", false},
     {"mip", "--mode mip"},
-    {"composite", "--mode composite --shading phong --interp cubic --tf ct-bone"},
+    {"composite",
+     "--mode composite --shading phong --interp cubic --tf ct-bone --early-termination "
+     "1"},
     {"iso", "--mode iso --shading phong --iso 120"},
-    {"tf2d", "--mode tf2d"},
+    {"tf2d", "--mode tf2d --early-termination 1"},
 };
 
-// Every mode, both projections, jitter on and off, early termination off; small images.
-std::string common_flags() {
-    return "--size 48 --azimuth 37 --elevation 21 --early-termination 1 --threads 1";
-}
+// Every mode, both projections, jitter on and off; small images.
+std::string common_flags() { return "--size 48 --azimuth 37 --elevation 21 --threads 1"; }
 
 // The image of `ranks` ranks against the one-process image, within one 8-bit step.
 void expect_same_image(const std::string& volume, const std::string& flags, int ranks) {
@@ -107,11 +110,13 @@ class MpiRender : public ::testing::TestWithParam<std::tuple<int, int>> {};
 TEST_P(MpiRender, EqualsTheOneProcessImage) {
     const auto [ranks, mode] = GetParam();
     for (const char* projection : {"orthographic", "perspective"})
-        for (const char* jitter : {"", " --jitter"})
+        for (const char* jitter : {"", " --jitter"}) {
+            if (*jitter && !kModes[mode].jitters) continue;
             expect_same_image(ct_volume(),
                               str_cat(kModes[mode].flags, " --projection ", projection,
                                       jitter, " ", common_flags()),
                               ranks);
+        }
 }
 
 INSTANTIATE_TEST_SUITE_P(Ranks, MpiRender,
@@ -124,7 +129,8 @@ INSTANTIATE_TEST_SUITE_P(Ranks, MpiRender,
 
 // A built-in volume has no file to read by offsets: rank 0 makes it and scatters it.
 TEST(MpiRender, ScattersAVolumeReadWhole) {
-    for (const char* mode : {"--mode composite", "--mode mip", "--mode iso"})
+    for (const char* mode :
+         {"--mode composite --early-termination 1", "--mode mip", "--mode iso"})
         expect_same_image("builtin:marschner-lobb:33",
                           str_cat(mode, " ", common_flags(), " --step 0.5"), 3);
 }
