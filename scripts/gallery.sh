@@ -60,6 +60,8 @@ render head-skin-enhanced "CT head: skin with boundary and silhouette enhancemen
 render head-iso "CT head: isosurface at 1100, Phong" $cthead $headview --mode iso --iso 1100
 render head-iso-gooch "CT head: isosurface at 800 (skin), Gooch" $cthead $headview --mode iso --iso 800 --shading gooch --iso-color 0.9,0.7,0.6
 render head-tf2d "CT head: 2D transfer function (two triangle widgets)" $cthead $headview --scene docs/gallery/scenes/cthead-tf2d.json
+render head-skin-clipped "CT head: skin, cut by the plane x = 128, flat cut face" $cthead $headview --tf ct-skin --clip-plane 1,0,0,128 --flat-cut-faces
+render head-iso-cropped "CT head: isosurface at 1100, cropped to z <= 120" $cthead $headview --mode iso --iso 1100 --crop 0,255,0,255,0,120
 render ml-slicer "Marschner–Lobb: slicer" $ml $mlview --mode slicer
 render ml-mip "Marschner–Lobb: MIP" $ml $mlview --mode mip
 render ml-composite "Marschner–Lobb: compositing, tri-linear" $ml $mlview --tf docs/gallery/scenes/ml-tf.json
