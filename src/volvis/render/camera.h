@@ -41,6 +41,12 @@ class Camera {
     // to rays; none for a point that a perspective view has at or behind its eye.
     std::optional<ImagePoint> image_position(Vec3f p) const;
 
+    // A direction in the view's frame (x to the right, y up, z towards the viewer) in
+    // world coordinates.
+    Vec3f to_world(Vec3f view) const {
+        return right_ * view.x + up_ * view.y - forward_ * view.z;
+    }
+
     Vec3f forward() const { return forward_; }
     Vec3f right() const { return right_; }
     Vec3f up() const { return up_; }

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstring>
 #include <optional>
+#include <type_traits>
 
 #include "volvis/render/brick_intervals.h"
 #include "volvis/render/frame.h"
@@ -25,10 +26,37 @@ namespace volvis {
 // left, carries from one packet to the next in a row of a tile.
 struct NoRowState {};
 
+// A half-space p . normal <= distance that a cut keeps, in index space.
+struct IndexHalfSpace {
+    Vec3f normal;
+    float distance;
+    Vec3f world_normal;  // unit length, for flat cut faces
+};
+
 template <typename Filter>
 class RayIntegrator {
   public:
-    RayIntegrator(const Frame& frame, Filter filter) : f_(frame), filter_(filter) {}
+    RayIntegrator(const Frame& frame, Filter filter)
+        : f_(frame),
+          filter_(filter),
+          to_light_(frame.camera.to_world(light_direction(frame.scene.shading.light))) {
+        // World points are index points times the spacing: n . (p spacing) = (n spacing)
+        // . p. The crop box is its six faces' half-spaces.
+        const Vec3f spacing = Vec3f(1.f, 1.f, 1.f) / f_.inv_spacing;
+        auto keep = [&](Vec3f normal, float distance) {
+            cuts_[std::size_t(cut_count_++)] = {normal * spacing, distance,
+                                                normal * (1.f / length(normal))};
+        };
+        const ClipSettings& clip = f_.scene.clip;
+        for (const ClipPlane& plane : clip.planes) keep(plane.normal, plane.distance);
+        if (clip.crop)
+            for (int a = 0; a < 3; ++a) {
+                Vec3f axis{0.f, 0.f, 0.f};
+                axis[a] = 1.f;
+                keep(axis, clip.crop->max[a]);
+                keep(-axis, -clip.crop->min[a]);
+            }
+    }
 
     // The ray through pixel (px, py) clipped to the box, or none if it misses; counts
     // the rays that hit.
@@ -39,12 +67,19 @@ class RayIntegrator {
         float t_enter, t_exit;
         if (!intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit))
             return std::nullopt;
+        int cut = -1;
+        if (cut_count_ > 0 && !clip(origin, direction, t_enter, t_exit, &cut))
+            return std::nullopt;
         ++stats.rays;
+        bool entry_face = true, exit_face = true;
         if (f_.part)
             take_part_samples(origin, direction, t_enter, t_exit,
-                              f_.scene.sampling.jitter ? pixel_hash(px, py) : 0.f);
-        return Segment{origin,  direction, -ray.direction,
-                       t_enter, t_exit,    f_.part_offset};
+                              f_.scene.sampling.jitter ? pixel_hash(px, py) : 0.f,
+                              entry_face, exit_face);
+        Segment s{origin, direction, -ray.direction, t_enter, t_exit, f_.part_offset};
+        s.entry_face = entry_face, s.exit_face = exit_face;
+        if (cut >= 0) s.cut_normal = cuts_[std::size_t(cut)].world_normal;
+        return s;
     }
 
     Packet packet(int x0, int y0, int x1, int y1, RenderStats& stats) const {
@@ -61,11 +96,15 @@ class RayIntegrator {
         Mask hit =
             intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit) &
             (px < x1) & (py < y1);
+        if (cut_count_ > 0) hit &= clip(origin, direction, t_enter, t_exit);
         Float jitter = splat(0.f);
         if (f_.scene.sampling.jitter)
             for (int lane = 0; lane < kLanes; ++lane)
                 jitter[lane] = pixel_hash(px[lane], py[lane]);
-        if (f_.part) take_part_samples(origin, direction, t_enter, t_exit, jitter);
+        Mask entry_face = hit, exit_face = hit;
+        if (f_.part)
+            take_part_samples(origin, direction, t_enter, t_exit, jitter, entry_face,
+                              exit_face);
         Packet p;
         p.offset = f_.part_offset;
         // Lanes that miss hold a ray at the origin, which samples nothing.
@@ -74,6 +113,7 @@ class RayIntegrator {
         p.dx = kept(direction.x), p.dy = kept(direction.y), p.dz = kept(direction.z);
         p.to_eye = {kept(to_eye_x), kept(to_eye_y), kept(to_eye_z)};
         p.t_enter = kept(t_enter), p.t_exit = kept(t_exit);
+        p.entry_face = entry_face, p.exit_face = exit_face;
         p.t0 = first_sample(p.t_enter, jitter);
         p.n = select(hit, sample_count(p.t0, p.t_exit), splat(0));
         // A lane's first step: the steps from the packet's first sample to its own
@@ -101,6 +141,8 @@ class RayIntegrator {
 
     // Whether the frame traces packets, where the mode has them.
     bool packets() const { return f_.packets; }
+    // Whether cut faces are shaded flat (Segment::cut_normal), which only trace() does.
+    bool flat_cut_faces() const { return cut_count_ > 0 && f_.scene.clip.flat_faces; }
 
     // What the ray of pixel (px, py) starts from: the pixel of the parts in front
     // (RenderOptions::in_front), or nothing.
@@ -272,14 +314,19 @@ class RayIntegrator {
     // the crossing between the last sample in front of the face and the first behind it
     // is found here; those samples are also the brick's in front, which finds any
     // crossing before them. The slicer takes one sample on its plane, where the brick
-    // holds it, and is left as it is. F is float, or simd::Float for a packet's rays.
-    template <typename F>
+    // holds it, and is left as it is. F is float, or simd::Float for a packet's rays;
+    // entry_face and exit_face (bool, or simd::Mask) lose the rays whose ends lie on
+    // shared faces.
+    template <typename F, typename M>
     void take_part_samples(const Vec3<F>& origin, const Vec3<F>& direction, F& t_enter,
-                           F& t_exit, F jitter) const {
+                           F& t_exit, F jitter, M& entry_face, M& exit_face) const {
         if (f_.scene.mode == RenderMode::Slicer) return;
         F whole_enter, whole_exit;
         intersect_box(origin, direction, f_.whole.lo, f_.whole.hi, whole_enter,
                       whole_exit);
+        if (cut_count_ > 0) clip(origin, direction, whole_enter, whole_exit);
+        entry_face = entry_face & M(t_enter <= whole_enter);
+        exit_face = exit_face & M(t_exit >= whole_exit);
         const F behind = simd::ceil(t_exit / f_.step - jitter);
         t_exit =
             simd::select(t_exit < whole_exit, (behind - 0.5f + jitter) * f_.step, t_exit);
@@ -288,6 +335,40 @@ class RayIntegrator {
                 simd::select(t_enter > whole_enter,
                              simd::max(t_enter - 1.5f * f_.step, whole_enter), t_enter);
     }
+    // Narrows [t_enter, t_exit] of a ray in index space to what the cuts keep, and says
+    // whether anything is left: for F = float, or for kLanes rays at once (F =
+    // simd::Float, a mask of the lanes). With `cut`, a scalar ray's is the index of the
+    // half-space it enters through where one moved t_enter, else it stays -1.
+    template <typename F>
+    auto clip(const Vec3<F>& origin, const Vec3<F>& direction, F& t_enter, F& t_exit,
+              int* cut = nullptr) const {
+        using Mask = decltype(t_enter <= t_exit);  // bool, or simd::Mask
+        Mask meets = t_enter <= t_exit;
+        for (int i = 0; i < cut_count_; ++i) {
+            const IndexHalfSpace& h = cuts_[std::size_t(i)];
+            const F along = h.normal.x * direction.x + h.normal.y * direction.y +
+                            h.normal.z * direction.z;
+            const F above = h.normal.x * origin.x + h.normal.y * origin.y +
+                            h.normal.z * origin.z - h.distance;
+            // A ray parallel to the plane lies wholly on one side of it.
+            const Mask crosses = along != 0.f;
+            meets = meets & (crosses | Mask(above <= 0.f));
+            const F t = -above / simd::select(crosses, along, F{} + 1.f);
+            const Mask enters = Mask(along < 0.f) & Mask(t > t_enter);
+            if constexpr (std::is_same_v<F, float>)
+                if (cut && enters) *cut = i;
+            t_enter = simd::select(enters, t, t_enter);
+            t_exit = simd::select(along > 0.f, simd::min(t_exit, t), t_exit);
+        }
+        return Mask(meets & Mask(t_enter <= t_exit));
+    }
+
+    // The normal that sample k of a ray is shaded with in place of its gradient: the
+    // cut face's for the first sample behind it where cut faces are flat, else zero.
+    Vec3f flat_normal(const Segment& s, int k) const {
+        return k == 0 && f_.scene.clip.flat_faces ? s.cut_normal : Vec3f{};
+    }
+
     int sample_count(const Segment& s, float t0) const {
         return t0 > s.t_exit ? 0 : int((s.t_exit - t0) / f_.step) + 1;
     }
@@ -327,6 +408,10 @@ class RayIntegrator {
 
     const Frame& f_;
     Filter filter_;
+    Vec3f to_light_;  // world space, unit length (shading.h)
+    // The clipping planes' and the crop box's half-spaces (ClipSettings).
+    std::array<IndexHalfSpace, ClipSettings::kMaxPlanes + 6> cuts_{};
+    int cut_count_ = 0;
 };
 
 }  // namespace volvis

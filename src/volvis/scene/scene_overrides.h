@@ -22,11 +22,14 @@ namespace volvis {
 const SceneParameter* scene_parameter_of_flag(std::string_view flag);
 
 // What one flag was given, if anything: a number (number fields), a switch (true on the
-// command line, either from Python) or text (names, and colours as "r,g,b").
+// command line, either from Python), text (names, colours as "r,g,b", the crop box as
+// "x0,x1,y0,y1,z0,z1") or, for a flag given once per element (--clip-plane
+// "nx,ny,nz,d"), the text of each.
 struct FlagValue {
     std::optional<float> number;
     std::optional<bool> on;
     std::optional<std::string> text;
+    std::vector<std::string> texts;
 };
 
 // Sets the parameter's entry of `patch` (for scene_from_json) to what `value` gives;
@@ -37,6 +40,18 @@ void add_scene_override(nlohmann::json& patch, const SceneParameter& parameter,
 // --size: "N" (square) or "WxH", whole pixels; sets image.width and image.height. Throws
 // Error naming --size otherwise.
 void add_size_override(nlohmann::json& patch, std::string_view size);
+
+// The modes that use --tf: the slicer and MIP, whose colours it turns to the transfer
+// function's, and compositing.
+inline constexpr ModeSet kTransferFunctionFlagModes{RenderMode::Slicer, RenderMode::Mip,
+                                                    RenderMode::Composite};
+
+// Checks the flags given, the entries of `patch` and --tf where `transfer_function` is
+// set, against the mode of `scene` (the scene with the patch applied): throws Error
+// naming the first flag the mode does not read and the mode ("--iso: not used by --mode
+// mip"). A --tf given to the slicer or MIP turns on their use of the transfer function.
+void apply_flags_to_mode(Scene& scene, const nlohmann::json& patch,
+                         bool transfer_function);
 
 // `count` numbers separated by `separator`; throws Error naming `option` otherwise.
 std::vector<float> parse_numbers(std::string_view option, std::string_view text,

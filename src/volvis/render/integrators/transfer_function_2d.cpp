@@ -15,6 +15,7 @@ class TransferFunction2DIntegrator : public RayIntegrator<Filter> {
     using Base::f_;
     using Base::filter_;
     using Base::first_sample;
+    using Base::flat_normal;
     using Base::gradient;
     using Base::intervals;
     using Base::sample_count;
@@ -49,8 +50,14 @@ class TransferFunction2DIntegrator : public RayIntegrator<Filter> {
                     float alpha = std::min(
                         c.a * enhancement_factor(shading, g, f_.max_gradient, s.to_eye),
                         1.f);
+                    // A flat cut face's normal is a unit vector, significant whatever
+                    // the volume.
+                    const Vec3f flat = flat_normal(s, k);
+                    const bool flat_face = flat != Vec3f{};
                     accumulate(out, t,
-                               shade(shading, c.rgb(), g, f_.max_gradient, s.to_eye),
+                               shade(shading, c.rgb(), flat_face ? flat : g,
+                                     flat_face ? 0.f : f_.max_gradient, s.to_eye,
+                                     this->to_light_),
                                correct_opacity(alpha, f_.step_ratio));
                 }
             }
