@@ -39,7 +39,7 @@ namespace {
 
 struct BenchArguments {
     std::string filter, json, datasets = "../shared/datasets", volume, scene_file, save;
-    bool quick = false, list = false, mpi = false, in_turn = false;
+    bool quick = false, large = false, list = false, mpi = false, in_turn = false;
     int frames = 0;
     // Render threads (0: every core); with more than one count each case renders its
     // frames with each count in turn.
@@ -83,6 +83,8 @@ std::vector<BenchVolume> bench_volumes() {
          ct_transfer_function(800.f, 2400.f, 4095.f), 2400.f},
         {"ct-like-512", builtin("builtin:ct-like:512"),
          ct_transfer_function(800.f, 2400.f, 4095.f), 2400.f},
+        {"ct-like-1024", builtin("builtin:ct-like:1024"),
+         ct_transfer_function(800.f, 2400.f, 4095.f), 2400.f},
         {"cthead", read_ct_head, ct_transfer_function(500.f, 1150.f, 3272.f), 1150.f},
     };
 }
@@ -97,8 +99,9 @@ struct BenchCase {
 };
 
 // Every mode on every volume at 512^2; the filters on the CT-like volumes; the image
-// sizes and the volume sizes on the 256^3 CT-like volume.
-std::vector<BenchCase> bench_suite(bool quick) {
+// sizes and the volume sizes on the 256^3 CT-like volume; with `large`, the 1024^3 one
+// (2 GiB) in the modes whose cost per sample must not grow with the volume.
+std::vector<BenchCase> bench_suite(bool quick, bool large) {
     const std::vector<std::string> modes = {"slicer",          "mip", "composite",
                                             "composite-phong", "iso", "tf2d"};
     std::vector<BenchCase> suite;
@@ -122,6 +125,9 @@ std::vector<BenchCase> bench_suite(bool quick) {
                 add({"ct-like-256", mode, Interpolation::Linear, size});
     for (std::string volume : {"ct-like-128", "ct-like-384", "ct-like-512"})
         if (!quick || volume == "ct-like-128") add({volume, "composite"});
+    if (large)
+        for (std::string mode : {"mip", "composite", "composite-phong", "iso"})
+            add({"ct-like-1024", mode});
     // Cases sharing a volume run together, so each volume is loaded once.
     std::stable_sort(
         suite.begin(), suite.end(),
@@ -249,7 +255,7 @@ void run_bench(const BenchArguments& a) {
         if (!a.filter.empty()) filter.emplace(a.filter);
         std::unique_ptr<FrameCache> frames_of;
         std::string loaded, failed;
-        for (const BenchCase& c : bench_suite(a.quick)) {
+        for (const BenchCase& c : bench_suite(a.quick, a.large)) {
             std::string name = c.name();
             if (filter && !std::regex_search(name, *filter)) continue;
             if (a.list) {
@@ -302,6 +308,7 @@ void add_bench_command(CLI::App& app) {
                     "Only the cases whose name (volume/mode/filter/size) matches this "
                     "regular expression");
     cmd->add_flag("--quick", a->quick, "Fewer frames, no 1024^2 and no 512^3 cases");
+    cmd->add_flag("--large", a->large, "Also the 1024^3 CT-like volume (2 GiB, 16-bit)");
     cmd->add_flag("--list", a->list, "List the cases instead of running them");
     cmd->add_option("--frames", a->frames, "Timed frames per case (default 7, quick 3)")
         ->check(CLI::Range(1, 1000));
