@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <concepts>
 #include <numeric>
 #include <vector>
 
@@ -20,14 +21,24 @@ namespace volvis {
 // 64x64 pixel tiles: neighbouring rays share the cache lines of their bricks.
 inline constexpr int kTileSize = 64;
 
+// Whether an integrator has a packet form: trace_packets<Count>(packets, x0, y0, x1,
+// row_state, out, stats), Count packets at once, with uses_packets() telling whether a
+// frame traces them.
+template <typename Integrator>
+concept TracesPackets = requires(const Integrator& in, const Packet* p, const int* y,
+                                 typename Integrator::RowState* row, Pixel* const* out,
+                                 RenderStats& stats) {
+    in.template trace_packets<1>(p, 0, y, 0, row, out, stats);
+    { in.uses_packets() } -> std::convertible_to<bool>;
+};
+
 // Traces blocks of pixels with an Integrator, which provides
 //   std::optional<Segment> segment(px, py, stats)   the pixel's ray through the box
 //   Pixel trace(segment, px, py, stats)             one ray
-//   bool uses_packets()                             whether packets trace this frame
-//   trace_packets<Count>(packets, x0, y0, x1, row_state, out, stats)
-//                                                   Count packets at once
+//   Pixel start_pixel(px, py)                       a ray's start (RenderOptions::in_front)
 //   RowState                                        what a packet leaves the next in
 //                                                   its row of a tile
+// and, where it has them, packets (TracesPackets).
 template <typename Integrator>
 class BlockTracer {
   public:
@@ -45,11 +56,12 @@ class BlockTracer {
                      RowState& left) const {
         static_assert(simd::kLanes == kBlockX * kBlockY);
         Pixel pixels[simd::kLanes];
-        const bool packets = in_.uses_packets();
-        if (packets) {
-            Packet p = in_.packet(x0, y0, x1, y1, stats);
-            Pixel* out = pixels;
-            in_.template trace_packets<1>(&p, x0, &y0, x1, &left, &out, stats);
+        if (uses_packets()) {
+            if constexpr (TracesPackets<Integrator>) {
+                Packet p = in_.packet(x0, y0, x1, y1, stats);
+                Pixel* out = pixels;
+                in_.template trace_packets<1>(&p, x0, &y0, x1, &left, &out, stats);
+            }
         } else {
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {
@@ -67,33 +79,38 @@ class BlockTracer {
     template <int Count = kStack>
     void trace_stack(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
                      RowState left[]) const {
-        if constexpr (Count == 1) {
-            trace_block(x0, y0, x1, y1, image, stats, left[0]);
-        } else {
-            if (!in_.uses_packets()) {
-                for (int y = y0; y < y1; y += kBlockY)
-                    trace_block(x0, y, x1, std::min(y + kBlockY, y1), image, stats,
-                                left[0]);
+        if constexpr (Count > 1 && TracesPackets<Integrator>) {
+            if (uses_packets()) {
+                if (y0 + (Count - 1) * kBlockY >= y1)
+                    return trace_stack<Count - 1>(x0, y0, x1, y1, image, stats, left);
+                Pixel pixels[Count][simd::kLanes];
+                Packet p[Count];
+                int ys[Count];
+                Pixel* outs[Count];
+                for (int i = 0; i < Count; ++i) {
+                    ys[i] = y0 + i * kBlockY;
+                    p[i] =
+                        in_.packet(x0, ys[i], x1, std::min(ys[i] + kBlockY, y1), stats);
+                    outs[i] = pixels[i];
+                }
+                in_.template trace_packets<Count>(p, x0, ys, x1, left, outs, stats);
+                for (int i = 0; i < Count; ++i)
+                    store(pixels[i], x0, ys[i], x1, std::min(ys[i] + kBlockY, y1), image);
                 return;
             }
-            if (y0 + (Count - 1) * kBlockY >= y1)
-                return trace_stack<Count - 1>(x0, y0, x1, y1, image, stats, left);
-            Pixel pixels[Count][simd::kLanes];
-            Packet p[Count];
-            int ys[Count];
-            Pixel* outs[Count];
-            for (int i = 0; i < Count; ++i) {
-                ys[i] = y0 + i * kBlockY;
-                p[i] = in_.packet(x0, ys[i], x1, std::min(ys[i] + kBlockY, y1), stats);
-                outs[i] = pixels[i];
-            }
-            in_.template trace_packets<Count>(p, x0, ys, x1, left, outs, stats);
-            for (int i = 0; i < Count; ++i)
-                store(pixels[i], x0, ys[i], x1, std::min(ys[i] + kBlockY, y1), image);
         }
+        for (int y = y0; y < y1; y += kBlockY)
+            trace_block(x0, y, x1, std::min(y + kBlockY, y1), image, stats, left[0]);
     }
 
   private:
+    bool uses_packets() const {
+        if constexpr (TracesPackets<Integrator>)
+            return in_.uses_packets();
+        else
+            return false;
+    }
+
     // Writes the pixels [x0, x1) x [y0, y1) of a block, lane by lane as in Packet.
     static void store(const Pixel pixels[], int x0, int y0, int x1, int y1,
                       Image& image) {

@@ -19,11 +19,6 @@ class SlicerIntegrator : public RayIntegrator<Filter> {
     using RowState = NoRowState;
     using Base::Base;
 
-    bool uses_packets() const { return false; }
-    template <int Count>
-    void trace_packets(const Packet*, int, const int*, int, RowState*, Pixel* const*,
-                       RenderStats&) const {}
-
     Pixel trace(const Segment& s, int, int, RenderStats& stats) const {
         // The plane through the view target facing the viewer.
         Vec3f forward = f_.camera.forward();

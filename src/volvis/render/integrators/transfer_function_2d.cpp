@@ -24,11 +24,6 @@ class TransferFunction2DIntegrator : public RayIntegrator<Filter> {
     using RowState = NoRowState;
     using Base::Base;
 
-    bool uses_packets() const { return false; }
-    template <int Count>
-    void trace_packets(const Packet*, int, const int*, int, RowState*, Pixel* const*,
-                       RenderStats&) const {}
-
     Pixel trace(const Segment& s, int px, int py, RenderStats& stats) const {
         const float t0 = first_sample(s, px, py);
         const ShadingSettings& shading = f_.scene.shading;
