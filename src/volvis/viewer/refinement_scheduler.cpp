@@ -33,13 +33,9 @@ bool RefinementScheduler::interacting(double now) const {
     return now - last_input_ < settings_.settle_seconds;
 }
 
-int RefinementScheduler::interactive_level() const {
-    if (!measured_level_) return 0;
-    double measured_cost = settings_.levels[*measured_level_].cost();
-    for (int level = finest(); level > 0; --level) {
-        double expected = measured_ms_ * settings_.levels[level].cost() / measured_cost;
-        if (expected <= settings_.frame_budget_ms) return level;
-    }
+int RefinementScheduler::finest_within(double limit_ms) const {
+    for (int level = finest(); level > 0; --level)
+        if (*ms_per_cost_ * settings_.levels[level].cost() <= limit_ms) return level;
     return 0;
 }
 
@@ -56,8 +52,20 @@ std::optional<int> RefinementScheduler::next(double now) const {
 
 void RefinementScheduler::rendered(std::uint64_t generation, int level,
                                    double milliseconds) {
-    measured_level_ = level;
-    measured_ms_ = std::max(milliseconds, 1e-3);
+    double ms_per_cost = std::max(milliseconds, 1e-3) / settings_.levels[level].cost();
+    double budget = settings_.frame_budget_ms;
+    if (!ms_per_cost_) {
+        ms_per_cost_ = ms_per_cost;
+        interactive_level_ = finest_within(budget);
+    } else {
+        *ms_per_cost_ += settings_.smoothing * (ms_per_cost - *ms_per_cost_);
+        double expected = *ms_per_cost_ * settings_.levels[interactive_level_].cost();
+        if (expected > budget * (1.0 + settings_.hysteresis))
+            interactive_level_ = finest_within(budget);
+        else
+            interactive_level_ = std::max(
+                interactive_level_, finest_within(budget * (1.0 - settings_.hysteresis)));
+    }
     if (generation == generation_) completed_ = std::max(completed_, level);
 }
 

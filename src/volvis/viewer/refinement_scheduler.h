@@ -1,7 +1,10 @@
 // RefinementScheduler: decides at which quality the viewer renders next. While the user
 // drags or edits, it picks the finest level expected to keep the frame budget (30 frames a
 // second by default); once input has stopped for a moment it refines level by level up to
-// full quality. Time is passed in (seconds on any steady clock), so it is testable.
+// full quality. The expectation is a moving average of measured frame times, and the level
+// changes only once it is clearly outside the budget, so that noisy frame times do not flip
+// the level back and forth during a drag. Time is passed in (seconds on any steady clock),
+// so it is testable.
 #pragma once
 
 #include <cstdint>
@@ -34,6 +37,11 @@ class RefinementScheduler {
         double frame_budget_ms = 1000.0 / 30.0;
         // Input counts as ongoing until it has been still this long.
         double settle_seconds = 0.15;
+        // The weight of the newest frame in the exponential moving average of frame times.
+        double smoothing = 0.2;
+        // The interactive level turns coarser once its expected time exceeds the budget by
+        // this fraction, and finer once the finer level's is this fraction under it.
+        double hysteresis = 0.25;
     };
 
     RefinementScheduler() : RefinementScheduler(Settings{}) {}
@@ -53,18 +61,21 @@ class RefinementScheduler {
     bool interacting(double now) const;
     const QualityLevel& level(int index) const { return settings_.levels[index]; }
     int finest() const { return int(settings_.levels.size()) - 1; }
-    // The finest level whose expected time fits the frame budget (the coarsest if none
-    // does, or before anything has been measured).
-    int interactive_level() const;
+    // The level to render at during input: the finest whose expected time fits the frame
+    // budget, within the hysteresis (the coarsest before anything has been measured).
+    int interactive_level() const { return interactive_level_; }
 
   private:
     Settings settings_;
     std::uint64_t generation_ = 0;
     int completed_ = -1;  // finest level rendered for the current generation
     double last_input_ = -1e300;
-    // The latest measurement: level and time, to scale to other levels by cost.
-    std::optional<int> measured_level_;
-    double measured_ms_ = 0.0;
+    // The finest level whose expected time is at most `limit_ms` (the coarsest if none).
+    int finest_within(double limit_ms) const;
+
+    // Milliseconds per unit of QualityLevel::cost(), averaged over the frames measured.
+    std::optional<double> ms_per_cost_;
+    int interactive_level_ = 0;
 };
 
 }  // namespace volvis::viewer

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 namespace volvis::viewer {
 namespace {
 
@@ -39,15 +41,49 @@ TEST(RefinementScheduler, StaysCoarseWhileInputContinues) {
     EXPECT_EQ(scheduler.next(1.2), 2);              // settled: refine
 }
 
-TEST(RefinementScheduler, SlowFramesMakeTheInteractiveLevelCoarser) {
+TEST(RefinementScheduler, SustainedSlowOrFastFramesChangeTheInteractiveLevel) {
     RefinementScheduler scheduler(three_levels());
-    scheduler.rendered(0, 1, 60.0);  // half resolution is already too slow
-    EXPECT_EQ(scheduler.interactive_level(), 0);
     // 2 ms at 1/32 of the cost: half resolution (16 ms) fits, full (64 ms) does not.
     scheduler.rendered(0, 0, 2.0);
     EXPECT_EQ(scheduler.interactive_level(), 1);
-    scheduler.rendered(0, 0, 0.5);
+    // Half resolution now takes 60 ms, twice the budget: within a few frames the average
+    // passes the hysteresis and the level turns coarser.
+    int frames = 0;
+    while (scheduler.interactive_level() == 1 && frames < 100)
+        scheduler.rendered(0, 1, 60.0), ++frames;
+    EXPECT_EQ(scheduler.interactive_level(), 0);
+    EXPECT_LE(frames, 5);
+    // The scene gets cheap (full quality 8 ms): it turns finer again, to full quality.
+    frames = 0;
+    while (scheduler.interactive_level() < 2 && frames < 100)
+        scheduler.rendered(0, scheduler.interactive_level(), 8.0 / 32), ++frames;
     EXPECT_EQ(scheduler.interactive_level(), 2);
+    EXPECT_LE(frames, 15);
+}
+
+TEST(RefinementScheduler, NoisyFrameTimesSwitchTheLevelAtMostTwice) {
+    RefinementScheduler::Settings settings = three_levels();
+    RefinementScheduler scheduler(settings);
+    // Half resolution (a quarter of the cost) takes the whole budget on average: the
+    // worst case, each frame's time alone falling on either side of the budget.
+    const double full_ms = 4.0 * settings.frame_budget_ms;
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> noise(0.6, 1.4);
+    int switches = 0, single_frame_switches = 0, single_frame_level = 0;
+    int level = scheduler.interactive_level();
+    for (int frame = 0; frame < 300; ++frame) {
+        double ms = full_ms * settings.levels[level].cost() * noise(random);
+        // What choosing from this frame's time alone would have done.
+        double per_cost = ms / settings.levels[level].cost();
+        int alone = per_cost * settings.levels[1].cost() <= settings.frame_budget_ms;
+        scheduler.rendered(0, level, ms);
+        switches += scheduler.interactive_level() != level;
+        level = scheduler.interactive_level();
+        single_frame_switches += alone != single_frame_level;
+        single_frame_level = alone;
+    }
+    EXPECT_LE(switches, 2);
+    EXPECT_GT(single_frame_switches, 50);  // the noise is enough to flicker
 }
 
 TEST(RefinementScheduler, AChangeRestartsTheRefinementAndStaleFramesDoNotCount) {
