@@ -7,6 +7,7 @@
 
 #include "parameter_controls.h"
 #include "viewer_app.h"
+#include "volvis/viewer/active_preset.h"
 
 namespace volvis::viewer {
 
@@ -126,15 +127,18 @@ void ViewerApp::draw_transfer_function_panel() {
         if (ImGui::ColorEdit3("colour", &color.r)) tf_editor_.set_color(tf, color);
     }
 
-    std::vector<std::string_view> presets = transfer_function_preset_names();
-    std::vector<const char*> names;
-    std::vector<std::string> storage(presets.begin(), presets.end());
-    for (const std::string& name : storage) names.push_back(name.c_str());
-    ImGui::Combo("##preset", &preset_, names.data(), int(names.size()));
-    ImGui::SameLine();
-    if (ImGui::Button("Apply preset")) {
-        tf = transfer_function_preset(presets[std::size_t(preset_)], value_range());
-        tf_editor_.select(std::nullopt);
+    // The box shows the preset the function is now ("custom" once edited); choosing one
+    // applies it.
+    std::string active = active_preset(tf, value_range());
+    if (ImGui::BeginCombo("preset", active.c_str())) {
+        for (std::string_view name : transfer_function_preset_names()) {
+            std::string label(name);
+            if (ImGui::Selectable(label.c_str(), label == active)) {
+                tf = transfer_function_preset(name, value_range());
+                tf_editor_.select(std::nullopt);
+            }
+        }
+        ImGui::EndCombo();
     }
 }
 

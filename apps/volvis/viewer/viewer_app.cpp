@@ -66,14 +66,14 @@ void ViewerApp::install_scene(const Scene& scene) {
 
 void ViewerApp::load_scene_file(const std::string& path) {
     if (!loader_.open()) {  // a scene is resolved against the volume
-        message_ = str_cat("Open a volume before loading the scene ", path);
+        error_ = str_cat("Open a volume before loading the scene ", path);
         return;
     }
     try {
         install_scene(read_scene_file(path));
         message_ = str_cat("Loaded scene ", path);
     } catch (const Error& e) {
-        message_ = e.what();
+        error_ = e.what();
     }
 }
 
@@ -88,7 +88,7 @@ void ViewerApp::receive_volume() {
     VolumeLoader::Outcome outcome = loader_.poll();
     if (outcome == VolumeLoader::Outcome::None) return;
     if (outcome == VolumeLoader::Outcome::Failed) {
-        message_ = loader_.error();
+        error_ = loader_.error();
         // The volume open stays; a script with none cannot go on.
         if (options_.scripted() && !loader_.open()) throw Error(loader_.error());
         return;
@@ -123,7 +123,7 @@ void ViewerApp::receive_render() {
     std::optional<RenderResult> result = worker_.take_result();
     if (!result) return;
     if (!result->error.empty()) {
-        message_ = result->error;
+        error_ = result->error;
         return;
     }
     scheduler_.rendered(result->generation, result->level, result->stats.milliseconds);
@@ -135,9 +135,7 @@ void ViewerApp::receive_render() {
     shown_width_ = image.width();
     shown_height_ = image.height();
     double t = now();
-    shown_times_.push_back(t);
-    while (!shown_times_.empty() && shown_times_.front() < t - 1.0)
-        shown_times_.pop_front();
+    frame_rate_.shown(t);
     if (result->level == scheduler_.finest()) full_image_ = std::move(result->image);
     if (options_.log_frames)
         std::printf("shown %.1f ms: level %d, %dx%d, rendered in %.1f ms%s\n", t * 1e3,
@@ -311,7 +309,7 @@ void ViewerApp::save_scene_file() {
         write_scene_file(scene_, scene_path_);
         message_ = str_cat("Saved ", scene_path_);
     } catch (const Error& e) {
-        message_ = e.what();
+        error_ = e.what();
     }
 }
 
@@ -320,7 +318,7 @@ void ViewerApp::save_screenshot(const std::string& path) {
         io::write_png(path, window_.read_pixels());
         message_ = str_cat("Saved ", path);
     } catch (const Error& e) {
-        message_ = e.what();
+        error_ = e.what();
         if (options_.scripted()) throw;
     }
 }
@@ -372,7 +370,11 @@ void ViewerApp::run() {
         ++frame_;
         if (options_.log_frames && message_ != logged_message_)
             std::printf("message: %s\n", message_.c_str());
+        if (options_.log_frames && error_ != logged_error_)
+            std::printf(error_.empty() ? "error dismissed\n" : "error: %s\n",
+                        error_.c_str());
         logged_message_ = message_;
+        logged_error_ = error_;
 
         if (options_.scripted()) {
             finishing = script_done();

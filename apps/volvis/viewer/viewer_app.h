@@ -5,7 +5,6 @@
 #pragma once
 
 #include <chrono>
-#include <deque>
 #include <map>
 #include <optional>
 #include <string>
@@ -16,6 +15,7 @@
 #include "volvis/render/image.h"
 #include "volvis/scene/scene.h"
 #include "volvis/viewer/control_point_editor.h"
+#include "volvis/viewer/frame_rate_counter.h"
 #include "volvis/viewer/input_script.h"
 #include "volvis/viewer/overwrite_guard.h"
 #include "volvis/viewer/refinement_scheduler.h"
@@ -60,6 +60,7 @@ class ViewerApp {
 
     // Panels (viewer_panels.cpp, transfer_function_panels.cpp).
     void draw_status_and_files();
+    void draw_error_banner();
     void draw_load_panel();
     void draw_file_browser();
     void draw_raycaster_panel();
@@ -99,17 +100,18 @@ class ViewerApp {
     Image full_image_;  // the latest full-quality frame, for --save-render
     double shown_ms_ = 0.0;
     int shown_level_ = -1, shown_width_ = 0, shown_height_ = 0;
-    std::deque<double> shown_times_;  // when recent frames were shown, for the frame rate
+    FrameRateCounter frame_rate_;
 
     // Panels' own state.
     std::string panel_request_;
     bool log_histogram_ = true;
-    int preset_ = 0;
     std::string browser_folder_, open_path_, scene_path_ = "scene.json",
                                              screenshot_path_ = "screenshot.png";
     io::ReadOptions open_options_;
     bool open_headerless_ = false;
-    std::string message_, logged_message_;
+    // The latest message, replaced by the next; the latest error, shown apart in a banner
+    // until dismissed.
+    std::string message_, logged_message_, error_, logged_error_;
     OverwriteGuard overwrite_guard_;  // for the Save buttons
     bool screenshot_requested_ = false;
 

@@ -49,15 +49,13 @@ const char* const kBuiltins[] = {"builtin:marschner-lobb", "builtin:sphere",
 }  // namespace
 
 void ViewerApp::draw_status_and_files() {
-    double fps = double(shown_times_.size());
     if (shown_level_ >= 0)
         ImGui::Text(
-            "Render %.1f ms  %dx%d  %s  %.0f frames/s", shown_ms_, shown_width_,
-            shown_height_,
+            "Render %.1f ms  %dx%d  %s  %s", shown_ms_, shown_width_, shown_height_,
             scheduler_.refined()
                 ? "full quality"
                 : (shown_level_ == scheduler_.finest() ? "stale" : "coarse, refining"),
-            fps);
+            frame_rate_.label(now()).c_str());
     else
         ImGui::TextUnformatted(loader_.loading() ? "Loading..." : "No image yet");
     ImGui::SetNextItemWidth(230.f);
@@ -71,7 +69,32 @@ void ViewerApp::draw_status_and_files() {
     ImGui::SameLine();
     if (ImGui::Button("Save screenshot")) screenshot_requested_ = true;
     if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
+    draw_error_banner();
     ImGui::Separator();
+}
+
+void ViewerApp::draw_error_banner() {
+    if (error_.empty()) return;
+    // ImGui 1.86 has no auto-sized child windows: the text and button are drawn first (on
+    // the upper channel) and the red background under them once their size is known.
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    draw->ChannelsSplit(2);
+    draw->ChannelsSetCurrent(1);
+    ImGui::BeginGroup();
+    ImGui::PushStyleColor(ImGuiCol_Text, IM_COL32(255, 255, 255, 255));
+    ImGui::TextWrapped("%s", error_.c_str());
+    ImGui::PopStyleColor();
+    bool dismiss = ImGui::Button("Dismiss");
+    record_region("dismiss");
+    ImGui::EndGroup();
+    ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+    lo.x -= 4.f, lo.y -= 3.f;
+    hi.x = lo.x + ImGui::GetContentRegionAvail().x + 8.f, hi.y += 3.f;
+    regions_["error"] = {lo.x, lo.y, hi.x, hi.y};
+    draw->ChannelsSetCurrent(0);
+    draw->AddRectFilled(lo, hi, IM_COL32(170, 25, 25, 255), 3.f);
+    draw->ChannelsMerge();
+    if (dismiss) error_.clear();
 }
 
 void ViewerApp::draw_load_panel() {

@@ -145,13 +145,54 @@ TEST(ViewerWindow, AFailedOpenKeepsTheVolumeAndTheSceneAndShowsTheError) {
         run_volvis("view builtin:sphere:32 --log-frames --replay " + script +
                    " --save-scene " + scene_after + " --save-render " + render_after);
     expect_success(r);
-    EXPECT_NE(r.out.find("message: " + bad_volume + ": truncated: "), std::string::npos)
+    EXPECT_NE(r.out.find("error: " + bad_volume + ": truncated: "), std::string::npos)
         << r.out;
-    EXPECT_NE(r.out.find("message: " + bad_scene + ": view.zoom: must be positive"),
+    EXPECT_NE(r.out.find("error: " + bad_scene + ": view.zoom: must be positive"),
               std::string::npos)
         << r.out;
     EXPECT_EQ(testing::read_file(scene_after), testing::read_file(scene_before));
     EXPECT_TRUE(io::read_png(render_after).pixels == io::read_png(render_before).pixels);
+}
+
+// Pixels of the sidebar in the error banner's red.
+int red_sidebar_pixels(const io::Rgba8Image& image) {
+    int red = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < kSidebarWidth; ++x) {
+            const std::uint8_t* p = &image.pixels[(std::size_t(y) * image.width + x) * 4];
+            red += p[0] > 140 && p[1] < 60 && p[2] < 60;
+        }
+    return red;
+}
+
+TEST(ViewerWindow, AnErrorStaysInARedBannerUntilDismissed) {
+    ScratchDir dir;
+    std::string bad_scene = dir.file("bad.json"), good_scene = dir.file("good.json"),
+                script = dir.file("input.txt"), shot = dir.file("shot.png");
+    testing::write_file(bad_scene, R"({"view": {"zoom": 0}})");
+    testing::write_file(good_scene, R"({"view": {"zoom": 1.5}})");
+    // The error, then a message that replaces the old "Opened" one but not the error.
+    std::string failing =
+        "wait 2\ndrop " + bad_scene + "\nwait 2\ndrop " + good_scene + "\nwait 3\n";
+    testing::write_file(script, failing);
+    CommandResult r = run_volvis("view builtin:sphere:32 --log-frames --replay " +
+                                 script + " --screenshot " + shot);
+    expect_success(r);
+    EXPECT_NE(r.out.find("message: Loaded scene " + good_scene), std::string::npos)
+        << r.out;
+    EXPECT_EQ(r.out.find("error dismissed"), std::string::npos) << r.out;
+    // A banner across the sidebar: 400 pixels wide, two lines high at the least.
+    EXPECT_GT(red_sidebar_pixels(io::read_png(shot)), 400 * 30);
+
+    std::string dismissing =
+        failing + "move dismiss 0.5 0.5\npress left\nrelease left\nwait 2\n";
+    testing::write_file(script, dismissing);
+    std::string dismissed_shot = dir.file("dismissed.png");
+    r = run_volvis("view builtin:sphere:32 --log-frames --replay " + script +
+                   " --screenshot " + dismissed_shot);
+    expect_success(r);
+    EXPECT_NE(r.out.find("error dismissed"), std::string::npos) << r.out;
+    EXPECT_EQ(red_sidebar_pixels(io::read_png(dismissed_shot)), 0);
 }
 
 TEST(ViewerWindow, AReplayNamingAnAbsentRegionFails) {
