@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <thread>
 
@@ -18,6 +19,10 @@ namespace {
 constexpr float kSidebarWidth = 430.f;
 constexpr double kFramePeriod = 1.0 / 60.0;  // the pace of scripted runs
 constexpr double kScriptTimeout = 300.0;     // seconds a scripted run may take at most
+
+bool has_image_size(const Scene& scene) {
+    return scene.image.width > 0 && scene.image.height > 0;
+}
 
 }  // namespace
 
@@ -70,7 +75,9 @@ void ViewerApp::load_scene_file(const std::string& path) {
         return;
     }
     try {
-        install_scene(read_scene_file(path));
+        Scene scene = read_scene_file(path);
+        image_follows_view_ = !has_image_size(scene);
+        install_scene(scene);
         message_ = str_cat("Loaded scene ", path);
     } catch (const Error& e) {
         error_ = e.what();
@@ -104,6 +111,7 @@ void ViewerApp::receive_volume() {
     scene.view.projection = scene_.view.projection;
     if (first_volume_ && start_scene_) scene = *start_scene_;
     first_volume_ = false;
+    image_follows_view_ = !has_image_size(scene);
     install_scene(scene);
     message_ = str_cat("Opened ", loader_.open()->name);
 
@@ -259,6 +267,17 @@ void ViewerApp::handle_view_input() {
     scene_.view = trackball_->view();
 }
 
+void ViewerApp::fit_image_to_view() {
+    if (!image_follows_view_ || !loader_.open()) return;
+    // HiDPI: the framebuffer has more pixels than the window has units.
+    ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+    int width = int(std::lround(view_rect_.width() * scale.x));
+    int height = int(std::lround(view_rect_.height() * scale.y));
+    if (width <= 0 || height <= 0) return;  // minimised
+    scene_.image.width = width;
+    scene_.image.height = height;
+}
+
 void ViewerApp::schedule_render() {
     if (!loader_.open()) return;
     double t = now();
@@ -349,6 +368,7 @@ void ViewerApp::run() {
         ImGui::NewFrame();
         draw_sidebar();
         handle_view_input();
+        fit_image_to_view();
         schedule_render();
         draw_view();
         ImGui::EndFrame();

@@ -53,6 +53,7 @@ class ViewerApp {
     void apply_synthetic_input();
     void draw_sidebar();
     void handle_view_input();
+    void fit_image_to_view();
     void schedule_render();
     void draw_view();
     bool script_done() const;
@@ -89,6 +90,9 @@ class ViewerApp {
     std::optional<Trackball> trackball_;
     ControlPointEditor tf_editor_;
     std::optional<TriangleWidgetEditor> tf2d_editor_;
+    // The image is rendered at the view's size in framebuffer pixels, following the window,
+    // unless a scene or the resolution field gave it a size of its own.
+    bool image_follows_view_ = true;
     Drag drag_ = Drag::None;
     float drag_x_ = 0.f, drag_y_ = 0.f;
 

@@ -253,8 +253,10 @@ void ViewerApp::draw_raycaster_panel() {
     ImGui::TextDisabled("left drag: rotate, right drag: pan, wheel: zoom");
 
     section("Image");
+    ImGui::Checkbox("resolution follows the view", &image_follows_view_);
     int size[2] = {s.image.width, s.image.height};
     if (ImGui::InputInt2("resolution", size, ImGuiInputTextFlags_EnterReturnsTrue)) {
+        image_follows_view_ = false;
         const Slider& width = scene_parameter("image.width").slider;
         const Slider& height = scene_parameter("image.height").slider;
         s.image.width = std::clamp(size[0], int(width.min), int(width.max));

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tuple>
 
 #include "test_support.h"
 #include "volvis/io/png.h"
@@ -85,6 +86,36 @@ TEST(ViewerWindow, ASavedSceneRendersIdenticallyFromTheCommandLine) {
     EXPECT_EQ(a.width, b.width);
     EXPECT_EQ(a.height, b.height);
     EXPECT_TRUE(a.pixels == b.pixels);
+}
+
+TEST(ViewerWindow, RendersAtTheViewsPixelSizeUnlessTheSceneHasASize) {
+    ScratchDir dir;
+    std::string scene = dir.file("scene.json"), render = dir.file("render.png");
+    // The view is the window less the sidebar; under Xvfb a window unit is a pixel.
+    for (auto [window, width, height] :
+         {std::tuple{"1280x800", 1280 - kSidebarWidth, 800},
+          std::tuple{"900x500", 900 - kSidebarWidth, 500}}) {
+        expect_success(run_volvis(std::string("view builtin:sphere:32 --frames 2") +
+                                  " --window-size " + window + " --save-scene " + scene +
+                                  " --save-render " + render));
+        io::Rgba8Image image = io::read_png(render);
+        EXPECT_EQ(image.width, width) << window;
+        EXPECT_EQ(image.height, height) << window;
+        nlohmann::json saved = nlohmann::json::parse(testing::read_file(scene));
+        EXPECT_EQ(saved["image"]["width"], width);
+        EXPECT_EQ(saved["image"]["height"], height);
+    }
+    // A scene's own size is kept, and saved again.
+    std::string sized = dir.file("sized.json");
+    testing::write_file(sized, R"({"image": {"width": 123, "height": 77}})");
+    expect_success(run_volvis("view builtin:sphere:32 --frames 2 --scene " + sized +
+                              " --save-scene " + scene + " --save-render " + render));
+    io::Rgba8Image image = io::read_png(render);
+    EXPECT_EQ(image.width, 123);
+    EXPECT_EQ(image.height, 77);
+    nlohmann::json saved = nlohmann::json::parse(testing::read_file(scene));
+    EXPECT_EQ(saved["image"]["width"], 123);
+    EXPECT_EQ(saved["image"]["height"], 77);
 }
 
 nlohmann::json saved_scene(const std::string& replay_script) {
