@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Takes the screenshots of `volvis view` in docs/viewer/ (each panel, each render mode) on
 # the CT head, under a virtual X server. Each scene comes from `volvis render --dump-scene`
-# with the same flags as the gallery, so the viewer opens exactly what the command line
-# renders.
+# with the same flags as the gallery less the image size, so the viewer opens what the
+# command line renders, at the size of its view.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 volvis=${VOLVIS:-build/volvis}
@@ -19,8 +19,14 @@ shot() {
   local name=$1 panel=$2
   shift 2
   # shellcheck disable=SC2086  # the volume spec is meant to split into arguments
-  "$volvis" render $cthead $headview --size 480 "$@" --dump-scene "$scratch/$name.json" \
+  "$volvis" render $cthead $headview "$@" --dump-scene "$scratch/$name.json" \
     -o "$scratch/$name.png"
+  # Without an image size of its own the scene renders at the view's size, as a volume
+  # opened in the viewer does.
+  python3 -c 'import json, sys
+scene = json.load(open(sys.argv[1]))
+del scene["image"]["width"], scene["image"]["height"]
+json.dump(scene, open(sys.argv[1], "w"))' "$scratch/$name.json"
   # shellcheck disable=SC2086
   xvfb-run -a -s "-screen 0 1600x1000x24" "$volvis" view $cthead --scene "$scratch/$name.json" \
     --panel "$panel" --frames 3 --screenshot "$out/$name.png"
