@@ -3,7 +3,8 @@
 # on the scene that the given `volvis render` flags make (default: compositing with the
 # ct-bone transfer function), replays a left drag across the view, and prints the images
 # shown per second during the drag, the time from the release to full quality and the
-# median render time of the drag's images, from the viewer's --log-frames lines.
+# median render time of the drag's images and how often the drag's resolution level
+# changed, from the viewer's --log-frames lines.
 # Usage: scripts/viewer-frame-rate.sh [RENDER FLAGS...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -40,13 +41,18 @@ awk -v renders="$work/renders.txt" '
     else if (pressed && !released && $5 == 2) { released = 1; release = $2 }
   }
   /^shown / {
-    if (pressed && !released) { n++; print $9 > renders }
+    if (pressed && !released) {
+      n++; print $9 > renders
+      if (n > 1 && $5 != level) changes++
+      level = $5
+    }
     if (released && !full && /full quality/) { full = 1; done = $2 }
   }
   END {
     if (!released || n == 0) { print "no drag seen in the log" > "/dev/stderr"; exit 1 }
     printf "drag: %d images in %.0f ms = %.1f images/s\n", n, release - press,
            1000 * n / (release - press)
+    printf "drag level changes: %d\n", changes
     if (full) printf "full quality %.0f ms after the release\n", done - release
     else print "full quality not reached"
   }' "$work/log.txt"
