@@ -10,7 +10,7 @@ namespace volvis::viewer {
 void FrameRateCounter::shown(double now) {
     times_.push_back(now);
     // Older times can never count again: rate() is asked about the present or later.
-    while (times_.front() <= now - window_seconds_) times_.pop_front();
+    while (!times_.empty() && times_.front() <= now - window_seconds_) times_.pop_front();
 }
 
 double FrameRateCounter::rate(double now) const {
