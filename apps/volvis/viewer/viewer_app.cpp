@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <thread>
 
@@ -18,6 +19,10 @@ namespace {
 constexpr float kSidebarWidth = 430.f;
 constexpr double kFramePeriod = 1.0 / 60.0;  // the pace of scripted runs
 constexpr double kScriptTimeout = 300.0;     // seconds a scripted run may take at most
+
+bool has_image_size(const Scene& scene) {
+    return scene.image.width > 0 && scene.image.height > 0;
+}
 
 }  // namespace
 
@@ -66,14 +71,16 @@ void ViewerApp::install_scene(const Scene& scene) {
 
 void ViewerApp::load_scene_file(const std::string& path) {
     if (!loader_.open()) {  // a scene is resolved against the volume
-        message_ = str_cat("Open a volume before loading the scene ", path);
+        error_ = str_cat("Open a volume before loading the scene ", path);
         return;
     }
     try {
-        install_scene(read_scene_file(path));
+        Scene scene = read_scene_file(path);
+        image_follows_view_ = !has_image_size(scene);
+        install_scene(scene);
         message_ = str_cat("Loaded scene ", path);
     } catch (const Error& e) {
-        message_ = e.what();
+        error_ = e.what();
     }
 }
 
@@ -88,7 +95,7 @@ void ViewerApp::receive_volume() {
     VolumeLoader::Outcome outcome = loader_.poll();
     if (outcome == VolumeLoader::Outcome::None) return;
     if (outcome == VolumeLoader::Outcome::Failed) {
-        message_ = loader_.error();
+        error_ = loader_.error();
         // The volume open stays; a script with none cannot go on.
         if (options_.scripted() && !loader_.open()) throw Error(loader_.error());
         return;
@@ -104,6 +111,7 @@ void ViewerApp::receive_volume() {
     scene.view.projection = scene_.view.projection;
     if (first_volume_ && start_scene_) scene = *start_scene_;
     first_volume_ = false;
+    image_follows_view_ = !has_image_size(scene);
     install_scene(scene);
     message_ = str_cat("Opened ", loader_.open()->name);
 
@@ -123,7 +131,7 @@ void ViewerApp::receive_render() {
     std::optional<RenderResult> result = worker_.take_result();
     if (!result) return;
     if (!result->error.empty()) {
-        message_ = result->error;
+        error_ = result->error;
         return;
     }
     scheduler_.rendered(result->generation, result->level, result->stats.milliseconds);
@@ -135,9 +143,7 @@ void ViewerApp::receive_render() {
     shown_width_ = image.width();
     shown_height_ = image.height();
     double t = now();
-    shown_times_.push_back(t);
-    while (!shown_times_.empty() && shown_times_.front() < t - 1.0)
-        shown_times_.pop_front();
+    frame_rate_.shown(t);
     if (result->level == scheduler_.finest()) full_image_ = std::move(result->image);
     if (options_.log_frames)
         std::printf("shown %.1f ms: level %d, %dx%d, rendered in %.1f ms%s\n", t * 1e3,
@@ -261,6 +267,17 @@ void ViewerApp::handle_view_input() {
     scene_.view = trackball_->view();
 }
 
+void ViewerApp::fit_image_to_view() {
+    if (!image_follows_view_ || !loader_.open()) return;
+    // HiDPI: the framebuffer has more pixels than the window has units.
+    ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+    int width = int(std::lround(view_rect_.width() * scale.x));
+    int height = int(std::lround(view_rect_.height() * scale.y));
+    if (width <= 0 || height <= 0) return;  // minimised
+    scene_.image.width = width;
+    scene_.image.height = height;
+}
+
 void ViewerApp::schedule_render() {
     if (!loader_.open()) return;
     double t = now();
@@ -311,7 +328,7 @@ void ViewerApp::save_scene_file() {
         write_scene_file(scene_, scene_path_);
         message_ = str_cat("Saved ", scene_path_);
     } catch (const Error& e) {
-        message_ = e.what();
+        error_ = e.what();
     }
 }
 
@@ -320,7 +337,7 @@ void ViewerApp::save_screenshot(const std::string& path) {
         io::write_png(path, window_.read_pixels());
         message_ = str_cat("Saved ", path);
     } catch (const Error& e) {
-        message_ = e.what();
+        error_ = e.what();
         if (options_.scripted()) throw;
     }
 }
@@ -351,6 +368,7 @@ void ViewerApp::run() {
         ImGui::NewFrame();
         draw_sidebar();
         handle_view_input();
+        fit_image_to_view();
         schedule_render();
         draw_view();
         ImGui::EndFrame();
@@ -372,7 +390,11 @@ void ViewerApp::run() {
         ++frame_;
         if (options_.log_frames && message_ != logged_message_)
             std::printf("message: %s\n", message_.c_str());
+        if (options_.log_frames && error_ != logged_error_)
+            std::printf(error_.empty() ? "error dismissed\n" : "error: %s\n",
+                        error_.c_str());
         logged_message_ = message_;
+        logged_error_ = error_;
 
         if (options_.scripted()) {
             finishing = script_done();

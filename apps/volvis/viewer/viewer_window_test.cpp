@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tuple>
 
 #include "test_support.h"
 #include "volvis/io/png.h"
@@ -87,6 +88,36 @@ TEST(ViewerWindow, ASavedSceneRendersIdenticallyFromTheCommandLine) {
     EXPECT_TRUE(a.pixels == b.pixels);
 }
 
+TEST(ViewerWindow, RendersAtTheViewsPixelSizeUnlessTheSceneHasASize) {
+    ScratchDir dir;
+    std::string scene = dir.file("scene.json"), render = dir.file("render.png");
+    // The view is the window less the sidebar; under Xvfb a window unit is a pixel.
+    for (auto [window, width, height] :
+         {std::tuple{"1280x800", 1280 - kSidebarWidth, 800},
+          std::tuple{"900x500", 900 - kSidebarWidth, 500}}) {
+        expect_success(run_volvis(std::string("view builtin:sphere:32 --frames 2") +
+                                  " --window-size " + window + " --save-scene " + scene +
+                                  " --save-render " + render));
+        io::Rgba8Image image = io::read_png(render);
+        EXPECT_EQ(image.width, width) << window;
+        EXPECT_EQ(image.height, height) << window;
+        nlohmann::json saved = nlohmann::json::parse(testing::read_file(scene));
+        EXPECT_EQ(saved["image"]["width"], width);
+        EXPECT_EQ(saved["image"]["height"], height);
+    }
+    // A scene's own size is kept, and saved again.
+    std::string sized = dir.file("sized.json");
+    testing::write_file(sized, R"({"image": {"width": 123, "height": 77}})");
+    expect_success(run_volvis("view builtin:sphere:32 --frames 2 --scene " + sized +
+                              " --save-scene " + scene + " --save-render " + render));
+    io::Rgba8Image image = io::read_png(render);
+    EXPECT_EQ(image.width, 123);
+    EXPECT_EQ(image.height, 77);
+    nlohmann::json saved = nlohmann::json::parse(testing::read_file(scene));
+    EXPECT_EQ(saved["image"]["width"], 123);
+    EXPECT_EQ(saved["image"]["height"], 77);
+}
+
 nlohmann::json saved_scene(const std::string& replay_script) {
     ScratchDir dir;
     std::string script = dir.file("input.txt"), scene = dir.file("scene.json");
@@ -145,13 +176,54 @@ TEST(ViewerWindow, AFailedOpenKeepsTheVolumeAndTheSceneAndShowsTheError) {
         run_volvis("view builtin:sphere:32 --log-frames --replay " + script +
                    " --save-scene " + scene_after + " --save-render " + render_after);
     expect_success(r);
-    EXPECT_NE(r.out.find("message: " + bad_volume + ": truncated: "), std::string::npos)
+    EXPECT_NE(r.out.find("error: " + bad_volume + ": truncated: "), std::string::npos)
         << r.out;
-    EXPECT_NE(r.out.find("message: " + bad_scene + ": view.zoom: must be positive"),
+    EXPECT_NE(r.out.find("error: " + bad_scene + ": view.zoom: must be positive"),
               std::string::npos)
         << r.out;
     EXPECT_EQ(testing::read_file(scene_after), testing::read_file(scene_before));
     EXPECT_TRUE(io::read_png(render_after).pixels == io::read_png(render_before).pixels);
+}
+
+// Pixels of the sidebar in the error banner's red.
+int red_sidebar_pixels(const io::Rgba8Image& image) {
+    int red = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < kSidebarWidth; ++x) {
+            const std::uint8_t* p = &image.pixels[(std::size_t(y) * image.width + x) * 4];
+            red += p[0] > 140 && p[1] < 60 && p[2] < 60;
+        }
+    return red;
+}
+
+TEST(ViewerWindow, AnErrorStaysInARedBannerUntilDismissed) {
+    ScratchDir dir;
+    std::string bad_scene = dir.file("bad.json"), good_scene = dir.file("good.json"),
+                script = dir.file("input.txt"), shot = dir.file("shot.png");
+    testing::write_file(bad_scene, R"({"view": {"zoom": 0}})");
+    testing::write_file(good_scene, R"({"view": {"zoom": 1.5}})");
+    // The error, then a message that replaces the old "Opened" one but not the error.
+    std::string failing =
+        "wait 2\ndrop " + bad_scene + "\nwait 2\ndrop " + good_scene + "\nwait 3\n";
+    testing::write_file(script, failing);
+    CommandResult r = run_volvis("view builtin:sphere:32 --log-frames --replay " +
+                                 script + " --screenshot " + shot);
+    expect_success(r);
+    EXPECT_NE(r.out.find("message: Loaded scene " + good_scene), std::string::npos)
+        << r.out;
+    EXPECT_EQ(r.out.find("error dismissed"), std::string::npos) << r.out;
+    // A banner across the sidebar: 400 pixels wide, two lines high at the least.
+    EXPECT_GT(red_sidebar_pixels(io::read_png(shot)), 400 * 30);
+
+    std::string dismissing =
+        failing + "move dismiss 0.5 0.5\npress left\nrelease left\nwait 2\n";
+    testing::write_file(script, dismissing);
+    std::string dismissed_shot = dir.file("dismissed.png");
+    r = run_volvis("view builtin:sphere:32 --log-frames --replay " + script +
+                   " --screenshot " + dismissed_shot);
+    expect_success(r);
+    EXPECT_NE(r.out.find("error dismissed"), std::string::npos) << r.out;
+    EXPECT_EQ(red_sidebar_pixels(io::read_png(dismissed_shot)), 0);
 }
 
 TEST(ViewerWindow, AReplayNamingAnAbsentRegionFails) {
