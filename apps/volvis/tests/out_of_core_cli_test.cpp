@@ -6,12 +6,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <vector>
 
 #include "test_support.h"
+#include "volvis/util/error.h"
 
 namespace volvis {
 namespace {
@@ -48,7 +51,7 @@ MeasuredRun run_measured(const std::vector<std::string>& arguments) {
             std::uint64_t(usage.ru_maxrss) * 1024};
 }
 
-// A 640^3 16-bit ball of falling density (500 MiB), written raw slice by slice.
+// An n^3 16-bit ball of falling density (500 MiB for 640^3), written raw slice by slice.
 void write_ball(const std::string& path, int n) {
     std::ofstream out(path, std::ios::binary);
     std::vector<std::uint16_t> slice(std::size_t(n) * n);
@@ -59,7 +62,7 @@ void write_ball(const std::string& path, int n) {
                 const float r =
                     std::sqrt((x - c) * (x - c) + (y - c) * (y - c) + (z - c) * (z - c));
                 slice[std::size_t(y) * n + x] =
-                    std::uint16_t(std::clamp(4000.f - 12.f * r, 0.f, 4000.f));
+                    std::uint16_t(std::clamp(4000.f - 7680.f / n * r, 0.f, 4000.f));
             }
         out.write(reinterpret_cast<const char*>(slice.data()),
                   std::streamsize(slice.size() * sizeof(std::uint16_t)));
@@ -69,7 +72,16 @@ void write_ball(const std::string& path, int n) {
 
 TEST(OutOfCoreRender, StaysWithinItsBudgetAndGivesTheInMemoryImage) {
     ScratchDir dir;
+#ifndef VOLVIS_TEST_ASAN
     constexpr int n = 640;
+    const std::string budget_flag = "128M";
+    const std::uint64_t budget = std::uint64_t(128) << 20;
+#else
+    // Memory is not measured under the sanitizers, which hold their own: a smaller ball.
+    constexpr int n = 320;
+    const std::string budget_flag = "16M";
+    const std::uint64_t budget = std::uint64_t(16) << 20;
+#endif
     const std::string volume = dir.file("ball.raw");
     write_ball(volume, n);
     const std::vector<std::string> common = {
@@ -81,12 +93,11 @@ TEST(OutOfCoreRender, StaysWithinItsBudgetAndGivesTheInMemoryImage) {
         a.insert(a.end(), extra.begin(), extra.end());
         return a;
     };
-    const std::uint64_t budget = std::uint64_t(128) << 20;
     const MeasuredRun tiny = run_measured(
         {"render", "builtin:sphere:16", "--size", "256", "-o", dir.file("tiny.png")});
     ASSERT_EQ(tiny.status, 0);
     const MeasuredRun parts =
-        run_measured(with({"--max-memory", "128M", "-o", dir.file("ooc.png")}));
+        run_measured(with({"--max-memory", budget_flag, "-o", dir.file("ooc.png")}));
     ASSERT_EQ(parts.status, 0);
     const MeasuredRun whole =
         run_measured(with({"--max-memory", "2G", "-o", dir.file("whole.png")}));

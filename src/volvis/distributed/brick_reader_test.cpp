@@ -23,8 +23,11 @@ Volume sample_volume(VoxelType type) {
     for (int z = 0; z < 19; ++z)
         for (int y = 0; y < 17; ++y)
             for (int x = 0; x < 23; ++x) {
+                // The CT-like values (0 to 255), widened where the type holds more.
                 const float value =
-                    ct.value(x, y, z) * 40.f - 300.f * (type == VoxelType::Int16);
+                    type == VoxelType::UInt8
+                        ? ct.value(x, y, z)
+                        : ct.value(x, y, z) * 40.f - 300.f * (type == VoxelType::Int16);
                 visit_voxel_type(type, [&](auto t) {
                     v.data<decltype(t)>()[v.index(x, y, z)] = decltype(t)(value);
                 });

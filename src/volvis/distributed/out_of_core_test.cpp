@@ -43,6 +43,10 @@ std::unique_ptr<StoredVolume> stored_ct(int n, VoxelType type = VoxelType::UInt1
     return s;
 }
 
+// A budget of a quarter of the 48^3 volume's 221 KB: parts of about 10^3 voxels with
+// their ghosts (184 of them), a few in the cache at a time.
+constexpr std::uint64_t kBudget = 48 * 48 * 48 * 2 / 4;
+
 std::vector<std::uint8_t> in_memory(const Volume& volume, const Scene& scene) {
     return render(std::make_shared<const Volume>(volume), scene)
         .to_rgba8(scene.image.background);
@@ -86,9 +90,8 @@ TEST(OutOfCore, RendersTheImageOfTheVolumeInMemory) {
         {"iso", RenderMode::Isosurface, ShadingModel::Phong},
         {"tf2d", RenderMode::TransferFunction2D},
     };
-    // About 24 parts of the 48^3 volume.
-    OutOfCoreVolume ooc(stored->source(), 4 * 48 * 48 * 48 * 2 / 24, 4);
-    EXPECT_GE(ooc.part_count(), 16);
+    OutOfCoreVolume ooc(stored->source(), kBudget, 4);
+    EXPECT_GE(ooc.part_count(), 100);
     EXPECT_EQ(ooc.range().min, stored->volume.range().min);
     EXPECT_EQ(ooc.range().max, stored->volume.range().max);
     for (const Case& c : cases)
@@ -128,7 +131,7 @@ TEST(OutOfCore, RendersTheImageOfTheVolumeInMemory) {
 // pixels never read, and a cache too small for all parts, the image stays the same.
 TEST(OutOfCore, ReadsOnlyThePartsAFrameCanSee) {
     const auto stored = stored_ct(48);
-    OutOfCoreVolume ooc(stored->source(), 4 * 48 * 48 * 48 * 2 / 24, 4);
+    OutOfCoreVolume ooc(stored->source(), kBudget, 4);
     Scene scene;
     scene.mode = RenderMode::Composite;
     scene.image.width = scene.image.height = 64;
@@ -142,7 +145,7 @@ TEST(OutOfCore, ReadsOnlyThePartsAFrameCanSee) {
     EXPECT_EQ(image, in_memory(stored->volume, scene));
     EXPECT_GT(stats.empty, 0);
     EXPECT_EQ(stats.rendered + stats.empty + stats.occluded, stats.parts);
-    EXPECT_LE(ooc.cached_bytes(), std::uint64_t(4 * 48 * 48 * 48 * 2 / 24));
+    EXPECT_LE(ooc.cached_bytes(), kBudget);
     // An opaque transfer function: the parts behind the first layer are never read.
     scene.transfer_function =
         TransferFunction1D({{0.f, {1, 1, 1, 1}}, {4000.f, {1, 1, 1, 1}}});
@@ -160,7 +163,7 @@ TEST(OutOfCore, RendersAZarrStoreChunkByChunk) {
     const std::string store = stored->dir.file("ct.ome.zarr");
     io::write_volume(stored->volume, store);
     OutOfCoreVolume ooc(std::make_unique<ZarrBrickSource>(store, io::ReadOptions{}),
-                        4 * 48 * 48 * 48 * 2 / 24, 4);
+                        kBudget, 4);
     EXPECT_EQ(ooc.range().min, stored->volume.range().min);
     EXPECT_EQ(ooc.range().max, stored->volume.range().max);
     for (RenderMode mode :
