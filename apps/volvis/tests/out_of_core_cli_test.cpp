@@ -85,9 +85,11 @@ TEST(OutOfCoreRender, StaysWithinItsBudgetAndGivesTheInMemoryImage) {
     const std::string volume = dir.file("ball.raw");
     write_ball(volume, n);
     const std::vector<std::string> common = {
-        "render",    volume,      "--raw-dims",  "640x640x640", "--raw-type", "uint16",
-        "--mode",    "composite", "--tf",        "ct-bone",     "--size",     "256",
-        "--azimuth", "30",        "--elevation", "20",          "--threads",  "2"};
+        "render",     volume,    "--raw-dims",  str_cat(n, "x", n, "x", n),
+        "--raw-type", "uint16",  "--mode",      "composite",
+        "--tf",       "ct-bone", "--size",      "256",
+        "--azimuth",  "30",      "--elevation", "20",
+        "--threads",  "2"};
     auto with = [&](std::vector<std::string> extra) {
         std::vector<std::string> a = common;
         a.insert(a.end(), extra.begin(), extra.end());
