@@ -208,20 +208,6 @@ std::optional<VoxelType> voxel_type_of(const py::dtype& dtype) {
     return std::nullopt;
 }
 
-const char* numpy_name(VoxelType type) {
-    switch (type) {
-        case VoxelType::UInt8:
-            return "uint8";
-        case VoxelType::UInt16:
-            return "uint16";
-        case VoxelType::Int16:
-            return "int16";
-        case VoxelType::Float32:
-            break;
-    }
-    return "float32";
-}
-
 Vec3f spacing_argument(const std::array<double, 3>& s) {
     return {float(s[0]), float(s[1]), float(s[2])};
 }
@@ -247,7 +233,7 @@ std::shared_ptr<PyVolume> wrap_array(py::object object,
                     str_cat("dtype ", std::string(py::str(dtype)),
                             " is not a voxel type (uint8, int16, uint16, float32); pass "
                             "dtype= to convert"));
-    py::dtype native = py::dtype(numpy_name(*type));
+    py::dtype native = py::dtype(std::string(to_string(*type)));
     const int flags = array.flags();
     const bool usable = (flags & py::array::c_style) &&
                         (flags & py::detail::npy_api::NPY_ARRAY_ALIGNED_) &&
@@ -873,7 +859,9 @@ numpy.asarray(volume) is a read-only view in the same order. shape is NumPy's
                                })
         .def_property_readonly(
             "dtype",
-            [](const PyVolume& v) { return py::dtype(numpy_name(v.volume->type())); })
+            [](const PyVolume& v) {
+                return py::dtype(std::string(to_string(v.volume->type())));
+            })
         .def_property_readonly(
             "range",
             [](PyVolume& v) {
@@ -890,7 +878,7 @@ numpy.asarray(volume) is a read-only view in the same order. shape is NumPy's
             Vec3i d = v.volume->dims();
             Vec3f s = v.volume->spacing();
             return str_cat("volvis.Volume(dims=", d.x, "x", d.y, "x", d.z,
-                           ", dtype=", numpy_name(v.volume->type()), ", spacing=(", s.x,
+                           ", dtype=", to_string(v.volume->type()), ", spacing=(", s.x,
                            ", ", s.y, ", ", s.z, "))");
         });
 

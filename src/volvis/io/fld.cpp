@@ -169,12 +169,9 @@ std::optional<RawSource> locate_fld(const std::string& path, const ReadOptions&)
     FldHeader header = parse_header(path, size);
     expect_voxel_bytes(path, size, header.bytes, header.dims[0], header.dims[1],
                        header.dims[2], header.type);
-    RawLayout raw;
-    raw.dims = {int(header.dims[0]), int(header.dims[1]), int(header.dims[2])};
-    raw.type = header.type;
-    raw.header_bytes = header.bytes;
-    raw.spacing = header.spacing;
-    return RawSource{{path}, raw};
+    const Vec3i dims{int(header.dims[0]), int(header.dims[1]), int(header.dims[2])};
+    return RawSource{
+        {path}, {dims, header.type, ByteOrder::Little, header.bytes, header.spacing}};
 }
 
 Volume read_fld(const std::string& path, const ReadOptions& options, FileList* files) {

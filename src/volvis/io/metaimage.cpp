@@ -293,13 +293,10 @@ std::optional<RawSource> locate_metaimage(const std::string& path, const ReadOpt
                                                layout.dims[2], layout.type);
     std::uint64_t skip = locate_voxel_data(start.path, start.file_size - start.offset,
                                            header.header_size, bytes);
-    RawLayout raw;
-    raw.dims = {int(layout.dims[0]), int(layout.dims[1]), int(layout.dims[2])};
-    raw.type = layout.type;
-    raw.byte_order = layout.order;
-    raw.header_bytes = start.offset + skip;
-    raw.spacing = layout.spacing;
-    return RawSource{{start.path}, raw};
+    const Vec3i dims{int(layout.dims[0]), int(layout.dims[1]), int(layout.dims[2])};
+    return RawSource{
+        {start.path},
+        {dims, layout.type, layout.order, start.offset + skip, layout.spacing}};
 }
 
 Volume read_metaimage(const std::string& path, const ReadOptions& options,
