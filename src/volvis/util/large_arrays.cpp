@@ -1,7 +1,6 @@
 #include "volvis/util/large_arrays.h"
 
 #include <algorithm>
-#include <cstdint>
 #include <cstdlib>
 #include <mutex>
 
@@ -23,48 +22,6 @@ std::size_t block_bytes(std::size_t bytes) {
     return rounded;
 }
 
-// Blocks of huge pages are mapped from the system and unmapped when freed, so that their
-// memory goes back at once: from the C library's heap a freed block that lies below
-// others stays resident, and a process that frees and allocates large blocks in turn (an
-// out-of-core render's parts) would grow past what it holds. Smaller blocks come from the
-// heap.
-void* acquire(std::size_t bytes) {
-#if defined(__linux__)
-    if (bytes >= kHugePageBytes) {
-        // Mapped with a huge page to spare, and trimmed to a huge-page boundary.
-        const std::size_t mapped = bytes + kHugePageBytes;
-        void* m = mmap(nullptr, mapped, PROT_READ | PROT_WRITE,
-                       MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-        if (m == MAP_FAILED) throw std::bad_alloc();
-        const auto start = reinterpret_cast<std::uintptr_t>(m);
-        const std::uintptr_t aligned =
-            (start + kHugePageBytes - 1) & ~(kHugePageBytes - 1);
-        if (aligned > start) munmap(m, aligned - start);
-        const std::size_t after = mapped - (aligned - start) - bytes;
-        if (after > 0) munmap(reinterpret_cast<void*>(aligned + bytes), after);
-        void* p = reinterpret_cast<void*>(aligned);
-#if defined(MADV_HUGEPAGE)
-        // Advice only: where transparent huge pages are off the memory works as it is.
-        madvise(p, bytes, MADV_HUGEPAGE);
-#endif
-        return p;
-    }
-#endif
-    void* p = std::aligned_alloc(kPageBytes, bytes);
-    if (!p) throw std::bad_alloc();
-    return p;
-}
-
-void release(void* p, std::size_t bytes) noexcept {
-#if defined(__linux__)
-    if (bytes >= kHugePageBytes) {
-        munmap(p, bytes);
-        return;
-    }
-#endif
-    std::free(p);
-}
-
 // Freed blocks, kept for the next arrays of their size.
 class BlockCache {
   public:
@@ -81,7 +38,7 @@ class BlockCache {
     // Keeps block p of `bytes`, freeing the oldest blocks to make room.
     void keep(void* p, std::size_t bytes) {
         std::lock_guard lock(mutex_);
-        if (bytes > limit_) return release(p, bytes);
+        if (bytes > limit_) return std::free(p);
         drop_beyond(limit_ - bytes);
         blocks_.push_back({p, bytes});
         cached_ += bytes;
@@ -96,7 +53,7 @@ class BlockCache {
     // Frees the oldest blocks until at most `bytes` are kept.
     void drop_beyond(std::size_t bytes) {
         while (cached_ > bytes) {
-            release(blocks_.front().p, blocks_.front().bytes);
+            std::free(blocks_.front().p);
             cached_ -= blocks_.front().bytes;
             blocks_.erase(blocks_.begin());
         }
@@ -123,7 +80,14 @@ BlockCache& block_cache() {
 void* allocate_large_array(std::size_t bytes) {
     const std::size_t size = block_bytes(bytes);
     if (void* p = block_cache().take(size)) return p;
-    return acquire(size);
+    const bool huge = size >= kHugePageBytes;
+    void* p = std::aligned_alloc(huge ? kHugePageBytes : kPageBytes, size);
+    if (!p) throw std::bad_alloc();
+#if defined(MADV_HUGEPAGE)
+    // Advice only: where transparent huge pages are off the memory works as it is.
+    if (huge) madvise(p, size, MADV_HUGEPAGE);
+#endif
+    return p;
 }
 
 void free_large_array(void* p, std::size_t bytes) noexcept {
