@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
+#include "volvis/util/printable.h"
 #ifdef VOLVIS_MPI
 #include "volvis/distributed/mpi/mpi_session.h"
 #endif
@@ -42,8 +43,9 @@ int main(int argc, char** argv) {
         return 1;
 #endif
     } catch (const std::exception& e) {
-        // Every failure the library reports is one line naming the file and the problem.
-        std::fprintf(stderr, "volvis: %s\n", e.what());
+        // Every failure the library reports is one line naming the file and the problem;
+        // printable() keeps it one line whatever bytes a message took from its input.
+        std::fprintf(stderr, "volvis: %s\n", volvis::printable(e.what()).c_str());
 #ifdef VOLVIS_MPI
         // A failure of this rank alone: the others would wait for it.
         if (mpi && mpi->size() > 1) mpi->abort(1);

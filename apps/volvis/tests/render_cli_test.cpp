@@ -140,6 +140,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadRender{"render builtin:sphere --step nan", "step"},
         BadRender{"render builtin:sphere --size 100000", "image.width"},
         BadRender{"render builtin:sphere --mode volume", "unknown render mode 'volume'"},
+        // A name with a line break in it is still one line.
+        BadRender{"render builtin:sphere --mode 'mi\np'", "unknown render mode 'mi\\np'"},
         BadRender{"render builtin:sphere --interp bicubic", "bicubic"},
         BadRender{"render builtin:sphere --tf nosuch.json", "nosuch.json"},
         BadRender{"render builtin:sphere --iso-color 1,2", "--iso-color"},

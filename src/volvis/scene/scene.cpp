@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "volvis/util/error.h"
+#include "volvis/util/printable.h"
 
 namespace volvis {
 
@@ -45,7 +46,8 @@ Enum parse_name(const NameTable<Enum, N>& table, std::string_view what,
         if (value_name == name) return value;
         known += str_cat(known.empty() ? "" : ", ", value_name);
     }
-    throw Error(str_cat("unknown ", what, " '", name, "' (known: ", known, ")"));
+    throw Error(
+        str_cat("unknown ", what, " '", printable(name), "' (known: ", known, ")"));
 }
 
 template <typename Enum, std::size_t N>
