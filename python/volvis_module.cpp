@@ -901,16 +901,21 @@ raw_type, byte_order, header_bytes, spacing ("1,1,2" or (1, 1, 2)), slice_stack,
 max_memory ("8G" or bytes) and series (a DICOM Series Instance UID).)");
     m.def(
         "write",
-        [](PyVolume& v, py::object path, bool gzip) {
+        [](PyVolume& v, py::object path, bool gzip, const std::string& compression) {
             std::string file = fspath(path);
             io::WriteOptions options;
             options.gzip = gzip;
+            options.compression = compression;
             py::gil_scoped_release nogil;
             io::write_volume(*v.volume, file, options);
         },
         py::arg("volume"), py::arg("path"), py::arg("gzip") = false,
-        "Writes a volume in the format of the file name's extension (.fld, .nrrd, .raw, "
-        ".mha/.mhd).");
+        py::arg("compression") = "",
+        R"(Writes a volume in the format of the file name's extension, as `volvis convert`
+does (.fld, .nrrd/.nhdr, .mha/.mhd, .dat, .raw with a Voreen .dat beside it, .ome.zarr
+and the others `volvis convert --help` lists). gzip compresses the voxels where the format
+can; compression is an OME-Zarr store's chunk compression: "none", "zlib" or "blosc"
+(the default).)");
     m.def(
         "builtin",
         [](const std::string& name, std::optional<int> n) {

@@ -103,6 +103,16 @@ def two_by_two_mean(level, integers):
     return mean
 
 
+@pytest.mark.parametrize("compression,codec", [("zlib", "zlib"), ("none", None)])
+def test_write_takes_the_chunk_compression(tmp_path, compression, codec):
+    data = analytic((20, 30, 40), "uint16")
+    path = tmp_path / "v.ome.zarr"
+    volvis.write(volvis.Volume(data), path, compression=compression)
+    array = zarr.open(str(path), mode="r")["0"]
+    assert (array.compressor.codec_id if array.compressor else None) == codec
+    numpy.testing.assert_array_equal(array[:], data)
+
+
 @pytest.mark.parametrize("dtype", ["uint8", "uint16", "int16", "float32"])
 def test_volvis_store_opens_in_zarr(tmp_path, dtype):
     data = analytic((67, 131, 70), dtype)

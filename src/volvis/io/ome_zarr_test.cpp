@@ -548,5 +548,28 @@ TEST(OmeZarrWriter, RefusesExistingOutputsAndStandardOutput) {
               2);
 }
 
+TEST(OmeZarrWriter, TakesAFolderNameWithTrailingSlashes) {
+    ScratchDir dir;
+    Volume volume = analytic_volume(VoxelType::UInt16, {5, 4, 3}, {1, 1, 1});
+    write_volume(volume, dir.file("v.ome.zarr") + "//");
+    Volume back = read_volume(dir.file("v.ome.zarr"));
+    ASSERT_EQ(back.dims(), volume.dims());
+    EXPECT_TRUE(std::equal(volume.data<std::uint16_t>(),
+                           volume.data<std::uint16_t>() + volume.voxel_count(),
+                           back.data<std::uint16_t>()));
+}
+
+TEST(VolumeWriter, RefusesFolderNamesAndChunkCompressionForFileFormats) {
+    ScratchDir dir;
+    Volume volume = analytic_volume(VoxelType::UInt8, {4, 4, 4}, {1, 1, 1});
+    expect_one_line_error([&] { write_volume(volume, dir.file("v.nrrd") + "/"); },
+                          "v.nrrd/", "names a folder, but NRRD is written as a file");
+    WriteOptions zlib;
+    zlib.compression = "zlib";
+    expect_one_line_error([&] { write_volume(volume, dir.file("v.mha"), zlib); }, "v.mha",
+                          "chunk compression ('zlib') is for OME-Zarr stores");
+    EXPECT_TRUE(fs::is_empty(dir.path()));
+}
+
 }  // namespace
 }  // namespace volvis::io

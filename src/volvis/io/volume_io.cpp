@@ -150,6 +150,29 @@ bool is_regular_or_new(const std::string& path) {
     return ::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode);
 }
 
+// `path` without the slashes a shell's completion leaves after a folder ("x.ome.zarr/").
+std::string without_trailing_slashes(const std::string& path) {
+    std::string::size_type end = path.find_last_not_of('/');
+    return end == std::string::npos ? path : path.substr(0, end + 1);
+}
+
+// The writer for `path` (trailing slashes allowed only for a folder format), with the
+// options it is given checked against it and options.format set to the extension it
+// writes; `path` becomes the name to write.
+const VolumeFormat& checked_writer(std::string& path, WriteOptions& options) {
+    const std::string name = without_trailing_slashes(path);
+    const VolumeFormat& format = find_writer(name, options);
+    if (name != path && !format.sniff_folder)
+        throw Error(path, str_cat("names a folder, but ", format.name,
+                                  " is written as a file (drop the trailing /)"));
+    if (!options.compression.empty() && !format.sniff_folder)
+        throw Error(
+            path, str_cat("chunk compression ('", options.compression,
+                          "') is for OME-Zarr stores; ", format.name, " is not chunked"));
+    path = name;
+    return format;
+}
+
 }  // namespace
 
 ByteOrder parse_byte_order(std::string_view name) {
@@ -173,16 +196,18 @@ const VolumeFormat& format_of(const std::string& path) {
 FileList volume_output_files(const std::string& path, const WriteOptions& options) {
     return as_one_line_error(path, [&] {
         WriteOptions resolved = options;
-        const VolumeFormat& format = find_writer(path, resolved);
-        return format.output_files(path, resolved);
+        std::string name = path;
+        const VolumeFormat& format = checked_writer(name, resolved);
+        return format.output_files(name, resolved);
     });
 }
 
-void write_volume(const Volume& volume, const std::string& path,
+void write_volume(const Volume& volume, const std::string& given_path,
                   const WriteOptions& options) {
-    as_one_line_error(path, [&] {
+    as_one_line_error(given_path, [&] {
         WriteOptions resolved = options;
-        const VolumeFormat& format = find_writer(path, resolved);
+        std::string path = given_path;
+        const VolumeFormat& format = checked_writer(path, resolved);
         FileList outputs = format.output_files(path, resolved);
         if (outputs.size() > 1 && !is_regular_or_new(path))
             throw Error(path,
