@@ -2,11 +2,13 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "viewer/viewer_options.h"
 #include "volume_options.h"
 #include "volvis/util/error.h"
+#include "volvis/util/same_file.h"
 
 namespace volvis::cli {
 
@@ -56,6 +58,14 @@ void add_view_command(CLI::App& app) {
     cmd->callback([a] {
         a->options.read_options = a->volume_options.read_options();
         parse_window_size(a->window_size, a->options);
+        // What the window saves at the end never replaces what it was started from.
+        const viewer::ViewerOptions& o = a->options;
+        std::vector<std::string> outputs, inputs;
+        for (const std::string* out : {&o.screenshot, &o.save_scene, &o.save_render})
+            if (!out->empty()) outputs.push_back(*out);
+        for (const std::string* in : {&o.volume, &o.scene_file, &o.replay})
+            if (!in->empty()) inputs.push_back(*in);
+        check_outputs_spare_inputs(outputs, inputs);
         viewer::run_viewer(a->options);
     });
 }

@@ -30,5 +30,23 @@ TEST(ViewCommand, ABadSceneFileFailsBeforeTheWindowOpens) {
     EXPECT_EQ(r.err, "volvis: " + scene + ": sampling.step: must be positive\n");
 }
 
+TEST(ViewCommand, RefusesToSaveOverWhatItOpensBeforeTheWindowOpens) {
+    ::unsetenv("DISPLAY");
+    ::unsetenv("WAYLAND_DISPLAY");
+    testing::ScratchDir dir;
+    const std::string scene = dir.file("scene.json"), keep = R"({"mode": "mip"})";
+    testing::write_file(scene, keep);
+    for (const char* option : {"--save-scene", "--save-render", "--screenshot"}) {
+        testing::CommandResult r =
+            testing::run_volvis("view builtin:sphere:8 --scene '" + scene + "' " +
+                                option + " '" + scene + "'");
+        EXPECT_EQ(r.exit_code, 1) << option;
+        EXPECT_EQ(r.err, "volvis: " + scene + ": would overwrite the input " + scene +
+                             "; nothing was written (choose another output name)\n")
+            << option;
+        EXPECT_EQ(testing::read_file(scene), keep) << option;
+    }
+}
+
 }  // namespace
 }  // namespace volvis
