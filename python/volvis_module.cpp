@@ -566,7 +566,7 @@ PyImage render_volume(PyVolume& v, const Scene& base, const py::kwargs& kwargs) 
         FrameCache& frames = v.prepare();
         if (auto* name = std::get_if<std::string>(&r.tf))
             scene.transfer_function =
-                resolve_transfer_function(*name, frames.volume().range());
+                resolve_transfer_function(*name, frames.volume());
         else if (auto* tf = std::get_if<TransferFunction1D>(&r.tf))
             scene.transfer_function = *tf;
         scene = resolve_scene(scene, frames.volume());

@@ -43,7 +43,8 @@ io::FileList named_inputs(const RenderArguments& a) {
     if (a.transfer_function) {
         const std::vector<std::string_view> presets = transfer_function_preset_names();
         if (std::find(presets.begin(), presets.end(), *a.transfer_function) ==
-            presets.end())
+                presets.end() &&
+            *a.transfer_function != kAutoTransferFunction)
             inputs.push_back(*a.transfer_function);  // a file of control points
     }
     return inputs;
@@ -82,7 +83,7 @@ void run_render(const RenderArguments& a) {
     auto shared = std::make_shared<const Volume>(std::move(volume));
     if (a.transfer_function)
         scene.transfer_function =
-            resolve_transfer_function(*a.transfer_function, shared->range());
+            resolve_transfer_function(*a.transfer_function, *shared);
     scene = resolve_scene(scene, *shared);
     std::vector<std::string> outputs = {a.output};
     if (!a.dump_scene.empty()) outputs.push_back(a.dump_scene);
@@ -120,8 +121,9 @@ void add_render_command(CLI::App& app) {
     a->scene_options.add_to(*cmd);
     cmd->add_option(
         "--tf", a->transfer_function,
-        "Transfer function: a preset (tudelft, tue, ct-bone, ct-skin, grey) or a "
-        "JSON file of control points");
+        "Transfer function: a preset (tudelft, tue, ct-bone, ct-skin, grey), auto "
+        "(opaque at the boundaries found in the volume) or a JSON file of control "
+        "points");
     cmd->add_option("--threads", a->threads, "Render threads (0: every core)")
         ->check(CLI::Range(0, 1024));
     cmd->add_option("--dump-scene", a->dump_scene,

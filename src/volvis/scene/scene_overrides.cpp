@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "volvis/scene/scene_json.h"
+#include "volvis/transfer/boundary_transfer_function.h"
 #include "volvis/util/error.h"
 
 namespace volvis {
@@ -101,7 +102,18 @@ void add_size_override(nlohmann::json& patch, std::string_view size) {
 TransferFunction1D resolve_transfer_function(const std::string& name, ValueRange range) {
     for (std::string_view preset : transfer_function_preset_names())
         if (name == preset) return transfer_function_preset(name, range);
+    if (name == kAutoTransferFunction)
+        throw Error("--tf auto",
+                    "needs the whole volume in memory (not with out-of-core or "
+                    "distributed rendering)");
     return read_transfer_function_file(name);
+}
+
+TransferFunction1D resolve_transfer_function(const std::string& name,
+                                             const Volume& volume) {
+    if (name == kAutoTransferFunction)
+        return boundary_transfer_function(analyze_boundaries(volume));
+    return resolve_transfer_function(name, volume.range());
 }
 
 }  // namespace volvis

@@ -57,8 +57,16 @@ void apply_flags_to_mode(Scene& scene, const nlohmann::json& patch,
 std::vector<float> parse_numbers(std::string_view option, std::string_view text,
                                  char separator, std::size_t count);
 
+// --tf auto: the opacity that picks the boundaries between the volume's materials
+// (boundary_transfer_function.h).
+inline constexpr std::string_view kAutoTransferFunction = "auto";
+
 // --tf: a preset (transfer_function_preset_names()) laid over `range` (the volume's), or
-// a JSON file of control points (read_transfer_function_file).
+// a JSON file of control points (read_transfer_function_file). "auto" needs the voxels:
+// throws Error here.
 TransferFunction1D resolve_transfer_function(const std::string& name, ValueRange range);
+// The same, and "auto" for `volume`.
+TransferFunction1D resolve_transfer_function(const std::string& name,
+                                             const Volume& volume);
 
 }  // namespace volvis

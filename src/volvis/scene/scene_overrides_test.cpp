@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "volvis/scene/scene_json.h"
+#include "volvis/transfer/boundary_transfer_function.h"
 #include "volvis/util/error.h"
+#include "volvis/volume/ct_phantom.h"
 #include "volvis/volume/phantoms.h"
 
 namespace volvis {
@@ -70,6 +72,22 @@ TEST(SceneOverrides, TransferFunctionPresetsLieOverTheRange) {
     TransferFunction1D grey = resolve_transfer_function("grey", volume.range());
     EXPECT_EQ(grey, transfer_function_preset("grey", volume.range()));
     EXPECT_THROW(resolve_transfer_function("no-such-file.json", volume.range()), Error);
+}
+
+TEST(SceneOverrides, AutoTransferFunctionIsTheBoundariesOfTheVolume) {
+    Volume volume = make_ct_like(32);
+    EXPECT_EQ(resolve_transfer_function("auto", volume),
+              boundary_transfer_function(analyze_boundaries(volume)));
+    // Presets and files resolve as by the range alone.
+    EXPECT_EQ(resolve_transfer_function("grey", volume),
+              resolve_transfer_function("grey", volume.range()));
+    // Without the voxels (out-of-core and distributed rendering) it is an error.
+    try {
+        resolve_transfer_function("auto", volume.range());
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("--tf auto"), std::string::npos) << e.what();
+    }
 }
 
 }  // namespace
