@@ -8,6 +8,8 @@ namespace volvis {
 
 namespace {
 
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
 // The colour of both functions at value v: warm at the range's minimum, white at its
 // maximum, so that nested boundaries tell apart.
 Rgb boundary_color(float v, ValueRange range) {
@@ -43,12 +45,11 @@ BoundaryAnalysis analyze_boundaries(const HistogramVolume& histogram, float max_
         h_max > h_min ? 2.f * g_max / (std::sqrt(std::exp(1.f)) * (h_max - h_min)) : 1.f;
     const float half_width = width > 0.f ? width : a.sigma;
     const float threshold = kBoundaryGradientThreshold * g_max;
-    constexpr float kNone = std::numeric_limits<float>::infinity();
     for (int i = 0; i < n; ++i) {
         const float gi = g[std::size_t(i)] - threshold;
         const float p = filled[std::size_t(i)] && gi > 0.f
                             ? -a.sigma * a.sigma * h[std::size_t(i)] / gi
-                            : kNone;
+                            : kInfinity;
         a.distance.push_back(p);
         a.opacity.push_back(max_opacity * std::max(0.f, 1.f - std::abs(p) / half_width));
     }
@@ -93,6 +94,10 @@ TransferFunction1D boundary_transfer_function(const BoundaryAnalysis& a) {
     auto opacity = [&](int i) {
         return i >= 0 && i < n ? a.opacity[std::size_t(i)] : 0.f;
     };
+    // A volume of a single value has no boundary, and its bins all one value.
+    if (!(a.range.max > a.range.min))
+        return TransferFunction1D(
+            {{a.range.min, {}}, {std::nextafter(a.range.min, kInfinity), {}}});
     std::vector<ControlPoint> points;
     // The points where the opacity is not 0, the zeros around them, and the ends.
     for (int i = 0; i < n; ++i)
@@ -102,8 +107,6 @@ TransferFunction1D boundary_transfer_function(const BoundaryAnalysis& a) {
             const Rgb c = boundary_color(v, a.range);
             points.push_back({v, {c.r, c.g, c.b, opacity(i)}});
         }
-    if (points.size() < 2)  // a volume of a single value
-        points = {{a.range.min, {}}, {a.range.min + 1.f, {}}};
     return TransferFunction1D(std::move(points));
 }
 

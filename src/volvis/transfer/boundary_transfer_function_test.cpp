@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "volvis/util/error.h"
@@ -76,10 +77,29 @@ TEST(HistogramVolume, MeasuresTheDerivativesOfARamp) {
     }
 }
 
-TEST(HistogramVolume, RefusesVolumesTooSmallForDifferences) {
-    Volume flat({2, 8, 8}, VoxelType::UInt8);
-    flat.update_range();
-    EXPECT_THROW(HistogramVolume{flat}, Error);
+TEST(HistogramVolume, CountsNothingWithoutAnInterior) {
+    Volume thin({2, 8, 8}, VoxelType::UInt8);
+    thin.data<std::uint8_t>()[5] = 9;
+    thin.update_range();
+    HistogramVolume histogram(thin);
+    for (int v = 0; v < histogram.value_bins(); ++v) EXPECT_EQ(histogram.count(v), 0u);
+    EXPECT_THROW(HistogramVolume(thin, 16, 16, 16), Error);  // an even count
+}
+
+TEST(BoundaryTransferFunction, IsTransparentWithoutBoundaries) {
+    Volume constant({8, 8, 8}, VoxelType::UInt16);
+    std::fill_n(constant.data<std::uint16_t>(), constant.voxel_count(), 4000);
+    constant.update_range();
+    Volume thin({2, 8, 8}, VoxelType::UInt8);
+    thin.data<std::uint8_t>()[5] = 9;
+    thin.update_range();
+    for (const Volume* volume : {&constant, &thin}) {
+        const BoundaryAnalysis a = analyze_boundaries(*volume);
+        EXPECT_TRUE(a.boundaries.empty());
+        const TransferFunction1D tf = boundary_transfer_function(a);
+        for (const ControlPoint& p : tf.points()) EXPECT_EQ(p.color.a, 0.f);
+        EXPECT_TRUE(boundary_transfer_function_2d(a).empty());
+    }
 }
 
 TEST(BoundaryTransferFunction, FindsTheBoundariesOfBlurredBalls) {

@@ -1,6 +1,8 @@
 #include "volvis/transfer/default_transfer_function.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 namespace volvis {
@@ -88,13 +90,18 @@ DefaultTransferFunctions default_transfer_functions(const Histogram1D& histogram
     DefaultTransferFunctions defaults;
     defaults.isovalue = peaks.valley;
 
-    // Control points must be distinct: one bin apart at least.
+    // Control points must be distinct: one bin apart at least (where bins are narrower
+    // than floats, the next float).
     const float bin = span / float(histogram.bin_count());
     const Rgba clear{0.f, 0.f, 0.f, 0.f}, warm{1.f, 0.8f, 0.6f, 0.1f},
         white{1.f, 1.f, 1.f, 0.6f};
     std::vector<ControlPoint> points{{range.min, clear}};
     auto add = [&](float value, Rgba color) {
-        points.push_back({std::max(value, points.back().value + bin), color});
+        const float previous = points.back().value;
+        points.push_back(
+            {std::max({value, previous + bin,
+                       std::nextafter(previous, std::numeric_limits<float>::infinity())}),
+             color});
     };
     add(peaks.valley, clear);
     add(peaks.object, warm);

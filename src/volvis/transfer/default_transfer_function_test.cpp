@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "test_support.h"
@@ -71,6 +72,15 @@ TEST(DefaultTransferFunctions, CoverTheObjectFromTheValleyToTheTop) {
     const TriangleWidget& w = d.transfer_function_2d.widgets()[0];
     EXPECT_EQ(w.base, peaks.valley);
     EXPECT_NEAR(w.radius, 60.f, 1e-3f);
+}
+
+TEST(DefaultTransferFunctions, AreValidForAVolumeOfOneValue) {
+    Volume constant({4, 4, 4}, VoxelType::Float32);
+    std::fill_n(constant.data<float>(), constant.voxel_count(), 1e6f);
+    constant.update_range();
+    DefaultTransferFunctions d = default_transfer_functions(constant);
+    EXPECT_EQ(d.isovalue, 1e6f);
+    EXPECT_GE(d.transfer_function.points().size(), 2u);
 }
 
 // Each shared dataset with where its histogram and slices show its background and its

@@ -85,9 +85,6 @@ HistogramVolume::HistogramVolume(const Volume& volume, int value_bins, int gradi
       gradients_(gradient_bins, {0.f, 0.f}),
       second_derivatives_(second_derivative_bins, {0.f, 0.f}) {
     const Vec3i d = volume.dims();
-    if (d.x < 3 || d.y < 3 || d.z < 3)
-        throw Error(str_cat("histogram volume: ", d.x, "x", d.y, "x", d.z,
-                            " voxels, need at least 3 on each axis"));
     if (second_derivative_bins % 2 == 0)
         throw Error(str_cat("histogram volume: ", second_derivative_bins,
                             " second-derivative bins, need an odd count"));

@@ -24,8 +24,9 @@ class HistogramVolume {
     // Bins: values over the volume's range; gradient magnitudes over [0, largest];
     // second derivatives over [-largest |h|, +largest |h|] with an odd bin count, so that
     // one bin is centred on 0. The voxels of the one-voxel border, whose differences are
-    // not central, are not counted. Throws Error unless every bin count is >= 1 and the
-    // volume is at least 3 voxels on each axis.
+    // not central, are not counted (so nothing is in a volume under 3 voxels on an
+    // axis). Throws Error unless every bin count is >= 1 and the second derivative's is
+    // odd.
     HistogramVolume(const Volume& volume, int value_bins = 256, int gradient_bins = 64,
                     int second_derivative_bins = 65);
 
