@@ -129,16 +129,21 @@ void ViewerApp::draw_transfer_function_panel() {
 
     // The box shows the preset the function is now ("custom" once edited); choosing one
     // applies it.
-    std::string active = active_preset(tf, value_range());
+    const DataDrivenPresets& data_driven = loader_.open()->presets;
+    const auto presets = transfer_function_presets(data_driven, value_range());
+    std::string active = active_preset(tf, presets);
     if (ImGui::BeginCombo("preset", active.c_str())) {
-        for (std::string_view name : transfer_function_preset_names()) {
-            std::string label(name);
-            if (ImGui::Selectable(label.c_str(), label == active)) {
-                tf = transfer_function_preset(name, value_range());
+        for (const auto& preset : presets)
+            if (ImGui::Selectable(preset.name.c_str(), preset.name == active)) {
+                tf = preset.function;
                 tf_editor_.select(std::nullopt);
             }
-        }
         ImGui::EndCombo();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("Boundaries")) {
+        tf = data_driven.boundaries;
+        tf_editor_.select(std::nullopt);
     }
 }
 
@@ -196,6 +201,14 @@ void ViewerApp::draw_transfer_function_2d_panel() {
         "drag the apex to move, the top corner to widen; double click empty space to "
         "add");
 
+    const auto presets = transfer_function_2d_presets(loader_.open()->presets);
+    std::string active = active_preset(tf, presets);
+    if (ImGui::BeginCombo("widget preset", active.c_str())) {
+        for (const auto& preset : presets)
+            if (ImGui::Selectable(preset.name.c_str(), preset.name == active))
+                tf = preset.function;
+        ImGui::EndCombo();
+    }
     if (ImGui::Button("Add widget")) {
         ValueRange range = value_range();
         tf2d_editor_->add(tf, 0.5f * (range.min + range.max));

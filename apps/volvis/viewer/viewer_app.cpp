@@ -59,7 +59,8 @@ Vec3f ViewerApp::trackball_extent() const {
 }
 
 void ViewerApp::install_scene(const Scene& scene) {
-    scene_ = resolve_scene(scene, loader_.open()->frames->volume());
+    scene_ = resolve_scene(with_data_driven_defaults(scene, loader_.open()->presets),
+                           loader_.open()->frames->volume());
     const Volume& volume = loader_.open()->frames->volume();
     trackball_.emplace(scene_.view, trackball_extent());
     tf_editor_ = ControlPointEditor();

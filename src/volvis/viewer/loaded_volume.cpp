@@ -14,7 +14,8 @@ LoadedVolume load_volume(const std::string& name, const io::ReadOptions& options
     // frame; the renderer reuses them.
     const GradientField& gradients = frames->accelerator().prepare_gradients();
     return {name, frames, Histogram1D::of(volume, kHistogramBins),
-            JointHistogram(volume, gradients, kHistogramBins, kJointGradientBins)};
+            JointHistogram(volume, gradients, kHistogramBins, kJointGradientBins),
+            data_driven_presets(volume)};
 }
 
 }  // namespace volvis::viewer

@@ -7,6 +7,7 @@
 
 #include "volvis/io/volume_io.h"
 #include "volvis/render/renderer.h"
+#include "volvis/viewer/active_preset.h"
 #include "volvis/viewer/joint_histogram.h"
 #include "volvis/volume/statistics.h"
 
@@ -19,6 +20,7 @@ struct LoadedVolume {
     std::shared_ptr<FrameCache> frames;
     Histogram1D histogram;           // under the 1D transfer-function editor
     JointHistogram joint_histogram;  // under the 2D one
+    DataDrivenPresets presets;       // the opening functions and the preset boxes'
 };
 
 // Bins of the editors' histograms.
@@ -26,7 +28,8 @@ constexpr int kHistogramBins = 256;
 constexpr int kJointGradientBins = 128;
 
 // Reads the volume (io::read_volume, so the same names and options as the other
-// commands) and derives the histograms and gradients; throws Error as read_volume does.
+// commands) and derives the histograms, gradients and data-driven presets; throws Error
+// as read_volume does.
 LoadedVolume load_volume(const std::string& name, const io::ReadOptions& options);
 
 }  // namespace volvis::viewer

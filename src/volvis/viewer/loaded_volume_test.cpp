@@ -18,6 +18,15 @@ TEST(LoadedVolume, ReadsABuiltinAndDerivesItsHistograms) {
                     loaded.frames->accelerator().gradients()->max_magnitude());
 }
 
+TEST(LoadedVolume, DerivesTheDataDrivenPresets) {
+    LoadedVolume loaded = load_volume("builtin:ct-like:24", {});
+    const DataDrivenPresets expected = data_driven_presets(loaded.frames->volume());
+    EXPECT_EQ(loaded.presets.defaults.transfer_function,
+              expected.defaults.transfer_function);
+    EXPECT_EQ(loaded.presets.defaults.isovalue, expected.defaults.isovalue);
+    EXPECT_EQ(loaded.presets.boundaries, expected.boundaries);
+}
+
 TEST(LoadedVolume, NonFiniteVoxelsAreMadeFiniteForRendering) {
     // Voxels NaN, 1, +inf, 2, -inf, 3, NaN, 4.
     LoadedVolume loaded =
