@@ -84,6 +84,12 @@ def test_a_transfer_function_file_or_object(tmp_path, cli_render):
         numpy.testing.assert_array_equal(numpy.asarray(image), expected)
 
 
+def test_tf_auto_is_the_commands_boundary_function(cli_render):
+    _, expected = cli_render("builtin:ct-like:48", "--tf", "auto", "--size", "48")
+    image = volvis.render(volvis.builtin("ct-like", 48), tf="auto", size=48)
+    numpy.testing.assert_array_equal(numpy.asarray(image), expected)
+
+
 def test_false_flags_turn_settings_off():
     volume = volvis.builtin("marschner-lobb")
     on = {"shading": {"boundary": {"enabled": True}}, "image": {"width": 48, "height": 48}}
