@@ -1,0 +1,47 @@
+// SliceView: one of the three orthogonal slices beside the 3D view (as in 3D Slicer's
+// four-up layout). It is a scene for the slicer integrator, so its pixels are the
+// renderer's samples: an orthographic camera looking along a volume axis, its target on
+// the slice through the cursor, the volume's box in that plane fitted to the image. It
+// maps its image's pixels to world points on the slice and back, for the cross-hairs and
+// for clicks that move the cursor.
+#pragma once
+
+#include "volvis/render/camera.h"
+#include "volvis/scene/scene.h"
+
+namespace volvis::viewer {
+
+// The volume axis a slice is normal to: sagittal x, coronal y, axial z.
+enum class SliceAxis { Sagittal, Coronal, Axial };
+
+// "sagittal", "coronal", "axial".
+const char* to_string(SliceAxis axis);
+
+class SliceView {
+  public:
+    // The slice normal to `axis` through `cursor` (world units, clamped into the box
+    // [0, extent]) shown in an image of width x height pixels. `scene` lends its
+    // interpolation, slicer colouring and transfer function; its cuts are left out, as a
+    // slice shows the whole plane. Image right and up are, for the axial slice, +x and
+    // +y; coronal +x and +z; sagittal +y and +z.
+    SliceView(const Scene& scene, Vec3f extent, SliceAxis axis, Vec3f cursor, int width,
+              int height);
+
+    // What render() renders for this slice.
+    const Scene& scene() const { return scene_; }
+    SliceAxis axis() const { return axis_; }
+
+    // The world point on the slice under image position `pixel` (pixel centres at
+    // integers, row 0 at the top).
+    Vec3f world_point(ImagePoint pixel) const;
+    // The image position of world point p projected onto the slice.
+    ImagePoint image_position(Vec3f p) const;
+
+  private:
+    Scene scene_;
+    SliceAxis axis_;
+    Camera camera_;
+    float plane_;  // the slice's coordinate along its axis
+};
+
+}  // namespace volvis::viewer

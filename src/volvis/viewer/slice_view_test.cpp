@@ -1,0 +1,106 @@
+#include "volvis/viewer/slice_view.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "volvis/render/renderer.h"
+
+namespace volvis::viewer {
+namespace {
+
+// value = x + 3 y + 7 z in voxel indices: tri-linear interpolation reproduces it exactly,
+// so each slice pixel's grey is known from the world point under it. The spacing differs
+// per axis so that world and index coordinates differ.
+constexpr Vec3i kDims{20, 16, 12};
+constexpr Vec3f kSpacing{1.f, 1.5f, 2.f};
+
+float ramp(Vec3f index) { return index.x + 3.f * index.y + 7.f * index.z; }
+
+std::shared_ptr<const Volume> ramp_volume() {
+    auto volume = std::make_shared<Volume>(kDims, VoxelType::Float32, kSpacing);
+    for (int z = 0; z < kDims.z; ++z)
+        for (int y = 0; y < kDims.y; ++y)
+            for (int x = 0; x < kDims.x; ++x)
+                volume->data<float>()[volume->index(x, y, z)] =
+                    ramp(Vec3f(float(x), float(y), float(z)));
+    volume->update_range();
+    return volume;
+}
+
+Vec3f extent() { return Vec3f(kDims - Vec3i(1, 1, 1)) * kSpacing; }
+
+TEST(SliceView, PixelsAreTheVolumesValuesOnThePlaneThroughTheCursor) {
+    auto volume = ramp_volume();
+    const float top = ramp(Vec3f(kDims - Vec3i(1, 1, 1)));
+    const Vec3f cursor{7.f, 9.f, 9.f};
+    for (SliceAxis axis : {SliceAxis::Sagittal, SliceAxis::Coronal, SliceAxis::Axial}) {
+        SCOPED_TRACE(to_string(axis));
+        SliceView slice(Scene{}, extent(), axis, cursor, 90, 70);
+        Image image = render(volume, slice.scene());
+        int inside = 0;
+        for (int y = 0; y < image.height(); ++y)
+            for (int x = 0; x < image.width(); ++x) {
+                const Rgba& pixel = image.at(x, y);
+                if (pixel.a == 0.f) continue;  // off the volume's box
+                ++inside;
+                Vec3f p = slice.world_point({float(x), float(y)});
+                EXPECT_FLOAT_EQ(p[int(axis)], cursor[int(axis)]);
+                ASSERT_NEAR(pixel.r * top, ramp(p / kSpacing), 1e-3f * top)
+                    << x << "," << y;
+            }
+        // The box fills the image along one axis at least: most pixels show the slice.
+        EXPECT_GT(inside, 90 * 70 / 3);
+    }
+}
+
+TEST(SliceView, TheBoxFitsTheImageWithItsRightAndUpAxes) {
+    SliceView axial(Scene{}, extent(), SliceAxis::Axial, {0.f, 0.f, 5.f}, 200, 100);
+    ImagePoint origin = axial.image_position({0.f, 0.f, 0.f});
+    ImagePoint corner = axial.image_position(extent());
+    // +x to the right, +y up (rows grow downwards).
+    EXPECT_GT(corner.x, origin.x);
+    EXPECT_LT(corner.y, origin.y);
+    // 19 x 22.5 world units in 200 x 100 pixels: the height is the tighter fit.
+    EXPECT_GT(origin.y - corner.y, 0.95f * 100.f);
+    EXPECT_LE(origin.y - corner.y, 100.f);
+    EXPECT_LT(corner.x - origin.x, 200.f);
+    // Centred.
+    EXPECT_NEAR(0.5f * (origin.x + corner.x), 99.5f, 1e-3f);
+    EXPECT_NEAR(0.5f * (origin.y + corner.y), 49.5f, 1e-3f);
+
+    SliceView coronal(Scene{}, extent(), SliceAxis::Coronal, {}, 100, 100);
+    ImagePoint low = coronal.image_position({0.f, 0.f, 0.f});
+    ImagePoint high = coronal.image_position({1.f, 0.f, 1.f});  // +x right, +z up
+    EXPECT_GT(high.x, low.x);
+    EXPECT_LT(high.y, low.y);
+    SliceView sagittal(Scene{}, extent(), SliceAxis::Sagittal, {}, 100, 100);
+    low = sagittal.image_position({0.f, 0.f, 0.f});
+    high = sagittal.image_position({0.f, 1.f, 1.f});  // +y right, +z up
+    EXPECT_GT(high.x, low.x);
+    EXPECT_LT(high.y, low.y);
+}
+
+TEST(SliceView, ImagePositionsAndWorldPointsAreInverse) {
+    for (SliceAxis axis : {SliceAxis::Sagittal, SliceAxis::Coronal, SliceAxis::Axial}) {
+        Vec3f cursor{3.f, 4.f, 5.f};
+        SliceView slice(Scene{}, extent(), axis, cursor, 64, 48);
+        Vec3f p{10.f, 12.f, 14.f};
+        p[int(axis)] = cursor[int(axis)];
+        Vec3f back = slice.world_point(slice.image_position(p));
+        for (int a = 0; a < 3; ++a) EXPECT_NEAR(back[a], p[a], 1e-3f) << to_string(axis);
+    }
+}
+
+TEST(SliceView, TheCursorIsClampedIntoTheBoxAndTheCutsLeftOut) {
+    Scene scene;
+    scene.clip.crop = CropBox{{0.f, 0.f, 0.f}, {1.f, 1.f, 1.f}};
+    scene.mode = RenderMode::Composite;
+    SliceView slice(scene, extent(), SliceAxis::Axial, {0.f, 0.f, 100.f}, 32, 32);
+    EXPECT_FLOAT_EQ(slice.world_point({0.f, 0.f}).z, extent().z);
+    EXPECT_FALSE(slice.scene().clip.active());
+    EXPECT_EQ(slice.scene().mode, RenderMode::Slicer);
+}
+
+}  // namespace
+}  // namespace volvis::viewer
