@@ -45,7 +45,11 @@ bool ControlPointEditor::press(TransferFunction1D& tf, TfPosition at,
 }
 
 void ControlPointEditor::drag(TransferFunction1D& tf, TfPosition to) {
-    if (!grabbed_ || !selected_ || *selected_ >= int(tf.points().size())) return;
+    if (grabbed_) move_selected(tf, to);
+}
+
+void ControlPointEditor::move_selected(TransferFunction1D& tf, TfPosition to) const {
+    if (!selected_ || *selected_ >= int(tf.points().size())) return;
     std::vector<ControlPoint> points = tf.points();
     int i = *selected_, last = int(points.size()) - 1;
     ControlPoint& point = points[i];

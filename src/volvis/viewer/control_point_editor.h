@@ -30,6 +30,9 @@ class ControlPointEditor {
     // Moves the grabbed point towards `to`, within the rules; nothing if none is grabbed.
     void drag(TransferFunction1D& tf, TfPosition to);
     void release() { grabbed_ = false; }
+    // Moves the selected point to `to` by the rules of a drag, grabbed or not (for a
+    // typed value and opacity).
+    void move_selected(TransferFunction1D& tf, TfPosition to) const;
     // Deletes the inner point within `tolerance` of `at`; end points stay. True if deleted.
     bool remove(TransferFunction1D& tf, TfPosition at, TfTolerance tolerance);
 

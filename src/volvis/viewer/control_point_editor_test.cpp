@@ -98,3 +98,26 @@ TEST(ControlPointEditor, ColourPickerKeepsTheOpacity) {
 
 }  // namespace
 }  // namespace volvis::viewer
+
+namespace volvis::viewer {
+namespace {
+
+TEST(ControlPointEditor, TypedPositionsFollowTheRulesOfADrag) {
+    TransferFunction1D tf = three_points();
+    ControlPointEditor editor;
+    editor.select(1);  // selected, not grabbed
+    editor.move_selected(tf, {80.f, 0.25f});
+    EXPECT_EQ(tf.points()[1].value, 80.f);
+    EXPECT_FLOAT_EQ(tf.points()[1].color.a, 0.25f);
+    editor.move_selected(tf, {500.f, 2.f});  // past the neighbour, above opacity 1
+    EXPECT_LT(tf.points()[1].value, 100.f);
+    EXPECT_GT(tf.points()[1].value, 99.99f);
+    EXPECT_FLOAT_EQ(tf.points()[1].color.a, 1.f);
+    editor.select(0);  // an end point keeps its value
+    editor.move_selected(tf, {-40.f, 0.5f});
+    EXPECT_EQ(tf.points()[0].value, 0.f);
+    EXPECT_FLOAT_EQ(tf.points()[0].color.a, 0.5f);
+}
+
+}  // namespace
+}  // namespace volvis::viewer
