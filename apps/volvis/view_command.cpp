@@ -39,10 +39,13 @@ void add_view_command(CLI::App& app) {
         ->capture_default_str();
     a->volume_options.add_to(*cmd);
     cmd->add_option("--scene", o.scene_file, "Scene JSON file to start from");
-    cmd->add_option("--panel", o.panel, "Panel shown first: load, raycaster, tf or tf2d")
+    cmd->add_option("--panel", o.panel,
+                    "Panel shown first: load, raycaster, tf, tf2d or clip")
         ->capture_default_str();
     cmd->add_option("--window-size", a->window_size, "Window size WxH in pixels")
         ->capture_default_str();
+    cmd->add_flag("--four-up", o.four_up,
+                  "Show the axial, coronal and sagittal slices beside the 3D view");
     cmd->add_option("--replay", o.replay, "Play scripted mouse input from this file");
     cmd->add_option("--frames", o.frames,
                     "Run this many frames, wait for full quality, then save and exit");

@@ -8,12 +8,14 @@
 #include "parameter_controls.h"
 #include "viewer_app.h"
 #include "volvis/viewer/active_preset.h"
+#include "volvis/viewer/axis_ticks.h"
 
 namespace volvis::viewer {
 
 namespace {
 
 constexpr float kHandleRadius = 5.f;  // pixels
+constexpr float kAxisMargin = 44.f;   // pixels left of a plot for its y labels
 
 ImU32 color_u32(Rgb c, float alpha = 1.f) {
     return ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, alpha));
@@ -40,8 +42,10 @@ struct PlotFrame {
     float dy(float pixels) const { return pixels * (y.max - y.min) / (hi.y - lo.y); }
 };
 
-// An invisible button of `height` over the panel's width that takes both mouse buttons.
+// An invisible button of `height` over the panel's width, less the margin of the y
+// labels, that takes both mouse buttons.
 PlotFrame plot_area(const char* id, float height, ValueRange x, ValueRange y) {
+    ImGui::SetCursorPosX(ImGui::GetCursorPosX() + kAxisMargin);
     ImVec2 size(ImGui::GetContentRegionAvail().x, height);
     ImGui::InvisibleButton(
         id, size, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
@@ -51,6 +55,43 @@ PlotFrame plot_area(const char* id, float height, ValueRange x, ValueRange y) {
     ImGui::GetWindowDrawList()->AddRectFilled(frame.lo, frame.hi,
                                               IM_COL32(25, 25, 30, 255));
     return frame;
+}
+
+// Ticks with value labels below the plot and along its left side, and a title for each
+// axis; reserves the row of x labels under the plot.
+void draw_axes(const PlotFrame& plot, const char* x_title, const char* y_title) {
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    ImU32 tick_color = IM_COL32(200, 200, 200, 255),
+          grid_color = IM_COL32(255, 255, 255, 28);
+    float text_height = ImGui::GetTextLineHeight();
+    AxisTicks x_ticks = nice_ticks(plot.x.min, plot.x.max, 6);
+    for (float value : x_ticks.values) {
+        float x = plot.to_x(value);
+        draw->AddLine(ImVec2(x, plot.lo.y), ImVec2(x, plot.hi.y), grid_color);
+        draw->AddLine(ImVec2(x, plot.hi.y), ImVec2(x, plot.hi.y + 4.f), tick_color);
+        std::string label = tick_label(value, x_ticks.step);
+        float w = ImGui::CalcTextSize(label.c_str()).x;
+        float left = std::clamp(x - 0.5f * w, plot.lo.x - kAxisMargin, plot.hi.x - w);
+        draw->AddText(ImVec2(left, plot.hi.y + 5.f), tick_color, label.c_str());
+    }
+    AxisTicks y_ticks = nice_ticks(plot.y.min, plot.y.max, 5);
+    for (float value : y_ticks.values) {
+        float y = plot.to_y(value);
+        draw->AddLine(ImVec2(plot.lo.x, y), ImVec2(plot.hi.x, y), grid_color);
+        draw->AddLine(ImVec2(plot.lo.x - 4.f, y), ImVec2(plot.lo.x, y), tick_color);
+        std::string label = tick_label(value, y_ticks.step);
+        float w = ImGui::CalcTextSize(label.c_str()).x;
+        float top =
+            std::clamp(y - 0.5f * text_height, plot.lo.y, plot.hi.y - text_height);
+        draw->AddText(ImVec2(plot.lo.x - 6.f - w, top), tick_color, label.c_str());
+    }
+    // The y title over the labels, the x title at the right end of the label row.
+    draw->AddText(ImVec2(plot.lo.x - kAxisMargin, plot.lo.y - text_height - 2.f),
+                  tick_color, y_title);
+    ImGui::Dummy(ImVec2(plot.hi.x - plot.lo.x, text_height + 6.f));
+    float w = ImGui::CalcTextSize(x_title).x;
+    ImGui::SameLine(ImGui::GetContentRegionMax().x - w);
+    ImGui::TextDisabled("%s", x_title);
 }
 
 }  // namespace
@@ -63,8 +104,10 @@ void ViewerApp::draw_transfer_function_panel() {
     range.max = std::max(range.max, tf.points().back().value);
 
     ImGui::Checkbox("log histogram", &log_histogram_);
+    ImGui::Dummy(ImVec2(0.f, ImGui::GetTextLineHeight()));  // the y axis title
     PlotFrame plot = plot_area("tf_plot", 200.f, range, {0.f, 1.f});
     record_region("tf");
+    bool hovered = ImGui::IsItemHovered();
     ImDrawList* draw = ImGui::GetWindowDrawList();
 
     // The histogram of the volume, under the curve.
@@ -107,9 +150,11 @@ void ViewerApp::draw_transfer_function_panel() {
             tf_editor_.release();
     }
 
+    draw_axes(plot, "value", "opacity");
     // The colour strip: the function's colour over the same value axis.
-    ImVec2 strip_lo(plot.lo.x, plot.hi.y + 4.f);
-    ImGui::Dummy(ImVec2(plot.hi.x - plot.lo.x, 20.f));
+    ImGui::SetCursorPosX(ImGui::GetCursorPosX() + kAxisMargin);
+    ImVec2 strip_lo = ImGui::GetCursorScreenPos();
+    ImGui::Dummy(ImVec2(plot.hi.x - plot.lo.x, 16.f));
     int steps = int(plot.hi.x - plot.lo.x);
     for (int i = 0; i < steps; ++i) {
         Rgba c = tf.evaluate(plot.from_x(plot.lo.x + float(i) + 0.5f));
@@ -117,12 +162,32 @@ void ViewerApp::draw_transfer_function_panel() {
                             ImVec2(strip_lo.x + float(i + 1), strip_lo.y + 14.f),
                             color_u32(c.rgb()));
     }
-    ImGui::TextDisabled("left click: add or grab, drag: move, right click: delete");
+    // What lies under the mouse: the value, its histogram bin's count, the opacity.
+    if (hovered) {
+        float value = plot.from_x(mouse.x);
+        int bin = histogram.bin_of(value);
+        ImGui::Text("value %.4g   count %llu   opacity %.3f", value,
+                    (unsigned long long)(bin >= 0 ? histogram.count(bin) : 0),
+                    tf.evaluate(value).a);
+    } else {
+        ImGui::TextDisabled("left click: add or grab, drag: move, right click: delete");
+    }
 
     if (std::optional<int> selected = tf_editor_.selected();
         selected && *selected < int(points.size())) {
         const ControlPoint& p = points[*selected];
-        ImGui::Text("point %d: value %g, opacity %.3f", *selected, p.value, p.color.a);
+        bool end = *selected == 0 || *selected == int(points.size()) - 1;
+        ImGui::Text("point %d%s", *selected, end ? " (an end: its value is fixed)" : "");
+        // Typed numbers follow the rules of a drag (inner values between the neighbours).
+        TfPosition typed{p.value, p.color.a};
+        ImGui::BeginDisabled(end);
+        bool changed = ImGui::InputFloat("value", &typed.value, 0.f, 0.f, "%.4g",
+                                         ImGuiInputTextFlags_EnterReturnsTrue);
+        ImGui::EndDisabled();
+        changed |= ImGui::SliderFloat("opacity", &typed.opacity, 0.f, 1.f, "%.3f",
+                                      ImGuiSliderFlags_AlwaysClamp);
+        record_region("point_opacity");
+        if (changed) tf_editor_.move_selected(tf, typed);
         Rgb color = p.color.rgb();
         if (ImGui::ColorEdit3("colour", &color.r)) tf_editor_.set_color(tf, color);
     }
@@ -150,8 +215,10 @@ void ViewerApp::draw_transfer_function_2d_panel() {
     if (scene_.mode != RenderMode::TransferFunction2D)
         ImGui::TextColored(ImVec4(1.f, 0.8f, 0.3f, 1.f),
                            "Shown in the 2D TF mode (Raycaster panel)");
+    ImGui::Dummy(ImVec2(0.f, ImGui::GetTextLineHeight()));  // the y axis title
     PlotFrame plot = plot_area("tf2d_plot", 240.f, value_range(), {0.f, max_gradient});
     record_region("tf2d");
+    bool hovered = ImGui::IsItemHovered();
     ImDrawList* draw = ImGui::GetWindowDrawList();
     draw->AddImage(joint_histogram_texture_.imgui_id(), plot.lo, plot.hi);
 
@@ -192,9 +259,24 @@ void ViewerApp::draw_transfer_function_2d_panel() {
         else
             tf2d_editor_->release();
     }
-    ImGui::TextDisabled(
-        "drag the apex to move, the top corner to widen; double click empty space to "
-        "add");
+    draw_axes(plot, "value", "|gradient|");
+    // What lies under the mouse: value, gradient magnitude, the joint histogram's count
+    // there and the function's opacity.
+    if (hovered) {
+        ValueRange values = joint.value_range();
+        auto bin = [](float t, int bins) {
+            return std::clamp(int(t * float(bins)), 0, bins - 1);
+        };
+        int v = bin((at.value - values.min) / std::max(values.max - values.min, 1e-12f),
+                    joint.value_bins());
+        int g = bin(at.gradient / max_gradient, joint.gradient_bins());
+        ImGui::Text("value %.4g  |grad| %.4g  count %llu  opacity %.3f", at.value,
+                    at.gradient, (unsigned long long)joint.count(v, g),
+                    tf.evaluate(at.value, at.gradient, max_gradient).a);
+    } else {
+        ImGui::TextDisabled(
+            "drag the apex to move, the top corner to widen; double click to add");
+    }
 
     if (ImGui::Button("Add widget")) {
         ValueRange range = value_range();
@@ -210,9 +292,18 @@ void ViewerApp::draw_transfer_function_2d_panel() {
     // The selected widget's numbers; edits that break no rule of TriangleWidget apply.
     TriangleWidget w = widgets[*selected];
     ValueRange range = value_range();
+    ImGui::Text("widget %d of %zu", *selected + 1, widgets.size());
     bool changed = ImGui::SliderFloat("base", &w.base, range.min, range.max);
     changed |=
         ImGui::SliderFloat("radius", &w.radius, plot.dx(1.f), range.max - range.min);
+    // The same numbers typed, for values a slider cannot hit.
+    float typed[2] = {w.base, w.radius};
+    if (ImGui::InputFloat2("base, radius", typed, "%.4g",
+                           ImGuiInputTextFlags_EnterReturnsTrue)) {
+        w.base = std::clamp(typed[0], range.min, range.max);
+        w.radius = typed[1];
+        changed = true;
+    }
     float gmax = std::min(w.gradient_max, max_gradient);
     float gradient_floor = float(widget_parameter("gradient_min").bounds.lo);
     if (ImGui::DragFloatRange2("gradient range", &w.gradient_min, &gmax,

@@ -35,6 +35,7 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
                        : std::optional<Scene>(read_scene_file(options.scene_file))),
       window_(options.window_width, options.window_height, "VolVis"),
       worker_(0, [] { GuiWindow::wake(); }),
+      four_up_(options.four_up),
       panel_request_(options.panel),
       browser_folder_(std::filesystem::current_path().string()),
       open_options_(options.read_options),
@@ -58,15 +59,47 @@ Vec3f ViewerApp::trackball_extent() const {
     return Vec3f(volume.dims() - Vec3i(1, 1, 1)) * volume.spacing();
 }
 
+Camera ViewerApp::view_camera() const {
+    return Camera(scene_.view, trackball_extent(), scene_.image.width,
+                  scene_.image.height);
+}
+
+ImagePoint ViewerApp::to_image(float screen_x, float screen_y) const {
+    return {
+        (screen_x - image_rect_.x0) * float(scene_.image.width) / image_rect_.width() -
+            0.5f,
+        (screen_y - image_rect_.y0) * float(scene_.image.height) / image_rect_.height() -
+            0.5f};
+}
+
+ImVec2 ViewerApp::to_screen(ImagePoint pixel) const {
+    return {image_rect_.x0 +
+                (pixel.x + 0.5f) * image_rect_.width() / float(scene_.image.width),
+            image_rect_.y0 +
+                (pixel.y + 0.5f) * image_rect_.height() / float(scene_.image.height)};
+}
+
+void ViewerApp::reset_trackball(const ViewSettings& view) {
+    trackball_.emplace(view, trackball_extent());
+    trackball_view_ = trackball_->view();
+    // A look-at camera stays as given; an orbit becomes the trackball's look-at view.
+    scene_.view = view.look_at ? view : trackball_view_;
+}
+
 void ViewerApp::install_scene(const Scene& scene) {
     scene_ = resolve_scene(scene, loader_.open()->frames->volume());
     const Volume& volume = loader_.open()->frames->volume();
-    trackball_.emplace(scene_.view, trackball_extent());
+    reset_trackball(scene_.view);
     tf_editor_ = ControlPointEditor();
     tf2d_editor_.emplace(volume.range(), loader_.open()->joint_histogram.max_gradient());
+    // The first widget selected, so that its controls show.
+    if (!scene_.transfer_function_2d.widgets().empty()) tf2d_editor_->select(0);
     // A new volume or scene always renders afresh, even if the scene compares equal.
     scheduler_.changed(now(), false);
     scheduled_scene_ = scene_;
+    history_.reset(scene_);
+    record_history();  // with the image size as record_history() keeps it
+    history_.reset(scene_);
 }
 
 void ViewerApp::load_scene_file(const std::string& path) {
@@ -114,6 +147,9 @@ void ViewerApp::receive_volume() {
     image_follows_view_ = !has_image_size(scene);
     install_scene(scene);
     message_ = str_cat("Opened ", loader_.open()->name);
+    cursor_ = trackball_extent() * 0.5f;
+    slice_frames_ = std::make_unique<FrameCache>(loader_.open()->frames->shared_volume());
+    for (SliceDisplay& slice : slices_) slice.rendered.reset();
 
     const JointHistogram& joint = loader_.open()->joint_histogram;
     std::vector<std::uint8_t> pixels;
@@ -208,7 +244,9 @@ void ViewerApp::draw_sidebar() {
     ImGui::SetNextWindowSize(ImVec2(kSidebarWidth, io.DisplaySize.y));
     ImGui::Begin("VolVis", nullptr,
                  ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                     ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoTitleBar);
+                     ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoTitleBar |
+                     ImGuiWindowFlags_MenuBar);
+    draw_edit_menu();
     draw_status_and_files();
     if (ImGui::BeginTabBar("panels")) {
         auto tab = [&](const char* label, const char* name, void (ViewerApp::*draw)()) {
@@ -223,17 +261,43 @@ void ViewerApp::draw_sidebar() {
         tab("Raycaster", "raycaster", &ViewerApp::draw_raycaster_panel);
         tab("Transfer function", "tf", &ViewerApp::draw_transfer_function_panel);
         tab("2D TF", "tf2d", &ViewerApp::draw_transfer_function_2d_panel);
+        tab("Clip", "clip", &ViewerApp::draw_clip_panel);
         panel_request_.clear();
         ImGui::EndTabBar();
     }
     ImGui::End();
 }
 
+void ViewerApp::layout_views() {
+    ImGuiIO& io = ImGui::GetIO();
+    ScreenRect all{kSidebarWidth, 0.f, io.DisplaySize.x, io.DisplaySize.y};
+    regions_["window"] = {0.f, 0.f, io.DisplaySize.x, io.DisplaySize.y};
+    view_rect_ = all;
+    if (four_up_) {
+        // As 3D Slicer's four-up layout: axial top left, 3D top right, sagittal bottom
+        // left, coronal bottom right.
+        float mx = std::round(0.5f * (all.x0 + all.x1)), my = std::round(0.5f * all.y1);
+        slices_[0].rect = {all.x0, all.y0, mx - 1.f, my - 1.f};
+        view_rect_ = {mx + 1.f, all.y0, all.x1, my - 1.f};
+        slices_[1].rect = {all.x0, my + 1.f, mx - 1.f, all.y1};
+        slices_[2].rect = {mx + 1.f, my + 1.f, all.x1, all.y1};
+        for (const SliceDisplay& slice : slices_)
+            regions_[to_string(slice.axis)] = slice.rect;
+    }
+    regions_["view"] = view_rect_;
+}
+
+void ViewerApp::handle_shortcuts() {
+    ImGuiIO& io = ImGui::GetIO();
+    // Text fields have their own undo.
+    if (!io.KeyCtrl || io.WantTextInput) return;
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Z), false))
+        io.KeyShift ? redo() : undo();
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Y), false)) redo();
+}
+
 void ViewerApp::handle_view_input() {
     ImGuiIO& io = ImGui::GetIO();
-    view_rect_ = {kSidebarWidth, 0.f, io.DisplaySize.x, io.DisplaySize.y};
-    regions_["view"] = view_rect_;
-    regions_["window"] = {0.f, 0.f, io.DisplaySize.x, io.DisplaySize.y};
     if (!trackball_) return;
     // The shorter side of the image shown spans [-1, 1], as the camera's view does.
     float half = 0.5f * std::min(image_rect_.width(), image_rect_.height());
@@ -246,25 +310,129 @@ void ViewerApp::handle_view_input() {
 
     bool over_view =
         !io.WantCaptureMouse && view_rect_.contains(io.MousePos.x, io.MousePos.y);
-    if (over_view && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) drag_ = Drag::Rotate;
+    // A press on a crop box handle moves that face; elsewhere it turns the volume.
+    std::optional<CropFace> face;
+    if (over_view && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && show_crop_handles_ &&
+        scene_.clip.crop && !image_texture_.empty())
+        face = pick_crop_handle(view_camera(), *scene_.clip.crop,
+                                to_image(io.MousePos.x, io.MousePos.y),
+                                8.f * float(scene_.image.width) / image_rect_.width());
+    if (face) drag_ = Drag::CropFace, crop_face_ = *face;
+    if (over_view && ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !face)
+        drag_ = Drag::Rotate;
     if (over_view && ImGui::IsMouseClicked(ImGuiMouseButton_Right)) drag_ = Drag::Pan;
     if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) ||
         ImGui::IsMouseClicked(ImGuiMouseButton_Right))
         drag_x_ = io.MousePos.x, drag_y_ = io.MousePos.y;
-    if ((drag_ == Drag::Rotate && !io.MouseDown[0]) ||
+    if ((drag_ != Drag::Pan && !io.MouseDown[0]) ||
         (drag_ == Drag::Pan && !io.MouseDown[1]))
         drag_ = Drag::None;
-    if (drag_ != Drag::None && (io.MousePos.x != drag_x_ || io.MousePos.y != drag_y_)) {
+    bool moved = io.MousePos.x != drag_x_ || io.MousePos.y != drag_y_;
+    if ((drag_ == Drag::Rotate || drag_ == Drag::Pan) && moved) {
         ViewPoint from = point(drag_x_, drag_y_),
                   to = point(io.MousePos.x, io.MousePos.y);
         if (drag_ == Drag::Rotate)
             trackball_->rotate(from, to);
         else
             trackball_->pan(from, to);
-        drag_x_ = io.MousePos.x, drag_y_ = io.MousePos.y;
     }
+    if (drag_ == Drag::CropFace && moved && scene_.clip.crop)
+        scene_.clip.crop = drag_crop_face(
+            view_camera(), *scene_.clip.crop, crop_face_, to_image(drag_x_, drag_y_),
+            to_image(io.MousePos.x, io.MousePos.y), trackball_extent());
+    if (drag_ != Drag::None) drag_x_ = io.MousePos.x, drag_y_ = io.MousePos.y;
     if (over_view && io.MouseWheel != 0.f) trackball_->zoom(io.MouseWheel);
-    scene_.view = trackball_->view();
+    // Reset view, the projection and the field of view also move the trackball.
+    if (ViewSettings view = trackball_->view(); view != trackball_view_)
+        scene_.view = trackball_view_ = view;
+}
+
+void ViewerApp::handle_slice_input() {
+    if (!four_up_ || !loader_.open()) return;
+    ImGuiIO& io = ImGui::GetIO();
+    Vec3f extent = trackball_extent();
+    for (int i = 0; i < 3; ++i) {
+        SliceDisplay& slice = slices_[i];
+        if (!slice.view || io.WantCaptureMouse ||
+            !slice.rect.contains(io.MousePos.x, io.MousePos.y))
+            continue;
+        if (ImGui::IsMouseClicked(ImGuiMouseButton_Left))
+            drag_ = Drag::Cursor, cursor_slice_ = i;
+        // The wheel steps the slice by a voxel.
+        int axis = int(slice.axis);
+        float spacing = loader_.open()->frames->volume().spacing()[axis];
+        cursor_[axis] =
+            std::clamp(cursor_[axis] + io.MouseWheel * spacing, 0.f, extent[axis]);
+    }
+    if (drag_ != Drag::Cursor) return;
+    const SliceDisplay& slice = slices_[cursor_slice_];
+    ImVec2 scale = io.DisplayFramebufferScale;
+    Vec3f p = slice.view->world_point({(io.MousePos.x - slice.rect.x0) * scale.x - 0.5f,
+                                       (io.MousePos.y - slice.rect.y0) * scale.y - 0.5f});
+    for (int a = 0; a < 3; ++a) cursor_[a] = std::clamp(p[a], 0.f, extent[a]);
+}
+
+void ViewerApp::draw_slices() {
+    if (!four_up_ || !slice_frames_) return;
+    ImVec2 scale = ImGui::GetIO().DisplayFramebufferScale;
+    ImDrawList* draw = ImGui::GetBackgroundDrawList();
+    for (SliceDisplay& slice : slices_) {
+        const ScreenRect& r = slice.rect;
+        int width = int(std::lround(r.width() * scale.x)),
+            height = int(std::lround(r.height() * scale.y));
+        if (width <= 0 || height <= 0) continue;
+        slice.view.emplace(scene_, trackball_extent(), slice.axis, cursor_, width,
+                           height);
+        if (slice.rendered != slice.view->scene()) {
+            Image image = slice_frames_->render(slice.view->scene());
+            slice.texture.upload(image.width(), image.height(),
+                                 image.to_rgba8(scene_.image.background), true);
+            slice.rendered = slice.view->scene();
+        }
+        draw->AddImage(slice.texture.imgui_id(), ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y1));
+        // The cross-hairs: the other two slices through the cursor.
+        ImagePoint c = slice.view->image_position(cursor_);
+        float cx = r.x0 + (c.x + 0.5f) / scale.x, cy = r.y0 + (c.y + 0.5f) / scale.y;
+        ImU32 color = IM_COL32(255, 220, 60, 200);
+        draw->AddLine(ImVec2(r.x0, cy), ImVec2(r.x1, cy), color);
+        draw->AddLine(ImVec2(cx, r.y0), ImVec2(cx, r.y1), color);
+        int axis = int(slice.axis);
+        std::string label = str_cat(to_string(slice.axis), "  ", "xyz"[axis], " = ",
+                                    std::lround(cursor_[axis] * 10.f) / 10.0);
+        draw->AddText(ImVec2(r.x0 + 6.f, r.y0 + 4.f), IM_COL32(255, 255, 255, 255),
+                      label.c_str());
+    }
+}
+
+bool ViewerApp::gesture_in_progress() const {
+    return drag_ != Drag::None || ImGui::IsAnyItemActive();
+}
+
+void ViewerApp::record_history() {
+    // The size the view gives the image is no step of its own.
+    Scene scene = scene_;
+    if (image_follows_view_) scene.image.width = scene.image.height = 0;
+    history_.record(scene, gesture_in_progress());
+}
+
+void ViewerApp::restore_scene(const Scene& scene) {
+    ImageSettings image = scene_.image;
+    scene_ = scene;
+    if (image_follows_view_)
+        scene_.image.width = image.width, scene_.image.height = image.height;
+    reset_trackball(scene_.view);
+    tf_editor_.select(std::nullopt);
+    int widgets = int(scene_.transfer_function_2d.widgets().size());
+    if (std::optional<int> w = tf2d_editor_->selected(); w && *w >= widgets)
+        tf2d_editor_->select(widgets > 0 ? std::optional<int>(0) : std::nullopt);
+}
+
+void ViewerApp::undo() {
+    if (std::optional<Scene> scene = history_.undo()) restore_scene(*scene);
+}
+
+void ViewerApp::redo() {
+    if (std::optional<Scene> scene = history_.redo()) restore_scene(*scene);
 }
 
 void ViewerApp::fit_image_to_view() {
@@ -367,10 +535,16 @@ void ViewerApp::run() {
         if (options_.scripted()) apply_synthetic_input();
         ImGui::NewFrame();
         draw_sidebar();
+        layout_views();
+        handle_shortcuts();
         handle_view_input();
+        handle_slice_input();
         fit_image_to_view();
+        if (loader_.open()) record_history();
         schedule_render();
         draw_view();
+        draw_slices();
+        draw_view_overlays();
         ImGui::EndFrame();
         // A finished script draws one last frame, with the final image and status.
         window_.render_frame();
@@ -393,8 +567,11 @@ void ViewerApp::run() {
         if (options_.log_frames && error_ != logged_error_)
             std::printf(error_.empty() ? "error dismissed\n" : "error: %s\n",
                         error_.c_str());
+        if (options_.log_frames && four_up_ && cursor_ != logged_cursor_)
+            std::printf("cursor %.3f %.3f %.3f\n", cursor_.x, cursor_.y, cursor_.z);
         logged_message_ = message_;
         logged_error_ = error_;
+        logged_cursor_ = cursor_;
 
         if (options_.scripted()) {
             finishing = script_done();

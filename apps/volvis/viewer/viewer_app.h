@@ -4,22 +4,30 @@
 // scheduler), which this class only wires to the mouse and the window.
 #pragma once
 
+#include <imgui.h>
+
+#include <array>
 #include <chrono>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "gl_texture.h"
 #include "gui_window.h"
 #include "viewer_options.h"
+#include "volvis/render/camera.h"
 #include "volvis/render/image.h"
 #include "volvis/scene/scene.h"
 #include "volvis/viewer/control_point_editor.h"
+#include "volvis/viewer/crop_box_handles.h"
 #include "volvis/viewer/frame_rate_counter.h"
 #include "volvis/viewer/input_script.h"
 #include "volvis/viewer/overwrite_guard.h"
 #include "volvis/viewer/refinement_scheduler.h"
 #include "volvis/viewer/render_worker.h"
+#include "volvis/viewer/scene_history.h"
+#include "volvis/viewer/slice_view.h"
 #include "volvis/viewer/trackball.h"
 #include "volvis/viewer/triangle_widget_editor.h"
 #include "volvis/viewer/volume_loader.h"
@@ -43,7 +51,9 @@ class ViewerApp {
 
   private:
     using Clock = std::chrono::steady_clock;
-    enum class Drag { None, Rotate, Pan };
+    // What a drag that began in the view moves: the camera, a crop box face, or the
+    // cursor in a slice.
+    enum class Drag { None, Rotate, Pan, CropFace, Cursor };
 
     // The frame loop, in order.
     double now() const;
@@ -52,10 +62,15 @@ class ViewerApp {
     void play_input();
     void apply_synthetic_input();
     void draw_sidebar();
+    void layout_views();
+    void handle_shortcuts();
     void handle_view_input();
+    void handle_slice_input();
     void fit_image_to_view();
     void schedule_render();
     void draw_view();
+    void draw_slices();
+    void record_history();
     bool script_done() const;
     void finish_script();
 
@@ -67,8 +82,24 @@ class ViewerApp {
     void draw_raycaster_panel();
     void draw_transfer_function_panel();
     void draw_transfer_function_2d_panel();
+    void draw_clip_panel();
+    void draw_edit_menu();
+    // Overlays on the 3D view (view_overlays.cpp): the crop box and its handles, the
+    // slices' outlines and the cursor, the orientation axes, the colour legend.
+    void draw_view_overlays();
+    void draw_crop_box(ImDrawList* draw, const Camera& camera);
+    void draw_slice_outlines(ImDrawList* draw, const Camera& camera);
+    void draw_orientation_axes(ImDrawList* draw, const Camera& camera);
+    void draw_color_legend(ImDrawList* draw);
+
+    // Undo and redo of scene changes.
+    void undo();
+    void redo();
+    void restore_scene(const Scene& scene);
+    bool gesture_in_progress() const;
 
     void install_scene(const Scene& scene);
+    void reset_trackball(const ViewSettings& view);
     void load_scene_file(const std::string& path);
     void open_dropped_file(const std::string& path);
     void save_scene_file();
@@ -76,6 +107,10 @@ class ViewerApp {
     void record_region(const std::string& name);
     ValueRange value_range() const;
     Vec3f trackball_extent() const;  // the volume box in world units
+    // The camera of the 3D view's image, and the maps between its pixels and the screen.
+    Camera view_camera() const;
+    ImagePoint to_image(float screen_x, float screen_y) const;
+    ImVec2 to_screen(ImagePoint pixel) const;
 
     ViewerOptions options_;
     std::optional<Scene> start_scene_;  // --scene, read before the window opens
@@ -88,6 +123,10 @@ class ViewerApp {
     Scene scene_, scheduled_scene_;
     bool first_volume_ = true;
     std::optional<Trackball> trackball_;
+    // The trackball's view when it was last set or moved: the scene takes the trackball's
+    // view only when that changes, so a scene's own camera is kept exactly (no drift
+    // through the trackball's arithmetic) until the user moves it.
+    ViewSettings trackball_view_;
     ControlPointEditor tf_editor_;
     std::optional<TriangleWidgetEditor> tf2d_editor_;
     // The image is rendered at the view's size in framebuffer pixels, following the window,
@@ -95,6 +134,28 @@ class ViewerApp {
     bool image_follows_view_ = true;
     Drag drag_ = Drag::None;
     float drag_x_ = 0.f, drag_y_ = 0.f;
+    CropFace crop_face_;    // the face a Drag::CropFace moves
+    int cursor_slice_ = 0;  // the slice a Drag::Cursor moves the cursor in
+    bool show_crop_handles_ = true;
+    SceneHistory history_;
+
+    // The four-up layout: the slices through the cursor (world units) beside the 3D view,
+    // rendered on this thread from a FrameCache of their own (the worker owns the other).
+    struct SliceDisplay {
+        explicit SliceDisplay(SliceAxis a) : axis(a) {}
+        SliceAxis axis;
+        ScreenRect rect;
+        std::optional<SliceView> view;
+        std::optional<Scene> rendered;  // the scene its texture shows
+        GlTexture texture;
+    };
+    bool four_up_ = false;
+    Vec3f cursor_{0.f, 0.f, 0.f};
+    std::unique_ptr<FrameCache> slice_frames_;
+    std::array<SliceDisplay, 3> slices_{SliceDisplay(SliceAxis::Axial),
+                                        SliceDisplay(SliceAxis::Sagittal),
+                                        SliceDisplay(SliceAxis::Coronal)};
+    Vec3f logged_cursor_{0.f, 0.f, 0.f};
 
     // Rendering.
     RefinementScheduler scheduler_;

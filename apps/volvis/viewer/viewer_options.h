@@ -13,6 +13,7 @@ struct ViewerOptions {
     std::string scene_file;  // a scene JSON to start from
     std::string panel = "raycaster";
     int window_width = 1280, window_height = 800;
+    bool four_up = false;  // the three slice views beside the 3D view
 
     // Scripted runs: play `replay`, run at least `frames` frames, wait for full
     // refinement, then write what was asked for and exit.

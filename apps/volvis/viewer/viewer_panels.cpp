@@ -48,6 +48,20 @@ const char* const kBuiltins[] = {"builtin:marschner-lobb", "builtin:sphere",
 
 }  // namespace
 
+void ViewerApp::draw_edit_menu() {
+    if (!ImGui::BeginMenuBar()) return;
+    if (ImGui::BeginMenu("Edit")) {
+        if (ImGui::MenuItem("Undo", "Ctrl+Z", false, history_.can_undo())) undo();
+        if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z", false, history_.can_redo())) redo();
+        ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("View")) {
+        ImGui::MenuItem("Four-up layout (slices)", nullptr, &four_up_);
+        ImGui::EndMenu();
+    }
+    ImGui::EndMenuBar();
+}
+
 void ViewerApp::draw_status_and_files() {
     if (shown_level_ >= 0)
         ImGui::Text(
@@ -68,6 +82,17 @@ void ViewerApp::draw_status_and_files() {
     ImGui::InputText("##screenshot", &screenshot_path_);
     ImGui::SameLine();
     if (ImGui::Button("Save screenshot")) screenshot_requested_ = true;
+    ImGui::BeginDisabled(!history_.can_undo());
+    if (ImGui::Button("Undo")) undo();
+    ImGui::EndDisabled();
+    record_region("undo");
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!history_.can_redo());
+    if (ImGui::Button("Redo")) redo();
+    ImGui::EndDisabled();
+    record_region("redo");
+    ImGui::SameLine();
+    ImGui::Checkbox("four-up", &four_up_);
     if (!message_.empty()) ImGui::TextWrapped("%s", message_.c_str());
     draw_error_banner();
     ImGui::Separator();

@@ -2,9 +2,11 @@
 // under xvfb-run (see CMakeLists.txt).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <tuple>
+#include <utility>
 
 #include "test_support.h"
 #include "volvis/io/png.h"
@@ -224,6 +226,117 @@ TEST(ViewerWindow, AnErrorStaysInARedBannerUntilDismissed) {
     expect_success(r);
     EXPECT_NE(r.out.find("error dismissed"), std::string::npos) << r.out;
     EXPECT_EQ(red_sidebar_pixels(io::read_png(dismissed_shot)), 0);
+}
+
+// The scene the viewer saves after `replay_script`, started on `start_scene` if given.
+nlohmann::json scene_after(const std::string& replay_script,
+                           const std::string& start_scene = "") {
+    ScratchDir dir;
+    std::string script = dir.file("input.txt"), scene = dir.file("scene.json");
+    testing::write_file(script, replay_script);
+    std::string command =
+        "view builtin:sphere:32 --replay " + script + " --save-scene " + scene;
+    if (!start_scene.empty()) {
+        testing::write_file(dir.file("start.json"), start_scene);
+        command += " --scene " + dir.file("start.json");
+    }
+    CommandResult r = run_volvis(command);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(testing::read_file(scene));
+}
+
+const char* const kDrag =
+    "move view 0.5 0.5\npress left\nmove view 0.6 0.55\nmove view 0.7 0.6\n"
+    "release left\nwait 2\n";
+const char* const kUndo = "move undo 0.5 0.5\npress left\nrelease left\nwait 2\n";
+const char* const kRedo = "move redo 0.5 0.5\npress left\nrelease left\nwait 2\n";
+
+TEST(ViewerWindow, UndoTakesBackAWholeDragAndRedoRestoresIt) {
+    nlohmann::json before = scene_after("wait 1\n");
+    nlohmann::json dragged = scene_after(kDrag);
+    ASSERT_NE(dragged["view"], before["view"]);
+    // The drag's moves are one step: one undo returns to the start.
+    EXPECT_EQ(scene_after(std::string(kDrag) + kUndo)["view"], before["view"]);
+    EXPECT_EQ(scene_after(std::string(kDrag) + kUndo + kRedo)["view"], dragged["view"]);
+    // Two edits, two undos: a control point added, then the drag.
+    std::string add_point =
+        "panel tf\nwait 3\nmove tf 0.25 0.2\npress left\nrelease left\nwait 2\n";
+    nlohmann::json both = scene_after(add_point + kDrag);
+    ASSERT_EQ(both["transfer_function"].size(), before["transfer_function"].size() + 1);
+    nlohmann::json one_undone = scene_after(add_point + kDrag + kUndo);
+    EXPECT_EQ(one_undone["view"], before["view"]);
+    EXPECT_EQ(one_undone["transfer_function"], both["transfer_function"]);
+    nlohmann::json two_undone = scene_after(add_point + kDrag + kUndo + kUndo);
+    EXPECT_EQ(two_undone, before);
+}
+
+TEST(ViewerWindow, ASceneSavedAndReopenedSavesTheSameBytesAndRendersTheSame) {
+    ScratchDir dir;
+    std::string script = dir.file("input.txt"), first = dir.file("first.json"),
+                second = dir.file("second.json"), viewed = dir.file("viewed.png"),
+                rendered = dir.file("rendered.png");
+    // A turned, zoomed and cropped view, in perspective.
+    testing::write_file(script, std::string(kDrag) + "wheel 2\nwait 2\n");
+    testing::write_file(dir.file("start.json"),
+                        R"({"view": {"projection": "perspective", "azimuth": 20},
+                            "clip": {"crop": {"min": [2, 3, 4], "max": [25, 28, 30]}}})");
+    expect_success(run_volvis("view builtin:sphere:32 --scene " + dir.file("start.json") +
+                              " --replay " + script + " --save-scene " + first));
+    expect_success(run_volvis("view builtin:sphere:32 --frames 3 --scene " + first +
+                              " --save-scene " + second + " --save-render " + viewed));
+    EXPECT_EQ(testing::read_file(second), testing::read_file(first));
+    expect_success(
+        run_volvis("render builtin:sphere:32 --scene " + second + " -o " + rendered));
+    EXPECT_TRUE(io::read_png(viewed).pixels == io::read_png(rendered).pixels);
+}
+
+TEST(ViewerWindow, DraggingACropBoxHandleMovesItsFace) {
+    // The default view looks along +y with x to the right: the upper x face's handle is
+    // half the box (15.5 of the 53.7 units of the diagonal over the view's 800 pixels)
+    // right of the centre of the 850 x 800 view, at 0.5 + 231 / 850.
+    const char* start = R"({"clip": {"crop": {"min": [0, 0, 0], "max": [31, 31, 31]}}})";
+    nlohmann::json scene = scene_after(
+        "move view 0.772 0.5\npress left\nmove view 0.7 0.5\nmove view 0.6 0.5\n"
+        "release left\nwait 2\n",
+        start);
+    const nlohmann::json& crop = scene["clip"]["crop"];
+    // 0.172 of 850 pixels at 53.7 / 800 units a pixel: 9.8 units in.
+    EXPECT_NEAR(float(crop["max"][0]), 31.f - 9.8f, 0.5f) << crop.dump();
+    EXPECT_EQ(crop["max"][1], 31);
+    EXPECT_EQ(crop["min"], nlohmann::json::parse("[0, 0, 0]"));
+    // The camera did not turn.
+    EXPECT_EQ(scene["view"], scene_after("wait 1\n", start)["view"]);
+}
+
+TEST(ViewerWindow, FourUpShowsTheSlicesAndAClickInOneMovesTheCursor) {
+    ScratchDir dir;
+    std::string script = dir.file("input.txt"), shot = dir.file("four-up.png");
+    // In the axial slice (x right, y up), a quarter from the top, halfway across.
+    testing::write_file(
+        script, "wait 2\nmove axial 0.5 0.25\npress left\nrelease left\nwait 3\n");
+    CommandResult r =
+        run_volvis("view builtin:sphere:32 --four-up --log-frames --replay " + script +
+                   " --screenshot " + shot);
+    expect_success(r);
+    // The axial view is 424 x 399 pixels; the 31-unit box fits its height with 2 %
+    // margin: a quarter up is 0.25 * 31 * 1.02 above the centre 15.5.
+    std::size_t at = r.out.rfind("cursor ");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    float x = 0.f, y = 0.f, z = 0.f;
+    ASSERT_EQ(std::sscanf(r.out.c_str() + at, "cursor %f %f %f", &x, &y, &z), 3);
+    EXPECT_NEAR(x, 15.5f, 0.2f);
+    EXPECT_NEAR(y, 15.5f + 0.25f * 31.f * 1.02f, 0.3f);
+    EXPECT_FLOAT_EQ(z, 15.5f);
+    // Every quadrant shows something: the slices' greys and the 3D view.
+    io::Rgba8Image image = io::read_png(shot);
+    for (auto [x0, y0] : {std::pair{kSidebarWidth, 0}, std::pair{856, 0},
+                          std::pair{kSidebarWidth, 401}, std::pair{856, 401}}) {
+        int bright = 0;
+        for (int yy = y0; yy < y0 + 399; ++yy)
+            for (int xx = x0; xx < x0 + 424; ++xx)
+                bright += luminance(image, xx, yy) > 40;
+        EXPECT_GT(bright, 424 * 399 / 10) << x0 << "," << y0;
+    }
 }
 
 TEST(ViewerWindow, AReplayNamingAnAbsentRegionFails) {
