@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Measures the viewer while the user turns the volume: opens the CT head under xvfb-run
-# on the scene that the given `volvis render` flags make (default: compositing with the
-# ct-bone transfer function), replays a left drag across the view, and prints the images
+# in a window of $VIEWER_WINDOW (default 1280x800; the image follows the view, 850x800
+# pixels) on the scene that the given `volvis render` flags make (default: compositing
+# with the ct-bone transfer function), replays a left drag across the view, and prints the images
 # shown per second during the drag, the time from the release to full quality and the
 # median render time of the drag's images and how often the drag's resolution level
 # changed, from the viewer's --log-frames lines.
@@ -27,11 +28,16 @@ trap 'rm -rf "$work"' EXIT
   echo "wait 600"
 } >"$work/drag.txt"
 
-"$volvis" render "${cthead[@]}" --roll 180 --size 480 "$@" --dump-scene "$work/scene.json" \
+"$volvis" render "${cthead[@]}" --roll 180 --size 64 "$@" --dump-scene "$work/scene.json" \
   -o "$work/scene.png"
+# Without an image size of its own the scene renders at the view's size.
+python3 -c 'import json, sys
+scene = json.load(open(sys.argv[1]))
+del scene["image"]["width"], scene["image"]["height"]
+json.dump(scene, open(sys.argv[1], "w"))' "$work/scene.json"
 xvfb-run -a -s "-screen 0 1600x1000x24" "$volvis" view "${cthead[@]}" \
-  --scene "$work/scene.json" --window-size 1400x900 --replay "$work/drag.txt" --frames 1 \
-  --log-frames >"$work/log.txt"
+  --scene "$work/scene.json" --window-size "${VIEWER_WINDOW:-1280x800}" \
+  --replay "$work/drag.txt" --frames 1 --log-frames >"$work/log.txt"
 
 # "input T ms: event KIND NAME" (KIND 1 press, 2 release) and
 # "shown T ms: level L, WxH, rendered in R ms[, full quality]".

@@ -14,7 +14,8 @@ scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 mkdir -p "$out"
 
-# shot NAME PANEL RENDER-FLAGS...: the viewer on the scene those flags make.
+# shot NAME PANEL RENDER-FLAGS...: the viewer on the scene those flags make; $view_flags
+# are given to `volvis view` and $replay (input script lines) is played before the shot.
 shot() {
   local name=$1 panel=$2
   shift 2
@@ -27,16 +28,23 @@ shot() {
 scene = json.load(open(sys.argv[1]))
 del scene["image"]["width"], scene["image"]["height"]
 json.dump(scene, open(sys.argv[1], "w"))' "$scratch/$name.json"
+  printf '%b' "${replay:-wait 1\n}" >"$scratch/$name.txt"
   # shellcheck disable=SC2086
   xvfb-run -a -s "-screen 0 1600x1000x24" "$volvis" view $cthead --scene "$scratch/$name.json" \
-    --panel "$panel" --frames 3 --screenshot "$out/$name.png"
+    --panel "$panel" --frames 3 ${view_flags:-} --replay "$scratch/$name.txt" \
+    --screenshot "$out/$name.png"
   echo "$out/$name.png"
 }
 
 shot load load --tf ct-bone
 shot raycaster-composite raycaster --tf ct-bone
-shot tf-skin tf --tf ct-skin --boundary --silhouette
-shot tf2d tf2d --scene docs/gallery/scenes/cthead-tf2d.json
+replay='wait 2\nmove tf 0.62 0.5\nwait 2\n' \
+  shot tf-skin tf --tf ct-skin --boundary --silhouette
+replay='wait 2\nmove tf2d 0.45 0.3\nwait 2\n' \
+  shot tf2d tf2d --scene docs/gallery/scenes/cthead-tf2d.json
+# The crop box (its handles on the view) and a plane through the head.
+shot clip clip --tf ct-bone --crop 0,255,40,255,0,224 --clip-plane 1,0,0,160
+view_flags=--four-up shot four-up raycaster --tf ct-bone
 shot mode-slicer raycaster --mode slicer
 shot mode-mip raycaster --mode mip
 shot mode-iso raycaster --mode iso --iso 1100
