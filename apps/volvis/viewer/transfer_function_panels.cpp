@@ -71,7 +71,7 @@ void draw_axes(const PlotFrame& plot, const char* x_title, const char* y_title) 
         draw->AddLine(ImVec2(x, plot.hi.y), ImVec2(x, plot.hi.y + 4.f), tick_color);
         std::string label = tick_label(value, x_ticks.step);
         float w = ImGui::CalcTextSize(label.c_str()).x;
-        float left = std::clamp(x - 0.5f * w, plot.lo.x - kAxisMargin, plot.hi.x - w);
+        float left = std::clamp(x - 0.5f * w, plot.lo.x - 4.f, plot.hi.x - w);
         draw->AddText(ImVec2(left, plot.hi.y + 5.f), tick_color, label.c_str());
     }
     AxisTicks y_ticks = nice_ticks(plot.y.min, plot.y.max, 5);
@@ -85,13 +85,12 @@ void draw_axes(const PlotFrame& plot, const char* x_title, const char* y_title) 
             std::clamp(y - 0.5f * text_height, plot.lo.y, plot.hi.y - text_height);
         draw->AddText(ImVec2(plot.lo.x - 6.f - w, top), tick_color, label.c_str());
     }
-    // The y title over the labels, the x title at the right end of the label row.
+    // The y title over the labels, the x title left of the x labels, under the y ones.
     draw->AddText(ImVec2(plot.lo.x - kAxisMargin, plot.lo.y - text_height - 2.f),
                   tick_color, y_title);
+    draw->AddText(ImVec2(plot.lo.x - kAxisMargin, plot.hi.y + 5.f),
+                  ImGui::GetColorU32(ImGuiCol_TextDisabled), x_title);
     ImGui::Dummy(ImVec2(plot.hi.x - plot.lo.x, text_height + 6.f));
-    float w = ImGui::CalcTextSize(x_title).x;
-    ImGui::SameLine(ImGui::GetContentRegionMax().x - w);
-    ImGui::TextDisabled("%s", x_title);
 }
 
 }  // namespace

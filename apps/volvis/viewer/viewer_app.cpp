@@ -35,13 +35,13 @@ ViewerApp::ViewerApp(const ViewerOptions& options)
                        : std::optional<Scene>(read_scene_file(options.scene_file))),
       window_(options.window_width, options.window_height, "VolVis"),
       worker_(0, [] { GuiWindow::wake(); }),
-      four_up_(options.four_up),
       panel_request_(options.panel),
       browser_folder_(std::filesystem::current_path().string()),
       open_options_(options.read_options),
       open_headerless_(options.read_options.raw.has_value()) {
     if (!options.replay.empty()) player_ = InputPlayer(read_input_script(options.replay));
     if (!options.scene_file.empty()) scene_path_ = options.scene_file;
+    four_up_ = options.four_up;
     loader_.start(options.volume, options.read_options);
 }
 
@@ -97,9 +97,11 @@ void ViewerApp::install_scene(const Scene& scene) {
     // A new volume or scene always renders afresh, even if the scene compares equal.
     scheduler_.changed(now(), false);
     scheduled_scene_ = scene_;
-    history_.reset(scene_);
-    record_history();  // with the image size as record_history() keeps it
-    history_.reset(scene_);
+    // The slices stay turned as this camera, however the view turns later.
+    Camera camera(scene_.view, trackball_extent(), 1, 1);
+    for (SliceDisplay& slice : slices_)
+        slice.orientation = slice_orientation(slice.axis, camera);
+    history_.reset(scene_for_history());
 }
 
 void ViewerApp::load_scene_file(const std::string& path) {
@@ -381,8 +383,8 @@ void ViewerApp::draw_slices() {
         int width = int(std::lround(r.width() * scale.x)),
             height = int(std::lround(r.height() * scale.y));
         if (width <= 0 || height <= 0) continue;
-        slice.view.emplace(scene_, trackball_extent(), slice.axis, cursor_, width,
-                           height);
+        slice.view.emplace(scene_, trackball_extent(), slice.axis, slice.orientation,
+                           cursor_, width, height);
         if (slice.rendered != slice.view->scene()) {
             Image image = slice_frames_->render(slice.view->scene());
             slice.texture.upload(image.width(), image.height(),
@@ -408,11 +410,15 @@ bool ViewerApp::gesture_in_progress() const {
     return drag_ != Drag::None || ImGui::IsAnyItemActive();
 }
 
-void ViewerApp::record_history() {
+Scene ViewerApp::scene_for_history() const {
     // The size the view gives the image is no step of its own.
     Scene scene = scene_;
     if (image_follows_view_) scene.image.width = scene.image.height = 0;
-    history_.record(scene, gesture_in_progress());
+    return scene;
+}
+
+void ViewerApp::record_history() {
+    history_.record(scene_for_history(), gesture_in_progress());
 }
 
 void ViewerApp::restore_scene(const Scene& scene) {

@@ -96,6 +96,7 @@ class ViewerApp {
     void undo();
     void redo();
     void restore_scene(const Scene& scene);
+    Scene scene_for_history() const;
     bool gesture_in_progress() const;
 
     void install_scene(const Scene& scene);
@@ -142,8 +143,10 @@ class ViewerApp {
     // The four-up layout: the slices through the cursor (world units) beside the 3D view,
     // rendered on this thread from a FrameCache of their own (the worker owns the other).
     struct SliceDisplay {
-        explicit SliceDisplay(SliceAxis a) : axis(a) {}
+        explicit SliceDisplay(SliceAxis a)
+            : axis(a), orientation(default_slice_orientation(a)) {}
         SliceAxis axis;
+        SliceOrientation orientation;  // turned as the scene's camera when it was opened
         ScreenRect rect;
         std::optional<SliceView> view;
         std::optional<Scene> rendered;  // the scene its texture shows

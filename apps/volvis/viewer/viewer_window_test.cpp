@@ -311,7 +311,9 @@ TEST(ViewerWindow, DraggingACropBoxHandleMovesItsFace) {
 TEST(ViewerWindow, FourUpShowsTheSlicesAndAClickInOneMovesTheCursor) {
     ScratchDir dir;
     std::string script = dir.file("input.txt"), shot = dir.file("four-up.png");
-    // In the axial slice (x right, y up), a quarter from the top, halfway across.
+    // In the axial slice, a quarter from the top, halfway across. Turned as the default
+    // camera, which looks along +y with z up, the slice has x right and -y up (what
+    // faces the viewer on top).
     testing::write_file(
         script, "wait 2\nmove axial 0.5 0.25\npress left\nrelease left\nwait 3\n");
     CommandResult r =
@@ -319,13 +321,13 @@ TEST(ViewerWindow, FourUpShowsTheSlicesAndAClickInOneMovesTheCursor) {
                    " --screenshot " + shot);
     expect_success(r);
     // The axial view is 424 x 399 pixels; the 31-unit box fits its height with 2 %
-    // margin: a quarter up is 0.25 * 31 * 1.02 above the centre 15.5.
+    // margin: a quarter up is 0.25 * 31 * 1.02 from the centre 15.5, towards -y.
     std::size_t at = r.out.rfind("cursor ");
     ASSERT_NE(at, std::string::npos) << r.out;
     float x = 0.f, y = 0.f, z = 0.f;
     ASSERT_EQ(std::sscanf(r.out.c_str() + at, "cursor %f %f %f", &x, &y, &z), 3);
     EXPECT_NEAR(x, 15.5f, 0.2f);
-    EXPECT_NEAR(y, 15.5f + 0.25f * 31.f * 1.02f, 0.3f);
+    EXPECT_NEAR(y, 15.5f - 0.25f * 31.f * 1.02f, 0.3f);
     EXPECT_FLOAT_EQ(z, 15.5f);
     // Every quadrant shows something: the slices' greys and the 3D view.
     io::Rgba8Image image = io::read_png(shot);

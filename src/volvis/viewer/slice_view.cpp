@@ -1,34 +1,27 @@
 #include "volvis/viewer/slice_view.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace volvis::viewer {
 
 namespace {
 
-struct SliceFrame {
-    Vec3f forward, up;
-    int right_axis, up_axis;  // the volume axes along the image's right and up
-};
+// The axis (0 x, 1 y, 2 z) a unit axis vector lies along.
+int axis_of(Vec3f v) { return std::abs(v.x) > 0.5f ? 0 : std::abs(v.y) > 0.5f ? 1 : 2; }
 
-// Right = forward x up, as the camera builds it: axial looks down -z, coronal along +y,
-// sagittal along -x.
-SliceFrame slice_frame(SliceAxis axis) {
-    switch (axis) {
-        case SliceAxis::Sagittal:
-            return {{-1.f, 0.f, 0.f}, {0.f, 0.f, 1.f}, 1, 2};
-        case SliceAxis::Coronal:
-            return {{0.f, 1.f, 0.f}, {0.f, 0.f, 1.f}, 0, 2};
-        case SliceAxis::Axial:
-            break;
-    }
-    return {{0.f, 0.f, -1.f}, {0.f, 1.f, 0.f}, 0, 1};
+Vec3f unit(int axis, float sign) {
+    Vec3f v{0.f, 0.f, 0.f};
+    v[axis] = sign < 0.f ? -1.f : 1.f;
+    return v;
 }
 
-Scene make_slice_scene(const Scene& scene, Vec3f extent, SliceAxis axis, Vec3f cursor,
-                       int width, int height) {
-    SliceFrame frame = slice_frame(axis);
+Scene make_slice_scene(const Scene& scene, Vec3f extent, SliceAxis axis,
+                       SliceOrientation orientation, Vec3f cursor, int width,
+                       int height) {
     int normal_axis = int(axis);
+    // The camera's right is forward x up.
+    Vec3f forward = cross(orientation.up, orientation.right);
     Scene slice = scene;
     slice.mode = RenderMode::Slicer;
     slice.clip = {};
@@ -39,12 +32,12 @@ Scene make_slice_scene(const Scene& scene, Vec3f extent, SliceAxis axis, Vec3f c
     float diagonal = std::max(length(extent), 1e-6f);
     ViewSettings& view = slice.view;
     view = ViewSettings{};
-    view.look_at = LookAt{target - frame.forward * diagonal, target, frame.up};
+    view.look_at = LookAt{target - forward * diagonal, target, orientation.up};
     // The camera spans the diagonal over the shorter image side at zoom 1; zoom so that
     // the box's side along each image axis fits that axis (a sliver of margin).
     float shorter = float(std::min(width, height));
-    float fit = std::max(extent[frame.right_axis] * shorter / float(width),
-                         extent[frame.up_axis] * shorter / float(height));
+    float fit = std::max(extent[axis_of(orientation.right)] * shorter / float(width),
+                         extent[axis_of(orientation.up)] * shorter / float(height));
     view.zoom = diagonal / (1.02f * std::max(fit, 1e-6f));
     return slice;
 }
@@ -63,9 +56,34 @@ const char* to_string(SliceAxis axis) {
     return "axial";
 }
 
-SliceView::SliceView(const Scene& scene, Vec3f extent, SliceAxis axis, Vec3f cursor,
-                     int width, int height)
-    : scene_(make_slice_scene(scene, extent, axis, cursor, width, height)),
+SliceOrientation default_slice_orientation(SliceAxis axis) {
+    switch (axis) {
+        case SliceAxis::Sagittal:
+            return {{0.f, 1.f, 0.f}, {0.f, 0.f, 1.f}};
+        case SliceAxis::Coronal:
+            return {{1.f, 0.f, 0.f}, {0.f, 0.f, 1.f}};
+        case SliceAxis::Axial:
+            break;
+    }
+    return {{1.f, 0.f, 0.f}, {0.f, 1.f, 0.f}};
+}
+
+SliceOrientation slice_orientation(SliceAxis axis, const Camera& camera) {
+    int normal = int(axis), a = (normal + 1) % 3, b = (normal + 2) % 3;
+    // Up: the in-plane axis nearest the camera's up, or, if the camera's up is (nearly)
+    // the slice's normal, nearest the direction towards the viewer.
+    Vec3f hint = camera.up();
+    if (std::max(std::abs(hint[a]), std::abs(hint[b])) < 0.5f) hint = -camera.forward();
+    int up = std::abs(hint[a]) >= std::abs(hint[b]) ? a : b, right = up == a ? b : a;
+    SliceOrientation o{unit(right, camera.right()[right]), unit(up, hint[up])};
+    // Looking along the camera's view direction, not against it (which mirrors).
+    if (dot(cross(o.up, o.right), camera.forward()) < 0.f) o.right = -o.right;
+    return o;
+}
+
+SliceView::SliceView(const Scene& scene, Vec3f extent, SliceAxis axis,
+                     SliceOrientation orientation, Vec3f cursor, int width, int height)
+    : scene_(make_slice_scene(scene, extent, axis, orientation, cursor, width, height)),
       axis_(axis),
       camera_(scene_.view, extent, width, height),
       plane_(scene_.view.look_at->target[int(axis)]) {}

@@ -17,15 +17,29 @@ enum class SliceAxis { Sagittal, Coronal, Axial };
 // "sagittal", "coronal", "axial".
 const char* to_string(SliceAxis axis);
 
+// The volume axes (unit, signed) along a slice image's right and up.
+struct SliceOrientation {
+    Vec3f right, up;
+};
+
+// Axial: +x right, +y up; coronal: +x right, +z up; sagittal: +y right, +z up.
+SliceOrientation default_slice_orientation(SliceAxis axis);
+
+// The slice turned as close to `camera`'s view as a slice can be, so that a volume
+// shown upside down (a roll of 180 degrees) is also upside down in its slices: up along
+// the in-plane axis nearest the camera's up (where the camera looks along the slice,
+// the one nearest the direction towards the viewer), right along the other, signed so
+// that the slice looks the way the camera does.
+SliceOrientation slice_orientation(SliceAxis axis, const Camera& camera);
+
 class SliceView {
   public:
     // The slice normal to `axis` through `cursor` (world units, clamped into the box
-    // [0, extent]) shown in an image of width x height pixels. `scene` lends its
-    // interpolation, slicer colouring and transfer function; its cuts are left out, as a
-    // slice shows the whole plane. Image right and up are, for the axial slice, +x and
-    // +y; coronal +x and +z; sagittal +y and +z.
-    SliceView(const Scene& scene, Vec3f extent, SliceAxis axis, Vec3f cursor, int width,
-              int height);
+    // [0, extent]) shown in an image of width x height pixels, turned as `orientation`
+    // says. `scene` lends its interpolation, slicer colouring and transfer function; its
+    // cuts are left out, as a slice shows the whole plane.
+    SliceView(const Scene& scene, Vec3f extent, SliceAxis axis,
+              SliceOrientation orientation, Vec3f cursor, int width, int height);
 
     // What render() renders for this slice.
     const Scene& scene() const { return scene_; }

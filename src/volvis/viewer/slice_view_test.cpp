@@ -36,7 +36,8 @@ TEST(SliceView, PixelsAreTheVolumesValuesOnThePlaneThroughTheCursor) {
     const Vec3f cursor{7.f, 9.f, 9.f};
     for (SliceAxis axis : {SliceAxis::Sagittal, SliceAxis::Coronal, SliceAxis::Axial}) {
         SCOPED_TRACE(to_string(axis));
-        SliceView slice(Scene{}, extent(), axis, cursor, 90, 70);
+        SliceView slice(Scene{}, extent(), axis, default_slice_orientation(axis), cursor,
+                        90, 70);
         Image image = render(volume, slice.scene());
         int inside = 0;
         for (int y = 0; y < image.height(); ++y)
@@ -55,7 +56,9 @@ TEST(SliceView, PixelsAreTheVolumesValuesOnThePlaneThroughTheCursor) {
 }
 
 TEST(SliceView, TheBoxFitsTheImageWithItsRightAndUpAxes) {
-    SliceView axial(Scene{}, extent(), SliceAxis::Axial, {0.f, 0.f, 5.f}, 200, 100);
+    SliceView axial(Scene{}, extent(), SliceAxis::Axial,
+                    default_slice_orientation(SliceAxis::Axial), {0.f, 0.f, 5.f}, 200,
+                    100);
     ImagePoint origin = axial.image_position({0.f, 0.f, 0.f});
     ImagePoint corner = axial.image_position(extent());
     // +x to the right, +y up (rows grow downwards).
@@ -69,12 +72,14 @@ TEST(SliceView, TheBoxFitsTheImageWithItsRightAndUpAxes) {
     EXPECT_NEAR(0.5f * (origin.x + corner.x), 99.5f, 1e-3f);
     EXPECT_NEAR(0.5f * (origin.y + corner.y), 49.5f, 1e-3f);
 
-    SliceView coronal(Scene{}, extent(), SliceAxis::Coronal, {}, 100, 100);
+    SliceView coronal(Scene{}, extent(), SliceAxis::Coronal,
+                      default_slice_orientation(SliceAxis::Coronal), {}, 100, 100);
     ImagePoint low = coronal.image_position({0.f, 0.f, 0.f});
     ImagePoint high = coronal.image_position({1.f, 0.f, 1.f});  // +x right, +z up
     EXPECT_GT(high.x, low.x);
     EXPECT_LT(high.y, low.y);
-    SliceView sagittal(Scene{}, extent(), SliceAxis::Sagittal, {}, 100, 100);
+    SliceView sagittal(Scene{}, extent(), SliceAxis::Sagittal,
+                       default_slice_orientation(SliceAxis::Sagittal), {}, 100, 100);
     low = sagittal.image_position({0.f, 0.f, 0.f});
     high = sagittal.image_position({0.f, 1.f, 1.f});  // +y right, +z up
     EXPECT_GT(high.x, low.x);
@@ -84,7 +89,8 @@ TEST(SliceView, TheBoxFitsTheImageWithItsRightAndUpAxes) {
 TEST(SliceView, ImagePositionsAndWorldPointsAreInverse) {
     for (SliceAxis axis : {SliceAxis::Sagittal, SliceAxis::Coronal, SliceAxis::Axial}) {
         Vec3f cursor{3.f, 4.f, 5.f};
-        SliceView slice(Scene{}, extent(), axis, cursor, 64, 48);
+        SliceView slice(Scene{}, extent(), axis, default_slice_orientation(axis), cursor,
+                        64, 48);
         Vec3f p{10.f, 12.f, 14.f};
         p[int(axis)] = cursor[int(axis)];
         Vec3f back = slice.world_point(slice.image_position(p));
@@ -96,10 +102,43 @@ TEST(SliceView, TheCursorIsClampedIntoTheBoxAndTheCutsLeftOut) {
     Scene scene;
     scene.clip.crop = CropBox{{0.f, 0.f, 0.f}, {1.f, 1.f, 1.f}};
     scene.mode = RenderMode::Composite;
-    SliceView slice(scene, extent(), SliceAxis::Axial, {0.f, 0.f, 100.f}, 32, 32);
+    SliceView slice(scene, extent(), SliceAxis::Axial,
+                    default_slice_orientation(SliceAxis::Axial), {0.f, 0.f, 100.f}, 32,
+                    32);
     EXPECT_FLOAT_EQ(slice.world_point({0.f, 0.f}).z, extent().z);
     EXPECT_FALSE(slice.scene().clip.active());
     EXPECT_EQ(slice.scene().mode, RenderMode::Slicer);
+}
+
+void expect_axes(SliceOrientation o, Vec3f right, Vec3f up) {
+    for (int a = 0; a < 3; ++a) {
+        EXPECT_FLOAT_EQ(o.right[a], right[a]) << "right " << a;
+        EXPECT_FLOAT_EQ(o.up[a], up[a]) << "up " << a;
+    }
+}
+
+TEST(SliceView, SlicesTurnWithTheCamera) {
+    // The default camera looks along +y with x right and z up: the coronal slice is its
+    // image plane, the sagittal slice keeps z up.
+    Camera front(ViewSettings{}, extent(), 100, 100);
+    expect_axes(slice_orientation(SliceAxis::Coronal, front), {1, 0, 0}, {0, 0, 1});
+    expect_axes(slice_orientation(SliceAxis::Sagittal, front), {0, 1, 0}, {0, 0, 1});
+    // Up is the normal of the axial slice: what faces the viewer (-y) is up, seen from
+    // below (looking along +z, as radiology shows axial slices), so x stays right.
+    expect_axes(slice_orientation(SliceAxis::Axial, front), {1, 0, 0}, {0, -1, 0});
+    // Rolled 180 degrees, as the CT head is shown: the coronal slice turns with it.
+    ViewSettings rolled;
+    rolled.roll = 180.f;
+    Camera upside_down(rolled, extent(), 100, 100);
+    expect_axes(slice_orientation(SliceAxis::Coronal, upside_down), {-1, 0, 0},
+                {0, 0, -1});
+    // Each orientation is a rotation of the default one's frame, not a mirror: right x up
+    // is the direction towards the viewer, along the slice's normal.
+    for (SliceAxis axis : {SliceAxis::Sagittal, SliceAxis::Coronal, SliceAxis::Axial}) {
+        SliceOrientation o = slice_orientation(axis, upside_down);
+        EXPECT_FLOAT_EQ(std::abs(cross(o.right, o.up)[int(axis)]), 1.f);
+        EXPECT_GE(dot(cross(o.up, o.right), upside_down.forward()), -1e-6f);
+    }
 }
 
 }  // namespace
