@@ -221,6 +221,9 @@ void ViewerApp::play_input() {
         case InputEvent::Kind::Drop:
             open_dropped_file(event->name);
             break;
+        case InputEvent::Kind::Key:
+            key_pressed_ = *event;
+            break;
         case InputEvent::Kind::Wait:
             break;
     }
@@ -233,6 +236,20 @@ void ViewerApp::apply_synthetic_input() {
     for (int b = 0; b < 3; ++b) io.MouseDown[b] = mouse_down_[b];
     io.MouseWheel += wheel_;
     wheel_ = 0.f;
+    // A scripted key is down for one frame, up the next. ImGui's GLFW backend indexes
+    // KeysDown by GLFW key codes, which for letters are their upper-case ASCII codes.
+    if (key_held_ >= 0) {
+        io.KeysDown[key_held_] = false;
+        io.KeyCtrl = io.KeyShift = false;
+        key_held_ = -1;
+    }
+    if (key_pressed_) {
+        key_held_ = 'A' + (key_pressed_->name[0] - 'a');
+        io.KeysDown[key_held_] = true;
+        io.KeyCtrl = key_pressed_->ctrl;
+        io.KeyShift = key_pressed_->shift;
+        key_pressed_.reset();
+    }
 }
 
 void ViewerApp::record_region(const std::string& name) {

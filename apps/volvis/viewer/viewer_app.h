@@ -187,6 +187,8 @@ class ViewerApp {
     InputPlayer player_;
     float mouse_x_ = -1.f, mouse_y_ = -1.f, wheel_ = 0.f;
     bool mouse_down_[3] = {false, false, false};
+    std::optional<InputEvent> key_pressed_;  // to press in the next frame
+    int key_held_ = -1;                      // the key code pressed in this frame
     std::map<std::string, ScreenRect> regions_;
     ScreenRect view_rect_, image_rect_;
     int frame_ = 0;

@@ -270,6 +270,19 @@ TEST(ViewerWindow, UndoTakesBackAWholeDragAndRedoRestoresIt) {
     EXPECT_EQ(two_undone, before);
 }
 
+TEST(ViewerWindow, CtrlZUndoesAndCtrlShiftZRedoes) {
+    nlohmann::json before = scene_after("wait 1\n");
+    nlohmann::json dragged = scene_after(kDrag);
+    EXPECT_EQ(scene_after(std::string(kDrag) + "key ctrl+z\nwait 2\n")["view"],
+              before["view"]);
+    EXPECT_EQ(scene_after(std::string(kDrag) +
+                          "key ctrl+z\nwait 2\nkey ctrl+shift+z\nwait 2\n")["view"],
+              dragged["view"]);
+    // Without Ctrl, z is no shortcut.
+    EXPECT_EQ(scene_after(std::string(kDrag) + "key z\nwait 2\n")["view"],
+              dragged["view"]);
+}
+
 TEST(ViewerWindow, ASceneSavedAndReopenedSavesTheSameBytesAndRendersTheSame) {
     ScratchDir dir;
     std::string script = dir.file("input.txt"), first = dir.file("first.json"),

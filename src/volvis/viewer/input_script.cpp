@@ -17,6 +17,26 @@ int parse_button(const std::string& name) {
     throw Error(str_cat("unknown button '", name, "' (known: left, right, middle)"));
 }
 
+// "ctrl+shift+z": modifiers, then one letter.
+void parse_chord(const std::string& chord, InputEvent& event) {
+    std::string rest = chord;
+    for (std::size_t plus; (plus = rest.find('+')) != std::string::npos;
+         rest = rest.substr(plus + 1)) {
+        std::string modifier = rest.substr(0, plus);
+        if (modifier == "ctrl")
+            event.ctrl = true;
+        else if (modifier == "shift")
+            event.shift = true;
+        else
+            throw Error(
+                str_cat("unknown modifier '", modifier, "' (known: ctrl, shift)"));
+    }
+    if (rest.size() != 1 || rest[0] < 'a' || rest[0] > 'z')
+        throw Error(
+            str_cat("key: expected a letter a-z after the modifiers in '", chord, "'"));
+    event.name = rest;
+}
+
 InputEvent parse_line(std::istringstream& words) {
     std::string command;
     words >> command;
@@ -52,9 +72,16 @@ InputEvent parse_line(std::istringstream& words) {
         event.kind = InputEvent::Kind::Drop;
         words >> event.name;
         expect(true, "FILE");
+    } else if (command == "key") {
+        event.kind = InputEvent::Kind::Key;
+        std::string chord;
+        words >> chord;
+        expect(true, "CHORD");
+        parse_chord(chord, event);
     } else {
-        throw Error(str_cat("unknown event '", command,
-                            "' (known: move, press, release, wheel, panel, wait, drop)"));
+        throw Error(
+            str_cat("unknown event '", command,
+                    "' (known: move, press, release, wheel, panel, wait, drop, key)"));
     }
     std::string extra;
     if (words >> extra) throw Error(str_cat(command, ": unexpected '", extra, "'"));

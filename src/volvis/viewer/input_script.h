@@ -11,6 +11,8 @@
 //   wait FRAMES         let FRAMES frames pass without input
 //   drop FILE           drop FILE (a path without spaces) on the window: a volume opens,
 //                       a .json file loads as a scene
+//   key CHORD           press and release a letter key, with modifiers: z, ctrl+z,
+//                       ctrl+shift+z
 //
 // The viewer plays one event per frame, so that every press and move is seen by a frame
 // of its own, as with a real mouse.
@@ -24,12 +26,14 @@
 namespace volvis::viewer {
 
 struct InputEvent {
-    enum class Kind { Move, Press, Release, Wheel, Panel, Wait, Drop };
+    enum class Kind { Move, Press, Release, Wheel, Panel, Wait, Drop, Key };
     Kind kind = Kind::Wait;
-    std::string name;  // the region of a move, the panel of a panel event, a dropped file
+    // The region of a move, the panel of a panel event, a dropped file, a key's letter.
+    std::string name;
     float x = 0.f, y = 0.f;
-    int button = 0;      // 0 left, 1 right, 2 middle
-    float amount = 0.f;  // wheel clicks, frames to wait
+    int button = 0;                    // 0 left, 1 right, 2 middle
+    float amount = 0.f;                // wheel clicks, frames to wait
+    bool ctrl = false, shift = false;  // a key's modifiers
     bool operator==(const InputEvent&) const = default;
 };
 

@@ -19,9 +19,11 @@ TEST(InputScript, ParsesEveryEvent) {
         "wheel -1.5\n"
         "panel tf\n"
         "wait 3\n"
-        "drop /data/head.nrrd\n",
+        "drop /data/head.nrrd\n"
+        "key ctrl+shift+z\n"
+        "key y\n",
         "s.txt");
-    ASSERT_EQ(events.size(), 7u);
+    ASSERT_EQ(events.size(), 9u);
     EXPECT_EQ(events[0], (InputEvent{Kind::Move, "view", 0.5f, 0.25f, 0, 0.f}));
     EXPECT_EQ(events[1], (InputEvent{Kind::Press, "", 0.f, 0.f, 0, 0.f}));
     EXPECT_EQ(events[2], (InputEvent{Kind::Release, "", 0.f, 0.f, 1, 0.f}));
@@ -29,6 +31,8 @@ TEST(InputScript, ParsesEveryEvent) {
     EXPECT_EQ(events[4].name, "tf");
     EXPECT_EQ(events[5], (InputEvent{Kind::Wait, "", 0.f, 0.f, 0, 3.f}));
     EXPECT_EQ(events[6], (InputEvent{Kind::Drop, "/data/head.nrrd", 0.f, 0.f, 0, 0.f}));
+    EXPECT_EQ(events[7], (InputEvent{Kind::Key, "z", 0.f, 0.f, 0, 0.f, true, true}));
+    EXPECT_EQ(events[8], (InputEvent{Kind::Key, "y", 0.f, 0.f, 0, 0.f, false, false}));
 }
 
 TEST(InputScript, ErrorsNameTheLine) {
@@ -42,13 +46,17 @@ TEST(InputScript, ErrorsNameTheLine) {
     };
     EXPECT_EQ(message("wait 1\njump 3\n"),
               "s.txt:2: unknown event 'jump' (known: move, press, release, wheel, panel, "
-              "wait, drop)");
+              "wait, drop, key)");
     EXPECT_EQ(message("move view 1\n"), "s.txt:1: move: expected REGION X Y");
     EXPECT_EQ(message("press thumb\n"),
               "s.txt:1: unknown button 'thumb' (known: left, right, middle)");
     EXPECT_EQ(message("wait 1.5\n"), "s.txt:1: wait: expected a whole number of FRAMES");
     EXPECT_EQ(message("wheel 1 2\n"), "s.txt:1: wheel: unexpected '2'");
     EXPECT_EQ(message("drop\n"), "s.txt:1: drop: expected FILE");
+    EXPECT_EQ(message("key alt+z\n"),
+              "s.txt:1: unknown modifier 'alt' (known: ctrl, shift)");
+    EXPECT_EQ(message("key ctrl+F1\n"),
+              "s.txt:1: key: expected a letter a-z after the modifiers in 'ctrl+F1'");
 }
 
 TEST(InputScript, PlayerGivesOneEventAFrameAndWaits) {
