@@ -300,9 +300,12 @@ void ViewerApp::layout_views() {
         view_rect_ = {mx + 1.f, all.y0, all.x1, my - 1.f};
         slices_[1].rect = {all.x0, my + 1.f, mx - 1.f, all.y1};
         slices_[2].rect = {mx + 1.f, my + 1.f, all.x1, all.y1};
-        for (const SliceDisplay& slice : slices_)
-            regions_[to_string(slice.axis)] = slice.rect;
     }
+    for (const SliceDisplay& slice : slices_)
+        if (four_up_)
+            regions_[to_string(slice.axis)] = slice.rect;
+        else
+            regions_.erase(to_string(slice.axis));
     regions_["view"] = view_rect_;
 }
 

@@ -22,11 +22,16 @@ Scene make_slice_scene(const Scene& scene, Vec3f extent, SliceAxis axis,
     int normal_axis = int(axis);
     // The camera's right is forward x up.
     Vec3f forward = cross(orientation.up, orientation.right);
-    Scene slice = scene;
+    // Only what the slicer reads, so that edits of anything else (the camera, shading,
+    // a transfer function the slicer does not use) leave the slice's scene unchanged.
+    Scene slice;
     slice.mode = RenderMode::Slicer;
-    slice.clip = {};
-    slice.image.width = width;
-    slice.image.height = height;
+    slice.sampling.interpolation = scene.sampling.interpolation;
+    slice.sampling.cubic_a = scene.sampling.cubic_a;
+    slice.slicer = scene.slicer;
+    if (scene.slicer.use_transfer_function)
+        slice.transfer_function = scene.transfer_function;
+    slice.image = {width, height, scene.image.background};
     Vec3f target = extent * 0.5f;
     target[normal_axis] = std::clamp(cursor[normal_axis], 0.f, extent[normal_axis]);
     float diagonal = std::max(length(extent), 1e-6f);

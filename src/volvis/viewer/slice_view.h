@@ -36,8 +36,8 @@ class SliceView {
   public:
     // The slice normal to `axis` through `cursor` (world units, clamped into the box
     // [0, extent]) shown in an image of width x height pixels, turned as `orientation`
-    // says. `scene` lends its interpolation, slicer colouring and transfer function; its
-    // cuts are left out, as a slice shows the whole plane.
+    // says. `scene` lends its interpolation, slicer colouring (and transfer function if
+    // that uses it) and background, nothing else: a slice shows the whole plane, uncut.
     SliceView(const Scene& scene, Vec3f extent, SliceAxis axis,
               SliceOrientation orientation, Vec3f cursor, int width, int height);
 

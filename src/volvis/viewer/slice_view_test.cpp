@@ -98,16 +98,38 @@ TEST(SliceView, ImagePositionsAndWorldPointsAreInverse) {
     }
 }
 
-TEST(SliceView, TheCursorIsClampedIntoTheBoxAndTheCutsLeftOut) {
+TEST(SliceView, TheCursorIsClampedIntoTheBoxAndOnlyWhatTheSlicerReadsKept) {
     Scene scene;
     scene.clip.crop = CropBox{{0.f, 0.f, 0.f}, {1.f, 1.f, 1.f}};
     scene.mode = RenderMode::Composite;
+    scene.sampling.interpolation = Interpolation::Cubic;
+    scene.view.zoom = 3.f;
+    scene.transfer_function =
+        TransferFunction1D({{0.f, {1, 0, 0, 0}}, {1.f, {1, 0, 0, 1}}});
     SliceView slice(scene, extent(), SliceAxis::Axial,
                     default_slice_orientation(SliceAxis::Axial), {0.f, 0.f, 100.f}, 32,
                     32);
     EXPECT_FLOAT_EQ(slice.world_point({0.f, 0.f}).z, extent().z);
     EXPECT_FALSE(slice.scene().clip.active());
     EXPECT_EQ(slice.scene().mode, RenderMode::Slicer);
+    EXPECT_EQ(slice.scene().sampling.interpolation, Interpolation::Cubic);
+    // The grey slicer: the transfer function and the 3D camera do not change the slice.
+    Scene other = scene;
+    other.transfer_function = {};
+    other.view.zoom = 1.f;
+    other.shading.model = ShadingModel::Gooch;
+    EXPECT_EQ(
+        SliceView(other, extent(), SliceAxis::Axial,
+                  default_slice_orientation(SliceAxis::Axial), {0.f, 0.f, 100.f}, 32, 32)
+            .scene(),
+        slice.scene());
+    scene.slicer.use_transfer_function = true;
+    EXPECT_EQ(
+        SliceView(scene, extent(), SliceAxis::Axial,
+                  default_slice_orientation(SliceAxis::Axial), {0.f, 0.f, 100.f}, 32, 32)
+            .scene()
+            .transfer_function,
+        scene.transfer_function);
 }
 
 void expect_axes(SliceOrientation o, Vec3f right, Vec3f up) {
