@@ -18,6 +18,7 @@ void ViewerApp::draw_clip_panel() {
     if (ImGui::Checkbox("crop box", &crop))
         clip.crop = crop ? std::optional<CropBox>(CropBox{{0.f, 0.f, 0.f}, extent})
                          : std::nullopt;
+    record_region("crop_box");
     if (clip.crop) {
         const char* labels[3] = {"x range", "y range", "z range"};
         for (int a = 0; a < 3; ++a) {
@@ -55,8 +56,11 @@ void ViewerApp::draw_clip_panel() {
         ImGui::PopID();
     }
     if (removed) clip.planes.erase(clip.planes.begin() + std::ptrdiff_t(*removed));
-    if (clip.planes.size() < ClipSettings::kMaxPlanes && ImGui::Button("Add plane"))
-        clip.planes.push_back({{1.f, 0.f, 0.f}, 0.5f * extent.x});
+    if (clip.planes.size() < ClipSettings::kMaxPlanes) {
+        if (ImGui::Button("Add plane"))
+            clip.planes.push_back({{1.f, 0.f, 0.f}, 0.5f * extent.x});
+        record_region("add_plane");
+    }
     ImGui::Checkbox("flat cut faces (shaded with the plane's normal)", &clip.flat_faces);
 }
 

@@ -284,7 +284,9 @@ void ViewerApp::draw_transfer_function_2d_panel() {
     std::optional<int> selected = tf2d_editor_->selected();
     if (!selected || *selected >= int(widgets.size())) return;
     ImGui::SameLine();
-    if (ImGui::Button("Remove widget")) {
+    bool remove = ImGui::Button("Remove widget");
+    record_region("remove_widget");
+    if (remove) {
         tf2d_editor_->remove_selected(tf);
         return;
     }

@@ -354,6 +354,62 @@ TEST(ViewerWindow, FourUpShowsTheSlicesAndAClickInOneMovesTheCursor) {
     }
 }
 
+const char* const kClick = " 0.5 0.5\npress left\nrelease left\nwait 2\n";
+
+TEST(ViewerWindow, TheFirst2dWidgetStartsSelectedAndTypedNumbersEditAPoint) {
+    nlohmann::json before = scene_after("wait 1\n");
+    // Remove widget shows only for a selected widget.
+    nlohmann::json removed =
+        scene_after(std::string("panel tf2d\nwait 3\nmove remove_widget") + kClick);
+    EXPECT_EQ(removed["transfer_function_2d"].size() + 1,
+              before["transfer_function_2d"].size());
+    // A point added at opacity 0.8, then its opacity slider clicked a quarter along:
+    // ImGui's slider takes the value under the mouse, within its grab's width.
+    nlohmann::json typed = scene_after(
+        "panel tf\nwait 3\nmove tf 0.25 0.2\npress left\nrelease left\nwait 2\n"
+        "move point_opacity 0.25 0.5\npress left\nrelease left\nwait 2\n");
+    ASSERT_EQ(typed["transfer_function"].size(), before["transfer_function"].size() + 1);
+    bool found = false;
+    for (const nlohmann::json& p : typed["transfer_function"])
+        found |= std::abs(float(p["color"][3]) - 0.25f) < 0.04f;
+    EXPECT_TRUE(found) << typed["transfer_function"].dump();
+}
+
+TEST(ViewerWindow, TheClipPanelAddsACropBoxAndAPlane) {
+    nlohmann::json scene = scene_after(std::string("panel clip\nwait 3\nmove crop_box") +
+                                       kClick + "move add_plane" + kClick);
+    // The whole volume (31 units a side), and a plane x > 15.5.
+    EXPECT_EQ(scene["clip"]["crop"]["min"], nlohmann::json::parse("[0, 0, 0]"));
+    EXPECT_EQ(scene["clip"]["crop"]["max"], nlohmann::json::parse("[31, 31, 31]"));
+    ASSERT_EQ(scene["clip"]["planes"].size(), 1u);
+    EXPECT_EQ(scene["clip"]["planes"][0]["normal"], nlohmann::json::parse("[1, 0, 0]"));
+    EXPECT_EQ(scene["clip"]["planes"][0]["distance"], 15.5);
+}
+
+TEST(ViewerWindow, TheLegendShowsTheTransferFunctionsColoursUpTheRange) {
+    ScratchDir dir;
+    std::string scene = dir.file("scene.json"), shot = dir.file("shot.png");
+    // Red at the lowest value, blue at the highest (builtin:sphere spans 0 to 27.7).
+    testing::write_file(scene, R"({"transfer_function": [
+        {"value": 0, "color": [1, 0, 0, 0.5]}, {"value": 28, "color": [0, 0, 1, 0.5]}]})");
+    expect_success(run_volvis("view builtin:sphere:32 --frames 2 --scene " + scene +
+                              " --screenshot " + shot));
+    io::Rgba8Image image = io::read_png(shot);
+    // The legend: 16 x 260 pixels, 12 from the view's right edge, centred in height; its
+    // left 60 % shows the colour.
+    auto pixel = [&](int x, int y) {
+        const std::uint8_t* p = &image.pixels[(std::size_t(y) * image.width + x) * 4];
+        return std::tuple{int(p[0]), int(p[1]), int(p[2])};
+    };
+    auto [r_top, g_top, b_top] = pixel(1255, 272);
+    auto [r_bottom, g_bottom, b_bottom] = pixel(1255, 527);
+    EXPECT_GT(b_top, 200);
+    EXPECT_LT(r_top, 40);
+    EXPECT_GT(r_bottom, 200);
+    EXPECT_LT(b_bottom, 40);
+    EXPECT_LT(g_top + g_bottom, 40);
+}
+
 TEST(ViewerWindow, AReplayNamingAnAbsentRegionFails) {
     ScratchDir dir;
     std::string script = dir.file("input.txt");
