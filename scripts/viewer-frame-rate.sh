@@ -2,10 +2,10 @@
 # Measures the viewer while the user turns the volume: opens the CT head under xvfb-run
 # in a window of $VIEWER_WINDOW (default 1280x800; the image follows the view, 850x800
 # pixels) on the scene that the given `volvis render` flags make (default: compositing
-# with the ct-bone transfer function), replays a left drag across the view, and prints the images
-# shown per second during the drag, the time from the release to full quality and the
-# median render time of the drag's images and how often the drag's resolution level
-# changed, from the viewer's --log-frames lines.
+# with the ct-bone transfer function), replays a left drag across the view, and prints
+# the images shown per second during the drag, the time from the release to full
+# quality and the median render time of the drag's images and how often the drag's
+# resolution level changed, from the viewer's --log-frames lines.
 # Usage: scripts/viewer-frame-rate.sh [RENDER FLAGS...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
