@@ -471,6 +471,8 @@ RenderRequest render_request(const py::kwargs& kwargs) {
                     given.text = flag_text(value, ',');
                 else if (p->holds<std::vector<ClipPlane>>())
                     given.texts = plane_texts(value);
+                else if (p->holds<int>())
+                    given.text = std::string(py::str(value));  // samples=64
                 else if (py::isinstance<py::str>(value))
                     given.text = value.cast<std::string>();  // a name
                 else

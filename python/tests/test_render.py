@@ -37,6 +37,10 @@ CASES = [
      {"mode": "mip", "clip_plane": "0,-1,0,-10", "size": 40}),
     (["--mode", "tf2d", "--interp", "nearest", "--size", "60"],
      {"mode": "tf2d", "interp": "nearest", "size": 60}),
+    (["--mode", "pathtrace", "--samples", "3", "--seed", "11", "--anisotropy", "0.3",
+      "--environment", "0.8", "--size", "40"],
+     {"mode": "pathtrace", "samples": 3, "seed": "11", "anisotropy": 0.3,
+      "environment": 0.8, "size": 40}),
 ]
 
 
@@ -137,7 +141,7 @@ def test_frames_of_a_turning_camera_match_single_renders(cli_render):
 
 
 @pytest.mark.parametrize("overrides, message", [
-    ({"mode": "xray"}, "mode: unknown render mode 'xray' (known: slicer, mip, composite, iso, tf2d)"),
+    ({"mode": "xray"}, "mode: unknown render mode 'xray' (known: slicer, mip, composite, iso, tf2d, pathtrace)"),
     ({"size": "12x"}, "--size: '12x' is not 2 numbers separated by 'x'"),
     ({"iso_color": (1, 0)}, "--iso-color: expected 3 numbers, got 2"),
     ({"elevation": 95}, "view.elevation: must be within [-90, 90]"),

@@ -67,7 +67,7 @@ def test_update_is_all_or_nothing():
 
 
 @pytest.mark.parametrize("patch, message", [
-    ({"mode": "xray"}, "mode: unknown render mode 'xray' (known: slicer, mip, composite, iso, tf2d)"),
+    ({"mode": "xray"}, "mode: unknown render mode 'xray' (known: slicer, mip, composite, iso, tf2d, pathtrace)"),
     ({"view": {"elevation": 91}}, "view.elevation: must be within [-90, 90]"),
     ({"transfer_function": [{"value": 1, "color": [1, 1, 1]}, {"value": 2, "color": [0, 0, 0, 0]}]},
      "transfer_function[0].color: expected 4 numbers"),

@@ -14,6 +14,7 @@ CompositeOp composite_op(RenderMode mode) {
             return CompositeOp::Nearest;
         case RenderMode::Composite:
         case RenderMode::TransferFunction2D:
+        case RenderMode::PathTrace:  // not rendered in parts (render() refuses)
             break;
     }
     return CompositeOp::Over;

@@ -87,6 +87,7 @@ void classify_bricks(const Frame& frame, BrickClassification& c) {
             c.clear_distance = brick_distances(dims, c.visible);
             break;
         case RenderMode::Slicer:
+        case RenderMode::PathTrace:  // majorants per frame (integrators/pathtrace.cpp)
             break;
     }
 }

@@ -12,12 +12,12 @@ namespace {
 template <typename Enum, std::size_t N>
 using NameTable = std::array<std::pair<Enum, std::string_view>, N>;
 
-constexpr NameTable<RenderMode, 5> kRenderModes{
-    {{RenderMode::Slicer, "slicer"},
-     {RenderMode::Mip, "mip"},
-     {RenderMode::Composite, "composite"},
-     {RenderMode::Isosurface, "iso"},
-     {RenderMode::TransferFunction2D, "tf2d"}}};
+constexpr NameTable<RenderMode, 6> kRenderModes{{{RenderMode::Slicer, "slicer"},
+                                                 {RenderMode::Mip, "mip"},
+                                                 {RenderMode::Composite, "composite"},
+                                                 {RenderMode::Isosurface, "iso"},
+                                                 {RenderMode::TransferFunction2D, "tf2d"},
+                                                 {RenderMode::PathTrace, "pathtrace"}}};
 constexpr NameTable<Interpolation, 3> kInterpolations{
     {{Interpolation::Nearest, "nearest"},
      {Interpolation::Linear, "linear"},

@@ -17,12 +17,20 @@
 
 namespace volvis {
 
-enum class RenderMode { Slicer, Mip, Composite, Isosurface, TransferFunction2D };
+enum class RenderMode {
+    Slicer,
+    Mip,
+    Composite,
+    Isosurface,
+    TransferFunction2D,
+    PathTrace
+};
 enum class Interpolation { Nearest, Linear, Cubic };
 enum class Projection { Orthographic, Perspective };
 enum class ShadingModel { None, Phong, Gooch };
 
-// Command-line and JSON names: "slicer", "mip", "composite", "iso", "tf2d"; "nearest",
+// Command-line and JSON names: "slicer", "mip", "composite", "iso", "tf2d", "pathtrace";
+// "nearest",
 // "linear", "cubic"; "orthographic", "perspective"; "none", "phong", "gooch".
 std::string_view to_string(RenderMode mode);
 std::string_view to_string(Interpolation interpolation);
@@ -163,6 +171,23 @@ struct ClipSettings {
     bool operator==(const ClipSettings&) const = default;
 };
 
+// Physically based rendering of the 1D transfer function's medium (RenderMode::PathTrace):
+// single scattering of a key light (shading.light's direction, with shadows) and of a
+// uniform environment, converging over samples per pixel. A sample's extinction is
+// sigma_t = -ln(1 - opacity) per reference step (one voxel of the smallest spacing), so
+// that light crosses a region as compositing's corrected opacities let it; its colour is
+// the single-scattering albedo. Light that no sample scatters shows the background.
+struct PathTraceSettings {
+    int samples = 32;  // per pixel
+    int seed = 0;      // the same seed gives the same image, whatever the thread count
+    // Henyey-Greenstein mean cosine of scattering: > 0 forward, 0 isotropic, < 0 back.
+    float anisotropy = 0.f;
+    // The key light's radiance times its solid angle (irradiance on a surface facing it),
+    // and the environment's radiance, white, from every direction.
+    float light_intensity = 8.f, environment_intensity = 0.5f;
+    bool operator==(const PathTraceSettings&) const = default;
+};
+
 struct ImageSettings {
     // 0 x 0: square and as many pixels wide as the volume's diagonal is voxels long.
     int width = 0, height = 0;
@@ -183,6 +208,7 @@ struct Scene {
     IsoSettings iso;
     ShadingSettings shading;
     ClipSettings clip;
+    PathTraceSettings pathtrace;
     ImageSettings image;
     bool operator==(const Scene&) const = default;
 };

@@ -287,6 +287,13 @@ void check_fields(const Scene& scene, std::string_view prefix, const ObjectReade
         fail(member_path(r.path(), "planes"),
              str_cat("at most ", ClipSettings::kMaxPlanes, " planes, not ",
                      scene.clip.planes.size()));
+    if (prefix == "pathtrace.")
+        for (std::string_view key : {"samples", "seed"}) {
+            const SceneParameter& p = scene_parameter(str_cat(prefix, key));
+            const int v = p.get<int>(scene);
+            if (!p.bounds.contains(v))
+                fail(member_path(r.path(), key), str_cat("must be ", accepted_values(p)));
+        }
     if (prefix != "image.") return;
     const ImageSettings& image = scene.image;
     if (image.width == 0 && image.height == 0) return;  // automatic size

@@ -179,9 +179,9 @@ TEST(SceneJson, ImageSizeIsAutomaticOrWithinLimits) {
 }
 
 TEST(SceneJson, TypeAndNameErrorsNameThePath) {
-    EXPECT_EQ(
-        error_of_scene(R"({"mode": "foo"})"),
-        "mode: unknown render mode 'foo' (known: slicer, mip, composite, iso, tf2d)");
+    EXPECT_EQ(error_of_scene(R"({"mode": "foo"})"),
+              "mode: unknown render mode 'foo' (known: slicer, mip, composite, iso, "
+              "tf2d, pathtrace)");
     EXPECT_EQ(error_of_scene(R"({"shading": {"model": "toon"}})"),
               "shading.model: unknown shading model 'toon' (known: none, phong, gooch)");
     EXPECT_EQ(error_of_scene(R"({"mode": 3})"), "mode: expected a string");
@@ -203,7 +203,7 @@ TEST(SceneJson, UnknownKeysAreErrors) {
     EXPECT_EQ(error_of_scene(R"({"colour": 1})"),
               "colour: unknown key (known: mode, view, sampling, slicer, mip, "
               "transfer_function, "
-              "transfer_function_2d, iso, shading, clip, image)");
+              "transfer_function_2d, iso, shading, clip, pathtrace, image)");
     EXPECT_EQ(error_of_scene(R"({"shading": {"phong": {"kq": 1}}})"),
               "shading.phong.kq: unknown key (known: ka, kd, ks, shininess)");
     EXPECT_EQ(

@@ -17,6 +17,15 @@ nlohmann::json::json_pointer pointer_of(std::string_view path) {
     return nlohmann::json::json_pointer(pointer);
 }
 
+// A whole number in decimal, all of `text`; throws Error naming `option` otherwise.
+long long parse_integer(std::string_view option, std::string_view text) {
+    long long value = 0;
+    auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (ec != std::errc() || ptr != text.data() + text.size() || text.empty())
+        throw Error(option, str_cat("'", text, "' is not a whole number"));
+    return value;
+}
+
 }  // namespace
 
 std::vector<float> parse_numbers(std::string_view option, std::string_view text,
@@ -68,6 +77,8 @@ void add_scene_override(nlohmann::json& patch, const SceneParameter& p,
         patch[at] = parse_numbers(p.flag, *value.text, ',', 3);
     else if (p.holds<Rgba>())
         patch[at] = parse_numbers(p.flag, *value.text, ',', 4);
+    else if (p.holds<int>())
+        patch[at] = parse_integer(p.flag, *value.text);
     else
         patch[at] = *value.text;  // a name
 }

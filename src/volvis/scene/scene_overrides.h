@@ -22,8 +22,8 @@ namespace volvis {
 const SceneParameter* scene_parameter_of_flag(std::string_view flag);
 
 // What one flag was given, if anything: a number (number fields), a switch (true on the
-// command line, either from Python), text (names, colours as "r,g,b", the crop box as
-// "x0,x1,y0,y1,z0,z1") or, for a flag given once per element (--clip-plane
+// command line, either from Python), text (names, whole numbers, colours as "r,g,b", the
+// crop box as "x0,x1,y0,y1,z0,z1") or, for a flag given once per element (--clip-plane
 // "nx,ny,nz,d"), the text of each.
 struct FlagValue {
     std::optional<float> number;
@@ -42,9 +42,9 @@ void add_scene_override(nlohmann::json& patch, const SceneParameter& parameter,
 void add_size_override(nlohmann::json& patch, std::string_view size);
 
 // The modes that use --tf: the slicer and MIP, whose colours it turns to the transfer
-// function's, and compositing.
-inline constexpr ModeSet kTransferFunctionFlagModes{RenderMode::Slicer, RenderMode::Mip,
-                                                    RenderMode::Composite};
+// function's, compositing and path tracing.
+inline constexpr ModeSet kTransferFunctionFlagModes{
+    RenderMode::Slicer, RenderMode::Mip, RenderMode::Composite, RenderMode::PathTrace};
 
 // Checks the flags given, the entries of `patch` and --tf where `transfer_function` is
 // set, against the mode of `scene` (the scene with the patch applied): throws Error

@@ -46,6 +46,10 @@ constexpr ModeSet kCompositing{RenderMode::Composite, RenderMode::TransferFuncti
 constexpr ModeSet kShaded{RenderMode::Composite, RenderMode::Isosurface,
                           RenderMode::TransferFunction2D};
 constexpr ModeSet kIsosurface{RenderMode::Isosurface};
+// The modes that light the volume with the key light, and path tracing alone.
+constexpr ModeSet kLit{RenderMode::Composite, RenderMode::Isosurface,
+                       RenderMode::TransferFunction2D, RenderMode::PathTrace};
+constexpr ModeSet kPathTrace{RenderMode::PathTrace};
 constexpr Slider kUnitSlider{0.f, 1.f};
 constexpr Slider kFactorSlider{0.f, 10.f};
 constexpr Slider kExponentSlider{0.f, 100.f, true, "%.2f"};
@@ -138,7 +142,8 @@ constexpr SceneParameter kSceneParameters[] = {
              "{\"points\": [...]}",
      .field = FIELD(Scene, transfer_function),
      .default_note = "the tudelft preset",
-     .modes = {RenderMode::Slicer, RenderMode::Mip, RenderMode::Composite}},
+     .modes = {RenderMode::Slicer, RenderMode::Mip, RenderMode::Composite,
+               RenderMode::PathTrace}},
     {.path = "transfer_function_2d",
      .help = "2D transfer function, [{\"base\": v, ...}, ...] or {\"widgets\": [...]} "
              "with the keys of transfer_function_2d[] below",
@@ -175,14 +180,14 @@ constexpr SceneParameter kSceneParameters[] = {
      .field = FIELD(Scene, shading.light.azimuth),
      .bounds = {-180, 180},
      .slider = {-180.f, 180.f, false, "%.0f"},
-     .modes = kShaded},
+     .modes = kLit},
     {.path = "shading.light.elevation",
      .flag = "--light-elevation",
      .help = "Degrees the light lies above the view direction (0: headlight)",
      .field = FIELD(Scene, shading.light.elevation),
      .bounds = {-90, 90},
      .slider = {-90.f, 90.f, false, "%.0f"},
-     .modes = kShaded},
+     .modes = kLit},
     {.path = "shading.phong.ka",
      .help = "Phong ambient coefficient",
      .field = FIELD(Scene, shading.phong.ka),
@@ -298,6 +303,40 @@ constexpr SceneParameter kSceneParameters[] = {
      .field = FIELD(Scene, clip.flat_faces),
      .modes = kCompositing},
 
+    {.path = "pathtrace.samples",
+     .flag = "--samples",
+     .help = "Path-traced samples per pixel",
+     .field = FIELD(Scene, pathtrace.samples),
+     .bounds = {1, 1 << 20},
+     .modes = kPathTrace},
+    {.path = "pathtrace.seed",
+     .flag = "--seed",
+     .help = "Seed of the path tracer's random numbers",
+     .field = FIELD(Scene, pathtrace.seed),
+     .bounds = {0, 2147483647},
+     .modes = kPathTrace},
+    {.path = "pathtrace.anisotropy",
+     .flag = "--anisotropy",
+     .help = "Henyey-Greenstein g: > 0 scatters forward, 0 isotropically, < 0 back",
+     .field = FIELD(Scene, pathtrace.anisotropy),
+     .bounds = {-1, 1, true, true},
+     .slider = {-0.99f, 0.99f, false, "%.2f"},
+     .modes = kPathTrace},
+    {.path = "pathtrace.light_intensity",
+     .flag = "--light-intensity",
+     .help = "Key light's irradiance (its radiance times its solid angle)",
+     .field = FIELD(Scene, pathtrace.light_intensity),
+     .bounds = kNonNegative,
+     .slider = {0.f, 50.f, false, "%.2f"},
+     .modes = kPathTrace},
+    {.path = "pathtrace.environment_intensity",
+     .flag = "--environment",
+     .help = "Radiance of the uniform white environment light",
+     .field = FIELD(Scene, pathtrace.environment_intensity),
+     .bounds = kNonNegative,
+     .slider = {0.f, 4.f, false, "%.2f"},
+     .modes = kPathTrace},
+
     // Width and height are both 0 (automatic) or both within the bounds; --size sets both.
     // The viewer's resolution box keeps them within its slider range.
     {.path = "image.width",
@@ -376,7 +415,8 @@ std::string accepted_values_of(const Parameter<Root>& p) {
             } else if constexpr (std::is_same_v<T, std::optional<float>>) {
                 return str_cat(p.bounds.to_string(), " or null");
             } else if constexpr (std::is_same_v<T, int>) {
-                return str_cat(p.bounds.lo, " to ", p.bounds.hi);
+                return str_cat(static_cast<long long>(p.bounds.lo), " to ",
+                               static_cast<long long>(p.bounds.hi));
             } else if constexpr (std::is_same_v<T, bool>) {
                 return "true or false";
             } else if constexpr (kIsName<T>) {

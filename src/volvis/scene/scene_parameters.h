@@ -65,8 +65,12 @@ class ModeSet {
         for (RenderMode m : modes) bits_ |= bit(m);
     }
     static constexpr ModeSet every() {
-        return {RenderMode::Slicer, RenderMode::Mip, RenderMode::Composite,
-                RenderMode::Isosurface, RenderMode::TransferFunction2D};
+        return {RenderMode::Slicer,
+                RenderMode::Mip,
+                RenderMode::Composite,
+                RenderMode::Isosurface,
+                RenderMode::TransferFunction2D,
+                RenderMode::PathTrace};
     }
     constexpr bool contains(RenderMode m) const { return (bits_ & bit(m)) != 0; }
 

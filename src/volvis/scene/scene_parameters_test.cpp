@@ -322,6 +322,13 @@ const char* const kDefaultSceneFile = R"({
     "use_transfer_function": false
   },
   "mode": "composite",
+  "pathtrace": {
+    "anisotropy": 0.0,
+    "environment_intensity": 0.5,
+    "light_intensity": 8.0,
+    "samples": 32,
+    "seed": 0
+  },
   "sampling": {
     "cubic_a": -0.75,
     "cubic_gradient": false,

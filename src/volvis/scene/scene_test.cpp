@@ -47,7 +47,8 @@ std::string error_of(auto&& f) {
 
 TEST(SceneNames, UnknownNamesListTheKnownOnes) {
     EXPECT_EQ(error_of([] { parse_render_mode("foo"); }),
-              "unknown render mode 'foo' (known: slicer, mip, composite, iso, tf2d)");
+              "unknown render mode 'foo' (known: slicer, mip, composite, iso, tf2d, "
+              "pathtrace)");
     EXPECT_EQ(error_of([] { parse_interpolation("Linear"); }),
               "unknown interpolation 'Linear' (known: nearest, linear, cubic)");
     EXPECT_EQ(error_of([] { parse_projection(""); }),
