@@ -102,6 +102,10 @@ struct Frame {
     Vec3f part_offset{0.f, 0.f, 0.f};
     bool mip_values = false;          // RenderOptions::mip_values
     const Image* in_front = nullptr;  // RenderOptions::in_front
+    // Path tracing: samples [first_sample, first_sample + sample_count) of each pixel,
+    // summed onto the sums of the samples before in `sums_before` (null: onto zero).
+    const Image* sums_before = nullptr;
+    int first_sample = 0, sample_count = 0;
 };
 
 }  // namespace volvis

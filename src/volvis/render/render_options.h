@@ -5,12 +5,11 @@
 #include <cstdint>
 #include <optional>
 
+#include "volvis/render/image.h"
 #include "volvis/util/vecmath.h"
 #include "volvis/volume/volume.h"
 
 namespace volvis {
-
-class Image;
 
 // An axis-aligned box in voxel index space, for rendering part of a volume (a brick).
 struct IndexBox {
@@ -28,6 +27,15 @@ struct VolumePart {
     Vec3i whole_dims{1, 1, 1};
     ValueRange whole_range;
     float whole_max_gradient = 0.f;  // GradientField::max_magnitude() of the whole
+};
+
+// Progressive path tracing (RenderMode::PathTrace): per pixel the sum of the samples
+// taken so far (premultiplied colour and opacity), to which each frame adds more. A
+// frame of samples [n, n + k) adds them to the sums of the n before in order, so that
+// the sums are the same to the bit however the samples were split into frames.
+struct SampleAccumulation {
+    Image sum;
+    int samples = 0;  // per pixel
 };
 
 struct RenderOptions {
@@ -65,6 +73,14 @@ struct RenderOptions {
     // Trace every ray alone: the modes' scalar integrators, the reference the tests
     // compare the packets with. The images agree to the filters' rounding.
     bool packets = true;
+    // Path tracing: the samples per pixel the frame takes, 0 for the scene's
+    // (PathTraceSettings::samples).
+    int samples = 0;
+    // Path tracing: the sums the frame adds its samples to, numbered on from those the
+    // sums hold, its image being their mean; it must be empty (no samples) or of the
+    // scene's image size, and is left as it was if the frame is cancelled. Null: the
+    // frame's samples alone, from the first.
+    SampleAccumulation* accumulation = nullptr;
     // 64-bit voxel offsets also where 32 bits hold, for the tests of the path that larger
     // volumes take. The images are the same either way.
     bool wide_offsets = false;

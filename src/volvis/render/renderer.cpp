@@ -80,6 +80,37 @@ Scene resolved_scene(const Scene& scene, const Volume& volume,
     return resolve_scene(scene, volume);
 }
 
+// Path tracing: the frame's samples added to the caller's accumulation, or taken alone;
+// the image is the mean of all the samples summed.
+Image path_trace(Frame& frame, const Volume& volume, const RenderOptions& options,
+                 RenderStats& stats) {
+    const int width = frame.scene.image.width, height = frame.scene.image.height;
+    SampleAccumulation alone;
+    SampleAccumulation& accumulation =
+        options.accumulation ? *options.accumulation : alone;
+    const bool before = accumulation.samples > 0;
+    if (before &&
+        (accumulation.sum.width() != width || accumulation.sum.height() != height))
+        throw Error("render: the accumulated samples are of another image size");
+    frame.sums_before = before ? &accumulation.sum : nullptr;
+    frame.first_sample = accumulation.samples;
+    frame.sample_count =
+        options.samples > 0 ? options.samples : frame.scene.pathtrace.samples;
+    Image sums(width, height, false, Image::Unwritten{});
+    render_path_trace(frame, volume, sums, options, stats);
+    if (stats.cancelled) return Image(width, height, options.depth);
+    accumulation.sum = std::move(sums);
+    accumulation.samples += frame.sample_count;
+    Image mean(width, height, options.depth, Image::Unwritten{});
+    const float scale = 1.f / float(accumulation.samples);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const Rgba& sum = accumulation.sum.at(x, y);
+            mean.at(x, y) = {sum.r * scale, sum.g * scale, sum.b * scale, sum.a * scale};
+        }
+    return mean;
+}
+
 }  // namespace
 
 void color_mip_values(Image& image, const Scene& scene, ValueRange range) {
@@ -123,10 +154,18 @@ Image render(const Accelerator& accelerator, const BrickClassification& classifi
                              options.in_front->height() != scene.image.height))
         throw Error("render: an image in front is for compositing a frame of its size");
 
+    // Path tracing follows light from anywhere in the volume to anywhere else, which a
+    // part alone cannot.
+    if (scene.mode == RenderMode::PathTrace && (options.part || options.brick))
+        throw Error("render: path tracing renders whole volumes, not parts or bricks");
+
     // The integrators write every pixel.
-    Image image(scene.image.width, scene.image.height, options.depth, Image::Unwritten{});
     RenderStats stats;
     const Volume& volume = accelerator.volume();
+    Image image = scene.mode == RenderMode::PathTrace
+                      ? path_trace(frame, volume, options, stats)
+                      : Image(scene.image.width, scene.image.height, options.depth,
+                              Image::Unwritten{});
     switch (scene.mode) {
         case RenderMode::Slicer:
             render_slicer(frame, volume, image, options, stats);
@@ -143,6 +182,8 @@ Image render(const Accelerator& accelerator, const BrickClassification& classifi
         case RenderMode::TransferFunction2D:
             render_transfer_function_2d(frame, volume, image, options, stats);
             break;
+        case RenderMode::PathTrace:
+            break;  // traced above
     }
     stats.milliseconds = std::chrono::duration<double, std::milli>(
                              std::chrono::steady_clock::now() - start)
