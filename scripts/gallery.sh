@@ -62,6 +62,7 @@ render head-iso-gooch "CT head: isosurface at 800 (skin), Gooch" $cthead $headvi
 render head-tf2d "CT head: 2D transfer function (two triangle widgets)" $cthead $headview --scene docs/gallery/scenes/cthead-tf2d.json
 render head-skin-clipped "CT head: skin, cut by the plane x = 128, flat cut face" $cthead $headview --tf ct-skin --clip-plane 1,0,0,128 --flat-cut-faces
 render head-iso-cropped "CT head: isosurface at 1100, cropped to z <= 120" $cthead $headview --mode iso --iso 1100 --crop 0,255,0,255,0,120
+render head-pathtrace "CT head: path tracing, bone preset, 64 samples per pixel" $cthead $headview --mode pathtrace --tf ct-bone --samples 64
 render ml-slicer "Marschner–Lobb: slicer" $ml $mlview --mode slicer
 render ml-mip "Marschner–Lobb: MIP" $ml $mlview --mode mip
 render ml-composite "Marschner–Lobb: compositing, tri-linear" $ml $mlview --tf docs/gallery/scenes/ml-tf.json
@@ -72,4 +73,5 @@ render ml-iso-nearest "Marschner–Lobb: isosurface at 0.5, nearest neighbour" $
 render ml-iso-cubic "Marschner–Lobb: isosurface at 0.5, tri-cubic" $ml $mlview --mode iso --iso 0.5 --interp cubic
 render ml-iso-gooch "Marschner–Lobb: isosurface, Gooch" $ml $mlview --mode iso --iso 0.5 --shading gooch
 render ml-tf2d "Marschner–Lobb: 2D transfer function" $ml $mlview --scene docs/gallery/scenes/ml-tf2d.json
+render ml-pathtrace "Marschner–Lobb: path tracing, forward scattering (g = 0.5), 64 samples per pixel" $ml $mlview --mode pathtrace --tf docs/gallery/scenes/ml-tf.json --anisotropy 0.5 --light-intensity 20 --environment 1.5 --samples 64
 }

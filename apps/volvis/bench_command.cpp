@@ -102,8 +102,8 @@ struct BenchCase {
 // sizes and the volume sizes on the 256^3 CT-like volume; with `large`, the 1024^3 one
 // (2 GiB) in the modes whose cost per sample must not grow with the volume.
 std::vector<BenchCase> bench_suite(bool quick, bool large) {
-    const std::vector<std::string> modes = {"slicer",          "mip", "composite",
-                                            "composite-phong", "iso", "tf2d"};
+    const std::vector<std::string> modes = {
+        "slicer", "mip", "composite", "composite-phong", "iso", "tf2d", "pathtrace"};
     std::vector<BenchCase> suite;
     auto add = [&suite](BenchCase c) {
         for (const BenchCase& s : suite)
@@ -145,6 +145,9 @@ Scene case_scene(const BenchCase& c, const BenchVolume& v) {
     scene.view.elevation = 20.f;
     if (!v.transfer_function.empty()) scene.transfer_function = v.transfer_function;
     scene.iso.value = v.iso;
+    // Path tracing: a frame of one sample per pixel, what each of the viewer's frames
+    // adds.
+    scene.pathtrace.samples = 1;
     return scene;
 }
 
