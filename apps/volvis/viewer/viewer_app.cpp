@@ -65,7 +65,7 @@ void ViewerApp::install_scene(const Scene& scene) {
     tf_editor_ = ControlPointEditor();
     tf2d_editor_.emplace(volume.range(), loader_.open()->joint_histogram.max_gradient());
     // A new volume or scene always renders afresh, even if the scene compares equal.
-    scheduler_.changed(now(), false);
+    scheduler_.changed(now(), false, full_quality_frames(scene_));
     scheduled_scene_ = scene_;
 }
 
@@ -146,9 +146,11 @@ void ViewerApp::receive_render() {
     frame_rate_.shown(t);
     if (result->level == scheduler_.finest()) full_image_ = std::move(result->image);
     if (options_.log_frames)
-        std::printf("shown %.1f ms: level %d, %dx%d, rendered in %.1f ms%s\n", t * 1e3,
-                    shown_level_, shown_width_, shown_height_, shown_ms_,
-                    scheduler_.refined() ? ", full quality" : "");
+        std::printf(
+            "shown %.1f ms: level %d, %dx%d, %srendered in %.1f ms%s\n", t * 1e3,
+            shown_level_, shown_width_, shown_height_,
+            result->samples > 0 ? str_cat(result->samples, " samples, ").c_str() : "",
+            shown_ms_, scheduler_.refined() ? ", full quality" : "");
 }
 
 void ViewerApp::play_input() {
@@ -285,15 +287,18 @@ void ViewerApp::schedule_render() {
         // Input in progress keeps the quality coarse: a view drag, a widget held, a wheel.
         bool interactive = drag_ != Drag::None || ImGui::IsAnyItemActive() ||
                            ImGui::GetIO().MouseWheel != 0.f;
-        scheduler_.changed(t, interactive);
+        scheduler_.changed(t, interactive, full_quality_frames(scene_));
         scheduled_scene_ = scene_;
     }
     std::optional<int> level = scheduler_.next(t);
+    // Path tracing submits the finest level again for each frame of samples.
     if (!level ||
-        (scheduler_.generation() == submitted_generation_ && *level == submitted_level_))
+        (scheduler_.generation() == submitted_generation_ && *level == submitted_level_ &&
+         scheduler_.full_frames() == submitted_full_frames_))
         return;
     submitted_generation_ = scheduler_.generation();
     submitted_level_ = *level;
+    submitted_full_frames_ = scheduler_.full_frames();
     worker_.submit({loader_.open()->frames,
                     scene_at_quality(scene_, scheduler_.level(*level)),
                     submitted_generation_, *level});

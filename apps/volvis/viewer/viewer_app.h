@@ -101,7 +101,8 @@ class ViewerApp {
     RenderWorker worker_;
     std::uint64_t submitted_generation_ = 0;
     int submitted_level_ = -1;
-    Image full_image_;  // the latest full-quality frame, for --save-render
+    int submitted_full_frames_ = 0;  // RefinementScheduler::full_frames() when submitted
+    Image full_image_;               // the latest full-quality frame, for --save-render
     double shown_ms_ = 0.0;
     int shown_level_ = -1, shown_width_ = 0, shown_height_ = 0;
     FrameRateCounter frame_rate_;

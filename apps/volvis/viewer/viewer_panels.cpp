@@ -39,7 +39,8 @@ bool parameter_combo(const char* label, Scene& scene, std::string_view path,
     return explain_and_reset(p, value) || changed;
 }
 
-const char* const kModeNames[] = {"Slicer", "MIP", "Compositing", "Isosurface", "2D TF"};
+const char* const kModeNames[] = {"Slicer",     "MIP",   "Compositing",
+                                  "Isosurface", "2D TF", "Path tracing"};
 const char* const kInterpolationNames[] = {"Nearest", "Tri-linear", "Tri-cubic"};
 const char* const kShadingNames[] = {"None", "Phong", "Gooch"};
 const char* const kVoxelTypeNames[] = {"uint8", "uint16", "int16", "float32"};
@@ -187,6 +188,20 @@ void ViewerApp::draw_raycaster_panel() {
     if (s.mode == RenderMode::Mip)
         parameter_checkbox("MIP uses the transfer function", s,
                            "mip.use_transfer_function");
+
+    if (s.mode == RenderMode::PathTrace) {
+        section("Path tracing");
+        const SceneParameter& samples = scene_parameter("pathtrace.samples");
+        if (ImGui::InputInt("samples per pixel", &s.pathtrace.samples))
+            s.pathtrace.samples = std::clamp(s.pathtrace.samples, int(samples.bounds.lo),
+                                             int(samples.bounds.hi));
+        explain_and_reset(samples, s.pathtrace.samples);
+        parameter_slider("anisotropy g", s, "pathtrace.anisotropy");
+        parameter_slider("light intensity", s, "pathtrace.light_intensity");
+        parameter_slider("environment", s, "pathtrace.environment_intensity");
+        parameter_slider("light azimuth", s, "shading.light.azimuth");
+        parameter_slider("light elevation", s, "shading.light.elevation");
+    }
 
     section("Isosurface");
     // Unset is the middle of the range; the slider's range is the volume's.

@@ -88,6 +88,31 @@ TEST(ViewerWindow, ASavedSceneRendersIdenticallyFromTheCommandLine) {
     EXPECT_TRUE(a.pixels == b.pixels);
 }
 
+TEST(ViewerWindow, PathTracingRefinesOverIdleFramesToTheCommandLinesImage) {
+    ScratchDir dir;
+    std::string scene = dir.file("scene.json"), saved = dir.file("saved.json"),
+                viewed = dir.file("viewed.png"), rendered = dir.file("rendered.png");
+    testing::write_file(scene, R"({"mode": "pathtrace", "pathtrace": {"samples": 5},
+        "image": {"width": 48, "height": 40}})");
+    CommandResult r =
+        run_volvis("view builtin:sphere:32 --frames 2 --log-frames --scene " + scene +
+                   " --save-scene " + saved + " --save-render " + viewed);
+    expect_success(r);
+    // Each idle frame at full quality adds a sample; the fifth completes the image.
+    std::size_t at = 0;
+    for (int samples = 1; samples <= 5; ++samples) {
+        at = r.out.find("level 3, 48x40, " + std::to_string(samples) + " samples,", at);
+        ASSERT_NE(at, std::string::npos) << samples << "\n" << r.out;
+    }
+    EXPECT_NE(r.out.find("5 samples, rendered in", at), std::string::npos);
+    EXPECT_NE(r.out.find("full quality", at), std::string::npos);
+    EXPECT_EQ(r.out.find("6 samples"), std::string::npos) << r.out;
+    // The sums of five frames of a sample are those of one frame of five.
+    expect_success(
+        run_volvis("render builtin:sphere:32 --scene " + saved + " -o " + rendered));
+    EXPECT_TRUE(io::read_png(viewed).pixels == io::read_png(rendered).pixels);
+}
+
 TEST(ViewerWindow, RendersAtTheViewsPixelSizeUnlessTheSceneHasASize) {
     ScratchDir dir;
     std::string scene = dir.file("scene.json"), render = dir.file("render.png");

@@ -18,14 +18,19 @@ Scene scene_at_quality(const Scene& scene, QualityLevel level) {
     return reduced;
 }
 
+int full_quality_frames(const Scene& scene) {
+    return scene.mode == RenderMode::PathTrace ? scene.pathtrace.samples : 1;
+}
+
 RefinementScheduler::RefinementScheduler(Settings settings)
     : settings_(std::move(settings)) {
     if (settings_.levels.empty()) throw Error("refinement scheduler: no quality levels");
 }
 
-void RefinementScheduler::changed(double now, bool interactive) {
+void RefinementScheduler::changed(double now, bool interactive, int frames) {
     ++generation_;
     completed_ = -1;
+    frames_ = frames, full_frames_ = 0;
     if (interactive) last_input_ = now;
 }
 
@@ -45,9 +50,9 @@ std::optional<int> RefinementScheduler::next(double now) const {
         if (completed_ >= coarse) return std::nullopt;
         return coarse;
     }
-    if (completed_ == finest()) return std::nullopt;
+    if (refined()) return std::nullopt;
     // Coarse first for quick feedback, then one level finer at a time.
-    return completed_ < 0 ? coarse : completed_ + 1;
+    return completed_ < 0 ? coarse : std::min(completed_ + 1, finest());
 }
 
 void RefinementScheduler::rendered(std::uint64_t generation, int level,
@@ -66,7 +71,9 @@ void RefinementScheduler::rendered(std::uint64_t generation, int level,
             interactive_level_ = std::max(
                 interactive_level_, finest_within(budget * (1.0 - settings_.hysteresis)));
     }
-    if (generation == generation_) completed_ = std::max(completed_, level);
+    if (generation != generation_) return;
+    completed_ = std::max(completed_, level);
+    full_frames_ += level == finest();
 }
 
 }  // namespace volvis::viewer

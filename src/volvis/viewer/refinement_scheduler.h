@@ -28,6 +28,10 @@ struct QualityLevel {
 // step kept within what scene files allow.
 Scene scene_at_quality(const Scene& scene, QualityLevel level);
 
+// The frames at full quality that complete `scene`: path tracing adds a sample per pixel
+// with each (RenderWorker), the other modes take one.
+int full_quality_frames(const Scene& scene);
+
 class RefinementScheduler {
   public:
     struct Settings {
@@ -49,15 +53,19 @@ class RefinementScheduler {
 
     // The scene changed at time `now`; `interactive` if the change came from input in
     // progress (a drag, a slider held), which keeps the quality coarse until it settles.
-    void changed(double now, bool interactive);
-    // The level to render the current scene at next, or none while nothing better is due.
+    // `frames` frames at full quality complete it (full_quality_frames()).
+    void changed(double now, bool interactive, int frames = 1);
+    // The level to render the current scene at next, or none while nothing better is due:
+    // once settled, each coarse level once and the finest until `frames` are done.
     std::optional<int> next(double now) const;
+    // The frames at full quality rendered for the current scene.
+    int full_frames() const { return full_frames_; }
     // A frame of scene version `generation` at `level` took `milliseconds`. Frames of
     // older versions still teach the scheduler how long a level takes.
     void rendered(std::uint64_t generation, int level, double milliseconds);
 
     std::uint64_t generation() const { return generation_; }
-    bool refined() const { return completed_ == finest(); }
+    bool refined() const { return completed_ == finest() && full_frames_ >= frames_; }
     bool interacting(double now) const;
     const QualityLevel& level(int index) const { return settings_.levels[index]; }
     int finest() const { return int(settings_.levels.size()) - 1; }
@@ -69,6 +77,7 @@ class RefinementScheduler {
     Settings settings_;
     std::uint64_t generation_ = 0;
     int completed_ = -1;  // finest level rendered for the current generation
+    int frames_ = 1, full_frames_ = 0;  // at full quality: wanted, and rendered
     double last_input_ = -1e300;
     // The finest level whose expected time is at most `limit_ms` (the coarsest if none).
     int finest_within(double limit_ms) const;

@@ -29,6 +29,28 @@ TEST(RefinementScheduler, RefinesLevelByLevelOnceInputStops) {
     EXPECT_EQ(scheduler.next(0.03), std::nullopt);
 }
 
+TEST(RefinementScheduler, RendersTheFinestLevelUntilItsFramesAreDone) {
+    RefinementScheduler scheduler(three_levels());
+    Scene scene;
+    scene.mode = RenderMode::PathTrace;
+    scene.pathtrace.samples = 3;
+    scheduler.changed(0.0, false, full_quality_frames(scene));
+    for (int level : {0, 1}) scheduler.rendered(scheduler.generation(), level, 1.0);
+    for (int frame = 0; frame < 3; ++frame) {
+        EXPECT_FALSE(scheduler.refined());
+        EXPECT_EQ(scheduler.full_frames(), frame);
+        EXPECT_EQ(scheduler.next(1.0), 2);
+        scheduler.rendered(scheduler.generation(), 2, 4.0);
+    }
+    EXPECT_TRUE(scheduler.refined());
+    EXPECT_EQ(scheduler.next(1.0), std::nullopt);
+    // A frame of an older scene adds nothing to the new one's.
+    scheduler.changed(2.0, false, 2);
+    scheduler.rendered(scheduler.generation() - 1, 2, 4.0);
+    EXPECT_EQ(scheduler.full_frames(), 0);
+    EXPECT_EQ(full_quality_frames(Scene{}), 1);  // compositing: one frame
+}
+
 TEST(RefinementScheduler, StaysCoarseWhileInputContinues) {
     RefinementScheduler scheduler(three_levels());
     // Full quality takes 100 ms: only the quarter-cost level (25 ms) fits 30 ms.

@@ -68,11 +68,20 @@ void RenderWorker::run() {
         RenderResult result;
         result.generation = job.generation;
         result.level = job.level;
+        if (job.scene.mode == RenderMode::PathTrace) {
+            if (accumulated_generation_ != job.generation ||
+                accumulated_level_ != job.level)
+                accumulation_ = {};
+            accumulated_generation_ = job.generation, accumulated_level_ = job.level;
+            options.samples = 1;
+            options.accumulation = &accumulation_;
+        }
         try {
             result.image = job.frames->render(job.scene, options, &result.stats);
         } catch (const std::exception& e) {
             result.error = e.what();
         }
+        if (options.accumulation) result.samples = accumulation_.samples;
 
         lock.lock();
         running_ = false;

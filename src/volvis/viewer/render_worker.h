@@ -1,7 +1,10 @@
 // RenderWorker: runs render() on its own thread so that the user interface never waits for
 // a frame. A new job waits for the frame in flight if that is as coarse as the new one or
 // coarser, and cancels it (RenderOptions::cancel) if it is finer; a newer job replaces
-// the one waiting. Only the newest finished, uncancelled frame is handed back.
+// the one waiting. Only the newest finished, uncancelled frame is handed back. Path
+// tracing takes one sample per pixel a frame, added to those of the frames before of
+// the same generation and level (RenderOptions::accumulation): submitting a job again
+// refines its image.
 #pragma once
 
 #include <atomic>
@@ -34,6 +37,7 @@ struct RenderResult {
     RenderStats stats;
     std::uint64_t generation = 0;
     int level = 0;
+    int samples = 0;    // path tracing: the samples per pixel the image is the mean of
     std::string error;  // set, with an empty image, if render() threw
 };
 
@@ -68,6 +72,10 @@ class RenderWorker {
     int running_level_ = 0;                 // the level of the job in flight
     std::uint64_t running_generation_ = 0;  // and its generation
     std::atomic<bool> cancel_{false};
+    // Path tracing: the samples so far of the generation and level of the last frame.
+    SampleAccumulation accumulation_;
+    std::uint64_t accumulated_generation_ = 0;
+    int accumulated_level_ = 0;
     std::thread thread_;  // last: starts after everything it uses exists
 };
 

@@ -53,6 +53,28 @@ TEST(RenderWorker, RendersTheJobAsRenderDoes) {
     EXPECT_FALSE(worker.busy());
 }
 
+TEST(RenderWorker, PathTracingAddsASampleForEachJobOfTheSameGenerationAndLevel) {
+    auto data =
+        std::make_shared<FrameCache>(std::make_shared<const Volume>(make_sphere(16)));
+    RenderWorker worker(2);
+    Scene scene = small_scene(24);
+    scene.mode = RenderMode::PathTrace;
+    for (int samples = 1; samples <= 3; ++samples) {
+        worker.submit({data, scene, 7, 2});
+        std::optional<RenderResult> result = wait_for_result(worker);
+        ASSERT_TRUE(result);
+        EXPECT_EQ(result->samples, samples);
+        Scene taken = scene;
+        taken.pathtrace.samples = samples;
+        EXPECT_EQ(result->image.pixels(), render(data->shared_volume(), taken).pixels());
+    }
+    // Another generation starts afresh.
+    worker.submit({data, scene, 8, 2});
+    std::optional<RenderResult> result = wait_for_result(worker);
+    ASSERT_TRUE(result);
+    EXPECT_EQ(result->samples, 1);
+}
+
 TEST(RenderWorker, ACoarserJobCancelsTheFinerOneInFlight) {
     auto data =
         std::make_shared<FrameCache>(std::make_shared<const Volume>(make_sphere(96)));
