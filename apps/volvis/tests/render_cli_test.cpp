@@ -50,6 +50,26 @@ TEST(RenderCommand, DumpedSceneRendersTheSameImage) {
     EXPECT_EQ(io::read_png(a).pixels, io::read_png(b).pixels);
 }
 
+// Path tracing from the flags: the seed and the sample count decide the image, the
+// thread count does not, and the light is what the flags make it.
+TEST(RenderCommand, PathTracingDependsOnTheSeedAndSamplesNotTheThreads) {
+    ScratchDir dir;
+    auto render = [&](const std::string& flags) {
+        const std::string out = dir.file("pt.png");
+        auto r = run_volvis(
+            "render builtin:marschner-lobb --mode pathtrace --size 32 "
+            "--tf grey --anisotropy 0.4 --light-intensity 6 "
+            "--environment 0.3 --light-azimuth 40 " +
+            flags + " -o '" + out + "'");
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return io::read_png(out).pixels;
+    };
+    const auto one = render("--samples 8 --seed 3 --threads 1");
+    EXPECT_EQ(render("--samples 8 --seed 3 --threads 3"), one);
+    EXPECT_NE(render("--samples 8 --seed 4 --threads 1"), one);
+    EXPECT_NE(render("--samples 9 --seed 3 --threads 1"), one);
+}
+
 // --tf with the slicer and MIP colours their values by the transfer function: one that
 // maps every value of the sphere to opaque red makes the middle pixel red, where the
 // grey ramp, without --tf, gives equal channels.
@@ -171,6 +191,16 @@ INSTANTIATE_TEST_SUITE_P(
                   "--tf: not used by --mode iso"},
         BadRender{"render builtin:sphere --mode tf2d --tf grey",
                   "--tf: not used by --mode tf2d"},
+        BadRender{"render builtin:sphere --mode pathtrace --samples 0",
+                  "pathtrace.samples: must be 1 to 1048576"},
+        BadRender{"render builtin:sphere --mode pathtrace --samples 2.5",
+                  "--samples: '2.5' is not a whole number"},
+        BadRender{"render builtin:sphere --mode pathtrace --anisotropy 1",
+                  "pathtrace.anisotropy: must be within (-1, 1)"},
+        BadRender{"render builtin:sphere --mode composite --samples 4",
+                  "--samples: not used by --mode composite"},
+        BadRender{"render builtin:sphere --mode pathtrace --step 0.5",
+                  "--step: not used by --mode pathtrace"},
         BadRender{"render DIR/missing.nrrd", "missing.nrrd"}),
     // Named by the arguments after "render", each run of other characters than letters
     // and digits one '_': builtin_sphere_step_0.

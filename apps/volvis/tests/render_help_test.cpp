@@ -37,8 +37,11 @@ TEST(SceneParameters, RenderHelpGivesEachFlagsRangeAndDefaultFromTheTable) {
             << line;
     }
     // The 16 `volvis render` had before the table, --clip-plane, --crop and
-    // --flat-cut-faces, and --light-azimuth and --light-elevation.
-    EXPECT_EQ(flags, 21);
+    // --flat-cut-faces, --light-azimuth and --light-elevation, and path tracing's
+    // --samples, --seed, --anisotropy, --light-intensity and --environment.
+    EXPECT_EQ(flags, 26);
+    EXPECT_NE(help_line(r.out, "--samples").find("1 to 1048576, default 32"),
+              std::string::npos);
     EXPECT_NE(help_line(r.out, "--early-termination").find("(0, 1], default 0.95"),
               std::string::npos);
     EXPECT_NE(
