@@ -199,8 +199,10 @@ void ViewerApp::draw_raycaster_panel() {
         parameter_slider("anisotropy g", s, "pathtrace.anisotropy");
         parameter_slider("light intensity", s, "pathtrace.light_intensity");
         parameter_slider("environment", s, "pathtrace.environment_intensity");
-        parameter_slider("light azimuth", s, "shading.light.azimuth");
-        parameter_slider("light elevation", s, "shading.light.elevation");
+        // Labels apart from the Shading section's sliders of the same light, which
+        // ImGui would take for the same control.
+        parameter_slider("key light azimuth", s, "shading.light.azimuth");
+        parameter_slider("key light elevation", s, "shading.light.elevation");
     }
 
     section("Isosurface");

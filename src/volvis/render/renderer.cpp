@@ -148,16 +148,16 @@ Image render(const Accelerator& accelerator, const BrickClassification& classifi
         throw Error("render: the classification was made for another scene");
     }
     frame.bricks = &classification;
+    // Path tracing follows light from anywhere in the volume to anywhere else, which a
+    // part alone cannot.
+    if (scene.mode == RenderMode::PathTrace &&
+        (options.part || options.brick || options.in_front))
+        throw Error("render: path tracing renders whole volumes, not parts or bricks");
     if (options.in_front && ((scene.mode != RenderMode::Composite &&
                               scene.mode != RenderMode::TransferFunction2D) ||
                              options.in_front->width() != scene.image.width ||
                              options.in_front->height() != scene.image.height))
         throw Error("render: an image in front is for compositing a frame of its size");
-
-    // Path tracing follows light from anywhere in the volume to anywhere else, which a
-    // part alone cannot.
-    if (scene.mode == RenderMode::PathTrace && (options.part || options.brick))
-        throw Error("render: path tracing renders whole volumes, not parts or bricks");
 
     // The integrators write every pixel.
     RenderStats stats;

@@ -308,14 +308,21 @@ TEST(PathTrace, ACancelledFrameLeavesTheSumsAsTheyWere) {
 
 TEST(PathTrace, PartsOfAVolumeAreRefused) {
     const auto volume = std::make_shared<const Volume>(make_marschner_lobb(24));
-    RenderOptions options;
-    options.brick = IndexBox{{0.f, 0.f, 0.f}, {10.f, 23.f, 23.f}};
-    try {
-        render(volume, marschner_lobb_scene(), options);
-        ADD_FAILURE() << "no error";
-    } catch (const Error& e) {
-        EXPECT_STREQ(e.what(),
-                     "render: path tracing renders whole volumes, not parts or bricks");
+    const Scene scene = resolve_scene(marschner_lobb_scene(), *volume);
+    const Image in_front(scene.image.width, scene.image.height);
+    RenderOptions brick, part, behind;
+    brick.brick = IndexBox{{0.f, 0.f, 0.f}, {10.f, 23.f, 23.f}};
+    part.part = VolumePart{{0, 0, 0}, volume->dims(), volume->range()};
+    behind.in_front = &in_front;  // out-of-core rendering's parts behind those in front
+    for (const RenderOptions* options : {&brick, &part, &behind}) {
+        try {
+            render(volume, scene, *options);
+            ADD_FAILURE() << "no error";
+        } catch (const Error& e) {
+            EXPECT_STREQ(
+                e.what(),
+                "render: path tracing renders whole volumes, not parts or bricks");
+        }
     }
 }
 
