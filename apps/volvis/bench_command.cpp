@@ -90,7 +90,9 @@ std::vector<BenchVolume> bench_volumes() {
 }
 
 struct BenchCase {
-    std::string volume, mode;  // mode: a render mode, or composite-phong
+    // mode: a render mode, or composite-phong, or composite-shadows and composite-ao (Phong
+    // with shadows, with ambient occlusion at strength 1)
+    std::string volume, mode;
     Interpolation interpolation = Interpolation::Linear;
     int size = 512;
     std::string name() const {
@@ -116,6 +118,9 @@ std::vector<BenchCase> bench_suite(bool quick, bool large) {
         for (const std::string& mode : modes) add({volume, mode});
     }
     for (std::string volume : {"ct-like-256", "cthead"})
+        for (std::string mode : {"composite-shadows", "composite-ao"})
+            add({volume, mode});
+    for (std::string volume : {"ct-like-256", "cthead"})
         for (std::string mode : {"mip", "composite", "composite-phong", "iso"})
             for (Interpolation i : {Interpolation::Nearest, Interpolation::Cubic})
                 add({volume, mode, i});
@@ -137,10 +142,13 @@ std::vector<BenchCase> bench_suite(bool quick, bool large) {
 
 Scene case_scene(const BenchCase& c, const BenchVolume& v) {
     Scene scene;
-    scene.mode = parse_render_mode(c.mode == "composite-phong" ? "composite" : c.mode);
+    scene.mode =
+        parse_render_mode(c.mode.starts_with("composite-") ? "composite" : c.mode);
     scene.sampling.interpolation = c.interpolation;
     scene.shading.model =
         c.mode == "composite" ? ShadingModel::None : ShadingModel::Phong;
+    scene.shading.shadows.enabled = c.mode == "composite-shadows";
+    if (c.mode == "composite-ao") scene.shading.ambient_occlusion.strength = 1.f;
     scene.image.width = scene.image.height = c.size;
     scene.view.elevation = 20.f;
     if (!v.transfer_function.empty()) scene.transfer_function = v.transfer_function;

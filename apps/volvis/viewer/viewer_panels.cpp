@@ -202,7 +202,7 @@ void ViewerApp::draw_raycaster_panel() {
     section("Shading");
     ShadingSettings& sh = s.shading;
     parameter_combo<ShadingModel>("shading", s, "shading.model", kShadingNames);
-    if (sh.model != ShadingModel::None) {
+    if (sh.model != ShadingModel::None || sh.shadows.enabled) {
         parameter_slider("light azimuth", s, "shading.light.azimuth");
         parameter_slider("light elevation", s, "shading.light.elevation");
     }
@@ -229,6 +229,14 @@ void ViewerApp::draw_raycaster_panel() {
         parameter_slider("k_ss", s, "shading.silhouette.k_ss");
         parameter_slider("k_se", s, "shading.silhouette.k_se");
     }
+    parameter_checkbox("shadows", s, "shading.shadows.enabled");
+    if (sh.shadows.enabled) {
+        parameter_slider("shadow strength", s, "shading.shadows.strength");
+        parameter_slider("light distance", s, "shading.light.distance");
+    }
+    parameter_slider("ambient occlusion", s, "shading.ambient_occlusion.strength");
+    if (sh.ambient_occlusion.strength > 0.f)
+        parameter_slider("occlusion radius", s, "shading.ambient_occlusion.radius");
 
     section("View");
     int perspective = s.view.projection == Projection::Perspective;

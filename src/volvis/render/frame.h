@@ -19,6 +19,8 @@
 
 namespace volvis {
 
+class LightingVolume;
+
 inline constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 // A well-mixed hash of the pixel, mapped to [0, 1): the jitter of a ray depends on
@@ -100,6 +102,9 @@ struct Frame {
     bool part = false;
     IndexBox whole{};
     Vec3f part_offset{0.f, 0.f, 0.f};
+    // What shadows and ambient occlusion scale the shaded colours by, or null where
+    // the scene has neither (ShadingSettings::lit_by_volume()).
+    const LightingVolume* lighting = nullptr;
     bool mip_values = false;          // RenderOptions::mip_values
     const Image* in_front = nullptr;  // RenderOptions::in_front
 };

@@ -1,9 +1,11 @@
 #include "volvis/render/renderer.h"
 
 #include <chrono>
+#include <optional>
 
 #include "volvis/render/frame.h"
 #include "volvis/render/integrators/integrators.h"
+#include "volvis/render/lighting_volume.h"
 #include "volvis/util/error.h"
 
 namespace volvis {
@@ -117,6 +119,15 @@ Image render(const Accelerator& accelerator, const BrickClassification& classifi
         throw Error("render: the classification was made for another scene");
     }
     frame.bricks = &classification;
+    std::optional<LightingVolume> lighting;
+    if (scene.shading.lit_by_volume() &&
+        (scene.mode == RenderMode::Composite || scene.mode == RenderMode::Isosurface)) {
+        // A part's voxels are not all that lies between its samples and the light.
+        if (options.part)
+            throw Error("render: shadows and ambient occlusion need the whole volume");
+        lighting.emplace(frame, accelerator.volume());
+        frame.lighting = &*lighting;
+    }
     if (options.in_front && ((scene.mode != RenderMode::Composite &&
                               scene.mode != RenderMode::TransferFunction2D) ||
                              options.in_front->width() != scene.image.width ||

@@ -117,14 +117,33 @@ struct OpacityEnhancement {
     bool operator==(const OpacityEnhancement&) const = default;
 };
 
-// A directional light fixed to the camera, its direction from the volume in the view's
-// frame: azimuth turns it to the right of the view direction (towards the viewer),
-// elevation lifts it towards the image's up; 0, 0 is a headlight. The default is a key
-// light above and to the left of the viewer, as Gooch et al. 1998 place it, so that
-// surfaces turned away from it take the cool tone.
+// A light fixed to the camera, its direction from the volume in the view's frame:
+// azimuth turns it to the right of the view direction (towards the viewer), elevation
+// lifts it towards the image's up; 0, 0 is a headlight. The default is a key light above
+// and to the left of the viewer, as Gooch et al. 1998 place it, so that surfaces turned
+// away from it take the cool tone. A distance of 0 makes it directional; a positive one
+// places a point light that many half diagonals of the volume from its centre in that
+// direction, from which shadows are cast (Phong and Gooch keep the direction).
 struct LightSettings {
     float azimuth = -30.f, elevation = 30.f;  // degrees
+    float distance = 0.f;
     bool operator==(const LightSettings&) const = default;
+};
+
+// Volumetric shadows: a shaded sample's colour is scaled by 1 - strength (1 - T), T the
+// transmittance of the volume from it towards the light (see lighting_volume.h).
+struct ShadowSettings {
+    bool enabled = false;
+    float strength = 1.f;
+    bool operator==(const ShadowSettings&) const = default;
+};
+
+// Ambient occlusion: a shaded sample's colour is scaled by 1 - strength * occlusion, the
+// occlusion of the neighbourhood within `radius` voxels (see ambient_occlusion.h).
+struct AmbientOcclusionSettings {
+    float strength = 0.f;  // 0: off
+    float radius = 4.f;
+    bool operator==(const AmbientOcclusionSettings&) const = default;
 };
 
 struct ShadingSettings {
@@ -133,6 +152,12 @@ struct ShadingSettings {
     PhongParameters phong;
     GoochParameters gooch;
     OpacityEnhancement boundary, silhouette;
+    ShadowSettings shadows;
+    AmbientOcclusionSettings ambient_occlusion;
+    // Whether shadows or ambient occlusion scale the shaded colours.
+    bool lit_by_volume() const {
+        return shadows.enabled || ambient_occlusion.strength > 0.f;
+    }
     bool operator==(const ShadingSettings&) const = default;
 };
 

@@ -46,6 +46,8 @@ constexpr ModeSet kCompositing{RenderMode::Composite, RenderMode::TransferFuncti
 constexpr ModeSet kShaded{RenderMode::Composite, RenderMode::Isosurface,
                           RenderMode::TransferFunction2D};
 constexpr ModeSet kIsosurface{RenderMode::Isosurface};
+// The modes that shadows and ambient occlusion light (lighting_volume.h).
+constexpr ModeSet kLitByVolume{RenderMode::Composite, RenderMode::Isosurface};
 constexpr Slider kUnitSlider{0.f, 1.f};
 constexpr Slider kFactorSlider{0.f, 10.f};
 constexpr Slider kExponentSlider{0.f, 100.f, true, "%.2f"};
@@ -183,6 +185,14 @@ constexpr SceneParameter kSceneParameters[] = {
      .bounds = {-90, 90},
      .slider = {-90.f, 90.f, false, "%.0f"},
      .modes = kShaded},
+    {.path = "shading.light.distance",
+     .flag = "--light-distance",
+     .help = "0: a directional light; else a point light this many half diagonals of "
+             "the volume from its centre, casting the shadows",
+     .field = FIELD(Scene, shading.light.distance),
+     .bounds = kNonNegative,
+     .slider = {0.f, 10.f},
+     .modes = kLitByVolume},
     {.path = "shading.phong.ka",
      .help = "Phong ambient coefficient",
      .field = FIELD(Scene, shading.phong.ka),
@@ -279,6 +289,32 @@ constexpr SceneParameter kSceneParameters[] = {
      .bounds = kEnhancementExponent,
      .slider = kExponentSlider,
      .modes = kShaded},
+    {.path = "shading.shadows.enabled",
+     .flag = "--shadows",
+     .help = "Volumetric shadows: colours times the transmittance towards the light",
+     .field = FIELD(Scene, shading.shadows.enabled),
+     .modes = kLitByVolume},
+    {.path = "shading.shadows.strength",
+     .flag = "--shadow-strength",
+     .help = "How much of the shadow shows (0: none, 1: all of it)",
+     .field = FIELD(Scene, shading.shadows.strength),
+     .bounds = kUnit,
+     .slider = kUnitSlider,
+     .modes = kLitByVolume},
+    {.path = "shading.ambient_occlusion.strength",
+     .flag = "--ao",
+     .help = "Ambient occlusion strength (0: off)",
+     .field = FIELD(Scene, shading.ambient_occlusion.strength),
+     .bounds = kUnit,
+     .slider = kUnitSlider,
+     .modes = kLitByVolume},
+    {.path = "shading.ambient_occlusion.radius",
+     .flag = "--ao-radius",
+     .help = "Radius in voxels of the neighbourhood that occludes",
+     .field = FIELD(Scene, shading.ambient_occlusion.radius),
+     .bounds = {0, 64, true},
+     .slider = {1.f, 32.f, false, "%.1f"},
+     .modes = kLitByVolume},
 
     {.path = "clip.planes",
      .flag = "--clip-plane",

@@ -331,6 +331,10 @@ const char* const kDefaultSceneFile = R"({
     "step": 1.0
   },
   "shading": {
+    "ambient_occlusion": {
+      "radius": 4.0,
+      "strength": 0.0
+    },
     "boundary": {
       "enabled": false,
       "k_gc": 0.0,
@@ -345,6 +349,7 @@ const char* const kDefaultSceneFile = R"({
     },
     "light": {
       "azimuth": -30.0,
+      "distance": 0.0,
       "elevation": 30.0
     },
     "model": "phong",
@@ -353,6 +358,10 @@ const char* const kDefaultSceneFile = R"({
       "kd": 0.7,
       "ks": 0.2,
       "shininess": 100.0
+    },
+    "shadows": {
+      "enabled": false,
+      "strength": 1.0
     },
     "silhouette": {
       "enabled": false,

@@ -3,6 +3,7 @@
 // corrected for the step, until the ray's opacity reaches the early-termination
 // threshold.
 #include "volvis/render/integrators/integrators.h"
+#include "volvis/render/lighting_volume.h"
 #include "volvis/render/ray_integrator.h"
 #include "volvis/render/tile_renderer.h"
 
@@ -59,6 +60,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
                     Rgb color = f_.lut.entry(i).rgb();
                     if constexpr (kUsesGradient)
                         shade_sample(p, i, s.to_eye, color, alpha, flat_normal(s, k));
+                    if (f_.lighting) color = f_.lighting->lit(color, p);
                     accumulate(out, t, color, alpha);
                 }
             }
@@ -135,6 +137,8 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
             Float w = select(take, (1.f - ray.a) * alpha, splat(0.f));
             ray.depth = select(take & (ray.a == 0.f), s.t, ray.depth);
             ray.a += w;
+            // Shadows and ambient occlusion scale the colour the sample adds.
+            if (f_.lighting) w *= f_.lighting->factor(s.x, s.y, s.z);
             if (waits) {
                 ray.queue.push(take, {s.x, s.y, s.z}, {cr, cg, cb}, w);
                 if (ray.queue.count >= kLanes)

@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "volvis/render/integrators/integrators.h"
+#include "volvis/render/lighting_volume.h"
 #include "volvis/render/ray_integrator.h"
 #include "volvis/render/tile_renderer.h"
 
@@ -212,6 +213,10 @@ class IsosurfaceIntegrator : public RayIntegrator<Filter> {
         shade(shading, color,
               f_.gradients->template interpolate<Offsets>(filter_.data(), x, y, z, found),
               f_.max_gradient, p.to_eye, this->to_light_);
+        if (f_.lighting) {
+            const Float lit = f_.lighting->factor(x, y, z);
+            color = {color.x * lit, color.y * lit, color.z * lit};
+        }
         for (int lane = 0; lane < kLanes; ++lane)
             if (found[lane])
                 out[lane] = {{color.x[lane], color.y[lane], color.z[lane], 1.f}, t[lane]};
@@ -235,12 +240,17 @@ class IsosurfaceIntegrator : public RayIntegrator<Filter> {
 
     Pixel surface(const Segment& s, float t) const {
         const ShadingSettings& shading = f_.scene.shading;
-        if (!needs_gradient(shading)) return {premultiplied(f_.scene.iso.color, 1.f), t};
-        Vec3f g = gradient(s.at(t));
+        const Vec3f p = s.at(t);
+        auto lit = [&](Rgb color) {
+            return f_.lighting ? f_.lighting->lit(color, p) : color;
+        };
+        if (!needs_gradient(shading))
+            return {premultiplied(lit(f_.scene.iso.color), 1.f), t};
+        Vec3f g = gradient(p);
         float alpha = std::clamp(
             enhancement_factor(shading, g, f_.max_gradient, s.to_eye), 0.f, 1.f);
-        return {premultiplied(shade(shading, f_.scene.iso.color, g, f_.max_gradient,
-                                    s.to_eye, this->to_light_),
+        return {premultiplied(lit(shade(shading, f_.scene.iso.color, g, f_.max_gradient,
+                                        s.to_eye, this->to_light_)),
                               alpha),
                 t};
     }
