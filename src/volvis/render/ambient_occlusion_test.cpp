@@ -93,10 +93,11 @@ TEST(VolumeLighting, APlateauGetsNoSpeckle) {
     scene.shading.shadows.enabled = true;
     scene.shading.ambient_occlusion.strength = 1.f;
     const Image image = render(volume, scene);
-    // The rows through the block's middle, z in [32, 64) of its [16, 80).
+    // The pixels through the block's middle (1.35 voxels a pixel): z within 11 voxels of
+    // its centre, y within 22 of the volume's.
     float largest_step = 0.f;
     for (int y = 40; y < 56; ++y)
-        for (int x = 10; x < 85; ++x) {
+        for (int x = 32; x < 64; ++x) {
             largest_step =
                 std::max(largest_step, std::abs(image.at(x + 1, y).r - image.at(x, y).r));
             largest_step =

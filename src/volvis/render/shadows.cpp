@@ -47,8 +47,8 @@ NodeGrid shadow_transmittance(const NodeGrid& depths, Vec3i dims, Vec3f spacing,
                     const Vec3f velocity = to_light * inv_spacing;
                     end = std::min(end, distance_to_exit(p, velocity, hi));
                     float depth = 0.f;
-                    for (int n = 0;; ++n) {
-                        const float t = (float(n) + 1.5f) * step;
+                    for (int n = kShadowStart;; ++n) {
+                        const float t = float(n) * step;
                         if (!(t < end)) break;
                         depth += depths.interpolate(p + velocity * t);
                     }

@@ -38,11 +38,11 @@ std::shared_ptr<const Volume> slab_over_floor(int slab_x0, int slab_x1) {
     return volume;
 }
 
-// Seen from above (orthographic, along -z), unshaded: the floor is white and opaque, the
-// slab's voxels have opacity kSlabOpacity, what lies between them is clear.
+// Seen from above (orthographic, 2 degrees off -z), unshaded: the floor is white and
+// opaque, the slab's voxels have opacity kSlabOpacity, what lies between them is clear.
 Scene top_view() {
     Scene scene;
-    scene.view.look_at = LookAt{{31.5f, 31.5f, 200.f}, {31.5f, 31.5f, 31.5f}, {0, 1, 0}};
+    scene.view.look_at = LookAt{{31.5f, 25.f, 200.f}, {31.5f, 31.5f, 31.5f}, {0, 1, 0}};
     scene.image.width = scene.image.height = kImage;
     scene.shading.model = ShadingModel::None;
     scene.transfer_function = TransferFunction1D({{0.f, {1.f, 1.f, 1.f, 0.f}},
