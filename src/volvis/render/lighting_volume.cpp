@@ -35,8 +35,9 @@ simd::Float split(simd::Float q, int n, simd::Int& lower, simd::Int& upper) {
 NodeGrid NodeGrid::covering(Vec3i dims) {
     const int stride = std::max(
         1, (max_component(dims) - 1 + kMaxLightNodes - 2) / (kMaxLightNodes - 1));
-    // Enough nodes that the last lies at or beyond the last voxel.
-    auto count = [stride](int voxels) { return (voxels - 1 + stride - 1) / stride + 1; };
+    // A node for each stride of voxels about it: the last lies within half a stride of
+    // the last voxel (beyond it, interpolation takes the last node's value).
+    auto count = [stride](int voxels) { return (voxels - 1 + stride / 2) / stride + 1; };
     return NodeGrid({count(dims.x), count(dims.y), count(dims.z)}, stride);
 }
 
@@ -80,35 +81,43 @@ NodeGrid optical_depths(const Frame& frame, const Volume& volume) {
     if (!iso)
         for (int i = 0; i < LookupTable1D::kSize; ++i)
             table.push_back(std::min(-std::log1p(-frame.lut.entry(i).a), opaque));
-    // The voxels of node i along an axis: those within half a stride below it and less
-    // than half a stride above, within the volume (the last node's, beyond it, are the
-    // last voxel's).
+    // Voxel v along an axis belongs to node (v + stride / 2) / stride (NodeGrid::covering()).
     const int s = depths.stride;
-    auto window = [s](int i, int voxels, int& lo, int& hi) {
-        lo = std::clamp(i * s - s / 2, 0, voxels - 1);
-        hi = std::max(std::min(i * s - s / 2 + s, voxels), lo + 1);
+    auto node_of = [s](int v) { return (v + s / 2) / s; };
+    std::vector<int> column(std::size_t(dims.x));
+    for (int x = 0; x < dims.x; ++x) column[std::size_t(x)] = node_of(x);
+    auto voxels_of = [&](int node, int voxels) {
+        return std::min(node * s - s / 2 + s, voxels) - std::max(node * s - s / 2, 0);
     };
     visit_voxel_type(volume.type(), [&](auto type) {
         using T = decltype(type);
         const T* voxels = volume.data<T>();
         parallel_ranges(depths.nodes.z, [&](int k_begin, int k_end) {
-            for (int k = k_begin; k < k_end; ++k)
-                for (int j = 0; j < depths.nodes.y; ++j)
-                    for (int i = 0; i < depths.nodes.x; ++i) {
-                        int x0, x1, y0, y1, z0, z1;
-                        window(i, dims.x, x0, x1), window(j, dims.y, y0, y1);
-                        window(k, dims.z, z0, z1);
-                        double sum = 0.0;
-                        for (int z = z0; z < z1; ++z)
-                            for (int y = y0; y < y1; ++y)
-                                for (int x = x0; x < x1; ++x) {
-                                    const float v = float(voxels[volume.index(x, y, z)]);
-                                    sum += iso ? (v > iso_value ? opaque : 0.f)
-                                               : table[std::size_t(frame.lut.index(v))];
-                                }
-                        depths.at(i, j, k) =
-                            float(sum / double((x1 - x0) * (y1 - y0) * (z1 - z0)));
+            // The sums of a plane of nodes, row by row of voxels.
+            std::vector<double> sums(std::size_t(depths.nodes.x) * depths.nodes.y);
+            for (int k = k_begin; k < k_end; ++k) {
+                std::fill(sums.begin(), sums.end(), 0.0);
+                for (int z = std::max(k * s - s / 2, 0);
+                     z < std::min(k * s - s / 2 + s, dims.z); ++z)
+                    for (int y = 0; y < dims.y; ++y) {
+                        const T* row = voxels + volume.index(0, y, z);
+                        double* row_sums =
+                            sums.data() + std::size_t(node_of(y)) * depths.nodes.x;
+                        for (int x = 0; x < dims.x; ++x) {
+                            const float v = float(row[x]);
+                            row_sums[column[std::size_t(x)]] +=
+                                iso ? (v > iso_value ? opaque : 0.f)
+                                    : table[std::size_t(frame.lut.index(v))];
+                        }
                     }
+                const int count_z = voxels_of(k, dims.z);
+                for (int j = 0; j < depths.nodes.y; ++j)
+                    for (int i = 0; i < depths.nodes.x; ++i)
+                        depths.at(i, j, k) =
+                            float(sums[std::size_t(j) * depths.nodes.x + i] /
+                                  double(voxels_of(i, dims.x) * voxels_of(j, dims.y) *
+                                         count_z));
+            }
         });
     });
     return depths;

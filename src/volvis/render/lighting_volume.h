@@ -37,7 +37,8 @@ struct NodeGrid {
         : nodes(nodes),
           stride(stride),
           values(std::size_t(nodes.x) * nodes.y * nodes.z) {}
-    // The nodes and stride that cover a volume of `dims` voxels.
+    // The nodes and stride for a volume of `dims` voxels: at most kMaxLightNodes along
+    // an axis, one for each stride of voxels about it.
     static NodeGrid covering(Vec3i dims);
 
     std::size_t index(int i, int j, int k) const {
@@ -76,7 +77,8 @@ class LightingVolume {
 };
 
 // The optical depth per reference step (one voxel of the smallest spacing) at each node:
-// the mean over the voxels nearest the node of -ln(1 - alpha), alpha the opacity of the
+// the mean over the voxels nearest the node (within half a stride below it, less than
+// half a stride above) of -ln(1 - alpha), alpha the opacity of the
 // voxel's value per reference step; in isosurface mode the voxels above the iso value
 // are opaque and the others clear. Opacity 1 is taken as transmitting
 // kOpaqueTransmittance per step.

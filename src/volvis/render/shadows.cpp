@@ -30,6 +30,7 @@ NodeGrid shadow_transmittance(const NodeGrid& depths, Vec3i dims, Vec3f spacing,
     // A step of one stride of the smallest spacing crosses a stride of reference steps.
     const float step = float(depths.stride) * min_component(spacing);
     const float depth_per_step = float(depths.stride);
+    const float opaque = -std::log(kOpaqueTransmittance) / depth_per_step;
     parallel_ranges(depths.nodes.z, [&](int k_begin, int k_end) {
         for (int k = k_begin; k < k_end; ++k)
             for (int j = 0; j < depths.nodes.y; ++j)
@@ -46,8 +47,11 @@ NodeGrid shadow_transmittance(const NodeGrid& depths, Vec3i dims, Vec3f spacing,
                     }
                     const Vec3f velocity = to_light * inv_spacing;
                     end = std::min(end, distance_to_exit(p, velocity, hi));
+                    // A path that has let no more through than an opaque voxel does
+                    // stops, as rays terminate early: T is then below
+                    // kOpaqueTransmittance.
                     float depth = 0.f;
-                    for (int n = kShadowStart;; ++n) {
+                    for (int n = kShadowStart; depth < opaque; ++n) {
                         const float t = float(n) * step;
                         if (!(t < end)) break;
                         depth += depths.interpolate(p + velocity * t);
