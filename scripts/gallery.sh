@@ -60,7 +60,7 @@ render head-skin-enhanced "CT head: skin with boundary and silhouette enhancemen
 render head-iso "CT head: isosurface at 1100, Phong" $cthead $headview --mode iso --iso 1100
 render head-bone-shadows "CT head: bone, Phong, volumetric shadows" $cthead $headview --tf ct-bone --shadows
 render head-skin-ao "CT head: skin, Phong, ambient occlusion" $cthead $headview --tf ct-skin --ao 1 --ao-radius 8
-render head-iso-lit "CT head: isosurface at 1100, shadows from a point light and ambient occlusion" $cthead $headview --mode iso --iso 1100 --shadows --light-distance 1.5 --ao 0.8
+render head-iso-shadows "CT head: isosurface at 1100, shadows from a point light" $cthead $headview --mode iso --iso 1100 --shadows --light-distance 3
 render head-iso-gooch "CT head: isosurface at 800 (skin), Gooch" $cthead $headview --mode iso --iso 800 --shading gooch --iso-color 0.9,0.7,0.6
 render head-tf2d "CT head: 2D transfer function (two triangle widgets)" $cthead $headview --scene docs/gallery/scenes/cthead-tf2d.json
 render head-skin-clipped "CT head: skin, cut by the plane x = 128, flat cut face" $cthead $headview --tf ct-skin --clip-plane 1,0,0,128 --flat-cut-faces
