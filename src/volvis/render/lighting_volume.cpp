@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <type_traits>
 
 #include "volvis/render/ambient_occlusion.h"
 #include "volvis/render/frame.h"
@@ -89,9 +91,20 @@ NodeGrid optical_depths(const Frame& frame, const Volume& volume) {
     auto voxels_of = [&](int node, int voxels) {
         return std::min(node * s - s / 2 + s, voxels) - std::max(node * s - s / 2, 0);
     };
+    auto depth_of = [&](float v) {
+        return iso ? (v > iso_value ? opaque : 0.f)
+                   : table[std::size_t(frame.lut.index(v))];
+    };
     visit_voxel_type(volume.type(), [&](auto type) {
         using T = decltype(type);
         const T* voxels = volume.data<T>();
+        // Integer voxels take their depths from a table over every value of T.
+        constexpr bool kByValue = std::is_integral_v<T>;
+        constexpr int kLowest = kByValue ? int(std::numeric_limits<T>::lowest()) : 0;
+        std::vector<float> by_value;
+        if constexpr (kByValue)
+            for (int v = kLowest; v <= int(std::numeric_limits<T>::max()); ++v)
+                by_value.push_back(depth_of(float(v)));
         parallel_ranges(depths.nodes.z, [&](int k_begin, int k_end) {
             // The sums of a plane of nodes, row by row of voxels.
             std::vector<double> sums(std::size_t(depths.nodes.x) * depths.nodes.y);
@@ -104,10 +117,12 @@ NodeGrid optical_depths(const Frame& frame, const Volume& volume) {
                         double* row_sums =
                             sums.data() + std::size_t(node_of(y)) * depths.nodes.x;
                         for (int x = 0; x < dims.x; ++x) {
-                            const float v = float(row[x]);
-                            row_sums[column[std::size_t(x)]] +=
-                                iso ? (v > iso_value ? opaque : 0.f)
-                                    : table[std::size_t(frame.lut.index(v))];
+                            float depth;
+                            if constexpr (kByValue)
+                                depth = by_value[std::size_t(int(row[x]) - kLowest)];
+                            else
+                                depth = depth_of(row[x]);
+                            row_sums[column[std::size_t(x)]] += depth;
                         }
                     }
                 const int count_z = voxels_of(k, dims.z);
