@@ -1,9 +1,11 @@
 #include "volvis/render/renderer.h"
 
 #include <chrono>
+#include <optional>
 
 #include "volvis/render/frame.h"
 #include "volvis/render/integrators/integrators.h"
+#include "volvis/render/lighting_volume.h"
 #include "volvis/util/error.h"
 
 namespace volvis {
@@ -153,6 +155,15 @@ Image render(const Accelerator& accelerator, const BrickClassification& classifi
     if (scene.mode == RenderMode::PathTrace &&
         (options.part || options.brick || options.in_front))
         throw Error("render: path tracing renders whole volumes, not parts or bricks");
+    std::optional<LightingVolume> lighting;
+    if (scene.shading.lit_by_volume() &&
+        (scene.mode == RenderMode::Composite || scene.mode == RenderMode::Isosurface)) {
+        // A part's voxels are not all that lies between its samples and the light.
+        if (options.part)
+            throw Error("render: shadows and ambient occlusion need the whole volume");
+        lighting.emplace(frame, accelerator.volume());
+        frame.lighting = &*lighting;
+    }
     if (options.in_front && ((scene.mode != RenderMode::Composite &&
                               scene.mode != RenderMode::TransferFunction2D) ||
                              options.in_front->width() != scene.image.width ||
