@@ -85,8 +85,9 @@ class PathTraceIntegrator : public RayIntegrator<Filter> {
     // One sample of the light that reaches the eye along s: premultiplied colour and
     // opacity 1 where it collides, transparent where it leaves the volume.
     Rgba trace_sample(const Segment& s, Random& random, RenderStats& stats) const {
-        float t;
-        int entry;
+        // Set by collide() when it returns true (initialised for the compiler's sake).
+        float t = 0.f;
+        int entry = 0;
         if (!collide(s, random, t, entry, stats)) return {};
         const PathTraceSettings& settings = f_.scene.pathtrace;
         const Vec3f at = s.origin + s.direction * t;  // the whole volume's index space
