@@ -64,6 +64,11 @@ set_target_properties(VolVis::nifti2 PROPERTIES
     INTERFACE_COMPILE_DEFINITIONS HAVE_ZLIB
     INTERFACE_LINK_LIBRARIES "${ZNZ_LIBRARY};ZLIB::ZLIB")
 
+# HDF5 files (BigDataViewer, Imaris, h5py's): Debian's serial C library, through its
+# pkg-config file (CMake's FindHDF5 needs the C language enabled).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+
 # The library: every .cpp under src/volvis except the tests beside them.
 file(GLOB_RECURSE VOLVIS_SOURCES CONFIGURE_DEPENDS src/volvis/*.cpp)
 file(GLOB_RECURSE VOLVIS_TEST_SOURCES CONFIGURE_DEPENDS src/volvis/*_test.cpp)
@@ -84,6 +89,7 @@ target_link_libraries(volvis_lib PUBLIC Threads::Threads ZLIB::ZLIB PNG::PNG
 # The DICOM, NIfTI and TIFF readers; public because the tests write their inputs with them.
 target_link_libraries(volvis_lib PUBLIC gdcmMSFF VolVis::nifti2 TIFF::TIFF)
 target_include_directories(volvis_lib PRIVATE "${BLOSC_INCLUDE_DIR}")
+target_link_libraries(volvis_lib PRIVATE PkgConfig::HDF5)
 target_link_libraries(volvis_lib PRIVATE "${BLOSC_LIBRARY}")
 # Lets the 8-bit conversion of images vectorise (see image.cpp); no result changes.
 set_source_files_properties(src/volvis/render/image.cpp PROPERTIES COMPILE_OPTIONS
@@ -99,7 +105,6 @@ target_link_libraries(volvis PRIVATE volvis_lib CLI11::CLI11)
 # The interactive viewer (`volvis view`): GLFW, OpenGL 3.3 core and Dear ImGui (Debian's
 # static libimgui holds the GLFW and OpenGL 3 backends). Only the executable links them;
 # the library stays free of GL.
-find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 find_package(glfw3 REQUIRED)
 find_package(OpenGL REQUIRED)

@@ -7,15 +7,17 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libcli11-dev nlohmann-json3-dev zlib1g-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libgdcm-dev libnifti2-dev libtiff-dev libblosc-dev
+  libgdcm-dev libnifti2-dev libtiff-dev libblosc-dev libhdf5-dev
   libopenmpi-dev openmpi-bin
   libimgui-dev libglfw3-dev libgl-dev xvfb xauth libgl1-mesa-dri
   clang-14 libclang-rt-14-dev
   # The Python module, for Debian's python3: pybind11 and NumPy to build and run it; pytest
   # and the interoperability tests' readers and writers (zarr); Pillow and imageio for the
-  # examples; pip and venv for `pip install .`.
+  # examples; pip and venv for `pip install .`. VTK, mrcfile and h5py write the files of
+  # the other formats' interoperability tests.
   pybind11-dev python3-dev python3-numpy python3-pytest
   python3-nibabel python3-pydicom python3-tifffile python3-zarr python3-pil python3-imageio
+  python3-vtk9 python3-mrcfile python3-h5py
   python3-setuptools python3-wheel python3-pip python3-venv
 )
 

@@ -11,6 +11,11 @@
 #include "volvis/io/nifti.h"
 #include "volvis/io/tiff.h"
 #include "volvis/io/ome_zarr.h"
+#include "volvis/io/vti.h"
+#include "volvis/io/legacy_vtk.h"
+#include "volvis/io/mrc.h"
+#include "volvis/io/mgh.h"
+#include "volvis/io/hdf5.h"
 
 namespace volvis::io {
 
@@ -30,6 +35,15 @@ std::span<const VolumeFormat> volume_formats() {
         {"NIfTI", {".nii", ".nii.gz", ".hdr", ".img", ".hdr.gz", ".img.gz"}, sniff_nifti,
          read_nifti, nullptr},
         {"TIFF stack", {".tif", ".tiff"}, sniff_tiff, read_tiff, nullptr, sniff_tiff_folder},
+        {"VTK XML image data", {".vti"}, sniff_vti, read_vti, write_vti, nullptr,
+         vti_output_files},
+        {"legacy VTK", {".vtk"}, sniff_legacy_vtk, read_legacy_vtk, write_legacy_vtk,
+         nullptr, legacy_vtk_output_files},
+        {"MRC/CCP4", {".mrc", ".mrcs", ".map", ".ccp4"}, sniff_mrc, read_mrc, nullptr},
+        // MGH has no magic beyond a version word; .mgz is gzip.
+        {"FreeSurfer MGH", {".mgh", ".mgz"}, nullptr, read_mgh, nullptr},
+        // FILE:/DATASET names are read_volume's to recognise (is_hdf5_dataset_path).
+        {"HDF5", {".h5", ".hdf5", ".he5", ".ims"}, sniff_hdf5, read_hdf5, nullptr},
         // Keep these last, in this order. TU Wien .dat has no magic, only its exact size, so
         // every format with real magic is tried first; it also comes before the Voreen header
         // so that a .dat nobody recognised goes to its reader, whose messages fit both kinds.

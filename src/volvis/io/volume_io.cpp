@@ -8,6 +8,7 @@
 #include <fstream>
 #include <new>
 
+#include "volvis/io/hdf5.h"
 #include "volvis/io/header_fields.h"
 #include "volvis/io/raw.h"
 #include "volvis/io/slice_stack.h"
@@ -76,6 +77,7 @@ Volume read_any(const std::string& path, const ReadOptions& options, FileList* f
     if (std::optional<Volume> builtin = make_builtin(path)) return std::move(*builtin);
     if (options.slice_stack) return read_slice_stack(path, options, files);
     if (options.raw) return read_raw(path, options, files);
+    if (is_hdf5_dataset_path(path)) return read_hdf5(path, options, files);
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) return read_folder(path, options, files);
     return detect_format(path).read(path, options, files);

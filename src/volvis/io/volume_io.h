@@ -87,8 +87,8 @@ struct VolumeFormat {
 // Every format known, in the order magic bytes are tried.
 std::span<const VolumeFormat> volume_formats();
 
-// Reads "builtin:NAME[:N]", a raw file or slice stack (options.raw), or a file of any
-// known format, and appends the files it read to `files` unless that is null. Throws
+// Reads "builtin:NAME[:N]", a raw file or slice stack (options.raw), a dataset of an
+// HDF5 file as FILE:/PATH/TO/DATASET, or a file of any known format, and appends the files it read to `files` unless that is null. Throws
 // Error with a one-line message naming the file and the problem, and nothing else: what
 // the system or a library throws (std::filesystem_error, std::bad_alloc, ...) becomes
 // such an Error, with bytes that are not printable escaped.
