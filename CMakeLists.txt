@@ -125,6 +125,8 @@ include(GoogleTest)
 add_executable(volvis_tests ${VOLVIS_TEST_SOURCES} tests/test_support.cpp)
 target_include_directories(volvis_tests PRIVATE tests)
 target_link_libraries(volvis_tests PRIVATE volvis_lib GTest::gtest GTest::gtest_main)
+# The HDF5 reader's tests write their files with the library.
+target_link_libraries(volvis_tests PRIVATE PkgConfig::HDF5)
 target_compile_definitions(volvis_tests PRIVATE
     VOLVIS_DATASETS="${VOLVIS_DATASETS}"
     VOLVIS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

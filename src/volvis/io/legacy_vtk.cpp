@@ -158,8 +158,8 @@ LegacyHeader parse_header(const std::string& path, std::uint64_t file_size) {
                                       " is not read (only the SCALARS of POINT_DATA)"));
         }
     }
-    throw Error(path, scalars || points ? "truncated header: no values after SCALARS"
-                                        : "header has no POINT_DATA SCALARS");
+    throw Error(path, scalars ? "truncated header: no values after SCALARS"
+                              : "header has no POINT_DATA SCALARS");
 }
 
 }  // namespace

@@ -237,9 +237,11 @@ void read_binary(std::istream& in, std::uint64_t available, const std::string& p
         size = word();
         total += std::min(size, available);
     }
-    if (total > available)
+    const std::uint64_t after_table =
+        available - std::min(available, (3 + blocks) * e.header_word);
+    if (total > after_table)
         throw Error(path, str_cat("truncated: compressed blocks of ", total,
-                                  " bytes, the file holds ", available));
+                                  " bytes, the file holds ", after_table));
     // Types that are converted are inflated beside the volume.
     const bool converted = !kept_as_is(e.type);
     if (converted) check_memory_budget(path, expected + volume.byte_size(), options);

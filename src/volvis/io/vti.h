@@ -11,9 +11,9 @@
 // count, or, with compressor="vtkZLibDataCompressor", the vtkZLibDataCompressor block
 // table (block count, block size, size of a partial last block or 0, then each block's
 // compressed size) followed by the zlib blocks. One piece covering WholeExtent only.
-// Origin and Direction are checked (three and nine numbers) but not kept: a Volume has
-// neither, and the voxels stay in file order, x fastest. Inline data is decoded from the
-// file's text held in memory beside the volume.
+// A negative Spacing is taken as its size. Origin and Direction are checked (three and
+// nine numbers) but not kept: a Volume has neither, and the voxels stay in file order, x
+// fastest. Inline data is decoded from the file's text held in memory beside the volume.
 //
 // Write: raw appended data with UInt64 headers, little-endian; zlib-compressed blocks of
 // 32 KiB when WriteOptions::gzip is set. Origin 0, Direction the identity.
