@@ -24,7 +24,12 @@ set(VOLVIS_FUZZ_READERS
     metaimage_detached .mhd
     dicom .dcm
     nifti .nii
-    tiff .tif)
+    tiff .tif
+    vti .vti
+    legacy_vtk .vtk
+    mrc .mrc
+    mgh .mgz
+    hdf5 .h5)
 add_custom_target(volvis_fuzzers)
 while(VOLVIS_FUZZ_READERS)
   list(POP_FRONT VOLVIS_FUZZ_READERS name extension)

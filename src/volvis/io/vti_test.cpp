@@ -190,7 +190,8 @@ TEST(Vti, BadFilesAreRefused) {
               "bytes its extent needs");
     s.appended = zlib_blocks(kVoxels, 4);
     cut = vti_file(s);
-    testing::write_file(path, cut.substr(0, cut.find(" _") + 2 + 20));  // 20 bytes of table
+    testing::write_file(path,
+                        cut.substr(0, cut.find(" _") + 2 + 20));  // 20 bytes of table
     EXPECT_EQ(problem_of(path).rfind("truncated: compressed blocks of ", 0), 0u);
     s = good;
     s.appended = "@@@@";
