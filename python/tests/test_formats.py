@@ -215,6 +215,17 @@ def test_hdf5_written_by_h5py(tmp_path, dtype, layout):
         volvis.read(path)
 
 
+def test_render_an_hdf5_dataset_as_its_voxels_in_another_file(tmp_path, cli_render):
+    data = values("float32", (20, 24, 28))
+    path = tmp_path / "cells.h5"
+    with h5py.File(path, "w") as f:
+        f.create_dataset("a/b", data=data, chunks=(8, 8, 8), compression="gzip")
+    nrrd = tmp_path / "cells.nrrd"
+    volvis.write(volvis.Volume(data), nrrd)
+    flags = ("--mode", "composite", "--size", "48", "--azimuth", "30")
+    assert cli_render(f"{path}:/a/b", *flags)[0] == cli_render(nrrd, *flags)[0]
+
+
 def test_bigdataviewer_file_opens_its_full_resolution(tmp_path):
     data = values("uint16", (8, 10, 12))
     path = tmp_path / "dataset.h5"

@@ -42,7 +42,7 @@ std::span<const VolumeFormat> volume_formats() {
         {"MRC/CCP4", {".mrc", ".mrcs", ".map", ".ccp4"}, sniff_mrc, read_mrc, nullptr},
         // MGH has no magic beyond a version word; .mgz is gzip.
         {"FreeSurfer MGH", {".mgh", ".mgz"}, nullptr, read_mgh, nullptr},
-        // FILE:/DATASET names are read_volume's to recognise (is_hdf5_dataset_path).
+        // Also FILE:/DATASET, which format_of() gives this entry (is_hdf5_dataset_path).
         {"HDF5", {".h5", ".hdf5", ".he5", ".ims"}, sniff_hdf5, read_hdf5, nullptr},
         // Keep these last, in this order. TU Wien .dat has no magic, only its exact size, so
         // every format with real magic is tried first; it also comes before the Voreen header

@@ -59,6 +59,10 @@ Volume read_folder(const std::string& path, const ReadOptions& options, FileList
 
 // The format of the file `path`: by magic bytes, else by extension.
 const VolumeFormat& detect_format(const std::string& path) {
+    // FILE:/DATASET names a dataset inside an HDF5 file, not a file.
+    if (is_hdf5_dataset_path(path))
+        for (const VolumeFormat& f : volume_formats())
+            if (f.read == read_hdf5) return f;
     std::uint64_t size = file_size(path);
     std::vector<std::byte> head(std::min<std::uint64_t>(size, 512));
     {
@@ -77,7 +81,6 @@ Volume read_any(const std::string& path, const ReadOptions& options, FileList* f
     if (std::optional<Volume> builtin = make_builtin(path)) return std::move(*builtin);
     if (options.slice_stack) return read_slice_stack(path, options, files);
     if (options.raw) return read_raw(path, options, files);
-    if (is_hdf5_dataset_path(path)) return read_hdf5(path, options, files);
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) return read_folder(path, options, files);
     return detect_format(path).read(path, options, files);

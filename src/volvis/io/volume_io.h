@@ -95,7 +95,7 @@ std::span<const VolumeFormat> volume_formats();
 Volume read_volume(const std::string& path, const ReadOptions& options = {},
                    FileList* files = nullptr);
 // The format of the file `path` (not a folder), as read_volume() picks it: by magic bytes,
-// else by extension; throws Error if none fits.
+// else by extension (HDF5 for FILE:/DATASET); throws Error if none fits.
 const VolumeFormat& format_of(const std::string& path);
 
 // The files write_volume(volume, path, options) writes: `path`, and the data file of a
