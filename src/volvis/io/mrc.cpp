@@ -166,16 +166,16 @@ Volume read_mrc(const std::string& path, const ReadOptions& options, FileList* f
         throw Error(path, str_cat("extended header of ", extended,
                                   " bytes (NSYMBT) does not fit in the file of ", size,
                                   " bytes"));
-    std::uint64_t bytes_needed =
-        checked_volume_bytes(path, nx, ny, nz, VoxelType::UInt8) * stored_size(type);
+    // Checked as float32, the widest type kept, so that no byte count below overflows.
+    const std::uint64_t voxels =
+        checked_volume_bytes(path, nx, ny, nz, VoxelType::Float32) / 4;
     std::uint64_t data_start = kHeaderBytes + std::uint64_t(extended);
-    locate_voxel_data(path, size - data_start, 0, bytes_needed);
+    locate_voxel_data(path, size - data_start, 0, voxels * stored_size(type));
 
     const bool reordered = axes != std::array<int, 3>{0, 1, 2};
     if (reordered)  // the stored order and the volume are held at once
-        check_memory_budget(
-            path, 2 * checked_volume_bytes(path, nx, ny, nz, kept_voxel_type(type)),
-            options);
+        check_memory_budget(path, 2 * voxels * voxel_size(kept_voxel_type(type)),
+                            options);
     Volume stored = allocate_stored_volume(path, nx, ny, nz, type, options);
     in.seekg(std::streamoff(data_start));
     read_stored_values(in, path, type, h.order(), stored);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <istream>
@@ -105,6 +106,11 @@ std::vector<std::int64_t> extent_of(const std::string& path, const XmlTag& tag,
     if (extent.size() != 6)
         throw Error(path,
                     str_cat(name, " ", quoted_excerpt(*value), " must be 6 integers"));
+    // Within 32 bits, so that the dimensions (their differences) cannot overflow.
+    for (std::int64_t e : extent)
+        if (e < INT32_MIN || e > INT32_MAX)
+            throw Error(path, str_cat(name, " ", quoted_excerpt(*value),
+                                      " must lie within 32-bit integers"));
     return extent;
 }
 
