@@ -32,11 +32,11 @@ void add_convert_command(CLI::App& app) {
         ->required();
     cmd->add_option("out", args->output,
                     "Output file; - for standard output (with --format, of one file: "
-                    "nrrd, mha or fld)")
+                    "nrrd, mha, fld, vti or vtk)")
         ->required();
     cmd->add_option("--format", args->format,
                     "Write this format (an extension: nrrd, nhdr, mha, mhd, fld, dat, "
-                    "raw) whatever OUT is called: for - and devices");
+                    "raw, vti, vtk) whatever OUT is called: for - and devices");
     cmd->add_flag("--gzip", args->gzip, "Compress the voxels, where the format can");
     cmd->add_option("--compression", args->compression,
                     "Chunk compression of an .ome.zarr store (default blosc, with lz4)")
