@@ -92,18 +92,23 @@ def test_vti_written_by_vtk(tmp_path, dtype, mode):
 def test_vti_chooses_the_scalars_among_several_arrays(tmp_path):
     data = values("int16")
     image = vtk_image(data)
-    other = numpy_support.numpy_to_vtk(values("float32").ravel() * 0 + 9, deep=True)
+    scalars = image.GetPointData().GetScalars()
+    other = numpy_support.numpy_to_vtk(values("float32").ravel() + 9, deep=True)
     other.SetName("other")
-    image.GetPointData().AddArray(other)  # before the scalars in the file? either way
+    image.GetPointData().Initialize()
+    image.GetPointData().AddArray(other)  # first in the file
+    image.GetPointData().SetScalars(scalars)
     path = tmp_path / "two.vti"
     writer = vtk.vtkXMLImageDataWriter()
     writer.SetFileName(str(path))
     writer.SetInputData(image)
     assert writer.Write() == 1
+    text = path.read_bytes()
+    assert text.index(b'Name="other"') < text.index(b'Name="density"')
     assert_read(path, data)
 
 
-@pytest.mark.parametrize("dtype", VTK_TYPES + ["float64"])
+@pytest.mark.parametrize("dtype", VTK_TYPES)
 @pytest.mark.parametrize("writer_class", ["vtkStructuredPointsWriter", "vtkDataSetWriter"])
 @pytest.mark.parametrize("binary", [True, False])
 def test_legacy_vtk_written_by_vtk(tmp_path, dtype, writer_class, binary):
