@@ -237,17 +237,17 @@ void read_binary(std::istream& in, std::uint64_t available, const std::string& p
         throw Error(path, str_cat("compressed blocks (", blocks, " of ", block_size,
                                   " bytes, the last ", last_size, ") do not hold the ",
                                   expected, " bytes its extent needs"));
+    const std::uint64_t after_table =
+        available - std::min(available, (3 + blocks) * e.header_word);
     std::vector<std::uint64_t> compressed(blocks);
     std::uint64_t total = 0;
     for (std::uint64_t& size : compressed) {
         size = word();
-        total += std::min(size, available);
+        total += std::min(size, available);  // no sum of sizes that fit can overflow
+        if (total > after_table)
+            throw Error(path, str_cat("truncated: compressed blocks of ", total,
+                                      " bytes or more, the file holds ", after_table));
     }
-    const std::uint64_t after_table =
-        available - std::min(available, (3 + blocks) * e.header_word);
-    if (total > after_table)
-        throw Error(path, str_cat("truncated: compressed blocks of ", total,
-                                  " bytes, the file holds ", after_table));
     // Types that are converted are inflated beside the volume.
     const bool converted = !kept_as_is(e.type);
     if (converted) check_memory_budget(path, expected + volume.byte_size(), options);
