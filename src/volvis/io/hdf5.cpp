@@ -1,11 +1,19 @@
 #include "volvis/io/hdf5.h"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
+#include <memory>
+#include <new>
 #include <optional>
 #include <vector>
 
@@ -34,6 +42,11 @@ class Handle {
     Handle& operator=(const Handle&) = delete;
     hid_t get() const { return id_; }
     bool valid() const { return id_ >= 0; }
+    // Closes what it holds and takes `id`.
+    void reset(hid_t id) {
+        if (id_ >= 0) close_(id_);
+        id_ = id;
+    }
 
   private:
     hid_t id_;
@@ -151,6 +164,161 @@ std::optional<double> imaris_number(hid_t object, const char* name) {
     return parse_double(trim(text));
 }
 
+// Memory shared with the child processes that run the HDF5 library, unmapped when it
+// goes.
+class SharedMemory {
+  public:
+    SharedMemory(const std::string& path, std::size_t bytes) : bytes_(bytes) {
+        void* memory = ::mmap(nullptr, std::max<std::size_t>(bytes, 1),
+                              PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+        if (memory == MAP_FAILED) throw Error(path, "out of memory");
+        data_ = static_cast<std::byte*>(memory);
+    }
+    ~SharedMemory() { ::munmap(data_, std::max<std::size_t>(bytes_, 1)); }
+    SharedMemory(const SharedMemory&) = delete;
+    SharedMemory& operator=(const SharedMemory&) = delete;
+    std::byte* data() const { return data_; }
+    std::size_t size() const { return bytes_; }
+
+  private:
+    std::byte* data_ = nullptr;
+    std::size_t bytes_;
+};
+
+// Runs `f` in a child process. The HDF5 library dereferences what some damaged files
+// hold and dies rather than failing (the hdf5 fuzz target found such files in seconds);
+// in a child that fails the read only, as GDCM's decoding does for DICOM. An Error that
+// `f` throws comes back with its message.
+template <typename F>
+void run_in_child(const std::string& path, F&& f) {
+    constexpr std::size_t kMessageBytes = 1024;
+    SharedMemory message(path, kMessageBytes);
+    pid_t child = ::fork();
+    if (child == 0) {
+        // A dying library's last words are not VolVis's messages, nor its signals the
+        // program's handlers' to catch.
+        int null = ::open("/dev/null", O_WRONLY);
+        if (null >= 0) ::dup2(null, STDERR_FILENO);
+        for (int signal : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGINT, SIGTERM})
+            std::signal(signal, SIG_DFL);
+        int status = 0;
+        try {
+            H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // it would print its errors
+            f();
+        } catch (const Error& e) {
+            std::strncpy(reinterpret_cast<char*>(message.data()), e.what(),
+                         kMessageBytes - 1);
+            status = 1;
+        } catch (...) {
+            status = 2;
+        }
+        ::_exit(status);
+    }
+    if (child < 0) throw Error(path, "cannot start a process to read the file");
+    int status = 0;
+    while (::waitpid(child, &status, 0) < 0)
+        if (errno != EINTR) throw Error(path, "lost the process reading the file");
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 1)
+        throw Error(std::string(reinterpret_cast<const char*>(message.data())));
+    throw Error(path, "the HDF5 library failed on the file (it is damaged)");
+}
+
+// A dataset opened for reading: the file, the dataset, its space and shape.
+struct OpenDataset {
+    Handle file{-1, H5Fclose};
+    Handle dataset{-1, H5Dclose};
+    Handle space{-1, H5Sclose};
+    std::vector<hsize_t> shape;
+};
+
+// Opens `name` in the file, or its default dataset when `name` is empty (and sets it).
+void open_dataset(const std::string& path, const std::string& file_name,
+                  std::string& name, OpenDataset& d) {
+    d.file.reset(H5Fopen(file_name.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+    if (!d.file.valid()) throw Error(path, "not an HDF5 file, or a damaged one");
+    if (name.empty()) name = default_dataset(path, d.file.get());
+    if (!object_exists(d.file.get(), name))
+        throw Error(path, str_cat("no dataset ", quoted_excerpt(name)));
+    d.dataset.reset(H5Dopen2(d.file.get(), name.c_str(), H5P_DEFAULT));
+    if (!d.dataset.valid())
+        throw Error(path, str_cat(quoted_excerpt(name), " is not a dataset"));
+    d.space.reset(H5Dget_space(d.dataset.get()));
+    int rank = d.space.valid() ? H5Sget_simple_extent_ndims(d.space.get()) : -1;
+    d.shape.assign(std::size_t(std::clamp(rank, 0, 32)), 0);
+    if (rank < 3 || rank > 32 ||
+        H5Sget_simple_extent_dims(d.space.get(), d.shape.data(), nullptr) != rank ||
+        !std::all_of(d.shape.begin(), d.shape.end() - 3,
+                     [](hsize_t n) { return n == 1; }))
+        throw Error(path, str_cat("dataset ", quoted_excerpt(name), " has ", rank,
+                                  " dimensions; 3 are read (or more of size 1)"));
+}
+
+// What a first look at the file finds, handed from the child to the parent.
+struct DatasetInfo {
+    char name[4096] = {};
+    std::int64_t dims[3] = {0, 0, 0};
+    StoredType stored = StoredType::UInt8;
+    float spacing[3] = {1.f, 1.f, 1.f};
+};
+
+void inspect(const std::string& path, const DatasetPath& where, DatasetInfo& info) {
+    std::string name = where.dataset;
+    OpenDataset d;
+    open_dataset(path, where.file, name, d);
+    if (name.size() >= sizeof info.name)
+        throw Error(path, str_cat("dataset name of ", name.size(), " bytes is too long"));
+    std::memcpy(info.name, name.data(), name.size());
+    Handle type(H5Dget_type(d.dataset.get()), H5Tclose);
+    if (!type.valid()) throw Error(path, "cannot read the dataset's type");
+    info.stored = stored_type(path, type.get());
+    // x, y, z: the last three dimensions, reversed.
+    std::int64_t* dims = info.dims;
+    for (int axis = 0; axis < 3; ++axis)
+        dims[axis] = std::int64_t(std::min<hsize_t>(
+            d.shape[d.shape.size() - 1 - std::size_t(axis)], hsize_t(INT64_MAX)));
+    if (name != str_cat(kImarisChannel, "/Data")) return;
+    Handle channel(H5Gopen2(d.file.get(), kImarisChannel, H5P_DEFAULT), H5Gclose);
+    const char* sizes[3] = {"ImageSizeX", "ImageSizeY", "ImageSizeZ"};
+    for (int axis = 0; axis < 3 && channel.valid(); ++axis)
+        if (std::optional<double> n = imaris_number(channel.get(), sizes[axis]))
+            if (*n >= 1 && *n <= double(dims[axis])) dims[axis] = std::int64_t(*n);
+    if (!object_exists(d.file.get(), kImarisImage)) return;
+    Handle image(H5Gopen2(d.file.get(), kImarisImage, H5P_DEFAULT), H5Gclose);
+    for (int axis = 0; axis < 3; ++axis) {
+        std::optional<double> lo =
+            imaris_number(image.get(), str_cat("ExtMin", axis).c_str());
+        std::optional<double> hi =
+            imaris_number(image.get(), str_cat("ExtMax", axis).c_str());
+        double step = lo && hi ? (*hi - *lo) / double(dims[axis]) : 1.0;
+        info.spacing[axis] = std::isfinite(step) && float(std::abs(step)) > 0.f
+                                 ? float(std::abs(step))
+                                 : 1.f;
+    }
+}
+
+// Reads the first dims[0] x dims[1] x dims[2] values of the dataset as `type` into `out`.
+void read_dataset(const std::string& path, const std::string& file_name,
+                  const DatasetInfo& info, VoxelType type, std::byte* out) {
+    std::string name = info.name;
+    OpenDataset d;
+    open_dataset(path, file_name, name, d);
+    const std::size_t rank = d.shape.size();
+    std::vector<hsize_t> start(rank, 0), count(rank, 1);
+    for (std::size_t axis = 0; axis < 3; ++axis)
+        count[rank - 1 - axis] = hsize_t(info.dims[axis]);
+    const hsize_t memory_shape[3] = {hsize_t(info.dims[2]), hsize_t(info.dims[1]),
+                                     hsize_t(info.dims[0])};
+    Handle memory_space(H5Screate_simple(3, memory_shape, nullptr), H5Sclose);
+    if (H5Sselect_hyperslab(d.space.get(), H5S_SELECT_SET, start.data(), nullptr,
+                            count.data(), nullptr) < 0 ||
+        H5Dread(d.dataset.get(), memory_type(type), memory_space.get(), d.space.get(),
+                H5P_DEFAULT, out) < 0)
+        throw Error(path, str_cat("cannot read dataset ", quoted_excerpt(name),
+                                  " (truncated, damaged, or compressed with a filter "
+                                  "this HDF5 library lacks)"));
+}
+
 }  // namespace
 
 bool sniff_hdf5(std::span<const std::byte> head, std::uint64_t) {
@@ -164,75 +332,26 @@ bool is_hdf5_dataset_path(const std::string& path) {
 Volume read_hdf5(const std::string& path, const ReadOptions& options, FileList* files) {
     DatasetPath where = split(path);
     note_read(files, where.file);
-    file_size(where.file);                        // a clear message for a missing file
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // the library would print its errors
-    Handle file(H5Fopen(where.file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-    if (!file.valid()) throw Error(path, "not an HDF5 file, or a damaged one");
-    if (where.dataset.empty()) where.dataset = default_dataset(path, file.get());
-    if (!object_exists(file.get(), where.dataset))
-        throw Error(path, str_cat("no dataset ", quoted_excerpt(where.dataset)));
-    Handle dataset(H5Dopen2(file.get(), where.dataset.c_str(), H5P_DEFAULT), H5Dclose);
-    if (!dataset.valid())
-        throw Error(path, str_cat(quoted_excerpt(where.dataset), " is not a dataset"));
-    Handle type(H5Dget_type(dataset.get()), H5Tclose);
-    Handle space(H5Dget_space(dataset.get()), H5Sclose);
-    if (!type.valid() || !space.valid())
-        throw Error(path, "cannot read the dataset's type and shape");
-    StoredType stored = stored_type(path, type.get());
-    int rank = H5Sget_simple_extent_ndims(space.get());
-    std::vector<hsize_t> shape(std::size_t(std::max(rank, 0)));
-    if (rank < 3 || rank > 32 ||
-        H5Sget_simple_extent_dims(space.get(), shape.data(), nullptr) != rank ||
-        !std::all_of(shape.begin(), shape.end() - 3, [](hsize_t n) { return n == 1; }))
-        throw Error(path, str_cat("dataset ", quoted_excerpt(where.dataset), " has ",
-                                  rank, " dimensions; 3 are read (or more of size 1)"));
-    // x, y, z: the last three dimensions, reversed.
-    std::int64_t dims[3];
-    for (int axis = 0; axis < 3; ++axis)
-        dims[axis] = std::int64_t(
-            std::min<hsize_t>(shape[std::size_t(rank - 1 - axis)], hsize_t(INT64_MAX)));
+    file_size(where.file);  // a clear message for a missing file
+    SharedMemory shared_info(path, sizeof(DatasetInfo));
+    auto* info = new (shared_info.data()) DatasetInfo;
+    run_in_child(path, [&] { inspect(path, where, *info); });
 
-    Vec3f spacing{1.f, 1.f, 1.f};
-    if (where.dataset == str_cat(kImarisChannel, "/Data")) {
-        Handle channel(H5Gopen2(file.get(), kImarisChannel, H5P_DEFAULT), H5Gclose);
-        const char* sizes[3] = {"ImageSizeX", "ImageSizeY", "ImageSizeZ"};
-        for (int axis = 0; axis < 3 && channel.valid(); ++axis)
-            if (std::optional<double> n = imaris_number(channel.get(), sizes[axis]))
-                if (*n >= 1 && *n <= double(dims[axis])) dims[axis] = std::int64_t(*n);
-        if (object_exists(file.get(), kImarisImage)) {
-            Handle image(H5Gopen2(file.get(), kImarisImage, H5P_DEFAULT), H5Gclose);
-            float s[3];
-            for (int axis = 0; axis < 3; ++axis) {
-                std::optional<double> lo =
-                    imaris_number(image.get(), str_cat("ExtMin", axis).c_str());
-                std::optional<double> hi =
-                    imaris_number(image.get(), str_cat("ExtMax", axis).c_str());
-                double step = lo && hi ? (*hi - *lo) / double(dims[axis]) : 1.0;
-                s[axis] = std::isfinite(step) && float(std::abs(step)) > 0.f
-                              ? float(std::abs(step))
-                              : 1.f;
-            }
-            spacing = {s[0], s[1], s[2]};
-        }
-    }
-
-    Volume volume =
-        allocate_stored_volume(path, dims[0], dims[1], dims[2], stored, options);
-    std::vector<hsize_t> start(shape.size(), 0), count(shape.size(), 1);
-    for (int axis = 0; axis < 3; ++axis)
-        count[std::size_t(rank - 1 - axis)] = hsize_t(dims[axis]);
-    const hsize_t memory_shape[3] = {hsize_t(dims[2]), hsize_t(dims[1]),
-                                     hsize_t(dims[0])};
-    Handle memory_space(H5Screate_simple(3, memory_shape, nullptr), H5Sclose);
-    if (H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start.data(), nullptr,
-                            count.data(), nullptr) < 0 ||
-        H5Dread(dataset.get(), memory_type(volume.type()), memory_space.get(),
-                space.get(), H5P_DEFAULT, volume.bytes().data()) < 0)
-        throw Error(path, str_cat("cannot read dataset ", quoted_excerpt(where.dataset),
-                                  " (truncated, damaged, or compressed with a filter "
-                                  "this HDF5 library lacks)"));
+    // The voxels are read into shared memory, which the volume then holds.
+    const std::int64_t* d = info->dims;
+    const VoxelType type = kept_voxel_type(info->stored);
+    const std::uint64_t bytes = checked_volume_bytes(path, d[0], d[1], d[2], type);
+    check_memory_budget(path, bytes, options);
+    if (std::max({d[0], d[1], d[2]}) > INT32_MAX)
+        throw Error(path,
+                    str_cat("dimension ", std::max({d[0], d[1], d[2]}), " is too large"));
+    auto voxels = std::make_shared<SharedMemory>(path, std::size_t(bytes));
+    run_in_child(path,
+                 [&] { read_dataset(path, where.file, *info, type, voxels->data()); });
+    Volume volume({int(d[0]), int(d[1]), int(d[2])}, type,
+                  {info->spacing[0], info->spacing[1], info->spacing[2]},
+                  std::span(voxels->data(), voxels->size()), voxels);
     volume.update_range();
-    volume.set_spacing(spacing);
     return volume;
 }
 
