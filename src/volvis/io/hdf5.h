@@ -11,7 +11,9 @@
 // float32, as NIfTI's are. Imaris datasets are cut to the channel's ImageSizeX/Y/Z (the
 // dataset is padded to whole chunks) and take their spacing from the extent of
 // /DataSetInfo/Image (ExtMin0..2, ExtMax0..2); other files have spacing 1 (BigDataViewer
-// keeps its voxel size in the XML beside the file, which is not read).
+// keeps its voxel size in the XML beside the file, which is not read). The library runs in
+// child processes, since it dies on some damaged files; the voxels come back in shared
+// memory, which the volume holds.
 #pragma once
 
 #include <cstddef>
