@@ -8,6 +8,7 @@
 #include <fstream>
 #include <new>
 
+#include "volvis/io/hdf5.h"
 #include "volvis/io/header_fields.h"
 #include "volvis/io/raw.h"
 #include "volvis/io/slice_stack.h"
@@ -58,6 +59,10 @@ Volume read_folder(const std::string& path, const ReadOptions& options, FileList
 
 // The format of the file `path`: by magic bytes, else by extension.
 const VolumeFormat& detect_format(const std::string& path) {
+    // FILE:/DATASET names a dataset inside an HDF5 file, not a file.
+    if (is_hdf5_dataset_path(path))
+        for (const VolumeFormat& f : volume_formats())
+            if (f.read == read_hdf5) return f;
     std::uint64_t size = file_size(path);
     std::vector<std::byte> head(std::min<std::uint64_t>(size, 512));
     {
