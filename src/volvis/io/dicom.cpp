@@ -25,6 +25,7 @@
 
 #include "volvis/io/dicom_structure.h"
 #include "volvis/io/rescale.h"
+#include "volvis/io/voxel_conversion.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
 #include "volvis/util/progress.h"
@@ -200,18 +201,25 @@ SliceOrder order_slices(const std::string& path,
     return order;
 }
 
-// Calls f(T{}) with T the C++ type of the stored pixel values (8, 16 or 32 bits).
-template <typename F>
-void visit_stored_type(const gdcm::PixelFormat& format, F&& f) {
+// The type of the stored pixel values (8, 16 or 32-bit integers).
+StoredType stored_type_of(const gdcm::PixelFormat& format) {
     bool is_signed = format.GetPixelRepresentation() == 1;
     switch (format.GetBitsAllocated()) {
         case 8:
-            return is_signed ? f(std::int8_t{}) : f(std::uint8_t{});
+            return is_signed ? StoredType::Int8 : StoredType::UInt8;
         case 16:
-            return is_signed ? f(std::int16_t{}) : f(std::uint16_t{});
+            return is_signed ? StoredType::Int16 : StoredType::UInt16;
         default:
-            return is_signed ? f(std::int32_t{}) : f(std::uint32_t{});
+            return is_signed ? StoredType::Int32 : StoredType::UInt32;
     }
+}
+
+// Calls f(T{}) with T the C++ type of the stored pixel values.
+template <typename F>
+void visit_stored_type(const gdcm::PixelFormat& format, F&& f) {
+    visit_stored_type(stored_type_of(format), [&](auto zero) {
+        if constexpr (std::is_integral_v<decltype(zero)> && sizeof zero <= 4) f(zero);
+    });
 }
 
 // Keeps the Bits Stored low bits of each value, sign-extended for signed data: the bits
@@ -447,10 +455,9 @@ void check_same_layout(const std::string& file, const DecodedSlice& slice,
                           first.frames, " ", first.format.GetScalarTypeAsString()));
 }
 
-// The stored type itself when nothing is rescaled and VolVis has it; otherwise int16 or
+// The converted_type() of the stored type when nothing is rescaled; otherwise int16 or
 // float32, whichever holds every rescaled value.
 VoxelType choose_voxel_type(const std::vector<DecodedSlice>& slices) {
-    const gdcm::PixelFormat& f = slices.front().format;
     bool identity = true, integral = true;
     double min = HUGE_VAL, max = -HUGE_VAL;
     for (const DecodedSlice& s : slices) {
@@ -460,16 +467,13 @@ VoxelType choose_voxel_type(const std::vector<DecodedSlice>& slices) {
         min = std::min({min, a, b});
         max = std::max({max, a, b});
     }
-    bool is_signed = f.GetPixelRepresentation() == 1;
-    if (identity && f.GetBitsAllocated() == 8 && !is_signed) return VoxelType::UInt8;
-    if (identity && f.GetBitsAllocated() == 16)
-        return is_signed ? VoxelType::Int16 : VoxelType::UInt16;
+    if (identity) return converted_type(stored_type_of(slices.front().format));
     return rescaled_type(min, max, integral);
 }
 
 // The voxel type when the attributes alone give it, as choose_voxel_type() would: no
-// slice rescaled, and 8-bit unsigned or 16-bit stored values. Nullopt otherwise, also
-// where an attribute is bad, which decoding then reports in the series' order.
+// slice rescaled. Nullopt otherwise, also where an attribute is bad, which decoding then
+// reports in the series' order.
 std::optional<VoxelType> type_before_decoding(
     const SliceOrder& order, const std::map<std::string, DicomStructure>& files) {
     try {
@@ -477,11 +481,8 @@ std::optional<VoxelType> type_before_decoding(
             if (!rescale_of(file, files.at(file).attributes).identity())
                 return std::nullopt;
         const std::string& file = order.files.front();
-        gdcm::PixelFormat f = layout_of(file, files.at(file).attributes).format;
-        bool is_signed = f.GetPixelRepresentation() == 1;
-        if (f.GetBitsAllocated() == 8 && !is_signed) return VoxelType::UInt8;
-        if (f.GetBitsAllocated() == 16)
-            return is_signed ? VoxelType::Int16 : VoxelType::UInt16;
+        return converted_type(
+            stored_type_of(layout_of(file, files.at(file).attributes).format));
     } catch (const Error&) {
     }
     return std::nullopt;
@@ -499,21 +500,31 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
     std::optional<Progress> progress;  // once the first slice gives the series' size
     std::size_t per_slice = 0;
     ValueRangeAccumulator range;
+    // Stored values that no slice rescales are converted by the rule of every reader.
+    std::optional<VoxelConverter> converter;
     auto copy_into_volume = [&](DecodedSlice& s, std::size_t i) {
-        visit_stored_type(s.format, [&](auto zero) {
-            using T = decltype(zero);
-            std::span<const T> values(reinterpret_cast<const T*>(s.stored.data()),
-                                      per_slice);
-            copy_rescaled(values, s.rescale, volume, i * per_slice);
-        });
+        if (converter) {
+            converter->convert(std::as_bytes(std::span<const char>(s.stored)),
+                               i * per_slice);
+        } else {
+            visit_stored_type(s.format, [&](auto zero) {
+                using T = decltype(zero);
+                std::span<const T> values(reinterpret_cast<const T*>(s.stored.data()),
+                                          per_slice);
+                copy_rescaled(values, s.rescale, volume, i * per_slice);
+            });
+            std::size_t bytes = per_slice * voxel_size(volume.type());
+            range.add(volume.bytes().subspan(i * bytes, bytes), volume.type());
+        }
         std::vector<char>().swap(s.stored);  // free as we go
-        std::size_t bytes = per_slice * voxel_size(volume.type());
-        range.add(volume.bytes().subspan(i * bytes, bytes), volume.type());
     };
     auto allocate = [&](const DecodedSlice& first, VoxelType type) {
         volume = allocate_volume(
             path, first.columns, first.rows,
             std::int64_t(first.frames) * std::int64_t(order.files.size()), type, options);
+        if (std::all_of(slices.begin(), slices.end(),
+                        [](const DecodedSlice& s) { return s.rescale.identity(); }))
+            converter.emplace(volume, stored_type_of(first.format));
     };
     for (const std::string& file : order.files) {
         slices.push_back(decode_slice(file, files.at(file).attributes));
@@ -537,7 +548,10 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
     const DecodedSlice& first = slices.front();
     double z = order.spacing > 0 ? order.spacing : first.spacing[2];
     volume.set_spacing({float(first.spacing[0]), float(first.spacing[1]), float(z)});
-    volume.set_range(range);
+    if (converter)
+        converter->finish(path);
+    else
+        volume.set_range(range);
     return volume;
 }
 

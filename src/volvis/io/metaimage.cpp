@@ -10,6 +10,7 @@
 #include "volvis/io/gzip.h"
 #include "volvis/io/header_fields.h"
 #include "volvis/io/raw_source.h"
+#include "volvis/io/voxel_conversion.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
@@ -25,7 +26,7 @@ struct MetaHeader {
     std::vector<std::int64_t> dim_size;
     std::vector<double> element_spacing;
     std::vector<double> element_size;
-    std::optional<VoxelType> type;
+    std::optional<StoredType> type;
     bool msb = false;
     bool binary = true;
     bool compressed = false;
@@ -36,18 +37,22 @@ struct MetaHeader {
     std::uint64_t end_of_header = 0;  // where LOCAL data begins
 };
 
+// The scalar element types of MetaIO (metaTypes.h), where MET_LONG has 4 bytes.
 struct ElementTypeName {
     std::string_view name;
-    VoxelType type;
+    StoredType type;
 };
-constexpr ElementTypeName kElementTypes[] = {{"MET_UCHAR", VoxelType::UInt8},
-                                             {"MET_USHORT", VoxelType::UInt16},
-                                             {"MET_SHORT", VoxelType::Int16},
-                                             {"MET_FLOAT", VoxelType::Float32}};
+constexpr ElementTypeName kElementTypes[] = {
+    {"MET_CHAR", StoredType::Int8},       {"MET_UCHAR", StoredType::UInt8},
+    {"MET_SHORT", StoredType::Int16},     {"MET_USHORT", StoredType::UInt16},
+    {"MET_INT", StoredType::Int32},       {"MET_UINT", StoredType::UInt32},
+    {"MET_LONG", StoredType::Int32},      {"MET_ULONG", StoredType::UInt32},
+    {"MET_LONG_LONG", StoredType::Int64}, {"MET_ULONG_LONG", StoredType::UInt64},
+    {"MET_FLOAT", StoredType::Float32},   {"MET_DOUBLE", StoredType::Float64}};
 
 std::string_view element_type_name(VoxelType type) {
     for (const ElementTypeName& t : kElementTypes)
-        if (t.type == type) return t.name;
+        if (t.type == stored_type_of(type)) return t.name;
     return "MET_FLOAT";
 }
 
@@ -63,13 +68,14 @@ bool bool_value(const std::string& path, std::string_view key, std::string_view 
     throw_key(path, key, str_cat(quoted_excerpt(value), " is not True or False"));
 }
 
-VoxelType element_type(const std::string& path, std::string_view value) {
+StoredType element_type(const std::string& path, std::string_view value) {
     for (const ElementTypeName& t : kElementTypes)
         if (value == t.name) return t.type;
     throw_key(path, "ElementType",
               str_cat(quoted_excerpt(value),
-                      " is not supported (supported: MET_UCHAR, MET_USHORT, MET_SHORT, "
-                      "MET_FLOAT)"));
+                      " is not supported (supported: MET_CHAR, MET_UCHAR, MET_SHORT, "
+                      "MET_USHORT, MET_INT, MET_UINT, MET_LONG, MET_ULONG, "
+                      "MET_LONG_LONG, MET_ULONG_LONG, MET_FLOAT, MET_DOUBLE)"));
 }
 
 // Applies one "Key = Value" line; keys are matched without regard to case.
@@ -136,7 +142,8 @@ MetaHeader parse_header(const std::string& path, std::uint64_t size) {
 // What a checked header says about the voxels.
 struct MetaLayout {
     std::int64_t dims[3] = {};
-    VoxelType type = VoxelType::UInt8;
+    StoredType stored = StoredType::UInt8;
+    VoxelType type = VoxelType::UInt8;  // converted_type(stored)
     ByteOrder order = ByteOrder::Little;
     Vec3f spacing{1.f, 1.f, 1.f};
 };
@@ -146,10 +153,11 @@ Vec3f checked_spacing(const MetaHeader& h, const std::string& path) {
     const std::vector<double>& values = have_spacing ? h.element_spacing : h.element_size;
     std::string_view key = have_spacing ? "ElementSpacing" : "ElementSize";
     if (values.empty()) return {1.f, 1.f, 1.f};
-    if (values.size() != 3)
-        throw_key(path, key, str_cat("has ", values.size(), " values for NDims = 3"));
-    Vec3f spacing;
-    for (int a = 0; a < 3; ++a) {
+    if (values.size() != std::size_t(*h.ndims))
+        throw_key(path, key,
+                  str_cat("has ", values.size(), " values for NDims = ", *h.ndims));
+    Vec3f spacing{1.f, 1.f, 1.f};
+    for (int a = 0; a < *h.ndims; ++a) {
         spacing[a] = float(values[a]);
         if (!std::isfinite(spacing[a]) || spacing[a] <= 0.f)
             throw_key(path, key, str_cat(values[a], " is not a finite positive spacing"));
@@ -162,11 +170,16 @@ MetaLayout check_header(const MetaHeader& h, const std::string& path) {
         throw_key(path, "ObjectType",
                   str_cat(quoted_excerpt(*h.object_type), " is not Image"));
     if (!h.ndims) throw Error(path, "header lacks NDims");
-    if (*h.ndims != 3)
-        throw_key(path, "NDims", str_cat(*h.ndims, " is not supported (only 3)"));
-    if (h.dim_size.size() != 3)
+    if (*h.ndims == 4 && h.dim_size.size() == 4)
+        throw_key(path, "NDims",
+                  str_cat("4: the file holds ", h.dim_size[3],
+                          " volumes; VolVis reads one 3-D volume (NDims = 3), such as "
+                          "one extracted with ITK's ExtractImageFilter"));
+    if (*h.ndims != 2 && *h.ndims != 3)
+        throw_key(path, "NDims", str_cat(*h.ndims, " is not supported (only 2 and 3)"));
+    if (h.dim_size.size() != std::size_t(*h.ndims))
         throw_key(path, "DimSize",
-                  str_cat("has ", h.dim_size.size(), " values for NDims = 3"));
+                  str_cat("has ", h.dim_size.size(), " values for NDims = ", *h.ndims));
     if (!h.type) throw Error(path, "header lacks ElementType");
     if (h.channels != 1)
         throw_key(path, "ElementNumberOfChannels",
@@ -179,8 +192,11 @@ MetaLayout check_header(const MetaHeader& h, const std::string& path) {
         throw_key(path, "ElementDataFile",
                   "data split over several files is not supported");
     MetaLayout layout;
-    for (int a = 0; a < 3; ++a) layout.dims[a] = h.dim_size[a];
-    layout.type = *h.type;
+    // A 2-D image is a volume of one slice.
+    layout.dims[2] = 1;
+    for (int a = 0; a < *h.ndims; ++a) layout.dims[a] = h.dim_size[a];
+    layout.stored = *h.type;
+    layout.type = converted_type(layout.stored);
     layout.order = h.msb ? ByteOrder::Big : ByteOrder::Little;
     layout.spacing = checked_spacing(h, path);
     return layout;
@@ -208,23 +224,23 @@ DataStart locate_data(const MetaHeader& h, const std::string& path, std::uint64_
 Volume read_uncompressed(const MetaHeader& h, const MetaLayout& layout,
                          const std::string& path, const DataStart& start,
                          const ReadOptions& options) {
-    std::uint64_t bytes = checked_volume_bytes(path, layout.dims[0], layout.dims[1],
-                                               layout.dims[2], layout.type);
+    std::uint64_t bytes = stored_volume_bytes(path, layout.dims[0], layout.dims[1],
+                                              layout.dims[2], layout.stored);
     std::uint64_t skip = locate_voxel_data(start.path, start.file_size - start.offset,
                                            h.header_size, bytes);
     Volume volume = allocate_volume(path, layout.dims[0], layout.dims[1], layout.dims[2],
                                     layout.type, options);
     std::ifstream in(start.path, std::ios::binary);
     in.seekg(std::streamoff(start.offset + skip));
-    read_voxels(in, start.path, volume, layout.order);
+    read_stored_voxels(in, start.path, volume, layout.stored, layout.order);
     return volume;
 }
 
 Volume read_compressed(const MetaHeader& h, const MetaLayout& layout,
                        const std::string& path, const DataStart& start,
                        const ReadOptions& options) {
-    std::uint64_t bytes = checked_volume_bytes(path, layout.dims[0], layout.dims[1],
-                                               layout.dims[2], layout.type);
+    std::uint64_t bytes = stored_volume_bytes(path, layout.dims[0], layout.dims[1],
+                                              layout.dims[2], layout.stored);
     auto skip = std::uint64_t(h.header_size);
     std::uint64_t available =
         start.file_size - std::min(start.file_size, start.offset + skip);
@@ -245,8 +261,15 @@ Volume read_compressed(const MetaHeader& h, const MetaLayout& layout,
                                     layout.type, options);
     std::ifstream in(start.path, std::ios::binary);
     in.seekg(std::streamoff(start.offset + skip));
-    inflate_exact(in, start.path, volume.bytes(), compressed);
-    finish_voxels(volume, layout.order);
+    if (layout.stored == stored_type_of(layout.type)) {
+        inflate_exact(in, start.path, volume.bytes(), compressed);
+        finish_voxels(volume, layout.order);
+        return volume;
+    }
+    check_memory_budget(path, volume.byte_size() + bytes, options);
+    std::vector<std::byte> stored(bytes);
+    inflate_exact(in, start.path, stored, compressed);
+    convert_voxels(stored, start.path, volume, layout.stored, layout.order);
     return volume;
 }
 
@@ -287,7 +310,8 @@ std::optional<RawSource> locate_metaimage(const std::string& path, const ReadOpt
     std::uint64_t size = file_size(path);
     MetaHeader header = parse_header(path, size);
     MetaLayout layout = check_header(header, path);
-    if (header.compressed) return std::nullopt;
+    if (header.compressed || layout.stored != stored_type_of(layout.type))
+        return std::nullopt;
     DataStart start = locate_data(header, path, size, nullptr);
     std::uint64_t bytes = checked_volume_bytes(path, layout.dims[0], layout.dims[1],
                                                layout.dims[2], layout.type);

@@ -167,13 +167,13 @@ TEST(MetaImageBadInput, UnsupportedTypesDimensionsAndChannels) {
     ScratchDir dir;
     std::string path = dir.file("u.mha");
     write_file(path,
-               "NDims = 3\nDimSize = 1 1 1\nElementType = MET_DOUBLE\n"
+               "NDims = 3\nDimSize = 1 1 1\nElementType = MET_STRING\n"
                "ElementDataFile = LOCAL\n12345678");
-    expect_read_error(path, path, "ElementType: 'MET_DOUBLE' is not supported");
+    expect_read_error(path, path, "ElementType: 'MET_STRING' is not supported");
     write_file(path,
-               "NDims = 2\nDimSize = 2 2\nElementType = MET_UCHAR\n"
+               "NDims = 5\nDimSize = 1 1 1 1 4\nElementType = MET_UCHAR\n"
                "ElementDataFile = LOCAL\nabcd");
-    expect_read_error(path, path, "NDims: 2 is not supported");
+    expect_read_error(path, path, "NDims: 5 is not supported");
     write_file(path, tiny_header("ElementNumberOfChannels = 3\n") + std::string(12, 'x'));
     expect_read_error(path, path, "ElementNumberOfChannels: 3 is not supported");
     write_file(path, "ObjectType = Mesh\nNDims = 3\nElementDataFile = LOCAL\n");

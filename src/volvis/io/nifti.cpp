@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "volvis/io/rescale.h"
+#include "volvis/io/voxel_conversion.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
 #include "volvis/util/progress.h"
@@ -44,68 +45,41 @@ bool magic_at(std::span<const std::byte> head, std::size_t at, const char* a,
                                      std::memcmp(head.data() + at, b, 4) == 0);
 }
 
-// The voxel type that a datatype is kept in without rescaling; nullopt for the types that
-// are converted to float32.
-std::optional<VoxelType> kept_type(int datatype) {
+// The stored type of a real-valued datatype; nullopt for the others.
+std::optional<StoredType> stored_type(int datatype) {
     switch (datatype) {
         case DT_UINT8:
-            return VoxelType::UInt8;
+            return StoredType::UInt8;
+        case DT_INT8:
+            return StoredType::Int8;
         case DT_INT16:
-            return VoxelType::Int16;
+            return StoredType::Int16;
         case DT_UINT16:
-            return VoxelType::UInt16;
+            return StoredType::UInt16;
+        case DT_INT32:
+            return StoredType::Int32;
+        case DT_UINT32:
+            return StoredType::UInt32;
+        case DT_INT64:
+            return StoredType::Int64;
+        case DT_UINT64:
+            return StoredType::UInt64;
         case DT_FLOAT32:
-            return VoxelType::Float32;
+            return StoredType::Float32;
+        case DT_FLOAT64:
+            return StoredType::Float64;
         default:
             return std::nullopt;
     }
 }
 
-// Calls f(T{}) with T the C++ type of a real-valued datatype; returns false for the
-// others.
-template <typename F>
-bool visit_datatype(int datatype, F&& f) {
-    switch (datatype) {
-        case DT_UINT8:
-            f(std::uint8_t{});
-            return true;
-        case DT_INT8:
-            f(std::int8_t{});
-            return true;
-        case DT_INT16:
-            f(std::int16_t{});
-            return true;
-        case DT_UINT16:
-            f(std::uint16_t{});
-            return true;
-        case DT_INT32:
-            f(std::int32_t{});
-            return true;
-        case DT_UINT32:
-            f(std::uint32_t{});
-            return true;
-        case DT_INT64:
-            f(std::int64_t{});
-            return true;
-        case DT_UINT64:
-            f(std::uint64_t{});
-            return true;
-        case DT_FLOAT32:
-            f(float{});
-            return true;
-        case DT_FLOAT64:
-            f(double{});
-            return true;
-        default:
-            return false;
-    }
-}
-
-void check_datatype(const std::string& path, int datatype) {
-    if (!visit_datatype(datatype, [](auto) {}))
+StoredType checked_stored_type(const std::string& path, int datatype) {
+    std::optional<StoredType> stored = stored_type(datatype);
+    if (!stored)
         throw Error(path, str_cat("unsupported voxel type ",
                                   nifti_datatype_string(datatype), " (NIfTI datatype ",
                                   datatype, "); only real scalars are read"));
+    return *stored;
 }
 
 // scl_slope 0 means "no scaling", as does the identity.
@@ -218,7 +192,7 @@ Volume read_nifti(const std::string& path, const ReadOptions& options, FileList*
     // other way round.
     for (const char* name : {image->fname, image->iname})
         if (name && name != path) note_read(files, name);
-    check_datatype(path, image->datatype);
+    const StoredType stored = checked_stored_type(path, image->datatype);
     std::int64_t nx = image->nx, ny = std::max<std::int64_t>(image->ny, 1),
                  nz = std::max<std::int64_t>(image->nz, 1);
     std::uint64_t voxels = checked_volume_bytes(path, nx, ny, nz, VoxelType::UInt8);
@@ -226,45 +200,54 @@ Volume read_nifti(const std::string& path, const ReadOptions& options, FileList*
     std::uint64_t bytes = voxels * std::uint64_t(image->nbyper);
 
     Rescale scaling = scaling_of(*image);
-    std::optional<VoxelType> kept = kept_type(image->datatype);
     check_memory_budget(path, bytes, options);
     Volume volume;
-    if (kept && scaling.identity() && stored_uncompressed(*image)) {
+    VoxelType type = converted_type(stored);
+    if (stored == stored_type_of(type) && scaling.identity() &&
+        stored_uncompressed(*image)) {
         // The common case: the file's voxels are the volume's, read straight into it.
-        volume = allocate_volume(path, nx, ny, nz, *kept, options);
+        volume = allocate_volume(path, nx, ny, nz, type, options);
         check_image_size(path, *image, bytes);
         std::ifstream file(image->iname, std::ios::binary);
         if (!file) throw Error(image->iname, "cannot open");
         file.seekg(std::streamoff(image->iname_offset));
         read_voxels(file, path, volume, file_order(*image));
     } else {
-        visit_datatype(image->datatype, [&](auto zero) {
+        visit_stored_type(stored, [&](auto zero) {
             using T = decltype(zero);
-            StoredValues<T> stored(path, *image, voxels);
-            VoxelType type = kept ? *kept : VoxelType::Float32;
+            StoredValues<T> values(path, *image, voxels);
             // Rescaled values need their bounds first, for the type that holds them:
             // then the stored values are gone through twice.
             const int passes = scaling.identity() ? 1 : 2;
             Progress progress("reading", std::uint64_t(passes) * bytes);
             if (!scaling.identity()) {
                 double lo = HUGE_VAL, hi = -HUGE_VAL;
-                stored.for_each_chunk(progress, [&](std::span<const T> values,
-                                                    std::size_t) {
-                    auto [min, max] = std::minmax_element(values.begin(), values.end());
-                    lo = std::min(lo, double(*min));
-                    hi = std::max(hi, double(*max));
-                });
+                values.for_each_chunk(
+                    progress, [&](std::span<const T> chunk, std::size_t) {
+                        auto [min, max] = std::minmax_element(chunk.begin(), chunk.end());
+                        lo = std::min(lo, double(*min));
+                        hi = std::max(hi, double(*max));
+                    });
                 double a = scaling(lo), b = scaling(hi);
                 type = rescaled_type(std::min(a, b), std::max(a, b),
                                      std::is_integral_v<T> && scaling.integral());
             }
             volume = allocate_volume(path, nx, ny, nz, type, options);
+            if (scaling.identity()) {
+                VoxelConverter converter(volume, stored);
+                values.for_each_chunk(progress,
+                                      [&](std::span<const T> chunk, std::size_t first) {
+                                          converter.convert(std::as_bytes(chunk), first);
+                                      });
+                converter.finish(path);
+                return;
+            }
             ValueRangeAccumulator range;
-            stored.for_each_chunk(
-                progress, [&](std::span<const T> values, std::size_t first) {
-                    copy_rescaled(values, scaling, volume, first);
+            values.for_each_chunk(
+                progress, [&](std::span<const T> chunk, std::size_t first) {
+                    copy_rescaled(chunk, scaling, volume, first);
                     range.add(volume.bytes().subspan(first * voxel_size(type),
-                                                     values.size() * voxel_size(type)),
+                                                     chunk.size() * voxel_size(type)),
                               type);
                 });
             volume.set_range(range);

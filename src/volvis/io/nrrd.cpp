@@ -13,6 +13,7 @@
 #include "volvis/io/gzip.h"
 #include "volvis/io/header_fields.h"
 #include "volvis/io/raw_source.h"
+#include "volvis/io/voxel_conversion.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
@@ -26,7 +27,7 @@ enum class Encoding { Raw, Gzip };
 // The fields of a header as written, before they are checked against each other.
 struct NrrdHeader {
     std::optional<std::int64_t> dimension;
-    std::optional<VoxelType> type;
+    std::optional<StoredType> type;
     std::vector<std::int64_t> sizes;
     std::optional<ByteOrder> endian;
     std::optional<Encoding> encoding;
@@ -52,17 +53,33 @@ bool is_ignored_field(std::string_view field) {
     return std::ranges::find(kIgnoredFields, field) != std::end(kIgnoredFields);
 }
 
-std::optional<VoxelType> nrrd_voxel_type(std::string_view name) {
+// The type names of the NRRD specification (NRRD0005), every alias of each.
+std::optional<StoredType> nrrd_stored_type(std::string_view name) {
+    struct Aliases {
+        StoredType type;
+        std::vector<std::string_view> names;
+    };
+    static const Aliases kTypes[] = {
+        {StoredType::Int8, {"signed char", "int8", "int8_t"}},
+        {StoredType::UInt8, {"uchar", "unsigned char", "uint8", "uint8_t"}},
+        {StoredType::Int16,
+         {"short", "short int", "signed short", "signed short int", "int16", "int16_t"}},
+        {StoredType::UInt16,
+         {"ushort", "unsigned short", "unsigned short int", "uint16", "uint16_t"}},
+        {StoredType::Int32, {"int", "signed int", "int32", "int32_t"}},
+        {StoredType::UInt32, {"uint", "unsigned int", "uint32", "uint32_t"}},
+        {StoredType::Int64,
+         {"longlong", "long long", "long long int", "signed long long",
+          "signed long long int", "int64", "int64_t"}},
+        {StoredType::UInt64,
+         {"ulonglong", "unsigned long long", "unsigned long long int", "uint64",
+          "uint64_t"}},
+        {StoredType::Float32, {"float"}},
+        {StoredType::Float64, {"double"}}};
     std::string n = lowercase(name);
-    for (const char* alias : {"uchar", "unsigned char", "uint8", "uint8_t"})
-        if (n == alias) return VoxelType::UInt8;
-    for (const char* alias :
-         {"ushort", "unsigned short", "unsigned short int", "uint16", "uint16_t"})
-        if (n == alias) return VoxelType::UInt16;
-    for (const char* alias :
-         {"short", "short int", "signed short", "signed short int", "int16", "int16_t"})
-        if (n == alias) return VoxelType::Int16;
-    if (n == "float") return VoxelType::Float32;
+    for (const Aliases& aliases : kTypes)
+        if (std::ranges::find(aliases.names, n) != aliases.names.end())
+            return aliases.type;
     return std::nullopt;
 }
 
@@ -138,12 +155,12 @@ bool parse_field(NrrdHeader& h, const std::string& path, const std::string& fiel
     if (field == "dimension") {
         h.dimension = int_field(path, field, value);
     } else if (field == "type") {
-        h.type = nrrd_voxel_type(value);
+        h.type = nrrd_stored_type(value);
         if (!h.type)
-            throw_field(
-                path, field,
-                str_cat(quoted_excerpt(value),
-                        " is not supported (supported: uchar, ushort, short, float)"));
+            throw_field(path, field,
+                        str_cat(quoted_excerpt(value),
+                                " is not supported (supported: the signed and unsigned "
+                                "integers of 8 to 64 bits, float, double)"));
     } else if (field == "sizes") {
         h.sizes = int_list(path, field, value);
     } else if (field == "endian") {
@@ -234,7 +251,8 @@ NrrdHeader parse_header(const std::string& path, std::uint64_t size) {
 // What a checked header says about the voxels.
 struct NrrdLayout {
     std::array<std::int64_t, 3> dims{};
-    VoxelType type = VoxelType::UInt8;
+    StoredType stored = StoredType::UInt8;
+    VoxelType type = VoxelType::UInt8;  // converted_type(stored)
     ByteOrder order = ByteOrder::Little;
     Encoding encoding = Encoding::Raw;
     Vec3f spacing{1.f, 1.f, 1.f};
@@ -275,27 +293,31 @@ void check_axis_count(const std::string& path, std::string_view field, std::size
 NrrdLayout check_header(const NrrdHeader& h, const std::string& path) {
     NrrdLayout layout;
     std::int64_t dimension = required(h.dimension, path, "dimension");
-    layout.type = required(h.type, path, "type");
+    layout.stored = required(h.type, path, "type");
+    layout.type = converted_type(layout.stored);
     layout.encoding = required(h.encoding, path, "encoding");
-    if (dimension != 3 && dimension != 4)
-        throw Error(path,
-                    str_cat("dimension ", dimension, " is not supported (only 3, or 4 ",
-                            "with a first axis of size 1)"));
+    if (dimension < 2 || dimension > 4)
+        throw Error(
+            path, str_cat("dimension ", dimension, " is not supported (only 2, 3, or 4 ",
+                          "with a first axis of size 1)"));
     if (h.sizes.empty()) throw Error(path, "header lacks the 'sizes' field");
     check_axis_count(path, "sizes", h.sizes.size(), dimension);
     if (dimension == 4 && h.sizes[0] != 1)
-        throw Error(
-            path, str_cat("dimension 4 needs a first axis of size 1, not ", h.sizes[0]));
+        throw Error(path, str_cat("holds ", h.sizes[0],
+                                  " values per voxel (dimension 4); VolVis reads one "
+                                  "scalar volume: take one with `unu slice -a 0 -p N`"));
     if (!h.spacings.empty())
         check_axis_count(path, "spacings", h.spacings.size(), dimension);
     if (!h.direction_lengths.empty())
         check_axis_count(path, "space directions", h.direction_lengths.size(), dimension);
-    std::size_t first = std::size_t(dimension) - 3;
-    for (int a = 0; a < 3; ++a) {
+    // A 2-D image is a volume of one slice.
+    std::size_t first = dimension == 4 ? 1 : 0, axes = dimension == 2 ? 2 : 3;
+    layout.dims[2] = 1;
+    for (std::size_t a = 0; a < axes; ++a) {
         layout.dims[a] = h.sizes[first + a];
-        layout.spacing[a] = axis_spacing(h, path, first + a);
+        layout.spacing[int(a)] = axis_spacing(h, path, first + a);
     }
-    if (voxel_size(layout.type) > 1) layout.order = required(h.endian, path, "endian");
+    if (stored_size(layout.stored) > 1) layout.order = required(h.endian, path, "endian");
     if (layout.encoding == Encoding::Gzip && h.byte_skip != 0)
         throw_field(path, "byte skip", "is not supported with gzip encoding");
     if (!h.data_file && !h.attached_data_offset)
@@ -337,22 +359,22 @@ DataStart locate_data(const NrrdHeader& h, const std::string& path, std::uint64_
 Volume read_raw_data(const NrrdHeader& h, const NrrdLayout& layout,
                      const std::string& path, const DataStart& start, std::ifstream& in,
                      const ReadOptions& options) {
-    std::uint64_t bytes = checked_volume_bytes(path, layout.dims[0], layout.dims[1],
-                                               layout.dims[2], layout.type);
+    std::uint64_t bytes = stored_volume_bytes(path, layout.dims[0], layout.dims[1],
+                                              layout.dims[2], layout.stored);
     std::uint64_t skip =
         locate_voxel_data(start.path, start.file_size - start.offset, h.byte_skip, bytes);
     Volume volume = allocate_volume(path, layout.dims[0], layout.dims[1], layout.dims[2],
                                     layout.type, options);
     in.seekg(std::streamoff(start.offset + skip));
-    read_voxels(in, start.path, volume, layout.order);
+    read_stored_voxels(in, start.path, volume, layout.stored, layout.order);
     return volume;
 }
 
 Volume read_gzip_data(const NrrdLayout& layout, const std::string& path,
                       const DataStart& start, std::ifstream& in,
                       const ReadOptions& options) {
-    std::uint64_t bytes = checked_volume_bytes(path, layout.dims[0], layout.dims[1],
-                                               layout.dims[2], layout.type);
+    std::uint64_t bytes = stored_volume_bytes(path, layout.dims[0], layout.dims[1],
+                                              layout.dims[2], layout.stored);
     std::uint64_t compressed = start.file_size - start.offset;
     if (bytes > max_inflated_size(compressed))
         throw Error(start.path,
@@ -361,8 +383,15 @@ Volume read_gzip_data(const NrrdLayout& layout, const std::string& path,
                             " bytes of voxel data the header promises"));
     Volume volume = allocate_volume(path, layout.dims[0], layout.dims[1], layout.dims[2],
                                     layout.type, options);
-    inflate_exact(in, start.path, volume.bytes());
-    finish_voxels(volume, layout.order);
+    if (layout.stored == stored_type_of(layout.type)) {
+        inflate_exact(in, start.path, volume.bytes());
+        finish_voxels(volume, layout.order);
+        return volume;
+    }
+    check_memory_budget(path, volume.byte_size() + bytes, options);
+    std::vector<std::byte> stored(bytes);
+    inflate_exact(in, start.path, stored);
+    convert_voxels(stored, start.path, volume, layout.stored, layout.order);
     return volume;
 }
 
@@ -417,7 +446,8 @@ std::optional<RawSource> locate_nrrd(const std::string& path, const ReadOptions&
     std::uint64_t size = file_size(path);
     NrrdHeader header = parse_header(path, size);
     NrrdLayout layout = check_header(header, path);
-    if (layout.encoding != Encoding::Raw) return std::nullopt;
+    if (layout.encoding != Encoding::Raw || layout.stored != stored_type_of(layout.type))
+        return std::nullopt;
     std::ifstream in;
     DataStart start = locate_data(header, path, size, in, nullptr);
     std::uint64_t bytes = checked_volume_bytes(path, layout.dims[0], layout.dims[1],

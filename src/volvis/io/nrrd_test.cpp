@@ -150,7 +150,9 @@ TEST(Nrrd, AcceptsDimensionFourWithASingleComponentFirstAxis) {
     EXPECT_EQ(v.value(0, 1, 0), -2.f);
     write_file(
         path, "NRRD0004\ntype: uchar\ndimension: 4\nsizes: 2 1 1 1\nencoding: raw\n\nab");
-    expect_read_error(path, path, "dimension 4 needs a first axis of size 1");
+    expect_read_error(path, path,
+                      "holds 2 values per voxel (dimension 4); VolVis reads one scalar "
+                      "volume: take one with `unu slice -a 0 -p N`");
 }
 
 TEST(Nrrd, LoadsTheNucleonDataset) {
@@ -247,8 +249,8 @@ TEST(NrrdBadInput, UnknownTypeAndEncoding) {
     ScratchDir dir;
     std::string path = dir.file("u.nrrd");
     write_file(path,
-               "NRRD0004\ntype: double\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n\n");
-    expect_read_error(path, path, "'double' is not supported");
+               "NRRD0004\ntype: block\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n\n");
+    expect_read_error(path, path, "'block' is not supported");
     write_file(path, tiny_nrrd("encoding: bzip2\n"));
     expect_read_error(path, path, "'bzip2' is not supported (supported: raw, gzip)");
 }
@@ -257,8 +259,8 @@ TEST(NrrdBadInput, WrongDimensionOrAxisCounts) {
     ScratchDir dir;
     std::string path = dir.file("d.nrrd");
     write_file(path,
-               "NRRD0004\ntype: uchar\ndimension: 2\nsizes: 2 2\nencoding: raw\n\nabcd");
-    expect_read_error(path, path, "dimension 2 is not supported");
+               "NRRD0004\ntype: uchar\ndimension: 1\nsizes: 4\nencoding: raw\n\nabcd");
+    expect_read_error(path, path, "dimension 1 is not supported");
     write_file(path,
                "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2\nencoding: raw\n\nabcd");
     expect_read_error(path, path, "'sizes': has 2 entries for dimension 3");

@@ -5,14 +5,18 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <optional>
+#include <string_view>
 #include <utility>
 #include <vector>
 
+#include "volvis/io/voxel_conversion.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
 #include "volvis/util/progress.h"
@@ -66,7 +70,7 @@ class TiffFile {
 
 struct PageLayout {
     std::uint32_t width = 0, height = 0;
-    VoxelType type = VoxelType::UInt8;
+    StoredType type = StoredType::UInt8;
 
     bool operator==(const PageLayout&) const = default;
 };
@@ -75,17 +79,26 @@ std::string describe(const PageLayout& layout) {
     return str_cat(layout.width, " x ", layout.height, " ", to_string(layout.type));
 }
 
-VoxelType page_voxel_type(const TiffFile& file, std::uint16_t bits,
-                          std::uint16_t format) {
-    if (bits == 8 && format == SAMPLEFORMAT_UINT) return VoxelType::UInt8;
-    if (bits == 16 && format == SAMPLEFORMAT_UINT) return VoxelType::UInt16;
-    if (bits == 16 && format == SAMPLEFORMAT_INT) return VoxelType::Int16;
-    if (bits == 32 && format == SAMPLEFORMAT_IEEEFP) return VoxelType::Float32;
+StoredType page_stored_type(const TiffFile& file, std::uint16_t bits,
+                            std::uint16_t format) {
+    constexpr StoredType kUnsigned[] = {StoredType::UInt8, StoredType::UInt16,
+                                        StoredType::UInt32, StoredType::UInt64};
+    constexpr StoredType kSigned[] = {StoredType::Int8, StoredType::Int16,
+                                      StoredType::Int32, StoredType::Int64};
+    const int size_index = bits == 8    ? 0
+                           : bits == 16 ? 1
+                           : bits == 32 ? 2
+                           : bits == 64 ? 3
+                                        : -1;
+    if (size_index >= 0 && format == SAMPLEFORMAT_UINT) return kUnsigned[size_index];
+    if (size_index >= 0 && format == SAMPLEFORMAT_INT) return kSigned[size_index];
+    if (bits == 32 && format == SAMPLEFORMAT_IEEEFP) return StoredType::Float32;
+    if (bits == 64 && format == SAMPLEFORMAT_IEEEFP) return StoredType::Float64;
     const char* kind = format == SAMPLEFORMAT_INT      ? "signed"
                        : format == SAMPLEFORMAT_IEEEFP ? "float"
                                                        : "unsigned";
     file.fail(str_cat("unsupported samples: ", bits, "-bit ", kind,
-                      " (8-bit, 16-bit and 32-bit float greyscale are read)"));
+                      " (8 to 64-bit integers and 32 or 64-bit floats are read)"));
 }
 
 // The layout of the current page; throws Error for pages that are not greyscale.
@@ -104,14 +117,14 @@ PageLayout page_layout(const TiffFile& file) {
     if (samples != 1 || photometric != PHOTOMETRIC_MINISBLACK)
         file.fail(str_cat("unsupported: ", samples, " samples per pixel, photometric ",
                           photometric, " (only greyscale with black at 0 is read)"));
-    layout.type = page_voxel_type(file, bits, format);
+    layout.type = page_stored_type(file, bits, format);
     return layout;
 }
 
 // Reads the current page, striped or tiled, into `out` (one page of voxels).
 void read_page(const TiffFile& file, const PageLayout& layout, std::byte* out) {
     TIFF* tiff = file.get();
-    const std::size_t pixel = voxel_size(layout.type), row = layout.width * pixel;
+    const std::size_t pixel = stored_size(layout.type), row = layout.width * pixel;
     if (!TIFFIsTiled(tiff)) {
         std::uint32_t rows_per_strip = layout.height;
         TIFFGetFieldDefaulted(tiff, TIFFTAG_ROWSPERSTRIP, &rows_per_strip);
@@ -145,17 +158,187 @@ void read_page(const TiffFile& file, const PageLayout& layout, std::byte* out) {
     }
 }
 
-std::span<std::byte> slice_bytes(Volume& volume, int z) {
-    std::size_t bytes =
-        std::size_t(volume.dims().x) * volume.dims().y * voxel_size(volume.type());
-    return volume.bytes().subspan(std::size_t(z) * bytes, bytes);
+// Reads pages into the consecutive slices of a volume of converted_type(stored): straight
+// into the slice where the volume has the stored type, else through a VoxelConverter.
+class SliceWriter {
+  public:
+    SliceWriter(Volume& volume, StoredType stored)
+        : volume_(volume), progress_("reading", volume.byte_size()) {
+        if (stored != stored_type_of(volume.type())) {
+            converter_.emplace(volume, stored);
+            page_.resize(slice_voxels() * stored_size(stored));
+        }
+    }
+
+    void read(const TiffFile& file, const PageLayout& layout, int z) {
+        const std::size_t bytes = slice_voxels() * voxel_size(volume_.type());
+        std::span<std::byte> slice =
+            volume_.bytes().subspan(std::size_t(z) * bytes, bytes);
+        if (converter_) {
+            read_page(file, layout, page_.data());
+            converter_->convert(page_, std::size_t(z) * slice_voxels());
+        } else {
+            read_page(file, layout, slice.data());
+            range_.add(slice, volume_.type());  // while it is in cache
+        }
+        progress_.advance(slice.size());
+    }
+
+    void finish(const std::string& path) {
+        if (converter_) return converter_->finish(path);
+        volume_.set_range(range_);
+    }
+
+  private:
+    std::size_t slice_voxels() const {
+        return std::size_t(volume_.dims().x) * volume_.dims().y;
+    }
+
+    Volume& volume_;
+    Progress progress_;
+    ValueRangeAccumulator range_;
+    std::optional<VoxelConverter> converter_;
+    std::vector<std::byte> page_;  // one page of stored values, for the converter
+};
+
+// The current page's text tag `tag`, empty if it has none.
+std::string text_tag(const TiffFile& file, ttag_t tag) {
+    const char* text = nullptr;
+    if (!TIFFGetField(file.get(), tag, &text) || !text) return {};
+    return text;
 }
 
-// Adds a page that was just read to the range while it is in cache, and counts it.
-void add_page(const Volume& volume, std::span<const std::byte> page,
-              ValueRangeAccumulator& range, Progress& progress) {
-    range.add(page, volume.type());
-    progress.advance(page.size());
+// The "key=value" lines of an ImageJ ImageDescription ("ImageJ=1.11a\nimages=24\n...").
+std::map<std::string, std::string, std::less<>> imagej_fields(std::string_view text) {
+    std::map<std::string, std::string, std::less<>> fields;
+    while (!text.empty()) {
+        std::string_view line = text.substr(0, text.find('\n'));
+        text.remove_prefix(std::min(text.size(), line.size() + 1));
+        std::size_t equals = line.find('=');
+        if (equals != line.npos)
+            fields.emplace(line.substr(0, equals), line.substr(equals + 1));
+    }
+    return fields;
+}
+
+// A length in `unit` (ImageJ's unit=, OME's PhysicalSizeXUnit) in millimetres, VolVis's
+// unit; unknown units (ImageJ's "pixel", say) leave the number as it is.
+double millimetres(double length, std::string_view unit) {
+    if (unit == "nm") return length * 1e-6;
+    // ImageJ writes the micro sign as the text "\\u00B5".
+    if (unit == "micron" || unit == "um" || unit == "\u00b5m" || unit == "\u03bcm" ||
+        unit == "\\u00B5m")
+        return length * 1e-3;
+    if (unit == "cm") return length * 10.0;
+    if (unit == "m") return length * 1e3;
+    if (unit == "inch" || unit == "in") return length * 25.4;
+    return length;
+}
+
+// A positive finite number, or nullopt.
+std::optional<double> positive_number(std::string_view text) {
+    double value = 0.0;
+    auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (ec != std::errc() || end == text.data() || !std::isfinite(value) || value <= 0)
+        return std::nullopt;
+    return value;
+}
+
+// What the ImageJ or OME-XML ImageDescription of the first page says of the stack.
+struct StackDescription {
+    Vec3f spacing{1.f, 1.f, 1.f};
+};
+
+// ImageJ hyperstacks interleave channels and time points with the slices (pages in
+// the order of TZCYX); VolVis reads one scalar volume and refuses the others.
+void check_single_volume(const TiffFile& file, std::int64_t channels, std::int64_t frames,
+                         std::int64_t slices, const char* writer) {
+    if (channels > 1 || frames > 1)
+        file.fail(str_cat("is a ", writer, " hyperstack of ", channels, " channels x ",
+                          slices, " slices x ", frames,
+                          " time points; VolVis reads one volume: save one channel at "
+                          "one time point (ImageJ: Image > Duplicate)"));
+}
+
+// The value of attribute `name` of the first <Pixels> element of an OME-XML text.
+std::optional<std::string_view> ome_pixels_attribute(std::string_view xml,
+                                                     std::string_view name) {
+    std::size_t pixels = xml.find("<Pixels ");
+    if (pixels == xml.npos) pixels = xml.find(":Pixels ");
+    if (pixels == xml.npos) return std::nullopt;
+    std::string_view element = xml.substr(pixels, xml.find('>', pixels) - pixels);
+    for (std::size_t at = 0; (at = element.find(name, at)) != element.npos; ++at) {
+        if (element[at - 1] != ' ' && element[at - 1] != '\n') continue;
+        std::size_t quote = at + name.size();
+        if (element.substr(quote, 2) != "=\"") continue;
+        std::size_t end = element.find('"', quote + 2);
+        if (end == element.npos) return std::nullopt;
+        return element.substr(quote + 2, end - quote - 2);
+    }
+    return std::nullopt;
+}
+
+StackDescription describe_stack(const TiffFile& file) {
+    StackDescription stack;
+    std::string text = text_tag(file, TIFFTAG_IMAGEDESCRIPTION);
+    if (text.starts_with("ImageJ=")) {
+        auto fields = imagej_fields(text);
+        auto count = [&](const char* key) -> std::int64_t {
+            auto it = fields.find(key);
+            std::optional<double> n =
+                it == fields.end() ? std::nullopt : positive_number(it->second);
+            return n ? std::int64_t(*n) : 1;
+        };
+        check_single_volume(file, count("channels"), count("frames"), count("slices"),
+                            "ImageJ");
+        auto unit_it = fields.find("unit");
+        std::string unit = unit_it == fields.end() ? "" : unit_it->second;
+        float resolution[2] = {0.f, 0.f};
+        TIFFGetField(file.get(), TIFFTAG_XRESOLUTION, &resolution[0]);
+        TIFFGetField(file.get(), TIFFTAG_YRESOLUTION, &resolution[1]);
+        for (int a = 0; a < 2; ++a)
+            if (std::isfinite(resolution[a]) && resolution[a] > 0.f)
+                stack.spacing[a] = float(millimetres(1.0 / resolution[a], unit));
+        auto spacing = fields.find("spacing");
+        if (spacing != fields.end())
+            if (std::optional<double> z = positive_number(spacing->second))
+                stack.spacing[2] = float(millimetres(*z, unit));
+    } else if (text.find("<OME") != text.npos) {
+        auto count = [&](std::string_view key) -> std::int64_t {
+            std::optional<std::string_view> v = ome_pixels_attribute(text, key);
+            std::optional<double> n = v ? positive_number(*v) : std::nullopt;
+            return n ? std::int64_t(*n) : 1;
+        };
+        check_single_volume(file, count("SizeC"), count("SizeT"), count("SizeZ"),
+                            "OME-TIFF");
+        const char* axes[3] = {"PhysicalSizeX", "PhysicalSizeY", "PhysicalSizeZ"};
+        for (int a = 0; a < 3; ++a) {
+            std::optional<std::string_view> size = ome_pixels_attribute(text, axes[a]);
+            std::optional<double> length = size ? positive_number(*size) : std::nullopt;
+            if (!length) continue;
+            std::optional<std::string_view> unit =
+                ome_pixels_attribute(text, str_cat(axes[a], "Unit"));
+            // OME's default unit is the micrometre.
+            stack.spacing[a] = float(millimetres(*length, unit ? *unit : "um"));
+        }
+    }
+    return stack;
+}
+
+// The pages that hold full-resolution images, in file order: reduced-resolution copies
+// (NewSubfileType bit 0, as the thumbnails of Zeiss LSM files) are no slices.
+std::vector<tdir_t> full_resolution_pages(const TiffFile& file) {
+    std::vector<tdir_t> pages;
+    const tdir_t count = TIFFNumberOfDirectories(file.get());
+    for (tdir_t page = 0; page < count; ++page) {
+        if (!TIFFSetDirectory(file.get(), page))
+            file.fail(str_cat("cannot read page ", page + 1));
+        std::uint32_t subfile_type = 0;
+        TIFFGetField(file.get(), TIFFTAG_SUBFILETYPE, &subfile_type);
+        if (!(subfile_type & FILETYPE_REDUCEDIMAGE)) pages.push_back(page);
+    }
+    if (pages.empty()) file.fail("holds only reduced-resolution pages");
+    return pages;
 }
 
 Volume read_multi_page(const std::string& path, const ReadOptions& options,
@@ -163,24 +346,26 @@ Volume read_multi_page(const std::string& path, const ReadOptions& options,
     note_read(files, path);
     file_size(path);  // a clear message for a missing file
     TiffFile file(path);
-    tdir_t pages = TIFFNumberOfDirectories(file.get());
-    PageLayout first = page_layout(file);
+    const std::vector<tdir_t> pages = full_resolution_pages(file);
+    if (!TIFFSetDirectory(file.get(), pages.front()))
+        file.fail(str_cat("cannot read page ", pages.front() + 1));
+    const PageLayout first = page_layout(file);
+    const StackDescription stack = describe_stack(file);
     Volume volume =
-        allocate_volume(path, first.width, first.height, pages, first.type, options);
-    Progress progress("reading", volume.byte_size());
-    ValueRangeAccumulator range;
-    for (tdir_t page = 0; page < pages; ++page) {
-        if (!TIFFSetDirectory(file.get(), page))
-            file.fail(str_cat("cannot read page ", page + 1));
+        allocate_volume(path, first.width, first.height, std::int64_t(pages.size()),
+                        converted_type(first.type), options);
+    volume.set_spacing(stack.spacing);
+    SliceWriter slices(volume, first.type);
+    for (std::size_t z = 0; z < pages.size(); ++z) {
+        if (!TIFFSetDirectory(file.get(), pages[z]))
+            file.fail(str_cat("cannot read page ", pages[z] + 1));
         PageLayout layout = page_layout(file);
         if (layout != first)
-            file.fail(str_cat("page ", page + 1, " is ", describe(layout), ", page 1 is ",
-                              describe(first)));
-        std::span<std::byte> slice = slice_bytes(volume, int(page));
-        read_page(file, layout, slice.data());
-        add_page(volume, slice, range, progress);
+            file.fail(str_cat("page ", pages[z] + 1, " is ", describe(layout), ", page ",
+                              pages.front() + 1, " is ", describe(first)));
+        slices.read(file, layout, int(z));
     }
-    volume.set_range(range);
+    slices.finish(path);
     return volume;
 }
 
@@ -233,16 +418,16 @@ Volume read_folder_of_pages(const std::string& folder, const ReadOptions& option
     for (const std::string& file : files) note_read(files_read, file);
     Volume volume;
     PageLayout first;
-    std::optional<Progress> progress;  // once the first slice gives the volume's size
-    ValueRangeAccumulator range;
+    std::optional<SliceWriter> slices;  // once the first slice gives the volume's size
     for (std::size_t z = 0; z < files.size(); ++z) {
         TiffFile file(files[z]);
         PageLayout layout = page_layout(file);
         if (z == 0) {
             first = layout;
             volume = allocate_volume(folder, first.width, first.height,
-                                     std::int64_t(files.size()), first.type, options);
-            progress.emplace("reading", volume.byte_size());
+                                     std::int64_t(files.size()),
+                                     converted_type(first.type), options);
+            slices.emplace(volume, first.type);
         } else if (layout != first) {
             file.fail(str_cat("slice is ", describe(layout), ", the first slice ",
                               fs::path(files[0]).filename().string(), " is ",
@@ -250,11 +435,9 @@ Volume read_folder_of_pages(const std::string& folder, const ReadOptions& option
         }
         if (TIFFNumberOfDirectories(file.get()) != 1)
             file.fail("has several pages; a folder is read as single-page slices");
-        std::span<std::byte> slice = slice_bytes(volume, int(z));
-        read_page(file, layout, slice.data());
-        add_page(volume, slice, range, *progress);
+        slices->read(file, layout, int(z));
     }
-    volume.set_range(range);
+    slices->finish(folder);
     return volume;
 }
 

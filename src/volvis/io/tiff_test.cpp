@@ -163,10 +163,10 @@ TEST(Tiff, RefusesBadInput) {
     write_tiff<std::uint8_t>(dir.file("rgb.tif"), {rgb});
     expect_error(dir.file("rgb.tif"), "rgb.tif: unsupported: 3 samples per pixel");
 
-    PageSpec wide;
-    wide.bits = 32;
-    write_tiff<std::uint32_t>(dir.file("u32.tif"), {wide});
-    expect_error(dir.file("u32.tif"), "u32.tif: unsupported samples: 32-bit unsigned");
+    PageSpec odd;
+    odd.bits = 24;
+    write_tiff<std::uint32_t>(dir.file("u24.tif"), {odd});
+    expect_error(dir.file("u24.tif"), "u24.tif: unsupported samples: 24-bit unsigned");
 
     PageSpec raw;
     raw.compression = COMPRESSION_NONE;
