@@ -18,9 +18,11 @@ bool sniff_tiff_folder(const std::string& folder);
 
 // Reads a multi-page TIFF, or a folder of numbered single-page TIFFs in the order of the
 // last number in each file name (slice2.tif before slice10.tif). Pages are greyscale,
-// 8-bit, 16-bit signed or unsigned, or 32-bit float, in any compression libtiff decodes,
-// striped or tiled, and must all share size and type. TIFF records no slice spacing, so
-// the spacing is 1 x 1 x 1.
+// 8 to 64-bit integers or 32 or 64-bit floats, in any compression libtiff decodes,
+// striped or tiled, and must all share size and type; reduced-resolution pages are
+// skipped. The spacing of a multi-page file comes from its ImageJ or OME-XML description,
+// else it is 1 x 1 x 1; ImageJ and OME hyperstacks (several channels or time points) are
+// refused. Element types are converted as voxel_conversion.h says.
 Volume read_tiff(const std::string& path, const ReadOptions& options,
                  FileList* files = nullptr);
 
