@@ -8,6 +8,8 @@ packages=(
   libcli11-dev nlohmann-json3-dev zlib1g-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libgdcm-dev libnifti2-dev libtiff-dev libblosc-dev
+  # gdcmconv, which compresses the DICOM series of the tests and bench/dicom_decoding.sh.
+  libgdcm-tools
   libopenmpi-dev openmpi-bin
   libimgui-dev libglfw3-dev libgl-dev xvfb xauth libgl1-mesa-dri
   clang-14 libclang-rt-14-dev

@@ -145,59 +145,137 @@ const Series& choose_series(const std::string& path, const std::vector<Series>& 
                         " DICOM series; choose one with --series UID: ", describe(all)));
 }
 
-struct SliceOrder {
-    std::vector<std::string> files;  // along the slice normal
-    double spacing = 0.0;            // between slices; 0 for a single file
+// An image to place along the slice normal: a file of a series, or a frame of a
+// multi-frame file.
+struct PlacedImage {
+    std::string orientation, position;  // Image Orientation and Position (Patient)
+    std::string subject;                // the file that an error names
+    std::string name;                   // how messages name it: "IM12.dcm", "3" (frame)
+};
+
+struct Placement {
+    std::vector<std::size_t> order;  // the images' indices along the normal
+    double spacing = 0.0;            // between neighbours
 };
 
 // Relative differences in slice gaps below this are rounding in the decimal positions.
 constexpr double kSpacingTolerance = 0.02;
 
-// Orders the files by Image Position (Patient) along the normal of the Image Orientation
-// (Patient), the only order DICOM defines: file names and Instance Numbers may be
-// anything.
-SliceOrder order_slices(const std::string& path,
-                        const std::map<std::string, DicomStructure>& files,
-                        const Series& series) {
-    if (series.files.size() == 1) return {series.files, 0.0};
+// Orders images by Image Position (Patient) along the normal of the Image Orientation
+// (Patient), the only order DICOM defines: file names, Instance Numbers and the order of
+// frames in a file may be anything. The spacing is the distance between positions, which
+// may differ from Slice Thickness (overlapping reconstructions). `kind` names the images
+// in messages: "slice" or "frame".
+Placement place_along_normal(const std::string& path,
+                             const std::vector<PlacedImage>& images,
+                             std::string_view kind) {
     std::vector<double> orientation;
     Vec3d normal{};
-    std::vector<std::pair<double, std::string>> along;
-    for (const std::string& file : series.files) {
-        const ImageAttributes& a = files.at(file).attributes;
-        std::vector<double> o = numbers(a.image_orientation);
-        std::vector<double> p = numbers(a.image_position);
+    std::vector<std::pair<double, std::size_t>> along;
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        const PlacedImage& image = images[i];
+        std::vector<double> o = numbers(image.orientation);
+        std::vector<double> p = numbers(image.position);
+        std::string prefix = kind == "slice" ? "" : str_cat(kind, " ", image.name, ": ");
         if (o.size() != 6 || p.size() != 3)
-            throw Error(file,
-                        "no Image Position/Orientation (Patient) to order the slices by");
+            throw Error(image.subject,
+                        str_cat(prefix,
+                                "no Image Position/Orientation (Patient) to order "
+                                "the ",
+                                kind, "s by"));
         if (orientation.empty()) {
             orientation = o;
             normal = cross({o[0], o[1], o[2]}, {o[3], o[4], o[5]});
         }
-        for (int i = 0; i < 6; ++i)
-            if (std::abs(o[i] - orientation[i]) > 1e-4)
-                throw Error(file,
-                            "slice orientation differs from the rest of the series");
-        along.emplace_back(dot({p[0], p[1], p[2]}, normal), file);
+        for (int k = 0; k < 6; ++k)
+            if (std::abs(o[k] - orientation[k]) > 1e-4)
+                throw Error(image.subject, str_cat(prefix, kind,
+                                                   " orientation differs from the rest "
+                                                   "of the ",
+                                                   kind == "slice" ? "series" : "file"));
+        along.emplace_back(dot({p[0], p[1], p[2]}, normal), i);
     }
     std::sort(along.begin(), along.end());
-    auto name = [&](std::size_t i) { return file_name(along[i].second); };
+    auto name = [&](std::size_t i) { return images[along[i].second].name; };
     for (std::size_t i = 1; i < along.size(); ++i)
         if (along[i].first - along[i - 1].first < 1e-4)
-            throw Error(path, str_cat("slices ", name(i - 1), " and ", name(i),
+            throw Error(path, str_cat(kind, "s ", name(i - 1), " and ", name(i),
                                       " lie at the same position ", along[i].first,
-                                      " mm (more than one volume in the series?)"));
-    double spacing =
-        (along.back().first - along.front().first) / double(along.size() - 1);
+                                      " mm (more than one volume in the ",
+                                      kind == "slice" ? "series" : "file", "?)"));
+    Placement placement;
+    if (along.size() > 1)
+        placement.spacing =
+            (along.back().first - along.front().first) / double(along.size() - 1);
     for (std::size_t i = 1; i < along.size(); ++i) {
         double gap = along[i].first - along[i - 1].first;
-        if (std::abs(gap - spacing) > kSpacingTolerance * spacing)
-            throw Error(
-                path, str_cat("uneven slice spacing: ", gap, " mm between ", name(i - 1),
-                              " and ", name(i), ", ", spacing, " mm on average"));
+        if (std::abs(gap - placement.spacing) > kSpacingTolerance * placement.spacing)
+            throw Error(path, str_cat("uneven ", kind, " spacing: ", gap, " mm between ",
+                                      name(i - 1), " and ", name(i), ", ",
+                                      placement.spacing, " mm on average"));
     }
-    SliceOrder order{{}, spacing};
-    for (auto& [position, file] : along) order.files.push_back(std::move(file));
+    for (const auto& [position, index] : along) placement.order.push_back(index);
+    return placement;
+}
+
+struct SliceOrder {
+    std::vector<std::string> files;  // along the slice normal
+    // For a single multi-frame file with per-frame positions: its frames along the normal
+    // (indices in file order); empty: every frame in file order.
+    std::vector<std::size_t> frames;
+    double spacing = 0.0;  // between slices; 0 where no positions give it
+};
+
+// The frames of a multi-frame file of the enhanced SOP classes, placed by their Plane
+// Position. Frames of several volumes (time points, stacks) are refused with what they
+// are, since their positions repeat.
+SliceOrder order_frames(const std::string& path, const std::string& file,
+                        const ImageAttributes& a) {
+    std::map<std::pair<std::string, std::uint32_t>, std::size_t> volumes;
+    std::vector<PlacedImage> images;
+    for (std::size_t i = 0; i < a.frames.size(); ++i) {
+        const FrameAttributes& f = a.frames[i];
+        ++volumes[{f.stack_id, f.temporal_position_index.value_or(0)}];
+        images.push_back(
+            {f.image_orientation.empty() ? a.image_orientation : f.image_orientation,
+             f.image_position, file, std::to_string(i + 1)});
+    }
+    if (volumes.size() > 1) {
+        std::string list;
+        for (const auto& [key, count] : volumes)
+            list += str_cat(
+                list.empty() ? "" : "; ",
+                key.first.empty() ? "" : str_cat("Stack ID ", key.first, " "),
+                key.second ? str_cat("Temporal Position Index ", key.second, " ") : "",
+                count, " frames");
+        throw Error(file,
+                    str_cat("holds ", volumes.size(), " volumes in its frames (", list,
+                            "); VolVis reads one volume: export one stack or time "
+                            "point per file"));
+    }
+    Placement placement = place_along_normal(path, images, "frame");
+    return {{file}, std::move(placement.order), placement.spacing};
+}
+
+// Orders the files of a series along the slice normal, or the frames of a series that is
+// one multi-frame file with per-frame positions.
+SliceOrder order_slices(const std::string& path,
+                        const std::map<std::string, DicomStructure>& files,
+                        const Series& series) {
+    if (series.files.size() == 1) {
+        const std::string& file = series.files.front();
+        const ImageAttributes& a = files.at(file).attributes;
+        bool placed = !a.frames.empty() && !a.frames.front().image_position.empty();
+        return placed ? order_frames(path, file, a) : SliceOrder{series.files, {}, 0.0};
+    }
+    std::vector<PlacedImage> images;
+    for (const std::string& file : series.files) {
+        const ImageAttributes& a = files.at(file).attributes;
+        images.push_back({a.image_orientation, a.image_position, file, file_name(file)});
+    }
+    Placement placement = place_along_normal(path, images, "slice");
+    SliceOrder order{{}, {}, placement.spacing};
+    for (std::size_t i : placement.order) order.files.push_back(series.files[i]);
     return order;
 }
 
@@ -390,35 +468,110 @@ bool exited_cleanly(pid_t child) {
 // Compressed pixel data is decoded by GDCM in a child process. GDCM's decoders stop the
 // program on an assertion for some corrupt streams (any libjpeg warning while it reads a
 // JPEG header, for one), which cannot be told from the bytes beforehand; in a child that
-// fails the slice only. The pixels come back through shared memory.
-void decode_compressed_pixels(const std::string& file, const SliceLayout& layout,
-                              std::vector<char>& out) {
-    void* shared = ::mmap(nullptr, out.size(), PROT_READ | PROT_WRITE,
-                          MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-    if (shared == MAP_FAILED) throw Error(file, "no memory to decode the pixel data");
-    pid_t child = ::fork();
-    if (child == 0) {
-        // A dying decoder's last words are not VolVis's messages, nor its signals the
-        // program's handlers' to catch.
-        int null = ::open("/dev/null", O_WRONLY);
-        if (null >= 0) ::dup2(null, STDERR_FILENO);
-        for (int signal : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGINT, SIGTERM})
-            std::signal(signal, SIG_DFL);
-        bool decoded = false;
-        try {
-            decoded = decode_with_gdcm(file, layout, static_cast<char*>(shared));
-        } catch (...) {
-        }
-        ::_exit(decoded ? 0 : 1);
-    }
-    bool decoded = child > 0 && exited_cleanly(child);
-    if (decoded) std::memcpy(out.data(), shared, out.size());
-    ::munmap(shared, out.size());
-    if (child < 0) throw Error(file, "cannot start decoding the pixel data");
-    if (!decoded) throw Error(file, "cannot decode the compressed pixel data");
-}
+// fails the read, never the program. One child decodes many files of a series in turn,
+// since starting one costs more than decoding a slice (a fork of the whole process); the
+// pixels come back through shared memory.
+class CompressedPixels {
+  public:
+    CompressedPixels(const std::vector<std::string>& files,
+                     const std::map<std::string, DicomStructure>& dicom)
+        : files_(files), dicom_(dicom) {}
+    ~CompressedPixels() { unmap(); }
+    CompressedPixels(const CompressedPixels&) = delete;
+    CompressedPixels& operator=(const CompressedPixels&) = delete;
 
-DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attributes) {
+    // The decoded pixels of files[index] (of `layout`) into `out`; throws Error if
+    // they cannot be decoded.
+    void take(std::size_t index, const SliceLayout& layout, std::vector<char>& out) {
+        if (index < first_ || index >= first_ + layouts_.size())
+            decode_batch(index, layout);
+        const std::size_t k = index - first_;
+        if (k >= decoded_)
+            throw Error(files_[index], "cannot decode the compressed pixel data");
+        std::memcpy(out.data(), data() + offsets_[k], out.size());
+    }
+
+  private:
+    // Where the pixels start in the shared memory, after the count of files decoded.
+    static constexpr std::size_t kHeaderBytes = 64;
+    // A child decodes files until their pixels reach this size: bounded memory beside the
+    // volume, and few children.
+    static constexpr std::uint64_t kBatchBytes = std::uint64_t(256) << 20;
+
+    char* data() const { return static_cast<char*>(shared_) + kHeaderBytes; }
+
+    // Decodes, in one child, files[first] (of `layout`) and the compressed files after it
+    // whose layouts are sound, up to kBatchBytes.
+    void decode_batch(std::size_t first, const SliceLayout& layout) {
+        unmap();
+        first_ = first;
+        layouts_ = {layout};
+        offsets_ = {0};
+        std::uint64_t bytes = layout.bytes();
+        for (std::size_t i = first + 1; i < files_.size(); ++i) {
+            const ImageAttributes& a = dicom_.at(files_[i]).attributes;
+            if (a.native_pixel_data_length) break;
+            std::optional<SliceLayout> next;
+            try {
+                next = layout_of(files_[i], a);
+            } catch (const Error&) {  // reported when the series gets to that file
+            }
+            if (!next || bytes + next->bytes() > kBatchBytes) break;
+            layouts_.push_back(*next);
+            offsets_.push_back(bytes);
+            bytes += next->bytes();
+        }
+        size_ = kHeaderBytes + std::size_t(bytes);
+        shared_ = ::mmap(nullptr, size_, PROT_READ | PROT_WRITE,
+                         MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+        if (shared_ == MAP_FAILED)
+            throw Error(files_[first], "no memory to decode the pixel data");
+        auto* done = static_cast<std::uint64_t*>(shared_);
+        pid_t child = ::fork();
+        if (child == 0) {
+            // A dying decoder's last words are not VolVis's messages, nor its signals the
+            // program's handlers' to catch.
+            int null = ::open("/dev/null", O_WRONLY);
+            if (null >= 0) ::dup2(null, STDERR_FILENO);
+            for (int signal : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGINT, SIGTERM})
+                std::signal(signal, SIG_DFL);
+            for (std::size_t k = 0; k < layouts_.size(); ++k) {
+                bool decoded = false;
+                try {
+                    decoded = decode_with_gdcm(files_[first + k], layouts_[k],
+                                               data() + offsets_[k]);
+                } catch (...) {
+                }
+                if (!decoded) ::_exit(1);
+                *done = k + 1;
+            }
+            ::_exit(0);
+        }
+        if (child < 0) throw Error(files_[first], "cannot start decoding the pixel data");
+        exited_cleanly(child);  // what it decoded before it failed, if it did, stays
+        decoded_ = std::size_t(*done);
+    }
+
+    void unmap() {
+        if (shared_ != MAP_FAILED) ::munmap(shared_, size_);
+        shared_ = MAP_FAILED;
+        layouts_.clear();
+        decoded_ = 0;
+    }
+
+    const std::vector<std::string>& files_;
+    const std::map<std::string, DicomStructure>& dicom_;
+    void* shared_ = MAP_FAILED;
+    std::size_t size_ = 0;
+    std::size_t first_ = 0;               // the index of the batch's first file
+    std::vector<SliceLayout> layouts_;    // of the batch's files
+    std::vector<std::uint64_t> offsets_;  // where each one's pixels start in data()
+    std::size_t decoded_ = 0;             // how many the child decoded
+};
+
+// Slice `index` of the series, files[index].
+DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attributes,
+                          std::size_t index, CompressedPixels& compressed) {
     SliceLayout layout = layout_of(file, attributes);
     DecodedSlice slice;
     slice.columns = layout.columns;
@@ -429,7 +582,7 @@ DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attrib
     if (attributes.native_pixel_data_length)
         read_native_pixels(file, attributes, layout, slice.stored);
     else
-        decode_compressed_pixels(file, layout, slice.stored);
+        compressed.take(index, layout, slice.stored);
     visit_stored_type(slice.format, [&](auto zero) {
         using T = decltype(zero);
         std::span<T> values(reinterpret_cast<T*>(slice.stored.data()),
@@ -498,24 +651,28 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
     std::vector<DecodedSlice> slices;
     Volume volume;
     std::optional<Progress> progress;  // once the first slice gives the series' size
-    std::size_t per_slice = 0;
+    std::size_t per_frame = 0;
     ValueRangeAccumulator range;
     // Stored values that no slice rescales are converted by the rule of every reader.
     std::optional<VoxelConverter> converter;
+    // Frame `frame` of the decoded slice becomes slice z of the volume.
+    auto copy_frame = [&](const DecodedSlice& s, std::size_t frame, std::size_t z) {
+        const std::size_t stored_bytes = per_frame * (s.format.GetBitsAllocated() / 8);
+        std::span<const char> stored(s.stored.data() + frame * stored_bytes,
+                                     stored_bytes);
+        if (converter) return converter->convert(std::as_bytes(stored), z * per_frame);
+        visit_stored_type(s.format, [&](auto zero) {
+            using T = decltype(zero);
+            std::span<const T> values(reinterpret_cast<const T*>(stored.data()),
+                                      per_frame);
+            copy_rescaled(values, s.rescale, volume, z * per_frame);
+        });
+        std::size_t bytes = per_frame * voxel_size(volume.type());
+        range.add(volume.bytes().subspan(z * bytes, bytes), volume.type());
+    };
     auto copy_into_volume = [&](DecodedSlice& s, std::size_t i) {
-        if (converter) {
-            converter->convert(std::as_bytes(std::span<const char>(s.stored)),
-                               i * per_slice);
-        } else {
-            visit_stored_type(s.format, [&](auto zero) {
-                using T = decltype(zero);
-                std::span<const T> values(reinterpret_cast<const T*>(s.stored.data()),
-                                          per_slice);
-                copy_rescaled(values, s.rescale, volume, i * per_slice);
-            });
-            std::size_t bytes = per_slice * voxel_size(volume.type());
-            range.add(volume.bytes().subspan(i * bytes, bytes), volume.type());
-        }
+        for (std::size_t f = 0; f < s.frames; ++f)
+            copy_frame(s, order.frames.empty() ? f : order.frames[f], i * s.frames + f);
         std::vector<char>().swap(s.stored);  // free as we go
     };
     auto allocate = [&](const DecodedSlice& first, VoxelType type) {
@@ -526,14 +683,19 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
                         [](const DecodedSlice& s) { return s.rescale.identity(); }))
             converter.emplace(volume, stored_type_of(first.format));
     };
+    CompressedPixels compressed(order.files, files);
     for (const std::string& file : order.files) {
-        slices.push_back(decode_slice(file, files.at(file).attributes));
+        slices.push_back(
+            decode_slice(file, files.at(file).attributes, slices.size(), compressed));
         std::uint64_t slice_bytes = slices.back().stored.size();
         if (slices.size() == 1) {
             check_memory_budget(path, slice_bytes * order.files.size(), options);
             progress.emplace("reading", slice_bytes * order.files.size());
-            per_slice =
-                std::size_t(slices[0].columns) * slices[0].rows * slices[0].frames;
+            per_frame = std::size_t(slices[0].columns) * slices[0].rows;
+            if (!order.frames.empty() && order.frames.size() != slices[0].frames)
+                throw Error(
+                    file, str_cat("Per-frame Functional Groups describe ",
+                                  order.frames.size(), " frames of ", slices[0].frames));
             if (known_type) allocate(slices[0], *known_type);
         } else {
             check_same_layout(file, slices.back(), slices.front());

@@ -28,6 +28,8 @@ constexpr std::uint32_t kItemDelimitation = 0xfffee00d;
 constexpr std::uint32_t kSequenceDelimitation = 0xfffee0dd;
 constexpr std::uint32_t kPixelData = 0x7fe00010;
 constexpr std::uint32_t kTransferSyntaxUid = 0x00020010;
+constexpr std::uint32_t kSharedFunctionalGroups = 0x52009229;
+constexpr std::uint32_t kPerFrameFunctionalGroups = 0x52009230;
 constexpr std::uint64_t kMetaInformationStart = 132;  // after the preamble and "DICM"
 // Real files nest sequences a few levels deep; GDCM reads each level recursively.
 constexpr std::size_t kMaxSequenceDepth = 16;
@@ -289,6 +291,8 @@ class StructureCheck {
             if (item.tag != kItem)
                 fail(item, str_cat("stands where sequence ", tag_name(sequence.tag),
                                    " needs an item"));
+            if (sequences_.size() == 1 && sequence.tag == kPerFrameFunctionalGroups)
+                attributes_.frames.emplace_back();  // each item is one frame's
             if (item.undefined_length()) {
                 at = walk_data_set(item.value_at, extent, true, encoding);
             } else {
@@ -321,20 +325,53 @@ class StructureCheck {
 
     // Where in the data set an element lies, for the attributes that VolVis reads both at
     // the top level and inside functional groups.
-    enum class Where { Top, SharedPixelMeasures, SharedPixelValues, PerFramePixelValues };
+    enum class Where {
+        Top,
+        SharedPixelMeasures,
+        SharedPixelValues,
+        SharedPlaneOrientation,
+        PerFramePixelValues,
+        PerFramePlanePosition,
+        PerFramePlaneOrientation,
+        PerFrameContent
+    };
 
     std::optional<Where> where_now() const {
-        constexpr std::uint32_t kShared = 0x52009229, kPerFrame = 0x52009230;
+        constexpr std::uint32_t kShared = kSharedFunctionalGroups;
+        constexpr std::uint32_t kPerFrame = kPerFrameFunctionalGroups;
         constexpr std::uint32_t kPixelMeasures = 0x00289110, kPixelValues = 0x00289145;
+        constexpr std::uint32_t kPlanePosition = 0x00209113,
+                                kPlaneOrientation = 0x00209116;
+        constexpr std::uint32_t kFrameContent = 0x00209111;
         if (sequences_.empty()) return Where::Top;
         if (sequences_.size() != 2) return std::nullopt;
-        if (sequences_[0] == kShared && sequences_[1] == kPixelMeasures)
-            return Where::SharedPixelMeasures;
-        if (sequences_[0] == kShared && sequences_[1] == kPixelValues)
-            return Where::SharedPixelValues;
-        if (sequences_[0] == kPerFrame && sequences_[1] == kPixelValues)
-            return Where::PerFramePixelValues;
+        static constexpr std::pair<std::pair<std::uint32_t, std::uint32_t>, Where>
+            kGroups[] = {
+                {{kShared, kPixelMeasures}, Where::SharedPixelMeasures},
+                {{kShared, kPixelValues}, Where::SharedPixelValues},
+                {{kShared, kPlaneOrientation}, Where::SharedPlaneOrientation},
+                {{kPerFrame, kPixelValues}, Where::PerFramePixelValues},
+                {{kPerFrame, kPlanePosition}, Where::PerFramePlanePosition},
+                {{kPerFrame, kPlaneOrientation}, Where::PerFramePlaneOrientation},
+                {{kPerFrame, kFrameContent}, Where::PerFrameContent}};
+        for (auto [group, where] : kGroups)
+            if (sequences_[0] == group.first && sequences_[1] == group.second)
+                return where;
         return std::nullopt;
+    }
+
+    // The attributes of one frame's Per-frame Functional Groups item.
+    void record_frame_attribute(const Element& e, Where where, Encoding encoding) {
+        if (attributes_.frames.empty()) return;
+        FrameAttributes& frame = attributes_.frames.back();
+        if (where == Where::PerFramePlanePosition && e.tag == 0x00200032)
+            frame.image_position = read_text(e, "DS", 64);
+        if (where == Where::PerFramePlaneOrientation && e.tag == 0x00200037)
+            frame.image_orientation = read_text(e, "DS", 128);
+        if (where == Where::PerFrameContent && e.tag == 0x00209128)
+            frame.temporal_position_index = read_ul(e, encoding);
+        if (where == Where::PerFrameContent && e.tag == 0x00209056)
+            frame.stack_id = read_text(e, "SH", 16);
     }
 
     // Keeps the value of `e` if it is one of the ImageAttributes. Multi-frame files of the
@@ -348,6 +385,9 @@ class StructureCheck {
             if (e.tag == 0x00281053) attributes_.per_frame_rescale = true;
             return;
         }
+        if (*where == Where::PerFramePlanePosition ||
+            *where == Where::PerFramePlaneOrientation || *where == Where::PerFrameContent)
+            return record_frame_attribute(e, *where, encoding);
         static constexpr std::pair<std::uint32_t, std::optional<std::uint16_t> A::*>
             kNumbers[] = {{0x00280002, &A::samples_per_pixel},
                           {0x00280010, &A::rows},
@@ -379,6 +419,7 @@ class StructureCheck {
             {Where::SharedPixelMeasures, 0x00180050, "DS", 16, &A::slice_thickness},
             {Where::SharedPixelMeasures, 0x00180088, "DS", 16,
              &A::spacing_between_slices},
+            {Where::SharedPlaneOrientation, 0x00200037, "DS", 128, &A::image_orientation},
             {Where::SharedPixelValues, 0x00281052, "DS", 16, &A::rescale_intercept},
             {Where::SharedPixelValues, 0x00281053, "DS", 16, &A::rescale_slope}};
         if (*where == Where::Top && e.tag == kPixelData) {
@@ -414,6 +455,13 @@ class StructureCheck {
         if (e.length != 2 || !read(e.value_at, bytes, 2))
             fail(e, str_cat("holds ", e.length, " bytes, not one US value"));
         return std::uint16_t(number(bytes, 2, encoding.big_endian));
+    }
+
+    std::uint32_t read_ul(const Element& e, Encoding encoding) {
+        unsigned char bytes[4];
+        if (e.length != 4 || !read(e.value_at, bytes, 4))
+            fail(e, str_cat("holds ", e.length, " bytes, not one UL value"));
+        return number(bytes, 4, encoding.big_endian);
     }
 
     // A text value without its padding.

@@ -8,8 +8,20 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace volvis::io {
+
+// What the Per-frame Functional Groups (5200,9230) item of one frame of a multi-frame file
+// of the enhanced SOP classes says of where the frame lies and to which volume it belongs.
+struct FrameAttributes {
+    // Plane Position (Patient) and Plane Orientation (Patient): text values without their
+    // padding, empty when absent.
+    std::string image_position, image_orientation;
+    // Frame Content: Temporal Position Index and Stack ID.
+    std::optional<std::uint32_t> temporal_position_index;
+    std::string stack_id;
+};
 
 // The attributes that VolVis reads a slice by, as the file holds them: its series and
 // position, and what describes its pixel data (the Image Pixel module, PS3.3 C.7.6.3,
@@ -26,6 +38,9 @@ struct ImageAttributes {
     // functional groups: those of the Shared Functional Groups are read as the attributes
     // above; this says the Per-frame Functional Groups rescale each frame on its own.
     bool per_frame_rescale = false;
+    // One per item of the Per-frame Functional Groups, in file order; empty without them.
+    // The Shared Functional Groups' Plane Orientation is read as image_orientation.
+    std::vector<FrameAttributes> frames;
     // Where the value of Pixel Data starts, and its length when it is uncompressed (none
     // for compressed, encapsulated data); whether the data set is big endian.
     std::uint64_t pixel_data_offset = 0;
