@@ -12,7 +12,8 @@ void VolumeOptions::add_to(CLI::App& command) {
     layout_options_ = {
         command.add_option(
             "--raw-type", raw_type_,
-            "Voxel type of headerless data: uint8, uint16, int16, float32"),
+            "Voxel type of headerless data: uint8, uint16, int16, float32, or int8, "
+            "uint32, int32, uint64, int64, float64 (converted as docs/formats.md says)"),
         command.add_option("--byte-order", byte_order_,
                            "Byte order of headerless data: little (default) or big"),
         command.add_option("--header-bytes", header_bytes_,

@@ -141,7 +141,8 @@ def test_read_raw_with_the_commands_options(tmp_path):
     ({"raw_dims": "4x4x4"}, "--raw-dims: needs --raw-type as well"),
     ({"raw_dims": "4x0x4", "raw_type": "uint8"}, "--raw-dims: '4x0x4' has '0'"),
     ({"max_memory": "8X"}, "--max-memory: '8X' is not a positive size"),
-    ({"raw_dims": (4, 4, 4), "raw_type": "int64"}, "--raw-type: unknown voxel type 'int64'"),
+    ({"raw_dims": (4, 4, 4), "raw_type": "complex64"},
+     "--raw-type: unknown voxel type 'complex64'"),
     ({"colour": "red"}, "volvis.read: unknown option 'colour'"),
 ])
 def test_read_errors_are_the_commands(tmp_path, options, message):

@@ -2,7 +2,7 @@
 docs/formats.md ("Voxel types"): int8 as int16, exactly; int32, uint32 and float64 as
 float32, rounded where float32 cannot hold a value, with a note. The files come from
 the libraries that write them (nibabel, tifffile, pydicom) or are NRRD and MetaImage
-text headers beside numpy's bytes."""
+text headers beside numpy's bytes, or numpy's bytes alone (raw)."""
 
 import nibabel
 import numpy
@@ -95,6 +95,27 @@ def test_values_float32_holds_come_without_a_note(tmp_path, capfd, extension, dt
     WRITERS[extension](path, data)
     numpy.testing.assert_array_equal(numpy.asarray(volvis.read(path)), expected(data))
     assert "not exact" not in capfd.readouterr().err
+
+
+@pytest.mark.parametrize("dtype", sorted(EDGES))
+def test_raw_files_of_every_type(tmp_path, capfd, dtype):
+    data = volume_of(dtype, EDGES[dtype])
+    path = tmp_path / "volume.raw"
+    path.write_bytes(data.astype(data.dtype.newbyteorder(">")).tobytes())
+    read = volvis.read(path, raw_dims="5x4x3", raw_type=dtype, byte_order="big")
+    want = expected(data)
+    assert read.dtype == want.dtype
+    numpy.testing.assert_array_equal(numpy.asarray(read), want)
+    changed = numpy.count_nonzero(want.astype(numpy.float64) != data.astype(numpy.float64))
+    assert (f"{changed} of 60 {dtype} values are not exact" in capfd.readouterr().err) == (
+        changed > 0)
+
+
+def test_raw_sizes_count_the_stored_bytes(tmp_path):
+    path = tmp_path / "short.raw"
+    path.write_bytes(bytes(4 * 59))
+    with pytest.raises(volvis.Error, match="truncated: 5x4x3 int32 voxels need 240 bytes"):
+        volvis.read(path, raw_dims="5x4x3", raw_type="int32")
 
 
 def write_dicom(path, frame, bits, signed):

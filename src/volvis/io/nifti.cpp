@@ -168,7 +168,9 @@ class StoredValues {
 void note_extra_volumes(const std::string& path, const nifti_image& image,
                         std::int64_t volumes) {
     if (volumes > 1)
-        std::fprintf(stderr, "note: %s holds %lld volumes (%lld-D); reading the first\n",
+        std::fprintf(stderr,
+                     "note: %s holds %lld volumes (%lld-D); reading the first (FSL's "
+                     "`fslroi IN OUT N 1` extracts volume N, from 0)\n",
                      path.c_str(), static_cast<long long>(volumes),
                      static_cast<long long>(image.ndim));
 }

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "volvis/io/voreen_dat.h"
+#include "volvis/io/voxel_conversion.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
 
@@ -32,7 +33,13 @@ std::filesystem::path sidecar_path(const std::string& raw_path) {
 void expect_voxel_bytes(const std::string& path, std::uint64_t file_size,
                         std::uint64_t header_bytes, std::int64_t dx, std::int64_t dy,
                         std::int64_t dz, VoxelType type) {
-    std::uint64_t voxel_bytes = checked_volume_bytes(path, dx, dy, dz, type);
+    expect_voxel_bytes(path, file_size, header_bytes, dx, dy, dz, stored_type_of(type));
+}
+
+void expect_voxel_bytes(const std::string& path, std::uint64_t file_size,
+                        std::uint64_t header_bytes, std::int64_t dx, std::int64_t dy,
+                        std::int64_t dz, StoredType type) {
+    std::uint64_t voxel_bytes = stored_volume_bytes(path, dx, dy, dz, type);
     if (file_size < header_bytes)
         throw Error(path, str_cat("truncated: ", file_size, " bytes, shorter than the ",
                                   header_bytes, "-byte header"));
@@ -49,14 +56,14 @@ Volume read_raw(const std::string& path, const ReadOptions& options, FileList* f
     note_read(files, path);
     const RawLayout& layout = *options.raw;
     Vec3i d = layout.dims;
-    expect_voxel_bytes(path, file_size(path), layout.header_bytes, d.x, d.y, d.z,
-                       layout.type);
+    const StoredType stored = layout.stored.value_or(stored_type_of(layout.type));
+    expect_voxel_bytes(path, file_size(path), layout.header_bytes, d.x, d.y, d.z, stored);
     Volume volume = allocate_volume(path, d.x, d.y, d.z, layout.type, options);
     volume.set_spacing(layout.spacing);
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path, "cannot open");
     in.seekg(std::streamoff(layout.header_bytes));
-    read_voxels(in, path, volume, layout.byte_order);
+    read_stored_voxels(in, path, volume, stored, layout.byte_order);
     return volume;
 }
 

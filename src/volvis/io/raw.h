@@ -27,5 +27,8 @@ FileList raw_output_files(const std::string& path, const WriteOptions& options);
 void expect_voxel_bytes(const std::string& path, std::uint64_t file_size,
                         std::uint64_t header_bytes, std::int64_t dx, std::int64_t dy,
                         std::int64_t dz, VoxelType type);
+void expect_voxel_bytes(const std::string& path, std::uint64_t file_size,
+                        std::uint64_t header_bytes, std::int64_t dx, std::int64_t dy,
+                        std::int64_t dz, StoredType type);
 
 }  // namespace volvis::io

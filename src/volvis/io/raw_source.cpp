@@ -41,6 +41,8 @@ RawSource slice_stack_source(const std::string& path, const ReadOptions& options
 
 std::optional<RawSource> raw_source(const std::string& path, const ReadOptions& options) {
     if (path.starts_with("builtin:")) return std::nullopt;  // made, not read
+    // Voxels that are converted as they are read are not where the layout says.
+    if (options.raw && options.raw->stored) return std::nullopt;
     if (options.slice_stack) return slice_stack_source(path, options);
     if (options.raw) {
         const RawLayout& layout = *options.raw;

@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "volvis/io/voxel_conversion.h"
 #include "volvis/util/error.h"
 
 namespace volvis::io {
@@ -123,7 +124,9 @@ ReadOptions parse_read_options(const ReadOptionsText& text) {
     if (!text.raw_type) throw Error("--raw-dims", "needs --raw-type as well");
     RawLayout layout;
     layout.dims = parse_dims(*text.raw_dims, text.slice_stack);
-    layout.type = parse_option("--raw-type", *text.raw_type, parse_voxel_type);
+    StoredType stored = parse_option("--raw-type", *text.raw_type, parse_stored_type);
+    layout.type = converted_type(stored);
+    if (stored != stored_type_of(layout.type)) layout.stored = stored;
     layout.byte_order = parse_option("--byte-order", text.byte_order.value_or("little"),
                                      parse_byte_order);
     layout.header_bytes = text.header_bytes.value_or(0);

@@ -16,7 +16,7 @@ struct ReadOptionsText {
     // The layout of headerless data: only with raw_dims, which makes the input raw (or,
     // with slice_stack, a numbered slice stack).
     std::optional<std::string> raw_dims;    // "XxYxZ"; a slice stack also "XxY"
-    std::optional<std::string> raw_type;    // uint8, uint16, int16, float32 (or aliases)
+    std::optional<std::string> raw_type;    // as parse_stored_type() takes it
     std::optional<std::string> byte_order;  // little or big
     std::optional<std::uint64_t> header_bytes;
     std::optional<std::string> spacing;  // "X,Y,Z"

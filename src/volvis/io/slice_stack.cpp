@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "volvis/io/raw.h"
+#include "volvis/io/voxel_conversion.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
 #include "volvis/util/progress.h"
@@ -119,6 +120,9 @@ Volume read_slice_stack(const std::string& path, const ReadOptions& options,
                     "a slice stack has no header: give its layout with --raw-dims and "
                     "--raw-type");
     const RawLayout& layout = *options.raw;
+    if (layout.stored)
+        throw Error(path, str_cat("a slice stack of ", to_string(*layout.stored),
+                                  " is not read (uint8, uint16, int16 and float32 are)"));
     std::vector<fs::path> files = find_slices(path);
     if (std::uint64_t(layout.dims.z) > files.size())
         throw Error(path, str_cat("stack has ", files.size(), " slices, fewer than the ",

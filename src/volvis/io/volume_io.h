@@ -21,6 +21,21 @@ enum class ByteOrder { Little, Big };
 ByteOrder parse_byte_order(std::string_view name);  // "little" / "big"; throws Error
 std::string_view to_string(ByteOrder order);
 
+// The element types voxel files store, of which the voxel types are four; readers convert
+// the others (io/voxel_conversion.h).
+enum class StoredType {
+    Int8,
+    UInt8,
+    Int16,
+    UInt16,
+    Int32,
+    UInt32,
+    Int64,
+    UInt64,
+    Float32,
+    Float64
+};
+
 // The layout of headerless voxel data, as given on the command line for raw files and
 // numbered slice stacks.
 struct RawLayout {
@@ -30,6 +45,9 @@ struct RawLayout {
     ByteOrder byte_order = ByteOrder::Little;
     std::uint64_t header_bytes = 0;  // skipped at the start of the file (of each slice)
     Vec3f spacing{1.f, 1.f, 1.f};
+    // Set where the file stores another type than `type` (raw files of int8, int32,
+    // float64, ...), which is then converted_type(*stored) and read converted.
+    std::optional<StoredType> stored = std::nullopt;
 };
 
 // The files a read takes bytes from, in the order it opens them: the file named, the data

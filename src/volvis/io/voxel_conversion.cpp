@@ -24,6 +24,32 @@ std::string_view to_string(StoredType type) {
     return kNames[int(type)];
 }
 
+StoredType parse_stored_type(std::string_view name) {
+    struct Alias {
+        std::string_view name;
+        StoredType type;
+    };
+    constexpr Alias kAliases[] = {
+        {"int8", StoredType::Int8},      {"char", StoredType::Int8},
+        {"i8", StoredType::Int8},        {"int32", StoredType::Int32},
+        {"int", StoredType::Int32},      {"i32", StoredType::Int32},
+        {"uint32", StoredType::UInt32},  {"uint", StoredType::UInt32},
+        {"u32", StoredType::UInt32},     {"int64", StoredType::Int64},
+        {"i64", StoredType::Int64},      {"uint64", StoredType::UInt64},
+        {"u64", StoredType::UInt64},     {"float64", StoredType::Float64},
+        {"double", StoredType::Float64}, {"f64", StoredType::Float64}};
+    for (const Alias& alias : kAliases)
+        if (name == alias.name) return alias.type;
+    try {
+        return stored_type_of(parse_voxel_type(name));
+    } catch (const Error&) {
+        throw Error(
+            str_cat("unknown voxel type '", name,
+                    "' (known: uint8, int8, uint16, int16, uint32, int32, uint64, "
+                    "int64, float32, float64)"));
+    }
+}
+
 StoredType stored_type_of(VoxelType type) {
     return visit_voxel_type(
         type, [](auto zero) { return StoredTypeOf<decltype(zero)>::value; });

@@ -23,21 +23,12 @@
 
 namespace volvis::io {
 
-enum class StoredType {
-    Int8,
-    UInt8,
-    Int16,
-    UInt16,
-    Int32,
-    UInt32,
-    Int64,
-    UInt64,
-    Float32,
-    Float64
-};
-
+// StoredType, the element types of files, is declared in volume_io.h.
 std::size_t stored_size(StoredType type);
 std::string_view to_string(StoredType type);  // "int8", ..., "float64"
+// The names above, those of parse_voxel_type(), and the C names (char, int, uint,
+// double, ...) that raw layouts use; throws Error.
+StoredType parse_stored_type(std::string_view name);
 // The stored type of the same name as a voxel type.
 StoredType stored_type_of(VoxelType type);
 // The voxel type that the rule above reads `type` as.
