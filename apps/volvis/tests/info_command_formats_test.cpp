@@ -51,11 +51,11 @@ TEST(NrrdBadInput, CommandLineReportsOneLine) {
 TEST(MetaImageBadInput, CommandLineReportsOneLine) {
     ScratchDir dir;
     std::string path = dir.file("bad.mha");
-    write_file(path, tiny_header("ElementType = MET_LONG\n") + "12345678");
+    write_file(path, tiny_header("ElementType = MET_STRING\n") + "12345678");
     testing::CommandResult result = testing::run_volvis("info '" + path + "'");
     EXPECT_NE(result.exit_code, 0);
     EXPECT_NE(result.err.find(path), std::string::npos) << result.err;
-    EXPECT_NE(result.err.find("MET_LONG"), std::string::npos) << result.err;
+    EXPECT_NE(result.err.find("MET_STRING"), std::string::npos) << result.err;
     ASSERT_FALSE(result.err.empty());
     EXPECT_EQ(result.err.find('\n'), result.err.size() - 1) << result.err;
 }
