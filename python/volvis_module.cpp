@@ -346,12 +346,19 @@ io::ReadOptionsText read_options_text(py::kwargs options) {
                                       : std::to_string(value.cast<std::uint64_t>());
             else if (name == "series")
                 text.series = value.cast<std::string>();
+            else if (name == "frame_group")
+                text.frame_group = value.cast<int>();
+            else if (name == "channel")
+                text.channel = value.cast<int>();
+            else if (name == "time")
+                text.time = value.cast<int>();
             else
                 throw Error(
                     "volvis.read",
                     str_cat("unknown option '", name,
                             "' (known: raw_dims, raw_type, byte_order, header_bytes, "
-                            "spacing, slice_stack, max_memory, series)"));
+                            "spacing, slice_stack, max_memory, series, frame_group, "
+                            "channel, time)"));
         });
     }
     return text;

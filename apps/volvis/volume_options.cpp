@@ -32,12 +32,24 @@ void VolumeOptions::add_to(CLI::App& command) {
     command.add_option("--series", series_,
                        "DICOM: the Series Instance UID to read from a folder of several "
                        "series");
+    command.add_option("--frame-group", frame_group_,
+                       "DICOM: the volume (1, 2, ...) to read from a multi-frame file "
+                       "whose frames hold several (time points, stacks)");
+    command.add_option("--channel", channel_,
+                       "TIFF: the channel (1, 2, ...) to read from an ImageJ or OME "
+                       "hyperstack");
+    command.add_option("--time", time_,
+                       "TIFF: the time point (1, 2, ...) to read from an ImageJ or OME "
+                       "hyperstack");
 }
 
 io::ReadOptions VolumeOptions::read_options() const {
     io::ReadOptionsText text;
     text.max_memory = max_memory_;
     text.series = series_;
+    text.frame_group = frame_group_;
+    text.channel = channel_;
+    text.time = time_;
     if (raw_dims_option_->count() > 0) text.raw_dims = raw_dims_;
     auto given = [this](const char* name) {
         for (const CLI::Option* option : layout_options_)

@@ -14,7 +14,7 @@ namespace volvis::cli {
 class VolumeOptions {
   public:
     // Adds --raw-dims, --raw-type, --byte-order, --header-bytes, --spacing, --slice-stack,
-    // --max-memory and --series to `command`.
+    // --max-memory, --series, --frame-group, --channel and --time to `command`.
     void add_to(CLI::App& command);
     // The options given, as read options; throws Error naming the option that is wrong.
     io::ReadOptions read_options() const;
@@ -23,6 +23,7 @@ class VolumeOptions {
     std::string raw_dims_, raw_type_, byte_order_ = "little", spacing_;
     std::string max_memory_ = "8G";
     std::string series_;  // DICOM Series Instance UID
+    int frame_group_ = 0, channel_ = 0, time_ = 0;
     std::uint64_t header_bytes_ = 0;
     bool slice_stack_ = false;
     CLI::Option* raw_dims_option_ = nullptr;

@@ -95,8 +95,24 @@ def test_a_file_of_two_time_points_is_refused_by_name(tmp_path):
     write_enhanced(path, frames, positions, temporal=[1] * 12 + [2] * 12)
     with pytest.raises(volvis.Error, match=r"holds 2 volumes in its frames \(Temporal "
                                            r"Position Index 1 12 frames; Temporal Position "
-                                           r"Index 2 12 frames\)"):
+                                           r"Index 2 12 frames\); choose one with "
+                                           r"--frame-group 1 to 2"):
         volvis.read(path)
+
+
+def test_frame_group_picks_one_time_point(tmp_path):
+    volume = phantom()
+    path = tmp_path / "dynamic.dcm"
+    # Interleaved in time, each time point top down.
+    frames = numpy.stack([volume[::-1], volume[::-1] + 7], axis=1).reshape(24, 6, 5)
+    positions = [p for p in [1.25 * k for k in range(12)][::-1] for _ in range(2)]
+    write_enhanced(path, frames, positions, temporal=[1, 2] * 12)
+    read = volvis.read(path, frame_group=2)
+    numpy.testing.assert_array_equal(numpy.asarray(read), volume + 7)
+    assert read.spacing[2] == pytest.approx(1.25)
+    numpy.testing.assert_array_equal(numpy.asarray(volvis.read(path, frame_group=1)), volume)
+    with pytest.raises(volvis.Error, match="has no frame group 3; its frames hold 2"):
+        volvis.read(path, frame_group=3)
 
 
 def test_repeated_positions_without_a_time_index_are_refused(tmp_path):

@@ -50,6 +50,41 @@ def test_imagej_hyperstacks_are_refused_by_name(tmp_path, axes, shape, message):
         volvis.read(path)
 
 
+def test_imagej_channel_and_time_pick_one_volume(tmp_path):
+    # Every voxel tells its time point, slice and channel: 100 t + 10 z + c.
+    t, z, c = numpy.meshgrid(range(2), range(3), range(4), indexing="ij")
+    values = (100 * t + 10 * z + c).astype(numpy.uint16)
+    data = numpy.broadcast_to(values[..., None, None], (2, 3, 4, 5, 6)).copy()
+    path = tmp_path / "tzc.tif"
+    tifffile.imwrite(path, data, imagej=True, metadata={"axes": "TZCYX"})
+    read = volvis.read(path, channel=3, time=2)
+    assert read.dims == (6, 5, 3)
+    numpy.testing.assert_array_equal(numpy.asarray(read), data[1, :, 2])
+    with pytest.raises(volvis.Error, match="choose one volume with --channel 1 to 4 and "
+                                           "--time 1 to 2"):
+        volvis.read(path, channel=3)
+    with pytest.raises(volvis.Error, match="which has no channel 5 at time point 1"):
+        volvis.read(path, channel=5, time=1)
+
+
+def test_ome_dimension_order_picks_the_pages(tmp_path):
+    c, z = numpy.meshgrid(range(2), range(3), indexing="ij")
+    data = numpy.broadcast_to((10 * z + c).astype(numpy.uint8)[..., None, None],
+                              (2, 3, 4, 5)).copy()
+    path = tmp_path / "czyx.ome.tif"
+    tifffile.imwrite(path, data, ome=True, photometric="minisblack",
+                     metadata={"axes": "CZYX"})
+    assert 'DimensionOrder="XYZCT"' in tifffile.TiffFile(path).pages[0].description
+    numpy.testing.assert_array_equal(numpy.asarray(volvis.read(path, channel=2)), data[1])
+
+
+def test_channel_of_a_plain_stack_is_an_error(tmp_path):
+    path = tmp_path / "plain.tif"
+    tifffile.imwrite(path, stack(), photometric="minisblack")
+    with pytest.raises(volvis.Error, match="has one channel and one time point"):
+        volvis.read(path, channel=2)
+
+
 def test_ome_physical_size_gives_the_spacing(tmp_path):
     data = stack(dtype=numpy.uint8)
     path = tmp_path / "cells.ome.tif"

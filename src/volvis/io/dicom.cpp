@@ -220,54 +220,72 @@ Placement place_along_normal(const std::string& path,
 
 struct SliceOrder {
     std::vector<std::string> files;  // along the slice normal
-    // For a single multi-frame file with per-frame positions: its frames along the normal
-    // (indices in file order); empty: every frame in file order.
+    // For a single multi-frame file with per-frame positions: the frames to read, along
+    // the normal (indices in file order); empty: every frame in file order.
     std::vector<std::size_t> frames;
     double spacing = 0.0;  // between slices; 0 where no positions give it
 };
 
 // The frames of a multi-frame file of the enhanced SOP classes, placed by their Plane
-// Position. Frames of several volumes (time points, stacks) are refused with what they
-// are, since their positions repeat.
+// Position. Where the frames belong to several volumes (time points, stacks), whose
+// positions repeat, `frame_group` picks one (from 1, in the order of Stack ID, then
+// Temporal Position Index); without it the file is refused with what they are.
 SliceOrder order_frames(const std::string& path, const std::string& file,
-                        const ImageAttributes& a) {
-    std::map<std::pair<std::string, std::uint32_t>, std::size_t> volumes;
+                        const ImageAttributes& a, int frame_group) {
+    using VolumeKey = std::pair<std::string, std::uint32_t>;
+    auto key_of = [](const FrameAttributes& f) {
+        return VolumeKey{f.stack_id, f.temporal_position_index.value_or(0)};
+    };
+    std::map<VolumeKey, std::size_t> volumes;  // the frames of each
+    for (const FrameAttributes& f : a.frames) ++volumes[key_of(f)];
+    std::string list;
+    for (const auto& [key, count] : volumes)
+        list += str_cat(
+            list.empty() ? "" : "; ",
+            key.first.empty() ? "" : str_cat("Stack ID ", key.first, " "),
+            key.second ? str_cat("Temporal Position Index ", key.second, " ") : "", count,
+            " frames");
+    if (volumes.size() > 1 && frame_group == 0)
+        throw Error(file,
+                    str_cat("holds ", volumes.size(), " volumes in its frames (", list,
+                            "); choose one with --frame-group 1 to ", volumes.size()));
+    if (frame_group > int(volumes.size()))
+        throw Error(file, str_cat("has no frame group ", frame_group,
+                                  "; its frames hold ", volumes.size(), " (", list, ")"));
+    const VolumeKey chosen =
+        std::next(volumes.begin(), std::max(frame_group, 1) - 1)->first;
     std::vector<PlacedImage> images;
+    std::vector<std::size_t> frames;  // of the chosen volume, in file order
     for (std::size_t i = 0; i < a.frames.size(); ++i) {
         const FrameAttributes& f = a.frames[i];
-        ++volumes[{f.stack_id, f.temporal_position_index.value_or(0)}];
+        if (key_of(f) != chosen) continue;
+        frames.push_back(i);
         images.push_back(
             {f.image_orientation.empty() ? a.image_orientation : f.image_orientation,
              f.image_position, file, std::to_string(i + 1)});
     }
-    if (volumes.size() > 1) {
-        std::string list;
-        for (const auto& [key, count] : volumes)
-            list += str_cat(
-                list.empty() ? "" : "; ",
-                key.first.empty() ? "" : str_cat("Stack ID ", key.first, " "),
-                key.second ? str_cat("Temporal Position Index ", key.second, " ") : "",
-                count, " frames");
-        throw Error(file,
-                    str_cat("holds ", volumes.size(), " volumes in its frames (", list,
-                            "); VolVis reads one volume: export one stack or time "
-                            "point per file"));
-    }
     Placement placement = place_along_normal(path, images, "frame");
-    return {{file}, std::move(placement.order), placement.spacing};
+    SliceOrder order{{file}, {}, placement.spacing};
+    for (std::size_t k : placement.order) order.frames.push_back(frames[k]);
+    return order;
 }
 
 // Orders the files of a series along the slice normal, or the frames of a series that is
 // one multi-frame file with per-frame positions.
 SliceOrder order_slices(const std::string& path,
                         const std::map<std::string, DicomStructure>& files,
-                        const Series& series) {
+                        const Series& series, int frame_group) {
     if (series.files.size() == 1) {
         const std::string& file = series.files.front();
         const ImageAttributes& a = files.at(file).attributes;
         bool placed = !a.frames.empty() && !a.frames.front().image_position.empty();
-        return placed ? order_frames(path, file, a) : SliceOrder{series.files, {}, 0.0};
+        if (placed) return order_frames(path, file, a, frame_group);
     }
+    if (frame_group > 0)
+        throw Error(path,
+                    "--frame-group picks a volume of a multi-frame file with "
+                    "per-frame positions; this series has none");
+    if (series.files.size() == 1) return {series.files, {}, 0.0};
     std::vector<PlacedImage> images;
     for (const std::string& file : series.files) {
         const ImageAttributes& a = files.at(file).attributes;
@@ -670,15 +688,21 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
         std::size_t bytes = per_frame * voxel_size(volume.type());
         range.add(volume.bytes().subspan(z * bytes, bytes), volume.type());
     };
+    // The frames each slice gives the volume.
+    auto frames_read = [&](const DecodedSlice& s) {
+        return order.frames.empty() ? std::size_t(s.frames) : order.frames.size();
+    };
     auto copy_into_volume = [&](DecodedSlice& s, std::size_t i) {
-        for (std::size_t f = 0; f < s.frames; ++f)
-            copy_frame(s, order.frames.empty() ? f : order.frames[f], i * s.frames + f);
+        const std::size_t n = frames_read(s);
+        for (std::size_t f = 0; f < n; ++f)
+            copy_frame(s, order.frames.empty() ? f : order.frames[f], i * n + f);
         std::vector<char>().swap(s.stored);  // free as we go
     };
     auto allocate = [&](const DecodedSlice& first, VoxelType type) {
         volume = allocate_volume(
             path, first.columns, first.rows,
-            std::int64_t(first.frames) * std::int64_t(order.files.size()), type, options);
+            std::int64_t(frames_read(first)) * std::int64_t(order.files.size()), type,
+            options);
         if (std::all_of(slices.begin(), slices.end(),
                         [](const DecodedSlice& s) { return s.rescale.identity(); }))
             converter.emplace(volume, stored_type_of(first.format));
@@ -692,10 +716,10 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
             check_memory_budget(path, slice_bytes * order.files.size(), options);
             progress.emplace("reading", slice_bytes * order.files.size());
             per_frame = std::size_t(slices[0].columns) * slices[0].rows;
-            if (!order.frames.empty() && order.frames.size() != slices[0].frames)
-                throw Error(
-                    file, str_cat("Per-frame Functional Groups describe ",
-                                  order.frames.size(), " frames of ", slices[0].frames));
+            const std::size_t described = files.at(file).attributes.frames.size();
+            if (!order.frames.empty() && described != slices[0].frames)
+                throw Error(file, str_cat("Per-frame Functional Groups describe ",
+                                          described, " frames of ", slices[0].frames));
             if (known_type) allocate(slices[0], *known_type);
         } else {
             check_same_layout(file, slices.back(), slices.front());
@@ -754,7 +778,7 @@ Volume read_dicom(const std::string& path, const ReadOptions& options, FileList*
     if (all.empty()) check_no_damaged_slice(dicom, std::nullopt);
     const Series& series = choose_series(path, all, wanted);
     check_no_damaged_slice(dicom, series.uid);
-    SliceOrder order = order_slices(path, dicom, series);
+    SliceOrder order = order_slices(path, dicom, series, options.frame_group);
     for (const std::string& file : order.files) note_read(files, file);
     return decode_series(path, order, dicom, options);
 }

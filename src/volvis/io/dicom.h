@@ -20,9 +20,11 @@ bool sniff_dicom_folder(const std::string& folder);
 // series needs options.series (a Series Instance UID); given a file, its own series is
 // read unless options.series names another. Uncompressed and every compressed transfer
 // syntax GDCM decodes (JPEG, JPEG-LS, JPEG 2000, RLE) are read; 8-, 16- and 32-bit
-// greyscale, signed or not. The voxel type is the stored one when no rescale applies,
-// int16 when the rescaled values are integers that fit, float32 otherwise.
-// Every file of the series goes to `files`.
+// greyscale, signed or not. The voxel type is the stored one converted as
+// voxel_conversion.h says when no rescale applies, int16 when the rescaled values are
+// integers that fit, float32 otherwise. The frames of a multi-frame file are placed by
+// their per-frame positions; where they hold several volumes, options.frame_group picks
+// one. Every file of the series goes to `files`.
 Volume read_dicom(const std::string& path, const ReadOptions& options,
                   FileList* files = nullptr);
 

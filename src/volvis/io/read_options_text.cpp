@@ -108,6 +108,14 @@ ReadOptions parse_read_options(const ReadOptionsText& text) {
     ReadOptions options;
     options.max_memory = parse_byte_size("--max-memory", text.max_memory);
     options.series = text.series;
+    const std::pair<const char*, int> picks[] = {{"--frame-group", text.frame_group},
+                                                 {"--channel", text.channel},
+                                                 {"--time", text.time}};
+    for (auto [name, value] : picks)
+        if (value < 0) throw Error(name, str_cat(value, " is not a number from 1 on"));
+    options.frame_group = text.frame_group;
+    options.channel = text.channel;
+    options.time = text.time;
     if (!text.raw_dims) {
         const std::pair<const char*, bool> layout[] = {
             {"--raw-type", text.raw_type.has_value()},

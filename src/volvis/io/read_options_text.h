@@ -23,6 +23,8 @@ struct ReadOptionsText {
     bool slice_stack = false;
     std::string max_memory = "8G";  // "8G", "512M", "64K" or bytes
     std::string series;             // DICOM Series Instance UID
+    int frame_group = 0;            // DICOM: a volume of a multi-frame file, from 1
+    int channel = 0, time = 0;      // TIFF: a channel and time point of a hyperstack
 };
 
 // Throws Error naming the option that is wrong, or a layout option given without

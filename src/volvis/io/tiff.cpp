@@ -245,20 +245,15 @@ std::optional<double> positive_number(std::string_view text) {
 }
 
 // What the ImageJ or OME-XML ImageDescription of the first page says of the stack.
+// Hyperstacks interleave channels and time points with the slices: the page of channel
+// c, slice z and time point t (from 0) is c * channel_step + z * slice_step + t *
+// time_step.
 struct StackDescription {
     Vec3f spacing{1.f, 1.f, 1.f};
+    const char* writer = nullptr;  // "ImageJ" or "OME-TIFF"; null for other files
+    std::int64_t channels = 1, slices = 0, times = 1;  // slices 0: every page
+    std::int64_t channel_step = 1, slice_step = 1, time_step = 1;
 };
-
-// ImageJ hyperstacks interleave channels and time points with the slices (pages in
-// the order of TZCYX); VolVis reads one scalar volume and refuses the others.
-void check_single_volume(const TiffFile& file, std::int64_t channels, std::int64_t frames,
-                         std::int64_t slices, const char* writer) {
-    if (channels > 1 || frames > 1)
-        file.fail(str_cat("is a ", writer, " hyperstack of ", channels, " channels x ",
-                          slices, " slices x ", frames,
-                          " time points; VolVis reads one volume: save one channel at "
-                          "one time point (ImageJ: Image > Duplicate)"));
-}
 
 // The value of attribute `name` of the first <Pixels> element of an OME-XML text.
 std::optional<std::string_view> ome_pixels_attribute(std::string_view xml,
@@ -289,8 +284,15 @@ StackDescription describe_stack(const TiffFile& file) {
                 it == fields.end() ? std::nullopt : positive_number(it->second);
             return n ? std::int64_t(*n) : 1;
         };
-        check_single_volume(file, count("channels"), count("frames"), count("slices"),
-                            "ImageJ");
+        // ImageJ stores the pages in the order TZC, the channels fastest.
+        stack.writer = "ImageJ";
+        stack.channels = count("channels");
+        stack.times = count("frames");
+        stack.slices = fields.contains("slices")
+                           ? count("slices")
+                           : count("images") / (stack.channels * stack.times);
+        stack.slice_step = stack.channels;
+        stack.time_step = stack.channels * stack.slices;
         auto unit_it = fields.find("unit");
         std::string unit = unit_it == fields.end() ? "" : unit_it->second;
         float resolution[2] = {0.f, 0.f};
@@ -309,8 +311,23 @@ StackDescription describe_stack(const TiffFile& file) {
             std::optional<double> n = v ? positive_number(*v) : std::nullopt;
             return n ? std::int64_t(*n) : 1;
         };
-        check_single_volume(file, count("SizeC"), count("SizeT"), count("SizeZ"),
-                            "OME-TIFF");
+        stack.writer = "OME-TIFF";
+        stack.channels = count("SizeC");
+        stack.slices = count("SizeZ");
+        stack.times = count("SizeT");
+        // DimensionOrder names the axes fastest first, XY then C, Z and T in some order.
+        std::optional<std::string_view> order =
+            ome_pixels_attribute(text, "DimensionOrder");
+        std::int64_t step = 1;
+        for (char axis : order && order->size() == 5 ? order->substr(2) : "CZT") {
+            std::int64_t& axis_step = axis == 'C'   ? stack.channel_step
+                                      : axis == 'Z' ? stack.slice_step
+                                                    : stack.time_step;
+            axis_step = step;
+            step *= axis == 'C'   ? stack.channels
+                    : axis == 'Z' ? stack.slices
+                                  : stack.times;
+        }
         const char* axes[3] = {"PhysicalSizeX", "PhysicalSizeY", "PhysicalSizeZ"};
         for (int a = 0; a < 3; ++a) {
             std::optional<std::string_view> size = ome_pixels_attribute(text, axes[a]);
@@ -323,6 +340,40 @@ StackDescription describe_stack(const TiffFile& file) {
         }
     }
     return stack;
+}
+
+// The pages of one volume among `pages` (the full-resolution ones): all of them, or for
+// a hyperstack those of the channel and time point the options pick.
+std::vector<tdir_t> volume_pages(const TiffFile& file, const StackDescription& stack,
+                                 const std::vector<tdir_t>& pages,
+                                 const ReadOptions& options) {
+    const bool hyperstack = stack.channels > 1 || stack.times > 1;
+    if (!hyperstack && (options.channel > 1 || options.time > 1))
+        file.fail(
+            "has one channel and one time point; --channel and --time pick those "
+            "of a hyperstack");
+    if (!hyperstack) return pages;
+    auto counts = [&] {
+        return str_cat(stack.writer, " hyperstack of ", stack.channels, " channels x ",
+                       stack.slices, " slices x ", stack.times, " time points");
+    };
+    if ((stack.channels > 1 && options.channel == 0) ||
+        (stack.times > 1 && options.time == 0))
+        file.fail(str_cat("is a ", counts(), "; choose one volume with --channel 1 to ",
+                          stack.channels, " and --time 1 to ", stack.times));
+    if (options.channel > stack.channels || options.time > stack.times)
+        file.fail(str_cat("is a ", counts(), ", which has no channel ", options.channel,
+                          " at time point ", options.time));
+    const std::int64_t c = std::max(options.channel, 1) - 1;
+    const std::int64_t t = std::max(options.time, 1) - 1;
+    if (stack.slices < 1 ||
+        std::uint64_t(stack.channels * stack.slices * stack.times) > pages.size())
+        file.fail(str_cat("is a ", counts(), " in ", pages.size(), " pages"));
+    std::vector<tdir_t> chosen;
+    for (std::int64_t z = 0; z < stack.slices; ++z)
+        chosen.push_back(pages[std::size_t(c * stack.channel_step + z * stack.slice_step +
+                                           t * stack.time_step)]);
+    return chosen;
 }
 
 // The pages that hold full-resolution images, in file order: reduced-resolution copies
@@ -346,11 +397,13 @@ Volume read_multi_page(const std::string& path, const ReadOptions& options,
     note_read(files, path);
     file_size(path);  // a clear message for a missing file
     TiffFile file(path);
-    const std::vector<tdir_t> pages = full_resolution_pages(file);
+    std::vector<tdir_t> pages = full_resolution_pages(file);
     if (!TIFFSetDirectory(file.get(), pages.front()))
         file.fail(str_cat("cannot read page ", pages.front() + 1));
+    const tdir_t first_page = pages.front();
     const PageLayout first = page_layout(file);
     const StackDescription stack = describe_stack(file);
+    pages = volume_pages(file, stack, pages, options);
     Volume volume =
         allocate_volume(path, first.width, first.height, std::int64_t(pages.size()),
                         converted_type(first.type), options);
@@ -362,7 +415,7 @@ Volume read_multi_page(const std::string& path, const ReadOptions& options,
         PageLayout layout = page_layout(file);
         if (layout != first)
             file.fail(str_cat("page ", pages[z] + 1, " is ", describe(layout), ", page ",
-                              pages.front() + 1, " is ", describe(first)));
+                              first_page + 1, " is ", describe(first)));
         slices.read(file, layout, int(z));
     }
     slices.finish(path);

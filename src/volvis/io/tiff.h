@@ -22,7 +22,8 @@ bool sniff_tiff_folder(const std::string& folder);
 // striped or tiled, and must all share size and type; reduced-resolution pages are
 // skipped. The spacing of a multi-page file comes from its ImageJ or OME-XML description,
 // else it is 1 x 1 x 1; ImageJ and OME hyperstacks (several channels or time points) are
-// refused. Element types are converted as voxel_conversion.h says.
+// refused unless options.channel and options.time pick one of their volumes. Element
+// types are converted as voxel_conversion.h says.
 Volume read_tiff(const std::string& path, const ReadOptions& options,
                  FileList* files = nullptr);
 

@@ -64,6 +64,12 @@ struct ReadOptions {
     bool slice_stack = false;
     // DICOM: the Series Instance UID to read from a folder that holds several series.
     std::string series;
+    // DICOM: the volume (1, 2, ...) to read from a multi-frame file whose frames hold
+    // several (time points, stacks); 0: the file must hold one.
+    int frame_group = 0;
+    // TIFF: the channel and time point (1, 2, ...) to read from an ImageJ or OME
+    // hyperstack; 0: the file must have one.
+    int channel = 0, time = 0;
 };
 
 struct WriteOptions {
