@@ -25,6 +25,7 @@
 
 #include "volvis/io/dicom_structure.h"
 #include "volvis/io/rescale.h"
+#include "volvis/io/voxel_conversion.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
 #include "volvis/util/progress.h"
@@ -144,74 +145,177 @@ const Series& choose_series(const std::string& path, const std::vector<Series>& 
                         " DICOM series; choose one with --series UID: ", describe(all)));
 }
 
-struct SliceOrder {
-    std::vector<std::string> files;  // along the slice normal
-    double spacing = 0.0;            // between slices; 0 for a single file
+// An image to place along the slice normal: a file of a series, or a frame of a
+// multi-frame file.
+struct PlacedImage {
+    std::string orientation, position;  // Image Orientation and Position (Patient)
+    std::string subject;                // the file that an error names
+    std::string name;                   // how messages name it: "IM12.dcm", "3" (frame)
+};
+
+struct Placement {
+    std::vector<std::size_t> order;  // the images' indices along the normal
+    double spacing = 0.0;            // between neighbours
 };
 
 // Relative differences in slice gaps below this are rounding in the decimal positions.
 constexpr double kSpacingTolerance = 0.02;
 
-// Orders the files by Image Position (Patient) along the normal of the Image Orientation
-// (Patient), the only order DICOM defines: file names and Instance Numbers may be
-// anything.
-SliceOrder order_slices(const std::string& path,
-                        const std::map<std::string, DicomStructure>& files,
-                        const Series& series) {
-    if (series.files.size() == 1) return {series.files, 0.0};
+// Orders images by Image Position (Patient) along the normal of the Image Orientation
+// (Patient), the only order DICOM defines: file names, Instance Numbers and the order of
+// frames in a file may be anything. The spacing is the distance between positions, which
+// may differ from Slice Thickness (overlapping reconstructions). `kind` names the images
+// in messages: "slice" or "frame".
+Placement place_along_normal(const std::string& path,
+                             const std::vector<PlacedImage>& images,
+                             std::string_view kind) {
     std::vector<double> orientation;
     Vec3d normal{};
-    std::vector<std::pair<double, std::string>> along;
-    for (const std::string& file : series.files) {
-        const ImageAttributes& a = files.at(file).attributes;
-        std::vector<double> o = numbers(a.image_orientation);
-        std::vector<double> p = numbers(a.image_position);
+    std::vector<std::pair<double, std::size_t>> along;
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        const PlacedImage& image = images[i];
+        std::vector<double> o = numbers(image.orientation);
+        std::vector<double> p = numbers(image.position);
+        std::string prefix = kind == "slice" ? "" : str_cat(kind, " ", image.name, ": ");
         if (o.size() != 6 || p.size() != 3)
-            throw Error(file,
-                        "no Image Position/Orientation (Patient) to order the slices by");
+            throw Error(image.subject,
+                        str_cat(prefix,
+                                "no Image Position/Orientation (Patient) to order "
+                                "the ",
+                                kind, "s by"));
         if (orientation.empty()) {
             orientation = o;
             normal = cross({o[0], o[1], o[2]}, {o[3], o[4], o[5]});
         }
-        for (int i = 0; i < 6; ++i)
-            if (std::abs(o[i] - orientation[i]) > 1e-4)
-                throw Error(file,
-                            "slice orientation differs from the rest of the series");
-        along.emplace_back(dot({p[0], p[1], p[2]}, normal), file);
+        for (int k = 0; k < 6; ++k)
+            if (std::abs(o[k] - orientation[k]) > 1e-4)
+                throw Error(image.subject, str_cat(prefix, kind,
+                                                   " orientation differs from the rest "
+                                                   "of the ",
+                                                   kind == "slice" ? "series" : "file"));
+        along.emplace_back(dot({p[0], p[1], p[2]}, normal), i);
     }
     std::sort(along.begin(), along.end());
-    auto name = [&](std::size_t i) { return file_name(along[i].second); };
+    auto name = [&](std::size_t i) { return images[along[i].second].name; };
     for (std::size_t i = 1; i < along.size(); ++i)
         if (along[i].first - along[i - 1].first < 1e-4)
-            throw Error(path, str_cat("slices ", name(i - 1), " and ", name(i),
+            throw Error(path, str_cat(kind, "s ", name(i - 1), " and ", name(i),
                                       " lie at the same position ", along[i].first,
-                                      " mm (more than one volume in the series?)"));
-    double spacing =
-        (along.back().first - along.front().first) / double(along.size() - 1);
+                                      " mm (more than one volume in the ",
+                                      kind == "slice" ? "series" : "file", "?)"));
+    Placement placement;
+    if (along.size() > 1)
+        placement.spacing =
+            (along.back().first - along.front().first) / double(along.size() - 1);
     for (std::size_t i = 1; i < along.size(); ++i) {
         double gap = along[i].first - along[i - 1].first;
-        if (std::abs(gap - spacing) > kSpacingTolerance * spacing)
-            throw Error(
-                path, str_cat("uneven slice spacing: ", gap, " mm between ", name(i - 1),
-                              " and ", name(i), ", ", spacing, " mm on average"));
+        if (std::abs(gap - placement.spacing) > kSpacingTolerance * placement.spacing)
+            throw Error(path, str_cat("uneven ", kind, " spacing: ", gap, " mm between ",
+                                      name(i - 1), " and ", name(i), ", ",
+                                      placement.spacing, " mm on average"));
     }
-    SliceOrder order{{}, spacing};
-    for (auto& [position, file] : along) order.files.push_back(std::move(file));
+    for (const auto& [position, index] : along) placement.order.push_back(index);
+    return placement;
+}
+
+struct SliceOrder {
+    std::vector<std::string> files;  // along the slice normal
+    // For a single multi-frame file with per-frame positions: the frames to read, along
+    // the normal (indices in file order); empty: every frame in file order.
+    std::vector<std::size_t> frames;
+    double spacing = 0.0;  // between slices; 0 where no positions give it
+};
+
+// The frames of a multi-frame file of the enhanced SOP classes, placed by their Plane
+// Position. Where the frames belong to several volumes (time points, stacks), whose
+// positions repeat, `frame_group` picks one (from 1, in the order of Stack ID, then
+// Temporal Position Index); without it the file is refused with what they are.
+SliceOrder order_frames(const std::string& path, const std::string& file,
+                        const ImageAttributes& a, int frame_group) {
+    using VolumeKey = std::pair<std::string, std::uint32_t>;
+    auto key_of = [](const FrameAttributes& f) {
+        return VolumeKey{f.stack_id, f.temporal_position_index.value_or(0)};
+    };
+    std::map<VolumeKey, std::size_t> volumes;  // the frames of each
+    for (const FrameAttributes& f : a.frames) ++volumes[key_of(f)];
+    std::string list;
+    for (const auto& [key, count] : volumes)
+        list += str_cat(
+            list.empty() ? "" : "; ",
+            key.first.empty() ? "" : str_cat("Stack ID ", key.first, " "),
+            key.second ? str_cat("Temporal Position Index ", key.second, " ") : "", count,
+            " frames");
+    if (volumes.size() > 1 && frame_group == 0)
+        throw Error(file,
+                    str_cat("holds ", volumes.size(), " volumes in its frames (", list,
+                            "); choose one with --frame-group 1 to ", volumes.size()));
+    if (frame_group > int(volumes.size()))
+        throw Error(file, str_cat("has no frame group ", frame_group,
+                                  "; its frames hold ", volumes.size(), " (", list, ")"));
+    const VolumeKey chosen =
+        std::next(volumes.begin(), std::max(frame_group, 1) - 1)->first;
+    std::vector<PlacedImage> images;
+    std::vector<std::size_t> frames;  // of the chosen volume, in file order
+    for (std::size_t i = 0; i < a.frames.size(); ++i) {
+        const FrameAttributes& f = a.frames[i];
+        if (key_of(f) != chosen) continue;
+        frames.push_back(i);
+        images.push_back(
+            {f.image_orientation.empty() ? a.image_orientation : f.image_orientation,
+             f.image_position, file, std::to_string(i + 1)});
+    }
+    Placement placement = place_along_normal(path, images, "frame");
+    SliceOrder order{{file}, {}, placement.spacing};
+    for (std::size_t k : placement.order) order.frames.push_back(frames[k]);
     return order;
 }
 
-// Calls f(T{}) with T the C++ type of the stored pixel values (8, 16 or 32 bits).
-template <typename F>
-void visit_stored_type(const gdcm::PixelFormat& format, F&& f) {
+// Orders the files of a series along the slice normal, or the frames of a series that is
+// one multi-frame file with per-frame positions.
+SliceOrder order_slices(const std::string& path,
+                        const std::map<std::string, DicomStructure>& files,
+                        const Series& series, int frame_group) {
+    if (series.files.size() == 1) {
+        const std::string& file = series.files.front();
+        const ImageAttributes& a = files.at(file).attributes;
+        bool placed = !a.frames.empty() && !a.frames.front().image_position.empty();
+        if (placed) return order_frames(path, file, a, frame_group);
+    }
+    if (frame_group > 0)
+        throw Error(path,
+                    "--frame-group picks a volume of a multi-frame file with "
+                    "per-frame positions; this series has none");
+    if (series.files.size() == 1) return {series.files, {}, 0.0};
+    std::vector<PlacedImage> images;
+    for (const std::string& file : series.files) {
+        const ImageAttributes& a = files.at(file).attributes;
+        images.push_back({a.image_orientation, a.image_position, file, file_name(file)});
+    }
+    Placement placement = place_along_normal(path, images, "slice");
+    SliceOrder order{{}, {}, placement.spacing};
+    for (std::size_t i : placement.order) order.files.push_back(series.files[i]);
+    return order;
+}
+
+// The type of the stored pixel values (8, 16 or 32-bit integers).
+StoredType stored_type_of(const gdcm::PixelFormat& format) {
     bool is_signed = format.GetPixelRepresentation() == 1;
     switch (format.GetBitsAllocated()) {
         case 8:
-            return is_signed ? f(std::int8_t{}) : f(std::uint8_t{});
+            return is_signed ? StoredType::Int8 : StoredType::UInt8;
         case 16:
-            return is_signed ? f(std::int16_t{}) : f(std::uint16_t{});
+            return is_signed ? StoredType::Int16 : StoredType::UInt16;
         default:
-            return is_signed ? f(std::int32_t{}) : f(std::uint32_t{});
+            return is_signed ? StoredType::Int32 : StoredType::UInt32;
     }
+}
+
+// Calls f(T{}) with T the C++ type of the stored pixel values.
+template <typename F>
+void visit_stored_type(const gdcm::PixelFormat& format, F&& f) {
+    visit_stored_type(stored_type_of(format), [&](auto zero) {
+        if constexpr (std::is_integral_v<decltype(zero)> && sizeof zero <= 4) f(zero);
+    });
 }
 
 // Keeps the Bits Stored low bits of each value, sign-extended for signed data: the bits
@@ -382,35 +486,110 @@ bool exited_cleanly(pid_t child) {
 // Compressed pixel data is decoded by GDCM in a child process. GDCM's decoders stop the
 // program on an assertion for some corrupt streams (any libjpeg warning while it reads a
 // JPEG header, for one), which cannot be told from the bytes beforehand; in a child that
-// fails the slice only. The pixels come back through shared memory.
-void decode_compressed_pixels(const std::string& file, const SliceLayout& layout,
-                              std::vector<char>& out) {
-    void* shared = ::mmap(nullptr, out.size(), PROT_READ | PROT_WRITE,
-                          MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-    if (shared == MAP_FAILED) throw Error(file, "no memory to decode the pixel data");
-    pid_t child = ::fork();
-    if (child == 0) {
-        // A dying decoder's last words are not VolVis's messages, nor its signals the
-        // program's handlers' to catch.
-        int null = ::open("/dev/null", O_WRONLY);
-        if (null >= 0) ::dup2(null, STDERR_FILENO);
-        for (int signal : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGINT, SIGTERM})
-            std::signal(signal, SIG_DFL);
-        bool decoded = false;
-        try {
-            decoded = decode_with_gdcm(file, layout, static_cast<char*>(shared));
-        } catch (...) {
-        }
-        ::_exit(decoded ? 0 : 1);
-    }
-    bool decoded = child > 0 && exited_cleanly(child);
-    if (decoded) std::memcpy(out.data(), shared, out.size());
-    ::munmap(shared, out.size());
-    if (child < 0) throw Error(file, "cannot start decoding the pixel data");
-    if (!decoded) throw Error(file, "cannot decode the compressed pixel data");
-}
+// fails the read, never the program. One child decodes many files of a series in turn,
+// since starting one costs more than decoding a slice (a fork of the whole process); the
+// pixels come back through shared memory.
+class CompressedPixels {
+  public:
+    CompressedPixels(const std::vector<std::string>& files,
+                     const std::map<std::string, DicomStructure>& dicom)
+        : files_(files), dicom_(dicom) {}
+    ~CompressedPixels() { unmap(); }
+    CompressedPixels(const CompressedPixels&) = delete;
+    CompressedPixels& operator=(const CompressedPixels&) = delete;
 
-DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attributes) {
+    // The decoded pixels of files[index] (of `layout`) into `out`; throws Error if
+    // they cannot be decoded.
+    void take(std::size_t index, const SliceLayout& layout, std::vector<char>& out) {
+        if (index < first_ || index >= first_ + layouts_.size())
+            decode_batch(index, layout);
+        const std::size_t k = index - first_;
+        if (k >= decoded_)
+            throw Error(files_[index], "cannot decode the compressed pixel data");
+        std::memcpy(out.data(), data() + offsets_[k], out.size());
+    }
+
+  private:
+    // Where the pixels start in the shared memory, after the count of files decoded.
+    static constexpr std::size_t kHeaderBytes = 64;
+    // A child decodes files until their pixels reach this size: bounded memory beside the
+    // volume, and few children.
+    static constexpr std::uint64_t kBatchBytes = std::uint64_t(256) << 20;
+
+    char* data() const { return static_cast<char*>(shared_) + kHeaderBytes; }
+
+    // Decodes, in one child, files[first] (of `layout`) and the compressed files after it
+    // whose layouts are sound, up to kBatchBytes.
+    void decode_batch(std::size_t first, const SliceLayout& layout) {
+        unmap();
+        first_ = first;
+        layouts_ = {layout};
+        offsets_ = {0};
+        std::uint64_t bytes = layout.bytes();
+        for (std::size_t i = first + 1; i < files_.size(); ++i) {
+            const ImageAttributes& a = dicom_.at(files_[i]).attributes;
+            if (a.native_pixel_data_length) break;
+            std::optional<SliceLayout> next;
+            try {
+                next = layout_of(files_[i], a);
+            } catch (const Error&) {  // reported when the series gets to that file
+            }
+            if (!next || bytes + next->bytes() > kBatchBytes) break;
+            layouts_.push_back(*next);
+            offsets_.push_back(bytes);
+            bytes += next->bytes();
+        }
+        size_ = kHeaderBytes + std::size_t(bytes);
+        shared_ = ::mmap(nullptr, size_, PROT_READ | PROT_WRITE,
+                         MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+        if (shared_ == MAP_FAILED)
+            throw Error(files_[first], "no memory to decode the pixel data");
+        auto* done = static_cast<std::uint64_t*>(shared_);
+        pid_t child = ::fork();
+        if (child == 0) {
+            // A dying decoder's last words are not VolVis's messages, nor its signals the
+            // program's handlers' to catch.
+            int null = ::open("/dev/null", O_WRONLY);
+            if (null >= 0) ::dup2(null, STDERR_FILENO);
+            for (int signal : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGINT, SIGTERM})
+                std::signal(signal, SIG_DFL);
+            for (std::size_t k = 0; k < layouts_.size(); ++k) {
+                bool decoded = false;
+                try {
+                    decoded = decode_with_gdcm(files_[first + k], layouts_[k],
+                                               data() + offsets_[k]);
+                } catch (...) {
+                }
+                if (!decoded) ::_exit(1);
+                *done = k + 1;
+            }
+            ::_exit(0);
+        }
+        if (child < 0) throw Error(files_[first], "cannot start decoding the pixel data");
+        exited_cleanly(child);  // what it decoded before it failed, if it did, stays
+        decoded_ = std::size_t(*done);
+    }
+
+    void unmap() {
+        if (shared_ != MAP_FAILED) ::munmap(shared_, size_);
+        shared_ = MAP_FAILED;
+        layouts_.clear();
+        decoded_ = 0;
+    }
+
+    const std::vector<std::string>& files_;
+    const std::map<std::string, DicomStructure>& dicom_;
+    void* shared_ = MAP_FAILED;
+    std::size_t size_ = 0;
+    std::size_t first_ = 0;               // the index of the batch's first file
+    std::vector<SliceLayout> layouts_;    // of the batch's files
+    std::vector<std::uint64_t> offsets_;  // where each one's pixels start in data()
+    std::size_t decoded_ = 0;             // how many the child decoded
+};
+
+// Slice `index` of the series, files[index].
+DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attributes,
+                          std::size_t index, CompressedPixels& compressed) {
     SliceLayout layout = layout_of(file, attributes);
     DecodedSlice slice;
     slice.columns = layout.columns;
@@ -421,7 +600,7 @@ DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attrib
     if (attributes.native_pixel_data_length)
         read_native_pixels(file, attributes, layout, slice.stored);
     else
-        decode_compressed_pixels(file, layout, slice.stored);
+        compressed.take(index, layout, slice.stored);
     visit_stored_type(slice.format, [&](auto zero) {
         using T = decltype(zero);
         std::span<T> values(reinterpret_cast<T*>(slice.stored.data()),
@@ -447,10 +626,9 @@ void check_same_layout(const std::string& file, const DecodedSlice& slice,
                           first.frames, " ", first.format.GetScalarTypeAsString()));
 }
 
-// The stored type itself when nothing is rescaled and VolVis has it; otherwise int16 or
+// The converted_type() of the stored type when nothing is rescaled; otherwise int16 or
 // float32, whichever holds every rescaled value.
 VoxelType choose_voxel_type(const std::vector<DecodedSlice>& slices) {
-    const gdcm::PixelFormat& f = slices.front().format;
     bool identity = true, integral = true;
     double min = HUGE_VAL, max = -HUGE_VAL;
     for (const DecodedSlice& s : slices) {
@@ -460,16 +638,13 @@ VoxelType choose_voxel_type(const std::vector<DecodedSlice>& slices) {
         min = std::min({min, a, b});
         max = std::max({max, a, b});
     }
-    bool is_signed = f.GetPixelRepresentation() == 1;
-    if (identity && f.GetBitsAllocated() == 8 && !is_signed) return VoxelType::UInt8;
-    if (identity && f.GetBitsAllocated() == 16)
-        return is_signed ? VoxelType::Int16 : VoxelType::UInt16;
+    if (identity) return converted_type(stored_type_of(slices.front().format));
     return rescaled_type(min, max, integral);
 }
 
 // The voxel type when the attributes alone give it, as choose_voxel_type() would: no
-// slice rescaled, and 8-bit unsigned or 16-bit stored values. Nullopt otherwise, also
-// where an attribute is bad, which decoding then reports in the series' order.
+// slice rescaled. Nullopt otherwise, also where an attribute is bad, which decoding then
+// reports in the series' order.
 std::optional<VoxelType> type_before_decoding(
     const SliceOrder& order, const std::map<std::string, DicomStructure>& files) {
     try {
@@ -477,11 +652,8 @@ std::optional<VoxelType> type_before_decoding(
             if (!rescale_of(file, files.at(file).attributes).identity())
                 return std::nullopt;
         const std::string& file = order.files.front();
-        gdcm::PixelFormat f = layout_of(file, files.at(file).attributes).format;
-        bool is_signed = f.GetPixelRepresentation() == 1;
-        if (f.GetBitsAllocated() == 8 && !is_signed) return VoxelType::UInt8;
-        if (f.GetBitsAllocated() == 16)
-            return is_signed ? VoxelType::Int16 : VoxelType::UInt16;
+        return converted_type(
+            stored_type_of(layout_of(file, files.at(file).attributes).format));
     } catch (const Error&) {
     }
     return std::nullopt;
@@ -497,32 +669,57 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
     std::vector<DecodedSlice> slices;
     Volume volume;
     std::optional<Progress> progress;  // once the first slice gives the series' size
-    std::size_t per_slice = 0;
+    std::size_t per_frame = 0;
     ValueRangeAccumulator range;
-    auto copy_into_volume = [&](DecodedSlice& s, std::size_t i) {
+    // Stored values that no slice rescales are converted by the rule of every reader.
+    std::optional<VoxelConverter> converter;
+    // Frame `frame` of the decoded slice becomes slice z of the volume.
+    auto copy_frame = [&](const DecodedSlice& s, std::size_t frame, std::size_t z) {
+        const std::size_t stored_bytes = per_frame * (s.format.GetBitsAllocated() / 8);
+        std::span<const char> stored(s.stored.data() + frame * stored_bytes,
+                                     stored_bytes);
+        if (converter) return converter->convert(std::as_bytes(stored), z * per_frame);
         visit_stored_type(s.format, [&](auto zero) {
             using T = decltype(zero);
-            std::span<const T> values(reinterpret_cast<const T*>(s.stored.data()),
-                                      per_slice);
-            copy_rescaled(values, s.rescale, volume, i * per_slice);
+            std::span<const T> values(reinterpret_cast<const T*>(stored.data()),
+                                      per_frame);
+            copy_rescaled(values, s.rescale, volume, z * per_frame);
         });
+        std::size_t bytes = per_frame * voxel_size(volume.type());
+        range.add(volume.bytes().subspan(z * bytes, bytes), volume.type());
+    };
+    // The frames each slice gives the volume.
+    auto frames_read = [&](const DecodedSlice& s) {
+        return order.frames.empty() ? std::size_t(s.frames) : order.frames.size();
+    };
+    auto copy_into_volume = [&](DecodedSlice& s, std::size_t i) {
+        const std::size_t n = frames_read(s);
+        for (std::size_t f = 0; f < n; ++f)
+            copy_frame(s, order.frames.empty() ? f : order.frames[f], i * n + f);
         std::vector<char>().swap(s.stored);  // free as we go
-        std::size_t bytes = per_slice * voxel_size(volume.type());
-        range.add(volume.bytes().subspan(i * bytes, bytes), volume.type());
     };
     auto allocate = [&](const DecodedSlice& first, VoxelType type) {
         volume = allocate_volume(
             path, first.columns, first.rows,
-            std::int64_t(first.frames) * std::int64_t(order.files.size()), type, options);
+            std::int64_t(frames_read(first)) * std::int64_t(order.files.size()), type,
+            options);
+        if (std::all_of(slices.begin(), slices.end(),
+                        [](const DecodedSlice& s) { return s.rescale.identity(); }))
+            converter.emplace(volume, stored_type_of(first.format));
     };
+    CompressedPixels compressed(order.files, files);
     for (const std::string& file : order.files) {
-        slices.push_back(decode_slice(file, files.at(file).attributes));
+        slices.push_back(
+            decode_slice(file, files.at(file).attributes, slices.size(), compressed));
         std::uint64_t slice_bytes = slices.back().stored.size();
         if (slices.size() == 1) {
             check_memory_budget(path, slice_bytes * order.files.size(), options);
             progress.emplace("reading", slice_bytes * order.files.size());
-            per_slice =
-                std::size_t(slices[0].columns) * slices[0].rows * slices[0].frames;
+            per_frame = std::size_t(slices[0].columns) * slices[0].rows;
+            const std::size_t described = files.at(file).attributes.frames.size();
+            if (!order.frames.empty() && described != slices[0].frames)
+                throw Error(file, str_cat("Per-frame Functional Groups describe ",
+                                          described, " frames of ", slices[0].frames));
             if (known_type) allocate(slices[0], *known_type);
         } else {
             check_same_layout(file, slices.back(), slices.front());
@@ -537,7 +734,10 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
     const DecodedSlice& first = slices.front();
     double z = order.spacing > 0 ? order.spacing : first.spacing[2];
     volume.set_spacing({float(first.spacing[0]), float(first.spacing[1]), float(z)});
-    volume.set_range(range);
+    if (converter)
+        converter->finish(path);
+    else
+        volume.set_range(range);
     return volume;
 }
 
@@ -578,7 +778,7 @@ Volume read_dicom(const std::string& path, const ReadOptions& options, FileList*
     if (all.empty()) check_no_damaged_slice(dicom, std::nullopt);
     const Series& series = choose_series(path, all, wanted);
     check_no_damaged_slice(dicom, series.uid);
-    SliceOrder order = order_slices(path, dicom, series);
+    SliceOrder order = order_slices(path, dicom, series, options.frame_group);
     for (const std::string& file : order.files) note_read(files, file);
     return decode_series(path, order, dicom, options);
 }

@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "volvis/io/voxel_conversion.h"
 #include "volvis/util/error.h"
 
 namespace volvis::io {
@@ -107,6 +108,14 @@ ReadOptions parse_read_options(const ReadOptionsText& text) {
     ReadOptions options;
     options.max_memory = parse_byte_size("--max-memory", text.max_memory);
     options.series = text.series;
+    const std::pair<const char*, int> picks[] = {{"--frame-group", text.frame_group},
+                                                 {"--channel", text.channel},
+                                                 {"--time", text.time}};
+    for (auto [name, value] : picks)
+        if (value < 0) throw Error(name, str_cat(value, " is not a number from 1 on"));
+    options.frame_group = text.frame_group;
+    options.channel = text.channel;
+    options.time = text.time;
     if (!text.raw_dims) {
         const std::pair<const char*, bool> layout[] = {
             {"--raw-type", text.raw_type.has_value()},
@@ -123,7 +132,9 @@ ReadOptions parse_read_options(const ReadOptionsText& text) {
     if (!text.raw_type) throw Error("--raw-dims", "needs --raw-type as well");
     RawLayout layout;
     layout.dims = parse_dims(*text.raw_dims, text.slice_stack);
-    layout.type = parse_option("--raw-type", *text.raw_type, parse_voxel_type);
+    StoredType stored = parse_option("--raw-type", *text.raw_type, parse_stored_type);
+    layout.type = converted_type(stored);
+    if (stored != stored_type_of(layout.type)) layout.stored = stored;
     layout.byte_order = parse_option("--byte-order", text.byte_order.value_or("little"),
                                      parse_byte_order);
     layout.header_bytes = text.header_bytes.value_or(0);

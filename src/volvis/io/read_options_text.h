@@ -16,13 +16,15 @@ struct ReadOptionsText {
     // The layout of headerless data: only with raw_dims, which makes the input raw (or,
     // with slice_stack, a numbered slice stack).
     std::optional<std::string> raw_dims;    // "XxYxZ"; a slice stack also "XxY"
-    std::optional<std::string> raw_type;    // uint8, uint16, int16, float32 (or aliases)
+    std::optional<std::string> raw_type;    // as parse_stored_type() takes it
     std::optional<std::string> byte_order;  // little or big
     std::optional<std::uint64_t> header_bytes;
     std::optional<std::string> spacing;  // "X,Y,Z"
     bool slice_stack = false;
     std::string max_memory = "8G";  // "8G", "512M", "64K" or bytes
     std::string series;             // DICOM Series Instance UID
+    int frame_group = 0;            // DICOM: a volume of a multi-frame file, from 1
+    int channel = 0, time = 0;      // TIFF: a channel and time point of a hyperstack
 };
 
 // Throws Error naming the option that is wrong, or a layout option given without
