@@ -32,9 +32,12 @@ def values(dtype, shape=(4, 5, 6)):
 
 
 def expected(data):
-    """What VolVis keeps: the four voxel types as they are, the others as float32."""
+    """What VolVis keeps (docs/formats.md, "Voxel types"): the four voxel types as they
+    are, int8 as int16, the others as float32."""
     if data.dtype in (numpy.uint8, numpy.uint16, numpy.int16, numpy.float32):
         return data
+    if data.dtype == numpy.int8:
+        return data.astype(numpy.int16)
     return data.astype(numpy.float32)
 
 

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "volvis/io/header_fields.h"
-#include "volvis/io/stored_values.h"
+#include "volvis/io/voxel_conversion.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
 
@@ -339,7 +339,7 @@ Volume read_hdf5(const std::string& path, const ReadOptions& options, FileList* 
 
     // The voxels are read into shared memory, which the volume then holds.
     const std::int64_t* d = info->dims;
-    const VoxelType type = kept_voxel_type(info->stored);
+    const VoxelType type = converted_type(info->stored);
     const std::uint64_t bytes = checked_volume_bytes(path, d[0], d[1], d[2], type);
     check_memory_budget(path, bytes, options);
     if (std::max({d[0], d[1], d[2]}) > INT32_MAX)

@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "volvis/io/header_fields.h"
-#include "volvis/io/stored_values.h"
+#include "volvis/io/voxel_conversion.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
@@ -51,10 +51,7 @@ StoredType parse_type(const std::string& path, std::string_view name) {
 }
 
 std::string_view type_name(VoxelType type) {
-    StoredType stored = type == VoxelType::UInt8    ? StoredType::UInt8
-                        : type == VoxelType::UInt16 ? StoredType::UInt16
-                        : type == VoxelType::Int16  ? StoredType::Int16
-                                                    : StoredType::Float32;
+    const StoredType stored = stored_type_of(type);
     for (const TypeName& t : kTypeNames)
         if (t.type == stored) return t.name;
     return "float";
@@ -175,14 +172,15 @@ Volume read_legacy_vtk(const std::string& path, const ReadOptions& options,
     std::uint64_t size = file_size(path);
     LegacyHeader h = parse_header(path, size);
     const std::vector<std::int64_t>& d = *h.dims;
-    Volume volume = allocate_stored_volume(path, d[0], d[1], d[2], h.type, options);
+    Volume volume =
+        allocate_volume(path, d[0], d[1], d[2], converted_type(h.type), options);
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path, "cannot open");
     in.seekg(std::streamoff(h.data_offset));
     if (h.binary)
-        read_stored_values(in, path, h.type, ByteOrder::Big, volume);
+        read_stored_voxels(in, path, volume, h.type, ByteOrder::Big);
     else
-        read_text_values(in, path, h.type, volume, {h.color ? 255.0 : 1.0, 0.0});
+        read_text_voxels(in, path, volume, h.type, {h.color ? 255.0 : 1.0, 0.0});
     volume.set_spacing(h.spacing);
     return volume;
 }

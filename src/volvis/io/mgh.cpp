@@ -10,7 +10,7 @@
 #include <memory>
 #include <streambuf>
 
-#include "volvis/io/stored_values.h"
+#include "volvis/io/voxel_conversion.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
 
@@ -114,12 +114,12 @@ Volume read_mgh(const std::string& path, const ReadOptions& options, FileList* f
     std::int64_t frames = int_at(h, 16);
     if (frames < 1)
         throw Error(path, str_cat("frame count ", frames, " is not positive"));
-    Volume volume = allocate_stored_volume(path, int_at(h, 4), int_at(h, 8),
-                                           int_at(h, 12), type, options);
+    Volume volume = allocate_volume(path, int_at(h, 4), int_at(h, 8), int_at(h, 12),
+                                    converted_type(type), options);
     if (frames > 1)
         std::fprintf(stderr, "note: %s holds %lld frames; reading the first\n",
                      path.c_str(), static_cast<long long>(frames));
-    read_stored_values(in, path, type, ByteOrder::Big, volume);
+    read_stored_voxels(in, path, volume, type, ByteOrder::Big);
     volume.set_spacing(spacing_of(h));
     return volume;
 }

@@ -5,7 +5,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "volvis/io/stored_values.h"
+#include "volvis/io/voxel_conversion.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
 
@@ -174,11 +174,10 @@ Volume read_mrc(const std::string& path, const ReadOptions& options, FileList* f
 
     const bool reordered = axes != std::array<int, 3>{0, 1, 2};
     if (reordered)  // the stored order and the volume are held at once
-        check_memory_budget(path, 2 * voxels * voxel_size(kept_voxel_type(type)),
-                            options);
-    Volume stored = allocate_stored_volume(path, nx, ny, nz, type, options);
+        check_memory_budget(path, 2 * voxels * voxel_size(converted_type(type)), options);
+    Volume stored = allocate_volume(path, nx, ny, nz, converted_type(type), options);
     in.seekg(std::streamoff(data_start));
-    read_stored_values(in, path, type, h.order(), stored);
+    read_stored_voxels(in, path, stored, type, h.order());
     Volume volume =
         reordered ? reorder_axes(path, stored, axes, options) : std::move(stored);
     volume.set_spacing(spacing_of(h));

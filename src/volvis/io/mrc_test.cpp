@@ -110,7 +110,7 @@ TEST(Mrc, BytesAreSignedUnlessImodSaysOtherwise) {
     std::string data(24, '\xff');
     testing::write_file(dir.file("signed.mrc"), mrc_header(s) + data);
     Volume v = read_volume(dir.file("signed.mrc"));
-    EXPECT_EQ(v.type(), VoxelType::Float32);  // int8, converted as NIfTI does
+    EXPECT_EQ(v.type(), VoxelType::Int16);  // int8, converted exactly
     EXPECT_EQ(v.value(0, 0, 0), -1.f);
     s.imod_unsigned = true;
     testing::write_file(dir.file("unsigned.mrc"), mrc_header(s) + data);

@@ -1,12 +1,16 @@
 #include "volvis/io/voxel_conversion.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <istream>
 #include <limits>
+#include <optional>
+#include <type_traits>
 #include <vector>
 
+#include "volvis/io/header_fields.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
 #include "volvis/util/progress.h"
@@ -153,6 +157,42 @@ void convert_voxels(std::span<std::byte> values, const std::string& path, Volume
         to_native_order(chunk, value_size, order);
         converter.convert(chunk, at / value_size);
     }
+    converter.finish(path);
+}
+
+void read_text_voxels(std::istream& in, const std::string& path, Volume& volume,
+                      StoredType stored, Rescale rescale) {
+    VoxelConverter converter(volume, stored);
+    visit_stored_type(stored, [&](auto zero) {
+        using T = decltype(zero);
+        std::vector<T> chunk(kVoxelChunkBytes / sizeof(T));
+        std::string word;
+        for (std::size_t first = 0; first < volume.voxel_count();) {
+            std::size_t n = std::min(chunk.size(), volume.voxel_count() - first);
+            for (std::size_t i = 0; i < n; ++i) {
+                if (!(in >> word))
+                    throw Error(path, str_cat("truncated: ", first + i, " of ",
+                                              volume.voxel_count(), " values found"));
+                std::optional<double> value = parse_double(word);
+                if (!value)
+                    throw Error(path, str_cat("value ", quoted_excerpt(word),
+                                              " is not a number"));
+                *value = rescale(*value);
+                if constexpr (std::is_integral_v<T>) {
+                    *value = std::nearbyint(*value);
+                    // Converting a value the integer type cannot hold would be undefined.
+                    if (!(*value >= double(std::numeric_limits<T>::lowest()) &&
+                          *value < double(std::numeric_limits<T>::max()) + 1.0))
+                        throw Error(path, str_cat("value ", quoted_excerpt(word),
+                                                  " lies outside the range of ",
+                                                  to_string(stored)));
+                }
+                chunk[i] = T(*value);
+            }
+            converter.convert(std::as_bytes(std::span<const T>(chunk.data(), n)), first);
+            first += n;
+        }
+    });
     converter.finish(path);
 }
 

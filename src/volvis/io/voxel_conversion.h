@@ -18,6 +18,7 @@
 #include <string>
 #include <string_view>
 
+#include "volvis/io/rescale.h"
 #include "volvis/io/volume_io.h"
 #include "volvis/volume/volume.h"
 
@@ -118,5 +119,13 @@ void read_stored_voxels(std::istream& in, const std::string& path, Volume& volum
 // machine's order in place.
 void convert_voxels(std::span<std::byte> values, const std::string& path, Volume& volume,
                     StoredType stored, ByteOrder order);
+
+// The same for values written as text, separated by white space (the ASCII encodings of
+// the VTK formats), each value v taken as rescale(v), rounded to the nearest integer for
+// integer types (legacy VTK's ASCII colour scalars are bytes over 255): throws Error
+// naming `path` if a value is not a number, lies outside the range of `stored`, or the
+// text ends early. Text after the last value is not read.
+void read_text_voxels(std::istream& in, const std::string& path, Volume& volume,
+                      StoredType stored, Rescale rescale = {});
 
 }  // namespace volvis::io

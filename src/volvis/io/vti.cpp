@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "volvis/io/header_fields.h"
-#include "volvis/io/stored_values.h"
+#include "volvis/io/voxel_conversion.h"
 #include "volvis/io/voxel_data.h"
 #include "volvis/util/atomic_file.h"
 #include "volvis/util/error.h"
@@ -224,7 +224,7 @@ void read_binary(std::istream& in, std::uint64_t available, const std::string& p
         if (bytes != expected)
             throw Error(path, str_cat("DataArray holds ", bytes,
                                       " bytes, its extent needs ", expected));
-        read_stored_values(in, path, e.type, e.order, volume);
+        read_stored_voxels(in, path, volume, e.type, e.order);
         return;
     }
     std::uint64_t blocks = word(), block_size = word(), last_size = word();
@@ -249,7 +249,7 @@ void read_binary(std::istream& in, std::uint64_t available, const std::string& p
                                       " bytes or more, the file holds ", after_table));
     }
     // Types that are converted are inflated beside the volume.
-    const bool converted = !kept_as_is(e.type);
+    const bool converted = e.type != stored_type_of(volume.type());
     if (converted) check_memory_budget(path, expected + volume.byte_size(), options);
     std::vector<std::byte> stored_copy(converted ? expected : 0);
     std::span<std::byte> stored = converted ? std::span(stored_copy) : volume.bytes();
@@ -271,8 +271,7 @@ void read_binary(std::istream& in, std::uint64_t available, const std::string& p
                                           : " is corrupt or short"));
     }
     if (!converted) return finish_voxels(volume, e.order);
-    store_values(stored, e.type, e.order, volume, 0);
-    volume.update_range();
+    convert_voxels(stored, path, volume, e.type, e.order);
 }
 
 // The text of `path` from byte `from` to its end.
@@ -370,7 +369,8 @@ Volume read_vti(const std::string& path, const ReadOptions& options, FileList* f
     std::int64_t d[3];
     for (int axis = 0; axis < 3; ++axis)
         d[axis] = extent[2 * axis + 1] - extent[2 * axis] + 1;
-    Volume volume = allocate_stored_volume(path, d[0], d[1], d[2], e.type, options);
+    Volume volume =
+        allocate_volume(path, d[0], d[1], d[2], converted_type(e.type), options);
 
     if (format == "appended") {
         XmlTag appended = required_tag(path, text, "AppendedData", array->end);
@@ -413,7 +413,7 @@ Volume read_vti(const std::string& path, const ReadOptions& options, FileList* f
             std::string_view(text).substr(array->end, close - array->end);
         if (format == "ascii") {
             std::istringstream in{std::string(content)};
-            read_text_values(in, path, e.type, volume);
+            read_text_voxels(in, path, volume, e.type);
         } else {
             std::vector<std::byte> bytes = decode_base64(path, content);
             MemoryBuffer buffer(bytes);
