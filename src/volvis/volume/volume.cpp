@@ -76,6 +76,7 @@ Volume::Volume(const Volume& other)
     : dims_(other.dims_),
       spacing_(other.spacing_),
       type_(other.type_),
+      orientation_(other.orientation_),
       owned_(other.bytes_.begin(), other.bytes_.end()),
       bytes_(owned_),
       range_(other.range_) {}
@@ -84,6 +85,7 @@ Volume::Volume(Volume&& other) noexcept
     : dims_(other.dims_),
       spacing_(other.spacing_),
       type_(other.type_),
+      orientation_(other.orientation_),
       owned_(std::move(other.owned_)),
       owner_(std::move(other.owner_)),
       bytes_(owner_ ? other.bytes_ : std::span<std::byte>(owned_)),
@@ -102,6 +104,7 @@ Volume& Volume::operator=(Volume&& other) noexcept {
     dims_ = other.dims_;
     spacing_ = other.spacing_;
     type_ = other.type_;
+    orientation_ = other.orientation_;
     owned_ = std::move(other.owned_);
     owner_ = std::move(other.owner_);
     bytes_ = owner_ ? other.bytes_ : std::span<std::byte>(owned_);

@@ -1,5 +1,6 @@
 // Volume: a regular grid of scalar voxels, stored x fastest (index x + dx*(y + dy*z)) in
-// the voxel type the file had, with its physical spacing and cached value range. The
+// the voxel type the file had, with its physical spacing, its orientation where the file
+// gives one, and cached value range. The
 // voxels are the volume's own, or storage held by someone else (an array of another
 // library, a memory-mapped file) that the volume keeps alive.
 #pragma once
@@ -8,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -15,6 +17,7 @@
 
 #include "volvis/util/large_arrays.h"
 #include "volvis/util/vecmath.h"
+#include "volvis/volume/orientation.h"
 
 namespace volvis {
 
@@ -104,6 +107,16 @@ class Volume {
     void set_spacing(
         Vec3f spacing);  // throws Error unless every component is finite and > 0
     VoxelType type() const { return type_; }
+    // Where the voxels lie in the file's space; nullopt for files that do not say (raw
+    // data, .fld, TIFF, built-in volumes).
+    const std::optional<Orientation>& orientation() const { return orientation_; }
+    void set_orientation(std::optional<Orientation> orientation) {
+        orientation_ = orientation;
+    }
+    // Whether the orientation places the volume in a patient's anatomy.
+    bool has_patient_coordinates() const {
+        return orientation_.has_value() && orientation_->patient;
+    }
     std::size_t voxel_count() const { return std::size_t(dims_.x) * dims_.y * dims_.z; }
     std::size_t byte_size() const { return bytes_.size(); }
     bool empty() const { return bytes_.empty(); }
@@ -141,6 +154,7 @@ class Volume {
     Vec3i dims_{0, 0, 0};
     Vec3f spacing_{1.f, 1.f, 1.f};
     VoxelType type_ = VoxelType::UInt8;
+    std::optional<Orientation> orientation_;
     LargeArray<std::byte> owned_;        // empty when the voxels are external
     std::shared_ptr<const void> owner_;  // keeps external voxels alive
     std::span<std::byte> bytes_;         // owned_, or the external voxels
