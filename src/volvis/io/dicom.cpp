@@ -147,7 +147,28 @@ const Series& choose_series(const std::string& path, const std::vector<Series>& 
 struct SliceOrder {
     std::vector<std::string> files;  // along the slice normal
     double spacing = 0.0;            // between slices; 0 for a single file
+    // From the first slice's Image Orientation and Position (Patient), where it has them.
+    std::optional<Orientation> orientation;
 };
+
+// The patient frame of a slice (DICOM's is LPS, VolVis's too): x along a row, y down
+// the columns, z along their normal, from the slice's position; nullopt without valid
+// Image Orientation and Position (Patient).
+std::optional<Orientation> slice_orientation(const ImageAttributes& a) {
+    std::vector<double> o = numbers(a.image_orientation);
+    std::vector<double> p = numbers(a.image_position);
+    if (o.size() != 6 || p.size() != 3) return std::nullopt;
+    // volvis::Vec3d, not this file's array of three.
+    volvis::Vec3d row(o[0], o[1], o[2]), column(o[3], o[4], o[5]);
+    volvis::Vec3d normal = volvis::cross(row, column);
+    if (!std::isfinite(length(normal)) || length(normal) < 1e-6 ||
+        !std::isfinite(p[0] + p[1] + p[2]))
+        return std::nullopt;
+    Orientation orientation;
+    orientation.axes = {normalize(row), normalize(column), normalize(normal)};
+    orientation.origin = {p[0], p[1], p[2]};
+    return orientation;
+}
 
 // Relative differences in slice gaps below this are rounding in the decimal positions.
 constexpr double kSpacingTolerance = 0.02;
@@ -158,7 +179,9 @@ constexpr double kSpacingTolerance = 0.02;
 SliceOrder order_slices(const std::string& path,
                         const std::map<std::string, DicomStructure>& files,
                         const Series& series) {
-    if (series.files.size() == 1) return {series.files, 0.0};
+    if (series.files.size() == 1)
+        return {series.files, 0.0,
+                slice_orientation(files.at(series.files[0]).attributes)};
     std::vector<double> orientation;
     Vec3d normal{};
     std::vector<std::pair<double, std::string>> along;
@@ -195,7 +218,8 @@ SliceOrder order_slices(const std::string& path,
                 path, str_cat("uneven slice spacing: ", gap, " mm between ", name(i - 1),
                               " and ", name(i), ", ", spacing, " mm on average"));
     }
-    SliceOrder order{{}, spacing};
+    SliceOrder order{
+        {}, spacing, slice_orientation(files.at(along[0].second).attributes)};
     for (auto& [position, file] : along) order.files.push_back(std::move(file));
     return order;
 }
@@ -537,6 +561,9 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
     const DecodedSlice& first = slices.front();
     double z = order.spacing > 0 ? order.spacing : first.spacing[2];
     volume.set_spacing({float(first.spacing[0]), float(first.spacing[1]), float(z)});
+    // The frames of a multi-frame file have positions of their own (or none), which are
+    // not read: its first frame's place would not say which way the others go.
+    if (first.frames == 1) volume.set_orientation(order.orientation);
     volume.set_range(range);
     return volume;
 }

@@ -14,21 +14,29 @@
 
 namespace volvis::io {
 
+namespace {
+
+bool keeps_any(const Orientation&) { return true; }
+bool keeps_patient_frame(const Orientation& orientation) { return orientation.patient; }
+bool keeps_translation(const Orientation& orientation) { return axis_aligned(orientation); }
+
+}  // namespace
+
 std::span<const VolumeFormat> volume_formats() {
     static const std::vector<VolumeFormat> formats = {
         {"AVS field", {".fld"}, sniff_fld, read_fld, write_fld, nullptr, fld_output_files},
         {"NRRD", {".nrrd", ".nhdr"}, sniff_nrrd, read_nrrd, write_nrrd, nullptr,
-         nrrd_output_files},
+         nrrd_output_files, keeps_any},
         {"MetaImage", {".mha", ".mhd"}, sniff_metaimage, read_metaimage, write_metaimage,
-         nullptr, metaimage_output_files},
+         nullptr, metaimage_output_files, keeps_any},
         // A folder format: an OME-Zarr group or one of its levels, or a plain Zarr array.
         {"OME-Zarr", {".ome.zarr", ".zarr"}, nullptr, read_ome_zarr, write_ome_zarr,
-         sniff_zarr_folder, ome_zarr_output_files},
+         sniff_zarr_folder, ome_zarr_output_files, keeps_translation},
         // DICOM and TIFF also read folders: a series, numbered single-page slices.
         {"DICOM series", {".dcm", ".dicom"}, sniff_dicom, read_dicom, nullptr,
          sniff_dicom_folder},
         {"NIfTI", {".nii", ".nii.gz", ".hdr", ".img", ".hdr.gz", ".img.gz"}, sniff_nifti,
-         read_nifti, nullptr},
+         read_nifti, write_nifti, nullptr, nifti_output_files, keeps_patient_frame},
         {"TIFF stack", {".tif", ".tiff"}, sniff_tiff, read_tiff, nullptr, sniff_tiff_folder},
         // Keep these last, in this order. TU Wien .dat has no magic, only its exact size, so
         // every format with real magic is tried first; it also comes before the Voreen header

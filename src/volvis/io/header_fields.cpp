@@ -81,6 +81,13 @@ std::string exact_float_text(float value) {
     return std::string(text.data(), result.ptr);
 }
 
+std::string exact_double_text(double value) {
+    std::array<char, 32> text{};
+    // + 0.0 turns a negative zero (a flipped axis's zero component) into "0".
+    auto result = std::to_chars(text.data(), text.data() + text.size(), value + 0.0);
+    return std::string(text.data(), result.ptr);
+}
+
 std::string quoted_excerpt(std::string_view s) {
     constexpr std::size_t kMaxShown = 40;
     std::string out = "'";

@@ -30,6 +30,7 @@ std::optional<double> parse_double(std::string_view s);
 
 // The shortest decimal text that reads back as exactly `value`.
 std::string exact_float_text(float value);
+std::string exact_double_text(double value);  // negative zero as "0"
 
 // `s` quoted and cut to a few dozen printable characters, for error messages.
 std::string quoted_excerpt(std::string_view s);

@@ -1,8 +1,10 @@
 #include "volvis/io/metaimage.h"
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <optional>
 #include <sstream>
 #include <vector>
@@ -25,6 +27,9 @@ struct MetaHeader {
     std::vector<std::int64_t> dim_size;
     std::vector<double> element_spacing;
     std::vector<double> element_size;
+    std::vector<double> transform_matrix;  // the i, j and k axes, one after the other
+    std::vector<double> offset;
+    std::optional<std::string> anatomical_orientation;
     std::optional<VoxelType> type;
     bool msb = false;
     bool binary = true;
@@ -86,6 +91,12 @@ void parse_key(MetaHeader& h, const std::string& path, std::string_view key,
         h.element_spacing = double_values(path, key, value);
     else if (k == "elementsize")
         h.element_size = double_values(path, key, value);
+    else if (k == "transformmatrix" || k == "rotation" || k == "orientation")
+        h.transform_matrix = double_values(path, key, value);
+    else if (k == "offset" || k == "position" || k == "origin")
+        h.offset = double_values(path, key, value);
+    else if (k == "anatomicalorientation")
+        h.anatomical_orientation = std::string(value);
     else if (k == "elementtype")
         h.type = element_type(path, value);
     else if (k == "elementbyteordermsb" || k == "binarydatabyteordermsb")
@@ -139,7 +150,57 @@ struct MetaLayout {
     VoxelType type = VoxelType::UInt8;
     ByteOrder order = ByteOrder::Little;
     Vec3f spacing{1.f, 1.f, 1.f};
+    std::optional<Orientation> orientation;
 };
+
+// MetaIO names each axis by the patient side it comes from ("RAI" for the identity: i
+// runs from right to left), VolVis by the side it goes to ("LPS").
+std::string opposite_letters(std::string_view code) {
+    std::string opposite;
+    for (char c : lowercase(code)) {
+        constexpr std::string_view kFrom = "rlapis", kTo = "LRPASI";
+        std::size_t at = kFrom.find(c);
+        opposite += at == kFrom.npos ? '?' : kTo[at];
+    }
+    return opposite;
+}
+
+// TransformMatrix (the directions of the i, j and k axes, as ITK writes them), else the
+// axes AnatomicalOrientation names, and Offset, in ITK's LPS space. Nullopt for a header
+// with none of them; not a patient's frame where AnatomicalOrientation is unknown
+// ("???").
+std::optional<Orientation> checked_orientation(const MetaHeader& h,
+                                               const std::string& path) {
+    if (h.transform_matrix.empty() && h.offset.empty() && !h.anatomical_orientation)
+        return std::nullopt;
+    Orientation o;
+    std::optional<std::array<Vec3d, 3>> named;
+    if (h.anatomical_orientation)
+        named = axes_of_code(opposite_letters(*h.anatomical_orientation));
+    o.patient = !h.anatomical_orientation || named.has_value();
+    if (!h.transform_matrix.empty()) {
+        if (h.transform_matrix.size() != 9)
+            throw_key(path, "TransformMatrix",
+                      str_cat("has ", h.transform_matrix.size(), " values, not 9"));
+        for (std::size_t a = 0; a < 3; ++a) {
+            const double* v = &h.transform_matrix[3 * a];
+            Vec3d axis(v[0], v[1], v[2]);
+            double norm = length(axis);
+            if (!std::isfinite(norm) || norm < 1e-12)
+                throw_key(path, "TransformMatrix",
+                          str_cat("axis ", a, " has no direction"));
+            o.axes[a] = axis * (1.0 / norm);
+        }
+    } else if (named) {
+        o.axes = *named;
+    }
+    if (!h.offset.empty()) {
+        if (h.offset.size() != 3)
+            throw_key(path, "Offset", str_cat("has ", h.offset.size(), " values, not 3"));
+        o.origin = {h.offset[0], h.offset[1], h.offset[2]};
+    }
+    return o;
+}
 
 Vec3f checked_spacing(const MetaHeader& h, const std::string& path) {
     bool have_spacing = !h.element_spacing.empty();
@@ -183,6 +244,7 @@ MetaLayout check_header(const MetaHeader& h, const std::string& path) {
     layout.type = *h.type;
     layout.order = h.msb ? ByteOrder::Big : ByteOrder::Little;
     layout.spacing = checked_spacing(h, path);
+    layout.orientation = checked_orientation(h, path);
     return layout;
 }
 
@@ -256,6 +318,27 @@ std::string detached_data_name(const std::string& path, const WriteOptions& opti
            (options.gzip ? ".zraw" : ".raw");
 }
 
+std::string numbers_text(std::initializer_list<double> values) {
+    std::string text;
+    for (double v : values)
+        text += str_cat(text.empty() ? "" : " ", exact_double_text(v));
+    return text;
+}
+
+// TransformMatrix, Offset and AnatomicalOrientation, as ITK writes them; nothing for a
+// volume without an orientation.
+std::string orientation_text(const Volume& volume) {
+    if (!volume.orientation()) return "";
+    const Orientation& o = *volume.orientation();
+    const std::array<Vec3d, 3>& a = o.axes;
+    std::string code = o.patient ? opposite_letters(anatomical_code(a)) : "???";
+    return str_cat("TransformMatrix = ",
+                   numbers_text({a[0].x, a[0].y, a[0].z, a[1].x, a[1].y, a[1].z, a[2].x,
+                                 a[2].y, a[2].z}),
+                   "\n", "Offset = ", numbers_text({o.origin.x, o.origin.y, o.origin.z}),
+                   "\n", "AnatomicalOrientation = ", code, "\n");
+}
+
 std::string header_text(const Volume& volume, const std::string& data_file,
                         std::optional<std::uint64_t> compressed_size) {
     Vec3i d = volume.dims();
@@ -265,11 +348,12 @@ std::string header_text(const Volume& volume, const std::string& data_file,
                 "BinaryDataByteOrderMSB = False\n",
                 "CompressedData = ", compressed_size ? "True" : "False", "\n");
     if (compressed_size) text += str_cat("CompressedDataSize = ", *compressed_size, "\n");
-    return text + str_cat("DimSize = ", d.x, " ", d.y, " ", d.z, "\n",
-                          "ElementSpacing = ", exact_float_text(s.x), " ",
-                          exact_float_text(s.y), " ", exact_float_text(s.z), "\n",
-                          "ElementType = ", element_type_name(volume.type()), "\n",
-                          "ElementDataFile = ", data_file, "\n");
+    return text + orientation_text(volume) +
+           str_cat("DimSize = ", d.x, " ", d.y, " ", d.z, "\n",
+                   "ElementSpacing = ", exact_float_text(s.x), " ", exact_float_text(s.y),
+                   " ", exact_float_text(s.z), "\n",
+                   "ElementType = ", element_type_name(volume.type()), "\n",
+                   "ElementDataFile = ", data_file, "\n");
 }
 
 }  // namespace
@@ -310,6 +394,7 @@ Volume read_metaimage(const std::string& path, const ReadOptions& options,
                         ? read_compressed(header, layout, path, start, options)
                         : read_uncompressed(header, layout, path, start, options);
     volume.set_spacing(layout.spacing);
+    volume.set_orientation(layout.orientation);
     return volume;
 }
 

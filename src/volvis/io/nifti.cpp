@@ -140,12 +140,37 @@ void check_image_size(const std::string& path, const nifti_image& image,
         throw_truncated(path, bytes);
 }
 
+// A length in the header's xyz_units in millimetres (unknown units are taken as mm).
+double in_millimetres(double length, int units) {
+    if (units == NIFTI_UNITS_METER) return length * 1000.0;
+    if (units == NIFTI_UNITS_MICRON) return length / 1000.0;
+    return length;
+}
+
 float millimetres(double spacing, int units) {
     if (!std::isfinite(spacing) || spacing == 0.0) return 1.f;  // unset in many files
-    double mm = std::abs(spacing);
-    if (units == NIFTI_UNITS_METER) mm *= 1000.0;
-    if (units == NIFTI_UNITS_MICRON) mm /= 1000.0;
-    return float(mm);
+    return float(in_millimetres(std::abs(spacing), units));
+}
+
+// The sform if sform_code is set, else the qform if qform_code is, as the NIfTI-1
+// standard orders them (method 3, then 2), from RAS to LPS; nullopt for neither (method
+// 1, the Analyze layout, which places the voxels nowhere).
+std::optional<Orientation> orientation_of(const nifti_image& image) {
+    const nifti_dmat44* affine = image.sform_code > 0   ? &image.sto_xyz
+                                 : image.qform_code > 0 ? &image.qto_xyz
+                                                        : nullptr;
+    if (!affine) return std::nullopt;
+    Orientation orientation;
+    for (int a = 0; a < 3; ++a) {
+        Vec3d column(affine->m[0][a], affine->m[1][a], affine->m[2][a]);
+        double norm = length(column);
+        if (!std::isfinite(norm) || norm == 0.0) return std::nullopt;
+        orientation.axes[std::size_t(a)] = flip_lps_ras(column * (1.0 / norm));
+    }
+    Vec3d origin(affine->m[0][3], affine->m[1][3], affine->m[2][3]);
+    if (!std::isfinite(length(origin))) return std::nullopt;
+    orientation.origin = flip_lps_ras(origin * in_millimetres(1.0, image.xyz_units));
+    return orientation;
 }
 
 struct ZnzClose {
@@ -273,6 +298,7 @@ Volume read_nifti(const std::string& path, const ReadOptions& options, FileList*
     volume.set_spacing({millimetres(image->dx, image->xyz_units),
                         millimetres(image->dy, image->xyz_units),
                         millimetres(image->dz, image->xyz_units)});
+    volume.set_orientation(orientation_of(*image));
     return volume;
 }
 

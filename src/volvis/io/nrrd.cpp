@@ -30,8 +30,11 @@ struct NrrdHeader {
     std::vector<std::int64_t> sizes;
     std::optional<ByteOrder> endian;
     std::optional<Encoding> encoding;
-    std::vector<double> spacings;                          // NaN where unknown
-    std::vector<std::optional<double>> direction_lengths;  // nullopt for "none"
+    std::vector<double> spacings;  // NaN where unknown
+    // The vectors of "space directions", nullopt for "none".
+    std::vector<std::optional<std::vector<double>>> directions;
+    std::optional<std::string> space;  // "space", lower case
+    std::optional<std::vector<double>> space_origin;
     std::optional<std::string> data_file;
     std::int64_t line_skip = 0;
     std::int64_t byte_skip = 0;
@@ -42,10 +45,9 @@ struct NrrdHeader {
 // The standard fields that carry nothing a Volume holds, spaces removed.
 // clang-format off
 constexpr std::string_view kIgnoredFields[] = {
-    "content", "number", "blocksize", "space", "spacedimension", "spaceorigin",
-    "spaceunits", "measurementframe", "thicknesses", "axismins", "axismaxs", "centers",
-    "centerings", "labels", "units", "kinds", "min", "max", "oldmin", "oldmax",
-    "sampleunits"};
+    "content", "number", "blocksize", "spacedimension", "spaceunits", "measurementframe",
+    "thicknesses", "axismins", "axismaxs", "centers", "centerings", "labels", "units",
+    "kinds", "min", "max", "oldmin", "oldmax", "sampleunits"};
 // clang-format on
 
 bool is_ignored_field(std::string_view field) {
@@ -88,39 +90,49 @@ std::vector<double> double_list(const std::string& path, std::string_view field,
     return double_values(path, field_label(field), value);
 }
 
-// "(1,0,0) (0,0.5,0) none ..." as the length of each vector.
-std::vector<std::optional<double>> direction_lengths(const std::string& path,
-                                                     std::string_view value) {
-    constexpr std::string_view kField = "space directions";
-    std::vector<std::optional<double>> lengths;
+// The numbers of one "(x,y,z)" vector that starts at value[*at]; moves *at past it.
+std::vector<double> vector_at(const std::string& path, std::string_view field,
+                              std::string_view value, std::size_t* at) {
+    std::size_t i = *at, close = value.find(')', i);
+    if (value[i] != '(' || close == value.npos)
+        throw_field(
+            path, field,
+            str_cat("expected '(x,y,z)'", field == "space directions" ? " or 'none'" : "",
+                    " at ", quoted_excerpt(value.substr(i))));
+    std::vector<double> components;
+    std::string_view inside = value.substr(i + 1, close - i - 1);
+    for (std::size_t start = 0; start <= inside.size();) {
+        std::size_t comma = std::min(inside.find(',', start), inside.size());
+        std::optional<double> d = parse_double(trim(inside.substr(start, comma - start)));
+        if (!d || !std::isfinite(*d))
+            throw_field(path, field,
+                        str_cat(quoted_excerpt(inside), " is not a vector of numbers"));
+        components.push_back(*d);
+        start = comma + 1;
+    }
+    *at = close + 1;
+    return components;
+}
+
+// "(1,0,0) (0,0.5,0) none ...": the vector of each axis, nullopt for "none".
+std::vector<std::optional<std::vector<double>>> directions(const std::string& path,
+                                                           std::string_view value) {
+    std::vector<std::optional<std::vector<double>>> vectors;
     for (std::size_t i = 0; (i = value.find_first_not_of(" \t", i)) != value.npos;) {
         if (value.substr(i).starts_with("none")) {
-            lengths.push_back(std::nullopt);
+            vectors.push_back(std::nullopt);
             i += 4;
             continue;
         }
-        std::size_t close = value.find(')', i);
-        if (value[i] != '(' || close == value.npos)
-            throw_field(path, kField,
-                        str_cat("expected '(x,y,z)' or 'none' at ",
-                                quoted_excerpt(value.substr(i))));
-        double squares = 0;
-        std::string_view inside = value.substr(i + 1, close - i - 1);
-        for (std::size_t start = 0; start <= inside.size();) {
-            std::size_t comma = std::min(inside.find(',', start), inside.size());
-            std::optional<double> d =
-                parse_double(trim(inside.substr(start, comma - start)));
-            if (!d || !std::isfinite(*d))
-                throw_field(
-                    path, kField,
-                    str_cat(quoted_excerpt(inside), " is not a vector of numbers"));
-            squares += *d * *d;
-            start = comma + 1;
-        }
-        lengths.push_back(std::sqrt(squares));
-        i = close + 1;
+        vectors.push_back(vector_at(path, "space directions", value, &i));
     }
-    return lengths;
+    return vectors;
+}
+
+double vector_length(const std::vector<double>& v) {
+    double squares = 0;
+    for (double d : v) squares += d * d;
+    return std::sqrt(squares);
 }
 
 Encoding parse_encoding(const std::string& path, std::string_view value) {
@@ -157,7 +169,13 @@ bool parse_field(NrrdHeader& h, const std::string& path, const std::string& fiel
     } else if (field == "spacings") {
         h.spacings = double_list(path, field, value);
     } else if (field == "spacedirections") {
-        h.direction_lengths = direction_lengths(path, value);
+        h.directions = directions(path, value);
+    } else if (field == "space") {
+        h.space = lowercase(value);
+    } else if (field == "spaceorigin") {
+        std::size_t at = value.find_first_not_of(" \t");
+        if (at == value.npos) throw_field(path, "space origin", "is empty");
+        h.space_origin = vector_at(path, "space origin", value, &at);
     } else if (field == "datafile") {
         if (value.starts_with("LIST") || value.find('%') != value.npos)
             throw_field(path, "data file",
@@ -238,6 +256,7 @@ struct NrrdLayout {
     ByteOrder order = ByteOrder::Little;
     Encoding encoding = Encoding::Raw;
     Vec3f spacing{1.f, 1.f, 1.f};
+    std::optional<Orientation> orientation;
 };
 
 template <typename T>
@@ -251,10 +270,10 @@ T required(const std::optional<T>& value, const std::string& path,
 // axis).
 float axis_spacing(const NrrdHeader& h, const std::string& path, std::size_t axis) {
     double spacing = 1.0;
-    if (!h.direction_lengths.empty()) {
-        if (!h.direction_lengths[axis])
+    if (!h.directions.empty()) {
+        if (!h.directions[axis])
             throw_field(path, "space directions", "a spatial axis has direction 'none'");
-        spacing = *h.direction_lengths[axis];
+        spacing = vector_length(*h.directions[axis]);
     } else if (!h.spacings.empty() && !std::isnan(h.spacings[axis])) {
         spacing = h.spacings[axis];
     }
@@ -263,6 +282,47 @@ float axis_spacing(const NrrdHeader& h, const std::string& path, std::size_t axi
         throw Error(path, str_cat("spacing ", spacing, " of axis ", axis,
                                   " must be finite and positive"));
     return f;
+}
+
+// How a space's x and y run against LPS (+1 along, -1 against), and whether it is a
+// patient's; nullopt for spaces of another dimension (time) or unknown names.
+struct SpaceFrame {
+    double x_sign = 1.0, y_sign = 1.0;
+    bool patient = true;
+};
+
+std::optional<SpaceFrame> space_frame(const std::string& space) {
+    if (space == "left-posterior-superior" || space == "lps") return SpaceFrame{};
+    if (space == "right-anterior-superior" || space == "ras")
+        return SpaceFrame{-1.0, -1.0, true};
+    if (space == "left-anterior-superior" || space == "las")
+        return SpaceFrame{1.0, -1.0, true};
+    if (space == "scanner-xyz" || space == "3d-right-handed" || space == "3d-left-handed")
+        return SpaceFrame{1.0, 1.0, false};
+    return std::nullopt;
+}
+
+// The orientation of the spatial axes (from `first`, their directions checked by
+// axis_spacing()) in a 3-D space; nullopt without space directions or a known space.
+std::optional<Orientation> orientation_of(const NrrdHeader& h, std::size_t first) {
+    if (!h.space || h.directions.empty()) return std::nullopt;
+    std::optional<SpaceFrame> frame = space_frame(*h.space);
+    if (!frame) return std::nullopt;
+    auto in_lps = [&](const std::vector<double>& v) {
+        return Vec3d(frame->x_sign * v[0], frame->y_sign * v[1], v[2]);
+    };
+    Orientation orientation;
+    orientation.patient = frame->patient;
+    for (std::size_t a = 0; a < 3; ++a) {
+        const std::vector<double>& v = *h.directions[first + a];
+        if (v.size() != 3) return std::nullopt;
+        orientation.axes[a] = in_lps(v) * (1.0 / vector_length(v));
+    }
+    if (h.space_origin) {
+        if (h.space_origin->size() != 3) return std::nullopt;
+        orientation.origin = in_lps(*h.space_origin);
+    }
+    return orientation;
 }
 
 void check_axis_count(const std::string& path, std::string_view field, std::size_t count,
@@ -288,13 +348,14 @@ NrrdLayout check_header(const NrrdHeader& h, const std::string& path) {
             path, str_cat("dimension 4 needs a first axis of size 1, not ", h.sizes[0]));
     if (!h.spacings.empty())
         check_axis_count(path, "spacings", h.spacings.size(), dimension);
-    if (!h.direction_lengths.empty())
-        check_axis_count(path, "space directions", h.direction_lengths.size(), dimension);
+    if (!h.directions.empty())
+        check_axis_count(path, "space directions", h.directions.size(), dimension);
     std::size_t first = std::size_t(dimension) - 3;
     for (int a = 0; a < 3; ++a) {
         layout.dims[a] = h.sizes[first + a];
         layout.spacing[a] = axis_spacing(h, path, first + a);
     }
+    layout.orientation = orientation_of(h, first);
     if (voxel_size(layout.type) > 1) layout.order = required(h.endian, path, "endian");
     if (layout.encoding == Encoding::Gzip && h.byte_skip != 0)
         throw_field(path, "byte skip", "is not supported with gzip encoding");
@@ -380,14 +441,33 @@ std::string_view nrrd_type_name(VoxelType type) {
     return "float";
 }
 
+std::string vector_text(Vec3d v) {
+    return str_cat("(", exact_double_text(v.x), ",", exact_double_text(v.y), ",",
+                   exact_double_text(v.z), ")");
+}
+
+// The spacing as "spacings", or with an orientation as "space directions" (the axes
+// times the spacing) and "space origin": NRRD allows only one of the two.
+std::string geometry_text(const Volume& volume) {
+    Vec3f s = volume.spacing();
+    if (!volume.orientation())
+        return str_cat("spacings: ", exact_float_text(s.x), " ", exact_float_text(s.y),
+                       " ", exact_float_text(s.z), "\n");
+    const Orientation& o = *volume.orientation();
+    auto direction = [&](int a) {
+        return vector_text(o.axes[std::size_t(a)] * double(s[a]));
+    };
+    return str_cat("space: ", o.patient ? "left-posterior-superior" : "scanner-xyz", "\n",
+                   "space directions: ", direction(0), " ", direction(1), " ",
+                   direction(2), "\n", "space origin: ", vector_text(o.origin), "\n");
+}
+
 std::string header_text(const Volume& volume, bool gzip, const std::string* data_file) {
     Vec3i d = volume.dims();
-    Vec3f s = volume.spacing();
     std::string text = str_cat(
         "NRRD0004\n", "# Written by VolVis\n", "type: ", nrrd_type_name(volume.type()),
         "\n", "dimension: 3\n", "sizes: ", d.x, " ", d.y, " ", d.z, "\n",
-        "spacings: ", exact_float_text(s.x), " ", exact_float_text(s.y), " ",
-        exact_float_text(s.z), "\n", "kinds: domain domain domain\n", "endian: little\n",
+        geometry_text(volume), "kinds: domain domain domain\n", "endian: little\n",
         "encoding: ", gzip ? "gzip" : "raw", "\n");
     if (data_file) return text + "data file: " + *data_file + "\n";
     return text + "\n";  // the blank line before attached data
@@ -441,6 +521,7 @@ Volume read_nrrd(const std::string& path, const ReadOptions& options, FileList* 
                         ? read_raw_data(header, layout, path, start, in, options)
                         : read_gzip_data(layout, path, start, in, options);
     volume.set_spacing(layout.spacing);
+    volume.set_orientation(layout.orientation);
     return volume;
 }
 

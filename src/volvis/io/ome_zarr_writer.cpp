@@ -10,6 +10,7 @@
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "volvis/io/ome_zarr.h"
 #include "volvis/io/voxel_data.h"
@@ -196,16 +197,26 @@ void write_level(const Volume& level, const fs::path& folder, const ZarrCodec& c
     write_json(folder / ".zattrs", write_chunks(level, folder, codec), -1);
 }
 
-json multiscales(Vec3f spacing, int levels) {
+// `origin`: the position of voxel (0, 0, 0) of level 0, for a volume whose axes are the
+// space's x, y and z (OME-Zarr has translations, no rotations).
+json multiscales(Vec3f spacing, int levels, std::optional<Vec3d> origin) {
     json datasets = json::array();
     for (int k = 0; k < levels; ++k) {
         float factor = std::ldexp(1.f, k);
-        datasets.push_back(
-            {{"path", std::to_string(k)},
-             {"coordinateTransformations",
-              {{{"type", "scale"},
-                {"scale",
-                 {spacing.z * factor, spacing.y * factor, spacing.x * factor}}}}}});
+        json transformations = json::array();
+        transformations.push_back(
+            {{"type", "scale"},
+             {"scale", {spacing.z * factor, spacing.y * factor, spacing.x * factor}}});
+        if (origin) {
+            // A voxel of level k is the mean of 2^k voxels along each axis: its centre
+            // lies (2^k - 1) / 2 voxels of level 0 on from theirs.
+            Vec3d shift = Vec3d(spacing) * (0.5 * (double(factor) - 1.0));
+            Vec3d at = *origin + shift;
+            transformations.push_back(
+                {{"type", "translation"}, {"translation", {at.z, at.y, at.x}}});
+        }
+        datasets.push_back({{"path", std::to_string(k)},
+                            {"coordinateTransformations", transformations}});
     }
     json axes = json::array();
     for (const char* name : {"z", "y", "x"})
@@ -271,7 +282,11 @@ void write_ome_zarr(const Volume& volume, const std::string& path,
         write_level(*level, folder.path() / std::to_string(levels), codec);
         ++levels;
     }
-    write_json(folder.path() / ".zattrs", multiscales(volume.spacing(), levels), 4);
+    std::optional<Vec3d> origin;
+    if (volume.orientation() && axis_aligned(*volume.orientation()))
+        origin = volume.orientation()->origin;
+    write_json(folder.path() / ".zattrs", multiscales(volume.spacing(), levels, origin),
+               4);
     folder.rename_to(target);
 }
 

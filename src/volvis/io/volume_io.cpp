@@ -202,6 +202,18 @@ FileList volume_output_files(const std::string& path, const WriteOptions& option
     });
 }
 
+bool keeps_orientation(const Volume& volume, const std::string& path,
+                       const WriteOptions& options) {
+    if (!volume.orientation()) return true;
+    return as_one_line_error(path, [&] {
+        WriteOptions resolved = options;
+        std::string name = path;
+        const VolumeFormat& format = checked_writer(name, resolved);
+        return format.keeps_orientation &&
+               format.keeps_orientation(*volume.orientation());
+    });
+}
+
 void write_volume(const Volume& volume, const std::string& given_path,
                   const WriteOptions& options) {
     as_one_line_error(given_path, [&] {

@@ -82,6 +82,9 @@ struct VolumeFormat {
     // (a detached header's data file too).
     FileList (*output_files)(const std::string& path,
                              const WriteOptions& options) = nullptr;
+    // Null where write is null or writes no orientation: whether the file write() writes
+    // keeps `orientation` (OME-Zarr stores translations only, NIfTI patient frames only).
+    bool (*keeps_orientation)(const Orientation& orientation) = nullptr;
 };
 
 // Every format known, in the order magic bytes are tried.
@@ -102,6 +105,11 @@ const VolumeFormat& format_of(const std::string& path);
 // detached header (.nhdr, .mhd, .dat) or the header of a .raw. Throws Error as
 // write_volume does if no format can write `path`.
 FileList volume_output_files(const std::string& path, const WriteOptions& options = {});
+
+// Whether write_volume(volume, path, options) keeps the volume's orientation; true for a
+// volume without one. Throws Error as write_volume does if no format can write `path`.
+bool keeps_orientation(const Volume& volume, const std::string& path,
+                       const WriteOptions& options = {});
 
 // Writes in the format options.format or the extension of `path` names; "-" is standard
 // output. Throws Error, before anything is written, if no format can write it, if one of
