@@ -35,8 +35,8 @@ void add_convert_command(CLI::App& app) {
                     "nrrd, mha or fld)")
         ->required();
     cmd->add_option("--format", args->format,
-                    "Write this format (an extension: nrrd, nhdr, mha, mhd, fld, dat, "
-                    "raw) whatever OUT is called: for - and devices");
+                    "Write this format (an extension: nrrd, nhdr, mha, mhd, nii, "
+                    "nii.gz, fld, dat, raw) whatever OUT is called: for - and devices");
     cmd->add_flag("--gzip", args->gzip, "Compress the voxels, where the format can");
     cmd->add_option("--compression", args->compression,
                     "Chunk compression of an .ome.zarr store (default blosc, with lz4)")
@@ -51,6 +51,14 @@ void add_convert_command(CLI::App& app) {
         ScopedProgressReporter reporting(bar.get());
         Volume volume =
             io::read_volume(args->input, args->volume.read_options(), &options.inputs);
+        if (!io::keeps_orientation(volume, args->output, options))
+            std::fprintf(stderr,
+                         "note: %s cannot hold the volume's orientation (%s, origin and "
+                         "axes); it is written without it\n",
+                         args->output.c_str(),
+                         volume.has_patient_coordinates()
+                             ? anatomical_code(volume.orientation()->axes).c_str()
+                             : "a frame without anatomy");
         io::write_volume(volume, args->output, options);
         Vec3i d = volume.dims();
         // Standard output carries the volume, so the summary goes to stderr then.

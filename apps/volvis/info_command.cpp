@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "commands.h"
@@ -31,6 +32,24 @@ int bar_length(std::uint64_t count, std::uint64_t max_count) {
     return std::max(1, int(std::lround(scale * kBarWidth)));
 }
 
+std::string vector_text(Vec3d v) {
+    char text[96];
+    // + 0.0: a flipped axis's zero components print as 0, not -0.
+    std::snprintf(text, sizeof text, "(%g, %g, %g)", v.x + 0.0, v.y + 0.0, v.z + 0.0);
+    return text;
+}
+
+// The origin, the axes and the anatomical code ("LPS", "RAS") of a volume with an
+// orientation; a frame without anatomy has no code.
+void print_orientation_text(const Orientation& o) {
+    std::printf("origin:  %s mm\n", vector_text(o.origin).c_str());
+    std::printf("axes:    i %s, j %s, k %s (LPS)\n", vector_text(o.axes[0]).c_str(),
+                vector_text(o.axes[1]).c_str(), vector_text(o.axes[2]).c_str());
+    std::printf("anatomy: %s\n", o.patient
+                                     ? anatomical_code(o.axes).c_str()
+                                     : "none (the file's frame has no patient axes)");
+}
+
 void print_text(const std::string& path, const Volume& volume, double mean,
                 const Histogram1D& histogram) {
     Vec3i d = volume.dims();
@@ -39,6 +58,7 @@ void print_text(const std::string& path, const Volume& volume, double mean,
     std::printf("dims:    %d x %d x %d\n", d.x, d.y, d.z);
     std::printf("spacing: %g x %g x %g\n", s.x, s.y, s.z);
     std::printf("type:    %s\n", std::string(to_string(volume.type())).c_str());
+    if (volume.orientation()) print_orientation_text(*volume.orientation());
     std::printf("range:   %g .. %g\n", volume.range().min, volume.range().max);
     std::printf("mean:    %g\n", mean);
     std::printf("histogram (%d bins, bars log-scaled):\n", histogram.bin_count());
@@ -70,6 +90,15 @@ void print_json(const std::string& path, const Volume& volume, double mean,
         {"mean", mean},
         {"histogram", bins},
     };
+    if (const std::optional<Orientation>& o = volume.orientation()) {
+        auto array = [](Vec3d v) { return nlohmann::ordered_json{v.x, v.y, v.z}; };
+        nlohmann::ordered_json orientation = {
+            {"origin", array(o->origin)},
+            {"axes", {array(o->axes[0]), array(o->axes[1]), array(o->axes[2])}},
+            {"anatomy", o->patient ? nlohmann::ordered_json(anatomical_code(o->axes))
+                                   : nlohmann::ordered_json(nullptr)}};
+        info["orientation"] = orientation;
+    }
     std::printf("%s\n", info.dump(2).c_str());
 }
 
