@@ -64,4 +64,19 @@ std::optional<ImagePoint> Camera::image_position(Vec3f p) const {
                       (1.f - sy / half_height_) * 0.5f * float(height_) - 0.5f};
 }
 
+LookAt orbit_look_at(const ViewSettings& view, Vec3f extent,
+                     const std::array<Vec3f, 3>& axes) {
+    ViewSettings orbit = view;
+    orbit.look_at.reset();
+    orbit.roll = 0.f;
+    const Camera camera(orbit, extent, 1, 1);  // the orbit about the world's axes
+    auto along_axes = [&](Vec3f v) {
+        return normalize(axes[0] * v.x + axes[1] * v.y + axes[2] * v.z);
+    };
+    const Vec3f forward = along_axes(camera.forward());
+    const float distance = length(camera.eye() - camera.target());
+    return LookAt{camera.target() - forward * distance, camera.target(),
+                  along_axes(camera.up())};
+}
+
 }  // namespace volvis

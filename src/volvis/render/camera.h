@@ -2,6 +2,7 @@
 // (the volume's voxel centres span [0, (dims - 1) * spacing]).
 #pragma once
 
+#include <array>
 #include <limits>
 #include <optional>
 
@@ -87,6 +88,13 @@ void Camera::ray(F x, F y, Vec3<F>& origin, Vec3<F>& direction) const {
     origin = {F{} + eye_.x, F{} + eye_.y, F{} + eye_.z};
     direction = {d.x / length, d.y / length, d.z / length};
 }
+
+// The orbit of `view` (its azimuth and elevation) about the axes `axes` instead of the
+// world's x, y and z (axes[i] is the world direction of the orbit's axis i), as a LookAt
+// for a camera of `extent`: at zero azimuth and elevation it looks along axes[1] with
+// axes[2] up. The roll is left to the Camera, which applies it to look-ats too.
+LookAt orbit_look_at(const ViewSettings& view, Vec3f extent,
+                     const std::array<Vec3f, 3>& axes);
 
 // Where the ray enters and leaves the box [lo, hi], and whether it meets it at all: for
 // F = float, or for kLanes rays at once (F = simd::Float, a mask of the lanes that do).

@@ -1,7 +1,11 @@
 #include "volvis/scene/resolve_scene.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <optional>
+
+#include "volvis/render/camera.h"
 
 namespace volvis {
 
@@ -10,8 +14,30 @@ int default_image_size(Vec3i dims, Vec3f spacing) {
     return std::max(1, int(std::ceil(length(extent) / min_component(spacing))));
 }
 
+ViewSettings anatomical_view(const ViewSettings& view, Vec3i dims, Vec3f spacing,
+                             const Orientation& orientation) {
+    std::optional<std::array<Vec3d, 3>> patient =
+        patient_axes_in_volume(orientation.axes);
+    if (view.look_at || !patient) return view;
+    const std::array<Vec3f, 3> axes{Vec3f((*patient)[0]), Vec3f((*patient)[1]),
+                                    Vec3f((*patient)[2])};
+    // Volumes stored along L, P and S already orbit the patient's axes.
+    if (axes[0] == Vec3f(1.f, 0.f, 0.f) && axes[1] == Vec3f(0.f, 1.f, 0.f) &&
+        axes[2] == Vec3f(0.f, 0.f, 1.f))
+        return view;
+    ViewSettings anatomical = view;
+    anatomical.look_at =
+        orbit_look_at(view, Vec3f(dims - Vec3i(1, 1, 1)) * spacing, axes);
+    return anatomical;
+}
+
 Scene resolve_scene(const Scene& scene, const Volume& volume) {
-    return resolve_scene(scene, volume.dims(), volume.spacing(), volume.range());
+    Scene resolved =
+        resolve_scene(scene, volume.dims(), volume.spacing(), volume.range());
+    if (volume.has_patient_coordinates())
+        resolved.view = anatomical_view(resolved.view, volume.dims(), volume.spacing(),
+                                        *volume.orientation());
+    return resolved;
 }
 
 Scene resolve_scene(const Scene& scene, Vec3i dims, Vec3f spacing, ValueRange range) {

@@ -11,9 +11,17 @@ namespace volvis {
 // voxels of the smallest spacing.
 int default_image_size(Vec3i dims, Vec3f spacing);
 
+// The view of a volume in a patient's frame: the orbit of `view` (azimuth, elevation,
+// roll) about the patient's axes, as a look-at, so that all zero looks from anterior
+// (along posterior) with superior up, as 3D Slicer's anterior view shows a head. A view
+// with a look-at of its own is returned as it is, and so is every view of a volume whose
+// axes are L, P and S, whose orbit already is that one.
+ViewSettings anatomical_view(const ViewSettings& view, Vec3i dims, Vec3f spacing,
+                             const Orientation& orientation);
+
 // The scene with the image size, the default transfer functions and the iso value filled
-// in for `volume` where `scene` leaves them unset. render() renders this; --dump-scene
-// writes it.
+// in for `volume` where `scene` leaves them unset, and for a volume in a patient's frame
+// the view anatomical_view() makes. render() renders this; --dump-scene writes it.
 Scene resolve_scene(const Scene& scene, const Volume& volume);
 // The same for a volume known by its dimensions, spacing and value range (one that no
 // process holds whole: distributed rendering).

@@ -58,7 +58,8 @@ struct ViewSettings {
     Projection projection = Projection::Orthographic;
     // Orbit about the volume centre: azimuth turns about the volume's z axis, elevation lifts
     // the eye towards +z, roll turns the image about the view direction. All zero looks along
-    // +y with z up.
+    // +y with z up. For a volume in a patient's frame the orbit turns about the patient's
+    // axes instead, all zero looking from anterior with superior up (anatomical_view()).
     float azimuth = 0.f, elevation = 0.f, roll = 0.f;  // degrees
     float zoom = 1.f;                                  // 2 shows the volume twice as big
     float field_of_view = 30.f;     // vertical, degrees, perspective only
