@@ -38,8 +38,12 @@ def assert_same_render(cli_render, path, volume, *flags):
 def test_nibabel(tmp_path, cli_render, dtype):
     data = phantom(dtype)
     path = tmp_path / "ct.nii"
-    # nibabel indexes [x, y, z]; the transpose of the [z, y, x] array is that view.
-    nibabel.save(nibabel.Nifti1Image(data.T, numpy.diag([0.8, 0.9, 1.5, 1])), path)
+    # nibabel indexes [x, y, z]; the transpose of the [z, y, x] array is that view. No
+    # affine (sform and qform codes 0): a file with one has a patient's default view,
+    # which a Volume made from the array alone does not know (test_orientation.py).
+    nifti = nibabel.Nifti1Image(data.T, None)
+    nifti.header.set_zooms((0.8, 0.9, 1.5))
+    nibabel.save(nifti, path)
 
     image = nibabel.load(path)
     array = numpy.asarray(image.dataobj).T  # [z, y, x]: C order of a Fortran array

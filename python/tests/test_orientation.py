@@ -1,0 +1,76 @@
+"""Orientation against nibabel: the affine of a NIfTI file that nibabel writes is the one
+`volvis info` prints (in LPS), and nibabel reads the affine and voxels of the NIfTI-1
+files `volvis convert` writes, also after a trip through NRRD and MetaImage."""
+
+import json
+
+import nibabel  # Debian's python3-nibabel (scripts/install-deps.sh)
+import numpy
+import pytest
+
+from conftest import run_volvis
+
+LPS_FROM_RAS = numpy.diag([-1.0, -1.0, 1.0])
+
+
+def oblique_affine():
+    """A RAS affine with a rotation about two axes, spacing 0.8 x 0.9 x 1.5, and an
+    origin that float32 (NIfTI-1's srow) holds exactly."""
+    a, b = 0.4, 0.25
+    rz = numpy.array([[numpy.cos(a), -numpy.sin(a), 0], [numpy.sin(a), numpy.cos(a), 0],
+                      [0, 0, 1]])
+    rx = numpy.array([[1, 0, 0], [0, numpy.cos(b), -numpy.sin(b)],
+                      [0, numpy.sin(b), numpy.cos(b)]])
+    affine = numpy.eye(4)
+    affine[:3, :3] = rz @ rx @ numpy.diag([0.8, 0.9, 1.5])
+    affine[:3, 3] = [-90.25, 100.5, -60.125]
+    return affine
+
+
+def phantom(dtype):
+    rng = numpy.random.default_rng(7)
+    return rng.integers(0, 200, size=(9, 7, 5)).astype(dtype)  # nibabel's [x, y, z]
+
+
+def info(path):
+    return json.loads(run_volvis("info", "--json", path).stdout)
+
+
+@pytest.mark.parametrize("code", ["scanner", "aligned"])
+def test_nibabel_affine_is_what_volvis_reads(tmp_path, code):
+    affine = oblique_affine()
+    path = tmp_path / "oblique.nii.gz"
+    image = nibabel.Nifti1Image(phantom(numpy.int16), affine)
+    image.set_sform(affine, code=code)
+    nibabel.save(image, path)
+
+    read = info(path)
+    zooms = numpy.linalg.norm(affine[:3, :3], axis=0)
+    assert read["spacing"] == pytest.approx(zooms, abs=1e-6)
+    axes = numpy.array(read["orientation"]["axes"]).T  # one column per voxel axis
+    numpy.testing.assert_allclose(axes, LPS_FROM_RAS @ affine[:3, :3] / zooms, atol=1e-6)
+    numpy.testing.assert_allclose(read["orientation"]["origin"],
+                                  LPS_FROM_RAS @ affine[:3, 3], atol=1e-6)
+    # The letters name sides of the patient, the same in RAS and LPS.
+    assert read["orientation"]["anatomy"] == "".join(nibabel.aff2axcodes(affine))
+
+
+@pytest.mark.parametrize("dtype", ["uint8", "int16", "uint16", "float32"])
+def test_nibabel_reads_what_volvis_writes(tmp_path, dtype):
+    affine = oblique_affine()
+    data = phantom(dtype)
+    source = tmp_path / "source.nii"
+    nibabel.save(nibabel.Nifti1Image(data, affine), source)
+    # Through NRRD and MetaImage, then NIfTI-1 again.
+    previous = source
+    for name in ["a.nrrd", "b.mha", "c.nii", "d.nii.gz"]:
+        run_volvis("convert", previous, tmp_path / name)
+        previous = tmp_path / name
+    for name in ["c.nii", "d.nii.gz"]:
+        image = nibabel.load(tmp_path / name)
+        assert image.header["sform_code"] == 1 and image.header["qform_code"] == 1
+        numpy.testing.assert_allclose(image.get_sform(), affine, atol=1e-5)
+        numpy.testing.assert_allclose(image.get_qform(), affine, atol=1e-5)
+        assert image.get_data_dtype() == numpy.dtype(dtype)
+        assert image.header["scl_slope"] == 1
+        numpy.testing.assert_array_equal(numpy.asarray(image.dataobj), data)
