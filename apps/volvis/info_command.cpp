@@ -91,7 +91,9 @@ void print_json(const std::string& path, const Volume& volume, double mean,
         {"histogram", bins},
     };
     if (const std::optional<Orientation>& o = volume.orientation()) {
-        auto array = [](Vec3d v) { return nlohmann::ordered_json{v.x, v.y, v.z}; };
+        auto array = [](Vec3d v) {  // + 0.0: no -0 for a flipped axis's zeros
+            return nlohmann::ordered_json{v.x + 0.0, v.y + 0.0, v.z + 0.0};
+        };
         nlohmann::ordered_json orientation = {
             {"origin", array(o->origin)},
             {"axes", {array(o->axes[0]), array(o->axes[1]), array(o->axes[2])}},

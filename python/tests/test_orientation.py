@@ -2,6 +2,7 @@
 `volvis info` prints (in LPS), and nibabel reads the affine and voxels of the NIfTI-1
 files `volvis convert` writes, also after a trip through NRRD and MetaImage."""
 
+import gzip
 import json
 
 import nibabel  # Debian's python3-nibabel (scripts/install-deps.sh)
@@ -72,5 +73,9 @@ def test_nibabel_reads_what_volvis_writes(tmp_path, dtype):
         numpy.testing.assert_allclose(image.get_sform(), affine, atol=1e-5)
         numpy.testing.assert_allclose(image.get_qform(), affine, atol=1e-5)
         assert image.get_data_dtype() == numpy.dtype(dtype)
-        assert image.header["scl_slope"] == 1
+        # The header as stored: loading an image moves scl_slope to its data proxy.
+        with (gzip.open if name.endswith(".gz") else open)(tmp_path / name, "rb") as f:
+            stored = nibabel.Nifti1Header.from_fileobj(f)
+        assert stored["scl_slope"] == 1 and stored["scl_inter"] == 0
+        assert stored["vox_offset"] == 352 and stored.get_xyzt_units()[0] == "mm"
         numpy.testing.assert_array_equal(numpy.asarray(image.dataobj), data)
