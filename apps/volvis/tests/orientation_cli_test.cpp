@@ -26,20 +26,20 @@ std::string ras_nrrd() {
            voxels;
 }
 
-std::string quoted(const std::string& path) { return "'" + path + "'"; }
+std::string shell_quoted(const std::string& path) { return "'" + path + "'"; }
 
 TEST(InfoOrientation, PrintsOriginAxesAndTheAnatomicalCode) {
     ScratchDir dir;
     std::string path = dir.file("ras.nrrd");
     write_file(path, ras_nrrd());
-    testing::CommandResult result = run_volvis("info " + quoted(path));
+    testing::CommandResult result = run_volvis("info " + shell_quoted(path));
     ASSERT_EQ(result.exit_code, 0) << result.err;
     for (const char* line : {"\norigin:  (-10.5, 20.25, 30) mm\n",
                              "\naxes:    i (0, -1, 0), j (1, 0, 0), k (0, 0, 1) (LPS)\n",
                              "\nanatomy: ALS\n"})
         EXPECT_NE(result.out.find(line), std::string::npos) << line << result.out;
 
-    result = run_volvis("info --json " + quoted(path));
+    result = run_volvis("info --json " + shell_quoted(path));
     ASSERT_EQ(result.exit_code, 0) << result.err;
     nlohmann::json info = nlohmann::json::parse(result.out);
     EXPECT_EQ(info["orientation"]["origin"], nlohmann::json({-10.5, 20.25, 30.0}));
@@ -63,12 +63,12 @@ TEST(ConvertOrientation, CarriesItThroughEveryFormatThatHoldsIt) {
     for (const char* name : {"a.mha", "b.nii.gz", "c.mhd", "d.nii", "e.nhdr"}) {
         std::string out = dir.file(name);
         testing::CommandResult result =
-            run_volvis("convert " + quoted(from) + " " + quoted(out));
+            run_volvis("convert " + shell_quoted(from) + " " + shell_quoted(out));
         ASSERT_EQ(result.exit_code, 0) << name << result.err;
         EXPECT_EQ(result.err.find("note:"), std::string::npos) << name << result.err;
         from = out;
     }
-    testing::CommandResult result = run_volvis("info " + quoted(from));
+    testing::CommandResult result = run_volvis("info " + shell_quoted(from));
     EXPECT_NE(result.out.find("\norigin:  (-10.5, 20.25, 30) mm\n"), std::string::npos)
         << result.out;
     EXPECT_NE(result.out.find("\nanatomy: ALS\n"), std::string::npos) << result.out;
@@ -79,8 +79,8 @@ TEST(ConvertOrientation, SaysWhereTheOutputCannotHoldIt) {
     std::string in = dir.file("ras.nrrd");
     write_file(in, ras_nrrd());
     for (const char* name : {"a.fld", "b.ome.zarr"}) {
-        testing::CommandResult result =
-            run_volvis("convert " + quoted(in) + " " + quoted(dir.file(name)));
+        testing::CommandResult result = run_volvis("convert " + shell_quoted(in) + " " +
+                                                   shell_quoted(dir.file(name)));
         ASSERT_EQ(result.exit_code, 0) << name << result.err;
         EXPECT_NE(result.err.find("cannot hold the volume's orientation (ALS"),
                   std::string::npos)
