@@ -158,6 +158,26 @@ struct Placement {
     double spacing = 0.0;            // between neighbours
 };
 
+// The patient frame of a slice (DICOM's is LPS, VolVis's too): x along a row, y down
+// the columns, z along their normal, from the slice's position; nullopt without valid
+// Image Orientation and Position (Patient).
+std::optional<Orientation> slice_orientation(const std::string& image_orientation,
+                                            const std::string& image_position) {
+    std::vector<double> o = numbers(image_orientation);
+    std::vector<double> p = numbers(image_position);
+    if (o.size() != 6 || p.size() != 3) return std::nullopt;
+    // volvis::Vec3d, not this file's array of three.
+    volvis::Vec3d row(o[0], o[1], o[2]), column(o[3], o[4], o[5]);
+    volvis::Vec3d normal = volvis::cross(row, column);
+    if (!std::isfinite(length(normal)) || length(normal) < 1e-6 ||
+        !std::isfinite(p[0] + p[1] + p[2]))
+        return std::nullopt;
+    Orientation orientation;
+    orientation.axes = {normalize(row), normalize(column), normalize(normal)};
+    orientation.origin = {p[0], p[1], p[2]};
+    return orientation;
+}
+
 // Relative differences in slice gaps below this are rounding in the decimal positions.
 constexpr double kSpacingTolerance = 0.02;
 
@@ -224,6 +244,8 @@ struct SliceOrder {
     // the normal (indices in file order); empty: every frame in file order.
     std::vector<std::size_t> frames;
     double spacing = 0.0;  // between slices; 0 where no positions give it
+    // The patient frame of the first slice (or frame) along the normal, where known.
+    std::optional<Orientation> orientation;
 };
 
 // The frames of a multi-frame file of the enhanced SOP classes, placed by their Plane
@@ -265,7 +287,9 @@ SliceOrder order_frames(const std::string& path, const std::string& file,
              f.image_position, file, std::to_string(i + 1)});
     }
     Placement placement = place_along_normal(path, images, "frame");
-    SliceOrder order{{file}, {}, placement.spacing};
+    const PlacedImage& front = images[placement.order.front()];
+    SliceOrder order{{file}, {}, placement.spacing,
+                     slice_orientation(front.orientation, front.position)};
     for (std::size_t k : placement.order) order.frames.push_back(frames[k]);
     return order;
 }
@@ -285,14 +309,24 @@ SliceOrder order_slices(const std::string& path,
         throw Error(path,
                     "--frame-group picks a volume of a multi-frame file with "
                     "per-frame positions; this series has none");
-    if (series.files.size() == 1) return {series.files, {}, 0.0};
+    if (series.files.size() == 1) {
+        // A multi-frame file without per-frame positions: its first frame's place does
+        // not say which way the others go.
+        const ImageAttributes& a = files.at(series.files.front()).attributes;
+        if (!a.number_of_frames.empty() && a.number_of_frames != "1")
+            return {series.files, {}, 0.0};
+        return {series.files, {}, 0.0,
+                slice_orientation(a.image_orientation, a.image_position)};
+    }
     std::vector<PlacedImage> images;
     for (const std::string& file : series.files) {
         const ImageAttributes& a = files.at(file).attributes;
         images.push_back({a.image_orientation, a.image_position, file, file_name(file)});
     }
     Placement placement = place_along_normal(path, images, "slice");
-    SliceOrder order{{}, {}, placement.spacing};
+    const PlacedImage& front = images[placement.order.front()];
+    SliceOrder order{{}, {}, placement.spacing,
+                     slice_orientation(front.orientation, front.position)};
     for (std::size_t i : placement.order) order.files.push_back(series.files[i]);
     return order;
 }
@@ -738,6 +772,7 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
         converter->finish(path);
     else
         volume.set_range(range);
+    volume.set_orientation(order.orientation);
     return volume;
 }
 
