@@ -162,7 +162,7 @@ struct Placement {
 // the columns, z along their normal, from the slice's position; nullopt without valid
 // Image Orientation and Position (Patient).
 std::optional<Orientation> slice_orientation(const std::string& image_orientation,
-                                            const std::string& image_position) {
+                                             const std::string& image_position) {
     std::vector<double> o = numbers(image_orientation);
     std::vector<double> p = numbers(image_position);
     if (o.size() != 6 || p.size() != 3) return std::nullopt;
@@ -288,7 +288,9 @@ SliceOrder order_frames(const std::string& path, const std::string& file,
     }
     Placement placement = place_along_normal(path, images, "frame");
     const PlacedImage& front = images[placement.order.front()];
-    SliceOrder order{{file}, {}, placement.spacing,
+    SliceOrder order{{file},
+                     {},
+                     placement.spacing,
                      slice_orientation(front.orientation, front.position)};
     for (std::size_t k : placement.order) order.frames.push_back(frames[k]);
     return order;
@@ -315,7 +317,9 @@ SliceOrder order_slices(const std::string& path,
         const ImageAttributes& a = files.at(series.files.front()).attributes;
         if (!a.number_of_frames.empty() && a.number_of_frames != "1")
             return {series.files, {}, 0.0};
-        return {series.files, {}, 0.0,
+        return {series.files,
+                {},
+                0.0,
                 slice_orientation(a.image_orientation, a.image_position)};
     }
     std::vector<PlacedImage> images;
@@ -325,8 +329,8 @@ SliceOrder order_slices(const std::string& path,
     }
     Placement placement = place_along_normal(path, images, "slice");
     const PlacedImage& front = images[placement.order.front()];
-    SliceOrder order{{}, {}, placement.spacing,
-                     slice_orientation(front.orientation, front.position)};
+    SliceOrder order{
+        {}, {}, placement.spacing, slice_orientation(front.orientation, front.position)};
     for (std::size_t i : placement.order) order.files.push_back(series.files[i]);
     return order;
 }

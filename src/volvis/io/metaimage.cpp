@@ -206,7 +206,8 @@ std::optional<Orientation> checked_orientation(const MetaHeader& h,
     }
     if (!h.offset.empty()) {
         if (h.offset.size() != n)
-            throw_key(path, "Offset", str_cat("has ", h.offset.size(), " values, not ", n));
+            throw_key(path, "Offset",
+                      str_cat("has ", h.offset.size(), " values, not ", n));
         o.origin = {h.offset[0], h.offset[1], n == 3 ? h.offset[2] : 0.0};
     }
     return o;
