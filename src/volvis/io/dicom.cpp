@@ -316,7 +316,7 @@ SliceOrder order_slices(const std::string& path,
         // not say which way the others go.
         const ImageAttributes& a = files.at(series.files.front()).attributes;
         if (!a.number_of_frames.empty() && a.number_of_frames != "1")
-            return {series.files, {}, 0.0};
+            return {series.files, {}, 0.0, std::nullopt};
         return {series.files,
                 {},
                 0.0,
