@@ -60,12 +60,28 @@ int parse_size(std::string_view spec, std::string_view text) {
 
 }  // namespace
 
+constexpr float kMarschnerLobbFm = 6.f, kMarschnerLobbAlpha = 0.25f;
+
 float marschner_lobb(Vec3f p) {
-    constexpr float kFm = 6.f, kAlpha = 0.25f;
+    constexpr float kFm = kMarschnerLobbFm, kAlpha = kMarschnerLobbAlpha;
     float r = std::sqrt(p.x * p.x + p.y * p.y);
     float rho_r = std::cos(2.f * kPi * kFm * std::cos(kPi * r / 2.f));
     return (1.f - std::sin(kPi * p.z / 2.f) + kAlpha * (1.f + rho_r)) /
            (2.f * (1.f + kAlpha));
+}
+
+// d rho_r / dr = sin(2 pi fM cos(pi r / 2)) 2 pi fM (pi / 2) sin(pi r / 2), and
+// dr / dx = x / r.
+Vec3f marschner_lobb_gradient(Vec3f p) {
+    constexpr float kFm = kMarschnerLobbFm, kAlpha = kMarschnerLobbAlpha;
+    const float scale = 1.f / (2.f * (1.f + kAlpha));
+    const float r = std::sqrt(p.x * p.x + p.y * p.y);
+    const float along_z = -kPi / 2.f * std::cos(kPi * p.z / 2.f) * scale;
+    if (r == 0.f) return {0.f, 0.f, along_z};
+    const float d_rho_r = std::sin(2.f * kPi * kFm * std::cos(kPi * r / 2.f)) * 2.f *
+                          kPi * kFm * (kPi / 2.f) * std::sin(kPi * r / 2.f);
+    const float radial = kAlpha * d_rho_r * scale / r;
+    return {radial * p.x, radial * p.y, along_z};
 }
 
 Volume make_marschner_lobb(int n) { return sample_field(n, marschner_lobb); }

@@ -13,6 +13,9 @@ namespace volvis {
 // The Marschner–Lobb test signal (Marschner & Lobb 1994) with fM = 6 and alpha = 0.25,
 // over p in [-1, 1]^3; values lie in [0, 1].
 float marschner_lobb(Vec3f p);
+// Its gradient, by differentiating the formula (0 along x and y on the z axis, where the
+// radial term is flat).
+Vec3f marschner_lobb_gradient(Vec3f p);
 // Samples marschner_lobb on an n^3 grid whose corner voxels sit at -1 and +1 (float32).
 Volume make_marschner_lobb(int n = 41);
 

@@ -23,6 +23,22 @@ TEST(MarschnerLobb, MatchesFormulaAtSamplePoints) {
     EXPECT_NEAR(marschner_lobb({0.3f, 0.4f, 0.2f}), expected, 1e-5);
 }
 
+// Central differences of the formula in double precision around the point.
+TEST(MarschnerLobb, GradientIsTheDerivativeOfTheSignal) {
+    for (Vec3f p : {Vec3f{0.3f, 0.4f, 0.2f}, Vec3f{-0.7f, 0.1f, -0.5f},
+                    Vec3f{0.05f, -0.02f, 0.9f}, Vec3f{0.f, 0.f, 0.3f}}) {
+        const Vec3f g = marschner_lobb_gradient(p);
+        for (int axis = 0; axis < 3; ++axis) {
+            const float h = 1e-3f;
+            Vec3f lo = p, hi = p;
+            lo[axis] -= h, hi[axis] += h;
+            const double difference =
+                (double(marschner_lobb(hi)) - double(marschner_lobb(lo))) / (2.0 * h);
+            EXPECT_NEAR(g[axis], difference, 2e-2) << p.x << " " << p.y << " " << p.z;
+        }
+    }
+}
+
 TEST(MarschnerLobb, VolumeSamplesTheSignalOnTheGrid) {
     Volume v = make_marschner_lobb();
     ASSERT_EQ(v.dims(), Vec3i(41, 41, 41));
