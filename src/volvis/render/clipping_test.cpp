@@ -187,5 +187,54 @@ TEST(Clipping, FlatCutFacesShadeTheDiscInOneColour) {
     EXPECT_GT(*hi - *lo, 0.05f);
 }
 
+// An isosurface cut through its inside shows a cap: the ball of radius kRadius where 40
+// minus the distance from the centre is above 40 - kRadius, cut through the centre and
+// seen along the plane's normal, is a disc of pi r^2 pixels at the plane's depth (within
+// the pixels its rim crosses), flat-shaded in one colour. Without caps the rays through
+// the disc would show the far side of the ball.
+TEST(Clipping, AnIsosurfaceCutThroughItsInsideShowsACap) {
+    const Vec3i dims{64, 64, 64};
+    const Vec3f centre{31.5f, 31.5f, 31.5f};
+    const auto ball =
+        std::make_shared<const Volume>(field_volume(dims, [&](int x, int y, int z) {
+            return 40.f - length(Vec3f(float(x), float(y), float(z)) - centre);
+        }));
+    const Vec3f normal = Vec3f{1.f, 2.f, 2.f} * (1.f / 3.f);
+    Scene scene;
+    scene.mode = RenderMode::Isosurface;
+    scene.iso.value = 40.f - kRadius;
+    scene.view.look_at = LookAt{centre + normal * 100.f, centre, {0, 0, 1}};
+    scene.image.width = scene.image.height = 128;
+    scene.clip.planes = {{normal, dot(normal, centre)}};
+    const Camera camera(resolve_scene(scene, *ball).view, Vec3f(63.f, 63.f, 63.f), 128,
+                        128);
+    const float pixel = length(camera.ray(1.f, 0.f).origin - camera.ray(0.f, 0.f).origin);
+    const double disc = std::numbers::pi * kRadius * kRadius / (pixel * pixel);
+    const double rim = 2.0 * std::numbers::pi * kRadius / pixel;
+    for (bool flat : {false, true}) {
+        SCOPED_TRACE(flat ? "flat" : "from the gradient");
+        scene.clip.flat_faces = flat;
+        RenderOptions options;
+        options.depth = true;
+        const Image image = render(ball, scene, options);
+        int on_plane = 0;
+        float lo = INFINITY, hi = -INFINITY;
+        for (int y = 0; y < 128; ++y)
+            for (int x = 0; x < 128; ++x) {
+                const Ray r = camera.ray(float(x), float(y));
+                const float plane_depth =
+                    dot(centre - r.origin, normal) / dot(r.direction, normal);
+                if (image.at(x, y).a > 0.5f &&
+                    std::abs(image.depth(x, y) - plane_depth) <= 0.01f) {
+                    ++on_plane;
+                    lo = std::min(lo, image.at(x, y).r),
+                    hi = std::max(hi, image.at(x, y).r);
+                }
+            }
+        EXPECT_NEAR(on_plane, disc, 0.25 * rim);
+        if (flat) EXPECT_EQ(lo, hi);
+    }
+}
+
 }  // namespace
 }  // namespace volvis

@@ -155,9 +155,10 @@ struct ClipSettings {
     static constexpr std::size_t kMaxPlanes = 6;
     std::vector<ClipPlane> planes;  // at most kMaxPlanes
     std::optional<CropBox> crop;
-    // How the faces the cuts expose are shaded in compositing: from the volume's gradient
-    // as anywhere else, or flat, the first sample behind a cut face with the normal of
-    // its plane (as ParaView and 3D Slicer can).
+    // How the faces the cuts expose are shaded in compositing and where they cap an
+    // isosurface: from the volume's gradient as anywhere else, or flat, the first sample
+    // behind a cut face (the cap) with the normal of its plane (as ParaView and 3D Slicer
+    // can).
     bool flat_faces = false;
     bool active() const { return !planes.empty() || crop.has_value(); }
     bool operator==(const ClipSettings&) const = default;

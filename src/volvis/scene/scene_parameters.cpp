@@ -296,7 +296,7 @@ constexpr SceneParameter kSceneParameters[] = {
      .help = "Shade the faces the cuts expose flat, with the plane's normal, not the "
              "gradient",
      .field = FIELD(Scene, clip.flat_faces),
-     .modes = kCompositing},
+     .modes = kShaded},
 
     // Width and height are both 0 (automatic) or both within the bounds; --size sets both.
     // The viewer's resolution box keeps them within its slider range.

@@ -1,5 +1,6 @@
 // Isosurfaces: per ray the first crossing of the iso value, found by stepping and refined
-// by bisection, shaded with the iso colour.
+// by bisection, shaded with the iso colour. Where a cut (clipping plane, crop box) passes
+// through the inside of the surface, the ray shows the cut face as a cap.
 #include <optional>
 
 #include "volvis/render/integrators/integrators.h"
@@ -32,11 +33,13 @@ class IsosurfaceIntegrator : public RayIntegrator<Filter> {
     using RowState = NoRowState;
     using Base::Base;
 
-    bool uses_packets() const { return this->packets(); }
+    // Cut faces are found ray by ray (trace()).
+    bool uses_packets() const { return this->packets() && !f_.scene.clip.active(); }
 
     Pixel trace(const Segment& s, int px, int py, RenderStats& stats) const {
-        const float t0 = first_sample(s, px, py);
         const float iso = *f_.scene.iso.value;
+        if (std::optional<Pixel> cap = cut_cap(s, iso, stats)) return *cap;
+        const float t0 = first_sample(s, px, py);
         float t_prev = 0.f, d_prev = 0.f;
         bool started = false;  // whether t_prev, d_prev hold a sample
         std::optional<float> hit;
@@ -84,6 +87,24 @@ class IsosurfaceIntegrator : public RayIntegrator<Filter> {
     }
 
   private:
+    // Where the ray enters through a cut face at a point inside the surface (at or
+    // above the iso value, as dense matter in CT is), the cap there: shaded with the
+    // face's normal where cut faces are flat, else as the surface is, from the gradient.
+    std::optional<Pixel> cut_cap(const Segment& s, float iso, RenderStats& stats) const {
+        // A part's ray that enters through a face it shares with another part does not
+        // enter through the cut here.
+        if (s.cut_normal == Vec3f{} || !s.entry_face) return std::nullopt;
+        ++stats.samples;
+        if (!(filter_(s.at(s.t_enter)) >= iso)) return std::nullopt;
+        const ShadingSettings& shading = f_.scene.shading;
+        if (!f_.scene.clip.flat_faces || !needs_gradient(shading))
+            return surface(s, s.t_enter);
+        return Pixel{premultiplied(shade(shading, f_.scene.iso.color, s.cut_normal, 0.f,
+                                         s.to_eye, this->to_light_),
+                                   1.f),
+                     s.t_enter};
+    }
+
     template <int Count>
     [[gnu::noinline]] void isosurface_packets(const Packet* packets, Pixel* const* out,
                                               RenderStats& stats) const {
