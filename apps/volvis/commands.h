@@ -10,5 +10,6 @@ void add_convert_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_view_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_quality_command(CLI::App& app);
 
 }  // namespace volvis::cli

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
     volvis::cli::add_render_command(app);
     volvis::cli::add_view_command(app);
     volvis::cli::add_bench_command(app);
+    volvis::cli::add_quality_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
