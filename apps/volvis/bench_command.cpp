@@ -18,6 +18,7 @@
 #include <optional>
 #include <regex>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "commands.h"
@@ -98,7 +99,8 @@ struct BenchCase {
     }
 };
 
-// Every mode on every volume at 512^2; the filters on the CT-like volumes; the image
+// Every mode on every volume at 512^2; compositing without pre-integration on the
+// CT-like 256^3 volume and the CT head; the filters on the CT-like volumes; the image
 // sizes and the volume sizes on the 256^3 CT-like volume; with `large`, the 1024^3 one
 // (2 GiB) in the modes whose cost per sample must not grow with the volume.
 std::vector<BenchCase> bench_suite(bool quick, bool large) {
@@ -115,6 +117,9 @@ std::vector<BenchCase> bench_suite(bool quick, bool large) {
         if (quick && volume == "ct-like-512") continue;
         for (const std::string& mode : modes) add({volume, mode});
     }
+    for (std::string volume : {"ct-like-256", "cthead"})
+        for (std::string mode : {"composite-sampled", "composite-phong-sampled"})
+            add({volume, mode});
     for (std::string volume : {"ct-like-256", "cthead"})
         for (std::string mode : {"mip", "composite", "composite-phong", "iso"})
             for (Interpolation i : {Interpolation::Nearest, Interpolation::Cubic})
@@ -135,12 +140,18 @@ std::vector<BenchCase> bench_suite(bool quick, bool large) {
     return suite;
 }
 
+// A mode ending in "-sampled" composites each sample alone (no pre-integration), to
+// weigh what pre-integration costs.
 Scene case_scene(const BenchCase& c, const BenchVolume& v) {
+    constexpr std::string_view kSampled = "-sampled";
+    const bool sampled = c.mode.ends_with(kSampled);
+    const std::string mode =
+        sampled ? c.mode.substr(0, c.mode.size() - kSampled.size()) : c.mode;
     Scene scene;
-    scene.mode = parse_render_mode(c.mode == "composite-phong" ? "composite" : c.mode);
+    scene.mode = parse_render_mode(mode == "composite-phong" ? "composite" : mode);
+    scene.sampling.no_preintegration = sampled;
     scene.sampling.interpolation = c.interpolation;
-    scene.shading.model =
-        c.mode == "composite" ? ShadingModel::None : ShadingModel::Phong;
+    scene.shading.model = mode == "composite" ? ShadingModel::None : ShadingModel::Phong;
     scene.image.width = scene.image.height = c.size;
     scene.view.elevation = 20.f;
     if (!v.transfer_function.empty()) scene.transfer_function = v.transfer_function;

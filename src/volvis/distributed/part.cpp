@@ -10,6 +10,8 @@ int ghost_voxels(const Scene& scene) {
     int ghost = 2;
     if (scene.mode == RenderMode::Isosurface)
         ghost += int(std::ceil(1.5f * std::max(scene.sampling.step, 0.f)));
+    // A pre-integrated segment entering through a shared face starts a step before it.
+    if (preintegrates(scene)) ghost += int(std::ceil(std::max(scene.sampling.step, 0.f)));
     return ghost;
 }
 

@@ -16,8 +16,9 @@ namespace volvis::distributed {
 // gradients and isosurface crossings near the brick's faces are those of the whole
 // volume: the tri-cubic taps and the central differences of the gradients one voxel
 // beyond a sample's cell, one more for positions that rounding puts a hair outside the
-// brick, and for isosurfaces the one and a half steps before a face that a ray takes
-// (RenderOptions::part; a step is at most `step` voxels along any axis).
+// brick, for isosurfaces the one and a half steps before a face that a ray takes and
+// for pre-integrated compositing the one step (RenderOptions::part; a step is at most
+// `step` voxels along any axis).
 int ghost_voxels(const Scene& scene);
 
 // The voxels `box` of `whole` as a volume of their own (with the whole's spacing).

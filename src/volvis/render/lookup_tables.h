@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "volvis/transfer/preintegration.h"
 #include "volvis/transfer/transfer_function_1d.h"
 #include "volvis/transfer/transfer_function_2d.h"
 #include "volvis/util/simd.h"
@@ -49,12 +50,15 @@ class LookupTable1D {
     static constexpr int kSize = 4096;
 
     LookupTable1D() = default;
-    LookupTable1D(const TransferFunction1D& tf, float lo, float hi, float step)
+    // With `preintegrate`, also the table of segments between samples (segments()).
+    LookupTable1D(const TransferFunction1D& tf, float lo, float hi, float step,
+                  bool preintegrate = false)
         : lo_(lo),
           scale_(hi > lo ? float(kSize - 1) / (hi - lo) : 0.f),
           entries_(tf.lookup_table(lo, hi, kSize)),
           corrected_(entries_) {
         for (Rgba& c : corrected_) c.a = correct_opacity(c.a, step);
+        if (preintegrate) segments_ = PreintegrationTable(tf, lo, hi, step);
     }
 
     int index(float value) const { return nearest_entry((value - lo_) * scale_, kSize); }
@@ -77,10 +81,16 @@ class LookupTable1D {
         simd::load_lane_quads(&corrected_.data()->r, i * 4, channel);
     }
 
+    // Whether segments() holds the pre-integrated segments between samples.
+    bool preintegrated() const { return !segments_.empty(); }
+    // The pre-integrated segments between samples, with opacity for the step.
+    const PreintegrationTable& segments() const { return segments_; }
+
   private:
     float lo_ = 0.f, scale_ = 0.f;
     std::vector<Rgba> entries_;
     std::vector<Rgba> corrected_;  // the entries with opacity corrected for the step
+    PreintegrationTable segments_;
 };
 
 // The 2D transfer function over [lo, hi] x [0, max_gradient], nearest-entry lookup.

@@ -52,7 +52,8 @@ Frame make_frame(const Accelerator& accelerator, const Scene& scene,
                                     frame.range.max, frame.max_gradient);
     else
         frame.lut = LookupTable1D(scene.transfer_function, frame.range.min,
-                                  frame.range.max, scene.sampling.step);
+                                  frame.range.max, scene.sampling.step,
+                                  preintegrates(scene));
     frame.grid = options.empty_space_skipping
                      ? accelerator.min_max_grid(scene)
                      : std::make_shared<const MinMaxGrid>(MinMaxGrid::unbounded());

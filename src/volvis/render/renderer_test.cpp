@@ -141,6 +141,8 @@ TEST(Render, CompositingStepsOverTheClearCellsOfVisibleBricks) {
             dims, [plane](int x, int, int) { return x == plane ? 200.f : 0.f; })));
         Scene scene = view_along_y(dims, 96);
         scene.view.zoom = 2.f;
+        // The cell masks are the packets', which pre-integrated segments do not take.
+        scene.sampling.no_preintegration = true;
         scene.transfer_function = TransferFunction1D({{0.f, {1, 1, 1, 0}},
                                                       {100.f, {1, 1, 1, 0}},
                                                       {101.f, {1, 1, 1, 0.5f}},

@@ -76,6 +76,10 @@ struct SamplingSettings {
     // sample per voxel; transfer-function opacities are defined for a step of 1.
     float step = 1.f;
     bool jitter = false;  // offset each ray's first sample by a per-pixel hash
+    // 1D compositing classifies each segment between two samples by the values at its
+    // ends (pre-integration, PreintegrationTable), unless this classifies each sample
+    // alone.
+    bool no_preintegration = false;
     float early_termination = 0.95f;  // stop a ray once its opacity reaches this
     bool operator==(const SamplingSettings&) const = default;
 };
@@ -187,5 +191,10 @@ struct Scene {
     ImageSettings image;
     bool operator==(const Scene&) const = default;
 };
+
+// Whether the scene composites pre-integrated segments (SamplingSettings).
+inline bool preintegrates(const Scene& scene) {
+    return scene.mode == RenderMode::Composite && !scene.sampling.no_preintegration;
+}
 
 }  // namespace volvis

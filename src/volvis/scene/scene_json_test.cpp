@@ -25,7 +25,7 @@ Scene full_scene() {
               2.5f,
               45.f,
               LookAt{{0.f, -100.f, 50.f}, {50.f, 50.f, 40.f}, {0.f, 0.1f, 1.f}}};
-    s.sampling = {Interpolation::Cubic, -0.5f, true, 0.25f, true, 0.99f};
+    s.sampling = {Interpolation::Cubic, -0.5f, true, 0.25f, true, true, 0.99f};
     s.slicer.use_transfer_function = true;
     s.mip.use_transfer_function = true;
     s.transfer_function = TransferFunction1D({{0.f, {0.f, 0.f, 0.f, 0.f}},

@@ -116,6 +116,12 @@ constexpr SceneParameter kSceneParameters[] = {
      .help = "Jitter ray starts per pixel against wood-grain banding",
      .field = FIELD(Scene, sampling.jitter),
      .modes = kMarching},
+    {.path = "sampling.no_preintegration",
+     .flag = "--no-preintegration",
+     .help = "Classify each sample alone, not the segments between samples "
+             "(pre-integration)",
+     .field = FIELD(Scene, sampling.no_preintegration),
+     .modes = {RenderMode::Composite}},
     {.path = "sampling.early_termination",
      .flag = "--early-termination",
      .help = "Stop rays at this opacity",

@@ -328,6 +328,7 @@ const char* const kDefaultSceneFile = R"({
     "early_termination": 0.95,
     "interpolation": "linear",
     "jitter": false,
+    "no_preintegration": false,
     "step": 1.0
   },
   "shading": {

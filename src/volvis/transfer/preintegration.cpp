@@ -63,15 +63,17 @@ PreintegrationTable::PreintegrationTable(const TransferFunction1D& tf, float lo,
                      c.a >= 1.f ? 1.f : 1.f - std::exp(-step * extinction(c.a))};
                 continue;
             }
-            const double mean_tau = dt / double(back - front);
             auto mean_color = [&](int c) {
                 return float((color_integral[b * 3 + std::size_t(c)] -
                               color_integral[f * 3 + std::size_t(c)]) /
                              dt);
             };
+            const double mean_tau = dt / double(back - front);
+            // Opaque all along: opaque at any step, as a sample of opacity 1 is.
+            const bool opaque = mean_tau >= kMaxExtinction * (1.0 - 1e-6);
             e = {std::clamp(mean_color(0), 0.f, 1.f), std::clamp(mean_color(1), 0.f, 1.f),
                  std::clamp(mean_color(2), 0.f, 1.f),
-                 float(1.0 - std::exp(-double(step) * mean_tau))};
+                 opaque ? 1.f : float(1.0 - std::exp(-double(step) * mean_tau))};
         }
 }
 

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "volvis/transfer/transfer_function_1d.h"
@@ -46,18 +47,18 @@ class PreintegrationTable {
         const int i = std::min(int(front), kSize - 2), j = std::min(int(back), kSize - 2);
         const float fx = front - float(i), fy = back - float(j);
         const Rgba* row = &entries_[std::size_t(i) * kSize + std::size_t(j)];
-        Rgba sum{0.f, 0.f, 0.f, 0.f};
-        auto add = [&sum](const Rgba& e, float w) {
-            const float wa = w * e.a;
-            sum.r += wa * e.r, sum.g += wa * e.g, sum.b += wa * e.b, sum.a += wa;
+        // Nested lerps, exact where the entries agree (an opaque run stays opaque).
+        auto interpolate = [&](auto channel) {
+            return std::lerp(std::lerp(channel(row[0]), channel(row[1]), fy),
+                             std::lerp(channel(row[kSize]), channel(row[kSize + 1]), fy),
+                             fx);
         };
-        add(row[0], (1.f - fx) * (1.f - fy));
-        add(row[1], (1.f - fx) * fy);
-        add(row[kSize], fx * (1.f - fy));
-        add(row[kSize + 1], fx * fy);
-        if (sum.a <= 0.f) return {};
-        const float inverse = 1.f / sum.a;
-        return {sum.r * inverse, sum.g * inverse, sum.b * inverse, sum.a};
+        const float alpha = interpolate([](const Rgba& e) { return e.a; });
+        if (!(alpha > 0.f)) return {};
+        const float r = interpolate([](const Rgba&e) { return e.r * e.a; }),
+                    g = interpolate([](const Rgba&e) { return e.g * e.a; }),
+                    b = interpolate([](const Rgba&e) { return e.b * e.a; });
+        return {r / alpha, g / alpha, b / alpha, alpha};
     }
     // Entry (front, back) itself.
     const Rgba& entry(int front, int back) const {

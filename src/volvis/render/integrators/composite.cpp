@@ -1,7 +1,8 @@
 // Compositing through a 1D transfer function: front to back, each sample's colour and
 // opacity from the table, shaded (Phong, Gooch) where kUsesGradient, with opacity
 // corrected for the step, until the ray's opacity reaches the early-termination
-// threshold.
+// threshold. Pre-integrated (LookupTable1D::preintegrated()), a sample's colour and
+// opacity are those of the segment from the sample before it, traced ray by ray.
 #include "volvis/render/integrators/integrators.h"
 #include "volvis/render/ray_integrator.h"
 #include "volvis/render/tile_renderer.h"
@@ -34,9 +35,10 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
     using RowState = NoRowState;
     using Base::Base;
 
-    // Flat cut faces are shaded ray by ray (trace()).
+    // Flat cut faces and pre-integrated segments are traced ray by ray (trace()).
     bool uses_packets() const {
-        return this->packets() && !(kUsesGradient && this->flat_cut_faces());
+        return this->packets() && !(kUsesGradient && this->flat_cut_faces()) &&
+               !f_.lut.preintegrated();
     }
 
     Pixel trace(const Segment& s, int px, int py, RenderStats& stats) const {
@@ -45,6 +47,10 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
         Pixel out = this->start_pixel(px, py);
         std::uint64_t taken = 0;
         BrickIntervals bricks = intervals(s, t0, sample_count(s, t0));
+        const bool preintegrated = f_.lut.preintegrated();
+        // The segment table position of the last sample taken, and its step.
+        float last_position = 0.f;
+        int last_k = -2;
         auto march = [&] {
             for (BrickInterval b; bricks.next(b);) {
                 if (!f_.bricks->visible[std::size_t(b.brick)]) continue;
@@ -53,12 +59,38 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
                     ++taken;
                     float t = t0 + k * f_.step;
                     Vec3f p = s.at(t);
-                    int i = f_.lut.index(filter_(p));
-                    float alpha = f_.lut.corrected_alpha(i);
-                    if (alpha <= 0.f) continue;
-                    Rgb color = f_.lut.entry(i).rgb();
+                    float value = filter_(p);
+                    // The colour, and the opacity per reference step that
+                    // shade_sample() reads where it modulates opacity.
+                    Rgba entry;
+                    float alpha;
+                    Vec3f shaded_at = p;
+                    if (preintegrated) {
+                        const PreintegrationTable& segments = f_.lut.segments();
+                        const float back = segments.position(value);
+                        const float front = k == last_k + 1
+                                                ? last_position
+                                                : front_position(s, t, k, back, taken);
+                        last_position = back, last_k = k;
+                        entry = segments.at(front, back);
+                        alpha = entry.a;
+                        if (alpha <= 0.f) continue;
+                        if (enhances()) entry.a = reference_opacity(alpha);
+                        // The segment's colour is its mean: shaded at its middle (the
+                        // back sample would shift the lighting half a step along the
+                        // ray; a zero-length segment at the ray's start is its sample).
+                        if (kUsesGradient && (k > 0 || !s.entry_face))
+                            shaded_at = s.at(t - 0.5f * f_.step);
+                    } else {
+                        const int i = f_.lut.index(value);
+                        alpha = f_.lut.corrected_alpha(i);
+                        if (alpha <= 0.f) continue;
+                        entry = f_.lut.entry(i);
+                    }
+                    Rgb color = entry.rgb();
                     if constexpr (kUsesGradient)
-                        shade_sample(p, i, s.to_eye, color, alpha, flat_normal(s, k));
+                        shade_sample(shaded_at, entry, s.to_eye, color, alpha,
+                                     flat_normal(s, k));
                     accumulate(out, t, color, alpha);
                 }
             }
@@ -82,6 +114,35 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
     }
 
   private:
+    // The table position of the front of the segment that ends at sample k, at t (whose
+    // position is `back`), where the sample before it was not taken: the sample a step
+    // before, or where that lies in front of where the ray enters the volume or a cut,
+    // the sample itself (the segment from the entry has no length). A part's ray that
+    // enters through a face it shares with another part takes the sample before from
+    // the ghost voxels, as the whole volume would. The sample is counted in `taken`.
+    float front_position(const Segment& s, float t, int k, float back,
+                         std::uint64_t& taken) const {
+        if (k == 0 && s.entry_face) return back;
+        if (k == 0 && f_.part) {
+            float enter, exit;
+            intersect_box(s.origin, s.direction, f_.whole.lo, f_.whole.hi, enter, exit);
+            if (this->cut_count_ > 0) this->clip(s.origin, s.direction, enter, exit);
+            if (t - f_.step < enter) return back;
+        }
+        ++taken;
+        return f_.lut.segments().position(filter_(s.at(t - f_.step)));
+    }
+
+    // Whether boundary or silhouette enhancement modulates opacity (shade_sample()).
+    bool enhances() const {
+        const ShadingSettings& shading = f_.scene.shading;
+        return kUsesGradient && (shading.boundary.enabled || shading.silhouette.enabled);
+    }
+    // The opacity per reference step that gives opacity `alpha` over the step.
+    float reference_opacity(float alpha) const {
+        return alpha >= 1.f ? 1.f : 1.f - std::pow(1.f - alpha, 1.f / f_.step_ratio);
+    }
+
     // trace_packets(): each turn takes one step (a brick test and a hop, or a pair of
     // samples) of each packet still open.
     template <int Count>
@@ -285,7 +346,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
             if (!take[lane]) continue;
             Rgb color;
             float lane_alpha = alpha[lane];
-            shade_sample({s.x[lane], s.y[lane], s.z[lane]}, i[lane],
+            shade_sample({s.x[lane], s.y[lane], s.z[lane]}, f_.lut.entry(i[lane]),
                          p.segment(lane).to_eye, color, lane_alpha);
             cr[lane] = color.r, cg[lane] = color.g, cb[lane] = color.b;
             alpha[lane] = lane_alpha;
@@ -298,24 +359,24 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
         return open & (this->template cell_code<1>(s, f_.bricks->cells.data()) != 0);
     }
 
-    // The colour and opacity of a composited sample at p whose value has table entry i:
-    // the entry's colour shaded with the gradient at p, and where an enhancement is on,
-    // its opacity modulated and corrected for the step (`alpha` holds the corrected
-    // opacity of the entry on entry). A non-zero `flat` (flat_normal()) is shaded in
-    // place of the gradient's direction.
-    void shade_sample(Vec3f p, int i, Vec3f to_eye, Rgb& color, float& alpha,
+    // The colour and opacity of a composited sample at p whose colour and opacity per
+    // reference step are `entry` (a table entry, or a segment's): the colour shaded
+    // with the gradient at p, and where an enhancement is on, the opacity modulated and
+    // corrected for the step (`alpha` holds the corrected opacity on entry). A non-zero
+    // `flat` (flat_normal()) is shaded in place of the gradient's direction.
+    void shade_sample(Vec3f p, const Rgba& entry, Vec3f to_eye, Rgb& color, float& alpha,
                       Vec3f flat = {}) const {
         const ShadingSettings& shading = f_.scene.shading;
         Vec3f g = gradient(p);
-        if (shading.boundary.enabled || shading.silhouette.enabled)
+        if (enhances())
             alpha = correct_opacity(
-                std::min(f_.lut.entry(i).a *
-                             enhancement_factor(shading, g, f_.max_gradient, to_eye),
-                         1.f),
+                std::min(
+                    entry.a * enhancement_factor(shading, g, f_.max_gradient, to_eye),
+                    1.f),
                 f_.step_ratio);
         // A flat cut face's normal is a unit vector, significant whatever the volume.
         const bool flat_face = flat != Vec3f{};
-        color = shade(shading, f_.lut.entry(i).rgb(), flat_face ? flat : g,
+        color = shade(shading, entry.rgb(), flat_face ? flat : g,
                       flat_face ? 0.f : f_.max_gradient, to_eye, this->to_light_);
     }
 };

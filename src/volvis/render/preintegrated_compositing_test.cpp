@@ -1,0 +1,123 @@
+// Pre-integrated compositing on real volumes: at a step of one voxel it must come much
+// closer to a finely sampled reference than sampling alone does (the wood grain of thin
+// features), and at a fine step both classifications agree.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_support.h"
+#include "volvis/io/volume_io.h"
+#include "volvis/render/renderer.h"
+
+namespace volvis {
+namespace {
+
+FrameCache& nucleon() {
+    static FrameCache data(std::make_shared<const Volume>(
+        io::read_volume(testing::dataset_path("voreen/nucleon.dat"))));
+    return data;
+}
+
+FrameCache& ct_head() {
+    static FrameCache data = [] {
+        io::ReadOptions options;
+        options.slice_stack = true;
+        options.raw = io::RawLayout{
+            {256, 256, 0}, VoxelType::Int16, io::ByteOrder::Big, 0, {1, 1, 2}};
+        return FrameCache(std::make_shared<const Volume>(
+            io::read_volume(testing::dataset_path("CThead"), options)));
+    }();
+    return data;
+}
+
+// The peak signal-to-noise ratio of the colours of two 8-bit images, in dB.
+double psnr(const Image& a, const Image& b) {
+    const Rgba black{0.f, 0.f, 0.f, 1.f};
+    const std::vector<std::uint8_t> pa = a.to_rgba8(black), pb = b.to_rgba8(black);
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < pa.size(); ++i) {
+        if (i % 4 == 3) continue;
+        const double d = double(pa[i]) - double(pb[i]);
+        sum += d * d, ++n;
+    }
+    const double mse = sum / double(n);
+    return mse == 0.0 ? INFINITY : 10.0 * std::log10(255.0 * 255.0 / mse);
+}
+
+struct Case {
+    const char* name;
+    FrameCache& (*data)();
+    Scene scene;
+};
+
+// A thin shell: opacity only within a narrow band of values, which a ray at a step of
+// one voxel crosses between two samples more often than not (the wood grain).
+TransferFunction1D thin_shell(float centre, float half_width, Rgb c, float opacity) {
+    const Rgba clear{c.r, c.g, c.b, 0.f}, shell{c.r, c.g, c.b, opacity};
+    return TransferFunction1D({{centre - 10.f * half_width, clear},
+                               {centre - half_width, clear},
+                               {centre, shell},
+                               {centre + half_width, clear},
+                               {centre + 10.f * half_width, clear}});
+}
+
+Scene nucleon_scene() {
+    Scene scene;
+    scene.image.width = scene.image.height = 160;
+    scene.view.azimuth = 30.f, scene.view.elevation = 20.f;
+    scene.transfer_function = thin_shell(125.f, 5.f, {1.f, 0.8f, 0.3f}, 0.9f);
+    return scene;
+}
+
+Scene ct_head_scene() {
+    Scene scene;
+    scene.image.width = scene.image.height = 192;
+    scene.view.roll = 180.f, scene.view.azimuth = 40.f;
+    scene.transfer_function = thin_shell(1200.f, 50.f, {1.f, 0.9f, 0.8f}, 0.8f);
+    return scene;
+}
+
+class PreintegratedCompositing : public ::testing::TestWithParam<int> {
+  protected:
+    Case test_case() const {
+        if (GetParam() == 0) return {"nucleon", nucleon, nucleon_scene()};
+        return {"CT head", ct_head, ct_head_scene()};
+    }
+};
+
+Image render_at(FrameCache& data, Scene scene, float step, bool preintegrated) {
+    scene.sampling.step = step;
+    scene.sampling.no_preintegration = !preintegrated;
+    return data.render(scene);
+}
+
+TEST_P(PreintegratedCompositing, StepOneComesCloseToAFineStep) {
+    VOLVIS_REQUIRE_DATASETS();
+    const Case c = test_case();
+    FrameCache& data = c.data();
+    const Image reference = render_at(data, c.scene, 0.1f, false);
+    const double plain = psnr(render_at(data, c.scene, 1.f, false), reference);
+    const double preintegrated = psnr(render_at(data, c.scene, 1.f, true), reference);
+    EXPECT_GE(preintegrated, plain + 8.0)
+        << c.name << ": plain " << plain << " dB, pre-integrated " << preintegrated
+        << " dB";
+}
+
+TEST_P(PreintegratedCompositing, AgreesWithSamplingAtAFineStep) {
+    VOLVIS_REQUIRE_DATASETS();
+    const Case c = test_case();
+    FrameCache& data = c.data();
+    EXPECT_GE(
+        psnr(render_at(data, c.scene, 0.1f, true), render_at(data, c.scene, 0.1f, false)),
+        40.0)
+        << c.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Datasets, PreintegratedCompositing, ::testing::Values(0, 1),
+                         [](const auto& info) {
+                             return std::string(info.param == 0 ? "Nucleon" : "CtHead");
+                         });
+
+}  // namespace
+}  // namespace volvis
