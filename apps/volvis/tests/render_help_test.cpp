@@ -37,8 +37,8 @@ TEST(SceneParameters, RenderHelpGivesEachFlagsRangeAndDefaultFromTheTable) {
             << line;
     }
     // The 16 `volvis render` had before the table, --clip-plane, --crop and
-    // --flat-cut-faces, and --light-azimuth and --light-elevation.
-    EXPECT_EQ(flags, 21);
+    // --flat-cut-faces, --light-azimuth and --light-elevation, and --no-preintegration.
+    EXPECT_EQ(flags, 22);
     EXPECT_NE(help_line(r.out, "--early-termination").find("(0, 1], default 0.95"),
               std::string::npos);
     EXPECT_NE(
