@@ -68,9 +68,14 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
                     if (preintegrated) {
                         const PreintegrationTable& segments = f_.lut.segments();
                         const float back = segments.position(value);
-                        const float front = k == last_k + 1
-                                                ? last_position
-                                                : front_position(s, t, k, back, taken);
+                        // Whether the segment starts where the ray enters: it has
+                        // no length, and is its sample.
+                        bool from_entry = false;
+                        float front = last_position;
+                        if (k != last_k + 1) {
+                            from_entry = starts_at_entry(s, t, k);
+                            front = from_entry ? back : front_position(s, t, taken);
+                        }
                         last_position = back, last_k = k;
                         entry = segments.at(front, back);
                         alpha = entry.a;
@@ -78,8 +83,8 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
                         if (enhances()) entry.a = reference_opacity(alpha);
                         // The segment's colour is its mean: shaded at its middle (the
                         // back sample would shift the lighting half a step along the
-                        // ray; a zero-length segment at the ray's start is its sample).
-                        if (kUsesGradient && (k > 0 || !s.entry_face))
+                        // ray).
+                        if (kUsesGradient && !from_entry)
                             shaded_at = s.at(t - 0.5f * f_.step);
                     } else {
                         const int i = f_.lut.index(value);
@@ -114,21 +119,23 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
     }
 
   private:
-    // The table position of the front of the segment that ends at sample k, at t (whose
-    // position is `back`), where the sample before it was not taken: the sample a step
-    // before, or where that lies in front of where the ray enters the volume or a cut,
-    // the sample itself (the segment from the entry has no length). A part's ray that
-    // enters through a face it shares with another part takes the sample before from
-    // the ghost voxels, as the whole volume would. The sample is counted in `taken`.
-    float front_position(const Segment& s, float t, int k, float back,
-                         std::uint64_t& taken) const {
-        if (k == 0 && s.entry_face) return back;
-        if (k == 0 && f_.part) {
-            float enter, exit;
-            intersect_box(s.origin, s.direction, f_.whole.lo, f_.whole.hi, enter, exit);
-            if (this->cut_count_ > 0) this->clip(s.origin, s.direction, enter, exit);
-            if (t - f_.step < enter) return back;
-        }
+    // Whether the segment that ends at sample k, at t, starts where the ray enters the
+    // volume or a cut: a step before it lies in front of the entry. A part's ray that
+    // enters through a face it shares with another part does not enter there, unless
+    // the whole volume's ray enters within that step.
+    bool starts_at_entry(const Segment& s, float t, int k) const {
+        if (k > 0) return false;
+        if (s.entry_face) return true;
+        if (!f_.part) return false;
+        float enter, exit;
+        intersect_box(s.origin, s.direction, f_.whole.lo, f_.whole.hi, enter, exit);
+        if (this->cut_count_ > 0) this->clip(s.origin, s.direction, enter, exit);
+        return t - f_.step < enter;
+    }
+    // The table position of the sample a step before t, the front of the segment that
+    // ends at t where that sample was not taken; a part takes it from its ghost voxels,
+    // as the whole volume would. The sample is counted in `taken`.
+    float front_position(const Segment& s, float t, std::uint64_t& taken) const {
         ++taken;
         return f_.lut.segments().position(filter_(s.at(t - f_.step)));
     }
