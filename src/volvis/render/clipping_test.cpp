@@ -232,7 +232,9 @@ TEST(Clipping, AnIsosurfaceCutThroughItsInsideShowsACap) {
                 }
             }
         EXPECT_NEAR(on_plane, disc, 0.25 * rim);
-        if (flat) EXPECT_EQ(lo, hi);
+        if (flat) {
+            EXPECT_EQ(lo, hi);
+        }
     }
 }
 
