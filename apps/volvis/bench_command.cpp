@@ -18,6 +18,7 @@
 #include <optional>
 #include <regex>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "commands.h"
@@ -100,7 +101,8 @@ struct BenchCase {
     }
 };
 
-// Every mode on every volume at 512^2; the filters on the CT-like volumes; the image
+// Every mode on every volume at 512^2; shadows, ambient occlusion and pre-integrated
+// compositing on the CT-like 256^3 volume and the CT head; the filters on the CT-like volumes; the image
 // sizes and the volume sizes on the 256^3 CT-like volume; with `large`, the 1024^3 one
 // (2 GiB) in the modes whose cost per sample must not grow with the volume.
 std::vector<BenchCase> bench_suite(bool quick, bool large) {
@@ -118,7 +120,8 @@ std::vector<BenchCase> bench_suite(bool quick, bool large) {
         for (const std::string& mode : modes) add({volume, mode});
     }
     for (std::string volume : {"ct-like-256", "cthead"})
-        for (std::string mode : {"composite-shadows", "composite-ao"})
+        for (std::string mode : {"composite-shadows", "composite-ao",
+                                 "composite-preintegrated", "composite-phong-preintegrated"})
             add({volume, mode});
     for (std::string volume : {"ct-like-256", "cthead"})
         for (std::string mode : {"mip", "composite", "composite-phong", "iso"})
@@ -140,15 +143,20 @@ std::vector<BenchCase> bench_suite(bool quick, bool large) {
     return suite;
 }
 
+// A mode ending in "-preintegrated" composites pre-integrated segments, to weigh what
+// pre-integration costs.
 Scene case_scene(const BenchCase& c, const BenchVolume& v) {
+    constexpr std::string_view kPreintegrated = "-preintegrated";
+    const bool preintegrated = c.mode.ends_with(kPreintegrated);
+    const std::string mode =
+        preintegrated ? c.mode.substr(0, c.mode.size() - kPreintegrated.size()) : c.mode;
     Scene scene;
-    scene.mode =
-        parse_render_mode(c.mode.starts_with("composite-") ? "composite" : c.mode);
+    scene.mode = parse_render_mode(mode.starts_with("composite-") ? "composite" : mode);
+    scene.sampling.preintegration = preintegrated;
     scene.sampling.interpolation = c.interpolation;
-    scene.shading.model =
-        c.mode == "composite" ? ShadingModel::None : ShadingModel::Phong;
-    scene.shading.shadows.enabled = c.mode == "composite-shadows";
-    if (c.mode == "composite-ao") scene.shading.ambient_occlusion.strength = 1.f;
+    scene.shading.model = mode == "composite" ? ShadingModel::None : ShadingModel::Phong;
+    scene.shading.shadows.enabled = mode == "composite-shadows";
+    if (mode == "composite-ao") scene.shading.ambient_occlusion.strength = 1.f;
     scene.image.width = scene.image.height = c.size;
     scene.view.elevation = 20.f;
     if (!v.transfer_function.empty()) scene.transfer_function = v.transfer_function;

@@ -85,6 +85,11 @@ struct SamplingSettings {
     // sample per voxel; transfer-function opacities are defined for a step of 1.
     float step = 1.f;
     bool jitter = false;  // offset each ray's first sample by a per-pixel hash
+    // 1D compositing classifies each segment between two samples by the values at its
+    // ends (pre-integration, PreintegrationTable) instead of each sample alone. Off by
+    // default: the segments are composited ray by ray, not in packets (see the
+    // pre-integration table of docs/performance.md).
+    bool preintegration = false;
     float early_termination = 0.95f;  // stop a ray once its opacity reaches this
     bool operator==(const SamplingSettings&) const = default;
 };
@@ -189,9 +194,10 @@ struct ClipSettings {
     static constexpr std::size_t kMaxPlanes = 6;
     std::vector<ClipPlane> planes;  // at most kMaxPlanes
     std::optional<CropBox> crop;
-    // How the faces the cuts expose are shaded in compositing: from the volume's gradient
-    // as anywhere else, or flat, the first sample behind a cut face with the normal of
-    // its plane (as ParaView and 3D Slicer can).
+    // How the faces the cuts expose are shaded in compositing and where they cap an
+    // isosurface: from the volume's gradient as anywhere else, or flat, the first sample
+    // behind a cut face (the cap) with the normal of its plane (as ParaView and 3D Slicer
+    // can).
     bool flat_faces = false;
     bool active() const { return !planes.empty() || crop.has_value(); }
     bool operator==(const ClipSettings&) const = default;
@@ -238,5 +244,10 @@ struct Scene {
     ImageSettings image;
     bool operator==(const Scene&) const = default;
 };
+
+// Whether the scene composites pre-integrated segments (SamplingSettings).
+inline bool preintegrates(const Scene& scene) {
+    return scene.mode == RenderMode::Composite && scene.sampling.preintegration;
+}
 
 }  // namespace volvis

@@ -122,6 +122,12 @@ constexpr SceneParameter kSceneParameters[] = {
      .help = "Jitter ray starts per pixel against wood-grain banding",
      .field = FIELD(Scene, sampling.jitter),
      .modes = kMarching},
+    {.path = "sampling.preintegration",
+     .flag = "--preintegration",
+     .help = "Classify the segments between samples (pre-integration), not each "
+             "sample alone: smooth thin features at a coarse step, several times the cost",
+     .field = FIELD(Scene, sampling.preintegration),
+     .modes = {RenderMode::Composite}},
     {.path = "sampling.early_termination",
      .flag = "--early-termination",
      .help = "Stop rays at this opacity",
@@ -337,7 +343,7 @@ constexpr SceneParameter kSceneParameters[] = {
      .help = "Shade the faces the cuts expose flat, with the plane's normal, not the "
              "gradient",
      .field = FIELD(Scene, clip.flat_faces),
-     .modes = kCompositing},
+     .modes = kShaded},
 
     {.path = "pathtrace.samples",
      .flag = "--samples",
