@@ -174,7 +174,8 @@ void ViewerApp::draw_transfer_function_panel() {
 
     if (std::optional<int> selected = tf_editor_.selected();
         selected && *selected < int(points.size())) {
-        const ControlPoint& p = points[*selected];
+        // A copy: moving the point replaces the function's points.
+        const ControlPoint p = points[*selected];
         bool end = *selected == 0 || *selected == int(points.size()) - 1;
         ImGui::Text("point %d%s", *selected, end ? " (an end: its value is fixed)" : "");
         // Typed numbers follow the rules of a drag (inner values between the neighbours).
