@@ -144,7 +144,10 @@ void ViewerApp::draw_load_panel() {
     if (open_headerless_) {
         if (!open_options_.raw) open_options_.raw = io::RawLayout{};
         io::RawLayout& raw = *open_options_.raw;
-        ImGui::InputInt3("dims (z 0: all slices)", &raw.dims.x);
+        ImGui::InputInt3("dims", &raw.dims.x);
+        ImGui::SameLine();
+        ImGui::TextDisabled("(?)");
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("z 0: all the slices of a stack");
         enum_combo("voxel type", raw.type, kVoxelTypeNames);
         int big = raw.byte_order == io::ByteOrder::Big;
         ImGui::Combo("byte order", &big, "little\0big\0");
