@@ -11,6 +11,23 @@ import pytest
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
 
+def dicom_dataset(sop_class):
+    """A little-endian explicit-VR DICOM data set of SOP class `sop_class` with its file
+    meta information and a new SOP Instance UID, for the tests to fill in and save."""
+    from pydicom.dataset import Dataset, FileMetaDataset
+    from pydicom.uid import ExplicitVRLittleEndian, generate_uid
+    meta = FileMetaDataset()
+    meta.MediaStorageSOPClassUID = sop_class
+    meta.MediaStorageSOPInstanceUID = generate_uid()
+    meta.TransferSyntaxUID = ExplicitVRLittleEndian
+    ds = Dataset()
+    ds.file_meta = meta
+    ds.preamble = b"\0" * 128
+    ds.is_little_endian, ds.is_implicit_VR = True, False
+    ds.SOPClassUID, ds.SOPInstanceUID = sop_class, meta.MediaStorageSOPInstanceUID
+    return ds
+
+
 def volvis_binary():
     return os.environ.get("VOLVIS_BINARY", str(REPO / "build" / "volvis"))
 

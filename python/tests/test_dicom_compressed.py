@@ -7,25 +7,16 @@ import subprocess
 import numpy
 import pydicom
 import pytest
-from pydicom.dataset import Dataset, FileMetaDataset
-from pydicom.uid import CTImageStorage, ExplicitVRLittleEndian, generate_uid
+from pydicom.uid import CTImageStorage, generate_uid
 
 import volvis
-from conftest import REPO
+from conftest import REPO, dicom_dataset
 
 SERIES = generate_uid()
 
 
 def write_slice(path, pixels, z):
-    meta = FileMetaDataset()
-    meta.MediaStorageSOPClassUID = CTImageStorage
-    meta.MediaStorageSOPInstanceUID = generate_uid()
-    meta.TransferSyntaxUID = ExplicitVRLittleEndian
-    ds = Dataset()
-    ds.file_meta = meta
-    ds.preamble = b"\0" * 128
-    ds.is_little_endian, ds.is_implicit_VR = True, False
-    ds.SOPClassUID, ds.SOPInstanceUID = CTImageStorage, meta.MediaStorageSOPInstanceUID
+    ds = dicom_dataset(CTImageStorage)
     ds.StudyInstanceUID, ds.SeriesInstanceUID, ds.Modality = generate_uid(), SERIES, "CT"
     ds.ImageOrientationPatient = [1, 0, 0, 0, 1, 0]
     ds.ImagePositionPatient = [0, 0, float(z)]

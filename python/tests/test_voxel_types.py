@@ -9,10 +9,10 @@ import numpy
 import pydicom
 import pytest
 import tifffile
-from pydicom.dataset import Dataset, FileMetaDataset
-from pydicom.uid import ExplicitVRLittleEndian, SecondaryCaptureImageStorage, generate_uid
+from pydicom.uid import SecondaryCaptureImageStorage, generate_uid
 
 import volvis
+from conftest import dicom_dataset
 
 # Values at the edges of each type, and some float32 cannot hold: 2^24 + 1, 2^31 - 1,
 # 0.1. Shaped [z, y, x] = 3 x 4 x 5.
@@ -119,15 +119,7 @@ def test_raw_sizes_count_the_stored_bytes(tmp_path):
 
 
 def write_dicom(path, frame, bits, signed):
-    meta = FileMetaDataset()
-    meta.MediaStorageSOPClassUID = SecondaryCaptureImageStorage
-    meta.MediaStorageSOPInstanceUID = generate_uid()
-    meta.TransferSyntaxUID = ExplicitVRLittleEndian
-    ds = Dataset()
-    ds.file_meta = meta
-    ds.preamble = b"\0" * 128
-    ds.is_little_endian, ds.is_implicit_VR = True, False
-    ds.SOPClassUID, ds.SOPInstanceUID = meta.MediaStorageSOPClassUID, meta.MediaStorageSOPInstanceUID
+    ds = dicom_dataset(SecondaryCaptureImageStorage)
     ds.StudyInstanceUID, ds.SeriesInstanceUID = generate_uid(), generate_uid()
     ds.Modality = "OT"
     ds.Rows, ds.Columns = frame.shape
