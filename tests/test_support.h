@@ -7,6 +7,20 @@
 
 namespace volvis::testing {
 
+// Whether the tests run under AddressSanitizer, which holds memory of its own and runs
+// the code several times slower: tests that measure memory or render gigabytes check it.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kAddressSanitizer = true;
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+#else
+inline constexpr bool kAddressSanitizer = false;
+#endif
+
 // Path of a file in the shared datasets folder. If the folder is missing the calling test
 // is skipped, except when the environment has CI=true, where it fails: CI must never pass
 // by skipping the tests on real data.

@@ -21,15 +21,6 @@ namespace {
 
 using testing::ScratchDir;
 
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define VOLVIS_TEST_ASAN 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__)
-#define VOLVIS_TEST_ASAN 1
-#endif
-
 // Runs volvis with `arguments` (no shell); its exit status and peak resident memory.
 struct MeasuredRun {
     int status = -1;
@@ -72,16 +63,11 @@ void write_ball(const std::string& path, int n) {
 
 TEST(OutOfCoreRender, StaysWithinItsBudgetAndGivesTheInMemoryImage) {
     ScratchDir dir;
-#ifndef VOLVIS_TEST_ASAN
-    constexpr int n = 640;
-    const std::string budget_flag = "128M";
-    const std::uint64_t budget = std::uint64_t(128) << 20;
-#else
     // Memory is not measured under the sanitizers, which hold their own: a smaller ball.
-    constexpr int n = 320;
-    const std::string budget_flag = "16M";
-    const std::uint64_t budget = std::uint64_t(16) << 20;
-#endif
+    const int n = testing::kAddressSanitizer ? 224 : 640;
+    const std::uint64_t budget_mib = testing::kAddressSanitizer ? 5 : 128;
+    const std::string budget_flag = str_cat(budget_mib, "M");
+    const std::uint64_t budget = budget_mib << 20;
     const std::string volume = dir.file("ball.raw");
     write_ball(volume, n);
     const std::vector<std::string> common = {
@@ -111,9 +97,9 @@ TEST(OutOfCoreRender, StaysWithinItsBudgetAndGivesTheInMemoryImage) {
         "memory, %.0f MB for a tiny volume\n",
         double(parts.peak_bytes) * 1e-6, double(budget) * 1e-6,
         double(whole.peak_bytes) * 1e-6, double(tiny.peak_bytes) * 1e-6);
-#ifndef VOLVIS_TEST_ASAN
-    EXPECT_LE(parts.peak_bytes - tiny.peak_bytes, budget + budget / 4);
-#endif
+    if (!testing::kAddressSanitizer) {
+        EXPECT_LE(parts.peak_bytes - tiny.peak_bytes, budget + budget / 4);
+    }
 }
 
 }  // namespace

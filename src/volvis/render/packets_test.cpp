@@ -8,6 +8,7 @@
 #include <string>
 #include <tuple>
 
+#include "test_support.h"
 #include "volvis/render/camera.h"
 #include "volvis/render/renderer.h"
 #include "volvis/sample/filters.h"
@@ -55,7 +56,7 @@ ImageDifference difference(const Image& a, const Image& b) {
     return d;
 }
 
-class Packets : public testing::TestWithParam<ModeAndFilter> {};
+class Packets : public ::testing::TestWithParam<ModeAndFilter> {};
 
 // A packet's samples lie where its rays' own samples lie and are reconstructed alike
 // but for the order of the filters' multiply-adds: the images agree but where a
@@ -77,7 +78,7 @@ TEST_P(Packets, TakeTheSameImageWithWideOffsets) {
     EXPECT_EQ(render(ct_like(), scene).pixels(), render(ct_like(), scene, wide).pixels());
 }
 
-std::string name_of(const testing::TestParamInfo<ModeAndFilter>& info) {
+std::string name_of(const ::testing::TestParamInfo<ModeAndFilter>& info) {
     const auto [mode, filter, shading] = info.param;
     return std::string(to_string(mode)) + "_" + std::string(to_string(filter)) + "_" +
            std::string(to_string(shading));
@@ -85,7 +86,7 @@ std::string name_of(const testing::TestParamInfo<ModeAndFilter>& info) {
 
 INSTANTIATE_TEST_SUITE_P(
     Modes, Packets,
-    testing::Values(
+    ::testing::Values(
         ModeAndFilter{RenderMode::Mip, Interpolation::Nearest, ShadingModel::None},
         ModeAndFilter{RenderMode::Mip, Interpolation::Linear, ShadingModel::None},
         ModeAndFilter{RenderMode::Mip, Interpolation::Cubic, ShadingModel::None},
@@ -104,6 +105,9 @@ INSTANTIATE_TEST_SUITE_P(
 // crosses the box its maximum is 255, elsewhere 0. Pixels whose ray passes within a
 // voxel of the box's faces are left out.
 TEST(Packets, RenderAVolumePast32BitOffsetsAsTruthHasIt) {
+    // Building the accelerator of 2 GiB of voxels takes minutes under AddressSanitizer;
+    // there TakeTheSameImageWithWideOffsets checks the 64-bit offsets' loads.
+    if (testing::kAddressSanitizer) GTEST_SKIP() << "2 GiB of voxels under ASan";
     const Vec3i dims{2048, 2048, 513};
     ASSERT_FALSE(packet_offsets_fit(dims));
     auto volume = std::make_shared<Volume>(dims, VoxelType::UInt8);
