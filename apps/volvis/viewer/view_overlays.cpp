@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "viewer_app.h"
+#include "volvis/viewer/axis_labels.h"
 #include "volvis/viewer/axis_ticks.h"
 
 namespace volvis::viewer {
@@ -91,7 +92,10 @@ void ViewerApp::draw_slice_outlines(ImDrawList* draw, const Camera& camera) {
 
 void ViewerApp::draw_orientation_axes(ImDrawList* draw, const Camera& camera) {
     // In the lower left corner: each world axis as the camera turns it, +z towards the
-    // viewer drawn last so that it lies on top.
+    // viewer drawn last so that it lies on top, labelled with its anatomical letter where
+    // the volume has patient orientation.
+    const std::array<std::string, 3> labels =
+        orientation_axis_labels(loader_.open()->frames->volume().orientation());
     ImVec2 origin(view_rect_.x0 + 45.f, view_rect_.y1 - 45.f);
     float length = 32.f;
     int order[3] = {0, 1, 2};
@@ -102,10 +106,9 @@ void ViewerApp::draw_orientation_axes(ImDrawList* draw, const Camera& camera) {
         ImVec2 tip(origin.x + length * camera.right()[a],
                    origin.y - length * camera.up()[a]);
         draw->AddLine(origin, tip, kAxisColors[a], 2.5f);
-        const char label[2] = {"xyz"[a], '\0'};
         draw->AddText(ImVec2(tip.x - 3.f + 6.f * camera.right()[a],
                              tip.y - 7.f - 6.f * camera.up()[a]),
-                      kAxisColors[a], label);
+                      kAxisColors[a], labels[std::size_t(a)].c_str());
     }
 }
 
