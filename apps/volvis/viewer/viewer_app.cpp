@@ -143,7 +143,7 @@ void ViewerApp::receive_volume() {
     scene.transfer_function = {};
     scene.transfer_function_2d = {};
     scene.iso.value.reset();
-    scene.view = ViewSettings{};
+    scene.view = loader_.open()->view;
     scene.view.projection = scene_.view.projection;
     if (first_volume_ && start_scene_) scene = *start_scene_;
     first_volume_ = false;

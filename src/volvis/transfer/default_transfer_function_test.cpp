@@ -8,6 +8,7 @@
 #include "test_support.h"
 #include "volvis/io/volume_io.h"
 #include "volvis/render/renderer.h"
+#include "volvis/viewer/opening_view.h"
 
 namespace volvis {
 namespace {
@@ -94,26 +95,24 @@ struct Dataset {
     float background_max;               // the background's peak lies below this
     ValueRange object;                  // the first object peak lies in here
     double enclosed_min, enclosed_max;  // the share of voxels above the isovalue
-    float azimuth;  // a view of the object that nothing else of the volume hides
 };
 
 const Dataset kDatasets[] = {
     // A walnut in air: the air below 1000, the kernel and shell at 5500 .. 10000. It
     // lies on a holder (y = 3 .. 12) of the same values, between a container's thin
     // walls (the sparse values above 11000); the holder hides it from azimuth 0.
-    {"walnut", "voreen/walnut.dat", 1000.f, {5500.f, 10000.f}, 0.1, 0.5, 180.f},
+    {"walnut", "voreen/walnut.dat", 1000.f, {5500.f, 10000.f}, 0.1, 0.5},
     // The nucleon simulation's field: 0 around it, a shell of values about 190.
-    {"nucleon", "voreen/nucleon.dat", 10.f, {170.f, 200.f}, 0.05, 0.5, 0.f},
+    {"nucleon", "voreen/nucleon.dat", 10.f, {170.f, 200.f}, 0.05, 0.5},
     // The Christmas tree CT: air about 0, the branches and needles at 900 .. 1100.
     {"christmas tree",
      "christmastree128x124x128.dat",
      100.f,
      {900.f, 1100.f},
      0.003,
-     0.2,
-     0.f},
+     0.2},
     // The CT head: air about 0, skin and soft tissue at 1000 .. 1120.
-    {"CThead", "CThead", 100.f, {1000.f, 1120.f}, 0.2, 0.6, 0.f},
+    {"CThead", "CThead", 100.f, {1000.f, 1120.f}, 0.2, 0.6},
 };
 
 Volume read_dataset(const Dataset& d) {
@@ -173,11 +172,11 @@ TEST(DefaultTransferFunctions, ShowTheObjectOfEverySharedDataset) {
         EXPECT_GT(enclosed, d.enclosed_min);
         EXPECT_LT(enclosed, d.enclosed_max);
 
-        // What the whole box of the volume covers in the view.
+        // What the whole box of the volume covers in the view the viewer opens it with.
         FrameCache frames(volume);
         Scene scene;
         scene.image.width = scene.image.height = 96;
-        scene.view.azimuth = d.azimuth;
+        scene.view = viewer::opening_view(*volume, defaults.transfer_function);
         scene.shading.model = ShadingModel::None;
         const ValueRange range = volume->range();
         scene.transfer_function = TransferFunction1D(
@@ -201,6 +200,55 @@ TEST(DefaultTransferFunctions, ShowTheObjectOfEverySharedDataset) {
             EXPECT_GT(s.spread, 0.08);
         }
     }
+}
+
+// The walnut as the viewer opens it shows its nut as the nut looks with the holder cut
+// away (a crop box from y = 13 up; the slices show the holder at y = 3 .. 12 and the nut
+// above), over the pixels where the nut alone is mostly opaque; from azimuth 0, the
+// holder's side, the image there is the holder's.
+TEST(DefaultTransferFunctions, ShowTheWalnutsNutInFrontOfItsHolder) {
+    VOLVIS_REQUIRE_DATASETS();
+    auto volume = std::make_shared<const Volume>(read_dataset(kDatasets[0]));
+    FrameCache frames(volume);
+    const DefaultTransferFunctions defaults = default_transfer_functions(*volume);
+    Scene scene;
+    scene.image.width = scene.image.height = 96;
+    scene.transfer_function = defaults.transfer_function;
+    // The mean difference of the channels, and the mean opacity of the whole walnut,
+    // over the nut's pixels.
+    struct Comparison {
+        double difference = 0.0, opacity = 0.0;
+    };
+    auto compare_with_the_nut_alone = [&](const ViewSettings& view) {
+        scene.view = view;
+        scene.clip.crop.reset();
+        const Image whole = frames.render(scene);
+        const Vec3f extent = Vec3f(volume->dims() - Vec3i(1, 1, 1)) * volume->spacing();
+        scene.clip.crop = CropBox{{0.f, 13.f, 0.f}, extent};
+        const Image nut = frames.render(scene);
+        Comparison c;
+        int pixels = 0;
+        for (std::size_t i = 0; i < nut.pixels().size(); ++i) {
+            const Rgba &n = nut.pixels()[i], &w = whole.pixels()[i];
+            if (n.a < 0.5f) continue;
+            ++pixels;
+            c.difference += (std::abs(n.r - w.r) + std::abs(n.g - w.g) +
+                             std::abs(n.b - w.b) + std::abs(n.a - w.a)) /
+                            4.0;
+            c.opacity += w.a;
+        }
+        EXPECT_GT(pixels, 96 * 96 / 10);  // the nut covers a good part of the image
+        c.difference /= std::max(pixels, 1);
+        c.opacity /= std::max(pixels, 1);
+        return c;
+    };
+    const ViewSettings opening =
+        viewer::opening_view(*volume, defaults.transfer_function);
+    const Comparison opened = compare_with_the_nut_alone(opening);
+    EXPECT_LT(opened.difference, 0.035);  // 0.018
+    EXPECT_GT(opened.opacity, 0.8);       // 0.93: the nut is solid, not a ghost
+    const Comparison usual = compare_with_the_nut_alone(ViewSettings{});
+    EXPECT_GT(usual.difference, 0.07);  // 0.097
 }
 
 }  // namespace

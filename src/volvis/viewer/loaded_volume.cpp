@@ -13,9 +13,14 @@ LoadedVolume load_volume(const std::string& name, const io::ReadOptions& options
     // The gradients are computed here, off the interface thread, rather than by the first
     // frame; the renderer reuses them.
     const GradientField& gradients = frames->accelerator().prepare_gradients();
-    return {name, frames, Histogram1D::of(volume, kHistogramBins),
+    DataDrivenPresets presets = data_driven_presets(volume);
+    const ViewSettings view = opening_view(volume, presets.defaults.transfer_function);
+    return {name,
+            frames,
+            Histogram1D::of(volume, kHistogramBins),
             JointHistogram(volume, gradients, kHistogramBins, kJointGradientBins),
-            data_driven_presets(volume)};
+            std::move(presets),
+            view};
 }
 
 }  // namespace volvis::viewer

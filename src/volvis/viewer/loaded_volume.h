@@ -9,6 +9,7 @@
 #include "volvis/render/renderer.h"
 #include "volvis/viewer/active_preset.h"
 #include "volvis/viewer/joint_histogram.h"
+#include "volvis/viewer/opening_view.h"
 #include "volvis/volume/statistics.h"
 
 namespace volvis::viewer {
@@ -21,6 +22,7 @@ struct LoadedVolume {
     Histogram1D histogram;           // under the 1D transfer-function editor
     JointHistogram joint_histogram;  // under the 2D one
     DataDrivenPresets presets;       // the opening functions and the preset boxes'
+    ViewSettings view;               // the opening view (opening_view.h)
 };
 
 // Bins of the editors' histograms.
@@ -28,7 +30,8 @@ constexpr int kHistogramBins = 256;
 constexpr int kJointGradientBins = 128;
 
 // Reads the volume (io::read_volume, so the same names and options as the other
-// commands) and derives the histograms, gradients and data-driven presets; throws Error
+// commands) and derives the histograms, gradients, data-driven presets and the view the
+// opening transfer function shows the volume best from; throws Error
 // as read_volume does.
 LoadedVolume load_volume(const std::string& name, const io::ReadOptions& options);
 
