@@ -1,7 +1,5 @@
 #include "volvis/viewer/opening_view.h"
 
-#include <algorithm>
-
 #include "volvis/render/lookup_tables.h"
 #include "volvis/util/error.h"
 
@@ -9,28 +7,17 @@ namespace volvis::viewer {
 
 float transmittance_to_centre(const Volume& volume,
                               const TransferFunction1D& transfer_function, int azimuth) {
-    // The axis the rays run along, and whether they run towards its higher indices.
-    int axis = 0;
-    bool ascending = true;
-    switch (azimuth) {
-        case 0:
-            axis = 1, ascending = true;
-            break;
-        case 90:
-            axis = 0, ascending = true;
-            break;
-        case 180:
-            axis = 1, ascending = false;
-            break;
-        case 270:
-            axis = 0, ascending = false;
-            break;
-        default:
-            throw Error(str_cat("opening view: azimuth ", azimuth, " is no side"));
-    }
+    if (azimuth < 0 || azimuth >= 360 || azimuth % 90 != 0)
+        throw Error(str_cat("opening view: azimuth ", azimuth, " is no side"));
+    // The rays run along y from azimuth 0 and 180, along x from 90 and 270, towards the
+    // axis's higher indices from 0 and 90.
+    const int side = azimuth / 90, axis = side % 2 == 0 ? 1 : 0;
+    const bool ascending = side < 2;
     const Vec3i dims = volume.dims();
     const Vec3f spacing = volume.spacing();
-    const float step = spacing[axis] / min_component(spacing);
+    // The renderer's table, with the opacity for a voxel's depth along the ray.
+    const LookupTable1D table(transfer_function, volume.range().min, volume.range().max,
+                              spacing[axis] / min_component(spacing));
     const int across = (axis + 1) % 3, other = (axis + 2) % 3;
     const int depth = dims[axis] / 2;
     double sum = 0.0;
@@ -41,9 +28,8 @@ float transmittance_to_centre(const Volume& volume,
                 Vec3i voxel;
                 voxel[across] = a, voxel[other] = b;
                 voxel[axis] = ascending ? k : dims[axis] - 1 - k;
-                const float alpha =
-                    transfer_function.evaluate(volume.value(voxel.x, voxel.y, voxel.z)).a;
-                transmittance *= 1.f - correct_opacity(std::clamp(alpha, 0.f, 1.f), step);
+                transmittance *= 1.f - table.corrected_alpha(table.index(
+                                           volume.value(voxel.x, voxel.y, voxel.z)));
             }
             sum += transmittance;
         }

@@ -28,8 +28,9 @@ inline constexpr float kOpeningViewGain = 0.1f;
 
 // The mean, over the rays from the side at `azimuth` (0, 90, 180 or 270: looking along
 // +y, +x, -y or -x), of the transmittance of `transfer_function` from the volume's face to
-// its middle, voxel by voxel (the opacity corrected for the spacing along the ray, as the
-// renderer does for its steps). 1 where nothing lies in front of the middle.
+// its middle, voxel by voxel, with the renderer's lookup table of the function (the
+// opacity corrected for the spacing along the ray, as for the renderer's steps). 1 where
+// nothing lies in front of the middle.
 float transmittance_to_centre(const Volume& volume,
                               const TransferFunction1D& transfer_function, int azimuth);
 
