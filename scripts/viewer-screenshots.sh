@@ -15,12 +15,14 @@ trap 'rm -rf "$scratch"' EXIT
 mkdir -p "$out"
 
 # shot NAME PANEL RENDER-FLAGS...: the viewer on the scene those flags make; $view_flags
-# are given to `volvis view` and $replay (input script lines) is played before the shot.
+# are given to `volvis view` and $replay (input script lines) is played before the shot;
+# $volume and $camera replace the CT head and its camera flags.
 shot() {
   local name=$1 panel=$2
+  local volume=${volume:-$cthead} camera=${camera-$headview}
   shift 2
   # shellcheck disable=SC2086  # the volume spec is meant to split into arguments
-  "$volvis" render $cthead $headview "$@" --dump-scene "$scratch/$name.json" \
+  "$volvis" render $volume $camera "$@" --dump-scene "$scratch/$name.json" \
     -o "$scratch/$name.png"
   # Without an image size of its own the scene renders at the view's size, as a volume
   # opened in the viewer does.
@@ -30,7 +32,7 @@ del scene["image"]["width"], scene["image"]["height"]
 json.dump(scene, open(sys.argv[1], "w"))' "$scratch/$name.json"
   printf '%b' "${replay:-wait 1\n}" >"$scratch/$name.txt"
   # shellcheck disable=SC2086
-  xvfb-run -a -s "-screen 0 1600x1000x24" "$volvis" view $cthead --scene "$scratch/$name.json" \
+  xvfb-run -a -s "-screen 0 1600x1000x24" "$volvis" view $volume --scene "$scratch/$name.json" \
     --panel "$panel" --frames 3 ${view_flags:-} --replay "$scratch/$name.txt" \
     --screenshot "$out/$name.png"
   echo "$out/$name.png"
@@ -49,3 +51,20 @@ shot mode-slicer raycaster --mode slicer
 shot mode-mip raycaster --mode mip
 shot mode-iso raycaster --mode iso --iso 1100
 shot mode-gooch raycaster --tf ct-bone --shading gooch
+
+# The walnut as the viewer opens it without a scene: the data-driven transfer functions
+# and the opening view.
+xvfb-run -a -s "-screen 0 1600x1000x24" "$volvis" view "$datasets/voreen/walnut.dat" \
+  --frames 3 --screenshot "$out/walnut-opening.png"
+echo "$out/walnut-opening.png"
+# The CT head with patient orientation, which its files do not give: RPI (i towards the
+# right, j posterior, k inferior, as a right-handed frame with slice 1 at the top of the
+# head and the face at y = 0 has), in a detached NRRD header over the converted slices:
+# the orbit turns about the patient's axes and the axes are lettered.
+# shellcheck disable=SC2086
+"$volvis" convert $cthead "$scratch/head.nhdr"
+sed -e 's/^spacings: .*/space: left-posterior-superior\nspace directions: (-1,0,0) (0,1,0) (0,0,-2)\nspace origin: (0,0,0)/' \
+  "$scratch/head.nhdr" >"$scratch/oriented-head.nhdr"
+# Turned about the superior axis and raised, so that no axis points at the viewer.
+volume="$scratch/oriented-head.nhdr" camera="--azimuth 35 --elevation 20" \
+  shot oriented-head raycaster --tf ct-bone
