@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "test_support.h"
 #include "volvis/io/volume_io.h"
@@ -177,6 +178,11 @@ TEST(DefaultTransferFunctions, ShowTheObjectOfEverySharedDataset) {
         Scene scene;
         scene.image.width = scene.image.height = 96;
         scene.view = viewer::opening_view(*volume, defaults.transfer_function);
+        std::printf("%s: transmittance to the middle", d.name);
+        for (int azimuth : {0, 90, 180, 270})
+            std::printf(" %.3f", viewer::transmittance_to_centre(
+                                     *volume, defaults.transfer_function, azimuth));
+        std::printf(", opens from azimuth %g\n", scene.view.azimuth);
         scene.shading.model = ShadingModel::None;
         const ValueRange range = volume->range();
         scene.transfer_function = TransferFunction1D(

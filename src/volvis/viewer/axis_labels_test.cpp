@@ -31,9 +31,10 @@ TEST(OrientationAxisLabels, NameWherePositiveAxesPointInThePatient) {
     // NIfTI's usual RAS, in LPS: i towards -x (right), j towards -y (anterior).
     EXPECT_EQ(orientation_axis_labels(with_axes({{{-1, 0, 0}, {0, -1, 0}, {0, 0, 1}}})),
               (Labels{"R", "A", "S"}));
-    // A coronal acquisition: i left, j inferior (rows run down the patient), k anterior.
-    EXPECT_EQ(orientation_axis_labels(with_axes({{{1, 0, 0}, {0, 0, -1}, {0, -1, 0}}})),
-              (Labels{"L", "I", "A"}));
+    // A coronal acquisition: i left, j inferior (rows run down the patient), k their
+    // cross product, posterior.
+    EXPECT_EQ(orientation_axis_labels(with_axes({{{1, 0, 0}, {0, 0, -1}, {0, 1, 0}}})),
+              (Labels{"L", "I", "P"}));
 }
 
 TEST(OrientationAxisLabels, NameObliqueAxesByTheClosestPatientAxis) {
@@ -49,10 +50,9 @@ TEST(OrientationAxisLabels, NameObliqueAxesByTheClosestPatientAxis) {
     // Past 45 degrees about the superior axis i points more anterior than right, and j
     // more left than anterior.
     const double b = 60.0 * std::numbers::pi / 180.0;
-    EXPECT_EQ(orientation_axis_labels(
-                  with_axes({{{-std::cos(b), -std::sin(b), 0.0},
-                              {std::sin(b), -std::cos(b), 0.0},
-                              {0.0, 0.0, 1.0}}})),
+    EXPECT_EQ(orientation_axis_labels(with_axes({{{-std::cos(b), -std::sin(b), 0.0},
+                                                  {std::sin(b), -std::cos(b), 0.0},
+                                                  {0.0, 0.0, 1.0}}})),
               (Labels{"A", "L", "S"}));
 }
 
