@@ -302,7 +302,8 @@ void ViewerApp::draw_raycaster_panel() {
     }
     ImGui::Text("zoom %.2f", s.view.zoom);
     ImGui::SameLine();
-    if (ImGui::Button("Reset view")) trackball_->reset();
+    if (ImGui::Button("Reset view"))
+        trackball_->reset(loader_.open() ? loader_.open()->view : ViewSettings{});
     ImGui::TextDisabled("left drag: rotate, right drag: pan, wheel: zoom");
 
     section("Image");

@@ -64,11 +64,11 @@ void Trackball::zoom(float clicks) {
         std::clamp(settings_.zoom * std::pow(1.1f, clicks), range.min, range.max);
 }
 
-void Trackball::reset() {
-    ViewSettings defaults;
-    defaults.projection = settings_.projection;
-    defaults.field_of_view = settings_.field_of_view;
-    *this = Trackball(defaults, extent_);
+void Trackball::reset(const ViewSettings& home) {
+    ViewSettings view = home;
+    view.projection = settings_.projection;
+    view.field_of_view = settings_.field_of_view;
+    *this = Trackball(view, extent_);
 }
 
 void Trackball::set_projection(Projection projection) {

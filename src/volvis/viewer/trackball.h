@@ -27,8 +27,9 @@ class Trackball {
     void pan(ViewPoint from, ViewPoint to);
     // Each click of the wheel magnifies by 10 % (negative clicks shrink).
     void zoom(float clicks);
-    // The default view (looking along +y with z up, zoom 1); keeps the projection.
-    void reset();
+    // Back to `home` (for a volume the viewer opened, the view it opened with); keeps the
+    // projection and the field of view.
+    void reset(const ViewSettings& home);
     void set_projection(Projection projection);
 
     // The camera as a look-at view, with the eye where the renderer's orbit camera would

@@ -83,20 +83,24 @@ TEST(Trackball, WheelZoomsAndStaysWithinBounds) {
     EXPECT_EQ(ball.view().zoom, 1000.f);
 }
 
-TEST(Trackball, ResetRestoresTheDefaultViewAndKeepsTheProjection) {
+TEST(Trackball, ResetRestoresTheHomeViewAndKeepsTheProjection) {
     Trackball ball(ViewSettings{}, kExtent);
     ball.set_projection(Projection::Perspective);
     ball.rotate({0.f, 0.f}, {0.4f, 0.3f});
     ball.pan({0.f, 0.f}, {0.3f, 0.3f});
     ball.zoom(3.f);
-    ball.reset();
+    ViewSettings home;
+    home.azimuth = 180.f;  // the side a volume may open from (opening_view.h)
+    ball.reset(home);
     ViewSettings view = ball.view();
     EXPECT_EQ(view.projection, Projection::Perspective);
     EXPECT_EQ(view.zoom, 1.f);
-    ViewSettings orbit;
+    ViewSettings orbit = home;
     orbit.projection = Projection::Perspective;
     expect_near(view.look_at->eye, Camera(orbit, kExtent, 8, 8).eye(), 1e-3f);
     expect_near(view.look_at->target, {20, 20, 20});
+    // From behind: the eye on the far side in y.
+    EXPECT_GT(view.look_at->eye.y, 20.f);
 }
 
 TEST(Trackball, PerspectiveEyeStandsWhereTheOrbitCameraWould) {
