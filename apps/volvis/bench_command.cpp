@@ -32,6 +32,7 @@
 #include "volvis/util/error.h"
 #include "volvis/util/same_file.h"
 #include "volvis/util/thread_pool.h"
+#include "volvis/volume/ct_phantom.h"
 #include "volvis/volume/finite_voxels.h"
 
 namespace volvis::cli {
@@ -40,7 +41,8 @@ namespace {
 
 struct BenchArguments {
     std::string filter, json, datasets = "../shared/datasets", volume, scene_file, save;
-    bool quick = false, large = false, list = false, mpi = false, in_turn = false;
+    bool quick = false, large = false, huge = false, list = false, mpi = false,
+         in_turn = false;
     int frames = 0;
     // Render threads (0: every core); with more than one count each case renders its
     // frames with each count in turn.
@@ -73,6 +75,10 @@ std::vector<BenchVolume> bench_volumes() {
         return
             [spec](const BenchArguments&, io::FileList*) { return read_builtin(spec); };
     };
+    auto ct_like_u8 = [](int n) {
+        return
+            [n](const BenchArguments&, io::FileList*) { return make_ct_like(n, false); };
+    };
     return {
         {"marschner-lobb-41", builtin("builtin:marschner-lobb:41"), {}, {}},
         {"shepp-logan-128", builtin("builtin:shepp-logan:128"), {}, {}},
@@ -86,6 +92,15 @@ std::vector<BenchVolume> bench_volumes() {
          ct_transfer_function(800.f, 2400.f, 4095.f), 2400.f},
         {"ct-like-1024", builtin("builtin:ct-like:1024"),
          ct_transfer_function(800.f, 2400.f, 4095.f), 2400.f},
+        {"ct-like-2048", builtin("builtin:ct-like:2048"),
+         ct_transfer_function(800.f, 2400.f, 4095.f), 2400.f},
+        // The large sizes with uint8 voxels, for the cost per sample of each voxel type.
+        {"ct-like-512-u8", ct_like_u8(512), ct_transfer_function(50.f, 150.f, 255.f),
+         150.f},
+        {"ct-like-1024-u8", ct_like_u8(1024), ct_transfer_function(50.f, 150.f, 255.f),
+         150.f},
+        {"ct-like-2048-u8", ct_like_u8(2048), ct_transfer_function(50.f, 150.f, 255.f),
+         150.f},
         {"cthead", read_ct_head, ct_transfer_function(500.f, 1150.f, 3272.f), 1150.f},
     };
 }
@@ -103,9 +118,11 @@ struct BenchCase {
 
 // Every mode on every volume at 512^2; shadows, ambient occlusion and pre-integrated
 // compositing on the CT-like 256^3 volume and the CT head; the filters on the CT-like volumes; the image
-// sizes and the volume sizes on the 256^3 CT-like volume; with `large`, the 1024^3 one
-// (2 GiB) in the modes whose cost per sample must not grow with the volume.
-std::vector<BenchCase> bench_suite(bool quick, bool large) {
+// sizes and the volume sizes on the 256^3 CT-like volume; with `large`, the cost per
+// sample against the volume's size: the CT-like volumes of 512^3 and 1024^3 (2 GiB),
+// uint16 and uint8, in the modes whose cost per sample must not grow with the volume;
+// with `huge` the same of 2048^3 (16 and 8 GiB).
+std::vector<BenchCase> bench_suite(bool quick, bool large, bool huge) {
     const std::vector<std::string> modes = {
         "slicer", "mip", "composite", "composite-phong", "iso", "tf2d", "pathtrace"};
     std::vector<BenchCase> suite;
@@ -133,9 +150,21 @@ std::vector<BenchCase> bench_suite(bool quick, bool large) {
                 add({"ct-like-256", mode, Interpolation::Linear, size});
     for (std::string volume : {"ct-like-128", "ct-like-384", "ct-like-512"})
         if (!quick || volume == "ct-like-128") add({volume, "composite"});
-    if (large)
-        for (std::string mode : {"mip", "composite", "composite-phong", "iso"})
-            add({"ct-like-1024", mode});
+    // Each at 512^2, the same view whatever the size, and at (n / 2)^2, rays two voxels
+    // apart at every size: the first compares the volumes as a viewer shows them, the
+    // second the volume's size alone.
+    auto add_per_sample = [&add](int n) {
+        for (std::string volume : {str_cat("ct-like-", n), str_cat("ct-like-", n, "-u8")})
+            for (std::string mode : {"mip", "composite", "composite-phong"})
+                for (int size : {512, n / 2})
+                    add({volume, mode, Interpolation::Linear, size});
+    };
+    if (large) {
+        add_per_sample(512);
+        add_per_sample(1024);
+        add({"ct-like-1024", "iso"});
+    }
+    if (huge) add_per_sample(2048);
     // Cases sharing a volume run together, so each volume is loaded once.
     std::stable_sort(
         suite.begin(), suite.end(),
@@ -169,7 +198,8 @@ Scene case_scene(const BenchCase& c, const BenchVolume& v) {
 
 struct Timing {
     std::vector<double> milliseconds;
-    std::uint64_t rays = 0, samples = 0;  // summed over the timed frames
+    std::vector<std::uint64_t> frame_samples;  // per timed frame, as milliseconds
+    std::uint64_t rays = 0, samples = 0;       // summed over the timed frames
     double median() const {
         std::vector<double> sorted = milliseconds;
         std::sort(sorted.begin(), sorted.end());
@@ -203,6 +233,7 @@ std::vector<Timing> time_scene(FrameCache& frames_of, Scene scene, int frames, b
                                               .count());
             timing.rays += stats.rays;
             timing.samples += stats.samples;
+            timing.frame_samples.push_back(stats.samples);
             if (last && i == frames - 1 && set == 0) *last = std::move(image);
         }
     }
@@ -220,6 +251,7 @@ nlohmann::json report(std::FILE* table, const std::string& name, const Timing& t
     return {{"name", name},
             {"median_ms", ms},
             {"frames_ms", t.milliseconds},
+            {"frames_samples", t.frame_samples},
             {"rays_per_frame", rays},
             {"samples_per_frame", samples},
             {"rays_per_second", rays * per_second},
@@ -274,7 +306,7 @@ void run_bench(const BenchArguments& a) {
         if (!a.filter.empty()) filter.emplace(a.filter);
         std::unique_ptr<FrameCache> frames_of;
         std::string loaded, failed;
-        for (const BenchCase& c : bench_suite(a.quick, a.large)) {
+        for (const BenchCase& c : bench_suite(a.quick, a.large, a.huge)) {
             std::string name = c.name();
             if (filter && !std::regex_search(name, *filter)) continue;
             if (a.list) {
@@ -327,7 +359,12 @@ void add_bench_command(CLI::App& app) {
                     "Only the cases whose name (volume/mode/filter/size) matches this "
                     "regular expression");
     cmd->add_flag("--quick", a->quick, "Fewer frames, no 1024^2 and no 512^3 cases");
-    cmd->add_flag("--large", a->large, "Also the 1024^3 CT-like volume (2 GiB, 16-bit)");
+    cmd->add_flag("--large", a->large,
+                  "Also the CT-like volumes of 512^3 and 1024^3 (2 GiB), 16- and 8-bit, "
+                  "at 512^2 and (n/2)^2");
+    cmd->add_flag(
+        "--huge", a->huge,
+        "Also the CT-like volumes of 2048^3 (16 and 8 GiB), at 512^2 and 1024^2");
     cmd->add_flag("--list", a->list, "List the cases instead of running them");
     cmd->add_option("--frames", a->frames, "Timed frames per case (default 7, quick 3)")
         ->check(CLI::Range(1, 1000));

@@ -69,8 +69,9 @@ float ct_like(Vec3f p) {
     return v;
 }
 
-Volume make_ct_like(int n) {
-    const bool wide = n > 256;
+Volume make_ct_like(int n) { return make_ct_like(n, n > 256); }
+
+Volume make_ct_like(int n, bool wide) {
     Volume volume({n, n, n}, wide ? VoxelType::UInt16 : VoxelType::UInt8);
     const float full_scale = wide ? 4095.f : 255.f, noise = 0.02f * full_scale;
     auto fill = [&]<typename T>(T* out, int z0, int z1) {

@@ -16,5 +16,7 @@ float ct_like(Vec3f p);
 // volume is the same on every machine. Up to n = 256 the voxels are uint8 (0..255);
 // larger volumes are uint16 with 12 bits used (0..4095), as CT scanners write them.
 Volume make_ct_like(int n = 256);
+// The same with uint16 voxels (12 bits used) if `wide`, else uint8, whatever the size.
+Volume make_ct_like(int n, bool wide);
 
 }  // namespace volvis
