@@ -7,8 +7,8 @@
 For each case of a CT-like volume of n^3 (ct-like-N, uint16, and ct-like-N-u8) it takes
 the nanoseconds per sample of every view (a frame's time over the samples it took), the
 median of each view over the runs, and prints a Markdown table: per mode, voxel type and
-image size family (512^2, the same view at every size, and (n/2)^2, rays two voxels apart
-at every size), the median over the views of the ns per sample at each size, and the
+image size family (512^2, the same view at every size, and (n/2)^2, rays as many voxels
+apart at every size: 3.5, the image spanning the volume's diagonal), the median over the views of the ns per sample at each size, and the
 ratio to 512^3's cost in the same view, as the minimum and median over the views.
 """
 
@@ -31,13 +31,14 @@ def main(paths):
             if not m or "frames_samples" not in r:
                 continue
             n, size = int(m.group(1)), int(m.group(4))
-            family = "512^2" if size == 512 else "(n/2)^2" if 2 * size == n else None
-            if family is None:
-                continue
-            key = (m.group(3), "uint8" if m.group(2) else "uint16", family, n)
-            views = costs.setdefault(key, [[] for _ in r["frames_ms"]])
-            for view, (ms, samples) in enumerate(zip(r["frames_ms"], r["frames_samples"])):
-                views[view].append(ms * 1e6 / samples)
+            # 512^2 on 1024^3 is of both families.
+            families = [f for f, s in (("512^2", 512), ("(n/2)^2", n // 2)) if size == s]
+            for family in families:
+                key = (m.group(3), "uint8" if m.group(2) else "uint16", family, n)
+                views = costs.setdefault(key, [[] for _ in r["frames_ms"]])
+                for view, (ms, samples) in enumerate(
+                        zip(r["frames_ms"], r["frames_samples"])):
+                    views[view].append(ms * 1e6 / samples)
     medians = {k: [statistics.median(v) for v in views] for k, views in costs.items()}
     sizes = sorted({k[3] for k in medians})
     head = ["mode", "voxels", "image"] + [f"{n}^3 ns/sample" for n in sizes]

@@ -150,9 +150,10 @@ std::vector<BenchCase> bench_suite(bool quick, bool large, bool huge) {
                 add({"ct-like-256", mode, Interpolation::Linear, size});
     for (std::string volume : {"ct-like-128", "ct-like-384", "ct-like-512"})
         if (!quick || volume == "ct-like-128") add({volume, "composite"});
-    // Each at 512^2, the same view whatever the size, and at (n / 2)^2, rays two voxels
-    // apart at every size: the first compares the volumes as a viewer shows them, the
-    // second the volume's size alone.
+    // Each at 512^2, the same view whatever the size, and at (n / 2)^2, where the rays lie
+    // as many voxels apart at every size (3.5: the image spans the volume's diagonal):
+    // the first compares the volumes as a viewer shows them, the second the volume's
+    // size alone.
     auto add_per_sample = [&add](int n) {
         for (std::string volume : {str_cat("ct-like-", n), str_cat("ct-like-", n, "-u8")})
             for (std::string mode : {"mip", "composite", "composite-phong"})
