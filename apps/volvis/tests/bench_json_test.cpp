@@ -54,10 +54,33 @@ TEST(BenchJson, SeveralThreadCountsReportEachUnderItsOwnName) {
     // The same views, each traced once per count.
     for (const auto& result : results["results"]) {
         EXPECT_EQ(result["frames_ms"].size(), 3u);
+        // Each frame's samples, which add up to the frames' mean.
+        ASSERT_EQ(result["frames_samples"].size(), 3u);
+        double samples = 0;
+        for (const auto& s : result["frames_samples"]) samples += s.get<double>();
+        EXPECT_DOUBLE_EQ(samples / 3, result["samples_per_frame"].get<double>());
         EXPECT_GT(result["rays_per_frame"], 0);
         EXPECT_EQ(result["rays_per_frame"], results["results"][0]["rays_per_frame"]);
     }
     EXPECT_NE(r.out.find(scene + "/threads-2 "), std::string::npos) << r.out;
+}
+
+// --large and --huge add the per-sample cases: each CT-like size and voxel type at 512^2
+// and at (n/2)^2.
+TEST(BenchJson, LargeAndHugeListThePerSampleCases) {
+    testing::CommandResult r = testing::run_volvis(
+        "bench --large --huge --list --filter '^ct-like-2048-u8/mip/'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out, "ct-like-2048-u8/mip/linear/512\nct-like-2048-u8/mip/linear/1024\n");
+    r = testing::run_volvis(
+        "bench --large --list --filter '^ct-like-512(-u8)?/composite/'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("ct-like-512-u8/composite/linear/256\n"), std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("ct-like-512/composite/linear/256\n"), std::string::npos)
+        << r.out;
+    r = testing::run_volvis("bench --large --list --filter 2048");
+    EXPECT_EQ(r.out, "");
 }
 
 TEST(BenchJson, AnUnwritablePathIsAOneLineError) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "volvis/util/error.h"
+#include "volvis/volume/ct_phantom.h"
 
 namespace volvis {
 namespace {
@@ -81,6 +82,28 @@ TEST(Builtin, ParsesNameAndSize) {
     EXPECT_THROW(make_builtin("builtin:sphere:0"), Error);
     EXPECT_THROW(make_builtin("builtin:sphere:12x"), Error);
     EXPECT_THROW(make_builtin("builtin:sphere:99999"), Error);
+}
+
+// Each voxel is the field at its grid point in full-scale units plus up to 2% noise,
+// rounded: 255 for uint8, 4095 (12 bits) for uint16, whichever the size asks for.
+TEST(CtLike, VoxelsAreTheFieldInTheRequestedType) {
+    constexpr int n = 9;
+    for (bool wide : {false, true}) {
+        const Volume volume = make_ct_like(n, wide);
+        EXPECT_EQ(volume.type(), wide ? VoxelType::UInt16 : VoxelType::UInt8);
+        const float full_scale = wide ? 4095.f : 255.f;
+        for (Vec3i v : {Vec3i(0, 0, 0), Vec3i(4, 4, 4), Vec3i(4, 2, 6), Vec3i(8, 5, 1)}) {
+            auto coordinate = [](int i) { return -1.f + 2.f * float(i) / float(n - 1); };
+            const float field =
+                ct_like({coordinate(v.x), coordinate(v.y), coordinate(v.z)}) * full_scale;
+            const float value = volume.value(v.x, v.y, v.z);
+            EXPECT_GE(value, std::floor(field)) << v.x << " " << v.y << " " << v.z;
+            EXPECT_LE(value, std::ceil(field + 0.02f * full_scale))
+                << v.x << " " << v.y << " " << v.z;
+        }
+    }
+    // By default uint8 up to 256^3, uint16 above.
+    EXPECT_EQ(make_ct_like(8).type(), VoxelType::UInt8);
 }
 
 }  // namespace
