@@ -8,15 +8,15 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cmath>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <memory>
-#include <new>
 #include <optional>
 #include <vector>
 
+#include "volvis/io/hdf5_layout.h"
+#include "volvis/io/hdf5_reply.h"
 #include "volvis/io/header_fields.h"
 #include "volvis/io/voxel_conversion.h"
 #include "volvis/io/voxel_data.h"
@@ -27,9 +27,6 @@ namespace volvis::io {
 namespace {
 
 constexpr char kSignature[] = "\x89HDF\r\n\x1a\n";
-constexpr const char* kBigDataViewerLevel = "/t00000/s00/0/cells";
-constexpr const char* kImarisChannel = "/DataSet/ResolutionLevel 0/TimePoint 0/Channel 0";
-constexpr const char* kImarisImage = "/DataSetInfo/Image";
 
 // An HDF5 identifier, closed by `close` when it goes.
 class Handle {
@@ -53,22 +50,9 @@ class Handle {
     herr_t (*close_)(hid_t);
 };
 
-struct DatasetPath {
-    std::string file, dataset;  // dataset empty: the default of the file
-};
-
 bool is_regular_file(const std::string& path) {
     std::error_code ec;
     return std::filesystem::is_regular_file(path, ec);
-}
-
-DatasetPath split(const std::string& path) {
-    if (!is_regular_file(path))
-        for (std::size_t at = path.find(":/"); at != std::string::npos;
-             at = path.find(":/", at + 1))
-            if (is_regular_file(path.substr(0, at)))
-                return {path.substr(0, at), path.substr(at + 1)};
-    return {path, ""};
 }
 
 // True if every group on the way to `name` and `name` itself exist.
@@ -80,57 +64,12 @@ bool object_exists(hid_t file, const std::string& name) {
     }
 }
 
-// The datasets of the file with 3 dimensions, for a file given without a dataset.
+// Adds the name of each dataset of the file to a list.
 herr_t collect_dataset(hid_t, const char* name, const H5O_info_t* info, void* data) {
     if (info->type != H5O_TYPE_DATASET) return 0;
     auto* names = static_cast<std::vector<std::string>*>(data);
     names->push_back(str_cat("/", name));
     return 0;
-}
-
-std::string default_dataset(const std::string& path, hid_t file) {
-    for (const std::string& name :
-         {std::string(kBigDataViewerLevel), str_cat(kImarisChannel, "/Data")})
-        if (object_exists(file, name)) return name;
-    std::vector<std::string> names;
-    if (H5Ovisit(file, H5_INDEX_NAME, H5_ITER_NATIVE, collect_dataset, &names) < 0)
-        throw Error(path, "cannot list the datasets of the file");
-    if (names.size() == 1) return names[0];
-    if (names.empty()) throw Error(path, "holds no dataset");
-    std::string listed;
-    for (std::size_t i = 0; i < std::min<std::size_t>(names.size(), 4); ++i)
-        listed += str_cat(i ? ", " : "", quoted_excerpt(names[i]));
-    throw Error(path,
-                str_cat("holds ", names.size(), " datasets (", listed,
-                        names.size() > 4 ? ", ..." : "", "); name one as FILE:/PATH"));
-}
-
-StoredType stored_type(const std::string& path, hid_t type) {
-    std::size_t size = H5Tget_size(type);
-    switch (H5Tget_class(type)) {
-        case H5T_INTEGER: {
-            bool is_signed = H5Tget_sign(type) == H5T_SGN_2;
-            switch (size) {
-                case 1:
-                    return is_signed ? StoredType::Int8 : StoredType::UInt8;
-                case 2:
-                    return is_signed ? StoredType::Int16 : StoredType::UInt16;
-                case 4:
-                    return is_signed ? StoredType::Int32 : StoredType::UInt32;
-                case 8:
-                    return is_signed ? StoredType::Int64 : StoredType::UInt64;
-            }
-            break;
-        }
-        case H5T_FLOAT:
-            if (size == 4) return StoredType::Float32;
-            if (size == 8) return StoredType::Float64;
-            break;
-        default:
-            break;
-    }
-    throw Error(path, str_cat("element type of ", size,
-                              " bytes is not read (integers and floats only)"));
 }
 
 hid_t memory_type(VoxelType type) {
@@ -149,6 +88,7 @@ hid_t memory_type(VoxelType type) {
 
 // An Imaris attribute: a number written as an array of one-character strings.
 std::optional<double> imaris_number(hid_t object, const char* name) {
+    constexpr std::size_t kMaxTextBytes = 1024;
     if (H5Aexists(object, name) <= 0) return std::nullopt;
     Handle attribute(H5Aopen(object, name, H5P_DEFAULT), H5Aclose);
     if (!attribute.valid()) return std::nullopt;
@@ -156,12 +96,30 @@ std::optional<double> imaris_number(hid_t object, const char* name) {
     Handle space(H5Aget_space(attribute.get()), H5Sclose);
     hssize_t count = H5Sget_simple_extent_npoints(space.get());
     if (!type.valid() || H5Tget_class(type.get()) != H5T_STRING ||
-        H5Tis_variable_str(type.get()) || count < 1 || count > 64)
+        H5Tis_variable_str(type.get()) || count < 1 ||
+        H5Tget_size(type.get()) > kMaxTextBytes / std::size_t(count))
         return std::nullopt;
     std::string text(std::size_t(count) * H5Tget_size(type.get()), '\0');
     if (H5Aread(attribute.get(), type.get(), text.data()) < 0) return std::nullopt;
-    text.erase(std::find(text.begin(), text.end(), '\0'), text.end());
-    return parse_double(trim(text));
+    return parse_imaris_number(text);
+}
+
+// What the file says of its Imaris image.
+ImarisImage imaris_image(hid_t file) {
+    ImarisImage image;
+    Handle channel(H5Gopen2(file, kImarisChannel, H5P_DEFAULT), H5Gclose);
+    const char* sizes[3] = {"ImageSizeX", "ImageSizeY", "ImageSizeZ"};
+    for (int axis = 0; axis < 3 && channel.valid(); ++axis)
+        image.size[axis] = imaris_number(channel.get(), sizes[axis]);
+    if (!object_exists(file, kImarisImage)) return image;
+    Handle group(H5Gopen2(file, kImarisImage, H5P_DEFAULT), H5Gclose);
+    for (int axis = 0; axis < 3; ++axis) {
+        image.extent_min[axis] =
+            imaris_number(group.get(), str_cat("ExtMin", axis).c_str());
+        image.extent_max[axis] =
+            imaris_number(group.get(), str_cat("ExtMax", axis).c_str());
+    }
+    return image;
 }
 
 // Memory shared with the child processes that run the HDF5 library, unmapped when it
@@ -185,14 +143,15 @@ class SharedMemory {
     std::size_t bytes_;
 };
 
-// Runs `f` in a child process. The HDF5 library dereferences what some damaged files
-// hold and dies rather than failing (the hdf5 fuzz target found such files in seconds);
-// in a child that fails the read only, as GDCM's decoding does for DICOM. An Error that
-// `f` throws comes back with its message.
+// Runs `f(reply)` in a child process and returns the reply it wrote (kHdf5ReplyBytes).
+// The HDF5 library dereferences what some damaged files hold and dies rather than failing
+// (the hdf5 fuzz target found such files in seconds); in a child that fails the read
+// only, as GDCM's decoding does for DICOM. An Error that `f` throws comes back with its
+// message.
 template <typename F>
-void run_in_child(const std::string& path, F&& f) {
-    constexpr std::size_t kMessageBytes = 1024;
-    SharedMemory message(path, kMessageBytes);
+std::vector<std::byte> run_in_child(const std::string& path, F&& f) {
+    SharedMemory reply(path, kHdf5ReplyBytes);
+    const std::span<std::byte> bytes(reply.data(), reply.size());
     pid_t child = ::fork();
     if (child == 0) {
         // A dying library's last words are not VolVis's messages, nor its signals the
@@ -204,10 +163,9 @@ void run_in_child(const std::string& path, F&& f) {
         int status = 0;
         try {
             H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // it would print its errors
-            f();
+            f(bytes);
         } catch (const Error& e) {
-            std::strncpy(reinterpret_cast<char*>(message.data()), e.what(),
-                         kMessageBytes - 1);
+            encode_hdf5_error(e.what(), bytes);
             status = 1;
         } catch (...) {
             status = 2;
@@ -218,9 +176,10 @@ void run_in_child(const std::string& path, F&& f) {
     int status = 0;
     while (::waitpid(child, &status, 0) < 0)
         if (errno != EINTR) throw Error(path, "lost the process reading the file");
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0)
+        return std::vector<std::byte>(bytes.begin(), bytes.end());
     if (WIFEXITED(status) && WEXITSTATUS(status) == 1)
-        throw Error(std::string(reinterpret_cast<const char*>(message.data())));
+        throw Error(decode_hdf5_error(path, bytes));
     throw Error(path, "the HDF5 library failed on the file (it is damaged)");
 }
 
@@ -232,12 +191,21 @@ struct OpenDataset {
     std::vector<hsize_t> shape;
 };
 
+// The names of the datasets of the file.
+std::vector<std::string> list_datasets(const std::string& path, hid_t file) {
+    std::vector<std::string> names;
+    if (H5Ovisit(file, H5_INDEX_NAME, H5_ITER_NATIVE, collect_dataset, &names) < 0)
+        throw Error(path, "cannot list the datasets of the file");
+    return names;
+}
+
 // Opens `name` in the file, or its default dataset when `name` is empty (and sets it).
 void open_dataset(const std::string& path, const std::string& file_name,
                   std::string& name, OpenDataset& d) {
     d.file.reset(H5Fopen(file_name.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
     if (!d.file.valid()) throw Error(path, "not an HDF5 file, or a damaged one");
-    if (name.empty()) name = default_dataset(path, d.file.get());
+    if (name.empty())
+        name = default_hdf5_dataset(path, list_datasets(path, d.file.get()));
     if (!object_exists(d.file.get(), name))
         throw Error(path, str_cat("no dataset ", quoted_excerpt(name)));
     d.dataset.reset(H5Dopen2(d.file.get(), name.c_str(), H5P_DEFAULT));
@@ -245,70 +213,43 @@ void open_dataset(const std::string& path, const std::string& file_name,
         throw Error(path, str_cat(quoted_excerpt(name), " is not a dataset"));
     d.space.reset(H5Dget_space(d.dataset.get()));
     int rank = d.space.valid() ? H5Sget_simple_extent_ndims(d.space.get()) : -1;
-    d.shape.assign(std::size_t(std::clamp(rank, 0, 32)), 0);
-    if (rank < 3 || rank > 32 ||
-        H5Sget_simple_extent_dims(d.space.get(), d.shape.data(), nullptr) != rank ||
-        !std::all_of(d.shape.begin(), d.shape.end() - 3,
-                     [](hsize_t n) { return n == 1; }))
-        throw Error(path, str_cat("dataset ", quoted_excerpt(name), " has ", rank,
-                                  " dimensions; 3 are read (or more of size 1)"));
+    d.shape.assign(std::size_t(std::clamp(rank, 0, H5S_MAX_RANK)), 0);
+    if (rank < 0 || rank > H5S_MAX_RANK ||
+        H5Sget_simple_extent_dims(d.space.get(), d.shape.data(), nullptr) != rank)
+        throw Error(path,
+                    str_cat("cannot read the shape of dataset ", quoted_excerpt(name)));
+    check_hdf5_shape(path, name, d.shape);
 }
 
-// What a first look at the file finds, handed from the child to the parent.
-struct DatasetInfo {
-    char name[4096] = {};
-    std::int64_t dims[3] = {0, 0, 0};
-    StoredType stored = StoredType::UInt8;
-    float spacing[3] = {1.f, 1.f, 1.f};
-};
-
-void inspect(const std::string& path, const DatasetPath& where, DatasetInfo& info) {
+// Finds the dataset that `where` names and writes it as the reply.
+void inspect(const std::string& path, const Hdf5Path& where, std::span<std::byte> reply) {
     std::string name = where.dataset;
     OpenDataset d;
     open_dataset(path, where.file, name, d);
-    if (name.size() >= sizeof info.name)
-        throw Error(path, str_cat("dataset name of ", name.size(), " bytes is too long"));
-    std::memcpy(info.name, name.data(), name.size());
     Handle type(H5Dget_type(d.dataset.get()), H5Tclose);
     if (!type.valid()) throw Error(path, "cannot read the dataset's type");
-    info.stored = stored_type(path, type.get());
-    // x, y, z: the last three dimensions, reversed.
-    std::int64_t* dims = info.dims;
-    for (int axis = 0; axis < 3; ++axis)
-        dims[axis] = std::int64_t(std::min<hsize_t>(
-            d.shape[d.shape.size() - 1 - std::size_t(axis)], hsize_t(INT64_MAX)));
-    if (name != str_cat(kImarisChannel, "/Data")) return;
-    Handle channel(H5Gopen2(d.file.get(), kImarisChannel, H5P_DEFAULT), H5Gclose);
-    const char* sizes[3] = {"ImageSizeX", "ImageSizeY", "ImageSizeZ"};
-    for (int axis = 0; axis < 3 && channel.valid(); ++axis)
-        if (std::optional<double> n = imaris_number(channel.get(), sizes[axis]))
-            if (*n >= 1 && *n <= double(dims[axis])) dims[axis] = std::int64_t(*n);
-    if (!object_exists(d.file.get(), kImarisImage)) return;
-    Handle image(H5Gopen2(d.file.get(), kImarisImage, H5P_DEFAULT), H5Gclose);
-    for (int axis = 0; axis < 3; ++axis) {
-        std::optional<double> lo =
-            imaris_number(image.get(), str_cat("ExtMin", axis).c_str());
-        std::optional<double> hi =
-            imaris_number(image.get(), str_cat("ExtMax", axis).c_str());
-        double step = lo && hi ? (*hi - *lo) / double(dims[axis]) : 1.0;
-        info.spacing[axis] = std::isfinite(step) && float(std::abs(step)) > 0.f
-                                 ? float(std::abs(step))
-                                 : 1.f;
-    }
+    Hdf5Dataset dataset =
+        hdf5_dataset(name, d.shape,
+                     hdf5_stored_type(path, H5Tget_class(type.get()),
+                                      H5Tget_size(type.get()), H5Tget_sign(type.get())));
+    if (name == str_cat(kImarisChannel, "/Data"))
+        apply_imaris_image(imaris_image(d.file.get()), dataset);
+    check_hdf5_dataset(path, dataset);
+    encode_hdf5_dataset(dataset, reply);
 }
 
 // Reads the first dims[0] x dims[1] x dims[2] values of the dataset as `type` into `out`.
 void read_dataset(const std::string& path, const std::string& file_name,
-                  const DatasetInfo& info, VoxelType type, std::byte* out) {
-    std::string name = info.name;
+                  const Hdf5Dataset& dataset, VoxelType type, std::byte* out) {
+    std::string name = dataset.name;
     OpenDataset d;
     open_dataset(path, file_name, name, d);
     const std::size_t rank = d.shape.size();
     std::vector<hsize_t> start(rank, 0), count(rank, 1);
     for (std::size_t axis = 0; axis < 3; ++axis)
-        count[rank - 1 - axis] = hsize_t(info.dims[axis]);
-    const hsize_t memory_shape[3] = {hsize_t(info.dims[2]), hsize_t(info.dims[1]),
-                                     hsize_t(info.dims[0])};
+        count[rank - 1 - axis] = hsize_t(dataset.dims[axis]);
+    const hsize_t memory_shape[3] = {hsize_t(dataset.dims[2]), hsize_t(dataset.dims[1]),
+                                     hsize_t(dataset.dims[0])};
     Handle memory_space(H5Screate_simple(3, memory_shape, nullptr), H5Sclose);
     if (H5Sselect_hyperslab(d.space.get(), H5S_SELECT_SET, start.data(), nullptr,
                             count.data(), nullptr) < 0 ||
@@ -326,30 +267,29 @@ bool sniff_hdf5(std::span<const std::byte> head, std::uint64_t) {
 }
 
 bool is_hdf5_dataset_path(const std::string& path) {
-    return !split(path).dataset.empty();
+    return !split_hdf5_path(path, is_regular_file).dataset.empty();
 }
 
 Volume read_hdf5(const std::string& path, const ReadOptions& options, FileList* files) {
-    DatasetPath where = split(path);
+    const Hdf5Path where = split_hdf5_path(path, is_regular_file);
     note_read(files, where.file);
     file_size(where.file);  // a clear message for a missing file
-    SharedMemory shared_info(path, sizeof(DatasetInfo));
-    auto* info = new (shared_info.data()) DatasetInfo;
-    run_in_child(path, [&] { inspect(path, where, *info); });
+    const Hdf5Dataset dataset =
+        decode_hdf5_dataset(path, run_in_child(path, [&](std::span<std::byte> reply) {
+                                inspect(path, where, reply);
+                            }));
 
     // The voxels are read into shared memory, which the volume then holds.
-    const std::int64_t* d = info->dims;
-    const VoxelType type = converted_type(info->stored);
+    const std::int64_t* d = dataset.dims;
+    const VoxelType type = converted_type(dataset.stored);
     const std::uint64_t bytes = checked_volume_bytes(path, d[0], d[1], d[2], type);
     check_memory_budget(path, bytes, options);
-    if (std::max({d[0], d[1], d[2]}) > INT32_MAX)
-        throw Error(path,
-                    str_cat("dimension ", std::max({d[0], d[1], d[2]}), " is too large"));
     auto voxels = std::make_shared<SharedMemory>(path, std::size_t(bytes));
-    run_in_child(path,
-                 [&] { read_dataset(path, where.file, *info, type, voxels->data()); });
+    run_in_child(path, [&](std::span<std::byte>) {
+        read_dataset(path, where.file, dataset, type, voxels->data());
+    });
     Volume volume({int(d[0]), int(d[1]), int(d[2])}, type,
-                  {info->spacing[0], info->spacing[1], info->spacing[2]},
+                  {dataset.spacing[0], dataset.spacing[1], dataset.spacing[2]},
                   std::span(voxels->data(), voxels->size()), voxels);
     volume.update_range();
     return volume;
