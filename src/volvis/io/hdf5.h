@@ -12,8 +12,9 @@
 // dataset is padded to whole chunks) and take their spacing from the extent of
 // /DataSetInfo/Image (ExtMin0..2, ExtMax0..2); other files have spacing 1 (BigDataViewer
 // keeps its voxel size in the XML beside the file, which is not read). The library runs in
-// child processes, since it dies on some damaged files; the voxels come back in shared
-// memory, which the volume holds.
+// child processes, since it dies on some damaged files: what the first finds comes back
+// as a reply that the parent checks (hdf5_reply.h), the voxels in shared memory, which
+// the volume holds. What VolVis makes of the library's answers is in hdf5_layout.h.
 #pragma once
 
 #include <cstddef>
