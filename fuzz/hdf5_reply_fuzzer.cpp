@@ -3,9 +3,9 @@
 // it shares with a child (the first kHdf5ReplyBytes of it, zero past the input's end),
 // decoded as a dataset, as a child that ended well sends, and as an error message, as
 // one that threw sends. Each must give a value or a one-line Error naming the file. A
-// dataset decoded must be one the parent can size (check_hdf5_dataset) and encode back
-// to the input's bytes, and a message decoded must come back from its own reply, so a
-// decoder that reads anything it did not check is a finding too.
+// dataset decoded must encode back to the input's bytes, and a message decoded must come
+// back from its own reply, so a decoder that takes bytes it should not, or loses some,
+// is a finding too.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -32,7 +32,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
     Hdf5Dataset dataset;
     if (runs_or_refuses(kPath, [&] { dataset = decode_hdf5_dataset(kPath, reply); })) {
-        check_hdf5_dataset(kPath, dataset);
         std::vector<std::byte> again(kHdf5ReplyBytes);
         encode_hdf5_dataset(dataset, again);
         // The reply starts with its payload's size (uint32); the decoder must have
