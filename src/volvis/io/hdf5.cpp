@@ -88,6 +88,7 @@ hid_t memory_type(VoxelType type) {
 
 // An Imaris attribute: a number written as an array of one-character strings.
 std::optional<double> imaris_number(hid_t object, const char* name) {
+    // A number is a few characters; a damaged file's size is not allocated.
     constexpr std::size_t kMaxTextBytes = 1024;
     if (H5Aexists(object, name) <= 0) return std::nullopt;
     Handle attribute(H5Aopen(object, name, H5P_DEFAULT), H5Aclose);
