@@ -20,19 +20,18 @@ const std::string kPath = "cells.h5";
 std::vector<std::byte> hand_made_reply(std::uint8_t stored, std::int64_t dx,
                                        std::int64_t dy, std::int64_t dz, float sx,
                                        float sy, float sz, const std::string& name) {
-    std::vector<std::byte> payload;
+    std::vector<std::byte> reply(kHdf5ReplyBytes);
+    std::size_t at = 4;  // after the payload's size
     auto put = [&](const void* value, std::size_t bytes) {
-        const auto* begin = static_cast<const std::byte*>(value);
-        payload.insert(payload.end(), begin, begin + bytes);
+        std::memcpy(reply.data() + at, value, bytes);
+        at += bytes;
     };
     put(&stored, 1);
     for (std::int64_t d : {dx, dy, dz}) put(&d, 8);
     for (float s : {sx, sy, sz}) put(&s, 4);
     put(name.data(), name.size());
-    std::vector<std::byte> reply(kHdf5ReplyBytes);
-    const auto size = std::uint32_t(payload.size());
+    const auto size = std::uint32_t(at - 4);
     std::memcpy(reply.data(), &size, 4);
-    std::memcpy(reply.data() + 4, payload.data(), payload.size());
     return reply;
 }
 
