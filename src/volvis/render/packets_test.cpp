@@ -25,6 +25,7 @@ Scene scene_of(const ModeAndFilter& p, const Volume& volume) {
     scene.view.azimuth = 30.f, scene.view.elevation = 20.f;
     scene.image.width = scene.image.height = 64;
     scene.sampling.early_termination = 1.f;
+    scene.sampling.preintegration = false;  // PreintegratedPackets
     scene.transfer_function = transfer_function_preset("ct-bone", volume.range());
     scene.iso.value = 0.45f * volume.range().max;
     return scene;
@@ -98,6 +99,47 @@ INSTANTIATE_TEST_SUITE_P(
         ModeAndFilter{RenderMode::Isosurface, Interpolation::Linear, ShadingModel::Phong},
         ModeAndFilter{RenderMode::Isosurface, Interpolation::Cubic, ShadingModel::None}),
     name_of);
+
+// Pre-integrated compositing's packets against its scalar form: segments shaded at
+// their middles, with an opacity enhancement (which packets modulate lane by lane),
+// jittered, and cropped (segments that start at a cut).
+struct PreintegratedCase {
+    const char* name;
+    Interpolation interpolation;
+    ShadingModel shading;
+    bool boundary = false, jitter = false, crop = false;
+};
+
+class PreintegratedPackets : public testing::TestWithParam<PreintegratedCase> {};
+
+TEST_P(PreintegratedPackets, MatchTheScalarReference) {
+    const PreintegratedCase& c = GetParam();
+    Scene scene =
+        scene_of({RenderMode::Composite, c.interpolation, c.shading}, *ct_like());
+    scene.sampling.preintegration = true;
+    scene.sampling.jitter = c.jitter;
+    scene.shading.boundary.enabled = c.boundary;
+    if (c.crop) scene.clip.crop = CropBox{{10.f, 5.f, 12.f}, {50.f, 40.f, 52.f}};
+    RenderOptions scalar;
+    scalar.packets = false;
+    const ImageDifference d =
+        difference(render(ct_like(), scene), render(ct_like(), scene, scalar));
+    EXPECT_LE(d.off_by_more_than_one, 0.002) << "largest " << d.largest;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, PreintegratedPackets,
+    testing::Values(
+        PreintegratedCase{"Linear", Interpolation::Linear, ShadingModel::None},
+        PreintegratedCase{"NearestJittered", Interpolation::Nearest, ShadingModel::None,
+                          false, true},
+        PreintegratedCase{"LinearPhong", Interpolation::Linear, ShadingModel::Phong},
+        PreintegratedCase{"CubicGooch", Interpolation::Cubic, ShadingModel::Gooch},
+        PreintegratedCase{"LinearPhongBoundary", Interpolation::Linear,
+                          ShadingModel::Phong, true},
+        PreintegratedCase{"LinearPhongCropped", Interpolation::Linear,
+                          ShadingModel::Phong, false, false, true}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 // A volume whose last voxels lie more than 2^31 past its first (2048 x 2048 x 513
 // bytes), zero but for a box of 255 near its far end, seen along +y: where a pixel's ray

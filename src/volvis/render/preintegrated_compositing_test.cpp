@@ -119,5 +119,51 @@ INSTANTIATE_TEST_SUITE_P(Datasets, PreintegratedCompositing, ::testing::Values(0
                              return std::string(info.param == 0 ? "Nucleon" : "CtHead");
                          });
 
+// A ramp along y, value = y in voxels, seen along +y: each ray crosses a thin band of
+// opacity, a tent of peak p and half width w about the value c, whose optical depth is
+// the integral of -ln(1 - a(v)) over it, (2 w / p) ((1 - p) ln(1 - p) + p), wherever
+// the band lies between the samples. The segments are exact for a linear ramp (up to
+// the table's interpolation), so every band must come out with that opacity: also
+// those between a brick's last sample and the first of a clear brick behind it, where
+// a segment ends in empty space.
+TEST(PreintegratedCompositing, ThinBandsOnARampTakeTheirWholeOpacity) {
+    constexpr int kSide = 48;
+    auto volume =
+        std::make_shared<Volume>(Vec3i{kSide, kSide, kSide}, VoxelType::Float32);
+    float* voxels = volume->data<float>();
+    for (int z = 0; z < kSide; ++z)
+        for (int y = 0; y < kSide; ++y)
+            for (int x = 0; x < kSide; ++x) voxels[volume->index(x, y, z)] = float(y);
+    volume->update_range();
+    FrameCache data(volume);
+    constexpr float kPeak = 0.5f, kHalfWidth = 0.4f;
+    const double depth =
+        2.0 * kHalfWidth / kPeak * ((1.0 - kPeak) * std::log(1.0 - kPeak) + kPeak);
+    const float expected = float(1.0 - std::exp(-depth));
+    for (float centre = 8.05f; centre < 40.f; centre += 0.37f) {
+        Scene scene;
+        scene.image.width = scene.image.height = 16;
+        scene.sampling.preintegration = true;
+        scene.sampling.early_termination = 1.f;
+        const Rgba clear{1.f, 1.f, 1.f, 0.f}, band{1.f, 1.f, 1.f, kPeak};
+        scene.transfer_function = TransferFunction1D({{0.f, clear},
+                                                      {centre - kHalfWidth, clear},
+                                                      {centre, band},
+                                                      {centre + kHalfWidth, clear},
+                                                      {float(kSide), clear}});
+        for (bool packets : {true, false}) {
+            RenderOptions options;
+            options.packets = packets;
+            const Image image = data.render(scene, options);
+            // The middle pixels, whose rays cross the whole ramp.
+            for (int py = 5; py < 11; ++py)
+                for (int px = 5; px < 11; ++px)
+                    ASSERT_NEAR(image.at(px, py).a, expected, 0.01f)
+                        << "band at " << centre << ", packets " << packets << ", pixel "
+                        << px << ", " << py;
+        }
+    }
+}
+
 }  // namespace
 }  // namespace volvis

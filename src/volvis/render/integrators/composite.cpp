@@ -2,7 +2,7 @@
 // opacity from the table, shaded (Phong, Gooch) where kUsesGradient, with opacity
 // corrected for the step, until the ray's opacity reaches the early-termination
 // threshold. Pre-integrated (LookupTable1D::preintegrated()), a sample's colour and
-// opacity are those of the segment from the sample before it, traced ray by ray.
+// opacity are those of the segment from the sample before it.
 #include "volvis/render/integrators/integrators.h"
 #include "volvis/render/lighting_volume.h"
 #include "volvis/render/ray_integrator.h"
@@ -36,10 +36,9 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
     using RowState = NoRowState;
     using Base::Base;
 
-    // Flat cut faces and pre-integrated segments are traced ray by ray (trace()).
+    // Flat cut faces are traced ray by ray (trace()).
     bool uses_packets() const {
-        return this->packets() && !(kUsesGradient && this->flat_cut_faces()) &&
-               !f_.lut.preintegrated();
+        return this->packets() && !(kUsesGradient && this->flat_cut_faces());
     }
 
     Pixel trace(const Segment& s, int px, int py, RenderStats& stats) const {
@@ -54,8 +53,15 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
         int last_k = -2;
         auto march = [&] {
             for (BrickInterval b; bricks.next(b);) {
-                if (!f_.bricks->visible[std::size_t(b.brick)]) continue;
-                for (int k = b.k_begin; k < b.k_end; ++k) {
+                int k_end = b.k_end;
+                if (!f_.bricks->visible[std::size_t(b.brick)]) {
+                    // A segment from the sample before, in a visible brick, ends at the
+                    // brick's first: that one is integrated. The segments between its
+                    // samples run through the brick's values, which are all clear.
+                    if (!preintegrated || b.k_begin != last_k + 1) continue;
+                    k_end = std::min(b.k_begin + 1, b.k_end);
+                }
+                for (int k = b.k_begin; k < k_end; ++k) {
                     if (out.color.a >= threshold) return;
                     ++taken;
                     float t = t0 + k * f_.step;
@@ -117,7 +123,10 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
     template <int Count>
     void trace_packets(const Packet* p, int x0, const int* y0, int, RowState*,
                        Pixel* const* out, RenderStats& stats) const {
-        composite_packets<Count>(p, x0, y0, out, stats);
+        if (f_.lut.preintegrated())
+            composite_packets<Count, true>(p, x0, y0, out, stats);
+        else
+            composite_packets<Count, false>(p, x0, y0, out, stats);
     }
 
   private:
@@ -133,6 +142,18 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
         intersect_box(s.origin, s.direction, f_.whole.lo, f_.whole.hi, enter, exit);
         if (this->cut_count_ > 0) this->clip(s.origin, s.direction, enter, exit);
         return t - f_.step < enter;
+    }
+    // starts_at_entry() for the lanes `first` of a packet, at their first sample s.
+    simd::Mask starts_at_entry(const Packet& p, const PacketSample& s,
+                               simd::Mask first) const {
+        using namespace simd;
+        const Mask on_face = first & p.entry_face;
+        if (!f_.part || none(first & ~on_face)) return on_face;
+        const volvis::Vec3<Float> origin{p.ox, p.oy, p.oz}, direction{p.dx, p.dy, p.dz};
+        Float enter, exit;
+        intersect_box(origin, direction, f_.whole.lo, f_.whole.hi, enter, exit);
+        if (this->cut_count_ > 0) this->clip(origin, direction, enter, exit);
+        return on_face | (first & (s.t - f_.step < enter));
     }
     // The table position of the sample a step before t, the front of the segment that
     // ends at t where that sample was not taken; a part takes it from its ghost voxels,
@@ -154,7 +175,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
 
     // trace_packets(): each turn takes one step (a brick test and a hop, or a pair of
     // samples) of each packet still open.
-    template <int Count>
+    template <int Count, bool kPreintegrated>
     [[gnu::noinline]] void composite_packets(const Packet* packets, int x0, const int* y0,
                                              Pixel* const* out,
                                              RenderStats& stats) const {
@@ -174,25 +195,66 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
             bool in_matter;  // the last pair composited something
             int k;
             bool busy;
+            // Pre-integrated: the table positions of the samples at step back_k - 1,
+            // the fronts of the segments that end at back_k (another back_k: none).
+            Float back;
+            int back_k;
         };
         Ray rays[Count];
         for (int i = 0; i < Count; ++i) {
             Ray& ray = rays[i];
             ray.r = ray.g = ray.b = ray.a = splat(0.f), ray.depth = splat(kInfinity);
             ray.taken = splat(0), ray.in_matter = false, ray.k = 0, ray.busy = true;
+            ray.back = splat(0.f), ray.back_k = -1;
             if (f_.in_front) start_from_front(x0, y0[i], ray.r, ray.g, ray.b, ray.a);
         }
-        // The transfer function's entry for each lane of sample s (as good as any in the
-        // lanes outside `lanes`).
-        auto entries_at = [&](const PacketSample& s, Mask lanes, Float entry[4])
+        // The transfer function's entry for each lane of sample s, step k (as good as any
+        // in the lanes outside `lanes`), and where it is shaded (`shaded_at`).
+        // Pre-integrated, the entry is the segment's that ends at s, shaded at its
+        // middle as in trace(). Its front is the sample before where the ray took it
+        // (ray.back), the sample itself where the segment starts at the ray's entry,
+        // else a sample a step before s, taken now.
+        auto entries_at = [&](const Packet& p, Ray& ray, const PacketSample& s, int k,
+                              Mask lanes, Float entry[4], PacketSample& shaded_at)
             __attribute__((always_inline)) {
-            f_.lut.corrected_entries(f_.lut.index(sample(s.x, s.y, s.z, lanes)), entry);
+            shaded_at = s;
+            const Float value = sample(s.x, s.y, s.z, lanes);
+            if constexpr (!kPreintegrated) {
+                f_.lut.corrected_entries(f_.lut.index(value), entry);
+            } else {
+                const PreintegrationTable& segments = f_.lut.segments();
+                const Float back = segments.position(value);
+                const Mask continues =
+                    ray.back_k == k ? lanes & p.takes(k - 1) : splat(0);
+                Float front = ray.back;
+                Mask from_entry = splat(0);
+                if (const Mask fresh = lanes & ~continues; any(fresh)) {
+                    from_entry = starts_at_entry(p, s, fresh & (p.k0 == k));
+                    if (const Mask before = fresh & ~from_entry; any(before)) {
+                        Float x, y, z;
+                        p.position(s.t - f_.step, x, y, z);
+                        front = select(before, segments.position(sample(x, y, z, before)),
+                                       front);
+                        ray.taken -= before;
+                    }
+                    front = select(from_entry, back, front);
+                }
+                ray.back = back, ray.back_k = k + 1;
+                segments.at(front, back, entry);
+                if constexpr (kUsesGradient) {
+                    Float x, y, z;
+                    p.position(s.t - 0.5f * f_.step, x, y, z);
+                    shaded_at.x = select(from_entry, s.x, x);
+                    shaded_at.y = select(from_entry, s.y, y);
+                    shaded_at.z = select(from_entry, s.z, z);
+                }
+            }
         };
-        // Composites sample s with table entries `entry` in the lanes `open`; returns
-        // the lanes it composited.
+        // Composites sample s, shaded at `shaded_at`, with table entries `entry` in the
+        // lanes `open`; returns the lanes it composited.
         auto accumulate = [&](const Packet& p, Ray& ray, const PacketSample& s,
-                              const Float entry[4], Mask open)
-            __attribute__((always_inline)) {
+                              const PacketSample& shaded_at, const Float entry[4],
+                              Mask open) __attribute__((always_inline)) {
             Float cr = entry[0], cg = entry[1], cb = entry[2], alpha = entry[3];
             Mask take = open & (alpha > 0.f);
             if (none(take)) return take;
@@ -200,7 +262,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
             if (kUsesGradient && !waits) {
                 if (ray.queue.count > 0)
                     shade_queued(ray.queue, ray.queue.count, p, ray.r, ray.g, ray.b);
-                shade_packet(s, take, cr, cg, cb, alpha, p);
+                shade_packet(shaded_at, take, cr, cg, cb, alpha, p);
             }
             Float w = select(take, (1.f - ray.a) * alpha, splat(0.f));
             ray.depth = select(take & (ray.a == 0.f), s.t, ray.depth);
@@ -208,7 +270,8 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
             // Shadows and ambient occlusion scale the colour the sample adds.
             if (f_.lighting) w *= f_.lighting->factor(s.x, s.y, s.z);
             if (waits) {
-                ray.queue.push(take, {s.x, s.y, s.z}, {cr, cg, cb}, w);
+                ray.queue.push(take, {shaded_at.x, shaded_at.y, shaded_at.z},
+                               {cr, cg, cb}, w);
                 if (ray.queue.count >= kLanes)
                     shade_queued(ray.queue, kLanes, p, ray.r, ray.g, ray.b);
             } else {
@@ -227,6 +290,23 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
             // The lanes of the next sample, before this one composites.
             const Mask next_lanes = p.takes(k + 1) & (ray.a < threshold);
             PacketSample s = sample_at(p, k);
+            PacketSample shaded_at;
+            Float entry[4];
+            // Pre-integrated, the segments that end at step k where the bricks or
+            // cells are clear start at the sample before: where the ray took it, in
+            // matter, sample k is taken alone before the packet skips (the segments
+            // between clear samples are clear, and the first one after the skip
+            // starts a step before it, taken then).
+            auto skips = [&] __attribute__((always_inline)) {
+                if (!kPreintegrated || ray.back_k != k || none(open & p.takes(k - 1)))
+                    return true;
+                ray.taken -= open;
+                entries_at(p, ray, s, k, open, entry, shaded_at);
+                accumulate(p, ray, s, shaded_at, entry, open);
+                ray.back_k = -1;
+                ray.k = k + 1;
+                return false;
+            };
             if (!ray.in_matter) {
                 PacketBrick brick = brick_at(s);
                 Float distance =
@@ -234,6 +314,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
                 const Mask tested = open | later;
                 const Mask visible = tested & (distance == 0.f);
                 if (none(open & visible)) {
+                    if (!skips()) return true;
                     // Up to the first lane that starts later in a visible brick.
                     ray.k = std::min(next_brick_sample(p, k, tested & ~visible, s, brick,
                                                        distance - 1.f),
@@ -245,25 +326,25 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
                 if (cells_tell && none(in_visible_cell(s, open)) &&
                     (k + 1 == p.n_max ||
                      none(in_visible_cell(sample_at(p, k + 1), next_lanes)))) {
+                    if (!skips()) return true;
                     ray.k = k + 2;
                     return true;
                 }
             }
             ray.taken -= open;  // a set lane is -1
             this->template prefetch<kUsesGradient>(p, k + kPrefetchAhead);
-            Float entry[4];
-            entries_at(s, open, entry);
+            entries_at(p, ray, s, k, open, entry, shaded_at);
             if (k + 1 == p.n_max) {
-                accumulate(p, ray, s, entry, open);
+                accumulate(p, ray, s, shaded_at, entry, open);
                 return false;
             }
-            PacketSample next = sample_at(p, k + 1);
+            PacketSample next = sample_at(p, k + 1), next_shaded_at;
             Float next_entry[4];
-            entries_at(next, next_lanes, next_entry);
-            Mask composited = accumulate(p, ray, s, entry, open);
+            entries_at(p, ray, next, k + 1, next_lanes, next_entry, next_shaded_at);
+            Mask composited = accumulate(p, ray, s, shaded_at, entry, open);
             Mask next_open = p.takes(k + 1) & (ray.a < threshold);
             ray.taken -= next_open;
-            composited |= accumulate(p, ray, next, next_entry, next_open);
+            composited |= accumulate(p, ray, next, next_shaded_at, next_entry, next_open);
             ray.in_matter = any(composited);
             ray.k = k + 2;
             return true;
@@ -352,13 +433,20 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
             cr = color.x, cg = color.y, cb = color.z;
             return;
         }
-        simd::Int i = f_.lut.index(sample(s.x, s.y, s.z, take));
+        // The opacity per reference step: the table's, or a segment's (s lies at the
+        // segment's middle, not at a sample).
+        const bool segments = f_.lut.preintegrated();
+        simd::Int i{};
+        if (!segments) i = f_.lut.index(sample(s.x, s.y, s.z, take));
         for (int lane = 0; lane < simd::kLanes; ++lane) {
             if (!take[lane]) continue;
             Rgb color;
             float lane_alpha = alpha[lane];
-            shade_sample({s.x[lane], s.y[lane], s.z[lane]}, f_.lut.entry(i[lane]),
-                         p.segment(lane).to_eye, color, lane_alpha);
+            const Rgba entry = segments ? Rgba{cr[lane], cg[lane], cb[lane],
+                                               reference_opacity(lane_alpha)}
+                                        : f_.lut.entry(i[lane]);
+            shade_sample({s.x[lane], s.y[lane], s.z[lane]}, entry, p.segment(lane).to_eye,
+                         color, lane_alpha);
             cr[lane] = color.r, cg[lane] = color.g, cb[lane] = color.b;
             alpha[lane] = lane_alpha;
         }
