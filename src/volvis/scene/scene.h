@@ -86,9 +86,9 @@ struct SamplingSettings {
     float step = 1.f;
     bool jitter = false;  // offset each ray's first sample by a per-pixel hash
     // 1D compositing classifies each segment between two samples by the values at its
-    // ends (pre-integration, PreintegrationTable) instead of each sample alone. Off by
-    // default: the segments are composited ray by ray, not in packets (see the
-    // pre-integration table of docs/performance.md).
+    // ends (pre-integration, PreintegrationTable) instead of each sample alone: thin
+    // features stay smooth at a step of one voxel. Off by default (the pre-integration
+    // section of docs/performance.md gives its cost and what it buys).
     bool preintegration = false;
     float early_termination = 0.95f;  // stop a ray once its opacity reaches this
     bool operator==(const SamplingSettings&) const = default;

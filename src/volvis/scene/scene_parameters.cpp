@@ -125,7 +125,7 @@ constexpr SceneParameter kSceneParameters[] = {
     {.path = "sampling.preintegration",
      .flag = "--preintegration",
      .help = "Classify the segments between samples (pre-integration), not each "
-             "sample alone: smooth thin features at a coarse step, several times the cost",
+             "sample alone: smooth thin features at a coarse step",
      .field = FIELD(Scene, sampling.preintegration),
      .modes = {RenderMode::Composite}},
     {.path = "sampling.early_termination",
