@@ -71,6 +71,7 @@ struct Case {
     RenderMode mode;
     ShadingModel shading = ShadingModel::None;
     Interpolation interpolation = Interpolation::Linear;
+    bool preintegration = false;
 };
 
 // Every mode, filters and shading, both projections, jitter on and off, early
@@ -87,6 +88,10 @@ TEST(OutOfCore, RendersTheImageOfTheVolumeInMemory) {
         {"composite-phong", RenderMode::Composite, ShadingModel::Phong},
         {"composite-gooch-cubic", RenderMode::Composite, ShadingModel::Gooch,
          Interpolation::Cubic},
+        {"composite-preintegrated", RenderMode::Composite, ShadingModel::None,
+         Interpolation::Linear, true},
+        {"composite-phong-preintegrated", RenderMode::Composite, ShadingModel::Phong,
+         Interpolation::Linear, true},
         {"iso", RenderMode::Isosurface, ShadingModel::Phong},
         {"tf2d", RenderMode::TransferFunction2D},
     };
@@ -106,6 +111,7 @@ TEST(OutOfCore, RendersTheImageOfTheVolumeInMemory) {
                 scene.shading.model = c.shading;
                 scene.sampling.interpolation = c.interpolation;
                 scene.sampling.jitter = jitter;
+                scene.sampling.preintegration = c.preintegration;
                 scene.transfer_function = ct_transfer_function(600.f, 1500.f, 3825.f);
                 scene.iso.value = 1500.f;
                 scene.view.projection = projection;

@@ -318,6 +318,7 @@ struct Case {
     ShadingModel shading = ShadingModel::None;
     Interpolation interpolation = Interpolation::Linear;
     bool use_transfer_function = false;  // slicer, MIP
+    bool preintegration = false;         // compositing
 };
 
 // Every mode, both projections, jitter on and off, early termination off: the parts'
@@ -333,6 +334,8 @@ void expect_parts_equal_whole(const Volume& volume, const Scene& base,
         {"composite", RenderMode::Composite},
         {"composite-phong-cubic", RenderMode::Composite, ShadingModel::Phong,
          Interpolation::Cubic},
+        {"composite-phong-preintegrated", RenderMode::Composite, ShadingModel::Phong,
+         Interpolation::Linear, false, true},
         {"iso-phong", RenderMode::Isosurface, ShadingModel::Phong},
         {"iso-nearest", RenderMode::Isosurface, ShadingModel::Gooch,
          Interpolation::Nearest},
@@ -351,6 +354,7 @@ void expect_parts_equal_whole(const Volume& volume, const Scene& base,
                     c.use_transfer_function;
                 scene.view.projection = projection;
                 scene.sampling.jitter = jitter;
+                scene.sampling.preintegration = c.preintegration;
                 scene.sampling.early_termination = 1.f;
                 const Image expected = whole.render(scene);
                 for (int n : counts) {
