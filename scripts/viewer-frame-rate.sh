@@ -1,19 +1,34 @@
 #!/usr/bin/env bash
-# Measures the viewer while the user turns the volume: opens the CT head under xvfb-run
-# in a window of $VIEWER_WINDOW (default 1280x800; the image follows the view, 850x800
-# pixels) on the scene that the given `volvis render` flags make (default: compositing
-# with the ct-bone transfer function), replays a left drag across the view, and prints
-# the images shown per second during the drag, the time from the release to full
-# quality and the median render time of the drag's images and how often the drag's
-# resolution level changed, from the viewer's --log-frames lines.
-# Usage: scripts/viewer-frame-rate.sh [RENDER FLAGS...]
+# Measures the viewer while the user turns the volume: opens the CT head (or the volume
+# given with --volume) under xvfb-run in a window of $VIEWER_WINDOW (default 1280x800;
+# the image follows the view, 850x800 pixels) on the scene that the given `volvis render`
+# flags make (default: compositing with the ct-bone transfer function), replays a left
+# drag across the view, and prints the time from the window opening to the first image
+# (and to the full resolution of a large store), the images shown per second during the
+# drag, the time from the release to full quality and the median render time of the
+# drag's images and how often the drag's resolution level changed, from the viewer's
+# --log-frames lines.
+# Usage: scripts/viewer-frame-rate.sh [--volume FILE [--scene-volume FILE]] [RENDER FLAGS...]
+# --scene-volume names the volume `volvis render` makes the scene on (default FILE; for a
+# large OME-Zarr store, one of its levels, STORE/K, so that it is not read whole).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 volvis=${VOLVIS_BUILD:-build}/volvis
 datasets=${VOLVIS_DATASETS:-../shared/datasets}
-[ $# -gt 0 ] || set -- --tf ct-bone
-cthead=("$datasets/CThead" --slice-stack --raw-dims 256x256 --raw-type int16 --byte-order big
+volume=("$datasets/CThead" --slice-stack --raw-dims 256x256 --raw-type int16 --byte-order big
   --spacing 1,1,2)
+view_flags=(--roll 180)  # the CT head upright
+scene_volume=()
+if [ "${1:-}" = --volume ]; then
+  volume=("$2") view_flags=()
+  shift 2
+  if [ "${1:-}" = --scene-volume ]; then
+    scene_volume=("$2")
+    shift 2
+  fi
+fi
+[ ${#scene_volume[@]} -gt 0 ] || scene_volume=("${volume[@]}")
+[ $# -gt 0 ] || set -- --tf ct-bone
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -28,20 +43,25 @@ trap 'rm -rf "$work"' EXIT
   echo "wait 600"
 } >"$work/drag.txt"
 
-"$volvis" render "${cthead[@]}" --roll 180 --size 64 "$@" --dump-scene "$work/scene.json" \
+"$volvis" render "${scene_volume[@]}" ${view_flags[@]+"${view_flags[@]}"} --size 64 "$@" \
+  --dump-scene "$work/scene.json" \
   -o "$work/scene.png"
 # Without an image size of its own the scene renders at the view's size.
 python3 -c 'import json, sys
 scene = json.load(open(sys.argv[1]))
 del scene["image"]["width"], scene["image"]["height"]
 json.dump(scene, open(sys.argv[1], "w"))' "$work/scene.json"
-xvfb-run -a -s "-screen 0 1600x1000x24" "$volvis" view "${cthead[@]}" \
+xvfb-run -a -s "-screen 0 1600x1000x24" "$volvis" view "${volume[@]}" \
   --scene "$work/scene.json" --window-size "${VIEWER_WINDOW:-1280x800}" \
   --replay "$work/drag.txt" --frames 1 --log-frames >"$work/log.txt"
 
-# "input T ms: event KIND NAME" (KIND 1 press, 2 release) and
-# "shown T ms: level L, WxH, rendered in R ms[, full quality]".
+# "input T ms: event KIND NAME" (KIND 1 press, 2 release),
+# "shown T ms: level L, WxH, rendered in R ms[, full quality]" and
+# "volume T ms: DIMS[, a preview level]" (T from the window opening).
 awk -v renders="$work/renders.txt" '
+  /^volume / && !/preview/ && previewed && !refined { refined = 1; full_res = $2; dims = $4 }
+  /^volume / && /preview/ { previewed = 1 }
+  /^shown / && !first { first = $2 }
   /^input / {
     if (!pressed && $5 == 1) { pressed = 1; press = $2 }
     else if (pressed && !released && $5 == 2) { released = 1; release = $2 }
@@ -56,6 +76,9 @@ awk -v renders="$work/renders.txt" '
   }
   END {
     if (!released || n == 0) { print "no drag seen in the log" > "/dev/stderr"; exit 1 }
+    printf "first image %.0f ms after the window opened\n", first
+    if (refined) printf "full resolution (%s) loaded %.0f ms after the window opened\n",
+                        dims, full_res
     printf "drag: %d images in %.0f ms = %.1f images/s\n", n, release - press,
            1000 * n / (release - press)
     printf "drag level changes: %d\n", changes

@@ -54,10 +54,7 @@ ValueRange ViewerApp::value_range() const {
                           : ValueRange{0.f, 1.f};
 }
 
-Vec3f ViewerApp::trackball_extent() const {
-    const Volume& volume = loader_.open()->frames->volume();
-    return Vec3f(volume.dims() - Vec3i(1, 1, 1)) * volume.spacing();
-}
+Vec3f ViewerApp::trackball_extent() const { return loader_.open()->world_extent; }
 
 Camera ViewerApp::view_camera() const {
     return Camera(scene_.view, trackball_extent(), scene_.image.width,
@@ -136,6 +133,22 @@ void ViewerApp::receive_volume() {
         if (options_.scripted() && !loader_.open()) throw Error(loader_.error());
         return;
     }
+    if (options_.log_frames) {
+        const Vec3i dims = loader_.open()->frames->volume().dims();
+        std::printf("volume %.1f ms: %dx%dx%d%s\n", now() * 1e3, dims.x, dims.y, dims.z,
+                    loader_.open()->full_resolution ? "" : ", a preview level");
+    }
+    if (outcome == VolumeLoader::Outcome::Refined) {
+        // The same scene, rendered afresh from the full resolution.
+        const Volume& volume = loader_.open()->frames->volume();
+        message_ = str_cat("Loaded ", loader_.open()->name, " at ", volume.dims().x,
+                           " x ", volume.dims().y, " x ", volume.dims().z);
+        scheduler_.changed(now(), false, full_quality_frames(scene_));
+        slice_frames_ =
+            std::make_unique<FrameCache>(loader_.open()->frames->shared_volume());
+        for (SliceDisplay& slice : slices_) slice.rendered.reset();
+        return;
+    }
     // What depends on the volume (image size, transfer functions, iso value, view) is
     // reset; the rest of the scene stays as the user set it.
     Scene scene = scene_;
@@ -150,6 +163,12 @@ void ViewerApp::receive_volume() {
     image_follows_view_ = !has_image_size(scene);
     install_scene(scene);
     message_ = str_cat("Opened ", loader_.open()->name);
+    if (!loader_.open()->full_resolution) {
+        const Volume& volume = loader_.open()->frames->volume();
+        message_ = str_cat("Opened ", loader_.open()->name, " at ", volume.dims().x,
+                           " x ", volume.dims().y, " x ", volume.dims().z,
+                           "; loading the full resolution");
+    }
     cursor_ = trackball_extent() * 0.5f;
     slice_frames_ = std::make_unique<FrameCache>(loader_.open()->frames->shared_volume());
     for (SliceDisplay& slice : slices_) slice.rendered.reset();
@@ -409,7 +428,10 @@ void ViewerApp::draw_slices() {
         slice.view.emplace(scene_, trackball_extent(), slice.axis, slice.orientation,
                            cursor_, width, height);
         if (slice.rendered != slice.view->scene()) {
-            Image image = slice_frames_->render(slice.view->scene());
+            const LoadedVolume& loaded = *loader_.open();
+            Image image = slice_frames_->render(
+                scene_for_level(slice.view->scene(), loaded.world_extent,
+                                loaded.world_spacing, slice_frames_->volume()));
             slice.texture.upload(image.width(), image.height(),
                                  image.to_rgba8(scene_.image.background), true);
             slice.rendered = slice.view->scene();
@@ -494,9 +516,10 @@ void ViewerApp::schedule_render() {
     submitted_generation_ = scheduler_.generation();
     submitted_level_ = *level;
     submitted_full_frames_ = scheduler_.full_frames();
-    worker_.submit({loader_.open()->frames,
-                    scene_at_quality(scene_, scheduler_.level(*level)),
-                    submitted_generation_, *level});
+    const QualityLevel& quality = scheduler_.level(*level);
+    LevelJob job = level_job(*loader_.open(), scene_at_quality(scene_, quality),
+                             quality.volume_level);
+    worker_.submit({job.frames, job.scene, submitted_generation_, *level});
 }
 
 void ViewerApp::draw_view() {

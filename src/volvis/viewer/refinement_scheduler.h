@@ -15,17 +15,24 @@
 
 namespace volvis::viewer {
 
-// A reduced-quality rendering: the image scaled by `resolution` (fewer rays) and the
-// sample step multiplied by `step` (fewer samples per ray).
+// A reduced-quality rendering: the image scaled by `resolution` (fewer rays), the volume
+// at resolution level `volume_level` (0 the volume itself, 1 a copy of half its size
+// along each axis: LoadedVolume) and the sample step, in voxels of that level, multiplied
+// by `step` (fewer samples per ray).
 struct QualityLevel {
     float resolution = 1.f;  // (0, 1]
     float step = 1.f;        // >= 1
-    // Relative cost: proportional to rays times samples per ray.
-    float cost() const { return resolution * resolution / step; }
+    int volume_level = 0;    // 0 or 1
+    // Relative cost: proportional to rays times samples per ray; a voxel of level 1 is
+    // twice as long as one of level 0, so its rays take half the samples.
+    float cost() const {
+        return resolution * resolution / (step * float(1 << volume_level));
+    }
 };
 
-// `scene` (resolved: a non-zero image size) at `level`: at least one pixel each way, the
-// step kept within what scene files allow.
+// `scene` (resolved: a non-zero image size) at `level`'s image size and step: at least one
+// pixel each way, the step kept within what scene files allow. The volume level is the
+// caller's to apply (LoadedVolume::level_job).
 Scene scene_at_quality(const Scene& scene, QualityLevel level);
 
 // The frames at full quality that complete `scene`: path tracing adds a sample per pixel
@@ -35,9 +42,11 @@ int full_quality_frames(const Scene& scene);
 class RefinementScheduler {
   public:
     struct Settings {
-        // Coarsest first; the last is full quality.
+        // Coarsest first; the last is full quality. The coarse levels render the volume
+        // of half the size, whose samples cost about as much as the full volume's but
+        // are half as many along a ray.
         std::vector<QualityLevel> levels{
-            {0.125f, 4.f}, {0.25f, 2.f}, {0.5f, 1.5f}, {1.f, 1.f}};
+            {0.125f, 2.f, 1}, {0.25f, 1.f, 1}, {0.5f, 1.f, 1}, {1.f, 1.f, 0}};
         double frame_budget_ms = 1000.0 / 30.0;
         // Input counts as ongoing until it has been still this long.
         double settle_seconds = 0.15;

@@ -108,6 +108,46 @@ TEST(RefinementScheduler, NoisyFrameTimesSwitchTheLevelAtMostTwice) {
     EXPECT_GT(single_frame_switches, 50);  // the noise is enough to flicker
 }
 
+TEST(RefinementScheduler, TheCoarseVolumeHalvesTheCostOfALevel) {
+    EXPECT_FLOAT_EQ((QualityLevel{0.5f, 1.f, 1}.cost()), 0.125f);
+    EXPECT_FLOAT_EQ((QualityLevel{0.5f, 2.f, 0}.cost()), 0.125f);
+    // The default levels: the drag's from the coarse volume, the last from the volume.
+    const RefinementScheduler::Settings settings;
+    for (int level = 0; level + 1 < int(settings.levels.size()); ++level)
+        EXPECT_EQ(settings.levels[level].volume_level, 1) << level;
+    EXPECT_EQ(settings.levels.back().volume_level, 0);
+    EXPECT_EQ(settings.levels.back().cost(), 1.f);
+}
+
+TEST(RefinementScheduler, TheChoiceOfTheCoarseVolumeHasHysteresis) {
+    // The default levels, with frame times around the budget at the finest coarse-volume
+    // level, half resolution (1/8 of full quality's cost): full quality costs 8 budgets.
+    const RefinementScheduler::Settings settings;
+    RefinementScheduler scheduler(settings);
+    const double full_ms = 8.0 * settings.frame_budget_ms;
+    std::mt19937 random(11);
+    std::uniform_real_distribution<double> noise(0.6, 1.4);
+    int level = scheduler.interactive_level(), switches = 0;
+    for (int frame = 0; frame < 300; ++frame) {
+        scheduler.rendered(0, level,
+                           full_ms * settings.levels[level].cost() * noise(random));
+        switches += scheduler.interactive_level() != level;
+        level = scheduler.interactive_level();
+    }
+    EXPECT_LE(switches, 2);
+    // Frames from the coarse volume stay below full quality, whose frame takes 8 budgets.
+    EXPECT_LT(level, scheduler.finest());
+    // Once frames are fast enough for full quality (a quarter of the budget), it leaves
+    // the coarse volume.
+    int frames = 0;
+    while (scheduler.interactive_level() < scheduler.finest() && frames < 100)
+        scheduler.rendered(0, scheduler.interactive_level(),
+                           0.25 * settings.frame_budget_ms *
+                               settings.levels[scheduler.interactive_level()].cost()),
+            ++frames;
+    EXPECT_EQ(scheduler.interactive_level(), scheduler.finest());
+}
+
 TEST(RefinementScheduler, AChangeRestartsTheRefinementAndStaleFramesDoNotCount) {
     RefinementScheduler scheduler(three_levels());
     scheduler.changed(0.0, false);

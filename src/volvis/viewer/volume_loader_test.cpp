@@ -6,6 +6,8 @@
 #include <thread>
 
 #include "test_support.h"
+#include "volvis/io/ome_zarr.h"
+#include "volvis/volume/phantoms.h"
 
 namespace volvis::viewer {
 namespace {
@@ -55,6 +57,28 @@ TEST(VolumeLoader, OneLoadAtATime) {
     EXPECT_EQ(loader.loading_name(), "builtin:sphere:8");
     EXPECT_EQ(finish(loader), Outcome::Opened);
     EXPECT_EQ(loader.open()->name, "builtin:sphere:8");
+}
+
+TEST(VolumeLoader, ALargeStoreShowsItsPreviewLevelUntilTheFullResolutionLoads) {
+    testing::ScratchDir dir;
+    const std::string store = dir.file("sphere.ome.zarr");
+    io::write_ome_zarr(make_sphere(128), store, {});  // levels of 128^3 and 64^3
+    VolumeLoader loader(64 * 64 * 64);
+    ASSERT_TRUE(loader.start(store, {}));
+    EXPECT_EQ(finish(loader), Outcome::Opened);
+    EXPECT_FALSE(loader.open()->full_resolution);
+    EXPECT_EQ(loader.open()->frames->volume().dims(), (Vec3i{64, 64, 64}));
+    EXPECT_EQ(loader.open()->histogram.total(), 64u * 64u * 64u);
+    const FrameCache* preview = loader.open()->frames.get();
+    EXPECT_FALSE(loader.start("builtin:sphere:4", {}));  // still loading
+    EXPECT_EQ(finish(loader), Outcome::Refined);
+    EXPECT_FALSE(loader.loading());
+    EXPECT_TRUE(loader.open()->full_resolution);
+    EXPECT_EQ(loader.open()->frames->volume().dims(), (Vec3i{128, 128, 128}));
+    // The drag renders the preview level from now on; the statistics stay the preview's.
+    EXPECT_EQ(loader.open()->coarse_frames.get(), preview);
+    EXPECT_EQ(loader.open()->histogram.total(), 64u * 64u * 64u);
+    EXPECT_EQ(loader.open()->world_extent, (Vec3f{127.f, 127.f, 127.f}));
 }
 
 }  // namespace
