@@ -11,6 +11,7 @@
 # Usage: scripts/viewer-frame-rate.sh [--volume FILE [--scene-volume FILE]] [RENDER FLAGS...]
 # --scene-volume names the volume `volvis render` makes the scene on (default FILE; for a
 # large OME-Zarr store, one of its levels, STORE/K, so that it is not read whole).
+# $VIEWER_FLAGS adds flags to `volvis view` (e.g. --max-memory 2G).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 volvis=${VOLVIS_BUILD:-build}/volvis
@@ -53,7 +54,7 @@ del scene["image"]["width"], scene["image"]["height"]
 json.dump(scene, open(sys.argv[1], "w"))' "$work/scene.json"
 xvfb-run -a -s "-screen 0 1600x1000x24" "$volvis" view "${volume[@]}" \
   --scene "$work/scene.json" --window-size "${VIEWER_WINDOW:-1280x800}" \
-  --replay "$work/drag.txt" --frames 1 --log-frames >"$work/log.txt"
+  --replay "$work/drag.txt" --frames 1 --log-frames ${VIEWER_FLAGS:-} >"$work/log.txt"
 
 # "input T ms: event KIND NAME" (KIND 1 press, 2 release),
 # "shown T ms: level L, WxH, rendered in R ms[, full quality]" and
