@@ -52,9 +52,11 @@ python3 -c 'import json, sys
 scene = json.load(open(sys.argv[1]))
 del scene["image"]["width"], scene["image"]["height"]
 json.dump(scene, open(sys.argv[1], "w"))' "$work/scene.json"
-xvfb-run -a -s "-screen 0 1600x1000x24" "$volvis" view "${volume[@]}" \
+# Line-buffered, so that a viewer that is stopped leaves its lines.
+xvfb-run -a -s "-screen 0 1600x1000x24" stdbuf -oL "$volvis" view "${volume[@]}" \
   --scene "$work/scene.json" --window-size "${VIEWER_WINDOW:-1280x800}" \
-  --replay "$work/drag.txt" --frames 1 --log-frames ${VIEWER_FLAGS:-} >"$work/log.txt"
+  --replay "$work/drag.txt" --frames 1 --log-frames ${VIEWER_FLAGS:-} >"$work/log.txt" ||
+  echo "the viewer failed (exit status $?): what it logged follows" >&2
 
 # "input T ms: event KIND NAME" (KIND 1 press, 2 release),
 # "shown T ms: level L, WxH, rendered in R ms[, full quality]" and
@@ -76,10 +78,10 @@ awk -v renders="$work/renders.txt" '
     if (released && !full && /full quality/) { full = 1; done = $2 }
   }
   END {
-    if (!released || n == 0) { print "no drag seen in the log" > "/dev/stderr"; exit 1 }
-    printf "first image %.0f ms after the window opened\n", first
+    if (first) printf "first image %.0f ms after the window opened\n", first
     if (refined) printf "full resolution (%s) loaded %.0f ms after the window opened\n",
                         dims, full_res
+    if (!released || n == 0) { print "no drag seen in the log" > "/dev/stderr"; exit 1 }
     printf "drag: %d images in %.0f ms = %.1f images/s\n", n, release - press,
            1000 * n / (release - press)
     printf "drag level changes: %d\n", changes

@@ -32,7 +32,7 @@ struct QualityLevel {
 
 // `scene` (resolved: a non-zero image size) at `level`'s image size and step: at least one
 // pixel each way, the step kept within what scene files allow. The volume level is the
-// caller's to apply (LoadedVolume::level_job).
+// caller's to apply (level_job in loaded_volume.h).
 Scene scene_at_quality(const Scene& scene, QualityLevel level);
 
 // The frames at full quality that complete `scene`: path tracing adds a sample per pixel
