@@ -61,6 +61,8 @@ LoadedVolume with_statistics(std::string name, std::shared_ptr<FrameCache> frame
                              Vec3f world_extent, float world_spacing) {
     const Volume& volume = frames->volume();
     const GradientField& gradients = frames->accelerator().prepare_gradients();
+    DataDrivenPresets presets = data_driven_presets(volume);
+    const ViewSettings view = opening_view(volume, presets.defaults.transfer_function);
     return {std::move(name),
             frames,
             std::move(coarse_frames),
@@ -69,7 +71,8 @@ LoadedVolume with_statistics(std::string name, std::shared_ptr<FrameCache> frame
             world_extent == world_box(volume),
             Histogram1D::of(volume, kHistogramBins),
             JointHistogram(volume, gradients, kHistogramBins, kJointGradientBins),
-            data_driven_presets(volume)};
+            std::move(presets),
+            view};
 }
 
 }  // namespace

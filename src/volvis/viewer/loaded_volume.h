@@ -11,6 +11,7 @@
 #include "volvis/render/renderer.h"
 #include "volvis/viewer/active_preset.h"
 #include "volvis/viewer/joint_histogram.h"
+#include "volvis/viewer/opening_view.h"
 #include "volvis/volume/statistics.h"
 
 namespace volvis::viewer {
@@ -34,6 +35,7 @@ struct LoadedVolume {
     Histogram1D histogram;           // under the 1D transfer-function editor
     JointHistogram joint_histogram;  // under the 2D one
     DataDrivenPresets presets;       // the opening functions and the preset boxes'
+    ViewSettings view;               // the opening view (opening_view.h)
 };
 
 // Bins of the editors' histograms.
@@ -41,8 +43,9 @@ constexpr int kHistogramBins = 256;
 constexpr int kJointGradientBins = 128;
 
 // Reads the volume (io::read_volume, so the same names and options as the other
-// commands), makes or reads its coarse level and derives the histograms, gradients and
-// data-driven presets; throws Error as read_volume does. An OME-Zarr group whose full
+// commands), makes or reads its coarse level and derives the histograms, gradients,
+// data-driven presets and the view the opening transfer function shows the volume best
+// from; throws Error as read_volume does. An OME-Zarr group whose full
 // resolution has more than `preview_voxels` voxels opens at its preview_level() instead
 // (load_store_level), for load_full_resolution() to finish.
 constexpr std::uint64_t kPreviewVoxels = std::uint64_t(1) << 24;  // 256^3
