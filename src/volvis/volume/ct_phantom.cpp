@@ -26,10 +26,10 @@ float edge(float distance, float width) {
     return t * t * (3.f - 2.f * t);
 }
 
-// A uniform value in [-1, 1) from the voxel index.
-float voxel_noise(int x, int y, int z) {
+// A uniform value in [-1, 1) from the voxel index; each seed gives an independent field.
+float voxel_noise(int x, int y, int z, std::uint32_t seed = 0) {
     std::uint32_t h = std::uint32_t(x) * 0x8da6b343u ^ std::uint32_t(y) * 0xd8163841u ^
-                      std::uint32_t(z) * 0xcb1ab31fu;
+                      std::uint32_t(z) * 0xcb1ab31fu ^ seed * 0x9e3779b9u;
     h ^= h >> 16;
     h *= 0x7feb352du;
     h ^= h >> 15;
@@ -69,7 +69,7 @@ float ct_like(Vec3f p) {
     return v;
 }
 
-Volume make_ct_like(int n) {
+Volume make_ct_like(int n, float body_noise) {
     const bool wide = n > 256;
     Volume volume({n, n, n}, wide ? VoxelType::UInt16 : VoxelType::UInt8);
     const float full_scale = wide ? 4095.f : 255.f, noise = 0.02f * full_scale;
@@ -80,9 +80,12 @@ Volume make_ct_like(int n) {
                     auto coordinate = [n](int i) {
                         return -1.f + 2.f * i / float(n - 1);
                     };
-                    float v = ct_like({coordinate(x), coordinate(y), coordinate(z)}) *
-                                  full_scale +
-                              noise * (0.5f + 0.5f * voxel_noise(x, y, z));
+                    const float field =
+                        ct_like({coordinate(x), coordinate(y), coordinate(z)});
+                    const float body = std::min(field / kSoftTissue, 1.f);
+                    float v = field * full_scale +
+                              noise * (0.5f + 0.5f * voxel_noise(x, y, z)) +
+                              body * body_noise * full_scale * voxel_noise(x, y, z, 1);
                     out[volume.index(x, y, z)] = T(std::clamp(v + 0.5f, 0.f, full_scale));
                 }
     };

@@ -15,6 +15,10 @@ float ct_like(Vec3f p);
 // Samples ct_like on an n^3 grid and adds noise from a hash of the voxel index, so the
 // volume is the same on every machine. Up to n = 256 the voxels are uint8 (0..255);
 // larger volumes are uint16 with 12 bits used (0..4095), as CT scanners write them.
-Volume make_ct_like(int n = 256);
+// `body_noise` adds white noise of that amplitude (a fraction of full scale, uniform in
+// +-body_noise) inside the body, weighted by the field's density up to soft tissue so
+// that the air stays as it is: with 0.25 every brick inside the body spans most of the
+// transfer function, the case that defeats skipping by brick ranges.
+Volume make_ct_like(int n = 256, float body_noise = 0.f);
 
 }  // namespace volvis

@@ -119,9 +119,10 @@ std::optional<Volume> make_builtin(std::string_view spec) {
     if (name == "sphere") return make_sphere(n.value_or(64));
     if (name == "shepp-logan") return make_shepp_logan(n.value_or(128));
     if (name == "ct-like") return make_ct_like(n.value_or(256));
+    if (name == "ct-like-noisy") return make_ct_like(n.value_or(256), kCtLikeBodyNoise);
     throw Error(spec,
                 "unknown built-in volume (known: marschner-lobb, sphere, shepp-logan, "
-                "ct-like)");
+                "ct-like, ct-like-noisy)");
 }
 
 }  // namespace volvis

@@ -29,9 +29,12 @@ Volume make_sphere(int n = 64);
 float shepp_logan(Vec3f p);
 Volume make_shepp_logan(int n = 128);
 
+// The body noise of builtin:ct-like-noisy (see make_ct_like).
+inline constexpr float kCtLikeBodyNoise = 0.25f;
+
 // Returns the volume named by "builtin:NAME[:N]" (NAME: marschner-lobb, sphere,
-// shepp-logan, or ct-like from ct_phantom.h), std::nullopt if `spec` does not start
-// with "builtin:", and throws Error for an unknown name or a bad N.
+// shepp-logan, or ct-like and ct-like-noisy from ct_phantom.h), std::nullopt if `spec`
+// does not start with "builtin:", and throws Error for an unknown name or a bad N.
 std::optional<Volume> make_builtin(std::string_view spec);
 
 }  // namespace volvis
