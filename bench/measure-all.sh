@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Every measurement of docs/performance.md in one run, into OUT (default bench-out/):
-# VTK against volvis, an older volvis against this one (if BASELINE, a volvis executable,
-# is given) alternating case by case, 1 against 2 threads alternating frame by frame,
-# the cost against image and volume size, and the kernel benchmarks. Each file holds the
+# VTK against volvis on the grid of views, an older volvis against this one (if BASELINE,
+# a volvis executable, is given) alternating case by case, 1 against 2 threads alternating
+# frame by frame, the cost against image and volume size, and the kernel benchmarks. Each file holds the
 # raw output; the tables in docs/performance.md are medians over its rounds.
 # Usage: bench/measure-all.sh [BASELINE [OUT]]
 set -euo pipefail
@@ -16,10 +16,8 @@ datasets=${VOLVIS_DATASETS:-../shared/datasets}
 mkdir -p "$out"
 { date; uptime; } >"$out/machine.txt"
 
-for volume in ct-like-256 cthead; do
-  bench/vtk_compare --volvis "$volvis" --volume "$volume" --rounds "$rounds" --frames 3 \
-    --datasets "$datasets" --out "$out/vtk-$volume" >"$out/vtk-$volume.txt"
-done
+bench/vtk_compare --volvis "$volvis" --rounds "$rounds" --frames 3 --datasets "$datasets" \
+  --out "$out/vtk" --json "$out/vtk.json" >"$out/vtk.txt"
 
 suite='(ct-like-256|cthead)/(composite|composite-phong|mip|iso)/(linear|cubic)/512'
 bench() { "$1" bench --frames 3 --datasets "$datasets" "${@:2}" | grep -v '^#'; }

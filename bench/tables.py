@@ -43,10 +43,9 @@ def main():
     out = Path(sys.argv[1] if len(sys.argv) > 1 else "bench-out")
     print((out / "machine.txt").read_text())
 
-    for volume in ("ct-like-256", "cthead"):
-        text = (out / f"vtk-{volume}.txt").read_text()
-        print(f"### VTK against volvis, {volume}\n")
-        print("```\n" + text[text.index("mode "):].strip() + "\n```\n")
+    text = (out / "vtk.txt").read_text()
+    print("### VTK against volvis, the grid of views\n")
+    print("```\n" + text[text.index("VTK / volvis, ratio"):].strip() + "\n```\n")
 
     suite = medians(out / "suite.txt")
     has_baseline = any(title == "baseline" for title, _ in suite)

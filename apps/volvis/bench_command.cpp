@@ -6,8 +6,9 @@
 // fresh memory, whose pages the tracing threads fault in, a noticeable part of a short
 // frame; from the third on glibc reuses it.
 //
-// With --volume and --scene it renders that one scene instead, with the scene's own view in
-// every frame: this is what bench/vtk_compare drives.
+// With --volume and --scene it renders those scenes instead, one after another on the one
+// loaded volume, each with its own view in every frame: this is what bench/vtk_compare
+// drives.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -39,7 +40,10 @@ namespace volvis::cli {
 namespace {
 
 struct BenchArguments {
-    std::string filter, json, datasets = "../shared/datasets", volume, scene_file, save;
+    std::string filter, json, datasets = "../shared/datasets", volume;
+    // With --volume: the scenes to time, and where to save each one's last frame (none, or
+    // one file per scene).
+    std::vector<std::string> scene_files, saves;
     bool quick = false, large = false, list = false, mpi = false, in_turn = false;
     int frames = 0;
     // Render threads (0: every core); with more than one count each case renders its
@@ -120,8 +124,9 @@ std::vector<BenchCase> bench_suite(bool quick, bool large) {
         for (const std::string& mode : modes) add({volume, mode});
     }
     for (std::string volume : {"ct-like-256", "cthead"})
-        for (std::string mode : {"composite-shadows", "composite-ao",
-                                 "composite-preintegrated", "composite-phong-preintegrated"})
+        for (std::string mode :
+             {"composite-shadows", "composite-ao", "composite-preintegrated",
+              "composite-phong-preintegrated"})
             add({volume, mode});
     for (std::string volume : {"ct-like-256", "cthead"})
         for (std::string mode : {"mip", "composite", "composite-phong", "iso"})
@@ -230,9 +235,8 @@ void run_bench(const BenchArguments& a) {
     const int frames = a.frames > 0 ? a.frames : (a.quick ? 3 : 7);
     // The files read, which --json and --save must not replace, and those two outputs.
     io::FileList inputs;
-    std::vector<std::string> outputs;
-    for (const std::string* output : {&a.save, &a.json})
-        if (!output->empty()) outputs.push_back(*output);
+    std::vector<std::string> outputs = a.saves;
+    if (!a.json.empty()) outputs.push_back(a.json);
     std::FILE* table = is_standard_output(a.json) ? stderr : stdout;
     std::vector<RenderOptions> options(a.threads.size());
     for (std::size_t i = 0; i < options.size(); ++i) options[i].threads = a.threads[i];
@@ -253,22 +257,28 @@ void run_bench(const BenchArguments& a) {
     };
     nlohmann::json results = nlohmann::json::array();
 
-    if (!a.scene_file.empty()) {
-        // One given scene on one volume (a suite name, a builtin or a file), fixed view.
+    if (!a.scene_files.empty()) {
+        // The given scenes on one volume (a suite name, a builtin or a file), fixed views.
         const BenchVolume* known = find_volume(a.volume);
         Volume volume =
             known ? known->load(a, &inputs) : io::read_volume(a.volume, {}, &inputs);
         make_voxels_finite(volume);
         FrameCache frames_of(std::make_shared<const Volume>(std::move(volume)));
-        Scene scene = resolve_scene(read_scene_file(a.scene_file), frames_of.volume());
-        inputs.push_back(a.scene_file);
+        std::vector<Scene> scenes;
+        for (const std::string& file : a.scene_files) {
+            scenes.push_back(resolve_scene(read_scene_file(file), frames_of.volume()));
+            inputs.push_back(file);
+        }
         check_outputs_spare_inputs(outputs, inputs);  // before the frames are timed
-        Image image;
-        report_all(a.volume + "/" + a.scene_file,
-                   time_scene(frames_of, scene, frames, false, options, &image), results);
-        if (!a.save.empty())
-            io::write_png(a.save, {image.width(), image.height(),
-                                   image.to_rgba8(scene.image.background)});
+        for (std::size_t i = 0; i < scenes.size(); ++i) {
+            Image image;
+            report_all(a.volume + "/" + a.scene_files[i],
+                       time_scene(frames_of, scenes[i], frames, false, options, &image),
+                       results);
+            if (!a.saves.empty())
+                io::write_png(a.saves[i], {image.width(), image.height(),
+                                           image.to_rgba8(scenes[i].image.background)});
+        }
     } else {
         std::optional<std::regex> filter;
         if (!a.filter.empty()) filter.emplace(a.filter);
@@ -344,10 +354,13 @@ void add_bench_command(CLI::App& app) {
     cmd->add_option("--volume", a->volume,
                     "With --scene: a suite volume name (ct-like-256, cthead, ...), a "
                     "builtin:NAME[:N] or a volume file");
-    cmd->add_option("--scene", a->scene_file,
-                    "Time this scene file on --volume, with its own view in every frame");
-    cmd->add_option("--save", a->save,
-                    "With --scene: write the last frame as PNG (- for standard output)");
+    cmd->add_option(
+        "--scene", a->scene_files,
+        "Time these scene files on --volume, one after another, each with its "
+        "own view in every frame");
+    cmd->add_option("--save", a->saves,
+                    "With --scene: write each scene's last frame as PNG, one file per "
+                    "scene (- for standard output)");
     cmd->add_flag("--mpi", a->mpi,
                   "Distributed: run under mpirun, time each frame's render per rank, "
                   "compositing and bytes sent (on ct-like-256 unless --volume says)");
@@ -355,12 +368,19 @@ void add_bench_command(CLI::App& app) {
                   "With --mpi: the ranks render one after another, each timed alone (for "
                   "machines with fewer cores than ranks)");
     cmd->callback([a] {
-        if (a->mpi)
+        if (a->mpi) {
+            if (a->scene_files.size() > 1)
+                throw Error("bench", "--mpi times one --scene at a time");
             return run_distributed_bench(
-                {a->volume, a->datasets, a->scene_file, a->filter, a->json, a->frames,
-                 a->threads.front(), a->quick, a->list, a->in_turn});
-        if (a->scene_file.empty() != a->volume.empty())
+                {a->volume, a->datasets,
+                 a->scene_files.empty() ? std::string() : a->scene_files.front(),
+                 a->filter, a->json, a->frames, a->threads.front(), a->quick, a->list,
+                 a->in_turn});
+        }
+        if (a->scene_files.empty() != a->volume.empty())
             throw Error("bench", "--scene and --volume go together");
+        if (!a->saves.empty() && a->saves.size() != a->scene_files.size())
+            throw Error("bench", "--save needs one file per --scene");
         run_bench(*a);
     });
 }

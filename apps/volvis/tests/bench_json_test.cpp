@@ -7,6 +7,7 @@
 #include <string>
 
 #include "test_support.h"
+#include "volvis/io/png.h"
 
 namespace volvis {
 namespace {
@@ -58,6 +59,43 @@ TEST(BenchJson, SeveralThreadCountsReportEachUnderItsOwnName) {
         EXPECT_EQ(result["rays_per_frame"], results["results"][0]["rays_per_frame"]);
     }
     EXPECT_NE(r.out.find(scene + "/threads-2 "), std::string::npos) << r.out;
+}
+
+// Several scenes on one volume: each timed and reported under its own name, each last
+// frame saved to its own file, as `volvis render` draws that scene.
+TEST(BenchJson, SeveralScenesAreEachTimedAndSavedInOrder) {
+    ScratchDir dir;
+    const std::string mip = dir.file("mip.json"), composite = dir.file("composite.json");
+    testing::write_file(mip, R"({"mode": "mip", "image": {"width": 16, "height": 12}})");
+    testing::write_file(composite, R"({"mode": "composite", "view": {"projection":
+        "perspective", "azimuth": 40}, "image": {"width": 20, "height": 20}})");
+    const std::string json = dir.file("results.json");
+    testing::CommandResult r =
+        testing::run_volvis("bench --volume builtin:sphere:8 --frames 2 --scene '" + mip +
+                            "' '" + composite + "' --save '" + dir.file("a.png") + "' '" +
+                            dir.file("b.png") + "' --json '" + json + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    nlohmann::json results = nlohmann::json::parse(testing::read_file(json));
+    ASSERT_EQ(results["results"].size(), 2u);
+    EXPECT_EQ(results["results"][0]["name"], "builtin:sphere:8/" + mip);
+    EXPECT_EQ(results["results"][1]["name"], "builtin:sphere:8/" + composite);
+    for (const auto& [scene, saved] : {std::pair{mip, "a.png"}, {composite, "b.png"}}) {
+        const std::string rendered = dir.file(std::string("render-") + saved);
+        testing::CommandResult render = testing::run_volvis(
+            "render builtin:sphere:8 --scene '" + scene + "' -o '" + rendered + "'");
+        ASSERT_EQ(render.exit_code, 0) << render.err;
+        EXPECT_EQ(io::read_png(dir.file(saved)).pixels, io::read_png(rendered).pixels)
+            << saved;
+    }
+}
+
+TEST(BenchJson, SavesMustMatchTheScenesOneToOne) {
+    ScratchDir dir;
+    testing::CommandResult r =
+        testing::run_volvis(bench_command(dir, dir.file("results.json")) + " --save '" +
+                            dir.file("a.png") + "' '" + dir.file("b.png") + "'");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err, "volvis: bench: --save needs one file per --scene\n");
 }
 
 TEST(BenchJson, AnUnwritablePathIsAOneLineError) {
