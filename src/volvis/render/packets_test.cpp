@@ -111,7 +111,7 @@ struct PreintegratedCase {
     bool boundary = false, jitter = false, crop = false;
 };
 
-class PreintegratedPackets : public testing::TestWithParam<PreintegratedCase> {};
+class PreintegratedPackets : public ::testing::TestWithParam<PreintegratedCase> {};
 
 TEST_P(PreintegratedPackets, MatchTheScalarReference) {
     const PreintegratedCase& c = GetParam();
@@ -130,7 +130,7 @@ TEST_P(PreintegratedPackets, MatchTheScalarReference) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, PreintegratedPackets,
-    testing::Values(
+    ::testing::Values(
         PreintegratedCase{"Linear", Interpolation::Linear, ShadingModel::None},
         PreintegratedCase{"NearestJittered", Interpolation::Nearest, ShadingModel::None,
                           false, true},
