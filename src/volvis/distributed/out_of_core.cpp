@@ -165,6 +165,11 @@ FrameCache& OutOfCoreVolume::keep_part(CachedPart part) {
     return *cache_.front().frames;
 }
 
+void OutOfCoreVolume::drop_cached_parts() {
+    cache_.clear();
+    cached_bytes_ = 0;
+}
+
 void OutOfCoreVolume::fit_within_budget(std::uint64_t incoming, std::size_t keep) {
     while (cache_.size() > keep && cached_bytes_ + incoming > budget_) {
         cached_bytes_ -= cache_.back().bytes;

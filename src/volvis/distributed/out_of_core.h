@@ -55,6 +55,9 @@ class OutOfCoreVolume {
     int part_count() const { return split_->count(); }
     // The bytes the cache holds now: the parts' voxels and what their accelerators built.
     std::uint64_t cached_bytes() const { return cached_bytes_; }
+    // Empties the cache, so that the next frame reads every part it renders (what a
+    // benchmark of cold frames needs; the parts' ranges stay known).
+    void drop_cached_parts();
 
     // `scene` resolved for the whole volume, as resolve_scene() would for it.
     Scene resolve(const Scene& scene) const;

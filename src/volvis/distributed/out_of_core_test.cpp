@@ -155,6 +155,37 @@ TEST(OutOfCore, ReadsOnlyThePartsAFrameCanSee) {
     EXPECT_GT(stats.occluded, 0);
 }
 
+// With a budget that holds the whole volume, a second frame reads nothing; once the cache
+// is dropped a frame reads every part again, and still gives the same image.
+TEST(OutOfCore, ReadsEveryPartAgainOnceTheCacheIsDropped) {
+    const auto stored = stored_ct(48);
+    const std::uint64_t volume_bytes = stored->volume.bytes().size();
+    OutOfCoreVolume ooc(stored->source(), 4 * volume_bytes, 4);
+    ASSERT_GE(ooc.part_count(), 2);
+    Scene scene;
+    scene.mode = RenderMode::Mip;
+    scene.view.azimuth = 30.f;
+    scene.image.width = scene.image.height = 64;
+    const Scene resolved = ooc.resolve(scene);
+    const std::vector<std::uint8_t> expected = in_memory(stored->volume, scene);
+    OutOfCoreStats stats;
+    ooc.render(resolved, {}, &stats);
+    EXPECT_EQ(stats.rendered, stats.parts);  // MIP skips no part
+    EXPECT_EQ(ooc.render(resolved, {}, &stats).to_rgba8(scene.image.background),
+              expected);
+    EXPECT_EQ(stats.loaded, 0);
+    EXPECT_EQ(stats.bytes_read, 0u);
+
+    ooc.drop_cached_parts();
+    EXPECT_EQ(ooc.cached_bytes(), 0u);
+    EXPECT_EQ(ooc.render(resolved, {}, &stats).to_rgba8(scene.image.background),
+              expected);
+    EXPECT_EQ(stats.loaded, stats.parts);
+    // Every voxel once, and the ghost layers between the parts again.
+    EXPECT_GE(stats.bytes_read, volume_bytes);
+    EXPECT_LT(stats.bytes_read, 2 * volume_bytes);
+}
+
 // From an OME-Zarr store, whose chunk ranges tell the parts' ranges without reading
 // them: the same images, and a part whose chunks are gone is never needed where they
 // hold nothing visible.
