@@ -23,6 +23,8 @@
 
 #include "commands.h"
 #include "distributed.h"
+#include "out_of_core_bench.h"
+#include "volume_options.h"
 #include "volvis/io/png.h"
 #include "volvis/io/volume_io.h"
 #include "volvis/render/renderer.h"
@@ -41,6 +43,11 @@ namespace {
 struct BenchArguments {
     std::string filter, json, datasets = "../shared/datasets", volume, scene_file, save;
     bool quick = false, large = false, list = false, mpi = false, in_turn = false;
+    // --out-of-core FILE: that volume rendered in parts (out_of_core_bench.h), read with
+    // `volume_options` (--max-memory: the budget).
+    std::string out_of_core;
+    VolumeOptions volume_options;
+    bool no_in_memory = false;
     int frames = 0;
     // Render threads (0: every core); with more than one count each case renders its
     // frames with each count in turn.
@@ -120,8 +127,9 @@ std::vector<BenchCase> bench_suite(bool quick, bool large) {
         for (const std::string& mode : modes) add({volume, mode});
     }
     for (std::string volume : {"ct-like-256", "cthead"})
-        for (std::string mode : {"composite-shadows", "composite-ao",
-                                 "composite-preintegrated", "composite-phong-preintegrated"})
+        for (std::string mode :
+             {"composite-shadows", "composite-ao", "composite-preintegrated",
+              "composite-phong-preintegrated"})
             add({volume, mode});
     for (std::string volume : {"ct-like-256", "cthead"})
         for (std::string mode : {"mip", "composite", "composite-phong", "iso"})
@@ -354,7 +362,19 @@ void add_bench_command(CLI::App& app) {
     cmd->add_flag("--ranks-in-turn", a->in_turn,
                   "With --mpi: the ranks render one after another, each timed alone (for "
                   "machines with fewer cores than ranks)");
+    cmd->add_option("--out-of-core", a->out_of_core,
+                    "Time this volume (stored raw or a Zarr store) rendered in parts "
+                    "within --max-memory: cold and warm frames of compositing and MIP "
+                    "against the volume in memory, --frames directions (default 4)");
+    cmd->add_flag("--no-in-memory", a->no_in_memory,
+                  "With --out-of-core: leave out the frames of the volume in memory");
+    a->volume_options.add_to(*cmd);
     cmd->callback([a] {
+        if (!a->out_of_core.empty())
+            return run_out_of_core_bench({a->out_of_core,
+                                          a->volume_options.read_options(),
+                                          a->frames > 0 ? a->frames : 4,
+                                          a->threads.front(), !a->no_in_memory, a->json});
         if (a->mpi)
             return run_distributed_bench(
                 {a->volume, a->datasets, a->scene_file, a->filter, a->json, a->frames,

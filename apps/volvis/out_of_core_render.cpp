@@ -14,15 +14,20 @@
 
 namespace volvis::cli {
 
-std::unique_ptr<const distributed::BrickSource> out_of_core_source(
+std::unique_ptr<const distributed::BrickSource> brick_source(
     const std::string& path, const io::ReadOptions& options) {
-    std::unique_ptr<const distributed::BrickSource> source;
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec) && io::sniff_zarr_folder(path))
-        source = std::make_unique<distributed::ZarrBrickSource>(path, options);
-    else if (std::optional<io::RawSource> raw = io::raw_source(path, options))
-        source =
-            std::make_unique<distributed::RawBrickSource>(path, std::move(*raw), options);
+        return std::make_unique<distributed::ZarrBrickSource>(path, options);
+    if (std::optional<io::RawSource> raw = io::raw_source(path, options))
+        return std::make_unique<distributed::RawBrickSource>(path, std::move(*raw),
+                                                             options);
+    return nullptr;
+}
+
+std::unique_ptr<const distributed::BrickSource> out_of_core_source(
+    const std::string& path, const io::ReadOptions& options) {
+    std::unique_ptr<const distributed::BrickSource> source = brick_source(path, options);
     if (!source) return nullptr;
     const Vec3i d = source->dims();
     const std::uint64_t bytes = std::uint64_t(d.x) * std::uint64_t(d.y) *

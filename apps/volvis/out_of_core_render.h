@@ -12,6 +12,11 @@
 
 namespace volvis::cli {
 
+// The source of the parts of `path` where it is stored raw or is a Zarr store; null
+// where it must be read whole.
+std::unique_ptr<const distributed::BrickSource> brick_source(
+    const std::string& path, const io::ReadOptions& options);
+
 // The source of the parts of `path` where its voxels exceed options.max_memory and it
 // can be read by parts; null where it is read whole (and refused if too large, as
 // read_volume() does).
