@@ -172,6 +172,8 @@ if(benchmark_FOUND)
   add_executable(volvis_benchmarks bench/kernels_benchmark.cpp)
   target_link_libraries(volvis_benchmarks PRIVATE volvis_lib benchmark::benchmark)
 endif()
+# The phantom that bench/out_of_core.sh renders, written slice by slice at any size.
+add_executable(volvis_write_phantom bench/write_phantom.cpp)
 
 # The Python module (python/, `import volvis`): off unless asked for, as scripts/build.sh
 # does. Its extension links the library, which is then position-independent.
