@@ -1,7 +1,9 @@
 #include "volvis/volume/volume.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "volvis/util/error.h"
 
@@ -131,8 +133,22 @@ void ValueRangeAccumulator::add(std::span<const std::byte> voxels, VoxelType typ
     visit_voxel_type(type, [&](auto t) {
         using T = decltype(t);
         const T* v = reinterpret_cast<const T*>(voxels.data());
+        const std::size_t n = voxels.size() / sizeof(T);
+        if constexpr (std::is_integral_v<T>) {
+            // Every integer is finite, and converting to float keeps the order: the
+            // extremes in T, a loop that vectorises.
+            if (n == 0) return;
+            T lo = v[0], hi = v[0];
+            for (std::size_t i = 1; i < n; ++i) {
+                lo = std::min(lo, v[i]);
+                hi = std::max(hi, v[i]);
+            }
+            lo_ = std::min(lo_, float(lo));
+            hi_ = std::max(hi_, float(hi));
+            return;
+        }
         float lo = lo_, hi = hi_;
-        for (std::size_t i = 0, n = voxels.size() / sizeof(T); i < n; ++i) {
+        for (std::size_t i = 0; i < n; ++i) {
             float f = float(v[i]);
             // NaN and infinities are skipped: an infinite range would make the presets,
             // histograms and lookup tables laid over it meaningless.

@@ -34,6 +34,30 @@ TEST(Volume, RangeIgnoresNaN) {
     EXPECT_EQ(v.range().max, 7.f);
 }
 
+// The integer types' extremes, wherever they lie, across chunks added one by one.
+TEST(Volume, RangeOfIntegerVoxelsIsTheirExtremes) {
+    Volume v({37, 5, 3}, VoxelType::Int16);
+    std::int16_t* d = v.data<std::int16_t>();
+    for (std::size_t i = 0; i < v.voxel_count(); ++i) d[i] = std::int16_t(i % 100);
+    d[v.index(36, 4, 2)] = -32768;  // the last voxel
+    d[v.index(0, 0, 0)] = 32767;    // the first
+    v.update_range();
+    EXPECT_EQ(v.range().min, -32768.f);
+    EXPECT_EQ(v.range().max, 32767.f);
+
+    Volume u({300, 1, 1}, VoxelType::UInt16);
+    std::uint16_t* e = u.data<std::uint16_t>();
+    for (int i = 0; i < 300; ++i) e[i] = std::uint16_t(1000 + i);
+    e[173] = 65535;
+    ValueRangeAccumulator range;
+    const std::span<const std::byte> bytes = u.bytes();
+    range.add(bytes.subspan(0, 200), VoxelType::UInt16);
+    range.add(bytes.subspan(200, 0), VoxelType::UInt16);  // empty: no change
+    range.add(bytes.subspan(200), VoxelType::UInt16);
+    EXPECT_EQ(range.range().min, 1000.f);
+    EXPECT_EQ(range.range().max, 65535.f);
+}
+
 TEST(Volume, RejectsBadDimensionsAndSpacing) {
     EXPECT_THROW(Volume({0, 1, 1}, VoxelType::UInt8), Error);
     EXPECT_THROW(Volume({-4, 1, 1}, VoxelType::UInt8), Error);
