@@ -130,6 +130,26 @@ TEST(BrickReader, RunsMergeWhereTheFileIsContiguous) {
     EXPECT_EQ(brick_runs(source, {{1, 2, 1}, {9, 5, 3}}).size(), 12u);
 }
 
+// Boxes narrower than the rows: rows near each other are read together, rows farther
+// apart than a read spans one by one; either way the voxels are those of the file.
+TEST(BrickReader, ReadsRowsNearAndFarApart) {
+    ScratchDir dir;
+    for (int width : {40, 40000}) {  // rows of 80 bytes and of 80 KB
+        SCOPED_TRACE(width);
+        Volume v({width, 3, 4}, VoxelType::UInt16);
+        for (std::size_t i = 0; i < v.voxel_count(); ++i)
+            v.data<std::uint16_t>()[i] = std::uint16_t(i * 7 % 65521);
+        v.update_range();
+        const std::string path = dir.file("rows" + std::to_string(width) + ".nrrd");
+        io::write_volume(v, path);
+        const io::RawSource source = *io::raw_source(path, {});
+        for (const VoxelBox box :
+             {VoxelBox{{5, 0, 0}, {9, 2, 3}}, VoxelBox{{0, 1, 1}, {width - 2, 2, 3}},
+              VoxelBox{{width - 1, 0, 2}, {width - 1, 2, 3}}})
+            expect_same_voxels(read_brick(source, box, {}), cut_part(v, box));
+    }
+}
+
 TEST(BrickReader, RefusesVolumesThatMustBeReadWhole) {
     EXPECT_FALSE(io::raw_source("builtin:sphere", {}));
     ScratchDir dir;
