@@ -8,12 +8,22 @@
 #include <fstream>
 #include <sstream>
 
+#include "volvis/io/volume_io.h"
+
 namespace volvis::testing {
 
 bool datasets_available() { return std::filesystem::is_directory(VOLVIS_DATASETS); }
 
 std::string dataset_path(const std::string& relative) {
     return (std::filesystem::path(VOLVIS_DATASETS) / relative).string();
+}
+
+Volume read_ct_head() {
+    io::ReadOptions options;
+    options.slice_stack = true;
+    options.raw =
+        io::RawLayout{{256, 256, 0}, VoxelType::Int16, io::ByteOrder::Big, 0, {1, 1, 2}};
+    return io::read_volume(dataset_path("CThead"), options);
 }
 
 ScratchDir::ScratchDir() {

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <string>
 
+#include "volvis/volume/volume.h"
+
 namespace volvis::testing {
 
 // Whether the tests run under AddressSanitizer, which holds memory of its own and runs
@@ -26,6 +28,9 @@ inline constexpr bool kAddressSanitizer = false;
 // by skipping the tests on real data.
 std::string dataset_path(const std::string& relative);
 bool datasets_available();
+// The shared CT head: the slices CThead/CThead.*, 256 x 256 big-endian int16, voxels 1:1:2
+// as the Stanford archive gives them.
+Volume read_ct_head();
 
 // A fresh empty folder, removed when the object goes out of scope.
 class ScratchDir {

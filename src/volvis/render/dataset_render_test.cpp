@@ -3,21 +3,13 @@
 #include <gtest/gtest.h>
 
 #include "test_support.h"
-#include "volvis/io/volume_io.h"
 #include "volvis/render/renderer.h"
 
 namespace volvis {
 namespace {
 
 FrameCache& ct_head() {
-    static FrameCache data = [] {
-        io::ReadOptions options;
-        options.slice_stack = true;
-        options.raw = io::RawLayout{
-            {256, 256, 0}, VoxelType::Int16, io::ByteOrder::Big, 0, {1, 1, 2}};
-        return FrameCache(std::make_shared<const Volume>(
-            io::read_volume(testing::dataset_path("CThead"), options)));
-    }();
+    static FrameCache data(std::make_shared<const Volume>(testing::read_ct_head()));
     return data;
 }
 

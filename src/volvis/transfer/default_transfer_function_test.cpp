@@ -117,13 +117,8 @@ const Dataset kDatasets[] = {
 };
 
 Volume read_dataset(const Dataset& d) {
-    io::ReadOptions options;
-    if (std::string(d.name) == "CThead") {
-        options.slice_stack = true;
-        options.raw = io::RawLayout{
-            {256, 256, 0}, VoxelType::Int16, io::ByteOrder::Big, 0, {1, 1, 2}};
-    }
-    return io::read_volume(testing::dataset_path(d.path), options);
+    if (std::string(d.name) == "CThead") return testing::read_ct_head();
+    return io::read_volume(testing::dataset_path(d.path));
 }
 
 double fraction_above(const Volume& volume, float threshold) {
