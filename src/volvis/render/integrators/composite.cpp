@@ -297,7 +297,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
             // matter, sample k is taken alone before the packet skips (the segments
             // between clear samples are clear, and the first one after the skip
             // starts a step before it, taken then).
-            auto skips = [&] __attribute__((always_inline)) {
+            auto skips = [&]() __attribute__((always_inline)) {
                 if (!kPreintegrated || ray.back_k != k || none(open & p.takes(k - 1)))
                     return true;
                 ray.taken -= open;
