@@ -165,15 +165,17 @@ else()
 endif()
 set_tests_properties(viewer_window PROPERTIES TIMEOUT 600)
 
-# Benchmarks (never run by ctest): Google Benchmark kernels, built when the library is
-# installed.
-find_package(benchmark QUIET)
-if(benchmark_FOUND)
-  add_executable(volvis_benchmarks bench/kernels_benchmark.cpp)
-  target_link_libraries(volvis_benchmarks PRIVATE volvis_lib benchmark::benchmark)
+# Benchmarks (never run by ctest, so not in the sanitizer build): Google Benchmark kernels,
+# built when the library is installed, and the phantom that bench/out_of_core.sh renders,
+# written slice by slice at any size.
+if(NOT VOLVIS_SANITIZE)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_executable(volvis_benchmarks bench/kernels_benchmark.cpp)
+    target_link_libraries(volvis_benchmarks PRIVATE volvis_lib benchmark::benchmark)
+  endif()
+  add_executable(volvis_write_phantom bench/write_phantom.cpp)
 endif()
-# The phantom that bench/out_of_core.sh renders, written slice by slice at any size.
-add_executable(volvis_write_phantom bench/write_phantom.cpp)
 
 # The Python module (python/, `import volvis`): off unless asked for, as scripts/build.sh
 # does. Its extension links the library, which is then position-independent.
