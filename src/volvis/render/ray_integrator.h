@@ -322,9 +322,7 @@ class RayIntegrator {
                            F& t_exit, F jitter, M& entry_face, M& exit_face) const {
         if (f_.scene.mode == RenderMode::Slicer) return;
         F whole_enter, whole_exit;
-        intersect_box(origin, direction, f_.whole.lo, f_.whole.hi, whole_enter,
-                      whole_exit);
-        if (cut_count_ > 0) clip(origin, direction, whole_enter, whole_exit);
+        whole_segment(origin, direction, whole_enter, whole_exit);
         entry_face = entry_face & M(t_enter <= whole_enter);
         exit_face = exit_face & M(t_exit >= whole_exit);
         const F behind = simd::ceil(t_exit / f_.step - jitter);
@@ -334,6 +332,14 @@ class RayIntegrator {
             t_enter =
                 simd::select(t_enter > whole_enter,
                              simd::max(t_enter - 1.5f * f_.step, whole_enter), t_enter);
+    }
+    // For a part (Frame::part): where the ray enters and leaves the whole volume, as
+    // the cuts leave it. F is float, or simd::Float for a packet's rays.
+    template <typename F>
+    void whole_segment(const Vec3<F>& origin, const Vec3<F>& direction, F& enter,
+                       F& exit) const {
+        intersect_box(origin, direction, f_.whole.lo, f_.whole.hi, enter, exit);
+        if (cut_count_ > 0) clip(origin, direction, enter, exit);
     }
     // Narrows [t_enter, t_exit] of a ray in index space to what the cuts keep, and says
     // whether anything is left: for F = float, or for kLanes rays at once (F =

@@ -139,8 +139,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
         if (s.entry_face) return true;
         if (!f_.part) return false;
         float enter, exit;
-        intersect_box(s.origin, s.direction, f_.whole.lo, f_.whole.hi, enter, exit);
-        if (this->cut_count_ > 0) this->clip(s.origin, s.direction, enter, exit);
+        this->whole_segment(s.origin, s.direction, enter, exit);
         return t - f_.step < enter;
     }
     // starts_at_entry() for the lanes `first` of a packet, at their first sample s.
@@ -151,8 +150,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
         if (!f_.part || none(first & ~on_face)) return on_face;
         const volvis::Vec3<Float> origin{p.ox, p.oy, p.oz}, direction{p.dx, p.dy, p.dz};
         Float enter, exit;
-        intersect_box(origin, direction, f_.whole.lo, f_.whole.hi, enter, exit);
-        if (this->cut_count_ > 0) this->clip(origin, direction, enter, exit);
+        this->whole_segment(origin, direction, enter, exit);
         return on_face | (first & (s.t - f_.step < enter));
     }
     // The table position of the sample a step before t, the front of the segment that
