@@ -84,6 +84,58 @@ def test_ome_zarr_group_from_zarr_with_scales(tmp_path):
     numpy.testing.assert_array_equal(numpy.asarray(level1), data[::2, ::2, ::2])
 
 
+def test_ome_zarr_translations_from_zarr_place_each_level(tmp_path):
+    # OME-NGFF 0.4: a dataset's scale, then its translation, then the multiscale's
+    # scale and translation: position = ((index * s + t) * S) + T, per axis.
+    path = tmp_path / "placed.ome.zarr"
+    group = zarr.open_group(str(path), mode="w")
+    data = analytic((6, 8, 10), "|u1")
+    group.create_dataset("a", data=data, chunks=(4, 4, 4))
+    group.create_dataset("b", data=data[::2, ::2, ::2], chunks=(4, 4, 4))
+    group.attrs["multiscales"] = [{
+        "version": "0.4",
+        "axes": [{"name": a, "type": "space", "unit": "micrometer"} for a in "zyx"],
+        "datasets": [
+            {"path": "a", "coordinateTransformations": [
+                {"type": "scale", "scale": [3.0, 2.0, 1.0]},
+                {"type": "translation", "translation": [-6.0, 4.0, 10.0]}]},
+            {"path": "b", "coordinateTransformations": [
+                {"type": "scale", "scale": [6.0, 4.0, 2.0]},
+                {"type": "translation", "translation": [-4.5, 5.0, 10.5]}]},
+        ],
+        "coordinateTransformations": [
+            {"type": "scale", "scale": [0.5, 0.25, 2.0]},
+            {"type": "translation", "translation": [100.0, 200.0, 300.0]}],
+    }]
+    for level, scale, translation in [("", (3.0, 2.0, 1.0), (-6.0, 4.0, 10.0)),
+                                      ("/b", (6.0, 4.0, 2.0), (-4.5, 5.0, 10.5))]:
+        read = json.loads(run_volvis("info", "--json", f"{path}{level}").stdout)
+        zyx_spacing = numpy.multiply(scale, (0.5, 0.25, 2.0))
+        zyx_origin = numpy.multiply(translation, (0.5, 0.25, 2.0)) + (100, 200, 300)
+        assert read["spacing"] == pytest.approx(zyx_spacing[::-1])
+        assert read["orientation"]["origin"] == pytest.approx(zyx_origin[::-1])
+        assert read["orientation"]["axes"] == [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+        assert read["orientation"]["anatomy"] is None  # a sample's space, no patient
+
+
+def test_volvis_store_keeps_the_origin_of_every_level(tmp_path):
+    source = tmp_path / "placed.nrrd"
+    source.write_bytes(b"NRRD0004\ntype: uint8\ndimension: 3\nsizes: 70 3 2\n"
+                       b"space: scanner-xyz\n"
+                       b"space directions: (0.5,0,0) (0,1,0) (0,0,2)\n"
+                       b"space origin: (-10,20,30)\nencoding: raw\n\n" + bytes(420))
+    out = tmp_path / "placed.ome.zarr"
+    run_volvis("convert", source, out)
+    for level, shift in [("", 0.0), ("/1", 0.5)]:  # level 1: voxel centres of 2x2x2
+        read = json.loads(run_volvis("info", "--json", f"{out}{level}").stdout)
+        expected = numpy.array([-10, 20, 30]) + shift * numpy.array([0.5, 1, 2])
+        assert read["orientation"]["origin"] == pytest.approx(expected)
+    # zarr's own view of it: the translation of level 0 is the origin, z y x.
+    transformations = zarr.open_group(str(out), mode="r").attrs["multiscales"][0][
+        "datasets"][0]["coordinateTransformations"]
+    assert transformations[1] == {"type": "translation", "translation": [30, 20, -10]}
+
+
 def two_by_two_mean(level, integers):
     """The next pyramid level, by numpy: the mean of each 2x2x2 block of the voxels
     there are (odd sizes give blocks of one along that axis), rounded half away from zero

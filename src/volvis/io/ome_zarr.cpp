@@ -161,14 +161,24 @@ void parse_chunk_ranges(const json& attributes, const std::string& path,
     }
 }
 
-ZarrLevel open_array(const fs::path& folder, Vec3f spacing, const ReadOptions& options,
-                     FileList* files) {
+// Where the voxels of a level lie: voxel (i, j, k) at origin + (i, j, k) * spacing.
+// `translated`: whether any transformation was a translation (else the store says
+// nothing of where the volume lies, and it has no orientation).
+struct Placement {
+    Vec3f spacing{1.f, 1.f, 1.f};
+    Vec3d origin{0.0, 0.0, 0.0};
+    bool translated = false;
+};
+
+ZarrLevel open_array(const fs::path& folder, const Placement& placement,
+                     const ReadOptions& options, FileList* files) {
     std::string path = (folder / ".zarray").string();
     json zarray = read_json(path, files);
     check_zarr_format(zarray, path);
     ZarrLevel level;
     level.folder = folder.string();
-    level.spacing = spacing;
+    level.spacing = placement.spacing;
+    if (placement.translated) level.origin = placement.origin;
     parse_dtype(zarray, path, level);
     std::vector<int> shape = positive_ints(zarray, "shape", path);
     std::vector<int> chunks = positive_ints(zarray, "chunks", path);
@@ -218,35 +228,58 @@ ZarrLevel open_array(const fs::path& folder, Vec3f spacing, const ReadOptions& o
     return level;
 }
 
-// Multiplies `scale` (z, y, x; the last three of however many axes) by the "scale"
-// transformations of a multiscale or one of its datasets.
-void apply_scales(const json& object, const std::string& path, Vec3f& spacing) {
+// The last three entries (z, y, x of however many axes) of the list `key` of a
+// transformation, as x, y, z; each a finite number.
+Vec3d spatial_entries(const json& transformation, const char* key,
+                      const std::string& path) {
+    const json& values = transformation.value(key, json());
+    if (!values.is_array() || values.size() < 2)
+        throw Error(path,
+                    str_cat("a \"", key, "\" transformation has no list of ", key, "s"));
+    Vec3d result{0.0, 0.0, 0.0};
+    for (std::size_t i = 0; i < std::min<std::size_t>(3, values.size()); ++i) {
+        const json& v = values[values.size() - 1 - i];
+        if (!v.is_number() || !std::isfinite(v.get<double>()))
+            throw Error(path, str_cat(key, " ", shown(v), " is not a finite number"));
+        result[int(i)] = v.get<double>();
+    }
+    return result;
+}
+
+// Applies the "scale" and "translation" transformations of a multiscale or one of its
+// datasets, in their order, after what `placement` holds: OME-NGFF 0.4 lists a dataset's
+// scale and then its translation, and applies the multiscale's after the dataset's.
+void apply_transformations(const json& object, const std::string& path,
+                           Placement& placement) {
     auto transforms = object.find("coordinateTransformations");
     if (transforms == object.end()) return;
     if (!transforms->is_array())
         throw Error(path, "\"coordinateTransformations\" is not a list");
     for (const json& t : *transforms) {
-        if (!t.is_object() || t.value("type", json()) != "scale") continue;
-        const json& scale = t.value("scale", json());
-        if (!scale.is_array() || scale.size() < 2)
-            throw Error(path, "a \"scale\" transformation has no list of scales");
-        for (std::size_t i = 0; i < std::min<std::size_t>(3, scale.size()); ++i) {
-            const json& s = scale[scale.size() - 1 - i];
-            std::optional<float> factor = finite_float(s);
-            if (!factor || !(*factor > 0))
-                throw Error(path,
-                            str_cat("scale ", shown(s), " is not a positive number"));
-            spacing[int(i)] *= *factor;
+        if (!t.is_object()) continue;
+        const json& type = t.value("type", json());
+        if (type == "scale") {
+            Vec3d scale = spatial_entries(t, "scale", path);
+            for (int i = 0; i < 3; ++i) {
+                if (!(scale[i] > 0))
+                    throw Error(
+                        path, str_cat("scale '", scale[i], "' is not a positive number"));
+                placement.spacing[i] *= float(scale[i]);
+                placement.origin[i] *= scale[i];
+            }
+        } else if (type == "translation") {
+            placement.origin += spatial_entries(t, "translation", path);
+            placement.translated = true;
         }
     }
 }
 
 struct Dataset {
     std::string path;
-    Vec3f spacing;
+    Placement placement;
 };
 
-// The datasets of the first multiscale of a group's .zattrs, with their spacing.
+// The datasets of the first multiscale of a group's .zattrs, with their placement.
 std::vector<Dataset> multiscale_datasets(const json& attributes,
                                          const std::string& path) {
     const json& multiscales = attributes.value("multiscales", json());
@@ -266,14 +299,18 @@ std::vector<Dataset> multiscale_datasets(const json& attributes,
             std::ranges::find(relative, "..") != relative.end())
             throw Error(path, str_cat("dataset path ", shown(name),
                                       " is not a folder inside the group"));
-        Vec3f spacing{1.f, 1.f, 1.f};
-        apply_scales(d, path, spacing);
-        apply_scales(multiscale, path, spacing);
+        Placement placement;
+        apply_transformations(d, path, placement);
+        apply_transformations(multiscale, path, placement);
         for (int i = 0; i < 3; ++i)
-            if (!(spacing[i] > 0) || !std::isfinite(spacing[i]))
+            if (!(placement.spacing[i] > 0) || !std::isfinite(placement.spacing[i]))
                 throw Error(path, str_cat("the scales of dataset ", shown(name),
                                           " multiply to a spacing out of range"));
-        result.push_back({relative.string(), spacing});
+        if (!std::isfinite(placement.origin.x) || !std::isfinite(placement.origin.y) ||
+            !std::isfinite(placement.origin.z))
+            throw Error(path, str_cat("the transformations of dataset ", shown(name),
+                                      " place it out of range"));
+        result.push_back({relative.string(), placement});
     }
     return result;
 }
@@ -291,8 +328,8 @@ ZarrStore ZarrStore::open(const std::string& path, const ReadOptions& options,
     fs::path folder = without_trailing_separator(path);
     ZarrStore store;
     if (path_exists(folder / ".zarray")) {
-        // A level of a group takes its spacing from the group's multiscales.
-        Vec3f spacing{1.f, 1.f, 1.f};
+        // A level of a group takes its placement from the group's multiscales.
+        Placement placement;
         fs::path group = folder.parent_path();
         if (group.empty()) group = ".";
         if (path_exists(group / ".zgroup") && path_exists(group / ".zattrs")) {
@@ -300,9 +337,9 @@ ZarrStore ZarrStore::open(const std::string& path, const ReadOptions& options,
             json attributes = read_json(attributes_path, files);
             if (attributes.contains("multiscales"))
                 for (const Dataset& d : multiscale_datasets(attributes, attributes_path))
-                    if (fs::path(d.path) == folder.filename()) spacing = d.spacing;
+                    if (fs::path(d.path) == folder.filename()) placement = d.placement;
         }
-        store.levels_.push_back(open_array(folder, spacing, options, files));
+        store.levels_.push_back(open_array(folder, placement, options, files));
         return store;
     }
     if (!path_exists(folder / ".zgroup"))
@@ -319,7 +356,7 @@ ZarrStore ZarrStore::open(const std::string& path, const ReadOptions& options,
         if (!path_exists(level / ".zarray"))
             throw Error(attributes_path,
                         str_cat("dataset ", quoted_excerpt(d.path), " has no .zarray"));
-        store.levels_.push_back(open_array(level, d.spacing, options, files));
+        store.levels_.push_back(open_array(level, d.placement, options, files));
     }
     return store;
 }
@@ -363,6 +400,17 @@ std::optional<ValueRange> ZarrStore::chunk_range(int level_index, Vec3i chunk) c
     return l.chunk_ranges.at(l.chunk_number(chunk));
 }
 
+std::optional<Orientation> orientation_of(const ZarrLevel& level) {
+    if (!level.origin) return std::nullopt;
+    Orientation orientation;
+    orientation.origin = *level.origin;
+    // OME-NGFF names its axes z, y and x in a microscope's or a simulation's space, not
+    // a patient's: the position is kept, but there is no anatomical code or view (were
+    // it taken for LPS, a sample would be labelled left, posterior and superior).
+    orientation.patient = false;
+    return orientation;
+}
+
 bool sniff_zarr_folder(const std::string& folder) {
     return path_exists(fs::path(folder) / ".zarray") ||
            path_exists(fs::path(folder) / ".zgroup");
@@ -378,6 +426,7 @@ Volume read_ome_zarr(const std::string& path, const ReadOptions& options,
     Volume volume = allocate_volume(path, level.dims.x, level.dims.y, level.dims.z,
                                     level.type, options);
     volume.set_spacing(level.spacing);
+    volume.set_orientation(orientation_of(level));
     const std::size_t voxel_bytes = voxel_size(level.type);
     const Vec3i s = level.chunk_shape;
     const Vec3i counts = level.chunk_counts;

@@ -5,7 +5,10 @@
 //
 // What is written (write_ome_zarr), to a folder that must not exist yet:
 //   OUT/.zgroup, OUT/.zattrs      the group, with "multiscales" (axes z, y, x; the scale
-//                                 of level k is the spacing times 2^k)
+//                                 of level k is the spacing times 2^k; for a volume
+//                                 whose axes are x, y and z, the translation of level k
+//                                 is the centre of its voxel 0: the origin moved on by
+//                                 (2^k - 1) / 2 voxels of level 0)
 //   OUT/K/.zarray                 level K: shape [z, y, x], chunks [64, 64, 64], C order,
 //                                 little endian, fill value 0, dimension_separator "/"
 //   OUT/K/.zattrs                 {"volvis": {"chunk_min": [...], "chunk_max": [...]}}: the
@@ -36,6 +39,9 @@ struct ZarrLevel {
     Vec3i chunk_shape;   // voxels of a chunk along x, y, z
     Vec3i chunk_counts;  // chunks along x, y, z (edge chunks overhang the volume)
     Vec3f spacing;       // from the multiscales scale of this level, else 1 x 1 x 1
+    // The position of voxel (0, 0, 0), from the multiscales translations of this level
+    // (after its scales, as OME-NGFF 0.4 composes them); nullopt where there are none.
+    std::optional<Vec3d> origin;
     VoxelType type;
     ByteOrder byte_order;  // of the chunks' voxels
     ZarrCodec codec;
@@ -88,6 +94,10 @@ class ZarrStore {
   private:
     std::vector<ZarrLevel> levels_;
 };
+
+// The orientation of a level: its origin along the space's x, y and z axes, in a frame
+// without patient axes; nullopt for a level without translations.
+std::optional<Orientation> orientation_of(const ZarrLevel& level);
 
 // Table entries (formats.cpp). A folder holding .zarray or .zgroup.
 bool sniff_zarr_folder(const std::string& folder);

@@ -359,7 +359,15 @@ TEST(OmeZarrGroup, ReadsScaleOfEachLevelAndTheWholeMultiscale) {
     Volume level0 = read_volume(group.string());
     EXPECT_EQ(level0.spacing(), (Vec3f{0.25f, 1.f, 1.5f}));
     EXPECT_EQ(level0.value(5, 4, 1), 1045.f);
-    EXPECT_EQ(read_volume((group / "s1").string()).spacing(), (Vec3f{0.5f, 2.f, 3.f}));
+    // The multiscale's scale applies after the dataset's translation (OME-NGFF 0.4):
+    // x = 9 * 0.25, y = 9 * 0.5, z = 9 * 0.5.
+    ASSERT_TRUE(level0.orientation());
+    EXPECT_EQ(level0.orientation()->origin, (Vec3d{2.25, 4.5, 4.5}));
+    EXPECT_EQ(level0.orientation()->axes, Orientation{}.axes);
+    EXPECT_FALSE(level0.orientation()->patient);
+    Volume level1 = read_volume((group / "s1").string());
+    EXPECT_EQ(level1.spacing(), (Vec3f{0.5f, 2.f, 3.f}));
+    EXPECT_FALSE(level1.orientation());  // no translation: nowhere in particular
     EXPECT_EQ(ZarrStore::open(group.string()).levels(), 2);
 }
 

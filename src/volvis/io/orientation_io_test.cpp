@@ -424,6 +424,16 @@ TEST(OmeZarrOrientation, AnAxisAlignedOriginIsATranslation) {
     // Level 1's first voxel is the mean of level 0's first two along each axis.
     nlohmann::json level1 = transformations(dir.file("a.ome.zarr"), 1);
     EXPECT_EQ(level1[1]["translation"], nlohmann::json({31.0, 20.5, -9.75}));
+    // Read back, each level lies where the translation puts it, in a frame without
+    // patient axes (OME-NGFF has none).
+    Volume read = read_volume(dir.file("a.ome.zarr"));
+    ASSERT_TRUE(read.orientation());
+    EXPECT_EQ(read.orientation()->origin, o.origin);
+    EXPECT_EQ(read.orientation()->axes, o.axes);
+    EXPECT_FALSE(read.orientation()->patient);
+    Volume coarse = read_volume(dir.file("a.ome.zarr") + "/1");
+    ASSERT_TRUE(coarse.orientation());
+    EXPECT_EQ(coarse.orientation()->origin, (Vec3d{-9.75, 20.5, 31.0}));
 
     v.set_orientation(oriented_volume().orientation());  // rotated: not expressible
     EXPECT_FALSE(keeps_orientation(v, dir.file("b.ome.zarr")));
