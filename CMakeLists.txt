@@ -68,6 +68,8 @@ set_target_properties(VolVis::nifti2 PROPERTIES
 # pkg-config file (CMake's FindHDF5 needs the C language enabled).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+# BigDataViewer's XML beside its .h5 files: Debian's libxml2.
+pkg_check_modules(LIBXML2 REQUIRED IMPORTED_TARGET libxml-2.0)
 
 # The library: every .cpp under src/volvis except the tests beside them.
 file(GLOB_RECURSE VOLVIS_SOURCES CONFIGURE_DEPENDS src/volvis/*.cpp)
@@ -89,7 +91,7 @@ target_link_libraries(volvis_lib PUBLIC Threads::Threads ZLIB::ZLIB PNG::PNG
 # The DICOM, NIfTI and TIFF readers; public because the tests write their inputs with them.
 target_link_libraries(volvis_lib PUBLIC gdcmMSFF VolVis::nifti2 TIFF::TIFF)
 target_include_directories(volvis_lib PRIVATE "${BLOSC_INCLUDE_DIR}")
-target_link_libraries(volvis_lib PRIVATE PkgConfig::HDF5)
+target_link_libraries(volvis_lib PRIVATE PkgConfig::HDF5 PkgConfig::LIBXML2)
 target_link_libraries(volvis_lib PRIVATE "${BLOSC_LIBRARY}")
 # Lets the 8-bit conversion of images vectorise (see image.cpp); no result changes.
 set_source_files_properties(src/volvis/render/image.cpp PROPERTIES COMPILE_OPTIONS

@@ -1,7 +1,8 @@
 # libFuzzer targets (built when VOLVIS_FUZZ is on, with clang): one per volume reader,
 # one for numbered slice stacks, one for Zarr folders, one for the scene /
-# transfer-function JSON, and three for the HDF5 reader's own code, which the hdf5
-# target reaches only in child processes (docs/robustness.md).
+# transfer-function JSON, three for the HDF5 reader's own code, which the hdf5
+# target reaches only in child processes, and one for BigDataViewer's XML
+# (docs/robustness.md).
 # fuzz/run.sh builds and runs them.
 add_library(volvis_fuzz_support STATIC fuzz_input_file.cpp)
 target_link_libraries(volvis_fuzz_support PUBLIC volvis_lib)
@@ -43,6 +44,7 @@ volvis_add_fuzzer(scene_json scene_json_fuzzer.cpp)
 volvis_add_fuzzer(hdf5_reply hdf5_reply_fuzzer.cpp)
 volvis_add_fuzzer(hdf5_path hdf5_path_fuzzer.cpp)
 volvis_add_fuzzer(hdf5_layout hdf5_layout_fuzzer.cpp)
+volvis_add_fuzzer(bdv_xml bdv_xml_fuzzer.cpp)
 # hdf5_layout.h names the library's types.
 target_link_libraries(fuzz_hdf5_layout PRIVATE PkgConfig::HDF5)
 target_link_libraries(fuzz_hdf5_path PRIVATE PkgConfig::HDF5)

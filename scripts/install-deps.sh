@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libcli11-dev nlohmann-json3-dev zlib1g-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libgdcm-dev libnifti2-dev libtiff-dev libblosc-dev libhdf5-dev
+  libgdcm-dev libnifti2-dev libtiff-dev libblosc-dev libhdf5-dev libxml2-dev
   # gdcmconv, which compresses the DICOM series of the tests and bench/dicom_decoding.sh.
   libgdcm-tools
   libopenmpi-dev openmpi-bin

@@ -247,6 +247,51 @@ def test_bigdataviewer_file_opens_its_full_resolution(tmp_path):
     assert_read(path, data.view(numpy.int16), spacing=(1, 1, 1))
 
 
+def bigdataviewer_xml(path, h5_name, voxel_size, setup=0):
+    """The XML BigDataViewer writes beside its .h5 (xml.etree, as npy2bdv writes it):
+    sizes x y z, the registration the voxel size's scaling."""
+    from xml.etree import ElementTree as ET
+    root = ET.Element("SpimData", version="0.2")
+    ET.SubElement(root, "BasePath", type="relative").text = "."
+    sequence = ET.SubElement(root, "SequenceDescription")
+    loader = ET.SubElement(sequence, "ImageLoader", format="bdv.hdf5")
+    ET.SubElement(loader, "hdf5", type="relative").text = h5_name
+    view_setup = ET.SubElement(ET.SubElement(sequence, "ViewSetups"), "ViewSetup")
+    ET.SubElement(view_setup, "id").text = str(setup)
+    ET.SubElement(view_setup, "name").text = "channel 1"
+    size = ET.SubElement(view_setup, "voxelSize")
+    ET.SubElement(size, "unit").text = "micron"
+    ET.SubElement(size, "size").text = " ".join(map(str, voxel_size))
+    timepoints = ET.SubElement(sequence, "Timepoints", type="range")
+    ET.SubElement(timepoints, "first").text = "0"
+    ET.SubElement(timepoints, "last").text = "0"
+    registration = ET.SubElement(ET.SubElement(root, "ViewRegistrations"),
+                                 "ViewRegistration", timepoint="0", setup=str(setup))
+    affine = ET.SubElement(ET.SubElement(registration, "ViewTransform", type="affine"),
+                           "affine")
+    sx, sy, sz = voxel_size
+    affine.text = f"{sx} 0 0 0 0 {sy} 0 0 0 0 {sz} 0"
+    ET.ElementTree(root).write(path, encoding="UTF-8", xml_declaration=True)
+
+
+def test_bigdataviewer_voxel_size_comes_from_its_xml(tmp_path):
+    data = values("uint16", (8, 10, 12))  # z y x; the XML's sizes are x y z
+    path = tmp_path / "dataset.h5"
+    with h5py.File(path, "w") as f:
+        f.create_dataset("t00000/s00/0/cells", data=data.view(numpy.int16))
+        f.create_dataset("t00000/s01/0/cells", data=data[:4].view(numpy.int16))
+    bigdataviewer_xml(tmp_path / "dataset.xml", "dataset.h5", (0.5, 0.75, 2.0))
+    assert_read(path, data.view(numpy.int16), spacing=(0.5, 0.75, 2.0))
+    # Another setup's level, which the XML does not describe, keeps spacing 1.
+    assert_read(f"{path}:/t00000/s01/0/cells", data[:4].view(numpy.int16),
+                spacing=(1, 1, 1))
+    # The XML opened itself, under another name: the setup it describes first.
+    (tmp_path / "dataset.xml").unlink()
+    bigdataviewer_xml(tmp_path / "project.xml", "dataset.h5", (0.25, 1.5, 3.0), setup=1)
+    assert_read(tmp_path / "project.xml", data[:4].view(numpy.int16),
+                spacing=(0.25, 1.5, 3.0))
+
+
 def imaris_text(value):
     return numpy.array(list(str(value)), dtype="S1")
 

@@ -15,6 +15,7 @@
 #include <optional>
 #include <vector>
 
+#include "volvis/io/bdv_xml.h"
 #include "volvis/io/hdf5_layout.h"
 #include "volvis/io/hdf5_reply.h"
 #include "volvis/io/header_fields.h"
@@ -280,6 +281,12 @@ Volume read_hdf5(const std::string& path, const ReadOptions& options, FileList* 
                                 inspect(path, where, reply);
                             }));
 
+    Vec3f spacing{dataset.spacing[0], dataset.spacing[1], dataset.spacing[2]};
+    // A BigDataViewer file keeps its voxel size in the XML beside it.
+    if (std::optional<int> setup = bdv_full_resolution_setup(dataset.name))
+        if (std::optional<BdvXml> xml = companion_bdv_xml(where.file, files))
+            spacing = bdv_voxel_size(*xml, *setup).value_or(spacing);
+
     // The voxels are read into shared memory, which the volume then holds.
     const std::int64_t* d = dataset.dims;
     const VoxelType type = converted_type(dataset.stored);
@@ -289,8 +296,7 @@ Volume read_hdf5(const std::string& path, const ReadOptions& options, FileList* 
     run_in_child(path, [&](std::span<std::byte>) {
         read_dataset(path, where.file, dataset, type, voxels->data());
     });
-    Volume volume({int(d[0]), int(d[1]), int(d[2])}, type,
-                  {dataset.spacing[0], dataset.spacing[1], dataset.spacing[2]},
+    Volume volume({int(d[0]), int(d[1]), int(d[2])}, type, spacing,
                   std::span(voxels->data(), voxels->size()), voxels);
     volume.update_range();
     return volume;

@@ -10,8 +10,9 @@
 // to 8 bytes are read: uint8, uint16, int16 and float32 kept, the others converted to
 // float32, as NIfTI's are. Imaris datasets are cut to the channel's ImageSizeX/Y/Z (the
 // dataset is padded to whole chunks) and take their spacing from the extent of
-// /DataSetInfo/Image (ExtMin0..2, ExtMax0..2); other files have spacing 1 (BigDataViewer
-// keeps its voxel size in the XML beside the file, which is not read). The library runs in
+// /DataSetInfo/Image (ExtMin0..2, ExtMax0..2); a BigDataViewer level 0
+// (/tNNNNN/sNN/0/cells) takes its setup's voxel size from the XML beside the file (the
+// same stem, naming the file: bdv_xml.h); other datasets have spacing 1. The library runs in
 // child processes, since it dies on some damaged files: what the first finds comes back
 // as a reply that the parent checks (hdf5_reply.h), the voxels in shared memory, which
 // the volume holds. What VolVis makes of the library's answers is in hdf5_layout.h.

@@ -4,6 +4,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -136,6 +137,94 @@ TEST(Hdf5, ADatasetOverTheMemoryBudgetIsRefused) {
     write_dataset(path, "/v", {16, 16, 16}, std::vector<std::uint8_t>(4096, 7),
                   H5T_NATIVE_UINT8, {8, 8, 8});
     testing::expect_budget_honoured(path, 4096);
+}
+
+// BigDataViewer's XML as its writers lay it out (bdv_xml.h), for setup `setup` of the
+// HDF5 file `h5_name`, voxel size `size` ("x y z").
+std::string bdv_xml(const std::string& h5_name, const std::string& size, int setup = 0) {
+    return R"(<?xml version="1.0" encoding="UTF-8"?>
+<SpimData version="0.2">
+  <BasePath type="relative">.</BasePath>
+  <SequenceDescription>
+    <ImageLoader format="bdv.hdf5">
+      <hdf5 type="relative">)" +
+           h5_name + R"(</hdf5>
+    </ImageLoader>
+    <ViewSetups>
+      <ViewSetup>
+        <id>)" +
+           std::to_string(setup) +
+           R"(</id>
+        <size>4 3 2</size>
+        <voxelSize>
+          <unit>micrometer</unit>
+          <size>)" +
+           size + R"(</size>
+        </voxelSize>
+      </ViewSetup>
+    </ViewSetups>
+  </SequenceDescription>
+</SpimData>
+)";
+}
+
+TEST(BigDataViewer, TheVoxelSizeComesFromTheXmlBesideTheFile) {
+    ScratchDir dir;
+    std::string path = dir.file("cells.h5");
+    // z y x = 2 x 3 x 4, so that x, y and z differ in size and spacing.
+    write_dataset(path, "/t00000/s00/0/cells", {2, 3, 4}, pattern<std::int16_t>(),
+                  H5T_NATIVE_INT16);
+    write_dataset(path, "/t00000/s00/1/cells", {1, 2, 2}, std::vector<std::int16_t>(4),
+                  H5T_NATIVE_INT16);
+    EXPECT_EQ(read_volume(path).spacing(), (Vec3f{1.f, 1.f, 1.f}));
+    testing::write_file(dir.file("cells.xml"), bdv_xml("cells.h5", "0.5 0.25 2"));
+    FileList files;
+    Volume v = read_volume(path, {}, &files);
+    expect_pattern(v);
+    EXPECT_EQ(v.spacing(), (Vec3f{0.5f, 0.25f, 2.f}));
+    EXPECT_EQ(files, (FileList{path, dir.file("cells.xml")}));
+    // The coarser level is no setup's full resolution: its spacing is not the XML's.
+    EXPECT_EQ(read_volume(path + ":/t00000/s00/1/cells").spacing(),
+              (Vec3f{1.f, 1.f, 1.f}));
+    // An XML of the same stem that names another file is not this file's.
+    testing::write_file(dir.file("cells.xml"), bdv_xml("other.h5", "0.5 0.25 2"));
+    EXPECT_EQ(read_volume(path).spacing(), (Vec3f{1.f, 1.f, 1.f}));
+}
+
+TEST(BigDataViewer, TheXmlOpensTheFileItNames) {
+    ScratchDir dir;
+    std::filesystem::create_directories(dir.path() / "data");
+    write_dataset(dir.file("data/cells.h5"), "/t00000/s03/0/cells", {2, 3, 4},
+                  pattern<float>(), H5T_NATIVE_FLOAT);
+    std::string xml = dir.file("project.xml");
+    testing::write_file(xml, bdv_xml("data/cells.h5", "1.5 1 0.75", 3));
+    FileList files;
+    Volume v = read_volume(xml, {}, &files);
+    expect_pattern(v);
+    EXPECT_EQ(v.spacing(), (Vec3f{1.5f, 1.f, 0.75f}));
+    EXPECT_EQ(files, (FileList{xml, dir.file("data/cells.h5")}));
+    testing::write_file(xml, bdv_xml("missing.h5", "1 1 1"));
+    EXPECT_EQ(problem_of(xml),
+              "the HDF5 file it names, '" + dir.file("missing.h5") + "', does not exist");
+}
+
+TEST(BigDataViewer, AMalformedCompanionIsAnErrorNamingIt) {
+    ScratchDir dir;
+    std::string path = dir.file("cells.h5");
+    write_dataset(path, "/t00000/s00/0/cells", {2, 3, 4}, pattern<std::int16_t>(),
+                  H5T_NATIVE_INT16);
+    std::string xml = bdv_xml("cells.h5", "0.5 0.25 2");
+    testing::write_file(dir.file("cells.xml"), xml.substr(0, xml.size() / 2));
+    try {
+        read_volume(path);
+        FAIL() << "read a volume beside a truncated XML";
+    } catch (const Error& e) {
+        std::string message = e.what();
+        EXPECT_EQ(message.rfind(dir.file("cells.xml") + ": malformed XML at line ", 0),
+                  0u)
+            << message;
+        EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    }
 }
 
 }  // namespace
