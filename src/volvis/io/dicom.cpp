@@ -335,8 +335,10 @@ SliceOrder order_slices(const std::string& path,
     return order;
 }
 
-// The type of the stored pixel values (8, 16 or 32-bit integers).
+// The type of the stored pixel values (8, 16 or 32-bit integers, 32 or 64-bit floats).
 StoredType stored_type_of(const gdcm::PixelFormat& format) {
+    if (format.GetScalarType() == gdcm::PixelFormat::FLOAT32) return StoredType::Float32;
+    if (format.GetScalarType() == gdcm::PixelFormat::FLOAT64) return StoredType::Float64;
     bool is_signed = format.GetPixelRepresentation() == 1;
     switch (format.GetBitsAllocated()) {
         case 8:
@@ -352,7 +354,8 @@ StoredType stored_type_of(const gdcm::PixelFormat& format) {
 template <typename F>
 void visit_stored_type(const gdcm::PixelFormat& format, F&& f) {
     visit_stored_type(stored_type_of(format), [&](auto zero) {
-        if constexpr (std::is_integral_v<decltype(zero)> && sizeof zero <= 4) f(zero);
+        if constexpr (std::is_floating_point_v<decltype(zero)> || sizeof zero <= 4)
+            f(zero);
     });
 }
 
@@ -424,6 +427,17 @@ struct SliceLayout {
     }
 };
 
+// Throws Error unless uncompressed pixel data holds the pixels of `layout`.
+void check_pixel_data_length(const std::string& file, const ImageAttributes& a,
+                             const SliceLayout& layout) {
+    if (a.native_pixel_data_length && *a.native_pixel_data_length < layout.bytes())
+        throw Error(
+            file, str_cat("Pixel Data holds ", *a.native_pixel_data_length, " bytes, ",
+                          layout.columns, " x ", layout.rows, " x ", layout.frames,
+                          " pixels of ", layout.format.GetBitsAllocated(), " bits need ",
+                          layout.bytes()));
+}
+
 SliceLayout layout_of(const std::string& file, const ImageAttributes& a) {
     auto need = [&](const std::optional<std::uint16_t>& value, const char* name) {
         if (!value) throw Error(file, str_cat("no ", name));
@@ -433,7 +447,10 @@ SliceLayout layout_of(const std::string& file, const ImageAttributes& a) {
         throw Error(file,
                     "frames rescaled each on its own (Per-frame Functional Groups) "
                     "are not read");
-    if (!a.has_pixel_data) throw Error(file, "no Pixel Data (7fe0,0010)");
+    if (!a.has_pixel_data)
+        throw Error(file,
+                    "no Pixel Data (7fe0,0010), Float Pixel Data (7fe0,0008) or "
+                    "Double Float Pixel Data (7fe0,0009)");
     if (a.photometric_interpretation != "MONOCHROME2")
         throw Error(file, str_cat("unsupported photometric interpretation '",
                                   a.photometric_interpretation,
@@ -456,6 +473,20 @@ SliceLayout layout_of(const std::string& file, const ImageAttributes& a) {
                         str_cat("invalid Number of Frames '", a.number_of_frames, "'"));
         layout.frames = unsigned(frames[0]);
     }
+    if (a.float_pixel_bytes) {
+        // Parametric maps: Bits Allocated 32 or 64 as the element says, no Bits Stored,
+        // High Bit or Pixel Representation (PS3.3 C.7.6.3.1.1).
+        const int bits = 8 * a.float_pixel_bytes;
+        if (a.bits_allocated && *a.bits_allocated != bits)
+            throw Error(file, str_cat("Bits Allocated ", *a.bits_allocated, " with ",
+                                      a.float_pixel_bytes == 4 ? "Float" : "Double Float",
+                                      " Pixel Data, whose values are ", bits, " bits"));
+        layout.format =
+            gdcm::PixelFormat(a.float_pixel_bytes == 4 ? gdcm::PixelFormat::FLOAT32
+                                                       : gdcm::PixelFormat::FLOAT64);
+        check_pixel_data_length(file, a, layout);
+        return layout;
+    }
     std::uint16_t representation =
         need(a.pixel_representation, "Pixel Representation (0028,0103)");
     if (representation > 1)
@@ -471,11 +502,7 @@ SliceLayout layout_of(const std::string& file, const ImageAttributes& a) {
         throw Error(file, str_cat("unsupported bit layout: Bits Stored ", stored,
                                   ", High Bit ", high_bit));
     layout.format = gdcm::PixelFormat(1, bits, stored, high_bit, representation);
-    if (a.native_pixel_data_length && *a.native_pixel_data_length < layout.bytes())
-        throw Error(file,
-                    str_cat("Pixel Data holds ", *a.native_pixel_data_length, " bytes, ",
-                            layout.columns, " x ", layout.rows, " x ", layout.frames,
-                            " pixels of ", bits, " bits need ", layout.bytes()));
+    check_pixel_data_length(file, a, layout);
     return layout;
 }
 
@@ -643,7 +670,8 @@ DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attrib
         using T = decltype(zero);
         std::span<T> values(reinterpret_cast<T*>(slice.stored.data()),
                             slice.stored.size() / sizeof(T));
-        keep_stored_bits(values, slice.format.GetBitsStored());
+        if constexpr (std::is_integral_v<T>)
+            keep_stored_bits(values, slice.format.GetBitsStored());
         auto [lo, hi] = std::minmax_element(values.begin(), values.end());
         slice.min = double(*lo);
         slice.max = double(*hi);
@@ -676,7 +704,11 @@ VoxelType choose_voxel_type(const std::vector<DecodedSlice>& slices) {
         min = std::min({min, a, b});
         max = std::max({max, a, b});
     }
-    if (identity) return converted_type(stored_type_of(slices.front().format));
+    const StoredType stored = stored_type_of(slices.front().format);
+    if (identity) return converted_type(stored);
+    // Rescaled floats stay floats, whatever the slope and intercept.
+    if (stored == StoredType::Float32 || stored == StoredType::Float64)
+        return VoxelType::Float32;
     return rescaled_type(min, max, integral);
 }
 

@@ -27,6 +27,7 @@ constexpr std::uint32_t kItem = 0xfffee000;
 constexpr std::uint32_t kItemDelimitation = 0xfffee00d;
 constexpr std::uint32_t kSequenceDelimitation = 0xfffee0dd;
 constexpr std::uint32_t kPixelData = 0x7fe00010;
+constexpr std::uint32_t kFloatPixelData = 0x7fe00008, kDoubleFloatPixelData = 0x7fe00009;
 constexpr std::uint32_t kTransferSyntaxUid = 0x00020010;
 constexpr std::uint32_t kSharedFunctionalGroups = 0x52009229;
 constexpr std::uint32_t kPerFrameFunctionalGroups = 0x52009230;
@@ -422,8 +423,19 @@ class StructureCheck {
             {Where::SharedPlaneOrientation, 0x00200037, "DS", 128, &A::image_orientation},
             {Where::SharedPixelValues, 0x00281052, "DS", 16, &A::rescale_intercept},
             {Where::SharedPixelValues, 0x00281053, "DS", 16, &A::rescale_slope}};
+        // Float and Double Float Pixel Data are never encapsulated (PS3.5 8.2).
+        const bool float_pixel_data =
+            e.tag == kFloatPixelData || e.tag == kDoubleFloatPixelData;
+        if (*where == Where::Top && float_pixel_data && !e.undefined_length()) {
+            attributes_.has_pixel_data = true;
+            attributes_.float_pixel_bytes = e.tag == kFloatPixelData ? 4 : 8;
+            attributes_.native_pixel_data_length = e.length;
+            attributes_.pixel_data_offset = e.value_at;
+            attributes_.big_endian = encoding.big_endian;
+        }
         if (*where == Where::Top && e.tag == kPixelData) {
             attributes_.has_pixel_data = true;
+            attributes_.float_pixel_bytes = 0;
             if (!e.undefined_length()) attributes_.native_pixel_data_length = e.length;
             attributes_.pixel_data_offset = e.value_at;
             attributes_.big_endian = encoding.big_endian;

@@ -34,6 +34,9 @@ struct ImageAttributes {
         rescale_intercept, pixel_spacing, slice_thickness, spacing_between_slices,
         image_position, image_orientation, series_instance_uid, series_description;
     bool has_pixel_data = false;
+    // The bytes of a value of Float Pixel Data (7fe0,0008): 4, or of Double Float Pixel
+    // Data (7fe0,0009): 8; 0 for (integer) Pixel Data (7fe0,0010).
+    int float_pixel_bytes = 0;
     // Multi-frame files of the enhanced SOP classes keep the spacing and rescale in
     // functional groups: those of the Shared Functional Groups are read as the attributes
     // above; this says the Per-frame Functional Groups rescale each frame on its own.
