@@ -19,6 +19,8 @@ class BrickSource {
     virtual Vec3i dims() const = 0;
     virtual VoxelType type() const = 0;
     virtual Vec3f spacing() const = 0;
+    // Where the volume lies, from the file's header, as read_volume() gives it.
+    virtual std::optional<Orientation> orientation() const = 0;
     // The file named for the volume, for messages.
     virtual const std::string& path() const = 0;
     // The files its voxels are read from (which no output may replace).
@@ -39,6 +41,9 @@ class RawBrickSource final : public BrickSource {
     Vec3i dims() const override { return source_.layout.dims; }
     VoxelType type() const override { return source_.layout.type; }
     Vec3f spacing() const override { return source_.layout.spacing; }
+    std::optional<Orientation> orientation() const override {
+        return source_.orientation;
+    }
     const std::string& path() const override { return path_; }
     io::FileList files() const override;
     Volume read(const VoxelBox& box) const override;
@@ -56,6 +61,9 @@ class ZarrBrickSource final : public BrickSource {
     Vec3i dims() const override { return level().dims; }
     VoxelType type() const override { return level().type; }
     Vec3f spacing() const override { return level().spacing; }
+    std::optional<Orientation> orientation() const override {
+        return io::orientation_of(level());
+    }
     const std::string& path() const override { return path_; }
     io::FileList files() const override { return metadata_; }
     Volume read(const VoxelBox& box) const override;

@@ -114,6 +114,7 @@ OutOfCoreVolume::OutOfCoreVolume(std::unique_ptr<const BrickSource> source,
     : source_(std::move(source)), budget_(budget), ghost_(ghost) {
     dims_ = source_->dims();
     spacing_ = source_->spacing();
+    orientation_ = source_->orientation();
     // Freed arrays that the process keeps for reuse count against the budget.
     const std::uint64_t reuse = budget_ / kReuseShare;
     limit_large_array_cache(reuse);
@@ -156,7 +157,7 @@ Volume OutOfCoreVolume::read_part(int i, std::uint64_t& bytes_read) const {
 }
 
 Scene OutOfCoreVolume::resolve(const Scene& scene) const {
-    return resolve_scene(scene, dims_, spacing_, range_);
+    return resolve_scene(scene, dims_, spacing_, range_, orientation_);
 }
 
 FrameCache& OutOfCoreVolume::keep_part(CachedPart part) {

@@ -52,6 +52,7 @@ class OutOfCoreVolume {
     Vec3i dims() const { return dims_; }
     Vec3f spacing() const { return spacing_; }
     ValueRange range() const { return range_; }  // the whole volume's finite values
+    const std::optional<Orientation>& orientation() const { return orientation_; }
     int part_count() const { return split_->count(); }
     // The bytes the cache holds now: the parts' voxels and what their accelerators built.
     std::uint64_t cached_bytes() const { return cached_bytes_; }
@@ -95,6 +96,7 @@ class OutOfCoreVolume {
     int ghost_;
     Vec3i dims_;
     Vec3f spacing_;
+    std::optional<Orientation> orientation_;
     ValueRange range_;
     std::unique_ptr<KdSplit> split_;
     std::vector<ValueRange> part_ranges_;  // of each part's voxels, its ghosts included

@@ -8,6 +8,7 @@
 #include "test_support.h"
 #include "volvis/distributed/part.h"
 #include "volvis/io/volume_io.h"
+#include "volvis/scene/resolve_scene.h"
 #include "volvis/transfer/transfer_function_1d.h"
 #include "volvis/util/error.h"
 #include "volvis/volume/ct_phantom.h"
@@ -218,6 +219,49 @@ TEST(OutOfCore, RendersAZarrStoreChunkByChunk) {
                        in_memory(stored->volume, scene));
         EXPECT_EQ(d.bytes, 0) << to_string(mode) << ": by up to " << d.largest;
     }
+}
+
+// A file in a patient's frame (axial slices stored as coronal ones: LIP) is viewed from
+// anterior, superior up, as in memory: the same look-at, the same image.
+TEST(OutOfCore, AnOrientedFileGetsTheViewItGetsInMemory) {
+    const auto stored = stored_ct(48);
+    Orientation coronal;
+    coronal.axes = {{{1, 0, 0}, {0, 0, -1}, {0, 1, 0}}};
+    coronal.origin = {-30, 12.5, 40};
+    stored->volume.set_orientation(coronal);
+    io::write_volume(stored->volume, stored->path);  // NRRD keeps it
+    OutOfCoreVolume ooc(stored->source(), kBudget, 4);
+    EXPECT_EQ(ooc.orientation(), coronal);
+    Scene scene;
+    scene.mode = RenderMode::Composite;
+    scene.transfer_function = ct_transfer_function(600.f, 1500.f, 3825.f);
+    scene.view.azimuth = 30.f;
+    scene.image.width = scene.image.height = 64;
+    const Scene resolved = ooc.resolve(scene);
+    const Scene in_memory_resolved = resolve_scene(scene, stored->volume);
+    ASSERT_TRUE(
+        in_memory_resolved.view.look_at);  // the patient's orbit, not the volume's
+    EXPECT_EQ(resolved.view, in_memory_resolved.view);
+    const Difference d = difference(ooc.render(resolved).to_rgba8(scene.image.background),
+                                    in_memory(stored->volume, scene));
+    EXPECT_EQ(d.bytes, 0) << "by up to " << d.largest;
+}
+
+// An OME-Zarr store's translation is its origin, in a frame without patient axes: no
+// anatomical view, as in memory.
+TEST(OutOfCore, AZarrStoreKeepsItsOriginAndTheVolumesView) {
+    const auto stored = stored_ct(24);
+    Orientation placed;
+    placed.origin = {5, -7, 9.5};
+    stored->volume.set_orientation(placed);
+    const std::string store = stored->dir.file("ct.ome.zarr");
+    io::write_volume(stored->volume, store);
+    OutOfCoreVolume ooc(std::make_unique<ZarrBrickSource>(store, io::ReadOptions{}),
+                        kBudget, 4);
+    ASSERT_TRUE(ooc.orientation());
+    EXPECT_EQ(ooc.orientation()->origin, placed.origin);
+    EXPECT_FALSE(ooc.orientation()->patient);
+    EXPECT_EQ(ooc.resolve(Scene{}).view, ViewSettings{});
 }
 
 TEST(OutOfCore, RefusesABudgetTooSmallForAnyPart) {

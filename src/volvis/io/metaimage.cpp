@@ -408,7 +408,8 @@ std::optional<RawSource> locate_metaimage(const std::string& path, const ReadOpt
     const Vec3i dims{int(layout.dims[0]), int(layout.dims[1]), int(layout.dims[2])};
     return RawSource{
         {start.path},
-        {dims, layout.type, layout.order, start.offset + skip, layout.spacing}};
+        {dims, layout.type, layout.order, start.offset + skip, layout.spacing},
+        layout.orientation};
 }
 
 Volume read_metaimage(const std::string& path, const ReadOptions& options,

@@ -538,7 +538,8 @@ std::optional<RawSource> locate_nrrd(const std::string& path, const ReadOptions&
     const Vec3i dims{int(layout.dims[0]), int(layout.dims[1]), int(layout.dims[2])};
     return RawSource{
         {start.path},
-        {dims, layout.type, layout.order, start.offset + skip, layout.spacing}};
+        {dims, layout.type, layout.order, start.offset + skip, layout.spacing},
+        layout.orientation};
 }
 
 Volume read_nrrd(const std::string& path, const ReadOptions& options, FileList* files) {

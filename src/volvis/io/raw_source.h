@@ -17,6 +17,8 @@ struct RawSource {
     // The voxels' dims, type, byte order and spacing; header_bytes is where they start
     // in each file.
     RawLayout layout;
+    // Where the volume lies, as read_volume() gives it (NRRD and MetaImage headers).
+    std::optional<Orientation> orientation = std::nullopt;
 };
 
 // The raw source of what read_volume(path, options) reads, with the same checks of the

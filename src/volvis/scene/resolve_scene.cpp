@@ -32,16 +32,15 @@ ViewSettings anatomical_view(const ViewSettings& view, Vec3i dims, Vec3f spacing
 }
 
 Scene resolve_scene(const Scene& scene, const Volume& volume) {
-    Scene resolved =
-        resolve_scene(scene, volume.dims(), volume.spacing(), volume.range());
-    if (volume.has_patient_coordinates())
-        resolved.view = anatomical_view(resolved.view, volume.dims(), volume.spacing(),
-                                        *volume.orientation());
-    return resolved;
+    return resolve_scene(scene, volume.dims(), volume.spacing(), volume.range(),
+                         volume.orientation());
 }
 
-Scene resolve_scene(const Scene& scene, Vec3i dims, Vec3f spacing, ValueRange range) {
+Scene resolve_scene(const Scene& scene, Vec3i dims, Vec3f spacing, ValueRange range,
+                    const std::optional<Orientation>& orientation) {
     Scene resolved = scene;
+    if (orientation && orientation->patient)
+        resolved.view = anatomical_view(resolved.view, dims, spacing, *orientation);
     if (resolved.image.width <= 0 || resolved.image.height <= 0) {
         int size = default_image_size(dims, spacing);
         resolved.image.width = resolved.image.height = size;

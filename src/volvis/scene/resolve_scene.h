@@ -23,8 +23,9 @@ ViewSettings anatomical_view(const ViewSettings& view, Vec3i dims, Vec3f spacing
 // in for `volume` where `scene` leaves them unset, and for a volume in a patient's frame
 // the view anatomical_view() makes. render() renders this; --dump-scene writes it.
 Scene resolve_scene(const Scene& scene, const Volume& volume);
-// The same for a volume known by its dimensions, spacing and value range (one that no
-// process holds whole: distributed rendering).
-Scene resolve_scene(const Scene& scene, Vec3i dims, Vec3f spacing, ValueRange range);
+// The same for a volume known by its dimensions, spacing, value range and orientation
+// (one that no process holds whole: out-of-core and distributed rendering).
+Scene resolve_scene(const Scene& scene, Vec3i dims, Vec3f spacing, ValueRange range,
+                    const std::optional<Orientation>& orientation);
 
 }  // namespace volvis

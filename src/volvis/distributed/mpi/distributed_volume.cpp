@@ -59,14 +59,38 @@ struct Description {
     int dims[3] = {1, 1, 1};
     int type = 0;
     float spacing[3] = {1.f, 1.f, 1.f};
+    // The orientation, where has_orientation: the origin, then the axes one by one.
+    int has_orientation = 0, patient = 0;
+    double origin[3] = {0.0, 0.0, 0.0};
+    double axes[3][3] = {};
 };
 
-Description describe(Vec3i dims, VoxelType type, Vec3f spacing, bool by_offsets) {
+Description describe(Vec3i dims, VoxelType type, Vec3f spacing,
+                     const std::optional<Orientation>& orientation, bool by_offsets) {
     Description d;
     d.by_offsets = by_offsets;
     for (int a = 0; a < 3; ++a) d.dims[a] = dims[a], d.spacing[a] = spacing[a];
     d.type = int(type);
+    if (orientation) {
+        d.has_orientation = 1;
+        d.patient = orientation->patient;
+        for (int a = 0; a < 3; ++a) {
+            d.origin[a] = orientation->origin[a];
+            for (int b = 0; b < 3; ++b)
+                d.axes[a][b] = orientation->axes[std::size_t(a)][b];
+        }
+    }
     return d;
+}
+
+std::optional<Orientation> orientation_of(const Description& d) {
+    if (!d.has_orientation) return std::nullopt;
+    Orientation o;
+    o.patient = d.patient != 0;
+    o.origin = {d.origin[0], d.origin[1], d.origin[2]};
+    for (std::size_t a = 0; a < 3; ++a)
+        o.axes[a] = {d.axes[a][0], d.axes[a][1], d.axes[a][2]};
+    return o;
 }
 
 // The pixels of one fragment, as one MPI element, so that counts are pixels.
@@ -103,17 +127,19 @@ DistributedVolume::DistributedVolume(const std::string& path,
             files_read_.insert(files_read_.end(), source->files.begin(),
                                source->files.end());
             const io::RawLayout& l = source->layout;
-            d = describe(l.dims, l.type, l.spacing, true);
+            d = describe(l.dims, l.type, l.spacing, source->orientation, true);
             return;
         }
         whole = io::read_volume(path, options, &files_read_);
         make_voxels_finite(*whole);
-        d = describe(whole->dims(), whole->type(), whole->spacing(), false);
+        d = describe(whole->dims(), whole->type(), whole->spacing(), whole->orientation(),
+                     false);
     });
     MPI_Bcast(&d, int(sizeof d), MPI_BYTE, 0, MPI_COMM_WORLD);
     by_offsets_ = d.by_offsets != 0;
     dims_ = {d.dims[0], d.dims[1], d.dims[2]};
     spacing_ = {d.spacing[0], d.spacing[1], d.spacing[2]};
+    orientation_ = orientation_of(d);
     const auto type = VoxelType(d.type);
     split_ = collectively([&] { return std::make_unique<KdSplit>(dims_, size_); });
     box_ = split_->with_ghosts(rank_, ghost_);
@@ -164,7 +190,7 @@ DistributedVolume::DistributedVolume(const std::string& path,
 DistributedVolume::~DistributedVolume() = default;
 
 Scene DistributedVolume::resolve(const Scene& scene) const {
-    return resolve_scene(scene, dims_, spacing_, range_);
+    return resolve_scene(scene, dims_, spacing_, range_, orientation_);
 }
 
 DistributedVolume::Swapped DistributedVolume::render_and_swap(const Scene& scene,

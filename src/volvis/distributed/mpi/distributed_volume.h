@@ -93,6 +93,7 @@ class DistributedVolume {
     int rank_ = 0, size_ = 1, ghost_ = 0;
     Vec3i dims_{1, 1, 1};
     Vec3f spacing_{1.f, 1.f, 1.f};
+    std::optional<Orientation> orientation_;  // as rank 0 read it
     ValueRange range_;
     io::FileList files_read_;
     bool by_offsets_ = false;

@@ -135,6 +135,33 @@ TEST(MpiRender, ScattersAVolumeReadWhole) {
                           str_cat(mode, " ", common_flags(), " --step 0.5"), 3);
 }
 
+// The CT-like head's voxels under a NRRD header in a patient's frame (axial slices stored
+// as coronal ones: LIP), read by offsets: every rank renders the anatomical view that
+// one process does, which is not the view of the same voxels without the orientation.
+TEST(MpiRender, AnOrientedFileGetsTheAnatomicalView) {
+    ScratchDir dir;
+    const std::string header = dir.file("ct.nhdr");
+    testing::write_file(
+        header,
+        str_cat("NRRD0004\ntype: uint8\ndimension: 3\n"
+                "sizes: 40 40 40\n"
+                "space: left-posterior-superior\n"
+                "space directions: (1,0,0) (0,0,-1) (0,1,0)\n"
+                "space origin: (0,0,0)\nencoding: raw\n"
+                "data file: ",
+                std::filesystem::path(ct_volume()).replace_extension(".raw").string(),
+                "\n"));
+    const std::string flags = str_cat(kModes[2].flags, " ", common_flags());
+    expect_same_image(header, flags, 3);
+    const std::string oriented = dir.file("oriented.png"), plain = dir.file("plain.png");
+    for (auto [volume, image] :
+         {std::pair{header, oriented}, std::pair{ct_volume(), plain}})
+        ASSERT_EQ(run(str_cat(volvis(), " render '", volume, "' ", flags, " -o ", image))
+                      .exit_code,
+                  0);
+    EXPECT_GT(max_difference(oriented, plain), 16);
+}
+
 // One rank (the whole volume as its part) and eight, more than the 40^3 volume has
 // cells along an axis for a single cut.
 TEST(MpiRender, OneAndEightRanks) {
