@@ -146,6 +146,7 @@ void BM_Ray(benchmark::State& state, const char* mode, ShadingModel shading) {
     Scene scene;
     scene.mode = parse_render_mode(mode);
     scene.shading.model = shading;
+    scene.sampling.preintegration = false;  // sample by sample
     scene.image.width = scene.image.height = 128;
     scene.view.azimuth = 30.f, scene.view.elevation = 20.f;
     scene.transfer_function = ct_transfer_function(50.f, 150.f, 255.f);
@@ -192,6 +193,7 @@ void BM_Edit(benchmark::State& state) {
         Scene& scene = scenes[i];
         scene.mode = iso ? RenderMode::Isosurface : RenderMode::Composite;
         scene.sampling.interpolation = interpolation;
+        scene.sampling.preintegration = false;  // sample by sample
         scene.image.width = scene.image.height = 64;
         const float lo = full * (0.2f + 0.05f * float(i));
         scene.transfer_function = TransferFunction1D({{0.f, {0, 0, 0, 0}},

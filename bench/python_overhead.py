@@ -70,9 +70,11 @@ def scenes():
             "transfer_function": CT_TF.to_json(), "iso": {"value": 150}}
     out = {}
     for name, patch in [("mip", {"mode": "mip"}),
-                        ("composite", {"mode": "composite", "shading": {"model": "none"}}),
+                        ("composite", {"mode": "composite", "shading": {"model": "none"},
+                                       "sampling": {"preintegration": False}}),
                         ("composite-phong", {"mode": "composite",
-                                             "shading": {"model": "phong"}}),
+                                             "shading": {"model": "phong"},
+                                             "sampling": {"preintegration": False}}),
                         ("iso", {"mode": "iso"})]:
         scene = volvis.Scene(base)
         scene.update(patch)

@@ -2,7 +2,8 @@
 # Measures the viewer while the user turns the volume: opens the CT head (or the volume
 # given with --volume) under xvfb-run in a window of $VIEWER_WINDOW (default 1280x800;
 # the image follows the view, 850x800 pixels) on the scene that the given `volvis render`
-# flags make (default: compositing with the ct-bone transfer function), replays a left
+# flags make (default: compositing with the ct-bone transfer function, sample by sample,
+# as the figures in docs/viewer.md were measured), replays a left
 # drag across the view, and prints the time from the window opening to the first image
 # (and to the full resolution of a large store), the images shown per second during the
 # drag, the time from the release to full quality and the median render time of the
@@ -29,7 +30,7 @@ if [ "${1:-}" = --volume ]; then
   fi
 fi
 [ ${#scene_volume[@]} -gt 0 ] || scene_volume=("${volume[@]}")
-[ $# -gt 0 ] || set -- --tf ct-bone
+[ $# -gt 0 ] || set -- --tf ct-bone --no-preintegration
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

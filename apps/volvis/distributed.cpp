@@ -148,6 +148,7 @@ Scene case_scene(const MpiCase& c, const MpiVolume& v) {
     scene.mode = parse_render_mode(c.mode == "composite-phong" ? "composite" : c.mode);
     scene.shading.model =
         c.mode == "composite" ? ShadingModel::None : ShadingModel::Phong;
+    scene.sampling.preintegration = false;  // sample by sample, as the cases always have
     scene.image.width = scene.image.height = c.size;
     scene.view.elevation = 20.f;
     if (!v.transfer_function.empty()) scene.transfer_function = v.transfer_function;

@@ -65,6 +65,7 @@ std::vector<Scene> bench_scenes(ValueRange range) {
     Scene composite;
     composite.mode = RenderMode::Composite;
     composite.shading.model = ShadingModel::None;
+    composite.sampling.preintegration = false;  // sample by sample
     composite.transfer_function =
         ct_transfer_function(range.min + 0.2f * span, range.min + 0.6f * span, range.max);
     Scene mip;

@@ -7,10 +7,17 @@ namespace volvis::cli {
 
 namespace {
 
-// The option's help: the table's line, what it accepts and the default. A switch only
-// turns its field on, so it says neither.
+// Whether the parameter is a switch that is on by default, which takes a second flag,
+// --no-NAME, to turn it off.
+bool on_by_default(const SceneParameter& p) {
+    return p.holds<bool>() && p.default_value<bool>();
+}
+
+// The option's help: the table's line, what it accepts and the default. A switch turns
+// its field on (or, as --no-NAME, off), so it says only whether it is on by default.
 std::string help_of(const SceneParameter& p) {
-    if (p.holds<bool>()) return std::string(p.help);
+    if (p.holds<bool>())
+        return on_by_default(p) ? str_cat(p.help, " (default)") : std::string(p.help);
     // A flag cannot give null, so an optional number accepts what its bounds do.
     std::string accepted =
         p.holds<std::optional<float>>() ? p.bounds.to_string() : accepted_values(p);
@@ -28,9 +35,12 @@ void SceneOptions::add_to(CLI::App& command) {
         if (p.flag.empty()) continue;
         flag->parameter = &p;
         std::string name(p.flag), help = help_of(p);
-        if (p.holds<bool>())
+        if (p.holds<bool>()) {
             command.add_flag(name, flag->on, help);
-        else if (p.holds<float>() || p.holds<std::optional<float>>())
+            if (on_by_default(p))
+                command.add_flag(str_cat("--no-", name.substr(2)), flag->off,
+                                 str_cat("Turn ", name, " off"));
+        } else if (p.holds<float>() || p.holds<std::optional<float>>())
             command.add_option(name, flag->number, help);
         else if (p.holds<std::vector<ClipPlane>>())
             command.add_option(name, flag->texts, help)->take_all()->expected(1);
@@ -46,10 +56,17 @@ void SceneOptions::add_to(CLI::App& command) {
 
 nlohmann::json SceneOptions::overrides() const {
     nlohmann::json patch = nlohmann::json::object();
-    for (const Flag& flag : flags_)
+    for (const Flag& flag : flags_) {
+        if (flag.on && flag.off)
+            throw Error(str_cat("--no-", flag.parameter->flag.substr(2)),
+                        str_cat("contradicts ", flag.parameter->flag));
         add_scene_override(patch, *flag.parameter,
-                           {flag.number, flag.on ? std::optional(true) : std::nullopt,
+                           {flag.number,
+                            flag.on    ? std::optional(true)
+                            : flag.off ? std::optional(false)
+                                       : std::nullopt,
                             flag.text, flag.texts});
+    }
     if (size_) add_size_override(patch, *size_);
     return patch;
 }

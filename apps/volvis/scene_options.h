@@ -20,7 +20,7 @@ class SceneOptions {
     void add_to(CLI::App& command);
     // The flags given, as a JSON patch for scene_from_json, so that the flags are checked
     // by exactly the rules that apply to scene files. Throws Error naming the flag whose
-    // text is malformed (--size, --iso-color).
+    // text is malformed (--size, --iso-color), or a --no-NAME given with --NAME.
     nlohmann::json overrides() const;
 
   private:
@@ -30,6 +30,7 @@ class SceneOptions {
         std::optional<std::string> text;  // names, colours and the crop box
         std::vector<std::string> texts;   // a flag given once per element
         bool on = false;                  // switches
+        bool off = false;                 // --no-NAME, for switches on by default
     };
     std::vector<Flag> flags_;
     std::optional<std::string> size_;

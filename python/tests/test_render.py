@@ -28,6 +28,8 @@ CASES = [
      {"mode": "composite", "tf": "grey", "boundary": True, "silhouette": True,
       "jitter": True, "step": 0.5, "projection": "perspective", "fov": 40, "zoom": 1.5,
       "early_termination": 0.9, "size": 64, "threads": 2}),
+    (["--mode", "composite", "--no-preintegration", "--size", "56"],
+     {"mode": "composite", "preintegration": False, "size": 56}),
     (["--mode", "slicer", "--size", "50"], {"mode": "slicer", "size": 50}),
     (["--mode", "composite", "--clip-plane", "1,0,0,20", "--clip-plane", "0,1,1,40",
       "--crop", "2,38,3,35,0,40", "--flat-cut-faces", "--size", "48"],
@@ -101,6 +103,11 @@ def test_false_flags_turn_settings_off():
     off = volvis.render(volume, on, boundary=False)
     assert not off.scene.shading.boundary.enabled
     numpy.testing.assert_array_equal(numpy.asarray(off), numpy.asarray(plain))
+    # Compositing pre-integrates by default; False turns it off.
+    assert plain.scene.sampling.preintegration
+    sampled = volvis.render(volume, size=48, preintegration=False)
+    assert not sampled.scene.sampling.preintegration
+    assert not numpy.array_equal(numpy.asarray(sampled), numpy.asarray(plain))
 
 
 def test_arrays_and_paths_render_directly(cli_render):

@@ -9,7 +9,10 @@
 
 #include "test_support.h"
 #include "volvis/io/png.h"
+#include "volvis/render/renderer.h"
+#include "volvis/scene/scene_json.h"
 #include "volvis/util/error.h"
+#include "volvis/volume/phantoms.h"
 
 namespace volvis {
 namespace {
@@ -48,6 +51,47 @@ TEST(RenderCommand, DumpedSceneRendersTheSameImage) {
                              "' -o '" + b + "'");
     ASSERT_EQ(second.exit_code, 0) << second.err;
     EXPECT_EQ(io::read_png(a).pixels, io::read_png(b).pixels);
+}
+
+// Compositing pre-integrates by default; --no-preintegration, or a scene file's
+// "preintegration": false, gives the image of sampling alone, byte for byte the one the
+// library renders from the same scene with pre-integration off.
+TEST(RenderCommand, NoPreintegrationGivesThePlainImage) {
+    ScratchDir dir;
+    const std::string common = "render builtin:marschner-lobb --size 48 --azimuth 30 ";
+    auto render = [&](const std::string& flags, const std::string& name) {
+        const std::string out = dir.file(name);
+        auto r = run_volvis(common + flags + " -o '" + out + "'");
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return io::read_png(out).pixels;
+    };
+    const std::string scene = dir.file("plain.json");
+    const auto off =
+        render("--no-preintegration --dump-scene '" + scene + "'", "off.png");
+    const Scene plain = read_scene_file(scene);
+    ASSERT_FALSE(plain.sampling.preintegration);
+    const Image library = FrameCache(std::make_shared<const Volume>(
+                                         *make_builtin("builtin:marschner-lobb")))
+                              .render(plain);
+    EXPECT_EQ(off, library.to_rgba8(plain.image.background));
+    testing::write_file(dir.file("off.json"),
+                        R"({"sampling": {"preintegration": false}})");
+    EXPECT_EQ(render("--scene '" + dir.file("off.json") + "'", "file.png"), off);
+    const auto on = render("", "on.png");
+    EXPECT_NE(on, off);
+    EXPECT_EQ(render("--preintegration", "flag.png"), on);
+    // The flag overrides the file; the two flags together are refused.
+    EXPECT_EQ(
+        render("--preintegration --scene '" + dir.file("off.json") + "'", "over.png"),
+        on);
+    const auto both = run_volvis(common + "--preintegration --no-preintegration -o '" +
+                                 dir.file("both.png") + "'");
+    EXPECT_NE(both.exit_code, 0);
+    EXPECT_NE(both.err.find("--no-preintegration: contradicts --preintegration"),
+              std::string::npos)
+        << both.err;
+    EXPECT_EQ(std::count(both.err.begin(), both.err.end(), '\n'), 1) << both.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("both.png")));
 }
 
 // Path tracing from the flags: the seed and the sample count decide the image, the
@@ -187,6 +231,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "--boundary: not used by --mode mip"},
         BadRender{"render builtin:sphere --mode slicer --step 0.5",
                   "--step: not used by --mode slicer"},
+        BadRender{"render builtin:sphere --mode mip --no-preintegration",
+                  "--preintegration: not used by --mode mip"},
         BadRender{"render builtin:sphere --mode iso --early-termination 0.5",
                   "--early-termination: not used by --mode iso"},
         BadRender{"render builtin:sphere --mode iso --tf grey",

@@ -41,6 +41,11 @@ TEST(SceneParameters, RenderHelpGivesEachFlagsRangeAndDefaultFromTheTable) {
     // --shadows, --shadow-strength, --ao and --ao-radius, and path tracing's --samples,
     // --seed, --anisotropy, --light-intensity and --environment, and --preintegration.
     EXPECT_EQ(flags, 32);
+    // A switch on by default says so, and takes a --no- flag to turn it off.
+    EXPECT_NE(help_line(r.out, "--preintegration").find("(default)"), std::string::npos);
+    EXPECT_NE(help_line(r.out, "--no-preintegration").find("Turn --preintegration off"),
+              std::string::npos);
+    EXPECT_EQ(help_line(r.out, "--jitter").find("(default)"), std::string::npos);
     EXPECT_NE(help_line(r.out, "--samples").find("1 to 1048576, default 32"),
               std::string::npos);
     EXPECT_NE(help_line(r.out, "--early-termination").find("(0, 1], default 0.95"),

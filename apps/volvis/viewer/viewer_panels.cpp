@@ -210,6 +210,8 @@ void ViewerApp::draw_raycaster_panel() {
     parameter_slider("step (voxels)", s, "sampling.step");
     parameter_slider("early termination", s, "sampling.early_termination");
     parameter_checkbox("jitter", s, "sampling.jitter");
+    if (s.mode == RenderMode::Composite)
+        parameter_checkbox("pre-integration", s, "sampling.preintegration");
     if (s.mode == RenderMode::Slicer)
         parameter_checkbox("slicer uses the transfer function", s,
                            "slicer.use_transfer_function");

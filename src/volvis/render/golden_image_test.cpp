@@ -70,6 +70,11 @@ std::vector<GoldenCase> golden_cases() {
         s.sampling.interpolation = interpolation;
         add(name, "builtin:marschner-lobb", s);
     }
+    // Compositing pre-integrates by default; turned off, each sample is classified
+    // alone, as the tri-linear image was before pre-integration became the default.
+    Scene plain = composite;
+    plain.sampling.preintegration = false;
+    add("composite_plain_ml", "builtin:marschner-lobb", plain);
     Scene unshaded = composite;
     unshaded.shading.model = ShadingModel::None;
     add("composite_unshaded_ml", "builtin:marschner-lobb", unshaded);

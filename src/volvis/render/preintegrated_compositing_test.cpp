@@ -118,8 +118,10 @@ INSTANTIATE_TEST_SUITE_P(Datasets, PreintegratedCompositing, ::testing::Values(0
 // the band lies between the samples. The segments are exact for a linear ramp (up to
 // the table's interpolation), so every band must come out with that opacity: also
 // those between a brick's last sample and the first of a clear brick behind it, where
-// a segment ends in empty space.
-TEST(PreintegratedCompositing, ThinBandsOnARampTakeTheirWholeOpacity) {
+// a segment ends in empty space. The scene sets nothing but the transfer function:
+// compositing pre-integrates by default. Sampled alone, the bands that fall between
+// samples are missed (or, where a sample lands on a peak, too opaque).
+TEST(PreintegratedCompositing, ThinBandsOnARampTakeTheirWholeOpacityByDefault) {
     constexpr int kSide = 48;
     auto volume =
         std::make_shared<Volume>(Vec3i{kSide, kSide, kSide}, VoxelType::Float32);
@@ -133,10 +135,10 @@ TEST(PreintegratedCompositing, ThinBandsOnARampTakeTheirWholeOpacity) {
     const double depth =
         2.0 * kHalfWidth / kPeak * ((1.0 - kPeak) * std::log(1.0 - kPeak) + kPeak);
     const float expected = float(1.0 - std::exp(-depth));
+    int plain_off = 0;  // bands that sampling alone composites 0.1 off
     for (float centre = 8.05f; centre < 40.f; centre += 0.37f) {
         Scene scene;
         scene.image.width = scene.image.height = 16;
-        scene.sampling.preintegration = true;
         scene.sampling.early_termination = 1.f;
         const Rgba clear{1.f, 1.f, 1.f, 0.f}, band{1.f, 1.f, 1.f, kPeak};
         scene.transfer_function = TransferFunction1D({{0.f, clear},
@@ -155,7 +157,10 @@ TEST(PreintegratedCompositing, ThinBandsOnARampTakeTheirWholeOpacity) {
                         << "band at " << centre << ", packets " << packets << ", pixel "
                         << px << ", " << py;
         }
+        scene.sampling.preintegration = false;
+        plain_off += std::abs(data.render(scene).at(8, 8).a - expected) > 0.1f;
     }
+    EXPECT_GT(plain_off, 20) << "of 87 bands";
 }
 
 }  // namespace

@@ -87,9 +87,10 @@ struct SamplingSettings {
     bool jitter = false;  // offset each ray's first sample by a per-pixel hash
     // 1D compositing classifies each segment between two samples by the values at its
     // ends (pre-integration, PreintegrationTable) instead of each sample alone: thin
-    // features stay smooth at a step of one voxel. Off by default (the pre-integration
-    // section of docs/performance.md gives its cost and what it buys).
-    bool preintegration = false;
+    // features stay smooth at a step of one voxel. On by default; off, each sample is
+    // classified alone (the pre-integration section of docs/performance.md gives its
+    // cost and what it buys).
+    bool preintegration = true;
     float early_termination = 0.95f;  // stop a ray once its opacity reaches this
     bool operator==(const SamplingSettings&) const = default;
 };

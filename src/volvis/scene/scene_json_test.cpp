@@ -105,6 +105,20 @@ TEST(SceneJson, AbsentKeysKeepTheDefaults) {
                     .transfer_function.empty());
 }
 
+// 1D compositing pre-integrates unless a file turns it off; a file that says nothing of
+// it (one written before it was the default, say) composites pre-integrated segments.
+TEST(SceneJson, CompositingIsPreintegratedUnlessTurnedOff) {
+    EXPECT_TRUE(Scene{}.sampling.preintegration);
+    EXPECT_TRUE(
+        scene_from_json(json::parse(R"({"mode": "composite", "sampling": {"step": 1}})"))
+            .sampling.preintegration);
+    const Scene off =
+        scene_from_json(json::parse(R"({"sampling": {"preintegration": false}})"));
+    EXPECT_FALSE(off.sampling.preintegration);
+    EXPECT_FALSE(preintegrates(off));
+    EXPECT_EQ(scene_to_json(off)["sampling"]["preintegration"], false);
+}
+
 TEST(SceneJson, RangeErrorsNameThePath) {
     EXPECT_EQ(error_of_scene(R"({"shading": {"phong": {"ks": 1.5}}})"),
               "shading.phong.ks: must be within [0, 1]");

@@ -335,7 +335,7 @@ const char* const kDefaultSceneFile = R"({
     "early_termination": 0.95,
     "interpolation": "linear",
     "jitter": false,
-    "preintegration": false,
+    "preintegration": true,
     "step": 1.0
   },
   "shading": {
