@@ -1,15 +1,22 @@
 #include "volvis/render/brick_classification.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "volvis/render/frame.h"
 
 namespace volvis {
 
+int cell_dilation_for(const Scene& scene) {
+    if (!preintegrates(scene)) return 0;
+    return int(std::ceil(scene.sampling.step)) / 2;
+}
+
 BrickClassification classification_key(const Frame& frame) {
     BrickClassification key;
     key.grid = frame.grid;
     key.mode = frame.scene.mode;
+    key.cell_dilation = cell_dilation_for(frame.scene);
     auto count = [&key](int entries, auto visible) {
         key.visible_before.assign(std::size_t(entries) + 1, 0);
         for (int i = 0; i < entries; ++i)
@@ -117,6 +124,8 @@ void add_cell_codes(const Frame& frame, const Volume& volume, BrickClassificatio
         c.cells = visible_cells(volume, *frame.grid, c.visible, [&](ValueRange r) {
             return any_visible(frame.lut.entries(r), c.visible_before);
         });
+        if (c.cell_dilation > 0)
+            c.cells = dilated_cells(c.cells, c.brick_grid.dims, c.cell_dilation);
         return;
     }
     LargeArray<std::uint8_t> spanned(c.iso_side.size());

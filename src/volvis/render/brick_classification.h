@@ -35,6 +35,9 @@ struct BrickClassification {
     RenderMode mode = RenderMode::Composite;
     std::vector<int> visible_before;  // composite, 2D: visible table entries before each
     float iso = 0.f;
+    // Pre-integrated compositing: how many cells the cell codes of visible cells are
+    // dilated by (cell_dilation_for()).
+    int cell_dilation = 0;
 
     LargeArray<std::uint8_t> visible;  // composite, 2D: the transfer function shows it
     LargeArray<float> brick_max;       // MIP: the brightest value each brick can hold
@@ -70,7 +73,7 @@ struct BrickClassification {
 
     bool made_for(const BrickClassification& key) const {
         return grid == key.grid && mode == key.mode && iso == key.iso &&
-               visible_before == key.visible_before;
+               visible_before == key.visible_before && cell_dilation == key.cell_dilation;
     }
 };
 
@@ -78,8 +81,19 @@ struct BrickClassification {
 // kCoarseBrick).
 int brick_size_for(const Scene& scene);
 
+// How many cells the codes of visible cells are dilated by for `scene`. A packet skips a
+// pair of samples whose cells are clear (integrators/composite.cpp), and with them the
+// pre-integrated segment between the two. That segment is clear where no value between
+// its ends is visible, which holds where a chain of clear cells joins the cells of its
+// ends, each sharing a point with the next: their ranges overlap and span the values
+// between the ends. The ends lie at most D = ceil(step) cells apart along each axis
+// (the step is in voxels of the smallest spacing), and a chain from one to the other
+// runs through cells within D / 2 of one end or the other, which codes dilated by D / 2
+// see. At a step of up to one voxel the two cells are neighbours: nothing is dilated.
+int cell_dilation_for(const Scene& scene);
+
 // A classification with only what it is made for filled in: the frame's grid, mode, and
-// the visible table entries (composite, 2D) or the iso value.
+// the visible table entries (composite, 2D) or the iso value, and the cell dilation.
 BrickClassification classification_key(const Frame& frame);
 
 // The classification of the frame's bricks. Where `previous` was made for the same key

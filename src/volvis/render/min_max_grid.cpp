@@ -73,7 +73,62 @@ void brick_ranges(const Volume& volume, FilterTaps taps, float cubic_a, int B,
     }
 }
 
+// dilated_cells(): the 64 one-bit codes of a brick of 4^3 cells as one word, bit
+// x + 4 y + 16 z; per axis the bits of the cells in the brick's first and last layer.
+using BrickMask = std::uint64_t;
+struct MaskAxis {
+    int stride;  // the bit distance between neighbouring cells along the axis
+    BrickMask first, last;
+};
+constexpr MaskAxis kMaskAxes[3] = {{1, 0x1111111111111111, 0x8888888888888888},
+                                   {4, 0x000F000F000F000F, 0xF000F000F000F000},
+                                   {16, 0x000000000000FFFF, 0xFFFF000000000000}};
+
+// The masks dilated by one cell along an axis: each cell takes its neighbours' bits along
+// it, the first and last layer of cells from the neighbouring bricks, `brick_stride`
+// apart in the grid (`bricks` of them along the axis).
+void dilate_along(const MaskAxis& axis, std::ptrdiff_t brick_stride, int bricks,
+                  const std::vector<BrickMask>& in, std::vector<BrickMask>& out) {
+    const int across = 3 * axis.stride;  // from the first layer to the last
+    for (std::size_t b = 0; b < in.size(); ++b) {
+        const int position = int(std::ptrdiff_t(b) / brick_stride % bricks);
+        const BrickMask m = in[b];
+        BrickMask grown =
+            m | ((m << axis.stride) & ~axis.first) | ((m >> axis.stride) & ~axis.last);
+        if (position > 0)
+            grown |= (in[b - std::size_t(brick_stride)] & axis.last) >> across;
+        if (position + 1 < bricks)
+            grown |= (in[b + std::size_t(brick_stride)] & axis.first) << across;
+        out[b] = grown;
+    }
+}
+
 }  // namespace
+
+LargeArray<std::uint32_t> dilated_cells(std::span<const std::uint32_t> cells,
+                                        Vec3i bricks, int radius) {
+    const std::size_t count =
+        std::size_t(bricks.x) * std::size_t(bricks.y) * std::size_t(bricks.z);
+    std::vector<BrickMask> masks(count), grown(count);
+    for (std::size_t b = 0; b < count; ++b)
+        masks[b] = BrickMask(cells[2 * b]) | BrickMask(cells[2 * b + 1]) << 32;
+    // A box of cells is the product of its spans along the axes: radius passes of one
+    // cell along each axis in turn.
+    const std::ptrdiff_t brick_strides[3] = {1, bricks.x,
+                                             std::ptrdiff_t(bricks.x) * bricks.y};
+    const int extents[3] = {bricks.x, bricks.y, bricks.z};
+    for (int a = 0; a < 3; ++a)
+        for (int pass = 0; pass < radius; ++pass) {
+            dilate_along(kMaskAxes[a], brick_strides[a], extents[a], masks, grown);
+            masks.swap(grown);
+        }
+    LargeArray<std::uint32_t> out(2 * count);
+    for (std::size_t b = 0; b < count; ++b) {
+        out[2 * b] = std::uint32_t(masks[b]);
+        out[2 * b + 1] = std::uint32_t(masks[b] >> 32);
+    }
+    return out;
+}
 
 LargeArray<std::uint8_t> brick_distances(Vec3i dims, std::span<const std::uint8_t> stop) {
     constexpr int K = kFarthestBrick;

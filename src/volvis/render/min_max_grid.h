@@ -188,4 +188,10 @@ LargeArray<std::uint32_t> visible_cells(const Volume& volume, const MinMaxGrid& 
                          [&](ValueRange r) { return std::uint32_t(shows(r)); });
 }
 
+// The cell masks of visible_cells() of a grid of `bricks` bricks, dilated by `radius`
+// cells: a cell is set where a cell within Chebyshev distance `radius` of it is, in its
+// brick or in another.
+LargeArray<std::uint32_t> dilated_cells(std::span<const std::uint32_t> cells,
+                                        Vec3i bricks, int radius);
+
 }  // namespace volvis

@@ -281,6 +281,44 @@ TEST(CellCodes, AreWhatTheCellsRangesSay) {
     EXPECT_EQ(sides[0], 0u);
 }
 
+// Dilated cell masks against a search of each cell's neighbourhood: a few scattered
+// cells, in the corners and on the faces of bricks, grow into the boxes about them,
+// across the bricks' faces, edges and corners and clipped at the grid's faces.
+TEST(CellCodes, DilatedMasksAreTheBoxesAboutTheSetCells) {
+    const Vec3i bricks{4, 3, 5}, cells = bricks * 4;
+    auto bit_of = [&](const LargeArray<std::uint32_t>& words, Vec3i c) {
+        const std::size_t brick =
+            std::size_t(c.x / 4 + bricks.x * (c.y / 4 + bricks.y * (c.z / 4)));
+        const int bit = c.x % 4 + 4 * (c.y % 4) + 16 * (c.z % 4);
+        return bool((words[2 * brick + std::size_t(bit / 32)] >> (bit % 32)) & 1);
+    };
+    const std::vector<Vec3i> set = {{3, 3, 3}, {4, 8, 0}, {15, 11, 19}, {9, 6, 13}};
+    LargeArray<std::uint32_t> words(2 * std::size_t(bricks.x * bricks.y * bricks.z), 0);
+    for (Vec3i c : set) {
+        const std::size_t brick =
+            std::size_t(c.x / 4 + bricks.x * (c.y / 4 + bricks.y * (c.z / 4)));
+        const int bit = c.x % 4 + 4 * (c.y % 4) + 16 * (c.z % 4);
+        words[2 * brick + std::size_t(bit / 32)] |= 1u << (bit % 32);
+    }
+    for (int radius : {0, 1, 2, 5}) {
+        const LargeArray<std::uint32_t> dilated = dilated_cells(words, bricks, radius);
+        ASSERT_EQ(dilated.size(), words.size());
+        int count = 0;
+        for (int z = 0; z < cells.z; ++z)
+            for (int y = 0; y < cells.y; ++y)
+                for (int x = 0; x < cells.x; ++x) {
+                    bool near = false;
+                    for (Vec3i c : set)
+                        near |= std::max({std::abs(c.x - x), std::abs(c.y - y),
+                                          std::abs(c.z - z)}) <= radius;
+                    ASSERT_EQ(bit_of(dilated, {x, y, z}), near)
+                        << x << "," << y << "," << z << " radius " << radius;
+                    count += near;
+                }
+        EXPECT_GE(count, radius == 0 ? 4 : 27);
+    }
+}
+
 // The capped Chebyshev distance from cell (x, y, z) to the nearest stop, by search.
 int nearest_stop(Vec3i dims, const std::vector<std::uint8_t>& stop, int x, int y, int z) {
     const int reach = kFarthestBrick - 1;
@@ -380,6 +418,13 @@ TEST(BrickClassification, AKeptOneIsOnlyReusedForTheSameClassification) {
     scenes[6].sampling.cubic_a = 0.f;
     scenes[7] = scenes[6];
     scenes[7].sampling.cubic_a = -0.75f;
+    // Pre-integrated at a step of 3 voxels, the cell codes are dilated (segments through
+    // the faces of the box of 200 cross the value 100 between clear cells); a
+    // classification whose codes are not is not reused.
+    scenes.push_back(scenes[1]);
+    scenes.push_back(scenes[2]);
+    scenes.push_back(scenes[2]);
+    scenes.back().sampling.step = 3.f;
     std::vector<Image> images;
     for (std::size_t i = 0; i < scenes.size(); ++i) {
         FrameCache fresh(std::make_shared<const Volume>(volume));

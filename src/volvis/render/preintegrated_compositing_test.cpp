@@ -163,5 +163,47 @@ TEST(PreintegratedCompositing, ThinBandsOnARampTakeTheirWholeOpacityByDefault) {
     EXPECT_GT(plain_off, 20) << "of 87 bands";
 }
 
+// A step in the values along the rays, 0 before the plane y = edge and 200 from it on,
+// seen along +y, and a band of opacity about 100: each ray's segment across the step
+// crosses the band, between two samples in clear cells at steps above one voxel, with
+// the visible cell of the step between them. The packets skip a pair of samples in
+// clear cells; the cell codes of visible cells (from the second frame of a
+// classification) are dilated for segments that long, so that the segment is kept:
+// every image is that of the march without empty-space skipping, and opaque where the
+// segment's values run through the band.
+TEST(PreintegratedCompositing, ASegmentThroughAVisibleCellBetweenClearOnesIsKept) {
+    const Vec3i dims{33, 33, 33};
+    for (float step : {1.f, 1.5f, 2.f, 3.f, 4.f})
+        for (int edge = 8; edge < 20; ++edge) {
+            auto volume = std::make_shared<Volume>(dims, VoxelType::Float32);
+            for (int z = 0; z < dims.z; ++z)
+                for (int y = 0; y < dims.y; ++y)
+                    for (int x = 0; x < dims.x; ++x)
+                        volume->data<float>()[volume->index(x, y, z)] =
+                            y >= edge ? 200.f : 0.f;
+            volume->update_range();
+            FrameCache data(volume);
+            Scene scene;
+            const Vec3f centre = Vec3f(dims - Vec3i(1, 1, 1)) * 0.5f;
+            scene.view.look_at = LookAt{{centre.x, -5.f, centre.z}, centre, {0, 0, 1}};
+            scene.image.width = scene.image.height = 16;
+            scene.shading.model = ShadingModel::None;
+            scene.sampling.step = step;
+            const Rgba clear{1, 1, 1, 0}, band{1, 1, 1, 0.5f};
+            scene.transfer_function = TransferFunction1D({{0.f, clear},
+                                                          {70.f, clear},
+                                                          {100.f, band},
+                                                          {130.f, clear},
+                                                          {200.f, clear}});
+            RenderOptions marched;
+            marched.empty_space_skipping = false;
+            const Image plain = data.render(scene, marched);
+            EXPECT_GT(plain.at(8, 8).a, 0.05f) << "step " << step << ", edge " << edge;
+            for (int frame = 0; frame < 3; ++frame)
+                ASSERT_EQ(data.render(scene).pixels(), plain.pixels())
+                    << "step " << step << ", edge " << edge << ", frame " << frame;
+        }
+}
+
 }  // namespace
 }  // namespace volvis
