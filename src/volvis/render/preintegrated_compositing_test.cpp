@@ -118,8 +118,10 @@ INSTANTIATE_TEST_SUITE_P(Datasets, PreintegratedCompositing, ::testing::Values(0
 // the band lies between the samples. The segments are exact for a linear ramp (up to
 // the table's interpolation), so every band must come out with that opacity: also
 // those between a brick's last sample and the first of a clear brick behind it, where
-// a segment ends in empty space.
-TEST(PreintegratedCompositing, ThinBandsOnARampTakeTheirWholeOpacity) {
+// a segment ends in empty space. The scene sets nothing but the transfer function:
+// compositing pre-integrates by default. Sampled alone, the bands that fall between
+// samples are missed (or, where a sample lands on a peak, too opaque).
+TEST(PreintegratedCompositing, ThinBandsOnARampTakeTheirWholeOpacityByDefault) {
     constexpr int kSide = 48;
     auto volume =
         std::make_shared<Volume>(Vec3i{kSide, kSide, kSide}, VoxelType::Float32);
@@ -133,10 +135,10 @@ TEST(PreintegratedCompositing, ThinBandsOnARampTakeTheirWholeOpacity) {
     const double depth =
         2.0 * kHalfWidth / kPeak * ((1.0 - kPeak) * std::log(1.0 - kPeak) + kPeak);
     const float expected = float(1.0 - std::exp(-depth));
+    int plain_off = 0;  // bands that sampling alone composites 0.1 off
     for (float centre = 8.05f; centre < 40.f; centre += 0.37f) {
         Scene scene;
         scene.image.width = scene.image.height = 16;
-        scene.sampling.preintegration = true;
         scene.sampling.early_termination = 1.f;
         const Rgba clear{1.f, 1.f, 1.f, 0.f}, band{1.f, 1.f, 1.f, kPeak};
         scene.transfer_function = TransferFunction1D({{0.f, clear},
@@ -155,7 +157,52 @@ TEST(PreintegratedCompositing, ThinBandsOnARampTakeTheirWholeOpacity) {
                         << "band at " << centre << ", packets " << packets << ", pixel "
                         << px << ", " << py;
         }
+        scene.sampling.preintegration = false;
+        plain_off += std::abs(data.render(scene).at(8, 8).a - expected) > 0.1f;
     }
+    EXPECT_GT(plain_off, 20) << "of 87 bands";
+}
+
+// A step in the values along the rays, 0 before the plane y = edge and 200 from it on,
+// seen along +y, and a band of opacity about 100: each ray's segment across the step
+// crosses the band, between two samples in clear cells at steps above one voxel, with
+// the visible cell of the step between them. The packets skip a pair of samples in
+// clear cells; the cell codes of visible cells (from the second frame of a
+// classification) are dilated for segments that long, so that the segment is kept:
+// every image is that of the march without empty-space skipping, and opaque where the
+// segment's values run through the band.
+TEST(PreintegratedCompositing, ASegmentThroughAVisibleCellBetweenClearOnesIsKept) {
+    const Vec3i dims{33, 33, 33};
+    for (float step : {1.f, 1.5f, 2.f, 3.f, 4.f})
+        for (int edge = 8; edge < 20; ++edge) {
+            auto volume = std::make_shared<Volume>(dims, VoxelType::Float32);
+            for (int z = 0; z < dims.z; ++z)
+                for (int y = 0; y < dims.y; ++y)
+                    for (int x = 0; x < dims.x; ++x)
+                        volume->data<float>()[volume->index(x, y, z)] =
+                            y >= edge ? 200.f : 0.f;
+            volume->update_range();
+            FrameCache data(volume);
+            Scene scene;
+            const Vec3f centre = Vec3f(dims - Vec3i(1, 1, 1)) * 0.5f;
+            scene.view.look_at = LookAt{{centre.x, -5.f, centre.z}, centre, {0, 0, 1}};
+            scene.image.width = scene.image.height = 16;
+            scene.shading.model = ShadingModel::None;
+            scene.sampling.step = step;
+            const Rgba clear{1, 1, 1, 0}, band{1, 1, 1, 0.5f};
+            scene.transfer_function = TransferFunction1D({{0.f, clear},
+                                                          {70.f, clear},
+                                                          {100.f, band},
+                                                          {130.f, clear},
+                                                          {200.f, clear}});
+            RenderOptions marched;
+            marched.empty_space_skipping = false;
+            const Image plain = data.render(scene, marched);
+            EXPECT_GT(plain.at(8, 8).a, 0.05f) << "step " << step << ", edge " << edge;
+            for (int frame = 0; frame < 3; ++frame)
+                ASSERT_EQ(data.render(scene).pixels(), plain.pixels())
+                    << "step " << step << ", edge " << edge << ", frame " << frame;
+        }
 }
 
 }  // namespace
