@@ -31,6 +31,9 @@ Camera::Camera(const ViewSettings& view, Vec3f extent, int width, int height)
         right_ = {std::cos(az), -std::sin(az), 0.f};
         up_ = {std::sin(az) * std::sin(el), std::cos(az) * std::sin(el), std::cos(el)};
     }
+    // Before the roll, so that a roll turns the mirrored image as it turns the unmirrored
+    // one.
+    if (view.mirror) right_ = -right_;
     if (view.roll != 0.f) {
         float r = radians(view.roll), c = std::cos(r), s = std::sin(r);
         Vec3f right = right_ * c + up_ * s, up = up_ * c - right_ * s;

@@ -49,6 +49,7 @@ class Camera {
     }
 
     Vec3f forward() const { return forward_; }
+    // The image's right: forward x up, or up x forward for a mirrored view.
     Vec3f right() const { return right_; }
     Vec3f up() const { return up_; }
     Vec3f target() const { return target_; }

@@ -84,6 +84,53 @@ TEST(Camera, LookAtIsHonoured) {
     expect_near(camera.eye(), {5, 5, -20});
 }
 
+TEST(Camera, AMirroredViewIsTheImageFlippedLeftRight) {
+    const Vec3f extent{30, 20, 10};
+    const int width = 64, height = 48;
+    for (Projection projection : {Projection::Orthographic, Projection::Perspective}) {
+        SCOPED_TRACE(to_string(projection));
+        ViewSettings view;
+        view.projection = projection;
+        view.azimuth = 25.f;
+        view.elevation = 15.f;
+        ViewSettings mirrored = view;
+        mirrored.mirror = true;
+        const Camera plain(view, extent, width, height),
+            flipped(mirrored, extent, width, height);
+        expect_near(flipped.right(), -plain.right());
+        expect_near(flipped.up(), plain.up());
+        expect_near(flipped.eye(), plain.eye());
+        // Pixel x of the flipped image is pixel width - 1 - x of the plain one.
+        for (ImagePoint pixel :
+             {ImagePoint{0.f, 0.f}, ImagePoint{10.f, 30.f}, ImagePoint{63.f, 47.f}}) {
+            const Ray a = flipped.ray(pixel.x, pixel.y);
+            const Ray b = plain.ray(float(width - 1) - pixel.x, pixel.y);
+            expect_near(a.origin, b.origin, 1e-4f);
+            expect_near(a.direction, b.direction);
+        }
+        for (Vec3f p : {Vec3f{0, 0, 0}, Vec3f{30, 5, 2}, Vec3f{12, 20, 10}}) {
+            const std::optional<ImagePoint> a = flipped.image_position(p);
+            const std::optional<ImagePoint> b = plain.image_position(p);
+            ASSERT_TRUE(a && b);
+            EXPECT_NEAR(a->x, float(width - 1) - b->x, 1e-3f);
+            EXPECT_NEAR(a->y, b->y, 1e-3f);
+        }
+    }
+}
+
+TEST(Camera, RollTurnsAMirroredImageAsItTurnsThePlainOne) {
+    // The mirror comes before the roll: a roll of 90 degrees brings the top of the
+    // volume (+z) to the image's right either way, and what the mirror put on the left
+    // (+x) then lies at the top, where the plain image's right (+x) lies at the bottom.
+    ViewSettings view;
+    view.roll = 90.f;
+    expect_near(Camera(view, {10, 10, 10}, 8, 8).right(), {0, 0, 1});
+    expect_near(Camera(view, {10, 10, 10}, 8, 8).up(), {-1, 0, 0});
+    view.mirror = true;
+    expect_near(Camera(view, {10, 10, 10}, 8, 8).right(), {0, 0, 1});
+    expect_near(Camera(view, {10, 10, 10}, 8, 8).up(), {1, 0, 0});
+}
+
 TEST(IntersectBox, ClipsRaysToTheBox) {
     float t0, t1;
     ASSERT_TRUE(intersect_box({-5, 1, 1}, {1, 0, 0}, {0, 0, 0}, {4, 4, 4}, t0, t1));

@@ -72,6 +72,12 @@ struct ViewSettings {
     float zoom = 1.f;                                  // 2 shows the volume twice as big
     float field_of_view = 30.f;     // vertical, degrees, perspective only
     std::optional<LookAt> look_at;  // replaces the orbit when set
+    // The image flipped left-right (the camera's right negated, before the roll), as the
+    // view of a volume in a left-handed patient frame must be: the renderer's frame
+    // (voxel index times spacing) is right-handed, so no turn of the camera shows such a
+    // patient from anterior with the left on the viewer's right. anatomical_view() sets
+    // it for a direction matrix of negative determinant.
+    bool mirror = false;
     bool operator==(const ViewSettings&) const = default;
 };
 

@@ -24,7 +24,8 @@ Scene full_scene() {
               3.f,
               2.5f,
               45.f,
-              LookAt{{0.f, -100.f, 50.f}, {50.f, 50.f, 40.f}, {0.f, 0.1f, 1.f}}};
+              LookAt{{0.f, -100.f, 50.f}, {50.f, 50.f, 40.f}, {0.f, 0.1f, 1.f}},
+              true};
     s.sampling = {Interpolation::Cubic, -0.5f, true, 0.25f, true, true, 0.99f};
     s.slicer.use_transfer_function = true;
     s.mip.use_transfer_function = true;
@@ -81,7 +82,9 @@ TEST(SceneJson, WritesNamesPointsAndShortDecimals) {
     EXPECT_EQ(j["sampling"]["early_termination"].get<double>(),
               0.99);  // not 0.9900000095
     EXPECT_EQ(j["image"]["width"], 640);
+    EXPECT_EQ(j["view"]["mirror"], true);
     json defaults = scene_to_json(Scene{});
+    EXPECT_EQ(defaults["view"]["mirror"], false);
     EXPECT_TRUE(defaults["view"]["look_at"].is_null());
     EXPECT_TRUE(defaults["iso"]["value"].is_null());
     EXPECT_EQ(defaults["transfer_function"], json::array());
@@ -189,6 +192,8 @@ TEST(SceneJson, TypeAndNameErrorsNameThePath) {
               "view.zoom: expected a number");
     EXPECT_EQ(error_of_scene(R"({"sampling": {"jitter": 1}})"),
               "sampling.jitter: expected true or false");
+    EXPECT_EQ(error_of_scene(R"({"view": {"mirror": "yes"}})"),
+              "view.mirror: expected true or false");
     EXPECT_EQ(error_of_scene(R"({"view": []})"), "view: expected an object");
     EXPECT_EQ(error_of_scene(R"([1, 2])"), "expected an object");
     EXPECT_EQ(error_of_scene(R"({"iso": {"color": [1, 1]}})"),

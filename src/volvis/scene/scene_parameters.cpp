@@ -96,6 +96,9 @@ constexpr SceneParameter kSceneParameters[] = {
      .help = "A camera {\"eye\": [x, y, z], \"target\": [x, y, z], \"up\": [x, y, z]} "
              "in world units instead of the orbit; up defaults to +z",
      .field = FIELD(Scene, view.look_at)},
+    {.path = "view.mirror",
+     .help = "Flip the image left-right (set for a left-handed patient frame)",
+     .field = FIELD(Scene, view.mirror)},
 
     {.path = "sampling.interpolation",
      .flag = "--interp",
