@@ -79,3 +79,47 @@ def test_nibabel_reads_what_volvis_writes(tmp_path, dtype):
         assert stored["scl_slope"] == 1 and stored["scl_inter"] == 0
         assert stored["vox_offset"] == 352 and stored.get_xyzt_units()[0] == "mm"
         numpy.testing.assert_array_equal(numpy.asarray(image.dataobj), data)
+
+
+def anatomy(affine, shape):
+    """Voxels for `affine` (RAS) of one patient, whichever way they are stored: dim
+    tissue with a bright ball on the patient's left, high up, and a fainter one anterior
+    and low, placed by each voxel's position from the volume's centre."""
+    index = numpy.indices(shape).reshape(3, -1)
+    ras = affine[:3, :3] @ index + affine[:3, 3:4]
+    centre = affine[:3, :3] @ ((numpy.array(shape) - 1) / 2) + affine[:3, 3]
+    d = ras - centre[:, None]
+    data = numpy.full(index.shape[1], 30, numpy.uint8)
+    data[numpy.linalg.norm(d - numpy.array([[0], [12], [-10]]), axis=0) < 8] = 120
+    data[numpy.linalg.norm(d - numpy.array([[-12], [0], [10]]), axis=0) < 9] = 250
+    return data.reshape(shape)
+
+
+def test_a_mirrored_sform_shows_the_left_on_the_viewers_right(tmp_path, cli_render):
+    # FSL's MNI152 template stores i towards the patient's left: sform diag(-2, 2, 2), a
+    # left-handed frame. The same patient stored along RAS (i towards the right) is the
+    # same image: seen from anterior, the left on the viewer's right, superior up.
+    shape = (24, 20, 16)
+    ras = numpy.diag([2.0, 2.0, 2.0, 1.0])
+    ras[:3, 3] = [-23.0, -19.0, -15.0]
+    mni = ras.copy()
+    mni[0, 0], mni[0, 3] = -2.0, 23.0  # the same box, i reversed
+    images = {}
+    for name, affine in [("ras", ras), ("mni", mni)]:
+        path = tmp_path / f"{name}.nii.gz"
+        image = nibabel.Nifti1Image(anatomy(affine, shape), affine)
+        image.set_sform(affine, code="mni" if name == "mni" else "scanner")
+        nibabel.save(image, path)
+        assert "".join(nibabel.aff2axcodes(affine)) == ("LAS" if name == "mni" else "RAS")
+        scene = tmp_path / f"{name}.json"
+        png, pixels = cli_render(path, "--mode", "mip", "--size", "64", "--dump-scene",
+                                 scene)
+        assert json.loads(scene.read_text())["view"]["mirror"] == (name == "mni")
+        # The dumped scene renders the same image.
+        assert cli_render(path, "--scene", scene)[0] == png
+        bright = numpy.argwhere(pixels[:, :, 0] > 190)  # rows, columns of the ball
+        assert len(bright) > 0
+        row, column = bright.mean(axis=0)
+        assert column > 36 and row < 28, name
+        images[name] = pixels.astype(int)
+    assert numpy.abs(images["ras"] - images["mni"]).max() <= 2

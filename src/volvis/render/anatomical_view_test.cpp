@@ -1,10 +1,14 @@
 // The default view of a volume in a patient's frame: from anterior, superior up, the
 // patient's left on the image's right (3D Slicer's anterior view), whichever way the
-// voxels are stored.
+// voxels are stored, mirrored files (a left-handed frame) included.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
+#include <span>
 
+#include "volvis/render/camera.h"
 #include "volvis/render/renderer.h"
 #include "volvis/scene/resolve_scene.h"
 
@@ -14,9 +18,11 @@ namespace {
 constexpr Vec3i kDims{24, 20, 16};
 const Vec3f kSpacing{1.f, 1.25f, 1.5f};
 
-// A volume stored along `axes` whose voxels hold 20, plus 180 in the patient's superior
-// half and 50 in the left half: the truth is where each voxel lies in the patient.
-Volume phantom(const std::array<Vec3d, 3>& axes) {
+// A volume stored along `axes` whose voxels hold value(d), d the voxel's position in the
+// patient (LPS, millimetres) from the volume's centre: the truth is where each voxel
+// lies in the patient, however the voxels are stored.
+template <typename Value>
+Volume stored_along(const std::array<Vec3d, 3>& axes, Value value) {
     Volume v(kDims, VoxelType::UInt8, kSpacing);
     Orientation o;
     o.axes = axes;
@@ -32,12 +38,28 @@ Volume phantom(const std::array<Vec3d, 3>& axes) {
     for (int z = 0; z < kDims.z; ++z)
         for (int y = 0; y < kDims.y; ++y)
             for (int x = 0; x < kDims.x; ++x) {
-                Vec3d d = patient(Vec3d(x, y, z)) - centre;
                 v.data<std::uint8_t>()[v.index(x, y, z)] =
-                    std::uint8_t(20 + (d.z > 0 ? 180 : 0) + (d.x > 0 ? 50 : 0));
+                    value(patient(Vec3d(x, y, z)) - centre);
             }
     v.update_range();
     return v;
+}
+
+// 20, plus 180 in the patient's superior half and 50 in the left half.
+Volume phantom(const std::array<Vec3d, 3>& axes) {
+    return stored_along(axes, [](Vec3d d) {
+        return std::uint8_t(20 + (d.z > 0 ? 180 : 0) + (d.x > 0 ? 50 : 0));
+    });
+}
+
+// Dim tissue (30) with a bright ball (250) on the patient's left, high up, and a fainter
+// one (120) anterior and low, so that no flip or turn maps the anatomy onto itself.
+Volume blobs(const std::array<Vec3d, 3>& axes) {
+    return stored_along(axes, [](Vec3d d) {
+        if (length(d - Vec3d(6, 0, 5)) < 4.5) return std::uint8_t(250);
+        if (length(d - Vec3d(0, -6, -5)) < 4.0) return std::uint8_t(120);
+        return std::uint8_t(30);
+    });
 }
 
 struct Halves {
@@ -45,12 +67,16 @@ struct Halves {
 };
 
 // The brightness of each half of a MIP of the volume in `view` (its default view).
-Halves mip_halves(const Volume& volume, const ViewSettings& view = {}) {
+Image render_view(const Volume& volume, RenderMode mode, const ViewSettings& view = {}) {
     Scene scene;
     scene.view = view;
-    scene.mode = RenderMode::Mip;
+    scene.mode = mode;
     scene.image.width = scene.image.height = 64;
-    Image image = render(std::make_shared<const Volume>(volume), scene);
+    return render(std::make_shared<const Volume>(volume), scene);
+}
+
+Halves mip_halves(const Volume& volume, const ViewSettings& view = {}) {
+    Image image = render_view(volume, RenderMode::Mip, view);
     Halves h;
     for (int y = 0; y < 64; ++y)
         for (int x = 0; x < 64; ++x) {
@@ -74,20 +100,98 @@ const Stored kProperAxes[] = {
     {"PIR (sagittal)", {{{0, 1, 0}, {0, 0, -1}, {-1, 0, 0}}}},
 };
 
+// Direction matrices of determinant -1: mirrored files.
+const Stored kMirroredAxes[] = {
+    {"LAS (FSL's MNI152, diag(-2, 2, 2) in RAS)", {{{1, 0, 0}, {0, -1, 0}, {0, 0, 1}}}},
+    {"RPS (i flipped alone)", {{{-1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}},
+    {"LPI (k flipped alone)", {{{1, 0, 0}, {0, 1, 0}, {0, 0, -1}}}},
+    {"PIL (sagittal, mirrored)", {{{0, 1, 0}, {0, 0, -1}, {1, 0, 0}}}},
+};
+
+const std::span<const Stored> kEveryStorage[] = {kProperAxes, kMirroredAxes};
+
 TEST(AnatomicalView, SuperiorUpAndTheLeftOnTheRight) {
-    for (const Stored& s : kProperAxes) {
+    for (std::span<const Stored> stored : kEveryStorage)
+        for (const Stored& s : stored) {
+            SCOPED_TRACE(s.name);
+            Halves h = mip_halves(phantom(s.axes));
+            EXPECT_GT(h.top, 1.5 * h.bottom);
+            EXPECT_GT(h.right, 1.1 * h.left);
+        }
+}
+
+TEST(AnatomicalView, MirrorsExactlyTheLeftHandedFrames) {
+    for (const Stored& s : kProperAxes)
+        EXPECT_FALSE(resolve_scene(Scene{}, phantom(s.axes)).view.mirror) << s.name;
+    for (const Stored& s : kMirroredAxes) {
+        EXPECT_TRUE(resolve_scene(Scene{}, phantom(s.axes)).view.mirror) << s.name;
+        // What the viewer's Reset view returns to.
+        EXPECT_EQ(resolve_view(ViewSettings{}, phantom(s.axes)),
+                  resolve_scene(Scene{}, phantom(s.axes)).view);
+    }
+    // A mirror asked for flips the anatomical image: the left on the left.
+    Scene mirrored;
+    mirrored.view.mirror = true;
+    EXPECT_FALSE(resolve_scene(mirrored, phantom(kMirroredAxes[0].axes)).view.mirror);
+    EXPECT_TRUE(resolve_scene(mirrored, phantom(kProperAxes[1].axes)).view.mirror);
+}
+
+// The centre of the pixels of a MIP brighter than the bright ball's half.
+ImagePoint bright_centre(const Image& image) {
+    double x = 0, y = 0, n = 0;
+    for (int j = 0; j < image.height(); ++j)
+        for (int i = 0; i < image.width(); ++i)
+            if (image.at(i, j).r > 0.75f) x += i, y += j, n += 1;
+    EXPECT_GT(n, 0);
+    return {float(x / n), float(y / n)};
+}
+
+TEST(AnatomicalView, TheBallOnThePatientsLeftLiesOnTheViewersRight) {
+    // Seen from anterior (3D Slicer's anterior view) the patient's left is on the
+    // viewer's right and superior is up, whichever hand the file's frame has.
+    for (std::span<const Stored> stored : kEveryStorage)
+        for (const Stored& s : stored) {
+            SCOPED_TRACE(s.name);
+            ImagePoint ball = bright_centre(render_view(blobs(s.axes), RenderMode::Mip));
+            EXPECT_GT(ball.x, 36.f);
+            EXPECT_LT(ball.y, 28.f);
+        }
+    // Azimuth 180 looks from posterior, superior still up: the left on the viewer's left.
+    ViewSettings from_behind;
+    from_behind.azimuth = 180.f;
+    for (const Stored& s : kMirroredAxes) {
         SCOPED_TRACE(s.name);
-        Halves h = mip_halves(phantom(s.axes));
-        EXPECT_GT(h.top, 1.5 * h.bottom);
-        EXPECT_GT(h.right, 1.1 * h.left);
+        ImagePoint ball =
+            bright_centre(render_view(blobs(s.axes), RenderMode::Mip, from_behind));
+        EXPECT_LT(ball.x, 28.f);
+        EXPECT_LT(ball.y, 28.f);
     }
 }
 
-TEST(AnatomicalView, SuperiorUpForAMirroredDirectionMatrix) {
-    // Determinant -1: the renderer's frame cannot mirror, so only superior-up holds (the
-    // left appears on the image's left).
-    Halves h = mip_halves(phantom({{{1, 0, 0}, {0, 1, 0}, {0, 0, -1}}}));
-    EXPECT_GT(h.top, 1.5 * h.bottom);
+TEST(AnatomicalView, MirroredAndProperFilesOfOnePatientRenderAlike) {
+    // The same anatomy stored along RAS and along LAS (i flipped, the voxels reordered
+    // to match): the same images, shaded too, from the front and from anywhere else.
+    const Volume proper = blobs(kProperAxes[1].axes),
+                 mirrored = blobs(kMirroredAxes[0].axes);
+    ViewSettings turned;
+    turned.azimuth = 35.f;
+    turned.elevation = 20.f;
+    turned.roll = 10.f;
+    for (const ViewSettings& view : {ViewSettings{}, turned})
+        for (RenderMode mode :
+             {RenderMode::Mip, RenderMode::Composite, RenderMode::Isosurface}) {
+            SCOPED_TRACE(to_string(mode));
+            const Image a = render_view(proper, mode, view);
+            const Image b = render_view(mirrored, mode, view);
+            float largest = 0.f;
+            for (int y = 0; y < 64; ++y)
+                for (int x = 0; x < 64; ++x) {
+                    const Rgba p = a.at(x, y), q = b.at(x, y);
+                    for (float d : {p.r - q.r, p.g - q.g, p.b - q.b, p.a - q.a})
+                        largest = std::max(largest, std::abs(d));
+                }
+            EXPECT_LT(largest, 2.f / 255.f);
+        }
 }
 
 TEST(AnatomicalView, ThePhantomWithoutOrientationKeepsTheVolumeOrbit) {

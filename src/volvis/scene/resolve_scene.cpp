@@ -28,15 +28,22 @@ ViewSettings anatomical_view(const ViewSettings& view, Vec3i dims, Vec3f spacing
     ViewSettings anatomical = view;
     anatomical.look_at =
         orbit_look_at(view, Vec3f(dims - Vec3i(1, 1, 1)) * spacing, axes);
+    // The orbit puts the image's right along forward x up, the patient's right where the
+    // patient's axes are left-handed in the volume's frame: the mirror puts the left
+    // there again (and a mirror asked for flips that image).
+    anatomical.mirror = view.mirror != left_handed(orientation.axes);
     return anatomical;
+}
+
+ViewSettings resolve_view(const ViewSettings& view, const Volume& volume) {
+    if (!volume.has_patient_coordinates()) return view;
+    return anatomical_view(view, volume.dims(), volume.spacing(), *volume.orientation());
 }
 
 Scene resolve_scene(const Scene& scene, const Volume& volume) {
     Scene resolved =
         resolve_scene(scene, volume.dims(), volume.spacing(), volume.range());
-    if (volume.has_patient_coordinates())
-        resolved.view = anatomical_view(resolved.view, volume.dims(), volume.spacing(),
-                                        *volume.orientation());
+    resolved.view = resolve_view(resolved.view, volume);
     return resolved;
 }
 

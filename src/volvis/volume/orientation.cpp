@@ -65,6 +65,10 @@ bool axis_aligned(const Orientation& orientation) {
     return true;
 }
 
+bool left_handed(const std::array<Vec3d, 3>& axes) {
+    return dot(axes[0], cross(axes[1], axes[2])) < 0.0;
+}
+
 std::optional<std::array<Vec3d, 3>> patient_axes_in_volume(
     const std::array<Vec3d, 3>& axes) {
     // The inverse of the matrix with columns a, b, c has rows (b x c, c x a, a x b) / det.

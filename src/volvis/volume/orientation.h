@@ -45,6 +45,11 @@ inline Vec3d flip_lps_ras(Vec3d v) { return {-v.x, -v.y, v.z}; }
 // stores only a translation (OME-Zarr) can express.
 bool axis_aligned(const Orientation& orientation);
 
+// Whether the axes make a left-handed frame (the direction matrix's determinant is
+// negative), as a mirrored file's do: FSL's MNI152 template, stored with i towards the
+// patient's left in RAS, or any axis flipped alone.
+bool left_handed(const std::array<Vec3d, 3>& axes);
+
 // The volume's world directions (voxel index times spacing, the renderer's frame) of the
 // patient's left, posterior and superior: the inverse of the direction matrix, by
 // column. Nullopt for a singular matrix.

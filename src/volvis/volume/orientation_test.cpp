@@ -57,6 +57,20 @@ TEST(AxisAligned, OnlyForTheIdentity) {
     EXPECT_FALSE(axis_aligned(o));
 }
 
+TEST(LeftHanded, ForMirroredCodesOnly) {
+    // Every code's handedness: LPS and RAS are rotations of each other (about S), LAS
+    // (FSL's MNI152) and LPI flip one axis of LPS, and PIL one of PIR.
+    for (const char* code : {"LPS", "RAS", "LAI", "LIP", "PIR", "SAL"})
+        EXPECT_FALSE(left_handed(*axes_of_code(code))) << code;
+    for (const char* code : {"LAS", "RPS", "LPI", "PIL", "RAI"})
+        EXPECT_TRUE(left_handed(*axes_of_code(code))) << code;
+    // Oblique: a rotation stays right-handed, and the same rotation of a flipped frame
+    // left-handed.
+    const double a = 0.4, c = std::cos(a), s = std::sin(a);
+    EXPECT_FALSE(left_handed({{{c, s, 0}, {-s, c, 0}, {0, 0, 1}}}));
+    EXPECT_TRUE(left_handed({{{c, s, 0}, {-s, c, 0}, {0, 0, -1}}}));
+}
+
 TEST(PatientAxesInVolume, IsTheInverseOfTheDirections) {
     const double a = 0.3;
     Axes axes{
