@@ -7,6 +7,7 @@
 
 #include "parameter_controls.h"
 #include "viewer_app.h"
+#include "volvis/scene/resolve_scene.h"
 #include "volvis/util/error.h"
 #include "volvis/viewer/directory_listing.h"
 
@@ -302,8 +303,12 @@ void ViewerApp::draw_raycaster_panel() {
     }
     ImGui::Text("zoom %.2f", s.view.zoom);
     ImGui::SameLine();
+    // The opening view as the volume opened with it: anatomical (and mirrored for a
+    // left-handed frame) for a volume in a patient's frame.
     if (ImGui::Button("Reset view"))
-        trackball_->reset(loader_.open() ? loader_.open()->view : ViewSettings{});
+        trackball_->reset(loader_.open() ? resolve_view(loader_.open()->view,
+                                                        loader_.open()->frames->volume())
+                                         : ViewSettings{});
     ImGui::TextDisabled("left drag: rotate, right drag: pan, wheel: zoom");
 
     section("Image");

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "volvis/render/camera.h"
+#include "volvis/scene/resolve_scene.h"
+
 namespace volvis::viewer {
 namespace {
 
@@ -54,6 +57,36 @@ TEST(OrientationAxisLabels, NameObliqueAxesByTheClosestPatientAxis) {
                                                   {std::sin(b), -std::cos(b), 0.0},
                                                   {0.0, 0.0, 1.0}}})),
               (Labels{"A", "L", "S"}));
+}
+
+TEST(OrientationAxisLabels, TheMarkersLettersPointWhereTheImageShowsThem) {
+    // The 3D view draws each volume axis along the camera's right and up, labelled with
+    // these letters. In the anatomical view the patient's left lies on the image's right
+    // and superior up, mirrored frames (LAS, RPS) included: so must L and S on the
+    // marker (or R and I, pointing the other way).
+    const Vec3i dims{20, 16, 12};
+    const Vec3f spacing{1.f, 1.5f, 2.f};
+    for (std::array<Vec3d, 3> axes :
+         {std::array<Vec3d, 3>{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}},
+          std::array<Vec3d, 3>{{{-1, 0, 0}, {0, -1, 0}, {0, 0, 1}}},
+          std::array<Vec3d, 3>{{{1, 0, 0}, {0, -1, 0}, {0, 0, 1}}},
+          std::array<Vec3d, 3>{{{-1, 0, 0}, {0, 1, 0}, {0, 0, 1}}},
+          std::array<Vec3d, 3>{{{0, 1, 0}, {0, 0, -1}, {1, 0, 0}}}}) {
+        const Orientation orientation = with_axes(axes);
+        const Labels labels = orientation_axis_labels(orientation);
+        SCOPED_TRACE(labels[0] + labels[1] + labels[2]);
+        const ViewSettings view =
+            anatomical_view(ViewSettings{}, dims, spacing, orientation);
+        const Camera camera(view, Vec3f(dims - Vec3i(1, 1, 1)) * spacing, 64, 64);
+        float left_across = 0.f, superior_up = 0.f;
+        for (int a = 0; a < 3; ++a) {
+            const std::string& l = labels[std::size_t(a)];
+            left_across += camera.right()[a] * (l == "L" ? 1.f : l == "R" ? -1.f : 0.f);
+            superior_up += camera.up()[a] * (l == "S" ? 1.f : l == "I" ? -1.f : 0.f);
+        }
+        EXPECT_NEAR(left_across, 1.f, 1e-5f);
+        EXPECT_NEAR(superior_up, 1.f, 1e-5f);
+    }
 }
 
 }  // namespace

@@ -16,12 +16,16 @@ Vec3f unit(int axis, float sign) {
     return v;
 }
 
+// The direction the slice's camera looks along (see SliceOrientation).
+Vec3f view_direction(const SliceOrientation& o) {
+    return o.mirror ? cross(o.right, o.up) : cross(o.up, o.right);
+}
+
 Scene make_slice_scene(const Scene& scene, Vec3f extent, SliceAxis axis,
                        SliceOrientation orientation, Vec3f cursor, int width,
                        int height) {
     int normal_axis = int(axis);
-    // The camera's right is forward x up.
-    Vec3f forward = cross(orientation.up, orientation.right);
+    Vec3f forward = view_direction(orientation);
     // Only what the slicer reads, so that edits of anything else (the camera, shading,
     // a transfer function the slicer does not use) leave the slice's scene unchanged.
     Scene slice;
@@ -38,6 +42,7 @@ Scene make_slice_scene(const Scene& scene, Vec3f extent, SliceAxis axis,
     ViewSettings& view = slice.view;
     view = ViewSettings{};
     view.look_at = LookAt{target - forward * diagonal, target, orientation.up};
+    view.mirror = orientation.mirror;
     // The camera spans the diagonal over the shorter image side at zoom 1; zoom so that
     // the box's side along each image axis fits that axis (a sliver of margin).
     float shorter = float(std::min(width, height));
@@ -80,9 +85,11 @@ SliceOrientation slice_orientation(SliceAxis axis, const Camera& camera) {
     Vec3f hint = camera.up();
     if (std::max(std::abs(hint[a]), std::abs(hint[b])) < 0.5f) hint = -camera.forward();
     int up = std::abs(hint[a]) >= std::abs(hint[b]) ? a : b, right = up == a ? b : a;
-    SliceOrientation o{unit(right, camera.right()[right]), unit(up, hint[up])};
+    // A mirrored camera's right is up x forward.
+    const bool mirror = dot(cross(camera.up(), camera.forward()), camera.right()) > 0.f;
+    SliceOrientation o{unit(right, camera.right()[right]), unit(up, hint[up]), mirror};
     // Looking along the camera's view direction, not against it (which mirrors).
-    if (dot(cross(o.up, o.right), camera.forward()) < 0.f) o.right = -o.right;
+    if (dot(view_direction(o), camera.forward()) < 0.f) o.right = -o.right;
     return o;
 }
 

@@ -17,9 +17,12 @@ enum class SliceAxis { Sagittal, Coronal, Axial };
 // "sagittal", "coronal", "axial".
 const char* to_string(SliceAxis axis);
 
-// The volume axes (unit, signed) along a slice image's right and up.
+// The volume axes (unit, signed) along a slice image's right and up, and whether the
+// image is mirrored (ViewSettings::mirror) as the 3D view's is: then it looks along
+// right x up, else along up x right.
 struct SliceOrientation {
     Vec3f right, up;
+    bool mirror = false;
 };
 
 // Axial: +x right, +y up; coronal: +x right, +z up; sagittal: +y right, +z up.
@@ -29,7 +32,7 @@ SliceOrientation default_slice_orientation(SliceAxis axis);
 // shown upside down (a roll of 180 degrees) is also upside down in its slices: up along
 // the in-plane axis nearest the camera's up (where the camera looks along the slice,
 // the one nearest the direction towards the viewer), right along the other, signed so
-// that the slice looks the way the camera does.
+// that the slice looks the way the camera does, and mirrored where the camera is.
 SliceOrientation slice_orientation(SliceAxis axis, const Camera& camera);
 
 class SliceView {

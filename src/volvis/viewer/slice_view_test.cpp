@@ -163,5 +163,36 @@ TEST(SliceView, SlicesTurnWithTheCamera) {
     }
 }
 
+TEST(SliceView, SlicesAreMirroredAsTheCameraIs) {
+    // A mirrored 3D view (a left-handed patient frame) shows +x on the image's left: so
+    // do the slices whose image plane holds x, their pixels as their orientation says.
+    ViewSettings view;
+    view.mirror = true;
+    const Camera camera(view, extent(), 100, 100);
+    const Vec3f centre = extent() * 0.5f;
+    const Vec3f towards_x = centre + Vec3f(5.f, 0.f, 0.f);
+    ASSERT_LT(camera.image_position(towards_x)->x, 49.5f);
+    for (SliceAxis axis : {SliceAxis::Coronal, SliceAxis::Axial}) {
+        SCOPED_TRACE(to_string(axis));
+        SliceOrientation o = slice_orientation(axis, camera);
+        EXPECT_TRUE(o.mirror);
+        expect_axes(o, {-1, 0, 0},
+                    axis == SliceAxis::Coronal ? Vec3f{0, 0, 1} : Vec3f{0, -1, 0});
+        SliceView slice(Scene{}, extent(), axis, o, centre, 100, 100);
+        EXPECT_LT(slice.image_position(towards_x).x, 49.5f);
+        EXPECT_GT(slice.image_position(centre - Vec3f(5.f, 0.f, 0.f)).x, 49.5f);
+    }
+    // Sagittal, across the view: +y right and +z up as unmirrored, seen mirrored (along
+    // right x up = +x where the unmirrored slice looks along up x right = -x), so that
+    // it is the unmirrored slice of the same patient stored right-handed.
+    SliceOrientation sagittal = slice_orientation(SliceAxis::Sagittal, camera);
+    EXPECT_TRUE(sagittal.mirror);
+    expect_axes(sagittal, {0, 1, 0}, {0, 0, 1});
+    // Unmirrored, nothing changes.
+    EXPECT_FALSE(
+        slice_orientation(SliceAxis::Coronal, Camera(ViewSettings{}, extent(), 100, 100))
+            .mirror);
+}
+
 }  // namespace
 }  // namespace volvis::viewer

@@ -27,6 +27,10 @@ Vec3f rotate_about(Vec3f v, Vec3f axis, float angle) {
 
 }  // namespace
 
+ViewPoint Trackball::unmirrored(ViewPoint p) const {
+    return settings_.mirror ? ViewPoint{-p.x, p.y} : p;
+}
+
 Trackball::Trackball(const ViewSettings& view, Vec3f extent)
     : extent_(extent), settings_(view) {
     Camera camera(view, extent, 1, 1);
@@ -36,7 +40,7 @@ Trackball::Trackball(const ViewSettings& view, Vec3f extent)
 }
 
 void Trackball::rotate(ViewPoint from, ViewPoint to) {
-    Vec3f a = project_to_ball(from), b = project_to_ball(to);
+    Vec3f a = project_to_ball(unmirrored(from)), b = project_to_ball(unmirrored(to));
     Vec3f axis = cross(a, b);
     float sine = length(axis);
     if (sine < 1e-7f) return;
@@ -52,6 +56,7 @@ void Trackball::rotate(ViewPoint from, ViewPoint to) {
 }
 
 void Trackball::pan(ViewPoint from, ViewPoint to) {
+    from = unmirrored(from), to = unmirrored(to);
     float scale = half_view_size();
     Vec3f right = cross(forward_, up_);
     target_ -= right * ((to.x - from.x) * scale) + up_ * ((to.y - from.y) * scale);
@@ -97,6 +102,7 @@ ViewSettings Trackball::view() const {
     view.projection = settings_.projection;
     view.zoom = settings_.zoom;
     view.field_of_view = settings_.field_of_view;
+    view.mirror = settings_.mirror;
     view.look_at = LookAt{target_ - forward_ * eye_distance(), target_, up_};
     return view;
 }

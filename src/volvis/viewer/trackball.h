@@ -1,6 +1,7 @@
 // Trackball: turns mouse drags in the view into the scene's camera (ViewSettings). Left drag
 // rotates as a virtual trackball (Shoemake's arcball with Bell's hyperbolic rim), right drag
-// pans, the wheel zooms.
+// pans, the wheel zooms. In a mirrored view (ViewSettings::mirror) the volume still turns
+// and moves the way the mouse does.
 #pragma once
 
 #include "volvis/scene/scene.h"
@@ -33,16 +34,20 @@ class Trackball {
     void set_projection(Projection projection);
 
     // The camera as a look-at view, with the eye where the renderer's orbit camera would
-    // put it for this projection; zoom, projection and field of view carried over.
+    // put it for this projection; zoom, projection, field of view and mirror carried
+    // over.
     ViewSettings view() const;
 
   private:
     // Half the shorter side of the view, in world units, at the depth of the target.
     float half_view_size() const;
     float eye_distance() const;
+    // The point of the unmirrored image that the view shows at `p` (a mirrored image is
+    // the unmirrored one flipped left-right), which the drags turn and move.
+    ViewPoint unmirrored(ViewPoint p) const;
 
     Vec3f extent_;
-    ViewSettings settings_;  // projection, zoom and field of view
+    ViewSettings settings_;  // projection, zoom, field of view and mirror
     Vec3f target_, forward_, up_;
 };
 

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <optional>
+
 #include "volvis/render/camera.h"
 
 namespace volvis::viewer {
@@ -71,6 +74,63 @@ TEST(Trackball, PanMovesTheTargetWithTheMouse) {
     ball.pan({0.f, 0.f}, {0.f, -0.25f});
     expect_near(ball.view().look_at->target,
                 {20.f - 0.5f * half, 20.f, 20.f + 0.25f * half});
+}
+
+// The pixel of a square image of `size` pixels at the view point p.
+ImagePoint pixel_of(ViewPoint p, int size) {
+    return {(p.x + 1.f) * 0.5f * float(size) - 0.5f,
+            (1.f - p.y) * 0.5f * float(size) - 0.5f};
+}
+
+void expect_at(std::optional<ImagePoint> actual, ImagePoint expected) {
+    ASSERT_TRUE(actual);
+    EXPECT_NEAR(actual->x, expected.x, 1e-2f);
+    EXPECT_NEAR(actual->y, expected.y, 1e-2f);
+}
+
+TEST(Trackball, ThePointOnTheBallFollowsTheMouseMirroredOrNot) {
+    // The ball fills the view's shorter side: its radius is half the diagonal at zoom 1.
+    // The point of the volume under the mouse on the ball ends up under the mouse, on the
+    // screen as the image shows it, also where the image is mirrored.
+    const int size = 100;
+    const float radius = 0.5f * length(kExtent);
+    const ViewPoint from{0.1f, 0.2f}, to{0.4f, -0.1f};
+    for (bool mirror : {false, true}) {
+        SCOPED_TRACE(mirror ? "mirrored" : "unmirrored");
+        ViewSettings view;
+        view.azimuth = 30.f;
+        view.roll = 20.f;
+        view.mirror = mirror;
+        Trackball ball(view, kExtent);
+        const Camera before(ball.view(), kExtent, size, size);
+        const float z = std::sqrt(1.f - from.x * from.x - from.y * from.y);
+        const Vec3f grabbed =
+            before.target() + before.to_world({from.x, from.y, z}) * radius;
+        expect_at(before.image_position(grabbed), pixel_of(from, size));
+        ball.rotate(from, to);
+        const Camera after(ball.view(), kExtent, size, size);
+        EXPECT_EQ(ball.view().mirror, mirror);
+        expect_at(after.image_position(grabbed), pixel_of(to, size));
+    }
+}
+
+TEST(Trackball, PanMovesTheVolumeWithTheMouseMirroredOrNot) {
+    const int size = 100;
+    const float half = 0.5f * length(kExtent);
+    const ViewPoint from{-0.2f, 0.1f}, to{0.3f, 0.25f};
+    for (bool mirror : {false, true}) {
+        SCOPED_TRACE(mirror ? "mirrored" : "unmirrored");
+        ViewSettings view;
+        view.azimuth = -40.f;
+        view.mirror = mirror;
+        Trackball ball(view, kExtent);
+        const Camera before(ball.view(), kExtent, size, size);
+        const Vec3f grabbed =
+            before.target() + before.to_world({from.x, from.y, 0.f}) * half;
+        ball.pan(from, to);
+        expect_at(Camera(ball.view(), kExtent, size, size).image_position(grabbed),
+                  pixel_of(to, size));
+    }
 }
 
 TEST(Trackball, WheelZoomsAndStaysWithinBounds) {
