@@ -96,11 +96,10 @@ class NearestFilter {
     }
 
     // A packet's samples at once, each the value the scalar call gives: on the clamped
-    // position, rounding half up is what lround does for it. Out of line: the
-    // integrators run faster calling it than inlining it (the nearest-filter cases of
-    // `volvis bench`).
-    [[gnu::noinline]] simd::Float operator()(simd::Float x, simd::Float y,
-                                             simd::Float z) const {
+    // position, rounding half up is what lround does for it. Inlined: the integrators
+    // run faster with it in their loops (the nearest-filter cases of `volvis bench`).
+    [[gnu::always_inline]] simd::Float operator()(simd::Float x, simd::Float y,
+                                                  simd::Float z) const {
         auto voxel = [&](simd::Float p, int axis) {
             return simd::to_int(grid_.clamped(p, axis) + 0.5f);
         };

@@ -90,12 +90,15 @@ class MipIntegrator : public RayIntegrator<Filter> {
         };
         Ray m[Count];
         for (int i = 0; i < Count; ++i) {
-            const Mask entry = p[i].entry_face;
             m[i].taken = splat(0);
+            m[i].bound = mip_bound(p[i], x0, y0[i], left[i], m[i].taken);
+            // An entry sample in a brick below the bound is neither the maximum nor the
+            // first to reach it.
+            const Mask entry =
+                p[i].entry_face & (brick_max_at(p[i], p[i].t_enter) >= m[i].bound);
             m[i].best = select(entry, face_sample(p[i], p[i].t_enter, entry, m[i].taken),
                                splat(-kInfinity));
             m[i].t_best = p[i].t_enter;
-            m[i].bound = mip_bound(p[i], x0, y0[i], left[i], m[i].taken);
             m[i].k = 0, m[i].busy = true;
         }
         const Float top = splat(f_.range.max);
@@ -140,7 +143,8 @@ class MipIntegrator : public RayIntegrator<Filter> {
         };
         take_turns<Count>(p, m, step);
         for (int i = 0; i < Count; ++i) {
-            const Mask exit = p[i].exit_face & (m[i].best < top);
+            const Mask exit = p[i].exit_face & (m[i].best < top) &
+                              (brick_max_at(p[i], p[i].t_exit) > m[i].best);
             if (any(exit)) {
                 const Float v = face_sample(p[i], p[i].t_exit, exit, m[i].taken);
                 const Mask better = exit & (v > m[i].best);
@@ -165,6 +169,14 @@ class MipIntegrator : public RayIntegrator<Filter> {
         p.position(t, x, y, z);
         taken -= lanes;  // a set lane is -1
         return sample(x, y, z, lanes);
+    }
+
+    // The largest value a sample at t can reconstruct to: its brick's maximum.
+    simd::Float brick_max_at(const Packet& p, simd::Float t) const {
+        PacketSample s;
+        s.t = t;
+        p.position(t, s.x, s.y, s.z);
+        return simd::load_lanes(f_.bricks->brick_max.data(), brick_at(s).index);
     }
 
     // The pixel of a ray whose maximum is `best`: its colour, or with Frame::mip_values
