@@ -7,10 +7,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <regex>
-#include <sstream>
 
 #include "volvis/io/hdf5.h"
 #include "volvis/io/header_fields.h"
@@ -137,15 +135,9 @@ BdvXml parse_bdv_xml(std::string_view text, const std::string& path) {
 }
 
 BdvXml read_bdv_xml_file(const std::string& path, FileList* files) {
-    std::uint64_t size = file_size(path);
-    if (size > kMaxXmlBytes)
-        throw Error(path, str_cat("an XML of ", size, " bytes is too large"));
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path, "cannot open");
-    std::ostringstream text;
-    text << in.rdbuf();
+    const std::string text = read_small_text_file(path, kMaxXmlBytes, "an XML");
     note_read(files, path);
-    return parse_bdv_xml(text.str(), path);
+    return parse_bdv_xml(text, path);
 }
 
 std::optional<BdvXml> companion_bdv_xml(const std::string& hdf5_file, FileList* files) {

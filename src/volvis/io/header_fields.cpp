@@ -6,7 +6,9 @@
 #include <charconv>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
+#include "volvis/io/voxel_data.h"
 #include "volvis/util/error.h"
 
 namespace volvis::io {
@@ -24,6 +26,18 @@ std::string read_header_text(const std::string& path, std::uint64_t file_size) {
     in.read(text.data(), std::streamsize(text.size()));
     text.resize(std::size_t(in.gcount()));
     return text;
+}
+
+std::string read_small_text_file(const std::string& path, std::uint64_t max_bytes,
+                                 std::string_view what) {
+    const std::uint64_t size = file_size(path);
+    if (size > max_bytes)
+        throw Error(path, str_cat(what, " of ", size, " bytes is too large"));
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path, "cannot open");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
 }
 
 std::optional<std::string_view> next_line(std::string_view text, std::size_t* pos) {

@@ -16,6 +16,11 @@ constexpr std::uint64_t kMaxHeaderBytes = 1 << 20;
 // The first min(file size, kMaxHeaderBytes) bytes of a file; throws Error naming it.
 std::string read_header_text(const std::string& path, std::uint64_t file_size);
 
+// The whole of a text file (JSON metadata, an XML) of at most `max_bytes`; a larger one is
+// refused before it is read ("WHAT of N bytes is too large").
+std::string read_small_text_file(const std::string& path, std::uint64_t max_bytes,
+                                 std::string_view what);
+
 // Splits off the next line of `text` starting at `*pos` (without "\n" or "\r\n") and
 // moves `*pos` past its end; nullopt when `*pos` is at the end or the line has no "\n".
 std::optional<std::string_view> next_line(std::string_view text, std::size_t* pos);

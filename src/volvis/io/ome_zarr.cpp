@@ -4,12 +4,10 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 
 #include "volvis/io/header_fields.h"
 #include "volvis/io/voxel_data.h"
@@ -33,15 +31,9 @@ bool path_exists(const fs::path& path) {
 }
 
 json read_json(const std::string& path, FileList* files) {
-    std::uint64_t size = file_size(path);
-    if (size > kMaxMetadataBytes)
-        throw Error(path, str_cat("metadata of ", size, " bytes is too large"));
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path, "cannot open");
-    std::ostringstream text;
-    text << in.rdbuf();
+    const std::string text = read_small_text_file(path, kMaxMetadataBytes, "metadata");
     note_read(files, path);
-    json value = json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
+    json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
     if (value.is_discarded()) throw Error(path, "malformed JSON");
     if (!value.is_object()) throw Error(path, "is not a JSON object");
     return value;
