@@ -35,9 +35,20 @@ ViewSettings anatomical_view(const ViewSettings& view, Vec3i dims, Vec3f spacing
     return anatomical;
 }
 
+namespace {
+
+// The view of a volume known by its dimensions, spacing and orientation: anatomical_view()
+// in a patient's frame, `view` itself otherwise.
+ViewSettings resolved_view(const ViewSettings& view, Vec3i dims, Vec3f spacing,
+                           const std::optional<Orientation>& orientation) {
+    if (!orientation || !orientation->patient) return view;
+    return anatomical_view(view, dims, spacing, *orientation);
+}
+
+}  // namespace
+
 ViewSettings resolve_view(const ViewSettings& view, const Volume& volume) {
-    if (!volume.has_patient_coordinates()) return view;
-    return anatomical_view(view, volume.dims(), volume.spacing(), *volume.orientation());
+    return resolved_view(view, volume.dims(), volume.spacing(), volume.orientation());
 }
 
 Scene resolve_scene(const Scene& scene, const Volume& volume) {
@@ -48,8 +59,7 @@ Scene resolve_scene(const Scene& scene, const Volume& volume) {
 Scene resolve_scene(const Scene& scene, Vec3i dims, Vec3f spacing, ValueRange range,
                     const std::optional<Orientation>& orientation) {
     Scene resolved = scene;
-    if (orientation && orientation->patient)
-        resolved.view = anatomical_view(resolved.view, dims, spacing, *orientation);
+    resolved.view = resolved_view(resolved.view, dims, spacing, orientation);
     if (resolved.image.width <= 0 || resolved.image.height <= 0) {
         int size = default_image_size(dims, spacing);
         resolved.image.width = resolved.image.height = size;
