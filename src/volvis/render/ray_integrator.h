@@ -39,7 +39,11 @@ class RayIntegrator {
     RayIntegrator(const Frame& frame, Filter filter)
         : f_(frame),
           filter_(filter),
-          to_light_(frame.camera.to_world(light_direction(frame.scene.shading.light))) {
+          to_light_(frame.camera.to_world(light_direction(frame.scene.shading.light))),
+          voxels_beyond_cache_(std::int64_t(frame.voxels.dims.x) * frame.voxels.dims.y *
+                                   frame.voxels.dims.z *
+                                   std::int64_t(sizeof(*filter.data())) >
+                               kLastLevelCacheBytes) {
         // World points are index points times the spacing: n . (p spacing) = (n spacing)
         // . p. The crop box is its six faces' half-spaces.
         const Vec3f spacing = Vec3f(1.f, 1.f, 1.f) / f_.inv_spacing;
@@ -246,19 +250,31 @@ class RayIntegrator {
         // addresses are hints, never read, so they are formed as integers.
         const auto voxels = reinterpret_cast<std::uintptr_t>(filter_.data());
         constexpr std::ptrdiff_t kSize = sizeof(*filter_.data());
+        const std::ptrdiff_t corner_rows[] = {0, dy, dz, dz + dy};
+        const std::ptrdiff_t gradient_rows[] = {-dz, -dz + dy, 2 * dz, 2 * dz + dy,
+                                                -dy, dz - dy,  2 * dy, dz + 2 * dy};
+        // The prefetches stand in this function's own body: from a lambda that only
+        // prefetched, GCC 12 deleted every call as one without effects.
         for (int lane : kPrefetchLanes) {
             const std::uintptr_t cell = voxels + std::uintptr_t(offset[lane] * kSize);
-            auto row = [cell](std::ptrdiff_t along) {
+            for (std::ptrdiff_t along : corner_rows)
                 __builtin_prefetch(
                     reinterpret_cast<const void*>(cell + std::uintptr_t(along * kSize)));
-            };
-            row(0), row(dy), row(dz), row(dz + dy);
-            if constexpr (kGradientRows) {
-                row(-dz), row(-dz + dy), row(2 * dz), row(2 * dz + dy);
-                row(-dy), row(dz - dy), row(2 * dy), row(dz + 2 * dy);
-            }
+            if constexpr (kGradientRows)
+                for (std::ptrdiff_t along : gradient_rows)
+                    __builtin_prefetch(reinterpret_cast<const void*>(
+                        cell + std::uintptr_t(along * kSize)));
         }
     }
+    // Whether the voxels outgrow the last-level cache, so that the packets' loads wait on
+    // memory: there prefetch() hides the wait; below it the voxels stay in the cache from
+    // one frame to the next and prefetching only adds instructions, except in MIP, whose
+    // runs of samples read every row they ask for (the 256^3 and 512^3 cases of
+    // bench/compare_builds.py with and without prefetching).
+    bool prefetches() const { return voxels_beyond_cache_; }
+    // The last-level cache of a current CPU (Zen 4 and 5: 32 MiB per eight cores).
+    static constexpr std::int64_t kLastLevelCacheBytes = std::int64_t(32) << 20;
+
     // The lanes whose rows prefetch() asks for, spread over the packet's rows and
     // columns: the diagonal of 4 x 4 lanes, the corners of 4 x 2, all of 4 x 1.
     static constexpr std::array<int, 4> kPrefetchLanes =
@@ -418,6 +434,7 @@ class RayIntegrator {
     // The clipping planes' and the crop box's half-spaces (ClipSettings).
     std::array<IndexHalfSpace, ClipSettings::kMaxPlanes + 6> cuts_{};
     int cut_count_ = 0;
+    bool voxels_beyond_cache_;  // prefetches()
 };
 
 }  // namespace volvis

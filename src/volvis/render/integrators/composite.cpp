@@ -330,7 +330,8 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
                 }
             }
             ray.taken -= open;  // a set lane is -1
-            this->template prefetch<kUsesGradient>(p, k + kPrefetchAhead);
+            if (this->prefetches())
+                this->template prefetch<kUsesGradient>(p, k + kPrefetchAhead);
             entries_at(p, ray, s, k, open, entry, shaded_at);
             if (k + 1 == p.n_max) {
                 accumulate(p, ray, s, shaded_at, entry, open);

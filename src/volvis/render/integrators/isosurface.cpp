@@ -168,7 +168,7 @@ class IsosurfaceIntegrator : public RayIntegrator<Filter> {
             if (none(open & spanned)) {
                 d = select(below, splat(-1.f), splat(1.f));
             } else {
-                prefetch(p, k + kPrefetchAhead);
+                if (this->prefetches()) prefetch(p, k + kPrefetchAhead);
                 d = sample(s.x, s.y, s.z, open) - iso;
                 r.taken -= open;
             }
