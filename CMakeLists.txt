@@ -167,6 +167,14 @@ else()
 endif()
 set_tests_properties(viewer_window PROPERTIES TIMEOUT 600)
 
+# The packets' software prefetches reach the machine code: GCC once deleted every one of
+# them without a warning (RayIntegrator::prefetch()).
+if(CMAKE_OBJDUMP)
+  add_test(NAME renderer_prefetches
+           COMMAND sh -c "'${CMAKE_OBJDUMP}' -d \"$1\" | grep -q prefetch" sh
+                   $<TARGET_FILE:volvis_lib>)
+endif()
+
 # Benchmarks (never run by ctest, so not in the sanitizer build): Google Benchmark kernels,
 # built when the library is installed, and the phantom that bench/out_of_core.sh renders,
 # written slice by slice at any size.
