@@ -101,6 +101,12 @@ class RayIntegrator {
             intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit) &
             (px < x1) & (py < y1);
         if (cut_count_ > 0) hit &= clip(origin, direction, t_enter, t_exit);
+        // Every field as the lanes that miss hold it below: zero, no samples.
+        if (none(hit)) {
+            Packet empty{};
+            empty.offset = f_.part_offset;
+            return empty;
+        }
         Float jitter = splat(0.f);
         if (f_.scene.sampling.jitter)
             for (int lane = 0; lane < kLanes; ++lane)

@@ -93,11 +93,14 @@ class MipIntegrator : public RayIntegrator<Filter> {
             m[i].taken = splat(0);
             m[i].bound = mip_bound(p[i], x0, y0[i], left[i], m[i].taken);
             // An entry sample in a brick below the bound is neither the maximum nor the
-            // first to reach it.
-            const Mask entry =
-                p[i].entry_face & (brick_max_at(p[i], p[i].t_enter) >= m[i].bound);
-            m[i].best = select(entry, face_sample(p[i], p[i].t_enter, entry, m[i].taken),
-                               splat(-kInfinity));
+            // first to reach it. (The tests are skipped where no lane could pass them,
+            // as in the packets of the image's empty border.)
+            Mask entry = p[i].entry_face;
+            if (any(entry)) entry &= brick_max_at(p[i], p[i].t_enter) >= m[i].bound;
+            m[i].best = splat(-kInfinity);
+            if (any(entry))
+                m[i].best = select(
+                    entry, face_sample(p[i], p[i].t_enter, entry, m[i].taken), m[i].best);
             m[i].t_best = p[i].t_enter;
             m[i].k = 0, m[i].busy = true;
         }
@@ -143,8 +146,8 @@ class MipIntegrator : public RayIntegrator<Filter> {
         };
         take_turns<Count>(p, m, step);
         for (int i = 0; i < Count; ++i) {
-            const Mask exit = p[i].exit_face & (m[i].best < top) &
-                              (brick_max_at(p[i], p[i].t_exit) > m[i].best);
+            Mask exit = p[i].exit_face & (m[i].best < top);
+            if (any(exit)) exit &= brick_max_at(p[i], p[i].t_exit) > m[i].best;
             if (any(exit)) {
                 const Float v = face_sample(p[i], p[i].t_exit, exit, m[i].taken);
                 const Mask better = exit & (v > m[i].best);
@@ -228,9 +231,10 @@ class MipIntegrator : public RayIntegrator<Filter> {
                 to_float(p.n - 1));
             k = select(known, near, k);
         }
+        const Mask hit = p.n > 0;
+        if (none(hit)) return splat(-kInfinity);
         Float x, y, z;
         p.position(p.t0 + k * f_.step, x, y, z);
-        const Mask hit = p.n > 0;
         taken -= hit;
         return select(hit, sample(x, y, z, hit), splat(-kInfinity));
     }
