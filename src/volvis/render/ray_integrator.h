@@ -101,7 +101,8 @@ class RayIntegrator {
             intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit) &
             (px < x1) & (py < y1);
         if (cut_count_ > 0) hit &= clip(origin, direction, t_enter, t_exit);
-        // Every field as the lanes that miss hold it below: zero, no samples.
+        // No lane samples: every field zero, as the lanes that miss hold them below (but
+        // t0, which with jitter is the jitter there; nothing reads it without samples).
         if (none(hit)) {
             Packet empty{};
             empty.offset = f_.part_offset;
