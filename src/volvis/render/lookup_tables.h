@@ -42,6 +42,7 @@ inline EntrySpan entry_span(float lo, float scale, int size, ValueRange r) {
 // Opacity `alpha`, defined for a step of 1, corrected for a step of `step`.
 inline float correct_opacity(float alpha, float step) {
     if (alpha >= 1.f) return 1.f;
+    if (alpha == 0.f) return 0.f;  // what pow gives, without the call
     return 1.f - std::pow(1.f - alpha, step);
 }
 

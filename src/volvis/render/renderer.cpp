@@ -53,9 +53,9 @@ Frame make_frame(const Accelerator& accelerator, const Scene& scene,
         frame.lut2d = LookupTable2D(scene.transfer_function_2d, frame.range.min,
                                     frame.range.max, frame.max_gradient);
     else
-        frame.lut = LookupTable1D(scene.transfer_function, frame.range.min,
-                                  frame.range.max, scene.sampling.step,
-                                  preintegrates(scene));
+        frame.lut =
+            LookupTable1D(scene.transfer_function, frame.range.min, frame.range.max,
+                          scene.sampling.step, preintegrates(scene));
     frame.grid = options.empty_space_skipping
                      ? accelerator.min_max_grid(scene)
                      : std::make_shared<const MinMaxGrid>(MinMaxGrid::unbounded());
@@ -114,6 +114,63 @@ Image path_trace(Frame& frame, const Volume& volume, const RenderOptions& option
     return mean;
 }
 
+// render() of a frame that holds its classification (Frame::bricks), timed from
+// `start`.
+Image render_frame(Frame& frame, const Volume& volume, const RenderOptions& options,
+                   std::chrono::steady_clock::time_point start, RenderStats* stats_out) {
+    const Scene& scene = frame.scene;
+    // Path tracing follows light from anywhere in the volume to anywhere else, which a
+    // part alone cannot.
+    if (scene.mode == RenderMode::PathTrace &&
+        (options.part || options.brick || options.in_front))
+        throw Error("render: path tracing renders whole volumes, not parts or bricks");
+    std::optional<LightingVolume> lighting;
+    if (scene.shading.lit_by_volume() &&
+        (scene.mode == RenderMode::Composite || scene.mode == RenderMode::Isosurface)) {
+        // A part's voxels are not all that lies between its samples and the light.
+        if (options.part)
+            throw Error("render: shadows and ambient occlusion need the whole volume");
+        lighting.emplace(frame, volume);
+        frame.lighting = &*lighting;
+    }
+    if (options.in_front && ((scene.mode != RenderMode::Composite &&
+                              scene.mode != RenderMode::TransferFunction2D) ||
+                             options.in_front->width() != scene.image.width ||
+                             options.in_front->height() != scene.image.height))
+        throw Error("render: an image in front is for compositing a frame of its size");
+
+    // The integrators write every pixel.
+    RenderStats stats;
+    Image image = scene.mode == RenderMode::PathTrace
+                      ? path_trace(frame, volume, options, stats)
+                      : Image(scene.image.width, scene.image.height, options.depth,
+                              Image::Unwritten{});
+    switch (scene.mode) {
+        case RenderMode::Slicer:
+            render_slicer(frame, volume, image, options, stats);
+            break;
+        case RenderMode::Mip:
+            render_mip(frame, volume, image, options, stats);
+            break;
+        case RenderMode::Composite:
+            render_composite(frame, volume, image, options, stats);
+            break;
+        case RenderMode::Isosurface:
+            render_isosurface(frame, volume, image, options, stats);
+            break;
+        case RenderMode::TransferFunction2D:
+            render_transfer_function_2d(frame, volume, image, options, stats);
+            break;
+        case RenderMode::PathTrace:
+            break;  // traced above
+    }
+    stats.milliseconds = std::chrono::duration<double, std::milli>(
+                             std::chrono::steady_clock::now() - start)
+                             .count();
+    if (stats_out) *stats_out = stats;
+    return image;
+}
+
 }  // namespace
 
 void color_mip_values(Image& image, const Scene& scene, ValueRange range) {
@@ -151,57 +208,7 @@ Image render(const Accelerator& accelerator, const BrickClassification& classifi
         throw Error("render: the classification was made for another scene");
     }
     frame.bricks = &classification;
-    // Path tracing follows light from anywhere in the volume to anywhere else, which a
-    // part alone cannot.
-    if (scene.mode == RenderMode::PathTrace &&
-        (options.part || options.brick || options.in_front))
-        throw Error("render: path tracing renders whole volumes, not parts or bricks");
-    std::optional<LightingVolume> lighting;
-    if (scene.shading.lit_by_volume() &&
-        (scene.mode == RenderMode::Composite || scene.mode == RenderMode::Isosurface)) {
-        // A part's voxels are not all that lies between its samples and the light.
-        if (options.part)
-            throw Error("render: shadows and ambient occlusion need the whole volume");
-        lighting.emplace(frame, accelerator.volume());
-        frame.lighting = &*lighting;
-    }
-    if (options.in_front && ((scene.mode != RenderMode::Composite &&
-                              scene.mode != RenderMode::TransferFunction2D) ||
-                             options.in_front->width() != scene.image.width ||
-                             options.in_front->height() != scene.image.height))
-        throw Error("render: an image in front is for compositing a frame of its size");
-
-    // The integrators write every pixel.
-    RenderStats stats;
-    const Volume& volume = accelerator.volume();
-    Image image = scene.mode == RenderMode::PathTrace
-                      ? path_trace(frame, volume, options, stats)
-                      : Image(scene.image.width, scene.image.height, options.depth,
-                              Image::Unwritten{});
-    switch (scene.mode) {
-        case RenderMode::Slicer:
-            render_slicer(frame, volume, image, options, stats);
-            break;
-        case RenderMode::Mip:
-            render_mip(frame, volume, image, options, stats);
-            break;
-        case RenderMode::Composite:
-            render_composite(frame, volume, image, options, stats);
-            break;
-        case RenderMode::Isosurface:
-            render_isosurface(frame, volume, image, options, stats);
-            break;
-        case RenderMode::TransferFunction2D:
-            render_transfer_function_2d(frame, volume, image, options, stats);
-            break;
-        case RenderMode::PathTrace:
-            break;  // traced above
-    }
-    stats.milliseconds = std::chrono::duration<double, std::milli>(
-                             std::chrono::steady_clock::now() - start)
-                             .count();
-    if (stats_out) *stats_out = stats;
-    return image;
+    return render_frame(frame, accelerator.volume(), options, start, stats_out);
 }
 
 Image render(std::shared_ptr<const Volume> volume, const Scene& scene,
@@ -214,17 +221,14 @@ Image FrameCache::render(const Scene& input, const RenderOptions& options,
     auto start = std::chrono::steady_clock::now();
     const Scene scene = resolved_scene(input, accelerator_.volume(), options);
     accelerator_.prepare(scene);
+    // One frame serves the classification and the render: its tables are made once.
+    Frame frame = make_frame(accelerator_, scene, options);
     std::shared_ptr<const BrickClassification> classification =
-        classify(accelerator_, scene, options,
-                 options.empty_space_skipping ? classification_ : nullptr);
+        volvis::classify(frame, accelerator_.volume(),
+                         options.empty_space_skipping ? classification_ : nullptr);
     if (options.empty_space_skipping) classification_ = classification;
-    RenderStats stats;
-    Image image = volvis::render(accelerator_, *classification, scene, options, &stats);
-    stats.milliseconds = std::chrono::duration<double, std::milli>(
-                             std::chrono::steady_clock::now() - start)
-                             .count();
-    if (stats_out) *stats_out = stats;
-    return image;
+    frame.bricks = classification.get();
+    return render_frame(frame, accelerator_.volume(), options, start, stats_out);
 }
 
 }  // namespace volvis

@@ -20,6 +20,17 @@ Rgba lerp(const Rgba& a, const Rgba& b, float t) {
             std::lerp(a.a, b.a, t)};
 }
 
+// The colour at `value` of the sorted points, `above` the first point above it
+// (std::upper_bound).
+Rgba color_at(const std::vector<ControlPoint>& points,
+              std::vector<ControlPoint>::const_iterator above, float value) {
+    if (above == points.begin()) return points.front().color;
+    if (above == points.end()) return points.back().color;
+    const ControlPoint& below = *(above - 1);
+    float t = (value - below.value) / (above->value - below.value);
+    return lerp(below.color, above->color, t);
+}
+
 }  // namespace
 
 TransferFunction1D::TransferFunction1D(std::vector<ControlPoint> points)
@@ -54,21 +65,26 @@ Rgba TransferFunction1D::evaluate(float value) const {
     auto above =
         std::upper_bound(points_.begin(), points_.end(), value,
                          [](float v, const ControlPoint& p) { return v < p.value; });
-    if (above == points_.begin()) return points_.front().color;
-    if (above == points_.end()) return points_.back().color;
-    const ControlPoint& below = *(above - 1);
-    float t = (value - below.value) / (above->value - below.value);
-    return lerp(below.color, above->color, t);
+    return color_at(points_, above, value);
 }
 
 std::vector<Rgba> TransferFunction1D::lookup_table(float lo, float hi, int n) const {
     if (n < 1)
         throw Error(kSubject, str_cat("lookup table size ", n, " is not positive"));
     std::vector<Rgba> table(std::size_t(n), Rgba{});
+    if (hi < lo)
+        throw Error(kSubject,
+                    str_cat("lookup table range [", lo, ", ", hi, "] is reversed"));
+    if (points_.empty() || std::isnan(lo) || std::isnan(hi)) return table;
+    // std::lerp is monotonic, so the point above each entry's value only moves on: one
+    // sweep over the points finds what evaluate() would.
+    auto above = points_.begin();
     for (int i = 0; i < n; ++i) {
         // std::lerp is exact at both ends, so the last entry samples exactly `hi`.
         float t = n == 1 ? 0.f : float(i) / float(n - 1);
-        table[std::size_t(i)] = evaluate(std::lerp(lo, hi, t));
+        const float value = std::lerp(lo, hi, t);
+        while (above != points_.end() && !(value < above->value)) ++above;
+        table[std::size_t(i)] = color_at(points_, above, value);
     }
     return table;
 }

@@ -31,7 +31,7 @@ class TransferFunction1D {
     Rgba evaluate(float value) const;
 
     // n evenly spaced samples of evaluate() over [lo, hi], entry i at lo + i (hi - lo)/(n - 1).
-    // n == 1 gives evaluate(lo); throws Error if n < 1.
+    // n == 1 gives evaluate(lo); throws Error if n < 1 or hi < lo.
     std::vector<Rgba> lookup_table(float lo, float hi, int n) const;
 
     bool operator==(const TransferFunction1D&) const = default;

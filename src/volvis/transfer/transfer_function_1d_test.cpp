@@ -83,6 +83,25 @@ TEST(TransferFunction1D, LookupTableSamplesEvenly) {
     ASSERT_EQ(single.size(), 1u);
     expect_near(single[0], {0.25f, 0.25f, 0.25f, 0.25f});
     EXPECT_THROW(tf.lookup_table(0.f, 1.f, 0), Error);
+    EXPECT_THROW(tf.lookup_table(1.f, 0.f, 4), Error);
+}
+
+// Entries that land on control points, between them and beyond both ends, over a range
+// wider than the points': each is the function's value there.
+TEST(TransferFunction1D, LookupTableEntriesAreTheFunctionsValues) {
+    TransferFunction1D tf({{10.f, kClear},
+                           {20.f, {1.f, 0.f, 0.f, 0.25f}},
+                           {20.5f, {0.f, 1.f, 0.f, 1.f}},
+                           {40.f, kWhite}});
+    const int n = 61;  // entry i at value i
+    std::vector<Rgba> table = tf.lookup_table(0.f, 60.f, n);
+    for (int i = 0; i < n; ++i)
+        EXPECT_EQ(table[std::size_t(i)], tf.evaluate(float(i))) << i;
+    EXPECT_EQ(table[20], (Rgba{1.f, 0.f, 0.f, 0.25f}));
+    const float t = 9.5f / 19.5f;  // 30 between the points at 20.5 and 40
+    expect_near(table[30], {t, 1.f, t, 1.f});
+    EXPECT_EQ(table[5], kClear);
+    EXPECT_EQ(table[60], kWhite);
 }
 
 std::vector<float> values_of(const TransferFunction1D& tf) {
