@@ -101,13 +101,13 @@ class RayIntegrator {
             intersect_box(origin, direction, f_.box.lo, f_.box.hi, t_enter, t_exit) &
             (px < x1) & (py < y1);
         if (cut_count_ > 0) hit &= clip(origin, direction, t_enter, t_exit);
+        // One named packet, returned on every path: the caller's copy is made in place.
+        Packet p;
         // No lane samples: every field zero, as the lanes that miss hold them below (but
         // t0, which with jitter is the jitter there; nothing reads it without samples).
-        if (none(hit)) {
-            Packet empty{};
-            empty.offset = f_.part_offset;
-            return empty;
-        }
+        if (none(hit)) p = Packet{};
+        p.offset = f_.part_offset;
+        if (none(hit)) return p;
         Float jitter = splat(0.f);
         if (f_.scene.sampling.jitter)
             for (int lane = 0; lane < kLanes; ++lane)
@@ -116,8 +116,6 @@ class RayIntegrator {
         if (f_.part)
             take_part_samples(origin, direction, t_enter, t_exit, jitter, entry_face,
                               exit_face);
-        Packet p;
-        p.offset = f_.part_offset;
         // Lanes that miss hold a ray at the origin, which samples nothing.
         auto kept = [hit](Float v) { return select(hit, v, splat(0.f)); };
         p.ox = kept(origin.x), p.oy = kept(origin.y), p.oz = kept(origin.z);

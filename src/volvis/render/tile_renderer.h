@@ -4,9 +4,11 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <concepts>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 #include "volvis/render/frame.h"
@@ -84,16 +86,16 @@ class BlockTracer {
                 if (y0 + (Count - 1) * kBlockY >= y1)
                     return trace_stack<Count - 1>(x0, y0, x1, y1, image, stats, left);
                 Pixel pixels[Count][simd::kLanes];
-                Packet p[Count];
                 int ys[Count];
                 Pixel* outs[Count];
                 for (int i = 0; i < Count; ++i) {
                     ys[i] = y0 + i * kBlockY;
-                    p[i] =
-                        in_.packet(x0, ys[i], x1, std::min(ys[i] + kBlockY, y1), stats);
                     outs[i] = pixels[i];
                 }
-                in_.template trace_packets<Count>(p, x0, ys, x1, left, outs, stats);
+                const std::array<Packet, Count> p = packets(
+                    x0, ys, x1, y1, stats, std::make_integer_sequence<int, Count>{});
+                in_.template trace_packets<Count>(p.data(), x0, ys, x1, left, outs,
+                                                  stats);
                 for (int i = 0; i < Count; ++i)
                     store(pixels[i], x0, ys[i], x1, std::min(ys[i] + kBlockY, y1), image);
                 return;
@@ -104,6 +106,15 @@ class BlockTracer {
     }
 
   private:
+    // The packets of the blocks in rows ys[i] .. ys[i] + kBlockY (below y1), each made
+    // where the array holds it: assigned to an array's elements, each would be copied.
+    template <int... I>
+    std::array<Packet, sizeof...(I)> packets(int x0, const int* ys, int x1, int y1,
+                                             RenderStats& stats,
+                                             std::integer_sequence<int, I...>) const {
+        return {in_.packet(x0, ys[I], x1, std::min(ys[I] + kBlockY, y1), stats)...};
+    }
+
     bool uses_packets() const {
         if constexpr (TracesPackets<Integrator>)
             return in_.uses_packets();

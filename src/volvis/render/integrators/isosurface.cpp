@@ -84,7 +84,10 @@ class IsosurfaceIntegrator : public RayIntegrator<Filter> {
     template <int Count>
     void trace_packets(const Packet* p, int, const int*, int, RowState*,
                        Pixel* const* out, RenderStats& stats) const {
-        isosurface_packets<Count>(p, out, stats);
+        if (this->prefetches())
+            isosurface_packets<Count, true>(p, out, stats);
+        else
+            isosurface_packets<Count, false>(p, out, stats);
     }
 
   private:
@@ -106,7 +109,7 @@ class IsosurfaceIntegrator : public RayIntegrator<Filter> {
                      s.t_enter};
     }
 
-    template <int Count>
+    template <int Count, bool kPrefetches>
     [[gnu::noinline]] void isosurface_packets(const Packet* packets, Pixel* const* out,
                                               RenderStats& stats) const {
         using namespace simd;
@@ -168,7 +171,7 @@ class IsosurfaceIntegrator : public RayIntegrator<Filter> {
             if (none(open & spanned)) {
                 d = select(below, splat(-1.f), splat(1.f));
             } else {
-                if (this->prefetches()) prefetch(p, k + kPrefetchAhead);
+                if constexpr (kPrefetches) prefetch(p, k + kPrefetchAhead);
                 d = sample(s.x, s.y, s.z, open) - iso;
                 r.taken -= open;
             }
