@@ -36,6 +36,7 @@ struct Packet {
     simd::Float ox, oy, oz;  // origin, the whole volume's index space
     simd::Float dx, dy, dz;  // direction, index space per world unit
     simd::Float t0, t_enter, t_exit;
+    simd::Mask hit;  // the lanes whose ray meets the box within the cuts
     // The lanes whose t_enter and t_exit lie on outer faces (Segment::entry_face); none
     // of the lanes that miss.
     simd::Mask entry_face, exit_face;

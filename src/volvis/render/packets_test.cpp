@@ -142,6 +142,36 @@ INSTANTIATE_TEST_SUITE_P(
                           ShadingModel::Phong, false, false, true}),
     [](const auto& info) { return std::string(info.param.name); });
 
+// The slicer's packets set up the rays of sixteen pixels at once with the arithmetic of
+// one ray's, and sample each lane as a single ray does: the images are the same to the
+// bit, whatever the filter, the camera and the cuts (and an image whose size leaves
+// blocks of pixels part-filled).
+TEST(SlicerPackets, TakeTheScalarSlicersImage) {
+    for (Interpolation filter :
+         {Interpolation::Nearest, Interpolation::Linear, Interpolation::Cubic})
+        for (bool perspective : {false, true}) {
+            Scene scene =
+                scene_of({RenderMode::Slicer, filter, ShadingModel::None}, *ct_like());
+            scene.image.width = 61, scene.image.height = 47;
+            scene.view.azimuth = 200.f, scene.view.elevation = -40.f;
+            if (perspective) scene.view.projection = Projection::Perspective;
+            scene.clip.planes = {ClipPlane{{1.f, 0.3f, 0.f}, 45.f}};
+            scene.clip.crop = CropBox{{4.f, 2.f, 3.f}, {60.f, 55.f, 50.f}};
+            scene.slicer.use_transfer_function = perspective;
+            RenderOptions scalar;
+            scalar.packets = false;
+            const Image packets = render(ct_like(), scene);
+            // The slice shows the phantom, and the cuts leave part of it.
+            const auto shown =
+                std::count_if(packets.pixels().begin(), packets.pixels().end(),
+                              [](const Rgba& c) { return c.a > 0.f; });
+            EXPECT_GT(shown, 100);
+            EXPECT_LT(shown, 61 * 47);
+            EXPECT_EQ(packets.pixels(), render(ct_like(), scene, scalar).pixels())
+                << to_string(filter) << (perspective ? ", perspective" : "");
+        }
+}
+
 // A volume whose last voxels lie more than 2^31 past its first (2048 x 2048 x 513
 // bytes), zero but for a box of 255 near its far end, seen along +y: where a pixel's ray
 // crosses the box its maximum is 255, elsewhere 0. Pixels whose ray passes within a

@@ -122,6 +122,7 @@ class RayIntegrator {
         p.dx = kept(direction.x), p.dy = kept(direction.y), p.dz = kept(direction.z);
         p.to_eye = {kept(to_eye_x), kept(to_eye_y), kept(to_eye_z)};
         p.t_enter = kept(t_enter), p.t_exit = kept(t_exit);
+        p.hit = hit;
         p.entry_face = entry_face, p.exit_face = exit_face;
         p.t0 = first_sample(p.t_enter, jitter);
         p.n = select(hit, sample_count(p.t0, p.t_exit), splat(0));

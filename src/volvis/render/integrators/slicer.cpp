@@ -19,6 +19,19 @@ class SlicerIntegrator : public RayIntegrator<Filter> {
     using RowState = NoRowState;
     using Base::Base;
 
+    bool uses_packets() const { return this->packets(); }
+
+    // Each lane traced as trace() traces its ray: what the packets share is the rays'
+    // setup, made for all lanes at once with the arithmetic of a single ray's.
+    template <int Count>
+    void trace_packets(const Packet* p, int, const int*, int, RowState*,
+                       Pixel* const* out, RenderStats& stats) const {
+        for (int i = 0; i < Count; ++i)
+            for (int lane = 0; lane < simd::kLanes; ++lane)
+                out[i][lane] =
+                    p[i].hit[lane] ? trace(p[i].segment(lane), 0, 0, stats) : Pixel{};
+    }
+
     Pixel trace(const Segment& s, int, int, RenderStats& stats) const {
         // The plane through the view target facing the viewer.
         Vec3f forward = f_.camera.forward();
