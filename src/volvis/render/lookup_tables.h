@@ -43,7 +43,9 @@ inline EntrySpan entry_span(float lo, float scale, int size, ValueRange r) {
 inline float correct_opacity(float alpha, float step) {
     if (alpha >= 1.f) return 1.f;
     if (alpha == 0.f) return 0.f;  // what pow gives, without the call
-    return 1.f - std::pow(1.f - alpha, step);
+    // pow(b, 1) is b for every b in [0, 1] (glibc's powf, checked for each float), so
+    // the frames at the reference step skip the call.
+    return 1.f - (step == 1.f ? 1.f - alpha : std::pow(1.f - alpha, step));
 }
 
 class LookupTable1D {
