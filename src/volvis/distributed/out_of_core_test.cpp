@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "test_support.h"
 #include "volvis/distributed/part.h"
 #include "volvis/io/volume_io.h"
@@ -160,6 +162,49 @@ TEST(OutOfCore, ReadsOnlyThePartsAFrameCanSee) {
     EXPECT_EQ(ooc.render(opaque, {}, &stats).to_rgba8(scene.image.background),
               in_memory(stored->volume, scene));
     EXPECT_GT(stats.occluded, 0);
+}
+
+// A slab of matter (z below 30) under clear voxels, seen straight down from an eye at a
+// whole z, so that every sample lies on a slice of voxels and the part below the cut at
+// z = 32 takes its first sample on that face, which is also a face of its 4^3 bricks.
+// The brick leap there must stop at the next sample: each ray composites the slab's 30
+// samples, 1 - (1 - a)^30 of opacity, out of core as in memory.
+TEST(OutOfCore, APartWhoseFirstSampleLiesOnABrickFaceTakesTheSamplesBehindIt) {
+    ScratchDir dir;
+    Volume slab({16, 16, 64}, VoxelType::UInt8, {1.f, 1.f, 1.f});
+    for (int z = 0; z < 30; ++z)
+        for (int i = 0; i < 16 * 16; ++i) slab.data<std::uint8_t>()[z * 256 + i] = 200;
+    slab.update_range();
+    const std::string path = dir.file("slab.nrrd");
+    io::write_volume(slab, path);
+    OutOfCoreVolume ooc(std::make_unique<RawBrickSource>(path, *io::raw_source(path, {}),
+                                                         io::ReadOptions{}),
+                        slab.bytes().size() * 2, 2);
+    ASSERT_GE(ooc.part_count(), 2);
+    const float a = 0.1f;
+    Scene scene;
+    scene.mode = RenderMode::Composite;
+    scene.shading.model = ShadingModel::None;
+    scene.sampling.preintegration = false;
+    scene.sampling.early_termination = 1.f;
+    scene.transfer_function = TransferFunction1D({{0.f, {0, 0, 0, 0}},
+                                                  {100.f, {0, 0, 0, 0}},
+                                                  {101.f, {1, 1, 1, a}},
+                                                  {200.f, {1, 1, 1, a}}});
+    scene.view.look_at = LookAt{{7.5f, 7.5f, 100.f}, {7.5f, 7.5f, 0.f}, {0.f, 1.f, 0.f}};
+    scene.view.zoom = 4.f;  // the 8 x 8 pixels span 16.8 voxels
+    scene.image.width = scene.image.height = 8;
+    const Scene resolved = ooc.resolve(scene);
+    const Image parts = ooc.render(resolved);
+    const Image whole = render(std::make_shared<const Volume>(slab), scene);
+    const float expected = 1.f - std::pow(1.f - a, 30.f);
+    for (int y = 1; y < 7; ++y)
+        for (int x = 1; x < 7; ++x) {
+            EXPECT_NEAR(whole.at(x, y).a, expected, 1e-5f) << x << ", " << y;
+            EXPECT_NEAR(parts.at(x, y).a, expected, 1e-5f) << x << ", " << y;
+        }
+    EXPECT_EQ(parts.to_rgba8(scene.image.background),
+              whole.to_rgba8(scene.image.background));
 }
 
 // With a budget that holds the whole volume, a second frame reads nothing; once the cache

@@ -217,7 +217,8 @@ class RayIntegrator {
                 (to_float(brick) + select(d > 0.f, radius + 1.f, -radius)) * size;
             return select(d == 0.f, splat(kInfinity), (face - at) * samples_per_voxel);
         };
-        // Negative counts (rounding put the sample beyond the face) are none.
+        // A count of zero or less (the sample on the face it leaves by, or put beyond it
+        // by rounding) leaves the cube at the next sample.
         Float before = min(min(before_face(s.x, p.dx, b.x, p.samples_x),
                                before_face(s.y, p.dy, b.y, p.samples_y)),
                            before_face(s.z, p.dz, b.z, p.samples_z));
@@ -228,7 +229,7 @@ class RayIntegrator {
             before =
                 select(later, max(before, splat(0.f)) + (p.k0_steps - float(k)), before);
         }
-        before = select(open & (before > 0.f), before, splat(kInfinity));
+        before = select(open, max(before, splat(0.f)), splat(kInfinity));
         float skip = min_lane(before);
         if (skip >= float(p.n_max - k)) return p.n_max;
         return k + std::max(1, int(std::ceil(skip)));
