@@ -49,10 +49,13 @@ struct Packet {
     simd::Float samples_x, samples_y, samples_z;
     simd::Vec3 to_eye;
     Vec3f offset{0.f, 0.f, 0.f};  // as Segment::offset
+    bool offset_set = false;      // whether `offset` is other than zero (a part's)
 
     void position(simd::Float t, simd::Float& x, simd::Float& y, simd::Float& z) const {
-        x = (ox + dx * t) - offset.x, y = (oy + dy * t) - offset.y,
-        z = (oz + dz * t) - offset.z;
+        x = ox + dx * t, y = oy + dy * t, z = oz + dz * t;
+        // Subtracting zero would change no bit, but the three subtractions in every
+        // position cost the packet loops several percent (MIP most).
+        if (offset_set) x = x - offset.x, y = y - offset.y, z = z - offset.z;
     }
     // The lanes that take a sample at step k.
     simd::Mask takes(int k) const {

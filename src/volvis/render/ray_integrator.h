@@ -107,6 +107,7 @@ class RayIntegrator {
         // t0, which with jitter is the jitter there; nothing reads it without samples).
         if (none(hit)) p = Packet{};
         p.offset = f_.part_offset;
+        p.offset_set = f_.part_offset != Vec3f(0.f, 0.f, 0.f);
         if (none(hit)) return p;
         Float jitter = splat(0.f);
         if (f_.scene.sampling.jitter)
