@@ -23,14 +23,14 @@ namespace volvis {
 // 64x64 pixel tiles: neighbouring rays share the cache lines of their bricks.
 inline constexpr int kTileSize = 64;
 
-// Whether an integrator has a packet form: trace_packets<Count>(packets, x0, y0, x1,
-// row_state, out, stats), Count packets at once, with uses_packets() telling whether a
-// frame traces them.
+// Whether an integrator has a packet form: trace_packets<kStack>(packets, x0, y0, x1,
+// row_state, out, stats), a stack of packets at once, with uses_packets() telling
+// whether a frame traces them.
 template <typename Integrator>
 concept TracesPackets = requires(const Integrator& in, const Packet* p, const int* y,
                                  typename Integrator::RowState* row, Pixel* const* out,
                                  RenderStats& stats) {
-    in.template trace_packets<1>(p, 0, y, 0, row, out, stats);
+    in.template trace_packets<kStack>(p, 0, y, 0, row, out, stats);
     { in.uses_packets() } -> std::convertible_to<bool>;
 };
 
@@ -48,78 +48,57 @@ class BlockTracer {
 
     explicit BlockTracer(const Integrator& integrator) : in_(integrator) {}
 
-    // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x kBlockY of them, into
-    // `image`: as one packet of rays in lock-step where the integrator has packets for
-    // this frame, else ray by ray. A packet counts the samples it evaluates in its open
-    // lanes, also those that a single ray would step over because another lane's brick
-    // kept the packet sampling. `left` holds what the block that this thread traced
-    // before it left for the next one (a tile's blocks go row by row, left to right).
-    void trace_block(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
-                     RowState& left) const {
-        static_assert(simd::kLanes == kBlockX * kBlockY);
-        Pixel pixels[simd::kLanes];
-        if (uses_packets()) {
-            if constexpr (TracesPackets<Integrator>) {
-                Packet p = in_.packet(x0, y0, x1, y1, stats);
-                Pixel* out = pixels;
-                in_.template trace_packets<1>(&p, x0, &y0, x1, &left, &out, stats);
-            }
-        } else {
-            for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) {
-                    Pixel& pixel = pixels[(y - y0) * kBlockX + (x - x0)];
-                    const std::optional<Segment> s = in_.segment(x, y, stats);
-                    pixel = s ? in_.trace(*s, x, y, stats) : in_.start_pixel(x, y);
-                }
-        }
-        store(pixels, x0, y0, x1, y1, image);
-    }
-
-    // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x Count kBlockY of them, as
-    // one packet per kBlockY rows, all at once (else block by block: trace_block()).
-    // left[i] holds what the block to the left left for packet i.
-    template <int Count = kStack>
+    // Traces the pixels [x0, x1) x [y0, y1), at most kBlockX x kStack kBlockY of them,
+    // into `image`: as one packet of rays in lock-step per kBlockY rows, all kStack at
+    // once, where the integrator has packets for this frame, else ray by ray. A stack
+    // of fewer rows holds empty packets below them, so that every stack is traced by
+    // the same code. A packet counts the samples it evaluates in its open lanes, also
+    // those that a single ray would step over because another lane's brick kept the
+    // packet sampling. left[i] holds what the block to the left left for packet i (a
+    // tile's stacks go row by row, left to right).
     void trace_stack(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
                      RowState left[]) const {
-        if constexpr (Count > 1 && TracesPackets<Integrator>) {
-            if (uses_packets()) {
-                if (y0 + (Count - 1) * kBlockY >= y1)
-                    return trace_stack<Count - 1>(x0, y0, x1, y1, image, stats, left);
-                Pixel pixels[Count][simd::kLanes];
-                int ys[Count];
-                Pixel* outs[Count];
-                for (int i = 0; i < Count; ++i) {
+        if constexpr (TracesPackets<Integrator>) {
+            if (in_.uses_packets()) {
+                Pixel pixels[kStack][simd::kLanes];
+                int ys[kStack];
+                Pixel* outs[kStack];
+                for (int i = 0; i < kStack; ++i) {
                     ys[i] = y0 + i * kBlockY;
                     outs[i] = pixels[i];
                 }
-                const std::array<Packet, Count> p = packets(
-                    x0, ys, x1, y1, stats, std::make_integer_sequence<int, Count>{});
-                in_.template trace_packets<Count>(p.data(), x0, ys, x1, left, outs,
-                                                  stats);
-                for (int i = 0; i < Count; ++i)
+                const std::array<Packet, kStack> p = packets(
+                    x0, ys, x1, y1, stats, std::make_integer_sequence<int, kStack>{});
+                in_.template trace_packets<kStack>(p.data(), x0, ys, x1, left, outs,
+                                                   stats);
+                for (int i = 0; i < kStack; ++i)
                     store(pixels[i], x0, ys[i], x1, std::min(ys[i] + kBlockY, y1), image);
                 return;
             }
         }
-        for (int y = y0; y < y1; y += kBlockY)
-            trace_block(x0, y, x1, std::min(y + kBlockY, y1), image, stats, left[0]);
+        static_assert(simd::kLanes == kBlockX * kBlockY);
+        for (int y = y0; y < y1; y += kBlockY) {
+            const int y_end = std::min(y + kBlockY, y1);
+            Pixel pixels[simd::kLanes];
+            for (int py = y; py < y_end; ++py)
+                for (int px = x0; px < x1; ++px) {
+                    Pixel& pixel = pixels[(py - y) * kBlockX + (px - x0)];
+                    const std::optional<Segment> s = in_.segment(px, py, stats);
+                    pixel = s ? in_.trace(*s, px, py, stats) : in_.start_pixel(px, py);
+                }
+            store(pixels, x0, y, x1, y_end, image);
+        }
     }
 
   private:
-    // The packets of the blocks in rows ys[i] .. ys[i] + kBlockY (below y1), each made
-    // where the array holds it: assigned to an array's elements, each would be copied.
+    // The packets of the blocks in rows ys[i] .. ys[i] + kBlockY below y1 (empty where
+    // ys[i] >= y1), each made where the array holds it: assigned to an array's
+    // elements, each would be copied.
     template <int... I>
     std::array<Packet, sizeof...(I)> packets(int x0, const int* ys, int x1, int y1,
                                              RenderStats& stats,
                                              std::integer_sequence<int, I...>) const {
         return {in_.packet(x0, ys[I], x1, std::min(ys[I] + kBlockY, y1), stats)...};
-    }
-
-    bool uses_packets() const {
-        if constexpr (TracesPackets<Integrator>)
-            return in_.uses_packets();
-        else
-            return false;
     }
 
     // Writes the pixels [x0, x1) x [y0, y1) of a block, lane by lane as in Packet.
