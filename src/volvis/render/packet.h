@@ -51,20 +51,25 @@ struct Packet {
     Vec3f offset{0.f, 0.f, 0.f};  // as Segment::offset
     bool offset_set = false;      // whether `offset` is other than zero (a part's)
 
-    void position(simd::Float t, simd::Float& x, simd::Float& y, simd::Float& z) const {
+    // Inlined everywhere (as the small members below): an out-of-line call in a packet
+    // loop spills its vectors.
+    [[gnu::always_inline]] void position(simd::Float t, simd::Float& x, simd::Float& y,
+                                         simd::Float& z) const {
         x = ox + dx * t, y = oy + dy * t, z = oz + dz * t;
         // Subtracting zero would change no bit, but the three subtractions in every
         // position cost the packet loops several percent (MIP most).
         if (offset_set) x = x - offset.x, y = y - offset.y, z = z - offset.z;
     }
     // The lanes that take a sample at step k.
-    simd::Mask takes(int k) const {
+    [[gnu::always_inline]] simd::Mask takes(int k) const {
         return (k0 <= simd::splat(k)) & (simd::splat(k) < k_end);
     }
     // The lanes that start after step k.
-    simd::Mask starts_after(int k) const { return simd::splat(k) < k0; }
+    [[gnu::always_inline]] simd::Mask starts_after(int k) const {
+        return simd::splat(k) < k0;
+    }
     // The first step at which one of `lanes` starts, or n_max if none is set.
-    int first_start(simd::Mask lanes) const {
+    [[gnu::always_inline]] int first_start(simd::Mask lanes) const {
         using namespace simd;
         return any(lanes) ? min_lane(select(lanes, k0, splat(n_max))) : n_max;
     }
