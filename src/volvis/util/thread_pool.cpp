@@ -2,27 +2,7 @@
 
 #include <algorithm>
 
-#if defined(__linux__)
-#include <pthread.h>
-#include <sched.h>
-#endif
-
 namespace volvis {
-
-namespace {
-
-thread_local bool t_background = false;  // enter_background() ran on this thread
-
-}  // namespace
-
-void enter_background() {
-    t_background = true;
-#if defined(__linux__) && defined(SCHED_IDLE)
-    sched_param param{};
-    param.sched_priority = 0;
-    pthread_setschedparam(pthread_self(), SCHED_IDLE, &param);  // best effort
-#endif
-}
 
 ThreadPool::~ThreadPool() {
     {
@@ -35,16 +15,9 @@ ThreadPool::~ThreadPool() {
 
 void ThreadPool::run(int threads, const std::function<void(int)>& job) {
     if (threads <= 1) return job(0);
-    // Background work never takes the workers: one would keep the idle priority, which
-    // a thread cannot leave. Threads of its own inherit it, and pass it on.
-    if (t_background || busy_.exchange(true)) {
-        const bool background = t_background;
+    if (busy_.exchange(true)) {
         std::vector<std::thread> own;
-        for (int i = 1; i < threads; ++i)
-            own.emplace_back([&job, i, background] {
-                t_background = background;
-                job(i);
-            });
+        for (int i = 1; i < threads; ++i) own.emplace_back(job, i);
         job(0);
         for (std::thread& t : own) t.join();
         return;

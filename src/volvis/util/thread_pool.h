@@ -7,11 +7,8 @@
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
-#include <future>
 #include <mutex>
 #include <thread>
-#include <type_traits>
-#include <utility>
 #include <vector>
 
 namespace volvis {
@@ -26,8 +23,8 @@ class ThreadPool {
     // Calls job(i) for every i in [0, threads) at once, i = 0 on the calling thread and
     // the others on the pool's workers (made the first time that many are asked for),
     // and returns when all have returned. One job runs at a time: a call made while
-    // another job runs, from inside a job, or from background work
-    // (start_in_background()), gets threads of its own. `job` must not throw.
+    // another job runs, or from inside a job, gets threads of its own. `job` must not
+    // throw.
     void run(int threads, const std::function<void(int)>& job);
 
     // The pool render() and the volume set-up share.
@@ -46,24 +43,6 @@ class ThreadPool {
     std::uint64_t generation_ = 0;  // jobs started
     bool stop_ = false;
 };
-
-// Makes the calling thread background work: it runs at the scheduler's idle priority
-// from now on (Linux's SCHED_IDLE, where a thread runs only on a core that no other
-// thread wants; elsewhere nothing changes), and so do the threads of the jobs it gives a
-// ThreadPool. A thread cannot leave it: call it on threads that end with their work.
-void enter_background();
-
-// Runs `task` on a thread of its own as background work (enter_background()), for work
-// that must not slow the threads beside it: the viewer reads a volume's full resolution
-// so while it renders the coarse level the user drags. The pool's workers, which render,
-// never run its jobs and keep their priority.
-template <typename Task>
-std::future<std::invoke_result_t<Task>> start_in_background(Task task) {
-    return std::async(std::launch::async, [task = std::move(task)]() mutable {
-        enter_background();
-        return task();
-    });
-}
 
 // The threads a job should use by default: one per core.
 int default_thread_count();

@@ -2,16 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <set>
 #include <vector>
-
-#if defined(__linux__)
-#include <pthread.h>
-#include <sched.h>
-#endif
 
 namespace volvis {
 namespace {
@@ -70,44 +64,6 @@ TEST(ThreadPool, ASingleThreadRunsOnTheCaller) {
     });
     EXPECT_EQ(id, std::this_thread::get_id());
 }
-
-#if defined(__linux__) && defined(SCHED_IDLE)
-// Background work runs at idle priority, and so do the jobs it gives a pool, on threads
-// of their own: the pool's workers, which render, never run them and keep their own.
-TEST(ThreadPool, BackgroundWorkRunsAtIdlePriorityOffThePoolsWorkers) {
-    auto policy = [] {
-        int policy = -1;
-        sched_param param{};
-        pthread_getschedparam(pthread_self(), &policy, &param);
-        return policy;
-    };
-    struct Run {
-        std::vector<std::thread::id> ids = std::vector<std::thread::id>(3);
-        std::vector<int> policies = std::vector<int>(3, -1);
-    };
-    ThreadPool pool;
-    auto run = [&pool, &policy] {
-        Run r;
-        pool.run(3, [&](int i) {
-            r.ids[std::size_t(i)] = std::this_thread::get_id();
-            r.policies[std::size_t(i)] = policy();
-        });
-        return r;
-    };
-    const Run before = run();
-    const Run background = start_in_background(run).get();
-    const Run after = run();
-    // The workers start with the policy of the thread that made them.
-    const int own = policy();
-    ASSERT_NE(own, SCHED_IDLE);
-    EXPECT_EQ(before.policies, std::vector<int>(3, own));
-    EXPECT_EQ(background.policies, std::vector<int>(3, SCHED_IDLE));
-    for (std::thread::id id : background.ids)
-        EXPECT_EQ(std::count(before.ids.begin(), before.ids.end(), id), 0);
-    EXPECT_EQ(after.ids, before.ids);
-    EXPECT_EQ(after.policies, std::vector<int>(3, own));
-}
-#endif
 
 TEST(ParallelRanges, CoverTheRangeOnceInOrderedPieces) {
     for (int count : {0, 1, 7, 1000}) {

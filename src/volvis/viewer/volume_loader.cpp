@@ -4,7 +4,6 @@
 #include <new>
 
 #include "volvis/util/error.h"
-#include "volvis/util/thread_pool.h"
 
 namespace volvis::viewer {
 
@@ -42,12 +41,9 @@ VolumeLoader::Outcome VolumeLoader::poll() {
             return Outcome::Refined;
         }
         open_ = loading_.get();
-        // The full resolution reads (and decodes, with every core) behind the frames
-        // of the preview, which the user may be dragging.
         if (!open_->full_resolution)
-            refining_ = start_in_background([loaded = *open_, options = options_] {
-                return load_full_resolution(loaded, options);
-            });
+            refining_ =
+                std::async(std::launch::async, load_full_resolution, *open_, options_);
         return Outcome::Opened;
     } catch (const Error& e) {
         error_ = e.what();
