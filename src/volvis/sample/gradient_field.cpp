@@ -24,15 +24,63 @@ GradientField::GradientField(const Volume& volume)
             float max_squared = 0.f;
             for (int z = z0; z < z1; ++z)
                 for (int y = 0; y < dims_.y; ++y)
-                    for (int x = 0; x < dims_.x; ++x) {
-                        simd::Float4 g = voxel_gradient(v, x, y, z);
-                        max_squared = std::max(max_squared,
-                                               g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-                    }
+                    max_squared = std::max(max_squared, row_max_squared(v, y, z));
             slab_max[std::size_t(z0)] = max_squared;
         });
     });
     max_magnitude_ = std::sqrt(*std::max_element(slab_max.begin(), slab_max.end()));
+}
+
+namespace {
+
+// The squared length of a gradient: one expression for the scalar and the vector
+// voxels, so that both round alike.
+template <typename F>
+F squared_length(F x, F y, F z) {
+    return x * x + y * y + z * z;
+}
+
+// kLanes consecutive voxels from v, as floats.
+template <typename T>
+simd::Float load_row(const T* v) {
+    simd::Float row;
+    for (int lane = 0; lane < simd::kLanes; ++lane) row[lane] = float(v[lane]);
+    return row;
+}
+
+}  // namespace
+
+template <typename T>
+float GradientField::row_max_squared(const T* v, int y, int z) const {
+    float max_squared = 0.f;
+    auto voxel = [&](int x) {
+        const simd::Float4 g = voxel_gradient(v, x, y, z);
+        max_squared = std::max(max_squared, squared_length(g[0], g[1], g[2]));
+    };
+    // Inside the volume every difference is central, kLanes voxels at a time with the
+    // arithmetic of voxel_gradient() (x / 2 is exact, as is its division by hi - lo);
+    // the voxels at the faces and the row's rest one by one.
+    int x = 0;
+    if (y > 0 && y < dims_.y - 1 && z > 0 && z < dims_.z - 1 && dims_.x > 2) {
+        voxel(x++);
+        const std::ptrdiff_t sy = step_[1], sz = step_[2];
+        const T* row = v + std::ptrdiff_t(dims_.x) * (y + std::ptrdiff_t(dims_.y) * z);
+        simd::Float lanes_max = simd::splat(0.f);
+        for (; x + simd::kLanes <= dims_.x - 1; x += simd::kLanes) {
+            const T* at = row + x;
+            const simd::Float gx = (load_row(at + 1) - load_row(at - 1)) / 2.f *
+                                   inv_spacing_.x,
+                              gy = (load_row(at + sy) - load_row(at - sy)) / 2.f *
+                                   inv_spacing_.y,
+                              gz = (load_row(at + sz) - load_row(at - sz)) / 2.f *
+                                   inv_spacing_.z;
+            lanes_max = simd::max(lanes_max, squared_length(gx, gy, gz));
+        }
+        for (int lane = 0; lane < simd::kLanes; ++lane)
+            max_squared = std::max(max_squared, lanes_max[lane]);
+    }
+    for (; x < dims_.x; ++x) voxel(x);
+    return max_squared;
 }
 
 template <typename T>

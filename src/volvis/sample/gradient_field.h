@@ -55,6 +55,9 @@ class GradientField {
     // fractions of p within it, along one axis.
     template <typename F, typename I>
     F split(F p, int axis, I& cell) const;
+    // The largest squared gradient magnitude over the voxels of row (y, z) of v.
+    template <typename T>
+    float row_max_squared(const T* v, int y, int z) const;
     // The gradient at voxel (x, y, z) of the voxels v, as four floats (x, y, z, 0).
     template <typename T>
     simd::Float4 voxel_gradient(const T* v, int x, int y, int z) const;

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace volvis {
@@ -18,6 +20,56 @@ Volume linear_volume(Vec3i dims, Vec3f spacing) {
                     2.f * x * spacing.x + 3.f * y * spacing.y - z * spacing.z;
     v.update_range();
     return v;
+}
+
+// The largest magnitude, found kLanes voxels at a time inside the volume, is that of
+// the largest voxel gradient to the last bit: in noise of every voxel type, in rows
+// whose length leaves a rest after the vectors, with unequal spacings. The noise keeps
+// two voxels off the faces, whose one-sided differences would otherwise be the largest.
+TEST(GradientField, LargestMagnitudeIsThatOfTheLargestVoxelGradient) {
+    for (VoxelType type :
+         {VoxelType::UInt8, VoxelType::UInt16, VoxelType::Int16, VoxelType::Float32})
+        for (Vec3i dims : {Vec3i{37, 19, 23}, Vec3i{5, 5, 5}, Vec3i{64, 6, 5}}) {
+            Volume volume(dims, type, {0.7f, 1.3f, 2.1f});
+            std::uint32_t state = 12345u;
+            for (int z = 0; z < dims.z; ++z)
+                for (int y = 0; y < dims.y; ++y)
+                    for (int x = 0; x < dims.x; ++x) {
+                        state = state * 1664525u + 1013904223u;  // a fixed sequence
+                        auto inside = [](int c, int n) { return c >= 2 && c < n - 2; };
+                        if (!inside(x, dims.x) || !inside(y, dims.y) ||
+                            !inside(z, dims.z))
+                            continue;
+                        const std::uint32_t r = state >> 8;
+                        const std::size_t i = volume.index(x, y, z);
+                        switch (type) {
+                            case VoxelType::UInt8:
+                                volume.data<std::uint8_t>()[i] = std::uint8_t(r);
+                                break;
+                            case VoxelType::UInt16:
+                                volume.data<std::uint16_t>()[i] = std::uint16_t(r);
+                                break;
+                            case VoxelType::Int16:
+                                volume.data<std::int16_t>()[i] = std::int16_t(r);
+                                break;
+                            case VoxelType::Float32:
+                                volume.data<float>()[i] = float(r) * 1e-3f - 5e3f;
+                                break;
+                        }
+                    }
+            volume.update_range();
+            const GradientField field(volume);
+            float largest = 0.f;
+            for (int z = 0; z < dims.z; ++z)
+                for (int y = 0; y < dims.y; ++y)
+                    for (int x = 0; x < dims.x; ++x) {
+                        const Vec3f g = field.at(x, y, z);
+                        largest = std::max(largest, g.x * g.x + g.y * g.y + g.z * g.z);
+                    }
+            EXPECT_GT(largest, 0.f);
+            EXPECT_EQ(field.max_magnitude(), std::sqrt(largest))
+                << to_string(type) << " " << dims.x << "x" << dims.y << "x" << dims.z;
+        }
 }
 
 TEST(GradientField, IsExactForLinearFieldsIncludingTheBorder) {
