@@ -57,8 +57,8 @@ float GradientField::row_max_squared(const T* v, int y, int z) const {
         const simd::Float4 g = voxel_gradient(v, x, y, z);
         max_squared = std::max(max_squared, squared_length(g[0], g[1], g[2]));
     };
-    // Inside the volume every difference is central, kLanes voxels at a time with the
-    // arithmetic of voxel_gradient() (x / 2 is exact, as is its division by hi - lo);
+    // Inside the volume every difference is central: kLanes voxels at a time with the
+    // arithmetic of voxel_gradient() (its division by hi - lo is the one by 2 here),
     // the voxels at the faces and the row's rest one by one.
     int x = 0;
     if (y > 0 && y < dims_.y - 1 && z > 0 && z < dims_.z - 1 && dims_.x > 2) {
