@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <set>
+#include <thread>
 #include <vector>
 
 namespace volvis {
@@ -13,8 +14,12 @@ namespace {
 // Waits until `count` reaches `target` or a second passed; whether it got there.
 bool wait_for(const std::atomic<int>& count, int target) {
     auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-    while (count.load() < target)
+    // Yielding lets the threads still to arrive run where the waiting ones outnumber
+    // the cores.
+    while (count.load() < target) {
         if (std::chrono::steady_clock::now() > deadline) return false;
+        std::this_thread::yield();
+    }
     return true;
 }
 
