@@ -422,8 +422,14 @@ struct SliceLayout {
     unsigned columns = 0, rows = 0, frames = 1;
     gdcm::PixelFormat format;
 
-    std::uint64_t bytes() const {
-        return std::uint64_t(columns) * rows * frames * (format.GetBitsAllocated() / 8);
+    // The bytes of the pixels of `slices` such slices; UINT64_MAX where that overflows,
+    // which no memory budget admits.
+    std::uint64_t bytes(std::uint64_t slices = 1) const {
+        std::uint64_t n = format.GetBitsAllocated() / 8;
+        for (std::uint64_t factor :
+             {std::uint64_t(columns), std::uint64_t(rows), std::uint64_t(frames), slices})
+            if (__builtin_mul_overflow(n, factor, &n)) return UINT64_MAX;
+        return n;
     }
 };
 
@@ -563,15 +569,15 @@ class CompressedPixels {
     CompressedPixels(const CompressedPixels&) = delete;
     CompressedPixels& operator=(const CompressedPixels&) = delete;
 
-    // The decoded pixels of files[index] (of `layout`) into `out`; throws Error if
-    // they cannot be decoded.
-    void take(std::size_t index, const SliceLayout& layout, std::vector<char>& out) {
+    // The decoded pixels of files[index] (of `layout`), valid until the next call;
+    // throws Error if they cannot be decoded.
+    std::span<const char> take(std::size_t index, const SliceLayout& layout) {
         if (index < first_ || index >= first_ + layouts_.size())
             decode_batch(index, layout);
         const std::size_t k = index - first_;
         if (k >= decoded_)
             throw Error(files_[index], "cannot decode the compressed pixel data");
-        std::memcpy(out.data(), data() + offsets_[k], out.size());
+        return {data() + offsets_[k], std::size_t(layout.bytes())};
     }
 
   private:
@@ -654,18 +660,23 @@ class CompressedPixels {
 
 // Slice `index` of the series, files[index].
 DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attributes,
-                          std::size_t index, CompressedPixels& compressed) {
-    SliceLayout layout = layout_of(file, attributes);
+                          const SliceLayout& layout, std::size_t index,
+                          CompressedPixels& compressed) {
     DecodedSlice slice;
     slice.columns = layout.columns;
     slice.rows = layout.rows;
     slice.frames = layout.frames;
     slice.format = layout.format;
-    slice.stored.resize(layout.bytes());
-    if (attributes.native_pixel_data_length)
+    if (attributes.native_pixel_data_length) {
+        slice.stored.resize(layout.bytes());
         read_native_pixels(file, attributes, layout, slice.stored);
-    else
-        compressed.take(index, layout, slice.stored);
+    } else {
+        // Compressed pixel data has no length to check the layout against: the slice's
+        // memory is taken once they have decoded, so that a corrupt header's claim of
+        // gigabytes fails without them.
+        std::span<const char> pixels = compressed.take(index, layout);
+        slice.stored.assign(pixels.begin(), pixels.end());
+    }
     visit_stored_type(slice.format, [&](auto zero) {
         using T = decltype(zero);
         std::span<T> values(reinterpret_cast<T*>(slice.stored.data()),
@@ -681,8 +692,8 @@ DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attrib
     return slice;
 }
 
-void check_same_layout(const std::string& file, const DecodedSlice& slice,
-                       const DecodedSlice& first) {
+void check_same_layout(const std::string& file, const SliceLayout& slice,
+                       const SliceLayout& first) {
     if (slice.columns != first.columns || slice.rows != first.rows || slice.frames != 1 ||
         slice.format != first.format)
         throw Error(
@@ -778,24 +789,31 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
             converter.emplace(volume, stored_type_of(first.format));
     };
     CompressedPixels compressed(order.files, files);
+    std::optional<SliceLayout> first_layout;
     for (const std::string& file : order.files) {
+        const ImageAttributes& attributes = files.at(file).attributes;
+        const SliceLayout layout = layout_of(file, attributes);
+        if (!first_layout) {
+            // Before anything is allocated: a header of a few bytes can claim gigabytes.
+            const std::uint64_t series_bytes = layout.bytes(order.files.size());
+            check_memory_budget(path, series_bytes, options);
+            progress.emplace("reading", series_bytes);
+            first_layout = layout;
+        } else {
+            check_same_layout(file, layout, *first_layout);
+        }
         slices.push_back(
-            decode_slice(file, files.at(file).attributes, slices.size(), compressed));
-        std::uint64_t slice_bytes = slices.back().stored.size();
+            decode_slice(file, attributes, layout, slices.size(), compressed));
         if (slices.size() == 1) {
-            check_memory_budget(path, slice_bytes * order.files.size(), options);
-            progress.emplace("reading", slice_bytes * order.files.size());
             per_frame = std::size_t(slices[0].columns) * slices[0].rows;
             const std::size_t described = files.at(file).attributes.frames.size();
             if (!order.frames.empty() && described != slices[0].frames)
                 throw Error(file, str_cat("Per-frame Functional Groups describe ",
                                           described, " frames of ", slices[0].frames));
             if (known_type) allocate(slices[0], *known_type);
-        } else {
-            check_same_layout(file, slices.back(), slices.front());
         }
         if (known_type) copy_into_volume(slices.back(), slices.size() - 1);
-        progress->advance(slice_bytes);
+        progress->advance(layout.bytes());
     }
     if (!known_type) {
         allocate(slices.front(), choose_voxel_type(slices));

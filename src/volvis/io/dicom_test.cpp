@@ -2,7 +2,9 @@
 
 #include <gdcmImageWriter.h>
 #include <gdcmReader.h>
+#include <gdcmWriter.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -278,6 +280,58 @@ TEST(Dicom, ACorruptCompressedSliceIsAnErrorNotTheEndOfTheProgram) {
                                "/fuzz/regressions/dicom-jpeg-stream-with-a-warning.dcm",
                                slice);
     expect_error(slice, {}, slice + ": cannot decode the compressed pixel data");
+}
+
+// An RLE slice whose Rows and Columns claim 65535 x 65535 16-bit pixels (8 GiB) over the
+// 32 x 32 pixels its compressed stream holds.
+std::string write_slice_claiming_8_gib(const ScratchDir& dir) {
+    SliceSpec spec;
+    spec.columns = spec.rows = 32;
+    spec.syntax = gdcm::TransferSyntax::RLELossless;
+    std::string file = dir.file("claims.dcm");
+    write_slice(file, spec, slice_pixels(0, 32, 32));
+    gdcm::Reader reader;
+    reader.SetFileName(file.c_str());
+    EXPECT_TRUE(reader.Read());
+    gdcm::DataSet& ds = reader.GetFile().GetDataSet();
+    for (gdcm::Tag tag : {gdcm::Tag(0x0028, 0x0010), gdcm::Tag(0x0028, 0x0011)}) {
+        gdcm::DataElement element = ds.GetDataElement(tag);
+        const std::uint16_t claimed = 65535;
+        element.SetByteValue(reinterpret_cast<const char*>(&claimed), 2);
+        ds.Replace(element);
+    }
+    gdcm::Writer writer;
+    writer.SetFile(reader.GetFile());
+    writer.SetFileName(file.c_str());
+    EXPECT_TRUE(writer.Write());
+    return file;
+}
+
+// Compressed pixel data has no length to check a header's size against: the budget is
+// checked before anything is decoded or allocated.
+TEST(Dicom, AClaimedSizeOverTheBudgetIsRefusedBeforeDecoding) {
+    ScratchDir dir;
+    std::string file = write_slice_claiming_8_gib(dir);
+    ReadOptions options;
+    options.max_memory = std::uint64_t(64) << 20;
+    expect_error(file, options,
+                 file + ": volume needs 8589672450 bytes, more than the memory budget");
+}
+
+// Within the budget, the claimed size is taken only once the pixels have decoded: the
+// corrupt slice fails without the 8 GiB.
+TEST(Dicom, ACorruptSliceFailsWithoutTakingTheMemoryItsHeaderClaims) {
+    ScratchDir dir;
+    std::string file = write_slice_claiming_8_gib(dir);
+    ReadOptions options;
+    options.max_memory = std::uint64_t(9) << 30;
+    rusage before{}, after{};
+    ::getrusage(RUSAGE_SELF, &before);
+    expect_error(file, options, file + ": cannot decode the compressed pixel data");
+    ::getrusage(RUSAGE_SELF, &after);
+    EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 256 * 1024)  // kilobytes
+        << "peak resident memory grew by " << (after.ru_maxrss - before.ru_maxrss)
+        << " KiB";
 }
 
 // A slice cut short anywhere is refused with an Error. GDCM stops the program on an
