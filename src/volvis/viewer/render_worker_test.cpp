@@ -100,7 +100,9 @@ TEST(RenderWorker, AJobOfTheSameLevelWaitsForTheOneInFlight) {
     // finishes, the newest job waiting renders next, and the ones between are skipped.
     auto data =
         std::make_shared<FrameCache>(std::make_shared<const Volume>(make_sphere(64)));
-    Scene slow = small_scene(800);  // a few hundred milliseconds
+    // About 0.1 s (seconds under the sanitizers): long enough to be in flight while the
+    // two jobs after it arrive.
+    Scene slow = small_scene(400);
     slow.sampling.step = 0.1f;
     slow.sampling.interpolation = Interpolation::Cubic;
     std::atomic<int> finished{0};
@@ -109,7 +111,7 @@ TEST(RenderWorker, AJobOfTheSameLevelWaitsForTheOneInFlight) {
     wait_until_in_flight(worker, 1);
     worker.submit({data, small_scene(8), 2, 0});
     worker.submit({data, small_scene(8), 3, 0});
-    for (int i = 0; i < 2000 && worker.busy(); ++i)
+    for (int i = 0; i < 12000 && worker.busy(); ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     std::optional<RenderResult> result = worker.take_result();
     ASSERT_TRUE(result);
