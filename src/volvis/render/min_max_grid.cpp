@@ -3,12 +3,105 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
+#include <vector>
 
 #include "volvis/util/thread_pool.h"
 
 namespace volvis {
 
 namespace {
+
+// The cells of brick b and one more on either side along an axis of n cells: [lo, hi].
+void brick_span(int b, int B, int n, int& lo, int& hi) {
+    lo = std::max(b * B - 1, 0);
+    hi = std::min((b + 1) * B, n - 1);
+}
+
+// Only floating-point voxels can be NaN; these minima and maxima keep a NaN.
+template <typename T>
+T lower(T a, T b) {
+    if constexpr (std::is_floating_point_v<T>) return (b < a || b != b) ? b : a;
+    return std::min(a, b);
+}
+template <typename T>
+T upper(T a, T b) {
+    if constexpr (std::is_floating_point_v<T>) return (b > a || b != b) ? b : a;
+    return std::max(a, b);
+}
+
+// brick_ranges() for tri-linear (and nearest) reconstruction, straight from the voxels:
+// cells reconstruct to within the range of their corners, so a brick's range is that of
+// the voxels its cells and those around them have as corners, the box [lo, hi + 1] of
+// brick_span() per axis (clamped into the volume, as the filters clamp). The same values
+// as the cell ranges give, in one pass that reads each row of voxels (B + 3) / B times:
+// per slab of bricks and row of voxels the minimum and maximum over the slab's planes,
+// merged into the one or two rows of bricks that span the row, each reduced along x
+// once it is complete. A NaN makes its brick's range [-inf, inf], as it does its cells'.
+template <typename T>
+void corner_brick_ranges(const Volume& volume, int B, Vec3i bricks, int bz_begin,
+                         int bz_end, LargeArray<ValueRange>& out) {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    const Vec3i dims = volume.dims(), cells = CellRanges::cells(dims);
+    const std::size_t nx = std::size_t(dims.x), plane = nx * std::size_t(dims.y);
+    // The voxels of brick b along an axis: [first, last].
+    auto voxels = [&](int b, int axis, int& first, int& last) {
+        brick_span(b, B, cells[axis], first, last);
+        last = std::min(last + 1, dims[axis] - 1);
+    };
+    std::vector<T> row_lo(nx), row_hi(nx);
+    // The rows of bricks open at a row of voxels, by by % 2: a row of voxels lies in
+    // at most two rows of bricks' spans, B + 3 voxels long and B apart.
+    std::vector<T> brick_row_lo[2] = {std::vector<T>(nx), std::vector<T>(nx)};
+    std::vector<T> brick_row_hi[2] = {std::vector<T>(nx), std::vector<T>(nx)};
+    for (int bz = bz_begin; bz < bz_end; ++bz) {
+        int z0, z1;
+        voxels(bz, 2, z0, z1);
+        for (int y = 0; y < dims.y; ++y) {
+            const T* first =
+                volume.data<T>() + std::size_t(z0) * plane + std::size_t(y) * nx;
+            std::copy_n(first, nx, row_lo.begin());
+            std::copy_n(first, nx, row_hi.begin());
+            for (int z = z0 + 1; z <= z1; ++z) {
+                const T* __restrict v =
+                    volume.data<T>() + std::size_t(z) * plane + std::size_t(y) * nx;
+                T* __restrict lo = row_lo.data();
+                T* __restrict hi = row_hi.data();
+                for (std::size_t x = 0; x < nx; ++x)
+                    lo[x] = lower(lo[x], v[x]), hi[x] = upper(hi[x], v[x]);
+            }
+            // The rows of bricks whose span can hold row y.
+            const int by_last = std::min((y + 1) / B, bricks.y - 1);
+            for (int by = std::max((y - 1) / B - 1, 0); by <= by_last; ++by) {
+                int y0, y1;
+                voxels(by, 1, y0, y1);
+                if (y < y0 || y > y1) continue;
+                T* __restrict lo = brick_row_lo[by % 2].data();
+                T* __restrict hi = brick_row_hi[by % 2].data();
+                if (y == y0) {
+                    std::copy(row_lo.begin(), row_lo.end(), lo);
+                    std::copy(row_hi.begin(), row_hi.end(), hi);
+                } else {
+                    for (std::size_t x = 0; x < nx; ++x)
+                        lo[x] = lower(lo[x], row_lo[x]), hi[x] = upper(hi[x], row_hi[x]);
+                }
+                if (y < y1) continue;
+                ValueRange* ranges =
+                    &out[(std::size_t(bz) * std::size_t(bricks.y) + std::size_t(by)) *
+                         std::size_t(bricks.x)];
+                for (int bx = 0; bx < bricks.x; ++bx) {
+                    int x0, x1;
+                    voxels(bx, 0, x0, x1);
+                    T l = lo[x0], h = hi[x0];
+                    for (int x = x0 + 1; x <= x1; ++x)
+                        l = lower(l, lo[x]), h = upper(h, hi[x]);
+                    ranges[bx] = (l != l || h != h) ? ValueRange{-kInf, kInf}
+                                                    : ValueRange{float(l), float(h)};
+                }
+            }
+        }
+    }
+}
 
 // The ranges of the bricks in the slabs [bz_begin, bz_end): each brick's range is that of
 // the cells it covers and one cell more on every side, for sample positions that
@@ -17,13 +110,16 @@ namespace {
 // those of the planes in each brick's span along z; every plane of cells is made once.
 void brick_ranges(const Volume& volume, FilterTaps taps, float cubic_a, int B,
                   Vec3i bricks, int bz_begin, int bz_end, LargeArray<ValueRange>& out) {
+    if (taps == FilterTaps::Corners) {
+        visit_voxel_type(volume.type(), [&](auto tag) {
+            corner_brick_ranges<decltype(tag)>(volume, B, bricks, bz_begin, bz_end, out);
+        });
+        return;
+    }
     constexpr float kInf = std::numeric_limits<float>::infinity();
     CellRanges cell_ranges(volume, taps, cubic_a);
     const Vec3i cells = cell_ranges.cells();
-    auto span = [B](int b, int n, int& lo, int& hi) {
-        lo = std::max(b * B - 1, 0);
-        hi = std::min((b + 1) * B, n - 1);
-    };
+    auto span = [B](int b, int n, int& lo, int& hi) { brick_span(b, B, n, lo, hi); };
     auto merge = [](ValueRange a, ValueRange b) {
         return ValueRange{std::min(a.min, b.min), std::max(a.max, b.max)};
     };
