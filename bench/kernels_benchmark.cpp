@@ -13,6 +13,7 @@
 #include <memory>
 
 #include "volvis/render/lookup_tables.h"
+#include "volvis/render/min_max_grid.h"
 #include "volvis/render/renderer.h"
 #include "volvis/sample/filters.h"
 #include "volvis/sample/gradient_field.h"
@@ -214,6 +215,40 @@ void BM_Edit(benchmark::State& state) {
 }
 BENCHMARK(BM_Edit)
     ->ArgsProduct({{256, 512}, {0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// What a volume's first frame derives from it before it traces a ray, on all cores:
+// the min/max grid of empty-space skipping (argument 1: 0 tri-linear, 1 tri-cubic; fine
+// bricks), and the gradient field's largest magnitude (BM_GradientFieldMaximum). Argument
+// 0 is the CT-like volume's size (256: uint8, 512: 12-bit uint16).
+const Volume& ct_like_volume(int n) {
+    static std::map<int, std::unique_ptr<const Volume>> volumes;
+    std::unique_ptr<const Volume>& v = volumes[n];
+    if (!v) v = std::make_unique<const Volume>(make_ct_like(n));
+    return *v;
+}
+
+void BM_MinMaxGrid(benchmark::State& state) {
+    const Volume& v = ct_like_volume(int(state.range(0)));
+    const FilterTaps taps = state.range(1) == 1 ? FilterTaps::Cubic : FilterTaps::Corners;
+    for (auto _ : state)
+        benchmark::DoNotOptimize(MinMaxGrid(v, taps, MinMaxGrid::kFineBrick));
+    state.SetItemsProcessed(state.iterations() * std::int64_t(v.voxel_count()));
+}
+BENCHMARK(BM_MinMaxGrid)
+    ->ArgsProduct({{256, 512}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_GradientFieldMaximum(benchmark::State& state) {
+    const Volume& v = ct_like_volume(int(state.range(0)));
+    for (auto _ : state) benchmark::DoNotOptimize(GradientField(v).max_magnitude());
+    state.SetItemsProcessed(state.iterations() * std::int64_t(v.voxel_count()));
+}
+BENCHMARK(BM_GradientFieldMaximum)
+    ->Arg(256)
+    ->Arg(512)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
