@@ -40,12 +40,54 @@ F squared_length(F x, F y, F z) {
     return x * x + y * y + z * z;
 }
 
-// kLanes consecutive voxels from v, as floats.
+// kLanes consecutive 8- or 16-bit voxels as 32-bit integers: one widening load where
+// the instructions exist. (GCC turns the generic conversion of narrow integers into
+// byte extractions, lane by lane.)
 template <typename T>
-simd::Float load_row(const T* v) {
-    simd::Float row;
-    for (int lane = 0; lane < simd::kLanes; ++lane) row[lane] = float(v[lane]);
+simd::Int load_ints(const T* v) {
+    [[maybe_unused]] constexpr bool kSigned = std::is_signed_v<T>;
+#if defined(__AVX512F__)
+    // The zero-masking forms with every lane set: GCC 12 warns of the plain forms'
+    // undefined source register (-Wmaybe-uninitialized).
+    constexpr __mmask16 kAll = 0xffff;
+    if constexpr (sizeof(T) == 1) {
+        const __m128i raw = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v));
+        return simd::Int(kSigned ? _mm512_maskz_cvtepi8_epi32(kAll, raw)
+                                 : _mm512_maskz_cvtepu8_epi32(kAll, raw));
+    } else {
+        const __m256i raw = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(v));
+        return simd::Int(kSigned ? _mm512_maskz_cvtepi16_epi32(kAll, raw)
+                                 : _mm512_maskz_cvtepu16_epi32(kAll, raw));
+    }
+#elif defined(__AVX2__)
+    if constexpr (sizeof(T) == 1) {
+        const __m128i raw = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(v));
+        return simd::Int(kSigned ? _mm256_cvtepi8_epi32(raw) : _mm256_cvtepu8_epi32(raw));
+    } else {
+        const __m128i raw = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v));
+        return simd::Int(kSigned ? _mm256_cvtepi16_epi32(raw)
+                                 : _mm256_cvtepu16_epi32(raw));
+    }
+#else
+    simd::Int row;
+    for (int lane = 0; lane < simd::kLanes; ++lane) row[lane] = std::int32_t(v[lane]);
     return row;
+#endif
+}
+
+// a[i] - b[i] for kLanes consecutive voxels, as floats: float(a[i]) - float(b[i]). For
+// 8- and 16-bit voxels that is the difference taken in integers, where it is exact,
+// and converted once.
+template <typename T>
+simd::Float difference(const T* a, const T* b) {
+    if constexpr (std::is_integral_v<T> && sizeof(T) <= 2) {
+        return simd::to_float(load_ints(a) - load_ints(b));
+    } else {
+        simd::Float d;
+        for (int lane = 0; lane < simd::kLanes; ++lane)
+            d[lane] = float(a[lane]) - float(b[lane]);
+        return d;
+    }
 }
 
 }  // namespace
@@ -58,26 +100,27 @@ float GradientField::row_max_squared(const T* v, int y, int z) const {
         max_squared = std::max(max_squared, squared_length(g[0], g[1], g[2]));
     };
     // Inside the volume every difference is central: kLanes voxels at a time with the
-    // arithmetic of voxel_gradient() (its division by hi - lo is the one by 2 here),
-    // the voxels at the faces and the row's rest one by one.
+    // arithmetic of voxel_gradient() (its division by hi - lo is the one by 2 here), the
+    // row's last vector overlapping the one before it (a maximum may take a voxel
+    // twice), the voxels at the faces and the rows too short for a vector one by one.
     int x = 0;
-    if (y > 0 && y < dims_.y - 1 && z > 0 && z < dims_.z - 1 && dims_.x > 2) {
+    if (y > 0 && y < dims_.y - 1 && z > 0 && z < dims_.z - 1 &&
+        dims_.x - 2 >= simd::kLanes) {
         voxel(x++);
         const std::ptrdiff_t sy = step_[1], sz = step_[2];
         const T* row = v + std::ptrdiff_t(dims_.x) * (y + std::ptrdiff_t(dims_.y) * z);
         simd::Float lanes_max = simd::splat(0.f);
-        for (; x + simd::kLanes <= dims_.x - 1; x += simd::kLanes) {
+        for (const int last = dims_.x - 1 - simd::kLanes; x <= last;
+             x = x < last ? std::min(x + simd::kLanes, last) : last + 1) {
             const T* at = row + x;
-            const simd::Float gx = (load_row(at + 1) - load_row(at - 1)) / 2.f *
-                                   inv_spacing_.x,
-                              gy = (load_row(at + sy) - load_row(at - sy)) / 2.f *
-                                   inv_spacing_.y,
-                              gz = (load_row(at + sz) - load_row(at - sz)) / 2.f *
-                                   inv_spacing_.z;
+            const simd::Float gx = difference(at + 1, at - 1) / 2.f * inv_spacing_.x,
+                              gy = difference(at + sy, at - sy) / 2.f * inv_spacing_.y,
+                              gz = difference(at + sz, at - sz) / 2.f * inv_spacing_.z;
             lanes_max = simd::max(lanes_max, squared_length(gx, gy, gz));
         }
         for (int lane = 0; lane < simd::kLanes; ++lane)
             max_squared = std::max(max_squared, lanes_max[lane]);
+        x = dims_.x - 1;
     }
     for (; x < dims_.x; ++x) voxel(x);
     return max_squared;
