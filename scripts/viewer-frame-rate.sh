@@ -3,12 +3,12 @@
 # given with --volume) under xvfb-run in a window of $VIEWER_WINDOW (default 1280x800;
 # the image follows the view, 850x800 pixels) on the scene that the given `volvis render`
 # flags make (default: compositing with the ct-bone transfer function, sample by sample,
-# as the figures in docs/viewer.md were measured), replays a left
-# drag across the view, and prints the time from the window opening to the first image
-# (and to the full resolution of a large store), the images shown per second during the
-# drag, the time from the release to full quality and the median render time of the
-# drag's images and how often the drag's resolution level changed, from the viewer's
-# --log-frames lines.
+# as the figures in docs/viewer.md were measured), replays a left drag across the view,
+# and prints the time from the window opening to the first image (and to the full
+# resolution of a large store, and from there to its first full-quality image), the
+# images shown per second during the drag, the time from the release to full quality and
+# the median render time of the drag's images and how often the drag's resolution level
+# changed, from the viewer's --log-frames lines.
 # Usage: scripts/viewer-frame-rate.sh [--volume FILE [--scene-volume FILE]] [RENDER FLAGS...]
 # --scene-volume names the volume `volvis render` makes the scene on (default FILE; for a
 # large OME-Zarr store, one of its levels, STORE/K, so that it is not read whole).
@@ -64,6 +64,7 @@ xvfb-run -a -s "-screen 0 1600x1000x24" stdbuf -oL "$volvis" view "${volume[@]}"
 # "volume T ms: DIMS[, a preview level]" (T from the window opening).
 awk -v renders="$work/renders.txt" '
   /^volume / && !/preview/ && previewed && !refined { refined = 1; full_res = $2; dims = $4 }
+  /^shown / && refined && !refined_shown && /full quality/ { refined_shown = $2 }
   /^volume / && /preview/ { previewed = 1 }
   /^shown / && !first { first = $2 }
   /^input / {
@@ -82,6 +83,8 @@ awk -v renders="$work/renders.txt" '
     if (first) printf "first image %.0f ms after the window opened\n", first
     if (refined) printf "full resolution (%s) loaded %.0f ms after the window opened\n",
                         dims, full_res
+    if (refined_shown)
+      printf "its first full-quality image %.0f ms after it loaded\n", refined_shown - full_res
     if (!released || n == 0) { print "no drag seen in the log" > "/dev/stderr"; exit 1 }
     printf "drag: %d images in %.0f ms = %.1f images/s\n", n, release - press,
            1000 * n / (release - press)
