@@ -72,6 +72,24 @@ TEST(GradientField, LargestMagnitudeIsThatOfTheLargestVoxelGradient) {
         }
 }
 
+// A single bright voxel anywhere along a row sets the largest magnitude, wherever it
+// falls among the row's vectors (their overlapping last one included) and at the faces.
+TEST(GradientField, EveryVoxelOfARowCountsTowardsTheLargestMagnitude) {
+    for (int width : {37, 64, 5}) {
+        const Vec3i dims{width, 7, 7};
+        for (int x = 0; x < width; ++x) {
+            Volume volume(dims, VoxelType::UInt8);
+            volume.data<std::uint8_t>()[volume.index(x, 3, 3)] = 200;
+            volume.update_range();
+            // Its neighbours' central differences, 100; where it or its neighbour along
+            // x lies at a face, that neighbour's one-sided difference along x, 200.
+            const float expected = (x <= 1 || x >= width - 2) ? 200.f : 100.f;
+            EXPECT_EQ(GradientField(volume).max_magnitude(), expected)
+                << "row of " << width << ", bright voxel at " << x;
+        }
+    }
+}
+
 TEST(GradientField, IsExactForLinearFieldsIncludingTheBorder) {
     Vec3f spacing{0.5f, 1.f, 2.f};
     Volume volume = linear_volume({6, 5, 4}, spacing);
