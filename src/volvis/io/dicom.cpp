@@ -373,15 +373,6 @@ void keep_stored_bits(std::span<T> values, int bits) {
     }
 }
 
-struct DecodedSlice {
-    unsigned columns = 0, rows = 0, frames = 0;
-    gdcm::PixelFormat format;
-    std::vector<char> stored;  // the decoded pixel data
-    double min = 0.0, max = 0.0;
-    Rescale rescale;
-    Vec3d spacing{1.0, 1.0, 1.0};
-};
-
 // A decimal string attribute of one value, or `missing` when the file has none.
 double decimal(const std::string& file, const std::string& text, double missing,
                const char* name) {
@@ -431,6 +422,14 @@ struct SliceLayout {
             if (__builtin_mul_overflow(n, factor, &n)) return UINT64_MAX;
         return n;
     }
+};
+
+struct DecodedSlice {
+    SliceLayout layout;
+    std::vector<char> stored;  // the decoded pixel data
+    double min = 0.0, max = 0.0;
+    Rescale rescale;
+    Vec3d spacing{1.0, 1.0, 1.0};
 };
 
 // Throws Error unless uncompressed pixel data holds the pixels of `layout`.
@@ -663,10 +662,7 @@ DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attrib
                           const SliceLayout& layout, std::size_t index,
                           CompressedPixels& compressed) {
     DecodedSlice slice;
-    slice.columns = layout.columns;
-    slice.rows = layout.rows;
-    slice.frames = layout.frames;
-    slice.format = layout.format;
+    slice.layout = layout;
     if (attributes.native_pixel_data_length) {
         slice.stored.resize(layout.bytes());
         read_native_pixels(file, attributes, layout, slice.stored);
@@ -677,12 +673,12 @@ DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attrib
         std::span<const char> pixels = compressed.take(index, layout);
         slice.stored.assign(pixels.begin(), pixels.end());
     }
-    visit_stored_type(slice.format, [&](auto zero) {
+    visit_stored_type(layout.format, [&](auto zero) {
         using T = decltype(zero);
         std::span<T> values(reinterpret_cast<T*>(slice.stored.data()),
                             slice.stored.size() / sizeof(T));
         if constexpr (std::is_integral_v<T>)
-            keep_stored_bits(values, slice.format.GetBitsStored());
+            keep_stored_bits(values, layout.format.GetBitsStored());
         auto [lo, hi] = std::minmax_element(values.begin(), values.end());
         slice.min = double(*lo);
         slice.max = double(*hi);
@@ -715,7 +711,7 @@ VoxelType choose_voxel_type(const std::vector<DecodedSlice>& slices) {
         min = std::min({min, a, b});
         max = std::max({max, a, b});
     }
-    const StoredType stored = stored_type_of(slices.front().format);
+    const StoredType stored = stored_type_of(slices.front().layout.format);
     if (identity) return converted_type(stored);
     // Rescaled floats stay floats, whatever the slope and intercept.
     if (stored == StoredType::Float32 || stored == StoredType::Float64)
@@ -756,11 +752,12 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
     std::optional<VoxelConverter> converter;
     // Frame `frame` of the decoded slice becomes slice z of the volume.
     auto copy_frame = [&](const DecodedSlice& s, std::size_t frame, std::size_t z) {
-        const std::size_t stored_bytes = per_frame * (s.format.GetBitsAllocated() / 8);
+        const std::size_t stored_bytes =
+            per_frame * (s.layout.format.GetBitsAllocated() / 8);
         std::span<const char> stored(s.stored.data() + frame * stored_bytes,
                                      stored_bytes);
         if (converter) return converter->convert(std::as_bytes(stored), z * per_frame);
-        visit_stored_type(s.format, [&](auto zero) {
+        visit_stored_type(s.layout.format, [&](auto zero) {
             using T = decltype(zero);
             std::span<const T> values(reinterpret_cast<const T*>(stored.data()),
                                       per_frame);
@@ -771,7 +768,7 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
     };
     // The frames each slice gives the volume.
     auto frames_read = [&](const DecodedSlice& s) {
-        return order.frames.empty() ? std::size_t(s.frames) : order.frames.size();
+        return order.frames.empty() ? std::size_t(s.layout.frames) : order.frames.size();
     };
     auto copy_into_volume = [&](DecodedSlice& s, std::size_t i) {
         const std::size_t n = frames_read(s);
@@ -781,12 +778,12 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
     };
     auto allocate = [&](const DecodedSlice& first, VoxelType type) {
         volume = allocate_volume(
-            path, first.columns, first.rows,
+            path, first.layout.columns, first.layout.rows,
             std::int64_t(frames_read(first)) * std::int64_t(order.files.size()), type,
             options);
         if (std::all_of(slices.begin(), slices.end(),
                         [](const DecodedSlice& s) { return s.rescale.identity(); }))
-            converter.emplace(volume, stored_type_of(first.format));
+            converter.emplace(volume, stored_type_of(first.layout.format));
     };
     CompressedPixels compressed(order.files, files);
     std::optional<SliceLayout> first_layout;
@@ -798,20 +795,18 @@ Volume decode_series(const std::string& path, const SliceOrder& order,
             const std::uint64_t series_bytes = layout.bytes(order.files.size());
             check_memory_budget(path, series_bytes, options);
             progress.emplace("reading", series_bytes);
+            per_frame = std::size_t(layout.columns) * layout.rows;
+            const std::size_t described = attributes.frames.size();
+            if (!order.frames.empty() && described != layout.frames)
+                throw Error(file, str_cat("Per-frame Functional Groups describe ",
+                                          described, " frames of ", layout.frames));
             first_layout = layout;
         } else {
             check_same_layout(file, layout, *first_layout);
         }
         slices.push_back(
             decode_slice(file, attributes, layout, slices.size(), compressed));
-        if (slices.size() == 1) {
-            per_frame = std::size_t(slices[0].columns) * slices[0].rows;
-            const std::size_t described = files.at(file).attributes.frames.size();
-            if (!order.frames.empty() && described != slices[0].frames)
-                throw Error(file, str_cat("Per-frame Functional Groups describe ",
-                                          described, " frames of ", slices[0].frames));
-            if (known_type) allocate(slices[0], *known_type);
-        }
+        if (known_type && slices.size() == 1) allocate(slices[0], *known_type);
         if (known_type) copy_into_volume(slices.back(), slices.size() - 1);
         progress->advance(layout.bytes());
     }
