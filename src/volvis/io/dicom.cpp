@@ -688,10 +688,11 @@ DecodedSlice decode_slice(const std::string& file, const ImageAttributes& attrib
     return slice;
 }
 
+// A series of several files holds one frame per file, each of the first's size and format.
 void check_same_layout(const std::string& file, const SliceLayout& slice,
                        const SliceLayout& first) {
     if (slice.columns != first.columns || slice.rows != first.rows || slice.frames != 1 ||
-        slice.format != first.format)
+        first.frames != 1 || slice.format != first.format)
         throw Error(
             file, str_cat("slice is ", slice.columns, " x ", slice.rows, " x ",
                           slice.frames, " ", slice.format.GetScalarTypeAsString(),

@@ -212,6 +212,33 @@ TEST(Dicom, RefusesBadInput) {
         expect_error(dir.path().string(), {}, "z.dcm: slice is 4 x 2 x 1 INT16");
     }
     {
+        // A file of three frames first in a series of single slices: the slices after
+        // it cannot say where its frames go.
+        ScratchDir dir;
+        write_series(dir, SliceSpec{}, 2);
+        SliceSpec first;
+        first.y = 7.5;
+        std::string file = dir.file("frames.dcm");
+        write_slice(file, first, slice_pixels(0));
+        gdcm::Reader reader;
+        reader.SetFileName(file.c_str());
+        ASSERT_TRUE(reader.Read());
+        gdcm::DataSet& ds = reader.GetFile().GetDataSet();
+        set_string(ds, gdcm::Tag(0x0028, 0x0008), gdcm::VR::IS, "3");
+        const std::vector<std::int16_t> pixels(3 * kColumns * kRows, 7);
+        gdcm::DataElement data(gdcm::Tag(0x7fe0, 0x0010));
+        data.SetVR(gdcm::VR::OW);
+        data.SetByteValue(reinterpret_cast<const char*>(pixels.data()),
+                          std::uint32_t(pixels.size() * sizeof(std::int16_t)));
+        ds.Replace(data);
+        gdcm::Writer writer;
+        writer.SetFile(reader.GetFile());
+        writer.SetFileName(file.c_str());
+        ASSERT_TRUE(writer.Write());
+        expect_error(dir.path().string(), {},
+                     "slice is 3 x 2 x 1 INT16, the series' first 3 x 2 x 3 INT16");
+    }
+    {
         ScratchDir dir;  // two slices at one position
         write_series(dir, SliceSpec{}, 2);
         SliceSpec twin;
