@@ -124,9 +124,18 @@ enable_testing()
 set(VOLVIS_DATASETS "${CMAKE_SOURCE_DIR}/../shared/datasets" CACHE PATH
     "Folder of the shared test datasets")
 include(GoogleTest)
+# What every test executable shares. It parses GoogleTest and the standard headers most
+# tests include once, from a precompiled header, instead of once per file. (Its code is
+# compiled as the library's: the tests compare the library's results bit for bit with
+# references built from the same headers.)
+function(volvis_test_executable target)
+  target_include_directories(${target} PRIVATE tests)
+  target_link_libraries(${target} PRIVATE volvis_lib GTest::gtest GTest::gtest_main)
+  target_precompile_headers(${target} PRIVATE <gtest/gtest.h> <algorithm> <cmath>
+                            <cstdint> <filesystem> <string> <vector>)
+endfunction()
 add_executable(volvis_tests ${VOLVIS_TEST_SOURCES} tests/test_support.cpp)
-target_include_directories(volvis_tests PRIVATE tests)
-target_link_libraries(volvis_tests PRIVATE volvis_lib GTest::gtest GTest::gtest_main)
+volvis_test_executable(volvis_tests)
 # The HDF5 reader's tests write their files with the library.
 target_link_libraries(volvis_tests PRIVATE PkgConfig::HDF5)
 target_compile_definitions(volvis_tests PRIVATE
@@ -139,8 +148,7 @@ gtest_discover_tests(volvis_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 file(GLOB VOLVIS_CLI_TEST_SOURCES CONFIGURE_DEPENDS apps/volvis/tests/*_test.cpp)
 add_executable(volvis_cli_tests ${VOLVIS_CLI_TEST_SOURCES} tests/test_support.cpp
                                 tests/run_volvis.cpp)
-target_include_directories(volvis_cli_tests PRIVATE tests)
-target_link_libraries(volvis_cli_tests PRIVATE volvis_lib GTest::gtest GTest::gtest_main)
+volvis_test_executable(volvis_cli_tests)
 target_compile_definitions(volvis_cli_tests PRIVATE
     VOLVIS_DATASETS="${VOLVIS_DATASETS}"
     VOLVIS_BINARY="$<TARGET_FILE:volvis>")
@@ -151,8 +159,7 @@ gtest_discover_tests(volvis_cli_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 # (xvfb-run -a picks a free display number), needing no display of their own.
 add_executable(volvis_viewer_tests ${VOLVIS_VIEWER_TEST_SOURCES} tests/test_support.cpp
                                    tests/run_volvis.cpp)
-target_include_directories(volvis_viewer_tests PRIVATE tests)
-target_link_libraries(volvis_viewer_tests PRIVATE volvis_lib GTest::gtest GTest::gtest_main)
+volvis_test_executable(volvis_viewer_tests)
 target_compile_definitions(volvis_viewer_tests PRIVATE
     VOLVIS_DATASETS="${VOLVIS_DATASETS}"
     VOLVIS_BINARY="$<TARGET_FILE:volvis>")
@@ -208,8 +215,7 @@ if(VOLVIS_MPI)
   target_link_libraries(volvis PRIVATE volvis_mpi)
 
   add_executable(volvis_mpi_tests ${VOLVIS_MPI_TEST_SOURCES} tests/test_support.cpp)
-  target_include_directories(volvis_mpi_tests PRIVATE tests)
-  target_link_libraries(volvis_mpi_tests PRIVATE volvis_lib GTest::gtest GTest::gtest_main)
+  volvis_test_executable(volvis_mpi_tests)
   target_compile_definitions(volvis_mpi_tests PRIVATE
       VOLVIS_DATASETS="${VOLVIS_DATASETS}"
       VOLVIS_BINARY="$<TARGET_FILE:volvis>"

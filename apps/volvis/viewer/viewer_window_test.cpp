@@ -10,6 +10,7 @@
 
 #include "test_support.h"
 #include "volvis/io/png.h"
+#include "volvis/util/error.h"
 
 namespace volvis {
 namespace {
@@ -103,7 +104,7 @@ TEST(ViewerWindow, PathTracingRefinesOverIdleFramesToTheCommandLinesImage) {
     // Each idle frame at full quality adds a sample; the fifth completes the image.
     std::size_t at = 0;
     for (int samples = 1; samples <= 5; ++samples) {
-        at = r.out.find("level 3, 48x40, " + std::to_string(samples) + " samples,", at);
+        at = r.out.find(str_cat("level 3, 48x40, ", samples, " samples,"), at);
         ASSERT_NE(at, std::string::npos) << samples << "\n" << r.out;
     }
     EXPECT_NE(r.out.find("5 samples, rendered in", at), std::string::npos);

@@ -100,9 +100,9 @@ TEST(Limits, AVolumeOverTheMemoryBudgetIsRefusedBeforeItsDataIsRead) {
     // The compressed data is not deflate at all: reading it would fail otherwise.
     std::string nrrd = dir.file("big.nrrd");
     testing::write_file(nrrd,
-                        "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 16 16 16\n"
-                        "encoding: gzip\n\n" +
-                            std::string(4096, 'x'));
+                        str_cat("NRRD0004\ntype: uchar\ndimension: 3\nsizes: 16 16 16\n"
+                                "encoding: gzip\n\n",
+                                std::string(4096, 'x')));
     ReadOptions options;
     options.max_memory = 4095;
     EXPECT_EQ(problem_of(nrrd, options),

@@ -6,6 +6,7 @@
 
 #include "test_support.h"
 #include "volvis/io/classic_io_test_support.h"
+#include "volvis/util/error.h"
 
 namespace volvis::io {
 namespace {
@@ -80,7 +81,7 @@ TEST(VoreenDat, RoundTripsEveryType) {
 TEST(VoreenDat, SniffsTextWithAnObjectFileName) {
     EXPECT_TRUE(sniff_voreen_dat(bytes_of(kHeader), kHeader.size()));
     EXPECT_FALSE(sniff_voreen_dat(bytes_of("Resolution: 1 1 1\n"), 18));
-    std::string binary = "ObjectFileName: x\n" + std::string("\0\1", 2);
+    std::string binary = str_cat("ObjectFileName: x\n", std::string("\0\1", 2));
     EXPECT_FALSE(sniff_voreen_dat(bytes_of(binary), binary.size()));
 }
 
