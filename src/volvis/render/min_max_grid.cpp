@@ -50,8 +50,9 @@ void corner_brick_ranges(const Volume& volume, int B, Vec3i bricks, int bz_begin
         last = std::min(last + 1, dims[axis] - 1);
     };
     std::vector<T> row_lo(nx), row_hi(nx);
-    // The minima and maxima of the rows of bricks being merged, row by in slot by % 2: a
-    // row of voxels lies in the spans of at most two, B + 3 voxels long and B apart.
+    // The minima and maxima of the rows of bricks being merged, brick row `by` in slot
+    // `by % 2`: a row of voxels lies in the spans of at most two, B + 3 voxels long and B
+    // apart.
     std::vector<T> brick_row_lo[2] = {std::vector<T>(nx), std::vector<T>(nx)};
     std::vector<T> brick_row_hi[2] = {std::vector<T>(nx), std::vector<T>(nx)};
     for (int bz = bz_begin; bz < bz_end; ++bz) {
