@@ -246,6 +246,9 @@ void ViewerApp::play_input() {
         case InputEvent::Kind::Key:
             key_pressed_ = *event;
             break;
+        case InputEvent::Kind::Save:
+            write_scene_file(scene_, event->name);
+            break;
         case InputEvent::Kind::Wait:
             break;
     }

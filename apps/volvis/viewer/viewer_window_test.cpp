@@ -7,6 +7,7 @@
 #include <string>
 #include <tuple>
 #include <utility>
+#include <vector>
 
 #include "test_support.h"
 #include "volvis/io/png.h"
@@ -254,21 +255,34 @@ TEST(ViewerWindow, AnErrorStaysInARedBannerUntilDismissed) {
     EXPECT_EQ(red_sidebar_pixels(io::read_png(dismissed_shot)), 0);
 }
 
-// The scene the viewer saves after `replay_script`, started on `start_scene` if given.
-nlohmann::json scene_after(const std::string& replay_script,
-                           const std::string& start_scene = "") {
+// The scenes the viewer holds after each of `steps` (parts of a replay script) in turn,
+// in one run, started on `start_scene` if given.
+std::vector<nlohmann::json> scenes_after_each(const std::vector<std::string>& steps,
+                                              const std::string& start_scene = "") {
     ScratchDir dir;
-    std::string script = dir.file("input.txt"), scene = dir.file("scene.json");
-    testing::write_file(script, replay_script);
-    std::string command =
-        "view builtin:sphere:32 --replay " + script + " --save-scene " + scene;
+    std::string script, script_path = dir.file("input.txt");
+    for (std::size_t i = 0; i < steps.size(); ++i)
+        script +=
+            str_cat(steps[i], "save ", dir.file(str_cat("scene", i, ".json")), "\n");
+    testing::write_file(script_path, script);
+    std::string command = "view builtin:sphere:32 --replay " + script_path;
     if (!start_scene.empty()) {
         testing::write_file(dir.file("start.json"), start_scene);
         command += " --scene " + dir.file("start.json");
     }
     CommandResult r = run_volvis(command);
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    return nlohmann::json::parse(testing::read_file(scene));
+    std::vector<nlohmann::json> scenes;
+    for (std::size_t i = 0; i < steps.size(); ++i)
+        scenes.push_back(nlohmann::json::parse(
+            testing::read_file(dir.file(str_cat("scene", i, ".json")))));
+    return scenes;
+}
+
+// The scene the viewer holds after `replay_script`, started on `start_scene` if given.
+nlohmann::json scene_after(const std::string& replay_script,
+                           const std::string& start_scene = "") {
+    return scenes_after_each({replay_script}, start_scene)[0];
 }
 
 const char* const kDrag =
@@ -278,35 +292,36 @@ const char* const kUndo = "move undo 0.5 0.5\npress left\nrelease left\nwait 2\n
 const char* const kRedo = "move redo 0.5 0.5\npress left\nrelease left\nwait 2\n";
 
 TEST(ViewerWindow, UndoTakesBackAWholeDragAndRedoRestoresIt) {
-    nlohmann::json before = scene_after("wait 1\n");
-    nlohmann::json dragged = scene_after(kDrag);
-    ASSERT_NE(dragged["view"], before["view"]);
     // The drag's moves are one step: one undo returns to the start.
-    EXPECT_EQ(scene_after(std::string(kDrag) + kUndo)["view"], before["view"]);
-    EXPECT_EQ(scene_after(std::string(kDrag) + kUndo + kRedo)["view"], dragged["view"]);
+    const std::vector<nlohmann::json> dragging =
+        scenes_after_each({"wait 1\n", kDrag, kUndo, kRedo});
+    const nlohmann::json &before = dragging[0], &dragged = dragging[1];
+    ASSERT_NE(dragged["view"], before["view"]);
+    EXPECT_EQ(dragging[2]["view"], before["view"]);
+    EXPECT_EQ(dragging[3]["view"], dragged["view"]);
     // Two edits, two undos: a control point added, then the drag.
     std::string add_point =
         "panel tf\nwait 3\nmove tf 0.25 0.2\npress left\nrelease left\nwait 2\n";
-    nlohmann::json both = scene_after(add_point + kDrag);
+    const std::vector<nlohmann::json> editing =
+        scenes_after_each({"wait 1\n", add_point + kDrag, kUndo, kUndo});
+    const nlohmann::json &both = editing[1], &one_undone = editing[2];
+    EXPECT_EQ(editing[0], before);
     ASSERT_EQ(both["transfer_function"].size(), before["transfer_function"].size() + 1);
-    nlohmann::json one_undone = scene_after(add_point + kDrag + kUndo);
     EXPECT_EQ(one_undone["view"], before["view"]);
     EXPECT_EQ(one_undone["transfer_function"], both["transfer_function"]);
-    nlohmann::json two_undone = scene_after(add_point + kDrag + kUndo + kUndo);
-    EXPECT_EQ(two_undone, before);
+    EXPECT_EQ(editing[3], before);
 }
 
 TEST(ViewerWindow, CtrlZUndoesAndCtrlShiftZRedoes) {
-    nlohmann::json before = scene_after("wait 1\n");
-    nlohmann::json dragged = scene_after(kDrag);
-    EXPECT_EQ(scene_after(std::string(kDrag) + "key ctrl+z\nwait 2\n")["view"],
-              before["view"]);
-    EXPECT_EQ(scene_after(std::string(kDrag) +
-                          "key ctrl+z\nwait 2\nkey ctrl+shift+z\nwait 2\n")["view"],
-              dragged["view"]);
+    const std::vector<nlohmann::json> scenes =
+        scenes_after_each({"wait 1\n", kDrag, "key ctrl+z\nwait 2\n",
+                           "key ctrl+shift+z\nwait 2\n", "key z\nwait 2\n"});
+    const nlohmann::json &before = scenes[0], &dragged = scenes[1];
+    ASSERT_NE(dragged["view"], before["view"]);
+    EXPECT_EQ(scenes[2]["view"], before["view"]);
+    EXPECT_EQ(scenes[3]["view"], dragged["view"]);
     // Without Ctrl, z is no shortcut.
-    EXPECT_EQ(scene_after(std::string(kDrag) + "key z\nwait 2\n")["view"],
-              dragged["view"]);
+    EXPECT_EQ(scenes[4]["view"], dragged["view"]);
 }
 
 TEST(ViewerWindow, ASceneSavedAndReopenedSavesTheSameBytesAndRendersTheSame) {
@@ -334,17 +349,18 @@ TEST(ViewerWindow, DraggingACropBoxHandleMovesItsFace) {
     // half the box (15.5 of the 53.7 units of the diagonal over the view's 800 pixels)
     // right of the centre of the 850 x 800 view, at 0.5 + 231 / 850.
     const char* start = R"({"clip": {"crop": {"min": [0, 0, 0], "max": [31, 31, 31]}}})";
-    nlohmann::json scene = scene_after(
-        "move view 0.772 0.5\npress left\nmove view 0.7 0.5\nmove view 0.6 0.5\n"
-        "release left\nwait 2\n",
+    const std::vector<nlohmann::json> scenes = scenes_after_each(
+        {"wait 1\n",
+         "move view 0.772 0.5\npress left\nmove view 0.7 0.5\nmove view 0.6 0.5\n"
+         "release left\nwait 2\n"},
         start);
-    const nlohmann::json& crop = scene["clip"]["crop"];
+    const nlohmann::json& crop = scenes[1]["clip"]["crop"];
     // 0.172 of 850 pixels at 53.7 / 800 units a pixel: 9.8 units in.
     EXPECT_NEAR(float(crop["max"][0]), 31.f - 9.8f, 0.5f) << crop.dump();
     EXPECT_EQ(crop["max"][1], 31);
     EXPECT_EQ(crop["min"], nlohmann::json::parse("[0, 0, 0]"));
     // The camera did not turn.
-    EXPECT_EQ(scene["view"], scene_after("wait 1\n", start)["view"]);
+    EXPECT_EQ(scenes[1]["view"], scenes[0]["view"]);
 }
 
 TEST(ViewerWindow, FourUpShowsTheSlicesAndAClickInOneMovesTheCursor) {
@@ -383,17 +399,16 @@ TEST(ViewerWindow, FourUpShowsTheSlicesAndAClickInOneMovesTheCursor) {
 const char* const kClick = " 0.5 0.5\npress left\nrelease left\nwait 2\n";
 
 TEST(ViewerWindow, TheFirst2dWidgetStartsSelectedAndTypedNumbersEditAPoint) {
-    nlohmann::json before = scene_after("wait 1\n");
-    // Remove widget shows only for a selected widget.
-    nlohmann::json removed =
-        scene_after(std::string("panel tf2d\nwait 3\nmove remove_widget") + kClick);
+    // Remove widget shows only for a selected widget. Then a point added at opacity
+    // 0.8, and its opacity slider clicked a quarter along: ImGui's slider takes the
+    // value under the mouse, within its grab's width.
+    const std::vector<nlohmann::json> scenes = scenes_after_each(
+        {"wait 1\n", std::string("panel tf2d\nwait 3\nmove remove_widget") + kClick,
+         "panel tf\nwait 3\nmove tf 0.25 0.2\npress left\nrelease left\nwait 2\n"
+         "move point_opacity 0.25 0.5\npress left\nrelease left\nwait 2\n"});
+    const nlohmann::json &before = scenes[0], &removed = scenes[1], &typed = scenes[2];
     EXPECT_EQ(removed["transfer_function_2d"].size() + 1,
               before["transfer_function_2d"].size());
-    // A point added at opacity 0.8, then its opacity slider clicked a quarter along:
-    // ImGui's slider takes the value under the mouse, within its grab's width.
-    nlohmann::json typed = scene_after(
-        "panel tf\nwait 3\nmove tf 0.25 0.2\npress left\nrelease left\nwait 2\n"
-        "move point_opacity 0.25 0.5\npress left\nrelease left\nwait 2\n");
     ASSERT_EQ(typed["transfer_function"].size(), before["transfer_function"].size() + 1);
     bool found = false;
     for (const nlohmann::json& p : typed["transfer_function"])

@@ -68,8 +68,8 @@ InputEvent parse_line(std::istringstream& words) {
         words >> event.amount;
         expect(event.amount >= 0.f && event.amount == std::floor(event.amount),
                "a whole number of FRAMES");
-    } else if (command == "drop") {
-        event.kind = InputEvent::Kind::Drop;
+    } else if (command == "drop" || command == "save") {
+        event.kind = command == "drop" ? InputEvent::Kind::Drop : InputEvent::Kind::Save;
         words >> event.name;
         expect(true, "FILE");
     } else if (command == "key") {
@@ -79,9 +79,9 @@ InputEvent parse_line(std::istringstream& words) {
         expect(true, "CHORD");
         parse_chord(chord, event);
     } else {
-        throw Error(
-            str_cat("unknown event '", command,
-                    "' (known: move, press, release, wheel, panel, wait, drop, key)"));
+        throw Error(str_cat(
+            "unknown event '", command,
+            "' (known: move, press, release, wheel, panel, wait, drop, key, save)"));
     }
     std::string extra;
     if (words >> extra) throw Error(str_cat(command, ": unexpected '", extra, "'"));

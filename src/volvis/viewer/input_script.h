@@ -13,6 +13,8 @@
 //                       a .json file loads as a scene
 //   key CHORD           press and release a letter key, with modifiers: z, ctrl+z,
 //                       ctrl+shift+z
+//   save FILE           write the scene as it stands to FILE (a path without spaces), as
+//                       --save-scene does at the end
 //
 // The viewer plays one event per frame, so that every press and move is seen by a frame
 // of its own, as with a real mouse.
@@ -26,9 +28,10 @@
 namespace volvis::viewer {
 
 struct InputEvent {
-    enum class Kind { Move, Press, Release, Wheel, Panel, Wait, Drop, Key };
+    enum class Kind { Move, Press, Release, Wheel, Panel, Wait, Drop, Key, Save };
     Kind kind = Kind::Wait;
-    // The region of a move, the panel of a panel event, a dropped file, a key's letter.
+    // The region of a move, the panel of a panel event, a dropped or saved file, a key's
+    // letter.
     std::string name;
     float x = 0.f, y = 0.f;
     int button = 0;                    // 0 left, 1 right, 2 middle

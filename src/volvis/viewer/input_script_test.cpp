@@ -21,9 +21,10 @@ TEST(InputScript, ParsesEveryEvent) {
         "wait 3\n"
         "drop /data/head.nrrd\n"
         "key ctrl+shift+z\n"
-        "key y\n",
+        "key y\n"
+        "save /tmp/scene.json\n",
         "s.txt");
-    ASSERT_EQ(events.size(), 9u);
+    ASSERT_EQ(events.size(), 10u);
     EXPECT_EQ(events[0], (InputEvent{Kind::Move, "view", 0.5f, 0.25f, 0, 0.f}));
     EXPECT_EQ(events[1], (InputEvent{Kind::Press, "", 0.f, 0.f, 0, 0.f}));
     EXPECT_EQ(events[2], (InputEvent{Kind::Release, "", 0.f, 0.f, 1, 0.f}));
@@ -33,6 +34,7 @@ TEST(InputScript, ParsesEveryEvent) {
     EXPECT_EQ(events[6], (InputEvent{Kind::Drop, "/data/head.nrrd", 0.f, 0.f, 0, 0.f}));
     EXPECT_EQ(events[7], (InputEvent{Kind::Key, "z", 0.f, 0.f, 0, 0.f, true, true}));
     EXPECT_EQ(events[8], (InputEvent{Kind::Key, "y", 0.f, 0.f, 0, 0.f, false, false}));
+    EXPECT_EQ(events[9], (InputEvent{Kind::Save, "/tmp/scene.json", 0.f, 0.f, 0, 0.f}));
 }
 
 TEST(InputScript, ErrorsNameTheLine) {
@@ -46,13 +48,14 @@ TEST(InputScript, ErrorsNameTheLine) {
     };
     EXPECT_EQ(message("wait 1\njump 3\n"),
               "s.txt:2: unknown event 'jump' (known: move, press, release, wheel, panel, "
-              "wait, drop, key)");
+              "wait, drop, key, save)");
     EXPECT_EQ(message("move view 1\n"), "s.txt:1: move: expected REGION X Y");
     EXPECT_EQ(message("press thumb\n"),
               "s.txt:1: unknown button 'thumb' (known: left, right, middle)");
     EXPECT_EQ(message("wait 1.5\n"), "s.txt:1: wait: expected a whole number of FRAMES");
     EXPECT_EQ(message("wheel 1 2\n"), "s.txt:1: wheel: unexpected '2'");
     EXPECT_EQ(message("drop\n"), "s.txt:1: drop: expected FILE");
+    EXPECT_EQ(message("save\n"), "s.txt:1: save: expected FILE");
     EXPECT_EQ(message("key alt+z\n"),
               "s.txt:1: unknown modifier 'alt' (known: ctrl, shift)");
     EXPECT_EQ(message("key ctrl+F1\n"),
