@@ -63,12 +63,10 @@ void add_view_command(CLI::App& app) {
         parse_window_size(a->window_size, a->options);
         // What the window saves at the end never replaces what it was started from.
         const viewer::ViewerOptions& o = a->options;
-        std::vector<std::string> outputs, inputs;
+        std::vector<std::string> outputs;
         for (const std::string* out : {&o.screenshot, &o.save_scene, &o.save_render})
             if (!out->empty()) outputs.push_back(*out);
-        for (const std::string* in : {&o.volume, &o.scene_file, &o.replay})
-            if (!in->empty()) inputs.push_back(*in);
-        check_outputs_spare_inputs(outputs, inputs);
+        check_outputs_spare_inputs(outputs, o.inputs());
         viewer::run_viewer(a->options);
     });
 }

@@ -11,6 +11,7 @@
 #include "volvis/render/renderer.h"
 #include "volvis/scene/scene_json.h"
 #include "volvis/util/error.h"
+#include "volvis/util/same_file.h"
 
 namespace volvis::viewer {
 
@@ -241,13 +242,14 @@ void ViewerApp::play_input() {
             panel_request_ = event->name;
             break;
         case InputEvent::Kind::Drop:
+            dropped_.push_back(event->name);
             open_dropped_file(event->name);
             break;
         case InputEvent::Kind::Key:
             key_pressed_ = *event;
             break;
         case InputEvent::Kind::Save:
-            write_scene_file(scene_, event->name);
+            save_scripted_scene(event->name);
             break;
         case InputEvent::Kind::Wait:
             break;
@@ -556,6 +558,13 @@ void ViewerApp::save_scene_file() {
     } catch (const Error& e) {
         error_ = e.what();
     }
+}
+
+void ViewerApp::save_scripted_scene(const std::string& path) {
+    std::vector<std::string> read = options_.inputs();
+    read.insert(read.end(), dropped_.begin(), dropped_.end());
+    check_outputs_spare_inputs({path}, read);
+    write_scene_file(scene_, path);
 }
 
 void ViewerApp::save_screenshot(const std::string& path) {

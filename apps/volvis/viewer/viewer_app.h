@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "gl_texture.h"
 #include "gui_window.h"
@@ -104,6 +105,9 @@ class ViewerApp {
     void load_scene_file(const std::string& path);
     void open_dropped_file(const std::string& path);
     void save_scene_file();
+    // A script's save event: the scene to `path`, unless that is a file the run read
+    // (ViewerOptions::inputs(), or one the script dropped); throws Error then.
+    void save_scripted_scene(const std::string& path);
     void save_screenshot(const std::string& path);
     void record_region(const std::string& name);
     ValueRange value_range() const;
@@ -189,6 +193,7 @@ class ViewerApp {
     float mouse_x_ = -1.f, mouse_y_ = -1.f, wheel_ = 0.f;
     bool mouse_down_[3] = {false, false, false};
     std::optional<InputEvent> key_pressed_;  // to press in the next frame
+    std::vector<std::string> dropped_;       // the files the script dropped
     int key_held_ = -1;                      // the key code pressed in this frame
     std::map<std::string, ScreenRect> regions_;
     ScreenRect view_rect_, image_rect_;

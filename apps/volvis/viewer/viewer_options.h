@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "volvis/io/volume_io.h"
 
@@ -25,6 +26,14 @@ struct ViewerOptions {
     bool log_frames = false;  // one line per frame shown and per input event, on stdout
 
     bool scripted() const { return frames > 0 || !replay.empty(); }
+    // The files the viewer starts from (volume, scene, script), which nothing it writes
+    // may replace.
+    std::vector<std::string> inputs() const {
+        std::vector<std::string> files;
+        for (const std::string* in : {&volume, &scene_file, &replay})
+            if (!in->empty()) files.push_back(*in);
+        return files;
+    }
 };
 
 // Opens the window and runs until it is closed (or the script ends). Throws Error, e.g.

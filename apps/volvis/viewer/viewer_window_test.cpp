@@ -324,6 +324,32 @@ TEST(ViewerWindow, CtrlZUndoesAndCtrlShiftZRedoes) {
     EXPECT_EQ(scenes[4]["view"], dragged["view"]);
 }
 
+// A script's save never replaces a file the run read: the scene it started from, or a
+// scene the script dropped on the window.
+TEST(ViewerWindow, AScriptedSaveSparesTheFilesTheRunRead) {
+    ScratchDir dir;
+    const std::string start = dir.file("start.json"), dropped = dir.file("dropped.json"),
+                      script = dir.file("input.txt");
+    const std::string start_text = R"({"view": {"zoom": 1.5}})",
+                      dropped_text = R"({"view": {"zoom": 2}})";
+    testing::write_file(start, start_text);
+    testing::write_file(dropped, dropped_text);
+    for (const auto& [replay, spared] :
+         {std::pair{"wait 1\nsave " + start + "\n", start},
+          std::pair{"wait 1\ndrop " + dropped + "\nwait 2\nsave " + dropped + "\n",
+                    dropped}}) {
+        testing::write_file(script, replay);
+        CommandResult r =
+            run_volvis("view builtin:sphere:32 --scene " + start + " --replay " + script);
+        EXPECT_NE(r.exit_code, 0) << replay;
+        EXPECT_NE(r.err.find(spared + ": would overwrite the input " + spared),
+                  std::string::npos)
+            << r.err;
+    }
+    EXPECT_EQ(testing::read_file(start), start_text);
+    EXPECT_EQ(testing::read_file(dropped), dropped_text);
+}
+
 TEST(ViewerWindow, ASceneSavedAndReopenedSavesTheSameBytesAndRendersTheSame) {
     ScratchDir dir;
     std::string script = dir.file("input.txt"), first = dir.file("first.json"),

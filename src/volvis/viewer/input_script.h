@@ -14,7 +14,7 @@
 //   key CHORD           press and release a letter key, with modifiers: z, ctrl+z,
 //                       ctrl+shift+z
 //   save FILE           write the scene as it stands to FILE (a path without spaces), as
-//                       --save-scene does at the end
+//                       --save-scene does at the end; never a file the run read
 //
 // The viewer plays one event per frame, so that every press and move is seen by a frame
 // of its own, as with a real mouse.
