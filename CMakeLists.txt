@@ -31,10 +31,6 @@ if(VOLVIS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
-if(VOLVIS_FUZZ)
-  # Coverage instrumentation for libFuzzer; only the fuzz targets link its main().
-  add_compile_options(-fsanitize=fuzzer-no-link)
-endif()
 
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
@@ -97,6 +93,16 @@ target_link_libraries(volvis_lib PRIVATE "${BLOSC_LIBRARY}")
 set_source_files_properties(src/volvis/render/image.cpp PROPERTIES COMPILE_OPTIONS
                             -fno-trapping-math)
 if(VOLVIS_FUZZ)
+  # libFuzzer's coverage instrumentation on the code that the fuzz targets run: the
+  # readers, the scene and transfer-function parsers and what they call (the targets
+  # themselves in fuzz/). Elsewhere (the renderer, the apps, the tests) it would guide no
+  # fuzzer and only lengthen the build.
+  file(GLOB_RECURSE VOLVIS_FUZZED_SOURCES CONFIGURE_DEPENDS src/volvis/io/*.cpp
+       src/volvis/scene/*.cpp src/volvis/transfer/*.cpp src/volvis/volume/*.cpp
+       src/volvis/util/*.cpp)
+  list(REMOVE_ITEM VOLVIS_FUZZED_SOURCES ${VOLVIS_TEST_SOURCES})
+  set_property(SOURCE ${VOLVIS_FUZZED_SOURCES} APPEND PROPERTY COMPILE_OPTIONS
+               -fsanitize=fuzzer-no-link)
   add_subdirectory(fuzz)
 endif()
 

@@ -6,6 +6,7 @@
 # fuzz/run.sh builds and runs them.
 add_library(volvis_fuzz_support STATIC fuzz_input_file.cpp)
 target_link_libraries(volvis_fuzz_support PUBLIC volvis_lib)
+target_compile_options(volvis_fuzz_support PUBLIC -fsanitize=fuzzer-no-link)
 
 function(volvis_add_fuzzer name source)
   add_executable(fuzz_${name} ${source})
