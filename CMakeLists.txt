@@ -29,6 +29,8 @@ if(VOLVIS_NATIVE)
 endif()
 if(VOLVIS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # See src/volvis/util/force_inline.h.
+  add_compile_definitions(VOLVIS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

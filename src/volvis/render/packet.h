@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "volvis/render/frame.h"
+#include "volvis/util/force_inline.h"
 #include "volvis/util/simd.h"
 
 namespace volvis {
@@ -53,23 +54,23 @@ struct Packet {
 
     // Inlined everywhere (as the small members below): an out-of-line call in a packet
     // loop spills its vectors.
-    [[gnu::always_inline]] void position(simd::Float t, simd::Float& x, simd::Float& y,
-                                         simd::Float& z) const {
+    VOLVIS_FORCE_INLINE void position(simd::Float t, simd::Float& x, simd::Float& y,
+                                      simd::Float& z) const {
         x = ox + dx * t, y = oy + dy * t, z = oz + dz * t;
         // Subtracting zero would change no bit, but the three subtractions in every
         // position cost the packet loops several percent (MIP most).
         if (offset_set) x = x - offset.x, y = y - offset.y, z = z - offset.z;
     }
     // The lanes that take a sample at step k.
-    [[gnu::always_inline]] simd::Mask takes(int k) const {
+    VOLVIS_FORCE_INLINE simd::Mask takes(int k) const {
         return (k0 <= simd::splat(k)) & (simd::splat(k) < k_end);
     }
     // The lanes that start after step k.
-    [[gnu::always_inline]] simd::Mask starts_after(int k) const {
+    VOLVIS_FORCE_INLINE simd::Mask starts_after(int k) const {
         return simd::splat(k) < k0;
     }
     // The first step at which one of `lanes` starts, or n_max if none is set.
-    [[gnu::always_inline]] int first_start(simd::Mask lanes) const {
+    VOLVIS_FORCE_INLINE int first_start(simd::Mask lanes) const {
         using namespace simd;
         return any(lanes) ? min_lane(select(lanes, k0, splat(n_max))) : n_max;
     }
@@ -90,17 +91,16 @@ struct Packet {
 struct CellPosition {
     simd::Int x, y, z;
 };
-[[gnu::always_inline]] inline CellPosition cell_position(const CellGrid& grid,
-                                                         simd::Float x, simd::Float y,
-                                                         simd::Float z) {
+VOLVIS_FORCE_INLINE inline CellPosition cell_position(const CellGrid& grid, simd::Float x,
+                                                      simd::Float y, simd::Float z) {
     auto along = [&grid](simd::Float c, int count) {
         return simd::to_int(simd::min(simd::max(c * (1.f / grid.size), simd::splat(0.f)),
                                       simd::splat(float(count - 1))));
     };
     return {along(x, grid.dims.x), along(y, grid.dims.y), along(z, grid.dims.z)};
 }
-[[gnu::always_inline]] inline simd::Int cell_index(const CellGrid& grid,
-                                                   const CellPosition& c) {
+VOLVIS_FORCE_INLINE inline simd::Int cell_index(const CellGrid& grid,
+                                                const CellPosition& c) {
     return c.x + grid.dims.x * (c.y + grid.dims.y * c.z);
 }
 
@@ -119,8 +119,8 @@ struct PacketBrick {
 // Count packets in turns: step(packets[i], rays[i]) for each ray still busy, until none
 // is; a step says whether its ray goes on.
 template <int Count, typename Ray, typename Step>
-[[gnu::always_inline]] inline void take_turns(const Packet* packets, Ray* rays,
-                                              Step&& step) {
+VOLVIS_FORCE_INLINE inline void take_turns(const Packet* packets, Ray* rays,
+                                           Step&& step) {
     for (bool any_busy = true; any_busy;) {
         any_busy = false;
         for (int i = 0; i < Count; ++i)

@@ -18,6 +18,7 @@
 #include "volvis/render/image.h"
 #include "volvis/render/packet.h"
 #include "volvis/render/shading.h"
+#include "volvis/util/force_inline.h"
 #include "volvis/util/simd.h"
 
 namespace volvis {
@@ -167,8 +168,8 @@ class RayIntegrator {
 
     // The filter's packet sample at (x, y, z), needed in the lanes `lanes` only: a filter
     // that can tell (CubicFilter) spares the others its slow path.
-    [[gnu::always_inline]] simd::Float sample(simd::Float x, simd::Float y, simd::Float z,
-                                              simd::Mask lanes) const {
+    VOLVIS_FORCE_INLINE simd::Float sample(simd::Float x, simd::Float y, simd::Float z,
+                                           simd::Mask lanes) const {
         if constexpr (requires { filter_(x, y, z, lanes); })
             return filter_(x, y, z, lanes);
         else
@@ -187,7 +188,7 @@ class RayIntegrator {
     }
 
     // Step k of every lane of a packet (see PacketSample).
-    [[gnu::always_inline]] PacketSample sample_at(const Packet& p, int k) const {
+    VOLVIS_FORCE_INLINE PacketSample sample_at(const Packet& p, int k) const {
         PacketSample s;
         // The whole numbers k - k0 are exact as floats.
         simd::Float j = float(k) - p.k0_steps;
@@ -197,7 +198,7 @@ class RayIntegrator {
         return s;
     }
     // The brick of each lane of a sample.
-    [[gnu::always_inline]] PacketBrick brick_at(const PacketSample& s) const {
+    VOLVIS_FORCE_INLINE PacketBrick brick_at(const PacketSample& s) const {
         PacketBrick b;
         b.cell = cell_position(f_.bricks->brick_grid, s.x, s.y, s.z);
         b.index = cell_index(f_.bricks->brick_grid, b.cell);
@@ -246,7 +247,7 @@ class RayIntegrator {
     // The rows of the other lanes lie mostly between those of these, or are those
     // of the samples before and after.
     template <bool kGradientRows = false>
-    [[gnu::always_inline]] void prefetch(const Packet& p, int k) const {
+    VOLVIS_FORCE_INLINE void prefetch(const Packet& p, int k) const {
         using namespace simd;
         const PacketSample s = sample_at(p, k);
         const Grid& g = f_.voxels;
@@ -296,8 +297,8 @@ class RayIntegrator {
     // The code of each lane's cell of sample s in `codes`, Bits bits per cell
     // (BrickClassification::cells, for bricks of 4^3 cells).
     template <int Bits>
-    [[gnu::always_inline]] simd::Int cell_code(const PacketSample& s,
-                                               const std::uint32_t* codes) const {
+    VOLVIS_FORCE_INLINE simd::Int cell_code(const PacketSample& s,
+                                            const std::uint32_t* codes) const {
         using namespace simd;
         static_assert(MinMaxGrid::kFineBrick == 4);
         const Grid& g = f_.voxels;

@@ -12,6 +12,7 @@
 #include <cstdint>
 
 #include "volvis/sample/shared_footprint.h"
+#include "volvis/util/force_inline.h"
 #include "volvis/util/simd.h"
 #include "volvis/util/vecmath.h"
 #include "volvis/volume/volume.h"
@@ -98,8 +99,8 @@ class NearestFilter {
     // A packet's samples at once, each the value the scalar call gives: on the clamped
     // position, rounding half up is what lround does for it. Inlined: the integrators
     // run faster with it in their loops (the nearest-filter cases of `volvis bench`).
-    [[gnu::always_inline]] simd::Float operator()(simd::Float x, simd::Float y,
-                                                  simd::Float z) const {
+    VOLVIS_FORCE_INLINE simd::Float operator()(simd::Float x, simd::Float y,
+                                               simd::Float z) const {
         auto voxel = [&](simd::Float p, int axis) {
             return simd::to_int(grid_.clamped(p, axis) + 0.5f);
         };
@@ -277,7 +278,7 @@ class CubicFilter {
                         inside(cz, grid_.dims.z);
         // Weights the 16 rows of four voxels, row(j, k, voxels) giving row j of slice k
         // of each lane's footprint. Unrolled, the weights stay in registers.
-        auto convolve_rows = [&](auto&& row) __attribute__((always_inline)) {
+        auto convolve_rows = [&](auto&& row) VOLVIS_FORCE_INLINE {
             Float columns[4] = {};
 #pragma GCC unroll 4
             for (int k = 0; k < 4; ++k)
@@ -295,8 +296,9 @@ class CubicFilter {
             SharedFootprint<T> block;
             if (block.load(data_, grid_.dims, grid_.stride_y, grid_.stride_z, cx, cy, cz,
                            wanted, interior))
-                return convolve_rows([&](int j, int k, Float voxels[4]) __attribute__((
-                    always_inline)) { block.row(j, k, voxels); });
+                return convolve_rows(
+                    [&](int j, int k, Float voxels[4])
+                        VOLVIS_FORCE_INLINE { block.row(j, k, voxels); });
         }
         Float v = splat(0.f);
         if (any(interior)) {
@@ -308,8 +310,7 @@ class CubicFilter {
                 interior, grid_.offsets<Offsets>(cx - 1, cy - 1, cz - 1), Offsets{});
             // A row's offset moves the base, not the lanes' offsets, which are then the
             // same for all sixteen rows and taken out of the vector once.
-            v = convolve_rows([&](int j, int k,
-                                  Float voxels[4]) __attribute__((always_inline)) {
+            v = convolve_rows([&](int j, int k, Float voxels[4]) VOLVIS_FORCE_INLINE {
                 load_lane_quads(data_ + (k * sz + j * sy), corner, voxels);
             });
         }

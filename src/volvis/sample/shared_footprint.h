@@ -21,6 +21,7 @@
 #include <cstring>
 #include <type_traits>
 
+#include "volvis/util/force_inline.h"
 #include "volvis/util/simd.h"
 #include "volvis/util/vecmath.h"
 
@@ -50,10 +51,9 @@ class SharedFootprint {
     // volume), where their cells lie more than four apart along x or y, or more than
     // kMaxDepth apart along z, or where the block would reach beyond the volume's last
     // voxel. The lanes that are not wanted read some voxels of the block.
-    [[gnu::always_inline]] bool load(const T* data, Vec3i dims, std::ptrdiff_t stride_y,
-                                     std::ptrdiff_t stride_z, simd::Int cx, simd::Int cy,
-                                     simd::Int cz, simd::Mask wanted,
-                                     simd::Mask interior) {
+    VOLVIS_FORCE_INLINE bool load(const T* data, Vec3i dims, std::ptrdiff_t stride_y,
+                                  std::ptrdiff_t stride_z, simd::Int cx, simd::Int cy,
+                                  simd::Int cz, simd::Mask wanted, simd::Mask interior) {
         using namespace simd;
         if (any(wanted & ~interior) || none(wanted)) return false;
         const Int far = splat(0x7fffffff);
@@ -90,7 +90,7 @@ class SharedFootprint {
 
     // Lane i of row[c] holds the voxel at (cx - 1 + c, cy - 1 + j, cz - 1 + k) of lane i,
     // as a float, for the wanted lanes of load().
-    [[gnu::always_inline]] void row(int j, int k, simd::Float row[4]) const {
+    VOLVIS_FORCE_INLINE void row(int j, int k, simd::Float row[4]) const {
         using namespace simd;
         if constexpr (kBytes) {
             const __m512i at = __m512i(index_ + j * 0x08080808);
@@ -137,8 +137,8 @@ class SharedFootprint {
     // The kRows rows of kRows voxels from `row0` on, stride_y apart, into the slice's
     // vectors (row r at bytes r * 8 of 8-bit voxels, or words r * 8 of 16-bit ones,
     // across the two vectors).
-    [[gnu::always_inline]] static void load_slice(const T* row0, std::ptrdiff_t stride_y,
-                                                  __m512i* out) {
+    VOLVIS_FORCE_INLINE static void load_slice(const T* row0, std::ptrdiff_t stride_y,
+                                               __m512i* out) {
         constexpr int kRowBytes = kRows * sizeof(T);
         auto rows = [&](int r) {  // rows r and r + 1 (8-bit), or row r (16-bit)
             const T* p = row0 + r * stride_y;
@@ -163,7 +163,7 @@ class SharedFootprint {
     }
 
     // The elements at `at` (bytes or words) of the table whose first slice is `slice`.
-    [[gnu::always_inline]] __m512i pick(__m512i at, int slice) const {
+    VOLVIS_FORCE_INLINE __m512i pick(__m512i at, int slice) const {
         if constexpr (kBytes)
             return _mm512_permutex2var_epi8(slice_[slice][0], at, slice_[slice + 1][0]);
         else

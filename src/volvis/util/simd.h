@@ -17,6 +17,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "volvis/util/force_inline.h"
+
 #if defined(__SSE4_1__) || defined(__AVX__)
 #include <immintrin.h>
 #endif
@@ -291,8 +293,8 @@ inline Float voxel_in_words(Int v, int index) {
 // them to retire (the stores cannot be forwarded to it), which would slow the packet
 // filters down (BM_SamplePacket in bench/kernels_benchmark.cpp).
 template <typename Word, typename T, typename Index>
-[[gnu::always_inline]] inline void load_lane_words(const T* base, const Index at[kLanes],
-                                                   Int out[]) {
+VOLVIS_FORCE_INLINE inline void load_lane_words(const T* base, const Index at[kLanes],
+                                                Int out[]) {
     static_assert(sizeof(Word) == 2 || sizeof(Word) == 4 || sizeof(Word) == 8);
     auto word = [&](int i) {
         Word w;

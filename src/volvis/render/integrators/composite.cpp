@@ -7,6 +7,7 @@
 #include "volvis/render/lighting_volume.h"
 #include "volvis/render/ray_integrator.h"
 #include "volvis/render/tile_renderer.h"
+#include "volvis/util/force_inline.h"
 
 namespace volvis {
 
@@ -213,8 +214,8 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
         // (ray.back), the sample itself where the segment starts at the ray's entry,
         // else a sample a step before s, taken now.
         auto entries_at = [&](const Packet& p, Ray& ray, const PacketSample& s, int k,
-                              Mask lanes, Float entry[4], PacketSample& shaded_at)
-            __attribute__((always_inline)) {
+                              Mask lanes, Float entry[4],
+                              PacketSample& shaded_at) VOLVIS_FORCE_INLINE {
             shaded_at = s;
             const Float value = sample(s.x, s.y, s.z, lanes);
             if constexpr (!kPreintegrated) {
@@ -252,7 +253,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
         // lanes `open`; returns the lanes it composited.
         auto accumulate = [&](const Packet& p, Ray& ray, const PacketSample& s,
                               const PacketSample& shaded_at, const Float entry[4],
-                              Mask open) __attribute__((always_inline)) {
+                              Mask open) VOLVIS_FORCE_INLINE {
             Float cr = entry[0], cg = entry[1], cb = entry[2], alpha = entry[3];
             Mask take = open & (alpha > 0.f);
             if (none(take)) return take;
@@ -277,7 +278,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
             }
             return take;
         };
-        auto step = [&](const Packet& p, Ray& ray) __attribute__((always_inline)) {
+        auto step = [&](const Packet& p, Ray& ray) VOLVIS_FORCE_INLINE {
             const int k = ray.k;
             if (k >= p.n_max) return false;
             const Mask open = p.takes(k) & (ray.a < threshold), later = p.starts_after(k);
@@ -295,7 +296,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
             // matter, sample k is taken alone before the packet skips (the segments
             // between clear samples are clear, and the first one after the skip
             // starts a step before it, taken then).
-            auto skips = [&]() __attribute__((always_inline)) {
+            auto skips = [&]() VOLVIS_FORCE_INLINE {
                 if (!kPreintegrated || ray.back_k != k || none(open & p.takes(k - 1)))
                     return true;
                 ray.taken -= open;
@@ -452,8 +453,8 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
     }
 
     // The `open` lanes of sample s whose cell can reconstruct to a visible value.
-    [[gnu::always_inline]] simd::Mask in_visible_cell(const PacketSample& s,
-                                                      simd::Mask open) const {
+    VOLVIS_FORCE_INLINE simd::Mask in_visible_cell(const PacketSample& s,
+                                                   simd::Mask open) const {
         return open & (this->template cell_code<1>(s, f_.bricks->cells.data()) != 0);
     }
 

@@ -7,6 +7,7 @@
 #include "volvis/render/lighting_volume.h"
 #include "volvis/render/ray_integrator.h"
 #include "volvis/render/tile_renderer.h"
+#include "volvis/util/force_inline.h"
 
 namespace volvis {
 
@@ -125,7 +126,7 @@ class IsosurfaceIntegrator : public RayIntegrator<Filter> {
         };
         Ray rays[Count];
         const bool cells_tell = !f_.bricks->cells.empty();
-        auto step = [&](const Packet& p, Ray& r) __attribute__((always_inline)) {
+        auto step = [&](const Packet& p, Ray& r) VOLVIS_FORCE_INLINE {
             const int k = r.k;
             if (k >= p.n_max) return false;
             const Mask open = p.takes(k) & ~r.found, later = p.starts_after(k);

@@ -3,6 +3,7 @@
 #include "volvis/render/integrators/integrators.h"
 #include "volvis/render/ray_integrator.h"
 #include "volvis/render/tile_renderer.h"
+#include "volvis/util/force_inline.h"
 
 namespace volvis {
 
@@ -105,7 +106,7 @@ class MipIntegrator : public RayIntegrator<Filter> {
             m[i].k = 0, m[i].busy = true;
         }
         const Float top = splat(f_.range.max);
-        auto step = [&](const Packet& p, Ray& m) __attribute__((always_inline)) {
+        auto step = [&](const Packet& p, Ray& m) VOLVIS_FORCE_INLINE {
             if (m.k >= p.n_max) return false;
             const int k = m.k;
             const Mask unfinished = m.best < top;
