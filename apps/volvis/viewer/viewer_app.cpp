@@ -119,6 +119,7 @@ void ViewerApp::load_scene_file(const std::string& path) {
 }
 
 void ViewerApp::open_dropped_file(const std::string& path) {
+    dropped_.push_back(path);
     if (path.ends_with(".json"))
         load_scene_file(path);
     else if (!loader_.start(path, {}))  // a dropped file names its own format
@@ -242,7 +243,6 @@ void ViewerApp::play_input() {
             panel_request_ = event->name;
             break;
         case InputEvent::Kind::Drop:
-            dropped_.push_back(event->name);
             open_dropped_file(event->name);
             break;
         case InputEvent::Kind::Key:
@@ -560,10 +560,14 @@ void ViewerApp::save_scene_file() {
     }
 }
 
-void ViewerApp::save_scripted_scene(const std::string& path) {
+void ViewerApp::check_spares_files_read(const std::string& path) const {
     std::vector<std::string> read = options_.inputs();
     read.insert(read.end(), dropped_.begin(), dropped_.end());
     check_outputs_spare_inputs({path}, read);
+}
+
+void ViewerApp::save_scripted_scene(const std::string& path) {
+    check_spares_files_read(path);
     write_scene_file(scene_, path);
 }
 
@@ -578,11 +582,16 @@ void ViewerApp::save_screenshot(const std::string& path) {
 }
 
 void ViewerApp::finish_script() {
-    if (!options_.save_scene.empty()) write_scene_file(scene_, options_.save_scene);
-    if (!options_.save_render.empty())
+    if (!options_.save_scene.empty()) {
+        check_spares_files_read(options_.save_scene);
+        write_scene_file(scene_, options_.save_scene);
+    }
+    if (!options_.save_render.empty()) {
+        check_spares_files_read(options_.save_render);
         io::write_png(options_.save_render,
                       {full_image_.width(), full_image_.height(),
                        full_image_.to_rgba8(scene_.image.background)});
+    }
 }
 
 void ViewerApp::run() {
@@ -623,7 +632,10 @@ void ViewerApp::run() {
             screenshot_requested_ = false;
         }
         if (finishing) {
-            if (!options_.screenshot.empty()) save_screenshot(options_.screenshot);
+            if (!options_.screenshot.empty()) {
+                check_spares_files_read(options_.screenshot);
+                save_screenshot(options_.screenshot);
+            }
             finish_script();
             return;
         }

@@ -105,8 +105,12 @@ class ViewerApp {
     void load_scene_file(const std::string& path);
     void open_dropped_file(const std::string& path);
     void save_scene_file();
-    // A script's save event: the scene to `path`, unless that is a file the run read
-    // (ViewerOptions::inputs(), or one the script dropped); throws Error then.
+    // Throws Error where `path` is a file the run read: one it started from
+    // (ViewerOptions::inputs()) or one dropped on the window. What a run writes is
+    // checked against what it started from before the window opens, and against all of
+    // them here, as it writes.
+    void check_spares_files_read(const std::string& path) const;
+    // A script's save event: the scene to `path` (check_spares_files_read()).
     void save_scripted_scene(const std::string& path);
     void save_screenshot(const std::string& path);
     void record_region(const std::string& name);
@@ -193,7 +197,7 @@ class ViewerApp {
     float mouse_x_ = -1.f, mouse_y_ = -1.f, wheel_ = 0.f;
     bool mouse_down_[3] = {false, false, false};
     std::optional<InputEvent> key_pressed_;  // to press in the next frame
-    std::vector<std::string> dropped_;       // the files the script dropped
+    std::vector<std::string> dropped_;       // the files dropped on the window
     int key_held_ = -1;                      // the key code pressed in this frame
     std::map<std::string, ScreenRect> regions_;
     ScreenRect view_rect_, image_rect_;

@@ -325,7 +325,8 @@ TEST(ViewerWindow, CtrlZUndoesAndCtrlShiftZRedoes) {
 }
 
 // A script's save never replaces a file the run read: the scene it started from, or a
-// scene the script dropped on the window.
+// scene the script dropped on the window; nor do the scene and images it saves at the
+// end.
 TEST(ViewerWindow, AScriptedSaveSparesTheFilesTheRunRead) {
     ScratchDir dir;
     const std::string start = dir.file("start.json"), dropped = dir.file("dropped.json"),
@@ -334,14 +335,17 @@ TEST(ViewerWindow, AScriptedSaveSparesTheFilesTheRunRead) {
                       dropped_text = R"({"view": {"zoom": 2}})";
     testing::write_file(start, start_text);
     testing::write_file(dropped, dropped_text);
-    for (const auto& [replay, spared] :
-         {std::pair{"wait 1\nsave " + start + "\n", start},
-          std::pair{"wait 1\ndrop " + dropped + "\nwait 2\nsave " + dropped + "\n",
-                    dropped}}) {
+    const std::string drop = "wait 1\ndrop " + dropped + "\nwait 2\n";
+    for (const auto& [replay, flags, spared] :
+         {std::tuple{"wait 1\nsave " + start + "\n", std::string(), start},
+          std::tuple{drop + "save " + dropped + "\n", std::string(), dropped},
+          std::tuple{drop, " --save-scene " + dropped, dropped},
+          std::tuple{drop, " --save-render " + dropped, dropped},
+          std::tuple{drop, " --screenshot " + dropped, dropped}}) {
         testing::write_file(script, replay);
-        CommandResult r =
-            run_volvis("view builtin:sphere:32 --scene " + start + " --replay " + script);
-        EXPECT_NE(r.exit_code, 0) << replay;
+        CommandResult r = run_volvis("view builtin:sphere:32 --scene " + start +
+                                     " --replay " + script + flags);
+        EXPECT_NE(r.exit_code, 0) << replay << flags;
         EXPECT_NE(r.err.find(spared + ": would overwrite the input " + spared),
                   std::string::npos)
             << r.err;
