@@ -7,8 +7,7 @@
 // frame; from the third on glibc reuses it.
 //
 // With --volume and --scene it renders those scenes instead, one after another on the one
-// loaded volume, each with its own view in every frame: this is what bench/vtk_compare
-// drives.
+// loaded volume, each with its own view in every frame.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
