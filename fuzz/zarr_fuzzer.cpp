@@ -28,7 +28,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     using volvis::fuzz::write_input;
     write_input("array.zarr/.zarray", data, std::size_t(zarray_end - data));
     if (zattrs_end != zattrs_begin)
-        write_input("array.zarr/.zattrs", zattrs_begin, std::size_t(zattrs_end - zattrs_begin));
+        write_input("array.zarr/.zattrs", zattrs_begin,
+                    std::size_t(zattrs_end - zattrs_begin));
     for (const char* key : {"0.0.0", "0/0/0", "0.0"})
         write_input(std::string("array.zarr/") + key, chunk_begin,
                     std::size_t(end - chunk_begin));

@@ -574,8 +574,7 @@ PyImage render_volume(PyVolume& v, const Scene& base, const py::kwargs& kwargs) 
         std::lock_guard lock(v.mutex);
         FrameCache& frames = v.prepare();
         if (auto* name = std::get_if<std::string>(&r.tf))
-            scene.transfer_function =
-                resolve_transfer_function(*name, frames.volume());
+            scene.transfer_function = resolve_transfer_function(*name, frames.volume());
         else if (auto* tf = std::get_if<TransferFunction1D>(&r.tf))
             scene.transfer_function = *tf;
         scene = resolve_scene(scene, frames.volume());
@@ -980,9 +979,9 @@ counts and time, scene the scene as rendered (resolved for the volume).)")
             return str_cat("volvis.Image(", i.width, "x", i.height, ")");
         });
 
-    // For bench/python_overhead.py: one frame as `volvis bench` times it, the resolved
-    // scene rendered through the volume's FrameCache with nothing around it; returns the
-    // milliseconds of that call alone.
+    // For bench/python_overhead.py and bench/vtk_compare: one frame as `volvis bench`
+    // times it, the resolved scene rendered through the volume's FrameCache with nothing
+    // around it; returns the milliseconds of that call alone.
     m.def(
         "_bench_frame",
         [](PyVolume& v, const Scene& scene, int threads) {

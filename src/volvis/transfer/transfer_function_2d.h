@@ -27,7 +27,7 @@ struct TriangleWidget {
 };
 
 class TransferFunction2D {
-public:
+  public:
     TransferFunction2D() = default;
     // Validates each widget: base finite, radius finite and > 0, 0 <= gradient_min <=
     // gradient_max (finite), colour and opacity in [0, 1]; throws Error. No widgets is
@@ -44,7 +44,7 @@ public:
 
     bool operator==(const TransferFunction2D&) const = default;
 
-private:
+  private:
     std::vector<TriangleWidget> widgets_;
 };
 
