@@ -36,7 +36,8 @@ std::uint64_t voxel_count(const VoxelBox& box) {
     return std::uint64_t(d.x) * std::uint64_t(d.y) * std::uint64_t(d.z);
 }
 
-// What a cached part holds: its voxels and its accelerator's gradients.
+// What a cached part holds: its voxels and its accelerator's gradients (it makes no
+// voxel pairs).
 std::uint64_t held_bytes(FrameCache& part) {
     return part.volume().bytes().size() + part.accelerator().gradient_bytes();
 }
@@ -142,7 +143,8 @@ OutOfCoreVolume::OutOfCoreVolume(std::unique_ptr<const BrickSource> source,
         if (cached_bytes_ + bytes > budget_) continue;
         keep_part({i,
                    std::make_unique<FrameCache>(
-                       std::make_shared<const Volume>(std::move(*part))),
+                       std::make_shared<const Volume>(std::move(*part)),
+                       VoxelPairsPolicy::Never),
                    bytes});
     }
     range_ = whole_range(combined);
@@ -191,10 +193,11 @@ FrameCache& OutOfCoreVolume::part(int i, const Scene& scene, bool& loaded,
         Volume part = read_part(i, bytes_read);
         make_part_finite(part, range_);
         const std::uint64_t bytes = part.bytes().size();
-        keep_part({i,
-                   std::make_unique<FrameCache>(
-                       std::make_shared<const Volume>(std::move(part))),
-                   bytes});
+        keep_part(
+            {i,
+             std::make_unique<FrameCache>(std::make_shared<const Volume>(std::move(part)),
+                                          VoxelPairsPolicy::Never),
+             bytes});
     } else {
         cache_.splice(cache_.begin(), cache_, cached);
     }

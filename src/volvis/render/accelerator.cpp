@@ -2,6 +2,7 @@
 
 #include "volvis/render/brick_classification.h"
 #include "volvis/render/shading.h"
+#include "volvis/util/cpu_caches.h"
 
 namespace volvis {
 
@@ -19,8 +20,8 @@ std::size_t grid_slot(const Scene& scene) {
 
 }  // namespace
 
-Accelerator::Accelerator(std::shared_ptr<const Volume> volume)
-    : volume_(std::move(volume)) {}
+Accelerator::Accelerator(std::shared_ptr<const Volume> volume, VoxelPairsPolicy pairs)
+    : volume_(std::move(volume)), pairs_policy_(pairs) {}
 
 bool mode_uses_gradients(const Scene& scene) {
     switch (scene.mode) {
@@ -34,6 +35,22 @@ bool mode_uses_gradients(const Scene& scene) {
     }
 }
 
+bool mip_uses_voxel_pairs(const Scene& scene, const Volume& volume) {
+    return scene.mode == RenderMode::Mip &&
+           scene.sampling.interpolation == Interpolation::Linear &&
+           VoxelPairs::possible_for(volume) &&
+           VoxelPairs::bytes_for(volume) <= std::size_t(kLastLevelCacheBytes);
+}
+
+bool Accelerator::uses_voxel_pairs(const Scene& scene) const {
+    return pairs_policy_ == VoxelPairsPolicy::WhereTheyPay &&
+           mip_uses_voxel_pairs(scene, *volume_);
+}
+
+const VoxelPairs* Accelerator::voxel_pairs(const Scene& scene) const {
+    return uses_voxel_pairs(scene) ? pairs_.get() : nullptr;
+}
+
 std::shared_ptr<const MinMaxGrid> Accelerator::min_max_grid(const Scene& scene) const {
     const std::shared_ptr<const MinMaxGrid>& grid = grids_[grid_slot(scene)];
     if (grid && taps_of(scene) == FilterTaps::Cubic &&
@@ -43,7 +60,8 @@ std::shared_ptr<const MinMaxGrid> Accelerator::min_max_grid(const Scene& scene) 
 }
 
 bool Accelerator::prepared_for(const Scene& scene) const {
-    return (!mode_uses_gradients(scene) || gradients_) && min_max_grid(scene);
+    return (!mode_uses_gradients(scene) || gradients_) && min_max_grid(scene) &&
+           (!uses_voxel_pairs(scene) || pairs_);
 }
 
 const GradientField& Accelerator::prepare_gradients() {
@@ -53,6 +71,8 @@ const GradientField& Accelerator::prepare_gradients() {
 
 void Accelerator::prepare(const Scene& scene) {
     if (mode_uses_gradients(scene)) prepare_gradients();
+    if (!pairs_ && uses_voxel_pairs(scene))
+        pairs_ = std::make_shared<const VoxelPairs>(*volume_);
     if (!min_max_grid(scene))
         grids_[grid_slot(scene)] = std::make_shared<const MinMaxGrid>(
             *volume_, taps_of(scene), brick_size_for(scene), scene.sampling.cubic_a);

@@ -30,5 +30,49 @@ TEST(Accelerator, GradientsHoldFewerThanTwoBytesAVoxel) {
     }
 }
 
+Scene scene_of(RenderMode mode, Interpolation interpolation) {
+    Scene scene;
+    scene.mode = mode;
+    scene.sampling.interpolation = interpolation;
+    return scene;
+}
+
+// Tri-linear MIP alone reads its cells from voxel pairs, and only where they fit the
+// last-level cache: twice the volume's bytes.
+TEST(Accelerator, MakesVoxelPairsForTrilinearMipOfVolumesThatFitTheCache) {
+    auto small = std::make_shared<Volume>(Vec3i{32, 24, 16}, VoxelType::UInt16);
+    small->update_range();
+    Accelerator accelerator(small);
+    const Scene mip = scene_of(RenderMode::Mip, Interpolation::Linear);
+    EXPECT_FALSE(accelerator.prepared_for(mip));
+    accelerator.prepare(mip);
+    EXPECT_TRUE(accelerator.prepared_for(mip));
+    ASSERT_NE(accelerator.voxel_pairs(mip), nullptr);
+    EXPECT_EQ(accelerator.voxel_pair_bytes(), 2 * small->bytes().size());
+    for (const Scene& other : {scene_of(RenderMode::Mip, Interpolation::Cubic),
+                               scene_of(RenderMode::Mip, Interpolation::Nearest),
+                               scene_of(RenderMode::Composite, Interpolation::Linear)}) {
+        EXPECT_FALSE(mip_uses_voxel_pairs(other, *small));
+        EXPECT_EQ(accelerator.voxel_pairs(other), nullptr);
+    }
+
+    // Out-of-core parts make none.
+    Accelerator part(small, VoxelPairsPolicy::Never);
+    part.prepare(mip);
+    EXPECT_TRUE(part.prepared_for(mip));
+    EXPECT_EQ(part.voxel_pairs(mip), nullptr);
+    EXPECT_EQ(part.voxel_pair_bytes(), 0u);
+
+    // 16 MiB of 16-bit voxels (32 MiB of pairs) fit; one slice more does not.
+    EXPECT_TRUE(
+        mip_uses_voxel_pairs(mip, Volume(Vec3i{1024, 1024, 8}, VoxelType::UInt16)));
+    EXPECT_FALSE(
+        mip_uses_voxel_pairs(mip, Volume(Vec3i{1024, 1024, 9}, VoxelType::UInt16)));
+    // Neither float voxels nor a single slice or column have pairs.
+    EXPECT_FALSE(mip_uses_voxel_pairs(mip, Volume(Vec3i{8, 8, 8}, VoxelType::Float32)));
+    EXPECT_FALSE(mip_uses_voxel_pairs(mip, Volume(Vec3i{8, 8, 1}, VoxelType::UInt8)));
+    EXPECT_FALSE(mip_uses_voxel_pairs(mip, Volume(Vec3i{1, 8, 8}, VoxelType::UInt8)));
+}
+
 }  // namespace
 }  // namespace volvis

@@ -96,6 +96,9 @@ struct Frame {
     // take simd::Int offsets, else simd::Long ones.
     bool packet_offsets_fit = true;
     Grid voxels{Vec3i(1, 1, 1)};  // the volume's cells, as the filters find them
+    // What the tri-linear packet filter reads the cells from where the mode takes them
+    // (mip_uses_voxel_pairs()), else null.
+    const VoxelPairs* voxel_pairs = nullptr;
     // Rendering a part of a larger volume (RenderOptions::part): `box` and `whole` (the
     // whole volume's box) are in the whole volume's index space, where the rays are
     // clipped, and the samples are taken in the part's, `part_offset` below it.

@@ -18,6 +18,7 @@
 #include "volvis/render/image.h"
 #include "volvis/render/packet.h"
 #include "volvis/render/shading.h"
+#include "volvis/util/cpu_caches.h"
 #include "volvis/util/force_inline.h"
 #include "volvis/util/simd.h"
 
@@ -239,13 +240,13 @@ class RayIntegrator {
 
     // Asks the caches for the voxels of sample k of a packet, some samples before it is
     // taken: in the lanes kPrefetchLanes, spread over the packet's rows and columns, the
-    // rows along x of the cell's four corners, and with kGradientRows also the other
-    // eight rows that the voxel gradient reads (GradientField::interpolate(voxels, ...)
-    // reads the rows y - 1 .. y + 2 by z - 1 .. z + 2 but the four outer corners). A
-    // packet's lanes cross new rows of voxels every sample or two, each a new cache
-    // line that no other packet has read for a while, and the filter waits for them.
-    // The rows of the other lanes lie mostly between those of these, or are those
-    // of the samples before and after.
+    // rows along x of the cell's four corners (or its two rows of the filter's
+    // VoxelPairs), and with kGradientRows also the other eight rows that the voxel
+    // gradient reads (GradientField::interpolate(voxels, ...) reads the rows y - 1 ..
+    // y + 2 by z - 1 .. z + 2 but the four outer corners). A packet's lanes cross new
+    // rows of voxels every sample or two, each a new cache line that no other packet has
+    // read for a while, and the filter waits for them. The rows of the other lanes lie
+    // mostly between those of these, or are those of the samples before and after.
     template <bool kGradientRows = false>
     VOLVIS_FORCE_INLINE void prefetch(const Packet& p, int k) const {
         using namespace simd;
@@ -259,6 +260,9 @@ class RayIntegrator {
         // addresses are hints, never read, so they are formed as integers.
         const auto voxels = reinterpret_cast<std::uintptr_t>(filter_.data());
         constexpr std::ptrdiff_t kSize = sizeof(*filter_.data());
+        // From the filter's VoxelPairs, the rows at y and y + 1 hold the cell's corners.
+        const void* pairs = nullptr;
+        if constexpr (requires { filter_.pairs(); }) pairs = filter_.pairs();
         const std::ptrdiff_t corner_rows[] = {0, dy, dz, dz + dy};
         const std::ptrdiff_t gradient_rows[] = {-dz, -dz + dy, 2 * dz, 2 * dz + dy,
                                                 -dy, dz - dy,  2 * dy, dz + 2 * dy};
@@ -266,9 +270,18 @@ class RayIntegrator {
         // prefetched, GCC 12 deleted every call as one without effects.
         for (int lane : kPrefetchLanes) {
             const std::uintptr_t cell = voxels + std::uintptr_t(offset[lane] * kSize);
-            for (std::ptrdiff_t along : corner_rows)
+            if (pairs) {
+                const std::uintptr_t pair = reinterpret_cast<std::uintptr_t>(pairs) +
+                                            std::uintptr_t(offset[lane] * 2 * kSize);
+                __builtin_prefetch(reinterpret_cast<const void*>(pair));
                 __builtin_prefetch(
-                    reinterpret_cast<const void*>(cell + std::uintptr_t(along * kSize)));
+                    reinterpret_cast<const void*>(pair + std::uintptr_t(dy * 2 * kSize)));
+            }
+            // The gradients read the corner rows of the voxels too.
+            if (!pairs || kGradientRows)
+                for (std::ptrdiff_t along : corner_rows)
+                    __builtin_prefetch(reinterpret_cast<const void*>(
+                        cell + std::uintptr_t(along * kSize)));
             if constexpr (kGradientRows)
                 for (std::ptrdiff_t along : gradient_rows)
                     __builtin_prefetch(reinterpret_cast<const void*>(
@@ -281,8 +294,6 @@ class RayIntegrator {
     // runs of samples read every row they ask for (the 256^3 and 512^3 cases of
     // bench/compare_builds.py with and without prefetching).
     bool prefetches() const { return voxels_beyond_cache_; }
-    // The last-level cache of a current CPU (Zen 4 and 5: 32 MiB per eight cores).
-    static constexpr std::int64_t kLastLevelCacheBytes = std::int64_t(32) << 20;
 
     // The lanes whose rows prefetch() asks for, spread over the packet's rows and
     // columns: the diagonal of 4 x 4 lanes, the corners of 4 x 2, all of 4 x 1.

@@ -62,6 +62,7 @@ Frame make_frame(const Accelerator& accelerator, const Scene& scene,
     frame.packets = options.packets;
     frame.packet_offsets_fit = packet_offsets_fit(volume.dims()) && !options.wide_offsets;
     frame.voxels = Grid(volume.dims());
+    if (options.packets) frame.voxel_pairs = accelerator.voxel_pairs(scene);
     if (part) {
         frame.part = true;
         frame.whole = whole;

@@ -45,8 +45,9 @@ void color_mip_values(Image& image, const Scene& scene, ValueRange range);
 // stats time all of it.
 class FrameCache {
   public:
-    explicit FrameCache(std::shared_ptr<const Volume> volume)
-        : accelerator_(std::move(volume)) {}
+    explicit FrameCache(std::shared_ptr<const Volume> volume,
+                        VoxelPairsPolicy pairs = VoxelPairsPolicy::WhereTheyPay)
+        : accelerator_(std::move(volume), pairs) {}
 
     const Volume& volume() const { return accelerator_.volume(); }
     const std::shared_ptr<const Volume>& shared_volume() const {

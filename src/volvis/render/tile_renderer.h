@@ -180,9 +180,10 @@ void render_with_filter(const Frame& frame, const T* voxels, Vec3i dims, Image& 
                                     frame, NearestFilter<T, Offsets>(voxels, dims)),
                                 image, options, stats);
         case Interpolation::Linear:
-            return render_tiles(Integrator<LinearFilter<T, Offsets>>(
-                                    frame, LinearFilter<T, Offsets>(voxels, dims)),
-                                image, options, stats);
+            return render_tiles(
+                Integrator<LinearFilter<T, Offsets>>(
+                    frame, LinearFilter<T, Offsets>(voxels, dims, frame.voxel_pairs)),
+                image, options, stats);
         case Interpolation::Cubic:
             return render_tiles(
                 Integrator<CubicFilter<T, Offsets>>(

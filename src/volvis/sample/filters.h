@@ -10,8 +10,10 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include "volvis/sample/shared_footprint.h"
+#include "volvis/sample/voxel_pairs.h"
 #include "volvis/util/force_inline.h"
 #include "volvis/util/simd.h"
 #include "volvis/util/vecmath.h"
@@ -123,13 +125,18 @@ class LinearFilter {
 
   public:
     using LaneOffsets = Offsets;
-    LinearFilter(const T* data, Vec3i dims) : data_(data), grid_(dims) {
+    // With `pairs` (the volume's VoxelPairs, or null) the packets read their cells from
+    // the pairs.
+    LinearFilter(const T* data, Vec3i dims, const VoxelPairs* pairs = nullptr)
+        : data_(data), grid_(dims) {
         // The lower corner is clamped to dims - 2 (Grid::linear_cell), so the upper corner
         // always exists and its offsets are constants (0 along an axis with a single
         // voxel).
         dx_ = grid_.upper_corner(0);
         dy_ = grid_.upper_corner(1);
         dz_ = grid_.upper_corner(2);
+        if constexpr (kHasVoxelPairs<T>)
+            if (pairs) pairs_ = pairs->words<T>();
     }
 
     float operator()(Vec3f p) const {
@@ -152,6 +159,8 @@ class LinearFilter {
         simd::Int cx, cy, cz;
         simd::Float fx = split(x, 0, cx), fy = split(y, 1, cy), fz = split(z, 2, cz);
         const Offsets c = grid_.offsets<Offsets>(cx, cy, cz);
+        if constexpr (kHasVoxelPairs<T>)
+            if (pairs_) return from_pairs(c, fx, fy, fz);
         // Each edge along x: its two voxels are neighbours in memory unless the volume is
         // one voxel wide.
         auto edge = [&](std::ptrdiff_t d) {
@@ -169,11 +178,45 @@ class LinearFilter {
 
     // The voxels it reconstructs.
     const T* data() const { return data_; }
+    // The pairs its packets read the voxels from, or null where they read data().
+    const void* pairs() const { return pairs_; }
 
   private:
     template <typename V>
     static V lerp(V a, V b, V t) {
         return a + t * (b - a);
+    }
+    // The packet's samples from the pairs: per lane the cell's rows at y and y + 1, each
+    // a word of the corners (x, z), (x, z + 1), (x + 1, z), (x + 1, z + 1), combined in
+    // the order of the four edges of operator(), so that the values are the same.
+    simd::Float from_pairs(Offsets c, simd::Float fx, simd::Float fy,
+                           simd::Float fz) const {
+        using namespace simd;
+        alignas(sizeof(Offsets)) LaneOffset<Offsets> at[kLanes];
+        std::memcpy(at, &c, sizeof at);
+        // Edges (z, z + 1) along x of the row at offset d.
+        auto row = [&](std::ptrdiff_t d, Float& lower, Float& upper) {
+            if constexpr (sizeof(T) == 1) {
+                Int w;
+                load_lane_words<std::uint32_t>(pairs_ + d, at, &w);
+                lower = lerp(voxel_in_words<T>(w, 0), voxel_in_words<T>(w, 2), fx);
+                upper = lerp(voxel_in_words<T>(w, 1), voxel_in_words<T>(w, 3), fx);
+            } else {
+                // The first half of the lanes in w[0], the second in w[1], two 32-bit
+                // halves each: the even ones hold (x, z) and (x, z + 1), the odd ones
+                // those of x + 1.
+                Int w[2];
+                insert_lane_qwords(pairs_ + d, at, w);
+                const Int x0 = shuffle_by<even_lane>(w[0], w[1]),
+                          x1 = shuffle_by<odd_lane>(w[0], w[1]);
+                lower = lerp(voxel_in_words<T>(x0, 0), voxel_in_words<T>(x1, 0), fx);
+                upper = lerp(voxel_in_words<T>(x0, 1), voxel_in_words<T>(x1, 1), fx);
+            }
+        };
+        Float c00, c01, c10, c11;
+        row(0, c00, c01);
+        row(dy_, c10, c11);
+        return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
     }
     static float lerp(float a, float b, float t) { return a + t * (b - a); }
     // Splits coordinate p into a clamped cell index and the fraction within that cell.
@@ -191,6 +234,7 @@ class LinearFilter {
     const T* data_;
     Grid grid_;
     std::ptrdiff_t dx_, dy_, dz_;
+    const VoxelPair<T>* pairs_ = nullptr;
 };
 
 // The Keys (1981) cubic convolution kernel with parameter a, and its derivative.

@@ -223,6 +223,15 @@ TYPED_TEST(PacketFilters, GiveTheSingleSampleValues) {
     const T* data = v.data<T>();
     expect_packets_match_single_samples("nearest", NearestFilter<T>(data, dims), dims);
     expect_packets_match_single_samples("linear", LinearFilter<T>(data, dims), dims);
+    if constexpr (kHasVoxelPairs<T>) {
+        // Read from the pairs, the packets' cells give the voxels' values to the bit.
+        const VoxelPairs pairs(v);
+        expect_packets_match_single_samples("linear, voxel pairs",
+                                            LinearFilter<T>(data, dims, &pairs), dims);
+        expect_packets_match_single_samples(
+            "linear, voxel pairs, 64-bit offsets",
+            LinearFilter<T, simd::Long>(data, dims, &pairs), dims);
+    }
     const float rounding = 1e-5f * hi;
     expect_packets_match_single_samples("cubic", CubicFilter<T>(data, dims), dims,
                                         rounding);

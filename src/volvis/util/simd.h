@@ -347,11 +347,49 @@ VOLVIS_FORCE_INLINE inline void load_lane_words(const T* base, const Index at[kL
     }
 #endif
     // Through memory: without AVX, and for 64-bit words, for which inserting them is the
-    // slower way (BM_SamplePacket<CubicFilter, std::uint16_t>).
+    // slower way for the tri-cubic filter's quads (BM_SamplePacket<CubicFilter,
+    // std::uint16_t>; insert_lane_qwords() for VoxelPairs).
     using Stored = std::conditional_t<sizeof(Word) == 2, std::int32_t, Word>;
     alignas(sizeof(Int)) Stored words[kLanes];
     for (int i = 0; i < kLanes; ++i) words[i] = Stored(word(i));
     std::memcpy(out, words, sizeof words);
+}
+
+// load_lane_words<std::uint64_t>() with the words inserted into the vectors in registers
+// under AVX. For the 64-bit VoxelPairs of 16-bit voxels the CT head's MIP frames ran
+// 0.99-1.10x as fast as without pairs this way, 0.81-1.02x through memory.
+template <typename T, typename Index>
+VOLVIS_FORCE_INLINE inline void insert_lane_qwords(const T* base, const Index at[kLanes],
+                                                   Int out[2]) {
+#if defined(__AVX__)
+    auto word = [&](int i) {
+        std::int64_t w;
+        std::memcpy(&w, base + at[i], sizeof w);
+        return w;
+    };
+    // Two words per 128 bits, kLanes / 4 of those per half of the lanes.
+    constexpr int kPerHalf = kLanes / 4;
+    __m128i quarters[2 * kPerHalf];
+    for (int q = 0; q < 2 * kPerHalf; ++q)
+        quarters[q] =
+            _mm_insert_epi64(_mm_cvtsi64_si128(word(2 * q)), word(2 * q + 1), 1);
+    for (int h = 0; h < 2; ++h) {
+        const __m128i* q = quarters + h * kPerHalf;
+        if constexpr (kLanes == 16) {
+#if defined(__AVX512F__)
+            __m512i w = _mm512_castsi128_si512(q[0]);
+            w = _mm512_inserti32x4(w, q[1], 1);
+            w = _mm512_inserti32x4(w, q[2], 2);
+            w = _mm512_inserti32x4(w, q[3], 3);
+            out[h] = Int(w);
+#endif
+        } else {
+            out[h] = Int(_mm256_set_m128i(q[1], q[0]));
+        }
+    }
+#else
+    load_lane_words<std::uint64_t>(base, at, out);
+#endif
 }
 
 // Lane i of `first` and `second` holds float(base[offset[i]]) and float(base[offset[i] +
