@@ -1,7 +1,7 @@
 // Accelerator: what is derived from a volume once and reused by every frame of it (the
 // gradient field, its largest magnitude, the min/max grids of empty-space skipping and
-// the voxel pairs of MIP). It is a value the caller owns: prepare() builds what a scene needs, and
-// render() only reads it.
+// the voxel pairs of MIP). It is a value the caller owns: prepare() builds what a scene
+// needs, and render() only reads it.
 #pragma once
 
 #include <array>
@@ -31,9 +31,9 @@ class Accelerator {
 
     // Builds what frames of `scene` need that is not built yet: the gradient field for
     // the modes that shade or classify by gradient magnitude, the min/max grid of the
-    // scene's filter and brick size, the voxel pairs where mip_uses_voxel_pairs(). A tri-cubic grid is kept for the Keys parameter
-    // last prepared for: a viewer's slider would otherwise leave one grid for each value
-    // it passed through.
+    // scene's filter and brick size, the voxel pairs where mip_uses_voxel_pairs(). A
+    // tri-cubic grid is kept for the Keys parameter last prepared for: a viewer's slider
+    // would otherwise leave one grid for each value it passed through.
     void prepare(const Scene& scene);
     // Builds the gradient field if it is not built yet.
     const GradientField& prepare_gradients();
