@@ -375,17 +375,17 @@ VOLVIS_FORCE_INLINE inline void insert_lane_qwords(const T* base, const Index at
             _mm_insert_epi64(_mm_cvtsi64_si128(word(2 * q)), word(2 * q + 1), 1);
     for (int h = 0; h < 2; ++h) {
         const __m128i* q = quarters + h * kPerHalf;
-        if constexpr (kLanes == 16) {
+        // By the preprocessor: the branch for the other vector width would not compile
+        // (kLanes does not depend on the template's parameters).
 #if defined(__AVX512F__)
-            __m512i w = _mm512_castsi128_si512(q[0]);
-            w = _mm512_inserti32x4(w, q[1], 1);
-            w = _mm512_inserti32x4(w, q[2], 2);
-            w = _mm512_inserti32x4(w, q[3], 3);
-            out[h] = Int(w);
+        __m512i w = _mm512_castsi128_si512(q[0]);
+        w = _mm512_inserti32x4(w, q[1], 1);
+        w = _mm512_inserti32x4(w, q[2], 2);
+        w = _mm512_inserti32x4(w, q[3], 3);
+        out[h] = Int(w);
+#else
+        out[h] = Int(_mm256_set_m128i(q[1], q[0]));
 #endif
-        } else {
-            out[h] = Int(_mm256_set_m128i(q[1], q[0]));
-        }
     }
 #else
     load_lane_words<std::uint64_t>(base, at, out);
