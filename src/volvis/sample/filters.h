@@ -187,8 +187,9 @@ class LinearFilter {
         return a + t * (b - a);
     }
     // The packet's samples from the pairs: per lane the cell's rows at y and y + 1, each
-    // a word of the corners (x, z), (x, z + 1), (x + 1, z), (x + 1, z + 1), combined in
-    // the order of the four edges of operator(), so that the values are the same.
+    // one load of the corners (x, z), (x, z + 1), (x + 1, z), (x + 1, z + 1) (32 bits of
+    // 8-bit voxels, 64 of 16-bit ones), combined in the order of the four edges of
+    // operator(), so that the values are the same.
     simd::Float from_pairs(Offsets c, simd::Float fx, simd::Float fy,
                            simd::Float fz) const {
         using namespace simd;

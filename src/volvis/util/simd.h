@@ -286,6 +286,23 @@ inline Float voxel_in_words(Int v, int index) {
         return to_float((v >> (kBits * index)) & ((1 << kBits) - 1));
 }
 
+#if defined(__AVX__)
+// kLanes / 4 vectors of 128 bits as one, q[0] in the lowest lanes. The vector width is
+// picked by the preprocessor: clang checks both branches of an if constexpr on kLanes,
+// which does not depend on a template's parameters.
+inline Int joined_quarters(const __m128i* q) {
+#if defined(__AVX512F__)
+    __m512i w = _mm512_castsi128_si512(q[0]);
+    w = _mm512_inserti32x4(w, q[1], 1);
+    w = _mm512_inserti32x4(w, q[2], 2);
+    w = _mm512_inserti32x4(w, q[3], 3);
+    return Int(w);
+#else
+    return Int(_mm256_set_m128i(q[1], q[0]));
+#endif
+}
+#endif
+
 // Lane i of out[] holds the Word (16, 32 or 64 bits) at base + at[i], zero-extended to
 // 32 bits for 16-bit words; 64-bit words fill out[0] (the first half of the lanes) and
 // out[1] (the second), two 32-bit halves per lane. With AVX, 16- and 32-bit loads are
@@ -332,16 +349,8 @@ VOLVIS_FORCE_INLINE inline void load_lane_words(const T* base, const Index at[kL
                     Words(_mm256_set_m128i(quarters[1], quarters[0])), Int);
             else
                 out[0] = __builtin_convertvector(Words(quarters[0]), Int);
-        } else if constexpr (kLanes == 16) {
-#if defined(__AVX512F__)
-            __m512i w = _mm512_castsi128_si512(quarters[0]);
-            w = _mm512_inserti32x4(w, quarters[1], 1);
-            w = _mm512_inserti32x4(w, quarters[2], 2);
-            w = _mm512_inserti32x4(w, quarters[3], 3);
-            out[0] = Int(w);
-#endif
         } else {
-            out[0] = Int(_mm256_set_m128i(quarters[1], quarters[0]));
+            out[0] = joined_quarters(quarters);
         }
         return;
     }
@@ -373,20 +382,7 @@ VOLVIS_FORCE_INLINE inline void insert_lane_qwords(const T* base, const Index at
     for (int q = 0; q < 2 * kPerHalf; ++q)
         quarters[q] =
             _mm_insert_epi64(_mm_cvtsi64_si128(word(2 * q)), word(2 * q + 1), 1);
-    for (int h = 0; h < 2; ++h) {
-        const __m128i* q = quarters + h * kPerHalf;
-        // By the preprocessor: the branch for the other vector width would not compile
-        // (kLanes does not depend on the template's parameters).
-#if defined(__AVX512F__)
-        __m512i w = _mm512_castsi128_si512(q[0]);
-        w = _mm512_inserti32x4(w, q[1], 1);
-        w = _mm512_inserti32x4(w, q[2], 2);
-        w = _mm512_inserti32x4(w, q[3], 3);
-        out[h] = Int(w);
-#else
-        out[h] = Int(_mm256_set_m128i(q[1], q[0]));
-#endif
-    }
+    for (int h = 0; h < 2; ++h) out[h] = joined_quarters(quarters + h * kPerHalf);
 #else
     load_lane_words<std::uint64_t>(base, at, out);
 #endif
