@@ -84,9 +84,12 @@ inline Float dot(const Vec3& a, const Vec3& b) {
 
 inline Float abs(Float v) { return select(v < 0.f, -v, v); }
 inline Float sqrt(Float v) {
-#if defined(__AVX__)
-    // In 256-bit parts: GCC 12's AVX-512 square root intrinsic warns of its own undefined
-    // operand.
+#if defined(__AVX512F__)
+    // One instruction for all lanes (256-bit halves would go through memory), in the
+    // zero-masking form with every lane set: GCC 12 warns of the plain form's undefined
+    // source register (-Wmaybe-uninitialized).
+    return Float(_mm512_maskz_sqrt_ps(__mmask16(0xffff), __m512(v)));
+#elif defined(__AVX__)
     __m256 part[sizeof v / sizeof(__m256)];
     std::memcpy(part, &v, sizeof v);
     for (__m256& x : part) x = _mm256_sqrt_ps(x);
