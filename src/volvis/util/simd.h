@@ -4,9 +4,10 @@
 // in memory (GCC has no register for it and keeps it on the stack between operations),
 // so every operation on it would be a round trip through memory.
 //
-// Lanes are loaded one by one from scalar addresses (load_lanes) rather than with a
+// Voxels are loaded one by one from scalar addresses (load_lanes) rather than with a
 // hardware gather: on the CPUs VolVis is tuned for a 16-lane gather retires about one
-// element per cycle, slower than inserting scalar loads.
+// element per cycle, slower than inserting scalar loads. Small tables that the lanes
+// wait on are gathered (gather_lanes).
 #pragma once
 
 #include <array>
@@ -275,6 +276,38 @@ inline Float load_lanes(const T* base, Offsets offset) {
         std::memcpy(&v, values, sizeof v);
         return v;
     }
+}
+
+// Lane i holds float(table[index[i]]), for small tables of floats or 8-bit integers that
+// stay in the caches (the bricks' classification), read where the lanes wait on them.
+// Under AVX-512 one hardware gather, whose result comes sooner there than kLanes loads
+// inserted one by one; load_lanes() remains the faster for voxels, whose loads overlap
+// with the filters' arithmetic. 8-bit entries come from the aligned 32-bit words that
+// hold them, which share their cache lines and pages.
+template <typename T>
+inline Float gather_lanes(const T* table, Int index) {
+#if defined(__AVX512F__)
+    // The merging forms with every lane set: GCC 12 warns of the plain forms' undefined
+    // source register (-Wmaybe-uninitialized).
+    constexpr __mmask16 kAll = 0xffff;
+    if constexpr (std::is_same_v<T, float>) {
+        return Float(_mm512_mask_i32gather_ps(_mm512_setzero_ps(), kAll, __m512i(index),
+                                              table, 4));
+    } else {
+        static_assert(std::is_integral_v<T> && sizeof(T) == 1);
+        const auto address = reinterpret_cast<std::uintptr_t>(table);
+        const auto* words =
+            reinterpret_cast<const std::int32_t*>(address & ~std::uintptr_t(3));
+        const Int byte = index + std::int32_t(address & 3);
+        const Int word = Int(_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), kAll,
+                                                         __m512i(byte >> 2), words, 4));
+        const Int shift = (byte & 3) << 3;
+        if constexpr (std::is_signed_v<T>) return to_float((word << (24 - shift)) >> 24);
+        return to_float((word >> shift) & 0xff);
+    }
+#else
+    return load_lanes(table, index);
+#endif
 }
 
 // Voxel `index` of the 32-bit words v, each holding 32 / (8 sizeof(T)) voxels of type T

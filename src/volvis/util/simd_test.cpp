@@ -80,5 +80,34 @@ TEST(SimdLanes, PermuteAndShiftDownMoveLanes) {
     }
 }
 
+// Every entry of tables of each type, the tables starting at each byte alignment, with the
+// lanes' indices in every order the loop puts them: the first and last entries included.
+template <typename T>
+void expect_gathers_every_entry() {
+    for (int alignment = 0; alignment < 4; ++alignment)
+        for (int size : {1, 5, 67}) {
+            std::vector<T> storage(std::size_t(size + alignment));
+            const T* table = storage.data() + alignment;
+            for (int i = 0; i < size; ++i)
+                storage[std::size_t(i + alignment)] =
+                    T(std::is_signed_v<T> ? 37 * i - 128 : 7 * i + 3);
+            for (int first = 0; first < size; ++first) {
+                Int index;
+                for (int lane = 0; lane < kLanes; ++lane)
+                    index[lane] = (first + lane * 13) % size;
+                const Float v = gather_lanes(table, index);
+                for (int lane = 0; lane < kLanes; ++lane)
+                    ASSERT_EQ(v[lane], float(table[index[lane]]))
+                        << alignment << " " << size << " " << lane;
+            }
+        }
+}
+
+TEST(SimdLanes, GatherLanesReadsEachEntryOfSmallTables) {
+    expect_gathers_every_entry<std::uint8_t>();
+    expect_gathers_every_entry<std::int8_t>();
+    expect_gathers_every_entry<float>();
+}
+
 }  // namespace
 }  // namespace volvis::simd

@@ -309,7 +309,7 @@ class CompositeIntegrator : public RayIntegrator<Filter> {
             if (!ray.in_matter) {
                 PacketBrick brick = brick_at(s);
                 Float distance =
-                    load_lanes(f_.bricks->clear_distance.data(), brick.index);
+                    gather_lanes(f_.bricks->clear_distance.data(), brick.index);
                 const Mask tested = open | later;
                 const Mask visible = tested & (distance == 0.f);
                 if (none(open & visible)) {

@@ -136,16 +136,17 @@ class IsosurfaceIntegrator : public RayIntegrator<Filter> {
             }
             PacketSample s = sample_at(p, k);
             PacketBrick brick = brick_at(s);
-            Float side = load_lanes(f_.bricks->iso_side.data(), brick.index);
+            Float side = gather_lanes(f_.bricks->iso_side.data(), brick.index);
             Mask same_side =
                 (side != 0.f) & (~r.started | ((r.d_prev < 0.f) == (side < 0.f)));
             const Mask tested = open | later, searching = tested & ~same_side;
             if (none(open & searching)) {
                 // Every open lane is in a brick on its side, which is the brick's side;
                 // up to the first lane that starts later in a brick that is not.
-                Float distance = select(
-                    side < 0.f, load_lanes(f_.bricks->below_distance.data(), brick.index),
-                    load_lanes(f_.bricks->above_distance.data(), brick.index));
+                Float distance =
+                    select(side < 0.f,
+                           gather_lanes(f_.bricks->below_distance.data(), brick.index),
+                           gather_lanes(f_.bricks->above_distance.data(), brick.index));
                 const Mask skipping = tested & ~searching;
                 const int next =
                     std::min(next_brick_sample(p, k, skipping, s, brick, distance - 1.f),

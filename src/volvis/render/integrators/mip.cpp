@@ -114,7 +114,7 @@ class MipIntegrator : public RayIntegrator<Filter> {
             if (none(tested)) return false;
             PacketSample s = sample_at(p, k);
             PacketBrick brick = brick_at(s);
-            Float brick_max = load_lanes(f_.bricks->brick_max.data(), brick.index);
+            Float brick_max = gather_lanes(f_.bricks->brick_max.data(), brick.index);
             Mask brighter = tested & (brick_max > m.best) & (brick_max >= m.bound);
             if (none(open & brighter)) {
                 // Up to the first lane that starts later in a brighter brick.
@@ -180,7 +180,7 @@ class MipIntegrator : public RayIntegrator<Filter> {
         PacketSample s;
         s.t = t;
         p.position(t, s.x, s.y, s.z);
-        return simd::load_lanes(f_.bricks->brick_max.data(), brick_at(s).index);
+        return simd::gather_lanes(f_.bricks->brick_max.data(), brick_at(s).index);
     }
 
     // The pixel of a ray whose maximum is `best`: its colour, or with Frame::mip_values
@@ -209,8 +209,8 @@ class MipIntegrator : public RayIntegrator<Filter> {
         level += select(c.level_threshold(to_float(level)) > lowest, splat(-1), splat(0));
         level = max(level, splat(0));
         Float distance =
-            load_lanes(c.reaching_distance.data(),
-                       level * std::int32_t(c.brick_max.size()) + brick.index);
+            gather_lanes(c.reaching_distance.data(),
+                         level * std::int32_t(c.brick_max.size()) + brick.index);
         return max(distance - 1.f, splat(0.f));
     }
 
