@@ -278,6 +278,18 @@ inline Float load_lanes(const T* base, Offsets offset) {
     }
 }
 
+// Voxel `index` of the 32-bit words v, each holding 32 / (8 sizeof(T)) voxels of type T
+// little-endian (voxel 0 in the low bits), zero- or sign-extended as T is.
+template <typename T>
+inline Float voxel_in_words(Int v, int index) {
+    constexpr int kBits = 8 * sizeof(T);
+    static_assert(std::is_integral_v<T> && kBits < 32);
+    if constexpr (std::is_signed_v<T>)
+        return to_float((v << (32 - kBits * (index + 1))) >> (32 - kBits));
+    else
+        return to_float((v >> (kBits * index)) & ((1 << kBits) - 1));
+}
+
 // Lane i holds float(table[index[i]]), for small tables of floats or 8-bit integers that
 // stay in the caches (the bricks' classification), read where the lanes wait on them.
 // Under AVX-512 one hardware gather, whose result comes sooner there than kLanes loads
@@ -301,25 +313,11 @@ inline Float gather_lanes(const T* table, Int index) {
         const Int byte = index + std::int32_t(address & 3);
         const Int word = Int(_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), kAll,
                                                          __m512i(byte >> 2), words, 4));
-        const Int shift = (byte & 3) << 3;
-        if constexpr (std::is_signed_v<T>) return to_float((word << (24 - shift)) >> 24);
-        return to_float((word >> shift) & 0xff);
+        return voxel_in_words<T>(word >> ((byte & 3) << 3), 0);
     }
 #else
     return load_lanes(table, index);
 #endif
-}
-
-// Voxel `index` of the 32-bit words v, each holding 32 / (8 sizeof(T)) voxels of type T
-// little-endian (voxel 0 in the low bits), zero- or sign-extended as T is.
-template <typename T>
-inline Float voxel_in_words(Int v, int index) {
-    constexpr int kBits = 8 * sizeof(T);
-    static_assert(std::is_integral_v<T> && kBits < 32);
-    if constexpr (std::is_signed_v<T>)
-        return to_float((v << (32 - kBits * (index + 1))) >> (32 - kBits));
-    else
-        return to_float((v >> (kBits * index)) & ((1 << kBits) - 1));
 }
 
 #if defined(__AVX__)

@@ -80,8 +80,9 @@ TEST(SimdLanes, PermuteAndShiftDownMoveLanes) {
     }
 }
 
-// Every entry of tables of each type, the tables starting at each byte alignment, with the
-// lanes' indices in every order the loop puts them: the first and last entries included.
+// Every entry of tables of distinct values, the tables starting at each byte alignment:
+// from each entry on, the lanes read entries 13 apart (wrapping), so that each entry,
+// the first and the last included, is read in every lane.
 template <typename T>
 void expect_gathers_every_entry() {
     for (int alignment = 0; alignment < 4; ++alignment)
